@@ -1,0 +1,98 @@
+# Implicit Lab: the engine (src/kit), the labs (labs/ or solutions/), their programs and tests.
+# Configure with a preset: cmake --preset solutions   (or student, debug-asan); ./labkit does it for you.
+cmake_minimum_required(VERSION 3.22...3.25)
+project(implicit_lab VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(LABKIT_SOLUTIONS "Build each lab from solutions/ instead of the student files in labs/" OFF)
+option(LABKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LABKIT_TESTS "Build the kit's tests and the graded lab tests" ON)
+
+# --- dependencies (Debian 12 packages; see README "Install") ----------------------------------
+find_package(SDL2 2.0 REQUIRED CONFIG)
+find_package(glm 0.9.9 REQUIRED CONFIG)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo>=1.16)
+# Debian 12's OpenImageIO CMake export names /usr/include/opencv4, which does not exist: use pkg-config.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.2)
+find_package(Threads REQUIRED)
+if(LABKIT_TESTS)
+  find_package(Catch2 2.13 REQUIRED CONFIG)
+  include(CTest)
+  include(Catch)
+endif()
+message(STATUS "Implicit Lab: SDL2 ${SDL2_VERSION}, GLM ${glm_VERSION}, Cairo ${CAIRO_VERSION}, "
+               "OpenImageIO ${OIIO_VERSION}, Catch2 ${Catch2_VERSION}")
+if(LABKIT_SOLUTIONS)
+  message(STATUS "Implicit Lab: labs built from the reference solutions (solutions/)")
+else()
+  message(STATUS "Implicit Lab: labs built from the student files (labs/)")
+endif()
+
+if(LABKIT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# --- the engine ------------------------------------------------------------------------------
+add_library(labkit_kit STATIC
+  src/kit/task.cpp
+  src/kit/camera.cpp
+  src/kit/image.cpp
+  src/kit/grid.cpp
+  src/kit/colormap.cpp
+  src/kit/canvas.cpp
+  src/kit/plot.cpp
+  src/kit/window.cpp
+  src/kit/scene.cpp
+  src/kit/scene_file.cpp
+  src/kit/scenes.cpp
+  src/kit/trace.cpp
+  src/kit/slice.cpp
+  src/kit/exactness.cpp
+  src/kit/figure.cpp
+  src/kit/measure.cpp
+  src/kit/cli.cpp)
+target_include_directories(labkit_kit PUBLIC src)
+target_compile_definitions(labkit_kit PUBLIC GLM_FORCE_CTOR_INIT)
+target_compile_options(labkit_kit PRIVATE -Wall -Wextra)
+target_link_libraries(labkit_kit PUBLIC glm::glm PkgConfig::CAIRO PkgConfig::OIIO SDL2::SDL2
+                                        Threads::Threads)
+
+# --- the labs --------------------------------------------------------------------------------
+include(cmake/labkit_add_lab.cmake)
+if(LABKIT_TESTS)
+  # Reporters (gradescope, skeleton-check) and the test listener; an OBJECT library so the
+  # self-registering reporters are always linked in.
+  add_library(labkit_grading OBJECT tests/grading/reporters.cpp)
+  target_link_libraries(labkit_grading PUBLIC Catch2::Catch2 labkit_kit)
+endif()
+
+labkit_add_lab(01-sdf-modeling lab01 PROGRAM_SOURCES report.cpp)
+
+# --- the kit's own tests ---------------------------------------------------------------------
+if(LABKIT_TESTS)
+  add_executable(kit_tests
+    tests/kit/camera_test.cpp
+    tests/kit/image_test.cpp
+    tests/kit/grid_test.cpp
+    tests/kit/colormap_test.cpp
+    tests/kit/canvas_test.cpp
+    tests/kit/plot_test.cpp
+    tests/kit/window_test.cpp
+    tests/kit/sdf_test.cpp
+    tests/kit/scene_test.cpp
+    tests/kit/scene_file_test.cpp
+    tests/kit/trace_test.cpp
+    tests/kit/measure_test.cpp)
+  target_link_libraries(kit_tests PRIVATE labkit_kit labkit_grading Catch2::Catch2WithMain)
+  target_compile_definitions(kit_tests PRIVATE LABKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  catch_discover_tests(kit_tests TEST_PREFIX "kit:" PROPERTIES TIMEOUT 120
+                       ENVIRONMENT "SDL_VIDEODRIVER=dummy")
+endif()

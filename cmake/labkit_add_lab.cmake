@@ -1,0 +1,51 @@
+# labkit_add_lab(<NN-slug> <labNN> [PROGRAM_SOURCES file...]): wires one lab like every other.
+#   (PROGRAM_SOURCES: more files of the lab program beside main.cpp, e.g. report.cpp)
+#   labNN_impl      the student's labNN.cpp (labs/) or the reference (solutions/), per LABKIT_SOLUTIONS
+#   labNN-<slug>    the lab program (labs/NN-slug/main.cpp), in <build>/bin
+#   labNN_test      the graded tests (tests/labNN_test.cpp) against labNN_impl, labelled "graded;labNN"
+#   labNN_skeleton_test   the same tests against the committed skeleton, when LABKIT_SKELETON_DIR is set
+function(labkit_add_lab dir lab)
+  set(lab_src "${PROJECT_SOURCE_DIR}/labs/${dir}")
+  if(LABKIT_SOLUTIONS)
+    set(impl "${PROJECT_SOURCE_DIR}/solutions/${dir}/${lab}.cpp")
+  else()
+    set(impl "${lab_src}/${lab}.cpp")
+  endif()
+  add_library(${lab}_impl STATIC "${impl}")
+  target_include_directories(${lab}_impl PUBLIC "${lab_src}")
+  target_link_libraries(${lab}_impl PUBLIC labkit_kit)
+
+  string(REGEX REPLACE "^[0-9]+-" "" slug "${dir}")
+  set(program "${lab}-${slug}")
+  cmake_parse_arguments(PARSE_ARGV 2 ARG "" "" "PROGRAM_SOURCES")
+  list(TRANSFORM ARG_PROGRAM_SOURCES PREPEND "${lab_src}/")
+  add_executable(${program} "${lab_src}/main.cpp" ${ARG_PROGRAM_SOURCES})
+  target_link_libraries(${program} PRIVATE ${lab}_impl)
+  set_target_properties(${program} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+  if(NOT LABKIT_TESTS)
+    return()
+  endif()
+  set(tests "${PROJECT_SOURCE_DIR}/tests/${lab}_test.cpp")
+  add_executable(${lab}_test "${tests}")
+  target_link_libraries(${lab}_test PRIVATE ${lab}_impl labkit_grading Catch2::Catch2WithMain)
+  set_target_properties(${lab}_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+  # Catch2 v2 flattens a LABELS list passed through PROPERTIES, so the labels go on afterwards.
+  catch_discover_tests(${lab}_test TEST_PREFIX "${lab}:" TEST_LIST ${lab}_tests
+                       PROPERTIES TIMEOUT 120 ENVIRONMENT "SDL_VIDEODRIVER=dummy")
+  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/${lab}_labels.cmake"
+       "set_tests_properties(\${${lab}_tests} PROPERTIES LABELS \"graded;${lab}\")\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+               "${CMAKE_CURRENT_BINARY_DIR}/${lab}_labels.cmake")
+
+  if(LABKIT_SKELETON_DIR)
+    add_library(${lab}_skeleton STATIC "${LABKIT_SKELETON_DIR}/labs/${dir}/${lab}.cpp")
+    target_include_directories(${lab}_skeleton PUBLIC "${lab_src}")
+    target_link_libraries(${lab}_skeleton PUBLIC labkit_kit)
+    add_executable(${lab}_skeleton_test "${tests}")
+    target_link_libraries(${lab}_skeleton_test PRIVATE ${lab}_skeleton labkit_grading
+                                                       Catch2::Catch2WithMain)
+    set_target_properties(${lab}_skeleton_test PROPERTIES
+                          RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+  endif()
+endfunction()

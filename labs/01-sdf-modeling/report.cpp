@@ -1,0 +1,181 @@
+// Lab 01 — the --report: how exact each primitive and operator of lab01.cpp is, what it costs,
+// how float precision degrades far from the origin, and the stiff cases the guards are for.
+#include "report.hpp"
+
+#include "lab01.hpp"
+
+#include "kit/exactness.hpp"
+#include "kit/figure.hpp"
+#include "kit/measure.hpp"
+#include "kit/scene.hpp"
+#include "kit/task.hpp"
+#include "kit/trace.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+namespace lab01 {
+
+namespace {
+
+std::string fmt(double v, const char* f = "%.3g") {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, v);
+    return buf;
+}
+
+struct Case {
+    const char* name;
+    const char* claim;  // what the catalogue says: "exact", "bound", "not a bound"
+    Sdf f;
+};
+
+// The shapes of the exactness table, each built from your functions.
+std::vector<Case> cases() {
+    const mat3 R = mat3(glm::cos(0.5f), glm::sin(0.5f), 0, -glm::sin(0.5f), glm::cos(0.5f), 0, 0, 0, 1);
+    auto sphere_at = [](vec3 c, float r) { return [=](vec3 p) { return sdSphere(p - c, r); }; };
+    return {
+        {"sdSphere", "exact", [](vec3 p) { return sdSphere(p, 1.0f); }},
+        {"sdBox", "exact", [](vec3 p) { return sdBox(p, {0.8f, 0.5f, 0.6f}); }},
+        {"sdTorus", "exact", [](vec3 p) { return sdTorus(p, {1.0f, 0.3f}); }},
+        {"sdCylinder", "exact", [](vec3 p) { return sdCylinder(p, 0.5f, 0.8f); }},
+        {"opUnion", "exact outside", [](vec3 p) { return opUnion(sdSphere(p - vec3(0.5f, 0, 0), 0.8f), sdBox(p + vec3(0.5f, 0, 0), vec3(0.6f))); }},
+        {"opIntersection", "bound", [](vec3 p) { return opIntersection(sdSphere(p, 1.0f), sdBox(p, vec3(0.8f))); }},
+        {"opSubtraction", "bound", [](vec3 p) { return opSubtraction(sdBox(p, vec3(0.8f)), sdSphere(p, 1.0f)); }},
+        {"opRigid", "exact", [R](vec3 p) { return sdBox(opRigid(p, R, {0.3f, -0.2f, 0.1f}), {0.9f, 0.4f, 0.5f}); }},
+        {"opScale", "exact", [](vec3 p) { return opScale(p, 1.7f, [](vec3 q) { return sdBox(q, vec3(0.5f)); }); }},
+        {"opRepeat", "exact", [](vec3 p) { return sdSphere(opRepeat(p, vec3(1.0f)), 0.3f); }},
+        {"opSmoothUnion k=0.5", "bound", [=](vec3 p) { return opSmoothUnion(sphere_at({-0.5f, 0, 0}, 0.6f)(p), sphere_at({0.5f, 0, 0}, 0.6f)(p), 0.5f); }},
+        {"non-uniform scale, naive", "not a bound", [](vec3 p) { return sdSphere(p / vec3(1.8f, 0.6f, 1.0f), 1.0f); }},
+        {"non-uniform scale x min(s)", "bound", [](vec3 p) { return sdSphere(p / vec3(1.8f, 0.6f, 1.0f), 1.0f) * 0.6f; }},
+    };
+}
+
+std::string exactness_section(const std::string& out, bool quick, kit::Sweep& sweep) {
+    std::ostringstream md;
+    std::ofstream csv(out + "/lab01_exactness.csv");
+    csv << "case,claim,grad_error_p99,grad_error_max,over_max,violations,samples,tolerance,ns_per_eval,verdict\n";
+    md << "## Exactness of each primitive and operator\n\n"
+       << "Sampled in the box [-2, 2]^3 (" << (quick ? 500 : 2000) << " points). `| |grad f| - 1 |` "
+          "is 0 for an exact distance; a bound may be below 1 but never claims more than the "
+          "true distance: `|f| - d_true` (brute force to the zero set) stays <= 0.\n\n"
+       << "| case | claimed | p99 \\| \\|grad f\\| - 1 \\| | max (\\|f\\| - d_true) | not-a-bound samples | ns / eval | measured |\n"
+       << "|---|---|---|---|---|---|---|\n";
+    std::vector<Case> list = cases();
+    for (size_t i = 0; i < list.size(); ++i) {
+        const Case& c = list[i];
+        kit::progress(int(i + 1), int(list.size()), std::string("measuring ") + c.name);
+        std::string unfinished = kit::unfinished_task([&] { c.f(vec3(0.1f)); });
+        if (!unfinished.empty()) {
+            md << "| " << c.name << " | " << c.claim << " | " << unfinished
+               << " is not implemented yet | | | | |\n";
+            continue;
+        }
+        kit::Exactness e = kit::measure_exactness(c.f, vec3(-2), vec3(2), quick ? 500 : 2000, quick ? 40 : 64);
+        std::string verdict = e.exact() ? "exact" : e.bound() ? "bound" : "not a bound";
+        md << "| " << c.name << " | " << c.claim << " | " << fmt(e.grad_error_p99) << " | "
+           << fmt(e.over_max) << " | " << e.violations << " / " << e.samples << " | "
+           << fmt(e.ns_per_eval, "%.1f") << " | " << verdict << " |\n";
+        csv << '"' << c.name << "\"," << c.claim << ',' << e.grad_error_p99 << ',' << e.grad_error_max
+            << ',' << e.over_max << ',' << e.violations << ',' << e.samples << ',' << e.tolerance
+            << ',' << e.ns_per_eval << ',' << verdict << "\n";
+        kit::SweepRow row;
+        row.method = c.name, row.parameter = "case", row.value = double(i);
+        row.error = e.grad_error_p99, row.error_mean = std::numeric_limits<double>::quiet_NaN();
+        row.time.median_s = row.time.min_s = e.ns_per_eval * 1e-9, row.time.repeats = 3;
+        row.work = 1, row.note = verdict;
+        sweep.rows.push_back(row);
+    }
+    md << "\nTolerance of the brute-force distance: half a grid diagonal. Kinks (box edges, the "
+          "seam of a union) give a few large finite-difference gradients even for exact fields, "
+          "which is why the table shows the 99th percentile.\n\n";
+    return md.str();
+}
+
+// Float has 24 bits: far from the origin the spacing of representable points grows, and so
+// does the error of every distance computed there.
+std::string precision_section(const std::string& out) {
+    std::ostringstream md;
+    md << "## Float precision far from the origin\n\n"
+       << "A unit sphere placed at (D, 0, 0) with `opRigid`, sampled within 2 units of its centre; "
+          "error against the same formula in double at the same (float) point.\n\n"
+       << "| D | float spacing at D | max error of f |\n|---|---|---|\n";
+    std::string unfinished = kit::unfinished_task([] { opRigid(vec3(0), mat3(1), vec3(0)); sdSphere(vec3(0), 1); });
+    if (!unfinished.empty()) return md.str() + "| | " + unfinished + " is not implemented yet | |\n\n";
+    std::ofstream csv(out + "/lab01_precision.csv");
+    csv << "distance,float_spacing,max_error\n";
+    kit::Random rng(7);
+    for (double D : {1.0, 1e2, 1e4, 1e6}) {
+        vec3 c(float(D), 0, 0);
+        double worst = 0;
+        for (int i = 0; i < 2000; ++i) {
+            vec3 p = c + rng.in_box(vec3(-2), vec3(2));
+            double exact = glm::length(glm::dvec3(p) - glm::dvec3(c)) - 1.0;
+            worst = std::max(worst, std::abs(double(sdSphere(opRigid(p, mat3(1.0f), c), 1.0f)) - exact));
+        }
+        double spacing = std::nextafter(float(D), INFINITY) - float(D);
+        md << "| " << fmt(D, "%g") << " | " << fmt(spacing) << " | " << fmt(worst) << " |\n";
+        csv << D << ',' << spacing << ',' << worst << "\n";
+    }
+    md << "\nThe error follows the spacing: at 1e6 a sphere of radius 1 is drawn on a lattice of "
+          "1/16 units. Keep scenes near the origin, or move the origin to the camera.\n\n";
+    return md.str();
+}
+
+// Each stiff input must give a finite, correct answer or a clear error, never a NaN or a crash.
+std::string stiff_section() {
+    std::ostringstream md;
+    md << "## Stiff and extreme cases\n\n| case | your result | expected | ok |\n|---|---|---|---|\n";
+    auto row = [&](const char* name, auto&& run, const char* expected, auto&& ok) {
+        std::string result;
+        bool good = false;
+        try {
+            float v = run();
+            result = fmt(v, "%.6g");
+            good = ok(v);
+        } catch (const kit::NotImplemented& e) {
+            result = e.task() + " not implemented";
+        } catch (const std::invalid_argument& e) {
+            result = std::string("error: ") + e.what();
+            good = std::string(expected).rfind("error", 0) == 0;
+        }
+        md << "| " << name << " | " << result << " | " << expected << " | " << (good ? "yes" : "**no**") << " |\n";
+    };
+    auto any = [](float) { return true; };
+    row("opSmoothUnion(0.3, 0.5, k = 0)", [] { return opSmoothUnion(0.3f, 0.5f, 0.0f); }, "0.3 (plain min)", [](float v) { return v == 0.3f; });
+    row("opSmoothUnion(0.3, 0.5, k = -1)", [] { return opSmoothUnion(0.3f, 0.5f, -1.0f); }, "0.3 (plain min)", [](float v) { return v == 0.3f; });
+    row("opSmoothUnion(0.3, 0.3, k = 1e-30)", [] { return opSmoothUnion(0.3f, 0.3f, 1e-30f); }, "about 0.3, finite", [](float v) { return std::isfinite(v); });
+    row("opScale(p, s = 0, sphere)", [] { return opScale(vec3(1), 0.0f, [](vec3 q) { return sdSphere(q, 1.0f); }); }, "error naming s", any);
+    row("opRepeat(p, c = (1, 0, 1))", [] { return opRepeat(vec3(1), {1, 0, 1}).x; }, "error naming c", any);
+    row("sdSphere((3, 4, 0), r = 0)", [] { return sdSphere({3, 4, 0}, 0.0f); }, "5 (distance to a point)", [](float v) { return v == 5.0f; });
+    row("sdBox((0, 2, 0), b = 0)", [] { return sdBox({0, 2, 0}, vec3(0)); }, "2", [](float v) { return v == 2.0f; });
+    row("sdTorus((0, 1, 0), t = (1, 0))", [] { return sdTorus({0, 1, 0}, {1, 0}); }, "1.41421 (to the circle)", [](float v) { return std::abs(v - 1.41421356f) < 1e-5f; });
+    row("sdCylinder((0, 3, 0), r = 0, h = 0)", [] { return sdCylinder({0, 3, 0}, 0, 0); }, "3", [](float v) { return v == 3.0f; });
+    row("sdSphere(NaN, 1)", [] { return sdSphere(vec3(NAN), 1.0f); }, "NaN: the tracer stops with 'bad value'", [](float v) { return std::isnan(v); });
+    md << "\nA NaN distance is not hidden: the engine's tracer stops that ray with the reason "
+          "\"bad value\", and figures colour it as \"no value\".\n\n";
+    return md.str();
+}
+
+}  // namespace
+
+int run_report(const kit::LabOptions& o) {
+    std::filesystem::create_directories(o.out);
+    kit::Sweep sweep{"Lab 01: exactness against cost, one point per case", "p99 | |grad f| - 1 |",
+                     "1 (gradient length)", "evaluations", {}};
+    std::string md = "# Lab 01 — SDF modeling: report\n\n" + exactness_section(o.out, o.quick, sweep) +
+                     precision_section(o.out) + stiff_section();
+    kit::write_sweep(o.out + "/lab01_sweep", sweep);
+    md += "## Error against run time\n\n![exactness against cost](lab01_sweep.png)\n\n"
+          "Data: [lab01_exactness.csv](lab01_exactness.csv), [lab01_sweep.csv](lab01_sweep.csv), "
+          "[lab01_precision.csv](lab01_precision.csv).\n";
+    std::ofstream(o.out + "/lab01_report.md") << md;
+    std::cout << "lab01: report written to " << o.out << "/lab01_report.md\n";
+    return 0;
+}
+
+}  // namespace lab01

@@ -1,0 +1,434 @@
+// Canvas: Cairo drawing on an ARGB32 image surface or an SVG file, plus the tick helpers that
+// colorbars and plots share. Every canvas starts with an opaque paint (no alpha reaches files).
+// Sections: lifetime, shapes, text, images and colorbars, output, ticks.
+#include "kit/canvas.hpp"
+
+#include <cairo-svg.h>
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <utility>
+
+namespace kit {
+namespace {
+
+const char* const font_family = "DejaVu Sans";
+
+void set_colour(cairo_t* cr, vec3 c, double alpha = 1) {
+    cairo_set_source_rgba(cr, c.x, c.y, c.z, alpha);
+}
+
+void set_font(cairo_t* cr, double size, bool bold) {
+    cairo_select_font_face(cr, font_family, CAIRO_FONT_SLANT_NORMAL,
+                           bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, size);
+}
+
+void make_parent_directory(const std::string& path) {
+    std::error_code ec; // a failure shows up as the write failing, with the path in the message
+    const auto parent = std::filesystem::path(path).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+}
+
+uint8_t to_byte(float v) {
+    return uint8_t(std::lround(clamp(v, 0.0f, 1.0f) * 255.0f));
+}
+
+/// An ARGB32 surface holding the image, NaN pixels as no_value_colour (caller destroys it).
+cairo_surface_t* upload(const Image& img) {
+    cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, img.width, img.height);
+    if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) return s;
+    cairo_surface_flush(s);
+    unsigned char* data = cairo_image_surface_get_data(s);
+    const int stride = cairo_image_surface_get_stride(s);
+    const int c = img.channels;
+    for (int y = 0; y < img.height; ++y) {
+        auto* row = reinterpret_cast<uint32_t*>(data + size_t(y) * stride);
+        for (int x = 0; x < img.width; ++x) {
+            vec3 rgb = c >= 3 ? vec3(img.at(x, y, 0), img.at(x, y, 1), img.at(x, y, 2))
+                              : vec3(img.at(x, y, 0));
+            float a = c == 2 ? img.at(x, y, 1) : c >= 4 ? img.at(x, y, 3) : 1.0f;
+            if (!all_finite(rgb) || !std::isfinite(a)) rgb = no_value_colour, a = 1.0f;
+            const uint8_t A = to_byte(a);
+            const auto pre = [&](float v) { return uint32_t(to_byte(v) * A + 127) / 255; };
+            row[x] = uint32_t(A) << 24 | pre(rgb.x) << 16 | pre(rgb.y) << 8 | pre(rgb.z);
+        }
+    }
+    cairo_surface_mark_dirty(s);
+    return s;
+}
+
+} // namespace
+
+// ---- lifetime ----
+
+Canvas::Canvas(int width, int height) : width_(width), height_(height) {
+    surface_ = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
+    if (cairo_surface_status(surface_) != CAIRO_STATUS_SUCCESS)
+        throw std::runtime_error(
+            "Canvas: cannot create a " + std::to_string(width) + "x" + std::to_string(height) +
+            " image: " + cairo_status_to_string(cairo_surface_status(surface_)));
+    cr_ = cairo_create(surface_);
+    clear(vec3(1.0f));
+}
+
+Canvas Canvas::svg(const std::string& path, int width, int height) {
+    make_parent_directory(path);
+    Canvas c;
+    c.width_ = width, c.height_ = height, c.path_ = path;
+    c.surface_ = cairo_svg_surface_create(path.c_str(), width, height);
+    if (cairo_surface_status(c.surface_) != CAIRO_STATUS_SUCCESS)
+        throw std::runtime_error("Canvas::svg: cannot write '" + path +
+                                 "': " + cairo_status_to_string(cairo_surface_status(c.surface_)));
+    c.cr_ = cairo_create(c.surface_);
+    c.clear(vec3(1.0f));
+    return c;
+}
+
+Canvas::~Canvas() {
+    if (cr_) cairo_destroy(cr_);
+    if (surface_) cairo_surface_destroy(surface_);
+}
+
+Canvas::Canvas(Canvas&& o) noexcept
+    : width_(o.width_), height_(o.height_), surface_(std::exchange(o.surface_, nullptr)),
+      cr_(std::exchange(o.cr_, nullptr)), path_(std::move(o.path_)) {}
+
+Canvas& Canvas::operator=(Canvas&& o) noexcept {
+    std::swap(width_, o.width_), std::swap(height_, o.height_);
+    std::swap(surface_, o.surface_), std::swap(cr_, o.cr_), std::swap(path_, o.path_);
+    return *this;
+}
+
+// ---- shapes ----
+
+void Canvas::clear(vec3 colour) {
+    cairo_save(cr_);
+    cairo_set_operator(cr_, CAIRO_OPERATOR_SOURCE);
+    set_colour(cr_, colour);
+    cairo_paint(cr_);
+    cairo_restore(cr_);
+}
+
+void Canvas::line(vec2 a, vec2 b, vec3 colour, double width) {
+    polyline({a, b}, colour, width);
+}
+
+void Canvas::polyline(const std::vector<vec2>& points, vec3 colour, double width, bool closed) {
+    if (points.empty()) return;
+    cairo_new_path(cr_);
+    for (vec2 p : points)
+        cairo_line_to(cr_, p.x, p.y);
+    if (closed) cairo_close_path(cr_);
+    cairo_set_line_width(cr_, width);
+    cairo_set_line_cap(cr_, CAIRO_LINE_CAP_ROUND);
+    cairo_set_line_join(cr_, CAIRO_LINE_JOIN_ROUND);
+    set_colour(cr_, colour);
+    cairo_stroke(cr_);
+}
+
+void Canvas::circle(vec2 centre, double radius, vec3 colour, double width) {
+    cairo_new_path(cr_);
+    cairo_arc(cr_, centre.x, centre.y, radius, 0, 2 * M_PI);
+    cairo_set_line_width(cr_, width);
+    set_colour(cr_, colour);
+    cairo_stroke(cr_);
+}
+
+void Canvas::disc(vec2 centre, double radius, vec3 colour, double alpha) {
+    cairo_new_path(cr_);
+    cairo_arc(cr_, centre.x, centre.y, radius, 0, 2 * M_PI);
+    set_colour(cr_, colour, alpha);
+    cairo_fill(cr_);
+}
+
+void Canvas::rect(vec2 corner, vec2 size, vec3 colour, double width) {
+    cairo_new_path(cr_);
+    cairo_rectangle(cr_, corner.x, corner.y, size.x, size.y);
+    cairo_set_line_width(cr_, width);
+    cairo_set_line_join(cr_, CAIRO_LINE_JOIN_MITER);
+    set_colour(cr_, colour);
+    cairo_stroke(cr_);
+}
+
+void Canvas::fill_rect(vec2 corner, vec2 size, vec3 colour, double alpha) {
+    cairo_new_path(cr_);
+    cairo_rectangle(cr_, corner.x, corner.y, size.x, size.y);
+    set_colour(cr_, colour, alpha);
+    cairo_fill(cr_);
+}
+
+void Canvas::arrow(vec2 from, vec2 to, vec3 colour, double width) {
+    const vec2 d = to - from;
+    const float len = length(d);
+    if (!(len > 0.0f)) return;
+    const vec2 u = d / len, n{-u.y, u.x};
+    const float head = std::min(float(3.5 * width + 6), len);
+    const float half = float(1.8 * width + 3) * head / float(3.5 * width + 6);
+    const vec2 base = to - u * head;
+    line(from, base + u * 1.0f, colour, width); // overlap the head by a pixel: no seam
+    cairo_new_path(cr_);
+    cairo_move_to(cr_, to.x, to.y);
+    cairo_line_to(cr_, base.x + n.x * half, base.y + n.y * half);
+    cairo_line_to(cr_, base.x - n.x * half, base.y - n.y * half);
+    cairo_close_path(cr_);
+    set_colour(cr_, colour);
+    cairo_fill(cr_);
+}
+
+// ---- text ----
+
+double Canvas::text_width(const std::string& s, double size, bool bold) const {
+    cairo_save(cr_);
+    set_font(cr_, size, bold);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr_, s.c_str(), &e);
+    cairo_restore(cr_);
+    return e.x_advance;
+}
+
+double Canvas::text(vec2 at, const std::string& s, double size, vec3 colour, Align align,
+                    bool bold) {
+    const double w = text_width(s, size, bold);
+    const double x = align == Align::left ? at.x : align == Align::centre ? at.x - w / 2 : at.x - w;
+    cairo_save(cr_);
+    set_font(cr_, size, bold);
+    set_colour(cr_, colour);
+    cairo_move_to(cr_, x, at.y);
+    cairo_show_text(cr_, s.c_str());
+    cairo_new_path(cr_);
+    cairo_restore(cr_);
+    return w;
+}
+
+void Canvas::label(vec2 at, const std::string& s, double size) {
+    cairo_save(cr_);
+    set_font(cr_, size, false);
+    cairo_font_extents_t fe;
+    cairo_font_extents(cr_, &fe);
+    cairo_restore(cr_);
+    const double pad = 0.35 * size, w = text_width(s, size);
+    fill_rect({at.x - pad, at.y - fe.ascent - pad / 2}, {w + 2 * pad, fe.ascent + fe.descent + pad},
+              vec3(0.0f), 0.62);
+    text(at, s, size, vec3(1.0f));
+}
+
+// ---- images and colorbars ----
+
+void Canvas::image(const Image& img, vec2 at, vec2 size) {
+    if (img.empty() || img.channels < 1 || !(size.x > 0 && size.y > 0)) return;
+    cairo_surface_t* s = upload(img);
+    if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS) {
+        cairo_save(cr_);
+        cairo_translate(cr_, at.x, at.y);
+        cairo_scale(cr_, size.x / img.width, size.y / img.height);
+        cairo_set_source_surface(cr_, s, 0, 0);
+        cairo_pattern_set_filter(cairo_get_source(cr_), CAIRO_FILTER_NEAREST);
+        cairo_pattern_set_extend(cairo_get_source(cr_), CAIRO_EXTEND_PAD);
+        cairo_rectangle(cr_, 0, 0, img.width, img.height);
+        cairo_fill(cr_);
+        cairo_restore(cr_);
+    }
+    cairo_surface_destroy(s);
+}
+
+void Canvas::colorbar(vec2 corner, vec2 size, const ColorScale& scale, const std::string& title,
+                      int ticks, const std::string& no_value_label) {
+    const double x = corner.x, top = corner.y, w = size.x, h = size.y, bottom = top + h;
+    const vec3 ink{0.15f, 0.15f, 0.15f};
+    cairo_pattern_t* g = cairo_pattern_create_linear(0, bottom, 0, top); // t = 0 at the bottom
+    for (int i = 0; i < 64; ++i) {
+        const float t = float(i) / 63.0f;
+        const vec3 c = colormap(scale.map, t);
+        cairo_pattern_add_color_stop_rgb(g, t, c.x, c.y, c.z);
+    }
+    cairo_new_path(cr_);
+    cairo_rectangle(cr_, x, top, w, h);
+    cairo_set_source(cr_, g);
+    cairo_fill(cr_);
+    cairo_pattern_destroy(g);
+    rect(corner, size, ink, 1.5);
+
+    const double lo = std::min(scale.lo, scale.hi), hi = std::max(scale.lo, scale.hi);
+    const bool log_ok = !scale.log || lo > 0;
+    if (log_ok && ticks > 0 && std::isfinite(lo) && std::isfinite(hi)) {
+        const Ticks tk = scale.log ? log_ticks(lo, hi, ticks) : linear_ticks(lo, hi, ticks);
+        const double fs = text_size::small;
+        for (double v : tk.minor) {
+            const double y = bottom - scale.to_unit(float(v)) * h;
+            line({x + w, y}, {x + w + 4, y}, ink, 1);
+        }
+        for (size_t i = 0; i < tk.major.size(); ++i) {
+            const double y = bottom - scale.to_unit(float(tk.major[i])) * h;
+            line({x + w, y}, {x + w + 8, y}, ink, 1.5);
+            text({x + w + 12, y + 0.36 * fs}, tk.labels[i], fs, ink);
+        }
+    }
+    if (!title.empty()) text({x, top - 0.6 * text_size::small}, title, text_size::body, ink);
+    if (!no_value_label.empty()) {
+        const double sw = std::clamp(w, 12.0, 28.0), y = bottom + 14;
+        fill_rect({x, y}, {sw, sw}, no_value_colour);
+        rect({x, y}, {sw, sw}, ink, 1.5);
+        text({x + sw + 10, y + sw / 2 + 0.36 * text_size::small}, no_value_label, text_size::small,
+             ink);
+    }
+}
+
+void Canvas::not_implemented(vec2 corner, vec2 size, const std::string& task) {
+    const vec3 ink{0.12f, 0.12f, 0.12f};
+    cairo_save(cr_);
+    cairo_rectangle(cr_, corner.x, corner.y, size.x, size.y);
+    cairo_clip(cr_);
+    fill_rect(corner, size, vec3(0.86f));
+    const double gap = 36;
+    for (double d = -size.y; d < size.x; d += gap) // 45-degree stripes
+        line({corner.x + d, corner.y + size.y}, {corner.x + d + size.y, corner.y}, vec3(0.74f),
+             gap * 0.35);
+
+    const std::string head = "NOT IMPLEMENTED";
+    const double fit = 0.8 * size.x / std::max(1.0, text_width(head, 1.0, true));
+    const double hs = std::min({1.6 * text_size::title, fit, 0.22 * size.y});
+    const double ts = 0.6 * hs;
+    const double block = task.empty() ? hs : hs + 0.5 * hs + ts;
+    const vec2 c = corner + size * 0.5f;
+    const double base = c.y - block / 2 + 0.75 * hs; // baseline of the headline
+    const double bw = std::max(text_width(head, hs, true), text_width(task, ts, true)) + hs;
+    fill_rect({c.x - bw / 2, c.y - block / 2 - 0.4 * hs}, {bw, block + 0.8 * hs}, vec3(1.0f), 0.88);
+    text({c.x, base}, head, hs, ink, Align::centre, true);
+    if (!task.empty()) text({c.x, base + 0.5 * hs + ts}, task, ts, ink, Align::centre, true);
+    cairo_restore(cr_);
+    rect(corner, size, vec3(0.45f), 2);
+}
+
+// ---- output ----
+
+void Canvas::write_png(const std::string& path) const {
+    if (cairo_surface_get_type(surface_) != CAIRO_SURFACE_TYPE_IMAGE)
+        throw std::runtime_error("Canvas::write_png: '" + path + "': not an image canvas");
+    cairo_surface_flush(surface_);
+    make_parent_directory(path);
+    const cairo_status_t st = cairo_surface_write_to_png(surface_, path.c_str());
+    if (st != CAIRO_STATUS_SUCCESS)
+        throw std::runtime_error("Canvas::write_png: cannot write '" + path +
+                                 "': " + cairo_status_to_string(st));
+}
+
+void Canvas::finish() {
+    if (!surface_ || cairo_surface_get_type(surface_) == CAIRO_SURFACE_TYPE_IMAGE) return;
+    cairo_surface_finish(surface_);
+    if (cairo_surface_status(surface_) != CAIRO_STATUS_SUCCESS)
+        throw std::runtime_error("Canvas::finish: cannot write '" + path_ +
+                                 "': " + cairo_status_to_string(cairo_surface_status(surface_)));
+}
+
+Image Canvas::to_image() const {
+    if (cairo_surface_get_type(surface_) != CAIRO_SURFACE_TYPE_IMAGE)
+        throw std::logic_error("Canvas::to_image: not an image canvas");
+    cairo_surface_flush(surface_);
+    const unsigned char* data = cairo_image_surface_get_data(surface_);
+    const int stride = cairo_image_surface_get_stride(surface_);
+    Image out(width_, height_, 3);
+    for (int y = 0; y < height_; ++y) {
+        const auto* row = reinterpret_cast<const uint32_t*>(data + size_t(y) * stride);
+        for (int x = 0; x < width_; ++x) {
+            const uint32_t p = row[x], a = p >> 24;
+            const auto un = [a](uint32_t v) { // un-premultiply
+                return a == 0 ? 0.0f : float(std::min(255u, (v * 255 + a / 2) / a)) / 255.0f;
+            };
+            out.set_rgb(x, y, {un(p >> 16 & 255), un(p >> 8 & 255), un(p & 255)});
+        }
+    }
+    return out;
+}
+
+// ---- ticks ----
+
+std::string tick_label(double v, double step) {
+    if (!std::isfinite(v)) return v > 0 ? "inf" : v < 0 ? "-inf" : "nan";
+    if (v == 0) return "0";
+    if (std::isfinite(step) && step > 0) {
+        if (std::abs(v) < 1e-6 * step) return "0";
+        v = std::round(v / step) * step;
+    }
+    const double mag = std::abs(v);
+    const int ev = int(std::floor(std::log10(mag))),
+              es = step > 0 ? int(std::floor(std::log10(step))) : ev - 5;
+    int digits = std::clamp(ev - es + 1, 1, 15);
+    if (mag >= 1e-4 && mag < 1e6) digits = std::max(digits, ev + 1); // 100, not 1e+02
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    std::string s = buf;
+    const size_t e = s.find('e');
+    if (e != std::string::npos) { // 1e-05 -> 1e-5, 1.5e+06 -> 1.5e6
+        std::string exp = s.substr(e + 1);
+        const bool neg = exp[0] == '-';
+        exp.erase(0, exp.find_first_not_of("+-0"));
+        s = s.substr(0, e) + "e" + (neg ? "-" : "") + (exp.empty() ? "0" : exp);
+    }
+    return s;
+}
+
+Ticks linear_ticks(double lo, double hi, int count) {
+    Ticks t;
+    if (lo > hi) std::swap(lo, hi);
+    const double range = hi - lo;
+    if (!std::isfinite(range)) return t;
+    if (!(range > 0)) {
+        t.major = {lo}, t.labels = {tick_label(lo, 0)};
+        return t;
+    }
+    const double raw = range / std::max(1, count);
+    const double p = std::pow(10.0, std::floor(std::log10(raw))), m = raw / p;
+    const double step = (m < 1.5 ? 1 : m < 3.5 ? 2 : m < 7.5 ? 5 : 10) * p;
+    // 1e-6: ranges often arrive as floats (0.3f / 0.1 = 3.0000001 must still give the 0.3 tick)
+    const double k0 = std::ceil(lo / step - 1e-6), k1 = std::floor(hi / step + 1e-6);
+    if (!(step > 0) || !(k1 - k0 < 1000)) return t;
+    for (double k = k0; k <= k1; ++k) {
+        t.major.push_back(k * step);
+        t.labels.push_back(tick_label(k * step, step));
+    }
+    return t;
+}
+
+Ticks log_ticks(double lo, double hi, int count) {
+    if (lo > hi) std::swap(lo, hi);
+    if (!(lo > 0) || !std::isfinite(hi)) return {};
+    const int k0 = int(std::ceil(std::log10(lo) - 1e-9)),
+              k1 = int(std::floor(std::log10(hi) + 1e-9));
+    const int n = k1 - k0 + 1;
+    Ticks t;
+    const bool plain = k0 >= -2 && k1 <= 3; // 0.01 .. 1000 read better than 1e-2 .. 1e3
+    const auto label = [plain](int m, int k) {
+        return plain ? tick_label(m * std::pow(10.0, k), std::pow(10.0, k))
+                     : std::to_string(m) + "e" + std::to_string(k);
+    };
+    if (n >= 2) {
+        // Two decades alone leave the axis bare: then 2 and 5 get labels too.
+        const int stride = std::max(1, int(std::ceil(double(n) / (std::max(1, count) + 3))));
+        for (int k = k0 - 1; k <= k1; ++k)
+            for (int m = 1; m <= 9; ++m) {
+                const double v = m * std::pow(10.0, k);
+                if (v < lo * (1 - 1e-9) || v > hi * (1 + 1e-9)) continue;
+                if (m == 1 ? (k - k0) % stride == 0 : n == 2 && (m == 2 || m == 5))
+                    t.major.push_back(v), t.labels.push_back(label(m, k));
+                else if (m == 1 || stride == 1)
+                    t.minor.push_back(v);
+            }
+        return t;
+    }
+    for (int k = k0 - 1; k <= k1; ++k) // within about one decade: 1, 2, 5 times a power of ten
+        for (int m : {1, 2, 5}) {
+            const double v = m * std::pow(10.0, k);
+            if (v >= lo * (1 - 1e-9) && v <= hi * (1 + 1e-9))
+                t.major.push_back(v), t.labels.push_back(label(m, k));
+        }
+    if (t.major.size() >= 2) return t;
+    return linear_ticks(lo, hi, count);
+}
+
+} // namespace kit

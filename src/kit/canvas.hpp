@@ -1,0 +1,94 @@
+// Drawing through Cairo: shapes, arrows, text readable on a projector, images, colorbars;
+// written as PNG or SVG. The window, the figures and the plots all draw through a Canvas.
+#pragma once
+
+#include "kit/colormap.hpp"
+#include "kit/image.hpp"
+
+#include <string>
+#include <vector>
+
+typedef struct _cairo cairo_t;
+typedef struct _cairo_surface cairo_surface_t;
+
+namespace kit {
+
+/// Sizes of text, in pixels at a 1280x720 frame: readable from the back of a lecture hall.
+namespace text_size {
+inline constexpr double small = 16, body = 22, title = 30;
+}
+
+/// A drawing surface: an ARGB32 image surface (for PNG and the window) or an SVG surface.
+/// Coordinates are pixels, origin top-left, y down. Colours are sRGB in [0, 1].
+class Canvas {
+public:
+    Canvas(int width, int height);                           ///< image surface, painted white
+    /// Vector output, painted white; creates the file's directory, throws naming the file.
+    static Canvas svg(const std::string& path, int width, int height);
+    ~Canvas();
+    Canvas(Canvas&&) noexcept;
+    Canvas& operator=(Canvas&&) noexcept;
+    Canvas(const Canvas&) = delete;
+    Canvas& operator=(const Canvas&) = delete;
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+    cairo_t* cr() const { return cr_; }  ///< for drawing the kit does not wrap
+    cairo_surface_t* surface() const { return surface_; }
+
+    void clear(vec3 colour);
+    void line(vec2 a, vec2 b, vec3 colour, double width = 2);
+    void polyline(const std::vector<vec2>& points, vec3 colour, double width = 2, bool closed = false);
+    void circle(vec2 centre, double radius, vec3 colour, double width = 2);  ///< outline
+    void disc(vec2 centre, double radius, vec3 colour, double alpha = 1);    ///< filled
+    void rect(vec2 corner, vec2 size, vec3 colour, double width = 2);
+    void fill_rect(vec2 corner, vec2 size, vec3 colour, double alpha = 1);
+    void arrow(vec2 from, vec2 to, vec3 colour, double width = 2.5);  ///< head scales with width
+    enum class Align { left, centre, right };
+    /// Text with its baseline at `at`; returns its width. Uses a sans font, `size` in pixels.
+    double text(vec2 at, const std::string& s, double size = text_size::body,
+                vec3 colour = vec3(0.0f), Align align = Align::left, bool bold = false);
+    double text_width(const std::string& s, double size = text_size::body, bool bold = false) const;
+    /// Text on a translucent dark box, for HUDs and labels over images.
+    void label(vec2 at, const std::string& s, double size = text_size::body);
+    /// Draws an RGB(A) float image (sRGB values) with its top-left at `at`, scaled to `size`
+    /// (nearest-neighbour when enlarging, so pixels stay visible).
+    void image(const Image& img, vec2 at, vec2 size);
+    /// A vertical colorbar in the rectangle, with about `ticks` labelled ticks on its right,
+    /// a title above, and, if `no_value_label` is not empty, a swatch of no_value_colour below.
+    void colorbar(vec2 corner, vec2 size, const ColorScale& scale, const std::string& title,
+                  int ticks = 5, const std::string& no_value_label = "");
+    /// "NOT IMPLEMENTED <task>" pattern (grey stripes and the task ID) over a rectangle.
+    void not_implemented(vec2 corner, vec2 size, const std::string& task);
+
+    /// Flushes and writes the surface as PNG (image canvases), creating the file's directory.
+    /// Throws std::runtime_error naming the file.
+    void write_png(const std::string& path) const;
+    /// Finishes an SVG canvas (also done by the destructor).
+    void finish();
+    /// The pixels as an RGB Image (image canvases only).
+    Image to_image() const;
+
+private:
+    Canvas() = default;
+    int width_ = 0, height_ = 0;
+    cairo_surface_t* surface_ = nullptr;
+    cairo_t* cr_ = nullptr;
+    std::string path_;  ///< SVG file, for error messages
+};
+
+/// Axis ticks, shared by colorbar() and the plots: values, their labels, and unlabelled minors.
+struct Ticks {
+    std::vector<double> major;
+    std::vector<std::string> labels;  ///< one per major tick
+    std::vector<double> minor;
+};
+/// About `count` round ticks (1, 2 or 5 times a power of ten) inside [lo, hi], %g-like labels.
+Ticks linear_ticks(double lo, double hi, int count);
+/// Ticks for a log axis over [lo, hi], lo > 0: decades (labelled 0.1, 1, 10 or 1e-3, 1e-2)
+/// with minors at 2..9 when at least two decades fit, otherwise 1-2-5 or linear ticks.
+Ticks log_ticks(double lo, double hi, int count);
+/// A tick value as short text: %g-like, rounding noise below `step` removed, "1e-05" as "1e-5".
+std::string tick_label(double v, double step);
+
+}  // namespace kit

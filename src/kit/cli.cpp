@@ -1,0 +1,104 @@
+// The shared command line of the lab programs.
+#include "kit/cli.hpp"
+
+#include "kit/scenes.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+namespace kit {
+
+namespace {
+
+void print_help(const LabInfo& info) {
+    std::cout << info.title << "\n\n" << info.summary << "\n\n"
+              << "Usage: " << info.program << " [options]\n\n"
+              << "Modes (default: the window, when a display exists)\n"
+              << "  --headless           write the lab's figures and data into --out, no display\n"
+              << "  --report             measure error against run time and the stiff cases;\n"
+              << "                       writes CSV, Markdown and plots into --out\n"
+              << "  --record DIR         run the window on a --script, one PNG per frame in DIR\n"
+              << "  --script \"...\"       scripted keys: space backspace p r tab + - h s esc,\n"
+              << "                       left right up down 1..9 tick wait:N click:X,Y drag:X,Y\n\n"
+              << "Options\n"
+              << "  --out DIR            output folder (default " << info.default_out << ")\n"
+              << "  --scene NAME|FILE    a built-in scene or a scene file (default "
+              << info.default_scene << ")\n"
+              << "  --size WxH           image size, e.g. 640x360 (default: the scene's)\n"
+              << "  --quick              smaller sweeps in --report (for smoke tests)\n"
+              << "  -h, --help           this text\n\n"
+              << "Built-in scenes\n";
+    for (const auto& name : builtin_scene_names())
+        std::cout << "  " << name << std::string(name.size() < 20 ? 21 - name.size() : 1, ' ')
+                  << builtin_scene_description(name) << "\n";
+    std::cout << "\nKeys in the window\n"
+              << "  Space step  Backspace step back  P play/pause  R reset  Tab next mode\n"
+              << "  +/- main parameter  H help  S screenshot  F fullscreen  Esc quit\n";
+    for (const auto& k : info.keys) std::cout << "  " << k << "\n";
+}
+
+[[noreturn]] void usage_error(const LabInfo& info, const std::string& message) {
+    std::cerr << info.program << ": " << message << "\n(see " << info.program << " --help)\n";
+    std::exit(2);
+}
+
+}  // namespace
+
+LabOptions parse_lab_options(int argc, char** argv, const LabInfo& info) {
+    LabOptions o;
+    o.out = info.default_out;
+    o.scene = info.default_scene;
+    for (int i = 1; i < argc; ++i) {
+        std::string a = argv[i];
+        auto value = [&](const char* what) -> std::string {
+            if (i + 1 >= argc || std::string(argv[i + 1]).rfind("--", 0) == 0)
+                usage_error(info, a + " expects " + what);
+            return argv[++i];
+        };
+        if (a == "-h" || a == "--help") print_help(info), std::exit(0);
+        else if (a == "--headless") o.mode = LabOptions::Mode::headless;
+        else if (a == "--report") o.mode = LabOptions::Mode::report;
+        else if (a == "--record") o.mode = LabOptions::Mode::record, o.record_dir = value("a folder");
+        else if (a == "--script") o.script = value("a quoted list of keys, e.g. \"space space tab\"");
+        else if (a == "--out") o.out = value("a folder");
+        else if (a == "--scene") o.scene = value("a built-in scene name or a scene file");
+        else if (a == "--quick") o.quick = true;
+        else if (a == "--size") {
+            std::string v = value("a size WxH, e.g. 640x360");
+            int w = 0, h = 0;
+            char x = 0, extra = 0;
+            if (std::sscanf(v.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 1 ||
+                h < 1 || w > 8192 || h > 8192)
+                usage_error(info, "--size expects WxH with each side 1..8192, e.g. 640x360; got '" +
+                                      v + "'");
+            o.width = w, o.height = h;
+        } else usage_error(info, "unknown option '" + a + "'");
+    }
+    if (o.mode == LabOptions::Mode::record && o.script.empty())
+        usage_error(info, "--record needs --script \"...\" (the keys to press, one per frame)");
+    if (!o.script.empty() && o.mode == LabOptions::Mode::window) o.mode = LabOptions::Mode::record;
+    return o;
+}
+
+Scene options_scene(const LabOptions& o) {
+    Scene s = resolve_scene(o.scene);
+    if (o.width > 0) s.camera.width = o.width, s.camera.height = o.height;
+    return s;
+}
+
+int run_lab_main(const LabInfo& info, int (*body)(const LabOptions&), int argc, char** argv) {
+    LabOptions o = parse_lab_options(argc, argv, info);
+    try {
+        return body(o);
+    } catch (const std::exception& e) {
+        std::cerr << info.program << ": error: " << e.what() << "\n";
+        return 1;
+    }
+}
+
+void progress(int index, int total, const std::string& what) {
+    std::cerr << "[" << index << "/" << total << "] " << what << std::endl;
+}
+
+}  // namespace kit

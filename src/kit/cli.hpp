@@ -1,0 +1,45 @@
+// The command line every lab program shares: window (default), --headless --out DIR,
+// --report, --record DIR --script "...", --scene NAME|FILE, --size WxH, --help.
+#pragma once
+
+#include "kit/scene.hpp"
+
+#include <string>
+#include <vector>
+
+namespace kit {
+
+/// What a lab program says about itself in --help.
+struct LabInfo {
+    std::string program;      ///< "lab01-sdf-modeling"
+    std::string title;        ///< "Lab 01 — SDF modeling"
+    std::string summary;      ///< one paragraph: what the program shows
+    std::string default_scene = "classic";
+    std::string default_out;  ///< "out/lab01"
+    std::vector<std::string> keys;  ///< lab-specific key help lines ("Tab  next view")
+};
+
+struct LabOptions {
+    enum class Mode { window, headless, report, record } mode = Mode::window;
+    std::string out;           ///< output folder (headless, report)
+    std::string record_dir, script;
+    std::string scene;         ///< name or file, as given
+    int width = 0, height = 0; ///< 0: the scene camera's own size
+    bool quick = false;        ///< --quick: smaller sweeps (for CI and smoke tests)
+};
+
+/// Parses argv. Prints --help and exits 0 when asked; on a bad argument prints what was
+/// expected (naming the option) with a pointer to --help and exits 2.
+LabOptions parse_lab_options(int argc, char** argv, const LabInfo& info);
+
+/// The scene of the options (resolve_scene, then --size applied to its camera).
+Scene options_scene(const LabOptions& options);
+
+/// Runs a lab program's body, turning exceptions into a one-line "program: error: ..." and
+/// exit code 1 (so a bad scene file reads as a message, not a crash).
+int run_lab_main(const LabInfo& info, int (*body)(const LabOptions&), int argc, char** argv);
+
+/// A progress line on stderr for long work: "[3/12] rendering the reference".
+void progress(int index, int total, const std::string& what);
+
+}  // namespace kit

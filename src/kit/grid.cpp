@@ -1,0 +1,185 @@
+// Raw grid files (.f32/.f64, little-endian int32 sizes then values, x fastest) and images
+// read as 2D fields. Every error names the file and says what is wrong with it.
+#include "kit/grid.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace kit {
+
+namespace {
+
+std::runtime_error file_error(const std::string& verb, const std::string& path,
+                              const std::string& what) {
+    return std::runtime_error("cannot " + verb + " '" + path + "': " + what);
+}
+
+/// Bytes per value from the extension: 4 for .f32, 8 for .f64.
+size_t value_bytes(const std::string& verb, const std::string& path) {
+    const std::string ext = std::filesystem::path(path).extension().string();
+    if (ext == ".f32") return 4;
+    if (ext == ".f64") return 8;
+    throw file_error(verb, path, "expected a .f32 or .f64 file name");
+}
+
+template <class T> T from_le(const unsigned char* bytes) {
+    unsigned char b[sizeof(T)];
+    std::memcpy(b, bytes, sizeof(T));
+    if constexpr (std::endian::native == std::endian::big)
+        for (size_t i = 0; i < sizeof(T) / 2; ++i)
+            std::swap(b[i], b[sizeof(T) - 1 - i]);
+    T v;
+    std::memcpy(&v, b, sizeof(T));
+    return v;
+}
+
+template <class T> void put_le(std::vector<unsigned char>& out, T v) {
+    unsigned char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    if constexpr (std::endian::native == std::endian::big)
+        for (size_t i = 0; i < sizeof(T) / 2; ++i)
+            std::swap(b[i], b[sizeof(T) - 1 - i]);
+    out.insert(out.end(), b, b + sizeof(T));
+}
+
+std::string dims_text(const std::vector<int>& n) {
+    std::string s;
+    for (int v : n)
+        s += (s.empty() ? "" : "x") + std::to_string(v);
+    return s;
+}
+
+/// The file's header sizes (into n) and its values as doubles, after checking everything.
+std::vector<double> read_raw(const std::string& path, std::vector<int>& n) {
+    const size_t vb = value_bytes("read", path);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw file_error("read", path, "no such file");
+    const unsigned long long size = std::filesystem::file_size(path, ec);
+    std::ifstream in(path, std::ios::binary);
+    if (ec || !in) throw file_error("read", path, "the file cannot be opened");
+
+    const size_t dims = n.size(), header = 4 * dims;
+    unsigned char head[12] = {};
+    in.read(reinterpret_cast<char*>(head), std::streamsize(std::min<unsigned long long>(size, 12)));
+    if (size < header)
+        throw file_error("read", path,
+                         "file has " + std::to_string(size) + " bytes, too short for the " +
+                             std::to_string(header) + "-byte header");
+    const char* axis[] = {"nx", "ny", "nz"};
+    unsigned long long count = 1;
+    bool huge = false; // three int32 sizes can overflow 64 bits; such a file cannot exist anyway
+    for (size_t i = 0; i < dims; ++i) {
+        n[i] = from_le<std::int32_t>(head + 4 * i);
+        if (n[i] <= 0)
+            throw file_error("read", path,
+                             "header says " + std::string(axis[i]) + "=" + std::to_string(n[i]) +
+                                 " (expected positive sizes)");
+        huge = huge || count > (1ull << 60) / (unsigned long long)n[i] / vb;
+        count *= (unsigned long long)n[i];
+    }
+    const unsigned long long need = header + count * vb;
+    if (huge || size != need) {
+        std::string hint; // a 3D file read as 2D, or the other way round: say what it looks like
+        const long long nz = dims == 2 && size >= 12 ? from_le<std::int32_t>(head + 8) : 0;
+        if (dims == 2 && !huge && nz > 0 && count <= size &&
+            size - 12 == count * (unsigned long long)nz * vb)
+            hint = " (it looks like a 3D grid " + dims_text(n) + "x" + std::to_string(nz) +
+                   ": read it with read_grid3)";
+        if (dims == 3 && (unsigned long long)n[0] * n[1] <= size &&
+            size == 8 + (unsigned long long)n[0] * n[1] * vb)
+            hint = " (it looks like a 2D grid " + dims_text({n[0], n[1]}) +
+                   ": read it with read_grid2)";
+        throw file_error("read", path,
+                         "file has " + std::to_string(size) + " bytes but the header " +
+                             dims_text(n) + " needs " +
+                             (huge ? "more than 2^60" : std::to_string(need)) + hint);
+    }
+    std::vector<unsigned char> bytes(count * vb);
+    in.seekg(std::streamoff(header));
+    in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
+    if (!in) throw file_error("read", path, "reading the values failed");
+    std::vector<double> values(count);
+    const unsigned char* p = bytes.data();
+    for (size_t i = 0; i < count; ++i, p += vb)
+        values[i] = vb == 4 ? double(from_le<float>(p)) : from_le<double>(p);
+    return values; // as they are: NaN and Inf included
+}
+
+template <class T>
+void write_raw(const std::string& path, const std::vector<int>& n, const std::vector<T>& values) {
+    const size_t vb = value_bytes("write", path);
+    unsigned long long count = 1;
+    for (int v : n) {
+        if (v <= 0)
+            throw file_error("write", path, "grid size " + dims_text(n) + " is not positive");
+        count *= (unsigned long long)v;
+    }
+    if (count != values.size())
+        throw file_error("write", path,
+                         "grid " + dims_text(n) + " needs " + std::to_string(count) +
+                             " values, it has " + std::to_string(values.size()));
+    std::vector<unsigned char> bytes;
+    bytes.reserve(4 * n.size() + count * vb);
+    for (int v : n)
+        put_le<std::int32_t>(bytes, v);
+    for (T v : values)
+        vb == 4 ? put_le<float>(bytes, float(v)) : put_le<double>(bytes, double(v));
+    std::ofstream out(path, std::ios::binary);
+    if (!out) throw file_error("write", path, std::strerror(errno));
+    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    out.close();
+    if (!out) throw file_error("write", path, "writing failed (disk full?)");
+}
+
+} // namespace
+
+Grid2 read_grid2(const std::string& path) {
+    std::vector<int> n(2);
+    Grid2 g;
+    g.values = read_raw(path, n);
+    g.nx = n[0];
+    g.ny = n[1];
+    return g;
+}
+
+void write_grid2(const std::string& path, const Grid2& g) {
+    write_raw(path, {g.nx, g.ny}, g.values);
+}
+
+Grid3 read_grid3(const std::string& path) {
+    std::vector<int> n(3);
+    const std::vector<double> values = read_raw(path, n);
+    Grid3 g;
+    g.nx = n[0];
+    g.ny = n[1];
+    g.nz = n[2];
+    g.values.assign(values.begin(), values.end());
+    return g;
+}
+
+void write_grid3(const std::string& path, const Grid3& g) {
+    write_raw(path, {g.nx, g.ny, g.nz}, g.values);
+}
+
+Grid2 grid_from_image(const std::string& path) {
+    const Image img = read_image(path);
+    Grid2 g;
+    g.nx = img.width;
+    g.ny = img.height;
+    g.values.resize(size_t(g.nx) * g.ny);
+    for (int iy = 0; iy < g.ny; ++iy)
+        for (int ix = 0; ix < g.nx; ++ix)
+            g.at(ix, iy) = img.channels >= 3
+                               ? 0.2126 * img.at(ix, iy, 0) + 0.7152 * img.at(ix, iy, 1) +
+                                     0.0722 * img.at(ix, iy, 2)
+                               : double(img.at(ix, iy, 0));
+    return g;
+}
+
+} // namespace kit

@@ -1,0 +1,294 @@
+// The text scene format: a tokenizer that keeps line and column, and a recursive-descent parser.
+#include "kit/scene_file.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace kit {
+
+SceneError::SceneError(const std::string& file, int l, int c, const std::string& message)
+    : std::runtime_error(l > 0 ? file + ":" + std::to_string(l) + ":" + std::to_string(c) + ": " +
+                                     message
+                               : file + ": " + message),
+      line(l), column(c) {}
+
+namespace {
+
+struct Token {
+    std::string text;  // empty at the end of the file
+    int line = 0, column = 0;
+};
+
+std::vector<Token> tokenize(const std::string& text) {
+    std::vector<Token> tokens;
+    int line = 1, col = 1;
+    size_t i = 0;
+    auto advance = [&] {
+        if (text[i] == '\n') ++line, col = 1;
+        else ++col;
+        ++i;
+    };
+    while (i < text.size()) {
+        char c = text[i];
+        if (c == '#') {
+            while (i < text.size() && text[i] != '\n') advance();
+        } else if (std::isspace(static_cast<unsigned char>(c))) {
+            advance();
+        } else if (c == '{' || c == '}') {
+            tokens.push_back({std::string(1, c), line, col});
+            advance();
+        } else {
+            Token t{"", line, col};
+            while (i < text.size() && !std::isspace(static_cast<unsigned char>(text[i])) &&
+                   text[i] != '{' && text[i] != '}' && text[i] != '#') {
+                t.text += text[i];
+                advance();
+            }
+            tokens.push_back(t);
+        }
+    }
+    tokens.push_back({"", line, col});
+    return tokens;
+}
+
+const char* kNodeList = "sphere, box, torus, cylinder, plane, union, intersection, subtraction, "
+                        "smooth_union, translate, rotate, scale, repeat";
+
+class Parser {
+public:
+    Parser(const std::string& text, std::string file) : tokens_(tokenize(text)), file_(std::move(file)) {}
+
+    Scene parse() {
+        Scene scene;
+        scene.camera = Camera{};
+        std::vector<Node> nodes;
+        while (!at_end()) {
+            if (peek().text == "camera") {
+                if (seen_camera_) fail(peek(), "a second 'camera' line; a scene has one camera");
+                seen_camera_ = true;
+                parse_camera(scene.camera);
+            } else if (peek().text == "light") {
+                next();
+                scene.light = number3("the light position");
+            } else {
+                nodes.push_back(parse_node());
+            }
+        }
+        scene.root = nodes.size() == 1 ? std::move(nodes[0]) : unite(std::move(nodes));
+        return scene;
+    }
+
+private:
+    const Token& peek() const { return tokens_[pos_]; }
+    const Token& next() { return tokens_[pos_ < tokens_.size() - 1 ? pos_++ : pos_]; }
+    bool at_end() const { return peek().text.empty(); }
+    static std::string shown(const Token& t) {
+        return t.text.empty() ? "the end of the file" : "'" + t.text + "'";
+    }
+    [[noreturn]] void fail(const Token& t, const std::string& message) const {
+        throw SceneError(file_, t.line, t.column, message);
+    }
+
+    float number(const std::string& what) {
+        const Token& t = next();
+        errno = 0;
+        char* end = nullptr;
+        float v = t.text.empty() ? 0.0f : std::strtof(t.text.c_str(), &end);
+        if (t.text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+            fail(t, "expected a number for " + what + ", found " + shown(t));
+        return v;
+    }
+    vec3 number3(const std::string& what) {
+        float x = number(what + " (x)");
+        float y = number(what + " (y)");
+        float z = number(what + " (z)");
+        return {x, y, z};
+    }
+
+    void parse_camera(Camera& cam) {
+        next();  // "camera"
+        while (!at_end()) {
+            const std::string& key = peek().text;
+            if (key == "eye") next(), cam.eye = number3("the camera's eye");
+            else if (key == "target") next(), cam.target = number3("the camera's target");
+            else if (key == "up") next(), cam.up = number3("the camera's up vector");
+            else if (key == "fov") {
+                const Token& t = next();
+                cam.fov_y_deg = number("the camera's vertical field of view in degrees");
+                if (!(cam.fov_y_deg > 0 && cam.fov_y_deg < 180))
+                    fail(t, "the field of view must be between 0 and 180 degrees");
+            } else break;
+        }
+        if (length(cam.target - cam.eye) == 0)
+            fail(peek(), "the camera's eye and target are the same point");
+    }
+
+    // Builders check parameters; their message gets this node's position.
+    template <class F> Node checked(const Token& at, F&& build) {
+        try {
+            return build();
+        } catch (const std::invalid_argument& e) {
+            fail(at, e.what());
+        }
+    }
+
+    std::vector<Node> children(const Token& owner) {
+        const Token& open = next();
+        if (open.text != "{")
+            fail(open, "expected '{' to open the children of '" + owner.text + "', found " +
+                           shown(open));
+        std::vector<Node> nodes;
+        while (peek().text != "}") {
+            if (at_end())
+                fail(peek(), "expected '}' to close '" + owner.text + "' opened at line " +
+                                 std::to_string(open.line) + ", found the end of the file");
+            nodes.push_back(parse_node());
+        }
+        next();  // "}"
+        return nodes;
+    }
+
+    Node parse_node() {
+        const Token& t = next();
+        const std::string& k = t.text;
+        if (k == "sphere") {
+            float r = number("the sphere's radius");
+            return checked(t, [&] { return sphere(r); });
+        }
+        if (k == "box") {
+            vec3 b = number3("the box's half-extents");
+            return checked(t, [&] { return box(b); });
+        }
+        if (k == "torus") {
+            float R = number("the torus's major radius");
+            float r = number("the torus's tube radius");
+            return checked(t, [&] { return torus(R, r); });
+        }
+        if (k == "cylinder") {
+            float r = number("the cylinder's radius");
+            float h = number("the cylinder's half-height");
+            return checked(t, [&] { return cylinder(r, h); });
+        }
+        if (k == "plane") {
+            vec3 n = number3("the plane's normal");
+            float d = number("the plane's offset");
+            return checked(t, [&] { return plane(n, d); });
+        }
+        if (k == "union") return unite(children(t));
+        if (k == "intersection") return intersect(children(t));
+        if (k == "subtraction") {
+            auto c = children(t);
+            if (c.size() != 2)
+                fail(t, "subtraction takes exactly 2 children (the shape, then what is cut "
+                        "away), found " + std::to_string(c.size()));
+            return subtract(std::move(c[0]), std::move(c[1]));
+        }
+        if (k == "smooth_union") {
+            float kk = number("the smooth union's blend width k");
+            return smooth_unite(kk, children(t));  // k <= 0 is allowed: a plain union
+        }
+        if (k == "translate" || k == "rotate" || k == "scale" || k == "repeat") {
+            Node n;
+            if (k == "translate") {
+                vec3 v = number3("the translation");
+                n = checked(t, [&] { return translate(v, unite({})); });
+            } else if (k == "rotate") {
+                vec3 axis = number3("the rotation axis");
+                float deg = number("the rotation angle in degrees");
+                n = checked(t, [&] { return rotate(axis, deg, unite({})); });
+            } else if (k == "scale") {
+                float s = number("the scale factor");
+                n = checked(t, [&] { return scale(s, unite({})); });
+            } else {
+                vec3 c = number3("the repetition period");
+                n = checked(t, [&] { return repeat(c, unite({})); });
+            }
+            n.children = children(t);
+            return n;
+        }
+        if (k == "{" || k == "}") fail(t, std::string("expected a shape or an operation (") +
+                                              kNodeList + "), found " + shown(t));
+        if (k.empty()) fail(t, "expected a shape or an operation, found the end of the file");
+        fail(t, std::string("unknown node '") + k + "'; expected one of " + kNodeList);
+    }
+
+    std::vector<Token> tokens_;
+    std::string file_;
+    size_t pos_ = 0;
+    bool seen_camera_ = false;
+};
+
+void write_node(std::ostringstream& out, const Node& n, int depth) {
+    std::string pad(2 * depth, ' ');
+    auto v3 = [](vec3 v) {
+        std::ostringstream s;
+        s.precision(9);
+        s << v.x << ' ' << v.y << ' ' << v.z;
+        return s.str();
+    };
+    out << pad << node_keyword(n.kind);
+    out.precision(9);
+    switch (n.kind) {
+    case NodeKind::sphere: out << ' ' << n.s; break;
+    case NodeKind::box: out << ' ' << v3(n.v); break;
+    case NodeKind::torus:
+    case NodeKind::cylinder: out << ' ' << n.v.x << ' ' << n.v.y; break;
+    case NodeKind::plane: out << ' ' << v3(n.v) << ' ' << n.s; break;
+    case NodeKind::smooth_union:
+    case NodeKind::scale: out << ' ' << n.s; break;
+    case NodeKind::translate:
+    case NodeKind::repeat: out << ' ' << v3(n.v); break;
+    case NodeKind::rotate: {
+        // Axis and angle back from the matrix (the axis of a rotation by 0 is arbitrary).
+        const mat3& R = n.rotation;
+        float angle = std::acos(clamp((R[0][0] + R[1][1] + R[2][2] - 1.0f) * 0.5f, -1.0f, 1.0f));
+        vec3 axis(R[1][2] - R[2][1], R[2][0] - R[0][2], R[0][1] - R[1][0]);
+        if (length(axis) < 1e-6f) axis = vec3(0, 1, 0);
+        out << ' ' << v3(normalize(axis)) << ' ' << glm::degrees(angle);
+        break;
+    }
+    default: break;
+    }
+    bool leaf = n.kind <= NodeKind::plane;
+    if (!leaf) {
+        out << " {\n";
+        for (const Node& c : n.children) write_node(out, c, depth + 1);
+        out << pad << "}";
+    }
+    out << "\n";
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& file) {
+    Scene s = Parser(text, file).parse();
+    return s;
+}
+
+Scene load_scene(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw SceneError(path, 0, 0, "cannot open the scene file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    Scene s = parse_scene(ss.str(), path);
+    auto slash = path.find_last_of('/');
+    s.name = path.substr(slash == std::string::npos ? 0 : slash + 1);
+    return s;
+}
+
+std::string scene_to_text(const Scene& s) {
+    std::ostringstream out;
+    out.precision(9);
+    const Camera& c = s.camera;
+    out << "camera eye " << c.eye.x << ' ' << c.eye.y << ' ' << c.eye.z << " target " << c.target.x
+        << ' ' << c.target.y << ' ' << c.target.z << " up " << c.up.x << ' ' << c.up.y << ' '
+        << c.up.z << " fov " << c.fov_y_deg << "\n";
+    out << "light " << s.light.x << ' ' << s.light.y << ' ' << s.light.z << "\n";
+    write_node(out, s.root, 0);
+    return out.str();
+}
+
+}  // namespace kit

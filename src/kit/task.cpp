@@ -1,0 +1,26 @@
+// The stub mechanism: NotImplemented and not_implemented().
+#include "kit/task.hpp"
+
+namespace kit {
+
+namespace {
+// Show the path from the lab folder on, so messages stay short and name the student's file.
+std::string short_path(std::string file) {
+    for (const char* root : {"/labs/", "/solutions/"}) {
+        auto at = file.rfind(root);
+        if (at != std::string::npos) return file.substr(at + 1);
+    }
+    return file;
+}
+}  // namespace
+
+NotImplemented::NotImplemented(std::string task, std::string file, unsigned line)
+    : std::logic_error(task + " is not implemented yet (" + short_path(file) + ":" +
+                       std::to_string(line) + ")"),
+      task_(std::move(task)), file_(short_path(std::move(file))) {}
+
+void not_implemented(std::string_view task, std::source_location where) {
+    throw NotImplemented(std::string(task), where.file_name(), where.line());
+}
+
+}  // namespace kit

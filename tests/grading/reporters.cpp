@@ -1,0 +1,469 @@
+// Grading support linked into every test binary: the "gradescope" and "skeleton-check"
+// reporters, and a listener that prints floats with enough digits to see 1e-7.
+//
+// Contents
+//   1. Tags of a graded test     [lab01][t1][points=2][hidden] -> task "lab01.t1", 2 points
+//   2. Text helpers              short paths, JSON strings (valid UTF-8), not-implemented messages
+//   3. FailureCollector          the failures of one test case, shared by both reporters
+//   4. Listener                  StringMaker<float>::precision = 9, <double> = 17
+//   5. "gradescope"              -r gradescope -o results.json (Gradescope's results.json)
+//   6. "skeleton-check"          -r skeleton-check: every graded test fails only with its own
+//                                "not implemented" error; exit 0 all ok, 1 some bad, 2 none found
+//
+// Catch2 v2 documents no reporter API; this follows the interfaces in catch.hpp (v2.13.10) and
+// links against Debian's prebuilt Catch2WithMain. Why a reporter and not a listener: its output
+// goes through -o FILE and it cannot be switched off by accident.
+#define CATCH_CONFIG_EXTERNAL_INTERFACES
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+// --- 1. Tags of a graded test ---------------------------------------------------------------
+
+struct Grading {
+    std::string lab;        // "lab01" from [lab01]
+    std::string task;       // "lab01.t1" from [lab01][t1] (or [x1] for an optional task)
+    double points = 0;      // from [points=N]
+    bool has_points = false;
+    bool hidden = false;    // [hidden]: Gradescope shows it after the due date
+    bool graded() const { return has_points || !task.empty(); }
+};
+
+Grading grading_of(const Catch::TestCaseInfo& info) {
+    static const std::regex lab_tag("lab[0-9]+"), task_tag("[tx][0-9]+");
+    Grading g;
+    std::string task_part;
+    for (const std::string& tag : info.lcaseTags) {
+        if (std::regex_match(tag, lab_tag)) g.lab = tag;
+        else if (std::regex_match(tag, task_tag)) task_part = tag;
+        else if (tag == "hidden") g.hidden = true;
+        else if (tag.rfind("points=", 0) == 0) {
+            const char* start = tag.c_str() + 7;
+            char* end = nullptr;
+            double value = std::strtod(start, &end);
+            if (end != start && *end == '\0' && value >= 0) {
+                g.points = value;
+                g.has_points = true;
+            }
+        }
+    }
+    if (!g.lab.empty() && !task_part.empty()) g.task = g.lab + "." + task_part;
+    return g;
+}
+
+// --- 2. Text helpers ------------------------------------------------------------------------
+
+/// "/autograder/source/tests/lab01_test.cpp" -> "tests/lab01_test.cpp": short, and the same
+/// on every machine.
+std::string short_path(const std::string& file) {
+    for (const char* root : {"/tests/", "/labs/", "/solutions/", "/src/"}) {
+        auto at = file.rfind(root);
+        if (at != std::string::npos) return file.substr(at + 1);
+    }
+    return file;
+}
+
+std::string location(const Catch::SourceLineInfo& where) {
+    return short_path(where.file) + ":" + std::to_string(where.line);
+}
+
+/// A JSON string literal. Invalid UTF-8 becomes U+FFFD, so the file always parses.
+std::string json_string(const std::string& s) {
+    std::string out = "\"";
+    const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+    const auto* end = p + s.size();
+    while (p < end) {
+        unsigned char c = *p;
+        if (c < 0x80) {
+            switch (c) {
+            case '"': out += "\\\""; break;
+            case '\\': out += "\\\\"; break;
+            case '\n': out += "\\n"; break;
+            case '\r': out += "\\r"; break;
+            case '\t': out += "\\t"; break;
+            case '\b': out += "\\b"; break;
+            case '\f': out += "\\f"; break;
+            default:
+                if (c < 0x20 || c == 0x7f) {
+                    char buf[8];
+                    std::snprintf(buf, sizeof buf, "\\u%04x", c);
+                    out += buf;
+                } else {
+                    out += static_cast<char>(c);
+                }
+            }
+            ++p;
+            continue;
+        }
+        // A multi-byte sequence: copy it if it is well formed, else write U+FFFD.
+        int n = (c >= 0xc2 && c <= 0xdf) ? 1 : (c >= 0xe0 && c <= 0xef) ? 2
+              : (c >= 0xf0 && c <= 0xf4) ? 3 : -1;
+        bool ok = n > 0 && end - p > n;
+        for (int i = 1; ok && i <= n; ++i) ok = (p[i] & 0xc0) == 0x80;
+        if (ok && c == 0xe0) ok = p[1] >= 0xa0;                  // overlong
+        if (ok && c == 0xed) ok = p[1] < 0xa0;                   // surrogates
+        if (ok && c == 0xf0) ok = p[1] >= 0x90;                  // overlong
+        if (ok && c == 0xf4) ok = p[1] < 0x90;                   // > U+10FFFF
+        if (ok) {
+            out.append(reinterpret_cast<const char*>(p), n + 1);
+            p += n + 1;
+        } else {
+            out += "\xef\xbf\xbd";
+            ++p;
+        }
+    }
+    return out + "\"";
+}
+
+/// A score or points value: 2, 1.5, 0.25 (no exponent, no trailing zeros).
+std::string number(double x) {
+    std::ostringstream s;
+    s.precision(6);
+    s << x;
+    return s.str();
+}
+
+/// A duration in seconds, to the millisecond: "0.012".
+std::string seconds_text(double s) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3f", s);
+    return buf;
+}
+
+/// The task named by a kit::NotImplemented message ("lab01.t2 is not implemented yet (...)"),
+/// or "" when the message is something else.
+std::string not_implemented_task(const std::string& message) {
+    static const std::regex pattern("(lab[0-9]+\\.[tx][0-9]+) is not implemented yet");
+    std::smatch m;
+    return std::regex_search(message, m, pattern) ? m[1].str() : std::string();
+}
+
+std::string indent(const std::string& text, const std::string& pad) {
+    std::string out = pad;
+    for (char c : text) {
+        out += c;
+        if (c == '\n') out += pad;
+    }
+    return out;
+}
+
+/// The text on one line: each line break and the indentation after it become one space.
+std::string one_line(const std::string& text) {
+    std::string out;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        if (text[i] != '\n') {
+            out += text[i];
+            continue;
+        }
+        while (i + 1 < text.size() && text[i + 1] == ' ') ++i;
+        out += ' ';
+    }
+    return out;
+}
+
+// --- 3. FailureCollector --------------------------------------------------------------------
+
+struct Failure {
+    std::string text;      // what a student reads: location, check, expansion, messages
+    std::string message;   // the exception's what() or FAIL() message ("" for a false check)
+    bool exception = false;
+    bool crash = false;    // a signal (SIGSEGV, SIGTERM from a timeout, ...)
+};
+
+/// Collects the failed assertions of the current test case, in words a student can act on.
+template <class Derived> struct FailureCollector : Catch::StreamingReporterBase<Derived> {
+    using Base = Catch::StreamingReporterBase<Derived>;
+    explicit FailureCollector(const Catch::ReporterConfig& config) : Base(config) {
+        this->m_reporterPrefs.shouldRedirectStdOut = true;  // per-test std::cout -> stats.stdOut
+    }
+
+    void testCaseStarting(const Catch::TestCaseInfo& info) override {
+        failures_.clear();
+        warnings_.clear();
+        test_started_ = std::chrono::steady_clock::now();
+        seen_.insert(info.name);
+        Base::testCaseStarting(info);
+    }
+    void assertionStarting(const Catch::AssertionInfo&) override {}
+
+    bool assertionEnded(const Catch::AssertionStats& stats) override {
+        const Catch::AssertionResult& r = stats.assertionResult;
+        if (r.getResultType() == Catch::ResultWas::Warning) {
+            warnings_.push_back(location(r.getSourceInfo()) + ": warning: " + r.getMessage());
+            return true;
+        }
+        if (r.isOk()) return true;
+
+        Failure f;
+        std::ostringstream text;
+        text << location(r.getSourceInfo()) << ": ";
+        switch (r.getResultType()) {
+        case Catch::ResultWas::ThrewException:
+            f.exception = true;
+            f.message = r.getMessage();
+            if (!not_implemented_task(f.message).empty()) text << f.message;
+            else text << "threw an exception: " << f.message;
+            if (r.hasExpression()) text << "\n  while evaluating " << r.getExpressionInMacro();
+            break;
+        case Catch::ResultWas::FatalErrorCondition:
+            // A signal. (Catch's listener multiplexer does not pass on fatalErrorEncountered,
+            // so the crash is noticed here.)
+            f.crash = true;
+            f.message = r.getMessage();
+            crash_message_ = f.message;
+            crashed_in_ = this->currentTestCaseInfo ? this->currentTestCaseInfo->name
+                                                    : std::string("(unknown test)");
+            if (f.message.find("SIGTERM") != std::string::npos)
+                text << "the test program was stopped (" << f.message
+                     << "): usually the time limit; look for a loop that never ends";
+            else
+                text << "the test program crashed: " << f.message;
+            break;
+        case Catch::ResultWas::ExplicitFailure:
+            f.message = r.getMessage();
+            text << "failed: " << f.message;
+            break;
+        case Catch::ResultWas::DidntThrowException:
+            text << r.getExpressionInMacro() << "\n  did not throw";
+            break;
+        default:
+            if (r.hasExpression()) {
+                text << r.getExpressionInMacro();
+                if (r.hasExpandedExpression())
+                    text << "\n  with expansion:\n" << indent(r.getExpandedExpression(), "    ");
+            }
+            if (r.hasMessage()) text << "\n  " << r.getMessage();
+            break;
+        }
+        // INFO / CAPTURE messages in scope when the check failed.
+        bool first = true;
+        for (const Catch::MessageInfo& m : stats.infoMessages) {
+            if (m.type != Catch::ResultWas::Info) continue;
+            text << (first ? "\n  with messages:" : "") << "\n    " << m.message;
+            first = false;
+        }
+        if (this->m_sectionStack.size() > 1) {
+            text << "\n  in section:";
+            for (std::size_t i = 1; i < this->m_sectionStack.size(); ++i)
+                text << (i > 1 ? " /" : "") << " " << this->m_sectionStack[i].name;
+        }
+        f.text = text.str();
+        failures_.push_back(std::move(f));
+        return true;
+    }
+
+    double test_seconds() const {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - test_started_)
+            .count();
+    }
+
+    /// Tests the run would have reached but did not, because the program crashed first.
+    std::vector<Catch::TestCase> not_reached() const {
+        std::vector<Catch::TestCase> out;
+        if (crashed_in_.empty()) return out;
+        const Catch::IConfig& config = *this->m_config;
+        for (const Catch::TestCase& tc :
+             Catch::filterTests(Catch::getAllTestCasesSorted(config), config.testSpec(), config))
+            if (!seen_.count(tc.getTestCaseInfo().name)) out.push_back(tc);
+        return out;
+    }
+
+    std::vector<Failure> failures_;
+    std::vector<std::string> warnings_;
+    std::set<std::string> seen_;
+    std::string crashed_in_, crash_message_;
+    std::chrono::steady_clock::time_point test_started_;
+};
+
+// --- 4. Listener ----------------------------------------------------------------------------
+
+/// Failure messages show enough digits to see 1e-7 (the default precision of 5 prints 0.0f).
+struct PrecisionListener : Catch::TestEventListenerBase {
+    using TestEventListenerBase::TestEventListenerBase;
+    void testRunStarting(const Catch::TestRunInfo& info) override {
+        Catch::StringMaker<float>::precision = 9;
+        Catch::StringMaker<double>::precision = 17;
+        TestEventListenerBase::testRunStarting(info);
+    }
+};
+
+// --- 5. "gradescope" ------------------------------------------------------------------------
+
+/// Writes Gradescope's results.json: one entry per test case with name, score, max_score
+/// (from [points=N]; 0 for an informational test), status, output, visibility and tags.
+/// One test per line, so run_autograder and grade.sh can merge files with sed.
+struct GradescopeReporter : FailureCollector<GradescopeReporter> {
+    static constexpr std::size_t max_failures_shown = 10;
+    static constexpr std::size_t max_printed_chars = 4000;
+
+    explicit GradescopeReporter(const Catch::ReporterConfig& config) : FailureCollector(config) {}
+    static std::string getDescription() {
+        return "Gradescope results.json (use with -o results.json)";
+    }
+
+    void testRunStarting(const Catch::TestRunInfo& info) override {
+        run_started_ = std::chrono::steady_clock::now();
+        FailureCollector::testRunStarting(info);
+    }
+
+    void testCaseEnded(const Catch::TestCaseStats& stats) override {
+        const Catch::TestCaseInfo& info = stats.testInfo;
+        bool passed = stats.totals.assertions.failed == 0 && stats.totals.testCases.failed == 0;
+        std::ostringstream out;
+        if (passed) {
+            std::size_t n = stats.totals.assertions.passed;
+            out << "passed (" << n << (n == 1 ? " check, " : " checks, ")
+                << seconds_text(test_seconds()) << " s)";
+        } else {
+            for (std::size_t i = 0; i < failures_.size() && i < max_failures_shown; ++i)
+                out << (i ? "\n\n" : "") << failures_[i].text;
+            if (failures_.size() > max_failures_shown)
+                out << "\n\n... and " << failures_.size() - max_failures_shown
+                    << " more failed checks";
+            if (failures_.empty()) out << "failed";
+        }
+        for (const std::string& w : warnings_) out << "\n" << w;
+        std::string printed = stats.stdOut + stats.stdErr;
+        while (!printed.empty() && printed.back() == '\n') printed.pop_back();
+        if (!printed.empty()) {
+            if (printed.size() > max_printed_chars)
+                printed = printed.substr(0, max_printed_chars) + "\n... (output cut)";
+            out << "\n\nprinted by the test:\n" << indent(printed, "  ");
+        }
+        add(info, passed, out.str());
+        FailureCollector::testCaseEnded(stats);
+    }
+
+    void testRunEnded(const Catch::TestRunStats& stats) override {
+        for (const Catch::TestCase& tc : not_reached())
+            add(tc.getTestCaseInfo(), false,
+                "not run: the test program " +
+                    std::string(crash_message_.find("SIGTERM") != std::string::npos
+                                    ? "was stopped"
+                                    : "crashed") +
+                    " in \"" + crashed_in_ + "\" (" + crash_message_ +
+                    ") before it reached this test");
+        double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - run_started_).count();
+        stream << "{\n  \"execution_time\": " << seconds_text(seconds) << ",\n  \"tests\": [\n";
+        for (std::size_t i = 0; i < tests_.size(); ++i)
+            stream << "    " << tests_[i] << (i + 1 < tests_.size() ? ",\n" : "\n");
+        stream << "  ]\n}\n";
+        stream.flush();  // after a crash the signal is re-raised and nothing else flushes
+        FailureCollector::testRunEnded(stats);
+    }
+
+private:
+    void add(const Catch::TestCaseInfo& info, bool passed, const std::string& output) {
+        Grading g = grading_of(info);
+        double max_score = g.has_points ? g.points : 0;
+        std::string t = "{\"name\": " + json_string(info.name) +
+                        ", \"score\": " + number(passed ? max_score : 0) +
+                        ", \"max_score\": " + number(max_score) +
+                        ", \"status\": \"" + (passed ? "passed" : "failed") + "\"" +
+                        ", \"visibility\": \"" + (g.hidden ? "after_due_date" : "visible") + "\"";
+        t += ", \"tags\": [";
+        for (std::size_t i = 0; i < info.tags.size(); ++i)
+            t += (i ? ", " : "") + json_string(info.tags[i]);
+        t += "], \"output\": " + json_string(output) + "}";
+        tests_.push_back(std::move(t));
+    }
+
+    std::vector<std::string> tests_;
+    std::chrono::steady_clock::time_point run_started_;
+};
+
+// --- 6. "skeleton-check" --------------------------------------------------------------------
+
+/// The skeleton rule: on the untouched student files every graded test fails, and only with
+/// kit::NotImplemented of its own task. A test that passes there cannot grade anything; one
+/// that fails for another reason would punish a student for something they have not done.
+struct SkeletonCheckReporter : FailureCollector<SkeletonCheckReporter> {
+    explicit SkeletonCheckReporter(const Catch::ReporterConfig& config)
+        : FailureCollector(config) {}
+    static std::string getDescription() {
+        return "checks that every graded test fails on the skeleton, only with its own task's "
+               "not-implemented error (exit 0 all ok, 1 some bad; LABKIT_SKELETON_RESULT=FILE)";
+    }
+
+    void testCaseEnded(const Catch::TestCaseStats& stats) override {
+        const Catch::TestCaseInfo& info = stats.testInfo;
+        Grading g = grading_of(info);
+        bool passed = stats.totals.assertions.failed == 0 && stats.totals.testCases.failed == 0;
+        if (!g.graded()) {
+            stream << "  --  " << info.name << "  (no [points=N] or task tag: not graded, not "
+                                               "checked)\n";
+        } else if (g.task.empty()) {
+            bad(info, "no task in its tags: a graded test needs [labNN][tK] (or [xK])");
+        } else if (passed) {
+            bad(info, "passed on the skeleton: it cannot grade anything");
+        } else {
+            std::string reason;
+            for (const Failure& f : failures_) {
+                std::string task = not_implemented_task(f.message);
+                if (f.exception && task == g.task) continue;
+                if (f.exception && !task.empty())
+                    reason = "failed with " + task + "'s error, not its own";
+                else if (f.crash)
+                    reason = "crashed on the skeleton: " + f.message;
+                else
+                    reason = "failed with something other than " + g.task +
+                             "'s not-implemented error: " + one_line(f.text);
+                break;
+            }
+            if (failures_.empty()) reason = "failed without a reported failure";
+            if (reason.empty()) {
+                ++ok_;
+                stream << "  ok  " << info.name << "  (fails: " << g.task << " not implemented)\n";
+            } else {
+                bad(info, reason);
+            }
+        }
+        stream.flush();
+        FailureCollector::testCaseEnded(stats);
+    }
+
+    void testRunEnded(const Catch::TestRunStats& stats) override {
+        for (const Catch::TestCase& tc : not_reached())
+            if (grading_of(tc.getTestCaseInfo()).graded())
+                bad(tc.getTestCaseInfo(), "not run: the test program crashed in \"" +
+                                              crashed_in_ + "\" first");
+        stream << "skeleton check: " << ok_ << " ok, " << bad_ << " bad\n";
+        if (ok_ + bad_ == 0) stream << "skeleton check: no graded tests found\n";
+        stream.flush();
+        if (const char* path = std::getenv("LABKIT_SKELETON_RESULT"); path && *path) {
+            std::ofstream file(path);
+            file << "ok " << ok_ << "\nbad " << bad_ << "\n";
+        }
+        FailureCollector::testRunEnded(stats);
+        // After a crash Catch re-raises the signal: the process dies with it, which is non-zero.
+        if (!crashed_in_.empty()) return;
+        // Otherwise the exit code is the check's verdict, not Catch's count of failed checks
+        // (which is never 0 on a skeleton): 0 all ok, 1 some bad, 2 no graded tests.
+        std::fflush(nullptr);
+        std::exit(bad_ > 0 ? 1 : ok_ == 0 ? 2 : 0);
+    }
+
+private:
+    void bad(const Catch::TestCaseInfo& info, const std::string& why) {
+        ++bad_;
+        stream << "  BAD " << info.name << "  (" << why << ")\n";
+    }
+    int ok_ = 0, bad_ = 0;
+};
+
+}  // namespace
+
+CATCH_REGISTER_LISTENER(PrecisionListener)
+CATCH_REGISTER_REPORTER("gradescope", GradescopeReporter)
+CATCH_REGISTER_REPORTER("skeleton-check", SkeletonCheckReporter)

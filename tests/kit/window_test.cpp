@@ -1,0 +1,284 @@
+// Tests of the window: script parsing, mouse mapping, and scripted runs under the dummy video
+// driver (no display) that check inputs, recorded frames, help, screenshots and quitting.
+#include "kit/window.hpp"
+
+#include <SDL.h>
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using kit::Input;
+using kit::Key;
+using kit::ScriptEvent;
+
+namespace {
+
+std::string describe(const Input& in) {
+    std::ostringstream os;
+    switch (in.kind) {
+    case Input::Kind::key: os << "key " << int(in.key); break;
+    case Input::Kind::click: os << "click " << in.mouse; break;
+    case Input::Kind::drag: os << "drag " << in.mouse; break;
+    case Input::Kind::release: os << "release " << in.mouse; break;
+    case Input::Kind::tick: os << "tick " << in.dt_s; break;
+    }
+    if (in.key == Key::digit) os << " digit " << in.digit;
+    return os.str();
+}
+
+/// A fresh, empty directory under the system temp dir.
+fs::path scratch(const std::string& name) {
+    fs::path dir = fs::temp_directory_path() / ("implicit_lab_window_test_" + name);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+/// A lab that records its inputs and draws a disc that moves with each step.
+struct RecordingLab {
+    std::vector<Input> inputs;
+    int steps = 0;
+    kit::Lab lab() {
+        return {[this](const Input& in) {
+                    inputs.push_back(in);
+                    if (in.kind == Input::Kind::key && in.key == Key::step) ++steps;
+                },
+                [this](kit::Canvas& c) {
+                    c.disc(kit::vec2(100.0f + 20.0f * steps, 100.0f), 30, kit::vec3(0.2f, 0.4f, 0.9f));
+                    return "step " + std::to_string(steps);
+                }};
+    }
+};
+
+struct DummyDriver {
+    DummyDriver() { setenv("SDL_VIDEODRIVER", "dummy", 1); }
+};
+
+kit::WindowOptions small_options(const fs::path& record, const std::string& script) {
+    kit::WindowOptions o;
+    o.width = 320;
+    o.height = 180;
+    o.record_dir = record.string();
+    o.screenshot_dir = (record / "shots").string();
+    o.script = script;
+    o.help = {"Space  one march step", "1..9  scene"};
+    return o;
+}
+
+}  // namespace
+
+TEST_CASE("window script parses every shared key", "[kit][window]") {
+    using A = ScriptEvent::Action;
+    auto events = kit::parse_script(
+        "space backspace p r tab + - left right up down 1 9 h s f esc tick");
+    REQUIRE(events.size() == 18);
+    const Key keys[] = {Key::step,  Key::step_back, Key::play, Key::reset, Key::next_mode,
+                        Key::plus,  Key::minus,     Key::left, Key::right, Key::up,
+                        Key::down};
+    for (int i = 0; i < 11; ++i) {
+        CAPTURE(i);
+        CHECK(events[i].action == A::input);
+        CHECK(events[i].input.kind == Input::Kind::key);
+        CHECK(events[i].input.key == keys[i]);
+    }
+    CHECK(events[11].input.key == Key::digit);
+    CHECK(events[11].input.digit == 1);
+    CHECK(events[12].input.digit == 9);
+    CHECK(events[13].action == A::help);
+    CHECK(events[14].action == A::screenshot);
+    CHECK(events[15].action == A::fullscreen);
+    CHECK(events[16].action == A::quit);
+    CHECK(events[17].input.kind == Input::Kind::tick);
+    CHECK(events[17].input.dt_s == Approx(kit::script_frame_s));
+}
+
+TEST_CASE("window script parses mouse events, wait:N, case and whitespace", "[kit][window]") {
+    auto events = kit::parse_script("  click:10,20\tdrag:30.5,-4\n release:0,0 wait:3 SPACE ");
+    REQUIRE(events.size() == 7);
+    CHECK(events[0].input.kind == Input::Kind::click);
+    CHECK(events[0].input.mouse == kit::vec2(10.0f, 20.0f));
+    CHECK(events[1].input.kind == Input::Kind::drag);
+    CHECK(events[1].input.mouse == kit::vec2(30.5f, -4.0f));
+    CHECK(events[2].input.kind == Input::Kind::release);
+    for (int i = 3; i < 6; ++i) CHECK(events[i].input.kind == Input::Kind::tick);
+    CHECK(events[6].input.key == Key::step);
+    CHECK(kit::parse_script("").empty());
+    CHECK(kit::parse_script(" \n ").empty());
+}
+
+TEST_CASE("window script errors name the token and its position", "[kit][window]") {
+    using Catch::Matchers::Contains;
+    CHECK_THROWS_WITH(kit::parse_script("space space spcae"),
+                      Contains("token 3 'spcae' is not an event") &&
+                          Contains("expected one of space backspace") &&
+                          Contains("click:X,Y drag:X,Y release:X,Y"));
+    CHECK_THROWS_AS(kit::parse_script("spcae"), std::invalid_argument);
+    CHECK_THROWS_WITH(kit::parse_script("0"), Contains("token 1 '0'"));
+    CHECK_THROWS_WITH(kit::parse_script("space wait:x"), Contains("token 2 'wait:x'"));
+    CHECK_THROWS_WITH(kit::parse_script("wait:0"), Contains("token 1 'wait:0'"));
+    CHECK_THROWS_WITH(kit::parse_script("wait:"), Contains("token 1 'wait:'"));
+    CHECK_THROWS_WITH(kit::parse_script("h click:10"), Contains("token 2 'click:10'"));
+    CHECK_THROWS_WITH(kit::parse_script("drag:1,2,3"), Contains("token 1 'drag:1,2,3'"));
+    CHECK_THROWS_WITH(kit::parse_script("release:a,b"), Contains("token 1 'release:a,b'"));
+    CHECK_THROWS_WITH(kit::parse_script("click:nan,1"), Contains("token 1 'click:nan,1'"));
+}
+
+TEST_CASE("window maps window coordinates to canvas pixels with letterboxing", "[kit][window]") {
+    using kit::ivec2;
+    using kit::vec2;
+    const ivec2 canvas{1280, 720};
+    // Same size: the identity.
+    CHECK(kit::canvas_from_window(vec2(100, 50), canvas, canvas, canvas) == vec2(100, 50));
+    // HiDPI: window coordinates are half the output pixels, the canvas fills the output.
+    CHECK(kit::canvas_from_window(vec2(320, 180), {1280, 720}, {2560, 1440}, canvas) ==
+          vec2(320, 180));
+    // A 4:3 fullscreen shows 16:9 with bars above and below: 1600x900 at y 150.
+    vec2 p = kit::canvas_from_window(vec2(800, 600), {1600, 1200}, {1600, 1200}, canvas);
+    CHECK(p.x == Approx(640));
+    CHECK(p.y == Approx(360));
+    vec2 top = kit::canvas_from_window(vec2(0, 150), {1600, 1200}, {1600, 1200}, canvas);
+    CHECK(top.y == Approx(0).margin(1e-3));
+    CHECK(kit::canvas_from_window(vec2(0, 10), {1600, 1200}, {1600, 1200}, canvas).y < 0);
+}
+
+TEST_CASE("window scripted run delivers the scripted inputs in order and records frames",
+          "[kit][window]") {
+    DummyDriver dummy;
+    const fs::path dir = scratch("inputs");
+    RecordingLab rec;
+    const std::string script = "space backspace r tab + - left right up down 3 click:40,50 "
+                               "drag:60,70 release:80,90 tick wait:2";
+    const auto expected = kit::parse_script(script);
+    const int frames = kit::run_window(small_options(dir, script), rec.lab());
+
+    CHECK(frames == int(expected.size()) + 1);
+    for (size_t i = 0; i < expected.size() + 1; ++i) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%04zu.png", i);
+        CAPTURE(name);
+        CHECK(fs::exists(dir / name));
+    }
+    CHECK_FALSE(fs::exists(dir / "frame_0019.png"));
+
+    REQUIRE(rec.inputs.size() == expected.size());
+    for (size_t i = 0; i < expected.size(); ++i) {
+        const Input &got = rec.inputs[i], &want = expected[i].input;
+        INFO("input " << i << ": got " << describe(got) << ", expected " << describe(want));
+        CHECK(got.kind == want.kind);
+        CHECK(got.key == want.key);
+        CHECK(got.digit == want.digit);
+        CHECK(got.mouse == want.mouse);
+        if (want.kind == Input::Kind::tick) CHECK(got.dt_s == Approx(kit::script_frame_s));
+    }
+    CHECK(SDL_WasInit(0) == 0);  // SDL is shut down after the run
+}
+
+TEST_CASE("window H toggles the help overlay and S writes a screenshot", "[kit][window]") {
+    DummyDriver dummy;
+    const fs::path dir = scratch("help");
+    RecordingLab rec;
+    const int frames = kit::run_window(small_options(dir, "h h s s f"), rec.lab());
+    CHECK(frames == 6);
+    CHECK(rec.inputs.empty());  // h, s and f belong to the window
+
+    const kit::Image before = kit::read_image((dir / "frame_0000.png").string());
+    const kit::Image help = kit::read_image((dir / "frame_0001.png").string());
+    const kit::Image after = kit::read_image((dir / "frame_0002.png").string());
+    // The overlay covers much of the frame: many pixels change, far beyond any tolerance.
+    CHECK(kit::compare_images(before, help, 0.1f).failing_pixels > 1000);
+    CHECK(kit::compare_images(before, after, 0.0f).failing_pixels == 0);
+
+    CHECK(fs::exists(dir / "shots" / "screenshot_00.png"));
+    CHECK(fs::exists(dir / "shots" / "screenshot_01.png"));
+    CHECK_FALSE(fs::exists(dir / "shots" / "screenshot_02.png"));
+    const kit::Image shot = kit::read_image((dir / "shots" / "screenshot_00.png").string());
+    CHECK(shot.width == 320);
+    CHECK(shot.height == 180);
+}
+
+TEST_CASE("window Esc ends a scripted run early", "[kit][window]") {
+    DummyDriver dummy;
+    const fs::path dir = scratch("esc");
+    RecordingLab rec;
+    const int frames = kit::run_window(small_options(dir, "space esc space space"), rec.lab());
+    CHECK(frames == 2);
+    CHECK(rec.inputs.size() == 1);
+    CHECK(fs::exists(dir / "frame_0001.png"));
+    CHECK_FALSE(fs::exists(dir / "frame_0002.png"));
+    CHECK(SDL_WasInit(0) == 0);
+}
+
+TEST_CASE("window P plays: steps at play_steps_per_s on scripted frames", "[kit][window]") {
+    DummyDriver dummy;
+    RecordingLab rec;
+    kit::WindowOptions o = small_options(scratch("play"), "p wait:24 p wait:24");
+    o.record_dir.clear();
+    kit::run_window(o, rec.lab());
+    // 24 frames of 1/24 s at 8 steps a second: 8 steps (plus the frame of p itself: 1/24 s,
+    // a third of a step, which the next frames complete; paused frames add none).
+    CHECK(rec.steps == 8);
+    CHECK(rec.inputs.front().key == Key::play);
+}
+
+TEST_CASE("window record dir is created and a throwing lab leaves SDL shut down",
+          "[kit][window]") {
+    DummyDriver dummy;
+    const fs::path dir = scratch("throws") / "deeper" / "frames";
+    RecordingLab rec;
+    kit::Lab lab = rec.lab();
+    lab.input = [](const Input&) { throw std::runtime_error("lab failed"); };
+    CHECK_THROWS_WITH(kit::run_window(small_options(dir, "tick space"), lab), "lab failed");
+    CHECK(fs::exists(dir / "frame_0000.png"));
+    CHECK(SDL_WasInit(0) == 0);
+}
+
+TEST_CASE("window without a script refuses the invisible dummy driver", "[kit][window]") {
+    DummyDriver dummy;
+    RecordingLab rec;
+    kit::WindowOptions o;
+    CHECK_THROWS_WITH(kit::run_window(o, rec.lab()), Catch::Matchers::Contains("--headless"));
+    CHECK(SDL_WasInit(0) == 0);
+}
+
+TEST_CASE("window bad script fails before any frame", "[kit][window]") {
+    DummyDriver dummy;
+    const fs::path dir = scratch("bad");
+    RecordingLab rec;
+    CHECK_THROWS_AS(kit::run_window(small_options(dir, "space spcae"), rec.lab()),
+                    std::invalid_argument);
+    CHECK(rec.inputs.empty());
+    CHECK_FALSE(fs::exists(dir / "frame_0000.png"));
+}
+
+TEST_CASE("window HUD and help draw on any canvas", "[kit][window]") {
+    kit::Canvas c(640, 360);
+    kit::draw_hud(c, "mode sphere trace   step 3   eps 1e-3");
+    kit::draw_help(c, "Lab 02 Ray marching",
+                   {"Space  one march step", "Tab  fixed step / sphere trace", "a note line"});
+    const kit::Image img = c.to_image();
+    // The bottom-left corner is inside the dark HUD bar, the top-left corner stays white.
+    CHECK(img.rgb(2, 357).x < 0.5f);
+    CHECK(img.rgb(2, 2).x > 0.9f);
+}
+
+TEST_CASE("window scripted run works when SDL has no video driver at all", "[kit][window]") {
+    setenv("SDL_VIDEODRIVER", "no_such_driver", 1);  // SDL_Init(SDL_INIT_VIDEO) fails
+    const fs::path dir = scratch("no_sdl");
+    RecordingLab rec;
+    const int frames = kit::run_window(small_options(dir, "space h s space"), rec.lab());
+    CHECK(frames == 5);
+    CHECK(rec.steps == 2);
+    CHECK(fs::exists(dir / "frame_0004.png"));
+    CHECK(fs::exists(dir / "shots" / "screenshot_00.png"));
+    CHECK(SDL_WasInit(0) == 0);
+
+    // Without a script there is nothing to do without a display: say what to do instead.
+    using Catch::Matchers::Contains;
+    CHECK_THROWS_WITH(kit::run_window(kit::WindowOptions{}, rec.lab()),
+                      Contains("--headless") && Contains("DISPLAY"));
+    CHECK(SDL_WasInit(0) == 0);
+    setenv("SDL_VIDEODRIVER", "dummy", 1);
+}
