@@ -42,7 +42,7 @@ namespace {
 constexpr const char* expected_tokens =
     "space backspace p r tab + - h s f esc left right up down 1..9 tick wait:N click:X,Y "
     "drag:X,Y release:X,Y";
-constexpr long max_wait_frames = 100000;  // wait:N beyond an hour of frames is a typo
+constexpr long max_wait_frames = 100000; // wait:N beyond an hour of frames is a typo
 
 std::string script_error(size_t position, const std::string& token, const std::string& what) {
     return "--script: token " + std::to_string(position) + " '" + token + "' " + what;
@@ -115,7 +115,7 @@ std::optional<vec2> parse_point(const std::string& s) {
     return vec2(*x, *y);
 }
 
-}  // namespace
+} // namespace
 
 std::vector<ScriptEvent> parse_script(const std::string& script) {
     std::vector<ScriptEvent> events;
@@ -132,7 +132,7 @@ std::vector<ScriptEvent> parse_script(const std::string& script) {
         i = end;
         ++position;
 
-        std::string t = token;  // keys are matched case-insensitively ("Space", "ESC")
+        std::string t = token; // keys are matched case-insensitively ("Space", "ESC")
         std::transform(t.begin(), t.end(), t.begin(),
                        [](unsigned char c) { return char(std::tolower(c)); });
         if (auto e = simple_token(t)) {
@@ -140,9 +140,8 @@ std::vector<ScriptEvent> parse_script(const std::string& script) {
             continue;
         }
         auto colon = t.find(':');
-        const std::string name = t.substr(0, colon), arg = colon == std::string::npos
-                                                                 ? std::string()
-                                                                 : t.substr(colon + 1);
+        const std::string name = t.substr(0, colon),
+                          arg = colon == std::string::npos ? std::string() : t.substr(colon + 1);
         if (colon != std::string::npos && name == "wait") {
             char* stop = nullptr;
             long n = arg.empty() ? 0 : std::strtol(arg.c_str(), &stop, 10);
@@ -158,18 +157,17 @@ std::vector<ScriptEvent> parse_script(const std::string& script) {
             (name == "click" || name == "drag" || name == "release")) {
             auto at = parse_point(arg);
             if (!at)
-                throw std::invalid_argument(script_error(
-                    position, token,
-                    "needs a position in canvas pixels, as in " + name + ":320,180"));
-            auto kind = name == "click" ? Input::Kind::click
+                throw std::invalid_argument(
+                    script_error(position, token,
+                                 "needs a position in canvas pixels, as in " + name + ":320,180"));
+            auto kind = name == "click"  ? Input::Kind::click
                         : name == "drag" ? Input::Kind::drag
                                          : Input::Kind::release;
             events.push_back(mouse_event(kind, *at));
             continue;
         }
-        throw std::invalid_argument(
-            script_error(position, token, std::string("is not an event; expected one of ") +
-                                              expected_tokens));
+        throw std::invalid_argument(script_error(
+            position, token, std::string("is not an event; expected one of ") + expected_tokens));
     }
     return events;
 }
@@ -182,8 +180,8 @@ namespace {
 
 const vec3 panel_colour{0.07f, 0.08f, 0.10f};
 const vec3 text_colour{1.0f};
-const vec3 key_colour{1.0f, 0.80f, 0.30f};      // amber: keys stand out from what they do
-const vec3 heading_colour{0.55f, 0.78f, 1.0f};  // light blue section headings
+const vec3 key_colour{1.0f, 0.80f, 0.30f};     // amber: keys stand out from what they do
+const vec3 heading_colour{0.55f, 0.78f, 1.0f}; // light blue section headings
 
 /// The bar at the bottom: `left` (the lab's line) and `right` ("H help"), shrunk to fit.
 void draw_hud_bar(Canvas& canvas, const std::string& left, const std::string& right) {
@@ -196,8 +194,7 @@ void draw_hud_bar(Canvas& canvas, const std::string& left, const std::string& ri
     };
     if (double n = needed(size); n > w) size = std::max(10.0, size * w / n);
     const double bar_h = std::round(size * 1.7);
-    canvas.fill_rect(vec2(0.0f, float(h - bar_h)), vec2(float(w), float(bar_h)), panel_colour,
-                     0.8);
+    canvas.fill_rect(vec2(0.0f, float(h - bar_h)), vec2(float(w), float(bar_h)), panel_colour, 0.8);
     const float baseline = float(h - bar_h * 0.5 + size * 0.36);
     if (!left.empty()) canvas.text(vec2(float(margin), baseline), left, size, text_colour);
     if (!right.empty())
@@ -214,9 +211,9 @@ struct HelpSection {
 };
 
 const std::vector<HelpRow> shared_keys = {
-    {"Space", "step"},          {"Backspace", "step back"}, {"P", "play / pause"},
-    {"R", "reset"},             {"Tab", "next mode"},       {"+ / -", "main parameter"},
-    {"H", "this help"},         {"S", "screenshot"},        {"F", "fullscreen"},
+    {"Space", "step"},  {"Backspace", "step back"}, {"P", "play / pause"},
+    {"R", "reset"},     {"Tab", "next mode"},       {"+ / -", "main parameter"},
+    {"H", "this help"}, {"S", "screenshot"},        {"F", "fullscreen"},
     {"Esc", "quit"},
 };
 
@@ -231,19 +228,22 @@ HelpRow split_help_line(const std::string& line) {
     return {line.substr(0, at), rest == std::string::npos ? "" : line.substr(rest)};
 }
 
-}  // namespace
+} // namespace
 
-void draw_hud(Canvas& canvas, const std::string& hud) { draw_hud_bar(canvas, hud, ""); }
+void draw_hud(Canvas& canvas, const std::string& hud) {
+    draw_hud_bar(canvas, hud, "");
+}
 
 void draw_help(Canvas& canvas, const std::string& title, const std::vector<std::string>& lines) {
     std::vector<HelpSection> sections{{"Every lab", shared_keys}};
     if (!lines.empty()) {
         HelpSection lab{"This lab", {}};
-        for (const auto& l : lines) lab.rows.push_back(split_help_line(l));
+        for (const auto& l : lines)
+            lab.rows.push_back(split_help_line(l));
         sections.push_back(lab);
     }
     const double W = canvas.width(), H = canvas.height();
-    const double avail_w = W * 0.94, avail_h = H * 0.86;  // leave the HUD bar visible
+    const double avail_w = W * 0.94, avail_h = H * 0.86; // leave the HUD bar visible
 
     // Lays out at text size s; the sizes scale with s, so one measure gives the fitting s.
     struct Layout {
@@ -263,13 +263,13 @@ void draw_help(Canvas& canvas, const std::string& title, const std::vector<std::
                     dw = std::max(dw, canvas.text_width(r.what, s));
                 }
             }
-            if (kw > 0) kw += s;  // gap between key and what it does
+            if (kw > 0) kw += s; // gap between key and what it does
             L.key_w.push_back(kw);
             L.col_w.push_back(std::max(kw + dw, note));
         }
-        const double title_w = canvas.text_width(title, text_size::title * s / text_size::body,
-                                                 true) +
-                               s * 2 + canvas.text_width("H close", s, true);
+        const double title_w =
+            canvas.text_width(title, text_size::title * s / text_size::body, true) + s * 2 +
+            canvas.text_width("H close", s, true);
         auto rows_h = [&](const HelpSection& sec) { return (sec.rows.size() + 1) * L.row; };
         double side_w = 0, side_h = 0, stack_w = 0, stack_h = 0;
         for (size_t i = 0; i < sections.size(); ++i) {
@@ -288,8 +288,7 @@ void draw_help(Canvas& canvas, const std::string& title, const std::vector<std::
     if (fit < 1.0) L = layout(std::max(9.0, text_size::body * fit * 0.98));
 
     const double x0 = std::round((W - L.w) / 2), y0 = std::round((avail_h - L.h) / 2 + H * 0.02);
-    canvas.fill_rect(vec2(float(x0), float(y0)), vec2(float(L.w), float(L.h)), panel_colour,
-                     0.9);
+    canvas.fill_rect(vec2(float(x0), float(y0)), vec2(float(L.w), float(L.h)), panel_colour, 0.9);
     canvas.rect(vec2(float(x0), float(y0)), vec2(float(L.w), float(L.h)), heading_colour, 1.5);
     const double s = L.s, title_s = text_size::title * s / text_size::body;
     canvas.text(vec2(float(x0 + L.pad), float(y0 + L.pad + title_s)), title, title_s, text_colour,
@@ -300,9 +299,9 @@ void draw_help(Canvas& canvas, const std::string& title, const std::vector<std::
     double x = x0 + L.pad, y = y0 + L.pad + L.title_h;
     for (size_t i = 0; i < sections.size(); ++i) {
         const auto& sec = sections[i];
-        double cy = y + s;  // baseline of the heading
-        canvas.text(vec2(float(x), float(cy)), sec.heading, s, heading_colour,
-                    Canvas::Align::left, true);
+        double cy = y + s; // baseline of the heading
+        canvas.text(vec2(float(x), float(cy)), sec.heading, s, heading_colour, Canvas::Align::left,
+                    true);
         for (const auto& r : sec.rows) {
             cy += L.row;
             if (!r.key.empty())
@@ -337,7 +336,7 @@ struct SdlVideo {
     SDL_Window* window = nullptr;
     SDL_Renderer* renderer = nullptr;
     SDL_Texture* texture = nullptr;
-    std::string driver;  // "x11", "wayland", "dummy", ...
+    std::string driver; // "x11", "wayland", "dummy", ...
     bool fullscreen = false;
 
     SdlVideo() = default;
@@ -388,17 +387,17 @@ struct SdlVideo {
 /// Opens SDL, a window, a renderer and a canvas-sized streaming texture. On failure returns
 /// nullptr (SDL already shut down again) and SDL's reason in `error`.
 std::unique_ptr<SdlVideo> open_video(const WindowOptions& o, std::string& error) {
-    auto video = std::make_unique<SdlVideo>();  // from here on, SDL_Quit runs on every path
+    auto video = std::make_unique<SdlVideo>(); // from here on, SDL_Quit runs on every path
     if (SDL_Init(SDL_INIT_VIDEO) != 0) {
         error = SDL_GetError();
         return nullptr;
     }
     if (const char* d = SDL_GetCurrentVideoDriver()) video->driver = d;
-    SDL_SetHint(SDL_HINT_RENDER_SCALE_QUALITY, "linear");   // smooth when scaled up
-    SDL_SetHint(SDL_HINT_MOUSE_FOCUS_CLICKTHROUGH, "1");    // first click reaches the lab
-    video->window = SDL_CreateWindow(o.title.c_str(), SDL_WINDOWPOS_CENTERED,
-                                     SDL_WINDOWPOS_CENTERED, o.width, o.height,
-                                     SDL_WINDOW_RESIZABLE | SDL_WINDOW_ALLOW_HIGHDPI);
+    SDL_SetHint(SDL_HINT_RENDER_SCALE_QUALITY, "linear"); // smooth when scaled up
+    SDL_SetHint(SDL_HINT_MOUSE_FOCUS_CLICKTHROUGH, "1");  // first click reaches the lab
+    video->window =
+        SDL_CreateWindow(o.title.c_str(), SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, o.width,
+                         o.height, SDL_WINDOW_RESIZABLE | SDL_WINDOW_ALLOW_HIGHDPI);
     if (video->window) video->renderer = SDL_CreateRenderer(video->window, -1, 0);
     if (video->renderer)
         video->texture = SDL_CreateTexture(video->renderer, SDL_PIXELFORMAT_ARGB8888,
@@ -422,35 +421,68 @@ std::optional<ScriptEvent> event_from_key(const SDL_KeyboardEvent& k) {
     };
     // Held keys repeat for stepping and parameters, never for toggles.
     switch (sym) {
-    case SDLK_SPACE: return key(Key::step);
-    case SDLK_BACKSPACE: return key(Key::step_back);
-    case SDLK_LEFT: return key(Key::left);
-    case SDLK_RIGHT: return key(Key::right);
-    case SDLK_UP: return key(Key::up);
-    case SDLK_DOWN: return key(Key::down);
-    case SDLK_PLUS: case SDLK_EQUALS: case SDLK_KP_PLUS: return key(Key::plus);
-    case SDLK_MINUS: case SDLK_KP_MINUS: return key(Key::minus);
-    default: break;
+    case SDLK_SPACE:
+        return key(Key::step);
+    case SDLK_BACKSPACE:
+        return key(Key::step_back);
+    case SDLK_LEFT:
+        return key(Key::left);
+    case SDLK_RIGHT:
+        return key(Key::right);
+    case SDLK_UP:
+        return key(Key::up);
+    case SDLK_DOWN:
+        return key(Key::down);
+    case SDLK_PLUS:
+    case SDLK_EQUALS:
+    case SDLK_KP_PLUS:
+        return key(Key::plus);
+    case SDLK_MINUS:
+    case SDLK_KP_MINUS:
+        return key(Key::minus);
+    default:
+        break;
     }
     if (repeat) return std::nullopt;
     if (sym >= SDLK_1 && sym <= SDLK_9) return key(Key::digit, int(sym - SDLK_0));
     if (sym >= SDLK_KP_1 && sym <= SDLK_KP_9) return key(Key::digit, int(sym - SDLK_KP_1) + 1);
     switch (sym) {
-    case SDLK_p: return key(Key::play);
-    case SDLK_r: return key(Key::reset);
-    case SDLK_TAB: return key(Key::next_mode);
-    case SDLK_h: case SDLK_F1: return action_event(A::help);
-    case SDLK_s: case SDLK_F12: return action_event(A::screenshot);
-    case SDLK_f: case SDLK_F11: return action_event(A::fullscreen);
-    case SDLK_ESCAPE: case SDLK_q: return action_event(A::quit);
-    case SDLK_LSHIFT: case SDLK_RSHIFT: case SDLK_LCTRL: case SDLK_RCTRL: case SDLK_LALT:
-    case SDLK_RALT: case SDLK_LGUI: case SDLK_RGUI: case SDLK_CAPSLOCK: case SDLK_NUMLOCKCLEAR:
-    case SDLK_MODE: return std::nullopt;
-    default: return key(Key::other);
+    case SDLK_p:
+        return key(Key::play);
+    case SDLK_r:
+        return key(Key::reset);
+    case SDLK_TAB:
+        return key(Key::next_mode);
+    case SDLK_h:
+    case SDLK_F1:
+        return action_event(A::help);
+    case SDLK_s:
+    case SDLK_F12:
+        return action_event(A::screenshot);
+    case SDLK_f:
+    case SDLK_F11:
+        return action_event(A::fullscreen);
+    case SDLK_ESCAPE:
+    case SDLK_q:
+        return action_event(A::quit);
+    case SDLK_LSHIFT:
+    case SDLK_RSHIFT:
+    case SDLK_LCTRL:
+    case SDLK_RCTRL:
+    case SDLK_LALT:
+    case SDLK_RALT:
+    case SDLK_LGUI:
+    case SDLK_RGUI:
+    case SDLK_CAPSLOCK:
+    case SDLK_NUMLOCKCLEAR:
+    case SDLK_MODE:
+        return std::nullopt;
+    default:
+        return key(Key::other);
     }
 }
 
-}  // namespace
+} // namespace
 
 vec2 canvas_from_window(vec2 p, ivec2 window, ivec2 output, ivec2 canvas) {
     const vec2 in_output = p * vec2(output) / vec2(max(window, ivec2(1)));
@@ -468,7 +500,7 @@ using Clock = std::chrono::steady_clock;
 
 /// The state of one run, whichever way events arrive and frames leave.
 class Session {
-public:
+  public:
     Session(const WindowOptions& o, const Lab& lab, SdlVideo* video)
         : o_(o), lab_(lab), video_(video), canvas_(o.width, o.height) {}
 
@@ -487,12 +519,18 @@ public:
     void apply(const ScriptEvent& e) {
         using A = ScriptEvent::Action;
         switch (e.action) {
-        case A::help: help_ = !help_; break;
-        case A::screenshot: screenshot_due_ = true; break;
+        case A::help:
+            help_ = !help_;
+            break;
+        case A::screenshot:
+            screenshot_due_ = true;
+            break;
         case A::fullscreen:
             if (video_) video_->toggle_fullscreen();
             break;
-        case A::quit: quit_ = true; break;
+        case A::quit:
+            quit_ = true;
+            break;
         case A::input:
             if (e.input.kind == Input::Kind::key && e.input.key == Key::play) {
                 playing_ = !playing_;
@@ -555,13 +593,14 @@ public:
     double clock_s() const { return clock_s_; }
     void set_clock(double s) { clock_s_ = s; }
 
-private:
+  private:
     void send(const Input& in) {
         if (lab_.input) lab_.input(in);
     }
 
     std::string write_screenshot() {
-        const fs::path dir = o_.screenshot_dir.empty() ? fs::path(".") : fs::path(o_.screenshot_dir);
+        const fs::path dir =
+            o_.screenshot_dir.empty() ? fs::path(".") : fs::path(o_.screenshot_dir);
         std::error_code ec;
         fs::create_directories(dir, ec);
         for (int n = 0;; ++n) {
@@ -603,7 +642,7 @@ int run_script(Session& session, const std::vector<ScriptEvent>& events, SdlVide
     // On a screen nobody records, play the script at its own pace so it can be watched.
     const bool paced = video && !video->invisible();
     auto next = Clock::now();
-    session.draw_frame();  // frame 0: the state before the first event
+    session.draw_frame(); // frame 0: the state before the first event
     session.present();
     for (const auto& e : events) {
         if (video && pump_for_quit()) break;
@@ -639,14 +678,16 @@ int run_interactive(Session& session, SdlVideo& video, ivec2 canvas_size) {
         // expires, or (idle) a long while; any event wakes us earlier.
         double now = seconds();
         double wait_s = 1.0;
-        if (session.ticking()) wait_s = std::max(0.0, session.next_frame_at(last_frame) - now);
-        else if (session.status_until() > now) wait_s = session.status_until() - now;
+        if (session.ticking())
+            wait_s = std::max(0.0, session.next_frame_at(last_frame) - now);
+        else if (session.status_until() > now)
+            wait_s = session.status_until() - now;
         SDL_Event ev;
         bool got = SDL_WaitEventTimeout(&ev, std::max(1, int(std::ceil(wait_s * 1000)))) != 0;
 
         std::vector<ScriptEvent> events;
         bool present_again = false;
-        std::optional<ScriptEvent> pending_drag;  // many motion events a frame: keep the last
+        std::optional<ScriptEvent> pending_drag; // many motion events a frame: keep the last
         auto mouse_at = [&](int x, int y) {
             return canvas_from_window(vec2(float(x), float(y)), video.window_size(),
                                       video.output_size(), canvas_size);
@@ -663,7 +704,9 @@ int run_interactive(Session& session, SdlVideo& video, ivec2 canvas_size) {
         };
         while (got) {
             switch (ev.type) {
-            case SDL_QUIT: events.push_back(action_event(ScriptEvent::Action::quit)); break;
+            case SDL_QUIT:
+                events.push_back(action_event(ScriptEvent::Action::quit));
+                break;
             case SDL_KEYDOWN:
                 if (auto e = event_from_key(ev.key)) {
                     flush_drag();
@@ -698,7 +741,8 @@ int run_interactive(Session& session, SdlVideo& video, ivec2 canvas_size) {
                     ev.window.event == SDL_WINDOWEVENT_SIZE_CHANGED)
                     present_again = true;
                 break;
-            default: break;
+            default:
+                break;
             }
             got = SDL_PollEvent(&ev) != 0;
         }
@@ -739,7 +783,7 @@ int run_interactive(Session& session, SdlVideo& video, ivec2 canvas_size) {
     return session.frames();
 }
 
-}  // namespace
+} // namespace
 
 int run_window(const WindowOptions& options, const Lab& lab) {
     if (!lab.draw) throw std::invalid_argument("run_window: Lab::draw is empty");
@@ -748,7 +792,7 @@ int run_window(const WindowOptions& options, const Lab& lab) {
                                     "x" + std::to_string(options.height) + " is not positive");
     const bool scripted = !options.script.empty();
     std::vector<ScriptEvent> events;
-    if (scripted) events = parse_script(options.script);  // bad scripts fail before any window
+    if (scripted) events = parse_script(options.script); // bad scripts fail before any window
     if (!options.record_dir.empty()) {
         std::error_code ec;
         fs::create_directories(options.record_dir, ec);
@@ -769,7 +813,7 @@ int run_window(const WindowOptions& options, const Lab& lab) {
             "the SDL video driver '" + video->driver +
             "' shows no window, so nobody could press a key: give a --script, run with "
             "--headless, or set DISPLAY (and unset SDL_VIDEODRIVER).");
-    if (!video)  // scripted with no SDL at all: the same loop, frames only
+    if (!video) // scripted with no SDL at all: the same loop, frames only
         std::cerr << "note: no display (SDL: " << error << "); running the script without a "
                   << "window\n";
 
@@ -778,4 +822,4 @@ int run_window(const WindowOptions& options, const Lab& lab) {
     return run_interactive(session, *video, {options.width, options.height});
 }
 
-}  // namespace kit
+} // namespace kit

@@ -46,6 +46,7 @@ tree=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 submission="" out="" work="" build_dir="" as_user="" in_place=0 build_only=0 quiet=0
 timeout_s=${LABKIT_TIMEOUT:-120}
 jobs=${LABKIT_JOBS:-2}
+max_restarts=5
 labs=()
 named_labs=0
 while [[ $# -gt 0 ]]; do
@@ -255,16 +256,46 @@ for lab in "${labs[@]}"; do
     fi
 
     say "grade: $lab: running the graded tests (time limit ${timeout_s} s)"
-    result="$rundir/$lab.json"
-    rm -f "$result"
-    run=(timeout -k 10 "$timeout_s" env SDL_VIDEODRIVER=dummy
-         "$bdir/bin/${lab}_test" -r gradescope -o "$result")
-    [[ -z $as_user ]] || run=(runuser -u "$as_user" -- "${run[@]}")
-    rc=0
-    (cd "$rundir" && "${run[@]}") > "$logs/$lab.run.log" 2>&1 || rc=$?
-    if [[ -s $result && $(tail -n 1 "$result") == "}" ]]; then
-        entries "$result" >> "$entries_file"
-        cp "$result" "$work/$lab.json"
+    # After a crash or a timeout the reporter marks the tests it did not reach "not run"; those
+    # run again in a new process (up to $max_restarts times), so one crash costs one test.
+    result="$rundir/$lab.json" spec="$rundir/$lab.spec"
+    restarts=0 rc=0
+    rm -f "$result" "$spec"
+    : > "$work/$lab.entries"
+    while true; do
+        run=(timeout -k 10 "$timeout_s" env SDL_VIDEODRIVER=dummy
+             "$bdir/bin/${lab}_test" -r gradescope -o "$result")
+        [[ -f $spec ]] && run+=(-f "$spec")
+        [[ -z $as_user ]] || run=(runuser -u "$as_user" -- "${run[@]}")
+        rc=0
+        # (The braces keep bash's own "Segmentation fault" line out of the terminal.)
+        { (cd "$rundir" && "${run[@]}") >> "$logs/$lab.run.log" 2>&1; } 2> /dev/null || rc=$?
+        [[ -s $result && $(tail -n 1 "$result") == "}" ]] || break
+        entries "$result" > "$rundir/round"
+        not_run='"output": "not run: the test program '
+        if grep -q -F "$not_run" "$rundir/round" && [[ $restarts -lt $max_restarts ]]; then
+            grep -v -F "$not_run" "$rundir/round" >> "$work/$lab.entries" || true
+            # The names, unescaped from JSON, escaped for Catch's --input-file.
+            grep -F "$not_run" "$rundir/round" |
+                sed -E 's/^\{"name": "(([^"\\]|\\.)*)", .*$/\1/' |
+                awk '{ out = ""; for (i = 1; i <= length($0); i++) { c = substr($0, i, 1)
+                         if (c == "\\") { i++; c = substr($0, i, 1)
+                             c = (c == "t") ? "\t" : (c == "n") ? " " : c }
+                         out = out c } print out }' |
+                sed 's/[]\\",[*~]/\\&/g' > "$spec"
+            [[ -z $as_user ]] || chown "$as_user" "$spec"
+            rm -f "$result"
+            restarts=$((restarts + 1))
+            continue
+        fi
+        cat "$rundir/round" >> "$work/$lab.entries"
+        rm -f "$result"
+        touch "$result.done"
+        break
+    done
+    if [[ -f $result.done ]]; then
+        rm -f "$result.done"
+        cat "$work/$lab.entries" >> "$entries_file"
     else
         # The reporter writes its file even after a crash or a timeout; no file means the
         # program died hard (SIGKILL, a crash inside the crash handler, a broken binary).
@@ -275,6 +306,10 @@ for lab in "${labs[@]}"; do
         else
             why="stopped with exit code $rc before it wrote its results"
         fi
+        # Tests reported before the program died keep their result; the rest score 0.
+        cat "$work/$lab.entries" >> "$entries_file"
+        max=$(sed -E 's/^\{"name": "([^"\\]|\\.)*", "score": [^,]*, "max_score": ([^,]*),.*$/\2/' \
+                  "$work/$lab.entries" | awk -v m="$max" '{ m -= $1 } END { print (m > 0 ? m : 0) }')
         { echo "The test program of $lab $why, so its tests could not be graded (0 of $max points)."
           if [[ -s "$logs/$lab.run.log" ]]; then echo; echo "Its last output:"; tail -n 30 "$logs/$lab.run.log"; fi
         } > "$note"

@@ -19,11 +19,21 @@ namespace {
 std::string describe(const Input& in) {
     std::ostringstream os;
     switch (in.kind) {
-    case Input::Kind::key: os << "key " << int(in.key); break;
-    case Input::Kind::click: os << "click " << in.mouse; break;
-    case Input::Kind::drag: os << "drag " << in.mouse; break;
-    case Input::Kind::release: os << "release " << in.mouse; break;
-    case Input::Kind::tick: os << "tick " << in.dt_s; break;
+    case Input::Kind::key:
+        os << "key " << int(in.key);
+        break;
+    case Input::Kind::click:
+        os << "click " << in.mouse;
+        break;
+    case Input::Kind::drag:
+        os << "drag " << in.mouse;
+        break;
+    case Input::Kind::release:
+        os << "release " << in.mouse;
+        break;
+    case Input::Kind::tick:
+        os << "tick " << in.dt_s;
+        break;
     }
     if (in.key == Key::digit) os << " digit " << in.digit;
     return os.str();
@@ -47,7 +57,8 @@ struct RecordingLab {
                     if (in.kind == Input::Kind::key && in.key == Key::step) ++steps;
                 },
                 [this](kit::Canvas& c) {
-                    c.disc(kit::vec2(100.0f + 20.0f * steps, 100.0f), 30, kit::vec3(0.2f, 0.4f, 0.9f));
+                    c.disc(kit::vec2(100.0f + 20.0f * steps, 100.0f), 30,
+                           kit::vec3(0.2f, 0.4f, 0.9f));
                     return "step " + std::to_string(steps);
                 }};
     }
@@ -68,16 +79,16 @@ kit::WindowOptions small_options(const fs::path& record, const std::string& scri
     return o;
 }
 
-}  // namespace
+} // namespace
 
 TEST_CASE("window script parses every shared key", "[kit][window]") {
     using A = ScriptEvent::Action;
-    auto events = kit::parse_script(
-        "space backspace p r tab + - left right up down 1 9 h s f esc tick");
+    auto events =
+        kit::parse_script("space backspace p r tab + - left right up down 1 9 h s f esc tick");
     REQUIRE(events.size() == 18);
-    const Key keys[] = {Key::step,  Key::step_back, Key::play, Key::reset, Key::next_mode,
-                        Key::plus,  Key::minus,     Key::left, Key::right, Key::up,
-                        Key::down};
+    const Key keys[] = {Key::step,      Key::step_back, Key::play,  Key::reset,
+                        Key::next_mode, Key::plus,      Key::minus, Key::left,
+                        Key::right,     Key::up,        Key::down};
     for (int i = 0; i < 11; ++i) {
         CAPTURE(i);
         CHECK(events[i].action == A::input);
@@ -103,7 +114,8 @@ TEST_CASE("window script parses mouse events, wait:N, case and whitespace", "[ki
     CHECK(events[1].input.kind == Input::Kind::drag);
     CHECK(events[1].input.mouse == kit::vec2(30.5f, -4.0f));
     CHECK(events[2].input.kind == Input::Kind::release);
-    for (int i = 3; i < 6; ++i) CHECK(events[i].input.kind == Input::Kind::tick);
+    for (int i = 3; i < 6; ++i)
+        CHECK(events[i].input.kind == Input::Kind::tick);
     CHECK(events[6].input.key == Key::step);
     CHECK(kit::parse_script("").empty());
     CHECK(kit::parse_script(" \n ").empty());
@@ -173,7 +185,7 @@ TEST_CASE("window scripted run delivers the scripted inputs in order and records
         CHECK(got.mouse == want.mouse);
         if (want.kind == Input::Kind::tick) CHECK(got.dt_s == Approx(kit::script_frame_s));
     }
-    CHECK(SDL_WasInit(0) == 0);  // SDL is shut down after the run
+    CHECK(SDL_WasInit(0) == 0); // SDL is shut down after the run
 }
 
 TEST_CASE("window H toggles the help overlay and S writes a screenshot", "[kit][window]") {
@@ -182,7 +194,7 @@ TEST_CASE("window H toggles the help overlay and S writes a screenshot", "[kit][
     RecordingLab rec;
     const int frames = kit::run_window(small_options(dir, "h h s s f"), rec.lab());
     CHECK(frames == 6);
-    CHECK(rec.inputs.empty());  // h, s and f belong to the window
+    CHECK(rec.inputs.empty()); // h, s and f belong to the window
 
     const kit::Image before = kit::read_image((dir / "frame_0000.png").string());
     const kit::Image help = kit::read_image((dir / "frame_0001.png").string());
@@ -223,8 +235,7 @@ TEST_CASE("window P plays: steps at play_steps_per_s on scripted frames", "[kit]
     CHECK(rec.inputs.front().key == Key::play);
 }
 
-TEST_CASE("window record dir is created and a throwing lab leaves SDL shut down",
-          "[kit][window]") {
+TEST_CASE("window record dir is created and a throwing lab leaves SDL shut down", "[kit][window]") {
     DummyDriver dummy;
     const fs::path dir = scratch("throws") / "deeper" / "frames";
     RecordingLab rec;
@@ -265,7 +276,7 @@ TEST_CASE("window HUD and help draw on any canvas", "[kit][window]") {
 }
 
 TEST_CASE("window scripted run works when SDL has no video driver at all", "[kit][window]") {
-    setenv("SDL_VIDEODRIVER", "no_such_driver", 1);  // SDL_Init(SDL_INIT_VIDEO) fails
+    setenv("SDL_VIDEODRIVER", "no_such_driver", 1); // SDL_Init(SDL_INIT_VIDEO) fails
     const fs::path dir = scratch("no_sdl");
     RecordingLab rec;
     const int frames = kit::run_window(small_options(dir, "space h s space"), rec.lab());
