@@ -44,7 +44,7 @@ std::vector<Case> cases() {
         {"sdTorus", "exact", [](vec3 p) { return sdTorus(p, {1.0f, 0.3f}); }},
         {"sdCylinder", "exact", [](vec3 p) { return sdCylinder(p, 0.5f, 0.8f); }},
         {"opUnion", "exact outside", [](vec3 p) { return opUnion(sdSphere(p - vec3(0.5f, 0, 0), 0.8f), sdBox(p + vec3(0.5f, 0, 0), vec3(0.6f))); }},
-        {"opIntersection", "bound", [](vec3 p) { return opIntersection(sdSphere(p, 1.0f), sdBox(p, vec3(0.8f))); }},
+        {"opIntersection", "bound", [](vec3 p) { return opIntersection(sdSphere(p - vec3(0.5f, 0, 0), 1.0f), sdSphere(p + vec3(0.5f, 0, 0), 1.0f)); }},
         {"opSubtraction", "bound", [](vec3 p) { return opSubtraction(sdBox(p, vec3(0.8f)), sdSphere(p, 1.0f)); }},
         {"opRigid", "exact", [R](vec3 p) { return sdBox(opRigid(p, R, {0.3f, -0.2f, 0.1f}), {0.9f, 0.4f, 0.5f}); }},
         {"opScale", "exact", [](vec3 p) { return opScale(p, 1.7f, [](vec3 q) { return sdBox(q, vec3(0.5f)); }); }},
@@ -58,30 +58,32 @@ std::vector<Case> cases() {
 std::string exactness_section(const std::string& out, bool quick, kit::Sweep& sweep) {
     std::ostringstream md;
     std::ofstream csv(out + "/lab01_exactness.csv");
-    csv << "case,claim,grad_error_p99,grad_error_max,over_max,violations,samples,tolerance,ns_per_eval,verdict\n";
+    csv << "case,claim,grad_error_p99,grad_error_max,under_max,over_max,violations,samples,tolerance,ns_per_eval,verdict\n";
     md << "## Exactness of each primitive and operator\n\n"
        << "Sampled in the box [-2, 2]^3 (" << (quick ? 500 : 2000) << " points). `| |grad f| - 1 |` "
-          "is 0 for an exact distance; a bound may be below 1 but never claims more than the "
-          "true distance: `|f| - d_true` (brute force to the zero set) stays <= 0.\n\n"
-       << "| case | claimed | p99 \\| \\|grad f\\| - 1 \\| | max (\\|f\\| - d_true) | not-a-bound samples | ns / eval | measured |\n"
-       << "|---|---|---|---|---|---|---|\n";
+          "is 0 for an exact distance. Against a brute-force distance d_true to the zero set: an "
+          "exact field has |f| = d_true; a bound has |f| <= d_true (it may say less, never more).\n\n"
+       << "| case | claimed | p99 \\| \\|grad f\\| - 1 \\| | max (d_true - \\|f\\|) | max (\\|f\\| - d_true) | not-a-bound samples | ns / eval | measured |\n"
+       << "|---|---|---|---|---|---|---|---|\n";
     std::vector<Case> list = cases();
+    double tolerance = 0;
     for (size_t i = 0; i < list.size(); ++i) {
         const Case& c = list[i];
         kit::progress(int(i + 1), int(list.size()), std::string("measuring ") + c.name);
         std::string unfinished = kit::unfinished_task([&] { c.f(vec3(0.1f)); });
         if (!unfinished.empty()) {
             md << "| " << c.name << " | " << c.claim << " | " << unfinished
-               << " is not implemented yet | | | | |\n";
+               << " is not implemented yet | | | | | |\n";
             continue;
         }
-        kit::Exactness e = kit::measure_exactness(c.f, vec3(-2), vec3(2), quick ? 500 : 2000, quick ? 40 : 64);
+        kit::Exactness e = kit::measure_exactness(c.f, vec3(-2), vec3(2), quick ? 500 : 2000, quick ? 64 : 96);
+        tolerance = e.tolerance;
         std::string verdict = e.exact() ? "exact" : e.bound() ? "bound" : "not a bound";
         md << "| " << c.name << " | " << c.claim << " | " << fmt(e.grad_error_p99) << " | "
-           << fmt(e.over_max) << " | " << e.violations << " / " << e.samples << " | "
+           << fmt(e.under_max) << " | " << fmt(e.over_max) << " | " << e.violations << " / " << e.samples << " | "
            << fmt(e.ns_per_eval, "%.1f") << " | " << verdict << " |\n";
         csv << '"' << c.name << "\"," << c.claim << ',' << e.grad_error_p99 << ',' << e.grad_error_max
-            << ',' << e.over_max << ',' << e.violations << ',' << e.samples << ',' << e.tolerance
+            << ',' << e.under_max << ',' << e.over_max << ',' << e.violations << ',' << e.samples << ',' << e.tolerance
             << ',' << e.ns_per_eval << ',' << verdict << "\n";
         kit::SweepRow row;
         row.method = c.name, row.parameter = "case", row.value = double(i);
@@ -90,7 +92,8 @@ std::string exactness_section(const std::string& out, bool quick, kit::Sweep& sw
         row.work = 1, row.note = verdict;
         sweep.rows.push_back(row);
     }
-    md << "\nTolerance of the brute-force distance: half a grid diagonal. Kinks (box edges, the "
+    md << "\nTolerance of the brute-force distance: one grid spacing (" << fmt(tolerance)
+       << " units). Kinks (box edges, the "
           "seam of a union) give a few large finite-difference gradients even for exact fields, "
           "which is why the table shows the 99th percentile.\n\n";
     return md.str();
@@ -101,8 +104,9 @@ std::string exactness_section(const std::string& out, bool quick, kit::Sweep& sw
 std::string precision_section(const std::string& out) {
     std::ostringstream md;
     md << "## Float precision far from the origin\n\n"
-       << "A unit sphere placed at (D, 0, 0) with `opRigid`, sampled within 2 units of its centre; "
-          "error against the same formula in double at the same (float) point.\n\n"
+       << "A unit sphere placed at (D, 0, 0) with `opRigid`, sampled at points within 2 units of "
+          "its centre; each point is stored as a float (as a ray's position is), and the error is "
+          "against the exact distance of the true point.\n\n"
        << "| D | float spacing at D | max error of f |\n|---|---|---|\n";
     std::string unfinished = kit::unfinished_task([] { opRigid(vec3(0), mat3(1), vec3(0)); sdSphere(vec3(0), 1); });
     if (!unfinished.empty()) return md.str() + "| | " + unfinished + " is not implemented yet | |\n\n";
@@ -113,8 +117,9 @@ std::string precision_section(const std::string& out) {
         vec3 c(float(D), 0, 0);
         double worst = 0;
         for (int i = 0; i < 2000; ++i) {
-            vec3 p = c + rng.in_box(vec3(-2), vec3(2));
-            double exact = glm::length(glm::dvec3(p) - glm::dvec3(c)) - 1.0;
+            glm::dvec3 p_true = glm::dvec3(D, 0, 0) + glm::dvec3(rng.in_box(vec3(-2), vec3(2)));
+            vec3 p(p_true);  // the nearest float point: far away, floats are far apart
+            double exact = glm::length(p_true - glm::dvec3(D, 0, 0)) - 1.0;
             worst = std::max(worst, std::abs(double(sdSphere(opRigid(p, mat3(1.0f), c), 1.0f)) - exact));
         }
         double spacing = std::nextafter(float(D), INFINITY) - float(D);

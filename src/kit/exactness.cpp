@@ -54,7 +54,9 @@ Exactness measure_exactness(const std::function<float(vec3)>& f, vec3 lo, vec3 h
                             int grid) {
     Exactness e;
     std::vector<vec3> surface = zero_set_points(f, lo, hi, grid);
-    e.tolerance = length(hi - lo) / double(grid - 1) * 0.5;
+    // The cloud of zero-set points lies on grid edges: the distance to it can exceed the true
+    // distance by up to about one grid spacing (between the points of the cloud).
+    e.tolerance = max_component(hi - lo) / double(grid - 1);
     Random rng(20240601);
     std::vector<vec3> points(samples);
     for (vec3& p : points) p = rng.in_box(lo, hi);
@@ -76,6 +78,7 @@ Exactness measure_exactness(const std::function<float(vec3)>& f, vec3 lo, vec3 h
         for (vec3 s : surface) best = std::min(best, double(length(p - s)));
         double over = std::abs(double(d)) - best;
         e.over_max = std::max(e.over_max, over);
+        e.under_max = std::max(e.under_max, -over);
         if (over > e.tolerance) ++e.violations;
     }
     if (!grad_errors.empty()) {

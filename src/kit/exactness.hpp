@@ -12,19 +12,20 @@ struct Exactness {
     double grad_error_max = 0;    ///< max over samples of | |grad f| - 1 |
     double grad_error_p99 = 0;    ///< its 99th percentile (kinks of exact fields stay below)
     double over_max = 0;          ///< max of |f| - d_true: > 0 where f claims too much
+    double under_max = 0;         ///< max of d_true - |f|: > 0 where f is only a bound
     long violations = 0;          ///< samples with |f| > d_true + tolerance: not a bound there
     long samples = 0;
     long non_finite = 0;          ///< samples where f was NaN or Inf
     double tolerance = 0;         ///< of the brute-force distance (its grid spacing)
     double ns_per_eval = 0;       ///< median time of one evaluation
-    bool exact() const { return grad_error_p99 < 0.01 && violations == 0; }
+    bool exact() const { return grad_error_p99 < 0.01 && violations == 0 && under_max <= tolerance; }
     bool bound() const { return violations == 0; }
 };
 
 /// Measures f in the box [lo, hi]: `samples` deterministic random points, a `grid`^3 grid for
 /// the brute-force zero set (the distance to it is accurate to one grid spacing).
 Exactness measure_exactness(const std::function<float(vec3)>& f, vec3 lo, vec3 hi,
-                            int samples = 2000, int grid = 64);
+                            int samples = 2000, int grid = 96);
 
 /// A deterministic uniform random number in [0, 1) (splitmix64), for reproducible samples.
 struct Random {

@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # Grades the labs: builds the student build, runs each labNN_test with the "gradescope" reporter,
 # writes OUT/results.json (Gradescope) and OUT/scores.md. The engine behind `./labkit grade`.
+#
+# Sections: arguments; small helpers (lab_points, json_text, synth); the tree to grade (copy,
+# submission files); build and run each lab (compile errors, crashes and timeouts become
+# results; a crash reruns the tests it cut off); results.json and scores.md.
 set -euo pipefail
 
 usage() {
