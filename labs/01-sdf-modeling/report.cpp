@@ -87,7 +87,7 @@ std::string exactness_section(const std::string& out, bool quick, kit::Sweep& sw
             << ',' << e.ns_per_eval << ',' << verdict << "\n";
         kit::SweepRow row;
         row.method = c.name, row.parameter = "case", row.value = double(i);
-        row.error = e.grad_error_p99, row.error_mean = std::numeric_limits<double>::quiet_NaN();
+        row.error = std::max(e.under_max, e.over_max), row.error_mean = std::numeric_limits<double>::quiet_NaN();
         row.time.median_s = row.time.min_s = e.ns_per_eval * 1e-9, row.time.repeats = 3;
         row.work = 1, row.note = verdict;
         sweep.rows.push_back(row);
@@ -170,12 +170,14 @@ std::string stiff_section() {
 
 int run_report(const kit::LabOptions& o) {
     std::filesystem::create_directories(o.out);
-    kit::Sweep sweep{"Lab 01: exactness against cost, one point per case", "p99 | |grad f| - 1 |",
-                     "1 (gradient length)", "evaluations", {}};
+    kit::Sweep sweep{"Lab 01: distance error against cost per evaluation", "max | |f| - d_true |",
+                     "scene units", "evaluations", {}};
     std::string md = "# Lab 01 — SDF modeling: report\n\n" + exactness_section(o.out, o.quick, sweep) +
                      precision_section(o.out) + stiff_section();
     kit::write_sweep(o.out + "/lab01_sweep", sweep);
-    md += "## Error against run time\n\n![exactness against cost](lab01_sweep.png)\n\n"
+    md += "## Error against run time\n\nOne point per case: how far |f| is from the true "
+          "distance (exact fields sit at the brute-force resolution) against the time of one "
+          "evaluation.\n\n![distance error against cost](lab01_sweep.png)\n\n"
           "Data: [lab01_exactness.csv](lab01_exactness.csv), [lab01_sweep.csv](lab01_sweep.csv), "
           "[lab01_precision.csv](lab01_precision.csv).\n";
     std::ofstream(o.out + "/lab01_report.md") << md;
