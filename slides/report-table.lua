@@ -1,0 +1,72 @@
+-- Pandoc filter: puts a table from a lab's Markdown report into a slide, so the numbers on the
+-- slide are the ones the lab program just measured (slides/build.sh regenerates the reports).
+--
+--   ::: {.report-table file="figures/lab01/lab01_report.md" section="Float precision far from the origin"
+--        rows="non-uniform" cols="1,2,4"}
+--   :::
+--
+-- file     the report, relative to the deck
+-- section  the heading the table sits under (its first table is taken)
+-- rows     optional: keep only the rows whose first cell contains this text
+-- cols     optional: keep only these columns (1-based, comma separated)
+
+local stringify = pandoc.utils.stringify
+
+local function missing(msg)
+  io.stderr:write("report-table: " .. msg .. "\n")
+  return pandoc.Para({ pandoc.Strong({ pandoc.Str("[missing table: " .. msg .. "]") }) })
+end
+
+local function read_file(path)
+  local f = io.open(path, "r")
+  if not f then return nil end
+  local text = f:read("a")
+  f:close()
+  return text
+end
+
+local function first_table_under(doc, section)
+  local found = false
+  for _, block in ipairs(doc.blocks) do
+    if block.t == "Header" then
+      if found then return nil end
+      found = stringify(block) == section
+    elseif found and block.t == "Table" then
+      return block
+    end
+  end
+  return nil
+end
+
+local function pick(list, cols)
+  if not cols then return list end
+  local out = {}
+  for _, c in ipairs(cols) do out[#out + 1] = list[c] end
+  return out
+end
+
+function Div(div)
+  if not div.classes:includes("report-table") then return nil end
+  local file, section = div.attributes["file"], div.attributes["section"]
+  if not file or not section then return missing("needs file= and section=") end
+  local text = read_file(file)
+  if not text then return missing(file .. " not found (run slides/build.sh)") end
+  local table = first_table_under(pandoc.read(text, "markdown"), section)
+  if not table then return missing("no table under '" .. section .. "' in " .. file) end
+
+  local simple = pandoc.utils.to_simple_table(table)
+  local cols = nil
+  if div.attributes["cols"] then
+    cols = {}
+    for n in div.attributes["cols"]:gmatch("%d+") do cols[#cols + 1] = tonumber(n) end
+  end
+  local rows, want = {}, div.attributes["rows"]
+  for _, row in ipairs(simple.rows) do
+    if not want or stringify(row[1]):find(want, 1, true) then rows[#rows + 1] = pick(row, cols) end
+  end
+  simple.rows = rows
+  simple.headers = pick(simple.headers, cols)
+  simple.aligns = pick(simple.aligns, cols)
+  simple.widths = pick(simple.widths, cols)
+  return pandoc.Div({ pandoc.utils.from_simple_table(simple) }, div.attr)
+end
