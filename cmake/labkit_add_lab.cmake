@@ -49,3 +49,12 @@ function(labkit_add_lab dir lab)
                           RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
   endif()
 endfunction()
+
+# labkit_add_bench(<labNN>): the lab's benchmark of the engine, tests/bench/labNN_bench.cpp ->
+# bin/labNN_bench. Built with everything (so it cannot rot) but never run by ctest: speed is
+# measured side by side with the peers (./labkit bench), not asserted in tests.
+function(labkit_add_bench lab)
+  add_executable(${lab}_bench "${PROJECT_SOURCE_DIR}/tests/bench/${lab}_bench.cpp")
+  target_link_libraries(${lab}_bench PRIVATE labkit_kit)
+  set_target_properties(${lab}_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+endfunction()

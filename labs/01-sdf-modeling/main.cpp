@@ -37,6 +37,20 @@ SdfOps student_ops() {
             lab01::opScale,        lab01::opRepeat};
 }
 
+// The first unfinished task in task order, if the scene reaches any unfinished function.
+std::string first_unfinished(const Node& root) {
+    if (unfinished_task([&] { eval_tree(root, vec3(0.3f), student_ops()); }).empty()) return {};
+    using namespace lab01;
+    const std::function<void()> tasks[] = {
+        [] { sdSphere(vec3(1), 1), sdBox(vec3(1), vec3(1)), sdTorus(vec3(1), vec2(1)), sdCylinder(vec3(1), 1, 1); },
+        [] { opUnion(0, 1), opIntersection(0, 1), opSubtraction(0, 1); },
+        [] { opRigid(vec3(1), mat3(1), vec3(0)), opRepeat(vec3(1), vec3(1)), opScale(vec3(1), 1, [](vec3) { return 0.0f; }); },
+        [] { opSmoothUnion(0, 1, 1); }};
+    for (const auto& probe : tasks)
+        if (std::string task = unfinished_task(probe); !task.empty()) return task;
+    return {};
+}
+
 enum class View { render, slice, gradient };
 const char* kViewNames[] = {"render", "slice", "|grad f| - 1"};
 
@@ -51,7 +65,7 @@ Canvas figure(const State& s) {
     const Node& root = s.scene.root;
     auto student = [&](vec3 p) { return eval_tree(root, p, student_ops()); };
     Program reference(root);
-    std::string unfinished = unfinished_task([&] { student(vec3(0.3f, 0.2f, 0.1f)); });
+    std::string unfinished = first_unfinished(root);
     const Camera& cam = s.scene.camera;
     ivec2 size(cam.width, cam.height);
     SlicePlane plane;
