@@ -38,7 +38,10 @@ function(labkit_add_lab dir lab)
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
                "${CMAKE_CURRENT_BINARY_DIR}/${lab}_labels.cmake")
 
-  if(LABKIT_SKELETON_DIR)
+  if(LABKIT_SKELETON_DIR AND NOT EXISTS "${LABKIT_SKELETON_DIR}/labs/${dir}/${lab}.cpp")
+    message(WARNING "${lab}: no committed skeleton in ${LABKIT_SKELETON_DIR}: commit "
+                    "labs/${dir}/${lab}.cpp for the skeleton check")
+  elseif(LABKIT_SKELETON_DIR)
     add_library(${lab}_skeleton STATIC "${LABKIT_SKELETON_DIR}/labs/${dir}/${lab}.cpp")
     target_include_directories(${lab}_skeleton PUBLIC "${lab_src}")
     target_link_libraries(${lab}_skeleton PUBLIC labkit_kit)

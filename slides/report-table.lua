@@ -2,13 +2,14 @@
 -- slide are the ones the lab program just measured (slides/build.sh regenerates the reports).
 --
 --   ::: {.report-table file="figures/lab01/lab01_report.md" section="Float precision far from the origin"
---        rows="non-uniform" cols="1,2,4"}
+--        rows="opScale;non-uniform" cols="case;not-a-bound samples"}
 --   :::
 --
 -- file     the report, relative to the deck
 -- section  the heading the table sits under (its first table is taken)
--- rows     optional: keep only the rows whose first cell contains this text
--- cols     optional: keep only these columns (1-based, comma separated)
+-- rows     optional: keep only the rows whose first cell contains one of these texts
+--          (separated by ";")
+-- cols     optional: keep only these columns, by header text or 1-based number (";" between)
 
 local stringify = pandoc.utils.stringify
 
@@ -58,11 +59,33 @@ function Div(div)
   local cols = nil
   if div.attributes["cols"] then
     cols = {}
-    for n in div.attributes["cols"]:gmatch("%d+") do cols[#cols + 1] = tonumber(n) end
+    for want in div.attributes["cols"]:gmatch("[^;]+") do
+      local index = tonumber(want)
+      for i, h in ipairs(simple.headers) do
+        if stringify(h) == want then index = i end
+      end
+      if not index or not simple.headers[index] then
+        return missing("no column '" .. want .. "' under '" .. section .. "' in " .. file)
+      end
+      cols[#cols + 1] = index
+    end
   end
-  local rows, want = {}, div.attributes["rows"]
+  local want = nil
+  if div.attributes["rows"] then
+    want = {}
+    for w in div.attributes["rows"]:gmatch("[^;]+") do want[#want + 1] = w end
+  end
+  local function wanted(row)
+    if not want then return true end
+    local first = stringify(row[1])
+    for _, w in ipairs(want) do
+      if first:find(w, 1, true) then return true end
+    end
+    return false
+  end
+  local rows = {}
   for _, row in ipairs(simple.rows) do
-    if not want or stringify(row[1]):find(want, 1, true) then rows[#rows + 1] = pick(row, cols) end
+    if wanted(row) then rows[#rows + 1] = pick(row, cols) end
   end
   simple.rows = rows
   simple.headers = pick(simple.headers, cols)

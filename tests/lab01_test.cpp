@@ -37,6 +37,7 @@ TEST_CASE("lab01.t1 sdSphere is the distance to a sphere", "[lab01][t1][points=2
     CHECK_THAT(sdSphere({0, 0, -0.25f}, 1.0f), WithinAbs(-0.75, kTol));
     CHECK_THAT(sdSphere({0, 0, 0}, 2.0f), WithinAbs(-2.0, kTol));
     CHECK_THAT(sdSphere({3, 4, 0}, 0.0f), WithinAbs(5.0, kTol));  // radius 0: a point
+    CHECK(std::isnan(sdSphere(vec3(NAN), 1.0f)));  // a NaN point has no distance: say so (NaN)
 }
 
 TEST_CASE("lab01.t1 sdBox is exact outside faces, edges and corners, and inside", "[lab01][t1][points=3]") {
@@ -133,6 +134,23 @@ TEST_CASE("lab01.t3 opRigid undoes a translation and a rotation", "[lab01][t3][p
         [&](vec3 p) { return engine_box(opRigid(p, R, {0.2f, -0.3f, 0.1f})); }, kLo, kHi, 600, 40);
     CHECK(e.grad_error_p99 < kGradTol);
     CHECK(e.violations == 0);
+}
+
+TEST_CASE("lab01.t3 a sphere placed 1e4 and 1e6 away is as exact as float allows", "[lab01][t3][points=1]") {
+    // A point far away is rounded to the float lattice; opRigid's p - t is then exact, so the
+    // distance is off by at most about the lattice spacing (one float ulp at D) — and no more.
+    kit::Random rng(11);
+    for (double D : {1e4, 1e6}) {
+        vec3 c(float(D), 0.0f, 0.0f);
+        double spacing = double(std::nextafter(float(D), INFINITY)) - D;
+        for (int i = 0; i < 200; ++i) {
+            glm::dvec3 p_true = glm::dvec3(c) + glm::dvec3(rng.in_box(vec3(-2), vec3(2)));
+            double exact = glm::length(p_true - glm::dvec3(c)) - 1.0;
+            double got = kit::sdf::sdSphere(opRigid(vec3(p_true), mat3(1.0f), c), 1.0f);
+            CAPTURE(D, p_true.x, exact, got, spacing);
+            REQUIRE(std::abs(got - exact) <= spacing);
+        }
+    }
 }
 
 TEST_CASE("lab01.t3 opScale scales the distance back (exact), and refuses s <= 0", "[lab01][t3][points=3]") {

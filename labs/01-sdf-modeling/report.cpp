@@ -99,6 +99,26 @@ std::string exactness_section(const std::string& out, bool quick, kit::Sweep& sw
     return md.str();
 }
 
+// The same sphere and box rendered at the origin, 1e4 and 1e6 units away, camera alongside:
+// far away every ray position is rounded to the float lattice, and the surface breaks up.
+void precision_figure(const std::string& path) {
+    std::vector<kit::Panel> panels;
+    for (float D : {0.0f, 1e4f, 1e6f}) {
+        vec3 c(D, 0, 0);
+        auto scene = [c](vec3 p) {
+            return opUnion(sdSphere(opRigid(p, mat3(1.0f), c - vec3(0.8f, 0, 0)), 0.7f),
+                           sdBox(opRigid(p, mat3(1.0f), c + vec3(0.8f, 0, 0)), vec3(0.5f)));
+        };
+        kit::Camera cam{c + vec3(2.0f, 1.5f, 3.5f), c, {0, 1, 0}, 35.0f, 400, 300};
+        kit::Panel panel{D == 0 ? std::string("at the origin") : "at x = " + fmt(D, "%g")};
+        panel.unfinished = kit::unfinished_task([&] { scene(c); });
+        if (panel.unfinished.empty()) panel.image = kit::render(scene, cam, {}).shaded;
+        panels.push_back(panel);
+    }
+    kit::draw_panels(panels, {400, 300}, "one scene, three places: floats are 1/1024 apart at 1e4, 1/16 at 1e6")
+        .write_png(path);
+}
+
 // Float has 24 bits: far from the origin the spacing of representable points grows, and so
 // does the error of every distance computed there.
 std::string precision_section(const std::string& out) {
@@ -128,6 +148,8 @@ std::string precision_section(const std::string& out) {
     }
     md << "\nThe error follows the spacing: at 1e6 a sphere of radius 1 is drawn on a lattice of "
           "1/16 units. Keep scenes near the origin, or move the origin to the camera.\n\n";
+    precision_figure(out + "/lab01_precision.png");
+    md << "![the same sphere and box at the origin, 1e4 and 1e6 away](lab01_precision.png)\n\n";
     return md.str();
 }
 

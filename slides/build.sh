@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# Builds the slide decks: each lab's program regenerates the deck's figures, then pandoc makes one
+# self-contained, offline HTML file per deck (dzslides, every image inlined, no external URL).
+#
+# Usage: bash slides/build.sh BIN_DIR      (normally run by `./labkit slides`)
+#   BIN_DIR   the folder with the lab programs, e.g. build/solutions/bin
+# For each deck slides/NN-slug.md:
+#   1. BIN_DIR/labNN-slug --headless       --out slides/figures/labNN   (the lab's figures)
+#   2. BIN_DIR/labNN-slug --report --quick --out slides/figures/labNN   (report, tables, sweep)
+#      (SLIDES_FULL_REPORT=1 runs the full sweep instead of --quick)
+#   3. BIN_DIR/labNN-slug --record slides/figures/labNN/frames --script "h"   (window frames:
+#      frame_0000 the first view, frame_0001 the help overlay)
+#   4. pandoc -> slides/build/NN-slug.html; tables marked .report-table come from the report
+#      (report-table.lua).
+set -euo pipefail
+
+SLIDES="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+
+say() { printf '%s\n' "$*"; }
+step() { printf '\n== %s\n' "$*"; }
+die() { printf 'slides/build.sh: %s\n' "$*" >&2; exit 1; }
+
+case "${1:-}" in
+  -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  "") die "needs the folder of the lab programs, e.g. bash slides/build.sh build/solutions/bin
+(or run ./labkit slides, which builds them first)" ;;
+esac
+[ -d "$1" ] || die "'$1' is not a folder (expected the lab programs, e.g. build/solutions/bin)"
+BIN="$(cd "$1" && pwd)"
+
+command -v pandoc >/dev/null 2>&1 || die "pandoc is not installed. Install it with:
+  sudo apt-get install -y pandoc"
+# pandoc 2.19+ spells it --embed-resources --standalone; 2.17 (Debian 12) only has --self-contained.
+if pandoc --help 2>/dev/null | grep -q -- '--embed-resources'; then
+  EMBED=(--embed-resources --standalone)
+else
+  EMBED=(--self-contained)
+fi
+REPORT_FLAGS=(--quick)
+[ "${SLIDES_FULL_REPORT:-0}" = 1 ] && REPORT_FLAGS=()
+
+shopt -s nullglob
+decks=("$SLIDES"/[0-9][0-9]-*.md)
+[ ${#decks[@]} -gt 0 ] || die "no decks (slides/NN-*.md) in $SLIDES"
+
+# run PROGRAM ARGS...: runs a lab program without a display, its output indented.
+run() {
+  SDL_VIDEODRIVER=dummy "$@" 2>&1 | sed -u 's/^/   /' || die "failed: $*"
+}
+
+built=()
+total=${#decks[@]} n=0
+for deck in "${decks[@]}"; do
+  name="$(basename "$deck" .md)"    # 01-sdf-modeling
+  num="${name%%-*}"                 # 01
+  id="lab$num"                      # lab01
+  prog="$BIN/$id-${name#*-}"        # .../lab01-sdf-modeling
+  figs="$SLIDES/figures/$id"
+  n=$((n + 1))
+  [ -x "$prog" ] || die "deck $name.md needs the program $prog, which is not there.
+Build it first: ./labkit build --solutions (or run ./labkit slides)"
+
+  step "[$n/$total] $name: figures ($(basename "$prog"))"
+  rm -rf "$figs"
+  mkdir -p "$figs"
+  run "$prog" --headless --out "$figs"
+  run "$prog" --report "${REPORT_FLAGS[@]}" --out "$figs"
+  run "$prog" --record "$figs/frames" --script "h"
+  say "   window frames written to $figs/frames/ ($(ls "$figs/frames" | wc -l) PNG)"
+
+  step "[$n/$total] $name: deck (pandoc $(pandoc --version | sed -n '1s/^pandoc //p'), dzslides)"
+  mkdir -p "$SLIDES/build"
+  out="$SLIDES/build/$name.html"
+  # Relative paths (figures/labNN/..., style.css) resolve from slides/.
+  (cd "$SLIDES" && pandoc "$name.md" \
+      --from markdown --to dzslides --standalone "${EMBED[@]}" \
+      --slide-level=1 --css style.css --lua-filter report-table.lua \
+      --resource-path=. --output "$out") 2>&1 | sed -u 's/^/   /' \
+    || die "pandoc failed on $name.md (messages above)"
+
+  # Offline check: no image left as a file link, no http(s) reference anywhere.
+  if grep -o '<img[^>]*src="[^"]\{0,5\}' "$out" | grep -q -v 'src="data:'; then
+    die "$out still links an image file instead of embedding it"
+  fi
+  if grep -q -i 'http' "$out"; then
+    grep -n -o -i '.\{0,40\}http[^"<> ]*' "$out" | head -5 | sed 's/^/   /' >&2
+    die "$out mentions 'http' (lines above): it would not be fully offline"
+  fi
+  if grep -q 'missing table' "$out"; then die "$out has a missing report table (see above)"; fi
+  say "   $out ($(du -k "$out" | cut -f1) KB, $(grep -c '<section' "$out") slides, offline)"
+  built+=("$out")
+done
+
+step "done"
+say "Decks (open in a browser; arrows or space to move, F fullscreen, O overview):"
+for f in "${built[@]}"; do say "  ${f#"$(dirname "$SLIDES")/"}"; done
