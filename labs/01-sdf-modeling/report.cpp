@@ -76,7 +76,7 @@ std::string exactness_section(const std::string& out, bool quick, kit::Sweep& sw
                << " is not implemented yet | | | | | |\n";
             continue;
         }
-        kit::Exactness e = kit::measure_exactness(c.f, vec3(-2), vec3(2), quick ? 500 : 2000, quick ? 64 : 96);
+        kit::Exactness e = kit::measure_exactness(c.f, vec3(-2), vec3(2), quick ? 500 : 2000, quick ? 64 : 96, true);
         tolerance = e.tolerance;
         std::string verdict = e.exact() ? "exact" : e.bound() ? "bound" : "not a bound";
         md << "| " << c.name << " | " << c.claim << " | " << fmt(e.grad_error_p99) << " | "

@@ -19,7 +19,8 @@ struct Camera {
     float fov_y_deg = 45.0f;  ///< full vertical field of view
     int width = 640, height = 360;
 
-    /// The world-space ray through the centre of pixel (x, y).
+    /// The world-space ray through image point (x, y), in pixels from the top-left corner:
+    /// the centre of pixel (i, j) is ray(i + 0.5f, j + 0.5f).
     Ray ray(float x, float y) const;
     /// World-from-camera rotation: columns are right, up and back (-forward), as in a look-at.
     mat3 world_from_camera() const;

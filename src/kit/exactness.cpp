@@ -51,7 +51,7 @@ std::vector<vec3> zero_set_points(const std::function<float(vec3)>& f, vec3 lo, 
 }  // namespace
 
 Exactness measure_exactness(const std::function<float(vec3)>& f, vec3 lo, vec3 hi, int samples,
-                            int grid) {
+                            int grid, bool timed) {
     Exactness e;
     std::vector<vec3> surface = zero_set_points(f, lo, hi, grid);
     // The cloud of zero-set points lies on grid edges: the distance to it can exceed the true
@@ -86,6 +86,7 @@ Exactness measure_exactness(const std::function<float(vec3)>& f, vec3 lo, vec3 h
         e.grad_error_max = grad_errors.back();
         e.grad_error_p99 = grad_errors[size_t(0.99 * double(grad_errors.size() - 1))];
     }
+    if (!timed) return e;
     volatile float sink = 0;
     Timing t = time_runs([&] {
         float acc = 0;

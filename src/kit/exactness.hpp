@@ -24,8 +24,9 @@ struct Exactness {
 
 /// Measures f in the box [lo, hi]: `samples` deterministic random points, a `grid`^3 grid for
 /// the brute-force zero set (the distance to it is accurate to one grid spacing).
+/// With `timed`, also measures ns_per_eval (reports only: tests never read a clock).
 Exactness measure_exactness(const std::function<float(vec3)>& f, vec3 lo, vec3 hi,
-                            int samples = 2000, int grid = 96);
+                            int samples = 2000, int grid = 96, bool timed = false);
 
 /// A deterministic uniform random number in [0, 1) (splitmix64), for reproducible samples.
 struct Random {

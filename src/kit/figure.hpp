@@ -18,8 +18,7 @@ struct Panel {
     std::string scale_title, no_value_label;
 };
 
-/// Panels in a row, each at its image's size (or `size` for unfinished ones), titles above,
-/// an optional caption line below.
+/// Panels in a row, each image scaled to `size`, titles above, an optional caption line below.
 Canvas draw_panels(const std::vector<Panel>& panels, ivec2 size, const std::string& caption = "");
 
 /// |a - b| (largest channel difference) times `gain`, coloured with magma.

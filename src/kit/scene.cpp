@@ -76,8 +76,8 @@ Node cylinder(float r, float h) {
     return leaf(NodeKind::cylinder, vec3(r, h, 0), 0);
 }
 Node plane(vec3 n, float offset) {
-    require(finite(n) && finite(offset) && length(n) > 0,
-            "plane: the normal must be a finite, non-zero vector");
+    require(finite(n) && length(n) > 0, "plane: the normal must be a finite, non-zero vector");
+    require(finite(offset), "plane: the offset must be a finite number");
     return leaf(NodeKind::plane, normalize(n), offset);
 }
 Node unite(std::vector<Node> c) { return parent(NodeKind::union_, std::move(c)); }
@@ -109,6 +109,7 @@ Node rotate(vec3 axis, float degrees, Node child) {
     // Rodrigues: R = c I + s [a]x + (1 - c) a a^T, columns written out.
     mat3 K(0, a.z, -a.y, -a.z, 0, a.x, a.y, -a.x, 0);
     n.rotation = c * mat3(1.0f) + s * K + (1 - c) * glm::outerProduct(a, a);
+    n.v = a, n.s = degrees;  // kept as given, for the scene file
     return n;
 }
 Node scale(float factor, Node child) {
@@ -180,8 +181,8 @@ float Program::eval(vec3 p) const {
     constexpr int kStack = 64;
     float vs[kStack];
     vec3 ps[kStack];
-    std::vector<float> vh;
-    std::vector<vec3> ph;
+    thread_local std::vector<float> vh;
+    thread_local std::vector<vec3> ph;
     float* val = vs;
     vec3* pt = ps;
     if (values_ > kStack) val = (vh.resize(values_), vh.data());

@@ -26,7 +26,7 @@ bool node_is_exact(NodeKind kind);
 /// One node of a scene tree. Parameters by kind:
 ///   sphere r=s | box half-extents=v | torus R=v.x r=v.y | cylinder r=v.x half-height=v.y
 ///   plane normal=v offset=s | smooth_union k=s | translate offset=v
-///   rotate world_from_object=rotation | scale factor=s | repeat period=v
+///   rotate world_from_object=rotation (axis=v, degrees=s) | scale factor=s | repeat period=v
 struct Node {
     NodeKind kind = NodeKind::union_;
     vec3 v{0.0f};

@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -109,7 +110,7 @@ private:
     }
 
     void parse_camera(Camera& cam) {
-        next();  // "camera"
+        const Token at = next();  // "camera"
         while (!at_end()) {
             const std::string& key = peek().text;
             if (key == "eye") next(), cam.eye = number3("the camera's eye");
@@ -120,10 +121,18 @@ private:
                 cam.fov_y_deg = number("the camera's vertical field of view in degrees");
                 if (!(cam.fov_y_deg > 0 && cam.fov_y_deg < 180))
                     fail(t, "the field of view must be between 0 and 180 degrees");
+            } else if (key == "size") {
+                const Token& t = next();
+                float w = number("the image width in pixels"), h = number("the image height in pixels");
+                if (!(w >= 1 && h >= 1 && w <= 8192 && h <= 8192 && w == std::floor(w) && h == std::floor(h)))
+                    fail(t, "the image size must be two whole numbers of pixels, 1 to 8192");
+                cam.width = int(w), cam.height = int(h);
             } else break;
         }
-        if (length(cam.target - cam.eye) == 0)
-            fail(peek(), "the camera's eye and target are the same point");
+        vec3 view = cam.target - cam.eye;
+        if (length(view) == 0) fail(at, "the camera's eye and target are the same point");
+        if (!(length(cross(normalize(view), cam.up)) > 1e-6f))
+            fail(at, "the camera's up vector must be non-zero and not along the view direction");
     }
 
     // Builders check parameters; their message gets this node's position.
@@ -241,15 +250,7 @@ void write_node(std::ostringstream& out, const Node& n, int depth) {
     case NodeKind::scale: out << ' ' << n.s; break;
     case NodeKind::translate:
     case NodeKind::repeat: out << ' ' << v3(n.v); break;
-    case NodeKind::rotate: {
-        // Axis and angle back from the matrix (the axis of a rotation by 0 is arbitrary).
-        const mat3& R = n.rotation;
-        float angle = std::acos(clamp((R[0][0] + R[1][1] + R[2][2] - 1.0f) * 0.5f, -1.0f, 1.0f));
-        vec3 axis(R[1][2] - R[2][1], R[2][0] - R[0][2], R[0][1] - R[1][0]);
-        if (length(axis) < 1e-6f) axis = vec3(0, 1, 0);
-        out << ' ' << v3(normalize(axis)) << ' ' << glm::degrees(angle);
-        break;
-    }
+    case NodeKind::rotate: out << ' ' << v3(n.v) << ' ' << n.s; break;
     default: break;
     }
     bool leaf = n.kind <= NodeKind::plane;
@@ -269,6 +270,10 @@ Scene parse_scene(const std::string& text, const std::string& file) {
 }
 
 Scene load_scene(const std::string& path) {
+    if (!std::filesystem::is_regular_file(path))
+        throw SceneError(path, 0, 0, std::filesystem::exists(path)
+                                         ? "is not a file (expected a scene file)"
+                                         : "no such scene file");
     std::ifstream in(path);
     if (!in) throw SceneError(path, 0, 0, "cannot open the scene file");
     std::stringstream ss;
@@ -285,7 +290,7 @@ std::string scene_to_text(const Scene& s) {
     const Camera& c = s.camera;
     out << "camera eye " << c.eye.x << ' ' << c.eye.y << ' ' << c.eye.z << " target " << c.target.x
         << ' ' << c.target.y << ' ' << c.target.z << " up " << c.up.x << ' ' << c.up.y << ' '
-        << c.up.z << " fov " << c.fov_y_deg << "\n";
+        << c.up.z << " fov " << c.fov_y_deg << " size " << c.width << ' ' << c.height << "\n";
     out << "light " << s.light.x << ' ' << s.light.y << ' ' << s.light.z << "\n";
     write_node(out, s.root, 0);
     return out.str();

@@ -1,5 +1,5 @@
 // The small text scene format: nested nodes in braces, one camera line, '#' comments.
-//   camera eye 8 5 7 target 0 0 0 up 0 1 0 fov 23.4     # fov: real vertical field of view
+//   camera eye 8 5 7 target 0 0 0 up 0 1 0 fov 23.4 size 640 360   # fov: vertical, degrees
 //   union { translate -2 0 0 { sphere 1 }  box 0.75 0.75 0.75 }
 // Errors name the file, line and column and say what was expected.
 #pragma once
