@@ -58,10 +58,14 @@ add_library(labkit_kit STATIC
   src/kit/exactness.cpp
   src/kit/figure.cpp
   src/kit/measure.cpp
+  src/kit/intersect.cpp
+  src/kit/metaballs.cpp
+  src/kit/contour.cpp
   src/kit/cli.cpp)
 target_include_directories(labkit_kit PUBLIC src)
 target_compile_definitions(labkit_kit PUBLIC GLM_FORCE_CTOR_INIT)
 target_compile_options(labkit_kit PRIVATE -Wall -Wextra)
+set_source_files_properties(src/kit/trace.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")  # the packet tracer: see trace.cpp
 target_link_libraries(labkit_kit PUBLIC glm::glm PkgConfig::CAIRO PkgConfig::OIIO SDL2::SDL2
                                         Threads::Threads)
 
@@ -74,7 +78,11 @@ if(LABKIT_TESTS)
   target_link_libraries(labkit_grading PUBLIC Catch2::Catch2 labkit_kit)
 endif()
 
+labkit_add_bench(lab02)
+labkit_add_bench(lab04)
 labkit_add_lab(01-sdf-modeling lab01 PROGRAM_SOURCES report.cpp)
+labkit_add_lab(04-metaballs lab04 PROGRAM_SOURCES view.cpp report.cpp)
+labkit_add_lab(02-ray-marching lab02 PROGRAM_SOURCES report.cpp views.cpp)
 
 # --- the kit's own tests ---------------------------------------------------------------------
 if(LABKIT_TESTS)
@@ -90,6 +98,8 @@ if(LABKIT_TESTS)
     tests/kit/scene_test.cpp
     tests/kit/scene_file_test.cpp
     tests/kit/trace_test.cpp
+    tests/kit/intersect_test.cpp
+    tests/kit/contour_test.cpp
     tests/kit/measure_test.cpp)
   target_link_libraries(kit_tests PRIVATE labkit_kit labkit_grading Catch2::Catch2WithMain)
   target_compile_definitions(kit_tests PRIVATE LABKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -100,14 +100,28 @@ std::vector<double> read_raw(const std::string& path, std::vector<int>& n) {
                              dims_text(n) + " needs " +
                              (huge ? "more than 2^60" : std::to_string(need)) + hint);
     }
-    std::vector<unsigned char> bytes(count * vb);
     in.seekg(std::streamoff(header));
-    in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
-    if (!in) throw file_error("read", path, "reading the values failed");
     std::vector<double> values(count);
-    const unsigned char* p = bytes.data();
-    for (size_t i = 0; i < count; ++i, p += vb)
-        values[i] = vb == 4 ? double(from_le<float>(p)) : from_le<double>(p);
+    auto read_into = [&](void* dst) {
+        in.read(static_cast<char*>(dst), std::streamsize(count * vb));
+        if (!in) throw file_error("read", path, "reading the values failed");
+    };
+    if constexpr (std::endian::native == std::endian::little) {
+        // The file's byte order is the machine's: read the values straight in, one pass.
+        if (vb == 8) {
+            read_into(values.data());
+        } else {
+            std::vector<float> f(count);
+            read_into(f.data());
+            for (size_t i = 0; i < count; ++i) values[i] = double(f[i]);
+        }
+    } else {
+        std::vector<unsigned char> bytes(count * vb);
+        read_into(bytes.data());
+        const unsigned char* p = bytes.data();
+        for (size_t i = 0; i < count; ++i, p += vb)
+            values[i] = vb == 4 ? double(from_le<float>(p)) : from_le<double>(p);
+    }
     return values; // as they are: NaN and Inf included
 }
 

@@ -37,6 +37,54 @@ Scene csg() {
     return s;
 }
 
+// --- the stiff scenes of Lab 02 (ray marching) ------------------------------------------------
+
+// A floor seen at a low angle, and a sphere on it: far rays graze the plane, steps pile up.
+Scene grazing() {
+    Scene s;
+    s.name = "grazing";
+    s.root = unite({plane({0, 1, 0}, 1.0f), translate({0.0f, 0.0f, -2.0f}, sphere(1.0f))});
+    s.camera = Camera{{0.0f, -0.75f, 6.0f}, {0.0f, -0.85f, 0.0f}, {0, 1, 0}, 40.0f, 640, 360};
+    s.light = {4, 8, 6};
+    return s;
+}
+
+// Features thinner than a fixed step of 0.05: a plate 0.02 thick, a ring with a 0.01 tube and
+// a rod of radius 0.01. Fixed steps jump over them; sphere tracing cannot.
+Scene thin() {
+    Scene s;
+    s.name = "thin";
+    s.root = unite({translate({-1.8f, 0, 0}, rotate({0, 1, 0}, 30.0f, box({0.9f, 0.9f, 0.01f}))),
+                    torus(0.9f, 0.01f), translate({1.8f, 0, 0}, cylinder(0.01f, 1.0f)),
+                    translate({1.8f, 0, 0}, rotate({1, 0, 0}, 90.0f, cylinder(0.01f, 0.8f)))});
+    s.camera = Camera{{0.0f, 2.0f, 6.0f}, {0, 0, 0}, {0, 1, 0}, 40.0f, 640, 360};
+    s.light = {4, 8, 6};
+    return s;
+}
+
+// The classic spheres blended with a strong smooth union (k = 1.5): still a bound, so no
+// holes, but it under-estimates the distance around the blend and costs more steps there.
+Scene blend() {
+    Scene s = classic();
+    s.name = "blend";
+    s.root = smooth_unite(1.5f, {translate({-2.0f, 0.0f, 0.0f}, sphere(1.0f)), box(vec3(0.75f)),
+                                 translate({2.2f, 0.0f, 0.0f}, torus(1.0f, 0.35f))});
+    return s;
+}
+
+// The classic scene and its camera moved D units along x: the picture is the same, but every
+// point on a ray is a float near D, spaced D * 2^-23 apart.
+Scene classic_far(float D, const char* name) {
+    Scene s = classic();
+    s.name = name;
+    s.root = translate({D, 0.0f, 0.0f}, s.root);
+    s.camera.eye += vec3(D, 0, 0), s.camera.target += vec3(D, 0, 0);
+    s.light += vec3(D, 0, 0);
+    return s;
+}
+Scene far1e4() { return classic_far(1e4f, "far1e4"); }
+Scene far1e6() { return classic_far(1e6f, "far1e6"); }
+
 struct Entry {
     const char* name;
     const char* about;
@@ -45,6 +93,11 @@ struct Entry {
 const Entry kScenes[] = {
     {"classic", "sphere, box and torus of the peer benchmarks (camera (8, 5, 7))", classic},
     {"csg", "every Lab 01 operation: CSG, rotation, scale, smooth union, repetition", csg},
+    {"grazing", "a floor seen at a low angle and a sphere: grazing rays pile up steps", grazing},
+    {"thin", "a plate, a ring and rods thinner than a fixed step of 0.05", thin},
+    {"blend", "the classic shapes in a strong smooth union (k = 1.5): a bound, more steps", blend},
+    {"far1e4", "the classic scene and camera moved 1e4 units along x (float precision of t)", far1e4},
+    {"far1e6", "the classic scene and camera moved 1e6 units along x (float precision of t)", far1e6},
 };
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include "kit/camera.hpp"
 #include "kit/image.hpp"
+#include "kit/scene.hpp"
 
 #include <atomic>
 #include <cmath>
@@ -45,6 +46,21 @@ template <class Sdf> RayResult sphere_trace(const Sdf& sdf, const Ray& ray, cons
         if (t >= s.t_max) return {t, r.steps, StopReason::miss};
     }
     return {t, r.steps, StopReason::budget};
+}
+
+/// Fixed-step marching of one ray (the engine's reference for Lab 02's lab02.t1): samples
+/// t = i * dt, a hit at the first sample where d <= 0; same stop reasons and budget as above.
+template <class Sdf>
+RayResult fixed_step_trace(const Sdf& sdf, const Ray& ray, float dt, const TraceSettings& s) {
+    float t = 0.0f;
+    for (int i = 0; i < s.max_steps; ++i) {
+        float d = sdf(ray.at(t));
+        if (std::isnan(d)) return {t, i + 1, StopReason::bad_value};
+        if (d <= 0.0f) return {t, i + 1, StopReason::hit};
+        t = float(i + 1) * dt;
+        if (t >= s.t_max) return {t, i + 1, StopReason::miss};
+    }
+    return {t, s.max_steps, StopReason::budget};
 }
 
 /// Central-difference normal with step h (6 evaluations); (0, 0, 0) when there is no direction.
@@ -105,5 +121,15 @@ TraceImages render(const Sdf& sdf, const Camera& camera, const TraceSettings& s)
     out.evaluations = evaluations;
     return out;
 }
+
+/// The fast path for a compiled scene: the same images as render(program, camera, s), bit for
+/// bit, but rays are marched 8 at a time in structure-of-arrays form (a lane that stops takes
+/// the tile's next pixel), the program is evaluated on arrays the compiler vectorises, and the
+/// shading's normals are evaluated in packets too. Tiles on all cores, as render().
+TraceImages render_packets(const Program& program, const Camera& camera, const TraceSettings& s);
+/// render_packets into `out`, reusing its images when they already have the right size: a frame
+/// loop (the window, a benchmark) then allocates nothing per frame. Every pixel is written.
+void render_packets_into(const Program& program, const Camera& camera, const TraceSettings& s,
+                         TraceImages& out);
 
 }  // namespace kit

@@ -305,7 +305,7 @@ TEST_CASE("slice colour_slice: surface white, outside warm, inside cool, NaN no-
 // Small budgets (500 samples, a 32^3 grid) keep these fast; the brute-force tolerance is then
 // about one grid spacing, 4 / 31 = 0.13.
 
-TEST_CASE("exactness Random is deterministic and in [0, 1)", "[kit][sdf][exactness]") {
+TEST_CASE("exactness Random is deterministic and stays within 0 to 1", "[kit][sdf][exactness]") {
     Random a(123), b(123), c(124);
     bool differs = false;
     for (int i = 0; i < 1000; ++i) {
