@@ -58,6 +58,7 @@ add_library(labkit_kit STATIC
   src/kit/exactness.cpp
   src/kit/figure.cpp
   src/kit/measure.cpp
+  src/kit/gradient.cpp
   src/kit/intersect.cpp
   src/kit/metaballs.cpp
   src/kit/contour.cpp
@@ -80,8 +81,10 @@ endif()
 
 labkit_add_bench(lab02)
 labkit_add_bench(lab04)
+labkit_add_bench(lab03)
 labkit_add_lab(01-sdf-modeling lab01 PROGRAM_SOURCES report.cpp)
 labkit_add_lab(04-metaballs lab04 PROGRAM_SOURCES view.cpp report.cpp)
+labkit_add_lab(03-gradient-normals lab03 PROGRAM_SOURCES figures.cpp report.cpp)
 labkit_add_lab(02-ray-marching lab02 PROGRAM_SOURCES report.cpp views.cpp)
 
 # --- the kit's own tests ---------------------------------------------------------------------
@@ -98,6 +101,7 @@ if(LABKIT_TESTS)
     tests/kit/scene_test.cpp
     tests/kit/scene_file_test.cpp
     tests/kit/trace_test.cpp
+    tests/kit/gradient_test.cpp
     tests/kit/intersect_test.cpp
     tests/kit/contour_test.cpp
     tests/kit/measure_test.cpp)
