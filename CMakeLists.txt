@@ -62,11 +62,15 @@ add_library(labkit_kit STATIC
   src/kit/intersect.cpp
   src/kit/metaballs.cpp
   src/kit/contour.cpp
+  src/kit/mc_tables.cpp
+  src/kit/marching_cubes.cpp
+  src/kit/mesh.cpp
   src/kit/cli.cpp)
 target_include_directories(labkit_kit PUBLIC src)
 target_compile_definitions(labkit_kit PUBLIC GLM_FORCE_CTOR_INIT)
 target_compile_options(labkit_kit PRIVATE -Wall -Wextra)
 set_source_files_properties(src/kit/trace.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")  # the packet tracer: see trace.cpp
+set_source_files_properties(src/kit/marching_cubes.cpp PROPERTIES COMPILE_OPTIONS "-O3")  # the mesher: see marching_cubes.cpp
 target_link_libraries(labkit_kit PUBLIC glm::glm PkgConfig::CAIRO PkgConfig::OIIO SDL2::SDL2
                                         Threads::Threads)
 
@@ -79,13 +83,15 @@ if(LABKIT_TESTS)
   target_link_libraries(labkit_grading PUBLIC Catch2::Catch2 labkit_kit)
 endif()
 
-labkit_add_bench(lab02)
-labkit_add_bench(lab04)
-labkit_add_bench(lab03)
 labkit_add_lab(01-sdf-modeling lab01 PROGRAM_SOURCES report.cpp)
-labkit_add_lab(04-metaballs lab04 PROGRAM_SOURCES view.cpp report.cpp)
-labkit_add_lab(03-gradient-normals lab03 PROGRAM_SOURCES figures.cpp report.cpp)
 labkit_add_lab(02-ray-marching lab02 PROGRAM_SOURCES report.cpp views.cpp)
+labkit_add_lab(03-gradient-normals lab03 PROGRAM_SOURCES figures.cpp report.cpp)
+labkit_add_lab(04-metaballs lab04 PROGRAM_SOURCES view.cpp report.cpp)
+labkit_add_lab(05-marching-cubes lab05 PROGRAM_SOURCES march.cpp report.cpp)
+labkit_add_bench(lab02)
+labkit_add_bench(lab03)
+labkit_add_bench(lab04)
+labkit_add_bench(lab05)
 
 # --- the kit's own tests ---------------------------------------------------------------------
 if(LABKIT_TESTS)
@@ -104,6 +110,8 @@ if(LABKIT_TESTS)
     tests/kit/gradient_test.cpp
     tests/kit/intersect_test.cpp
     tests/kit/contour_test.cpp
+    tests/kit/mesh_test.cpp
+    tests/kit/marching_cubes_test.cpp
     tests/kit/measure_test.cpp)
   target_link_libraries(kit_tests PRIVATE labkit_kit labkit_grading Catch2::Catch2WithMain)
   target_compile_definitions(kit_tests PRIVATE LABKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

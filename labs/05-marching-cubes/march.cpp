@@ -1,0 +1,183 @@
+// Lab 05 — the program's meshing: inputs as sampled fields, and your marching cubes.
+#include "march.hpp"
+
+#include "lab05.hpp"
+
+#include "kit/scenes.hpp"
+#include "kit/task.hpp"
+
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace lab05 {
+
+namespace {
+
+bool ends_with(const std::string& s, const std::string& end) {
+    return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
+}
+
+// Bounds of an SDF scene: the cells of a coarse grid the surface can reach, plus a margin.
+std::array<vec3, 2> scene_bounds(const kit::Program& sdf) {
+    const int n = 48;
+    const float lo = -6.0f, h = 12.0f / float(n - 1);
+    vec3 a(std::numeric_limits<float>::infinity()), b(-a);
+    for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                vec3 p = vec3(lo) + h * vec3(x, y, z);
+                if (std::abs(sdf(p)) <= h) a = min(a, p), b = max(b, p);
+            }
+    if (a.x > b.x) throw std::invalid_argument("--scene: the scene has no surface inside [-6, 6]^3");
+    return {a - vec3(0.1f), b + vec3(0.1f)};
+}
+
+}  // namespace
+
+Field make_field(const std::string& input, int n) {
+    if (n < 2 || n > 512) throw std::invalid_argument("grid size " + std::to_string(n) + " is not in 2..512");
+    Field f;
+    if (input == "metaballs") {
+        auto balls = kit::peers_balls3d();
+        f.name = "metaballs (peers' 8 balls, seed 6)";
+        f.grid = kit::sample_metaballs3d(balls, n);
+        f.settings.iso = 1.0f, f.settings.outside = kit::Outside::below;
+        f.settings.spacing = vec3(1.0f / float(n - 1));
+        f.distance = [balls](dvec3 p) { return kit::metaball_distance(balls, p); };
+        return f;
+    }
+    if (ends_with(input, ".f32") || ends_with(input, ".f64")) {
+        f.grid = kit::read_grid3(input);
+        f.name = std::filesystem::path(input).filename().string();
+        const ivec3 g(f.grid.nx, f.grid.ny, f.grid.nz);
+        f.settings.spacing = vec3(1.0f) / vec3(max(g - 1, ivec3(1)));
+        if (f.name.rfind("metaballs3d", 0) == 0) {  // the peers' files: iso 1 on [0, 1]^3
+            auto balls = kit::peers_balls3d();
+            f.settings.iso = 1.0f, f.settings.outside = kit::Outside::below;
+            f.distance = [balls](dvec3 p) { return kit::metaball_distance(balls, p); };
+        }  // any other grid: iso 0, inside below (an SDF), no truth known
+        return f;
+    }
+    kit::Scene scene;
+    try {
+        scene = kit::resolve_scene(input);
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string(e.what()) + "; lab05 also takes 'metaballs' or a raw .f32/.f64 grid");
+    }
+    kit::Program sdf(scene.root);
+    auto [lo, hi] = scene_bounds(sdf);
+    f.name = "scene '" + scene.name + "'";
+    f.grid = kit::sample_grid([&](vec3 p) { return sdf(p); }, lo, hi, ivec3(n));
+    f.settings.origin = lo, f.settings.spacing = kit::grid_spacing(lo, hi, ivec3(n));
+    f.distance = [sdf](dvec3 p) { return double(std::abs(sdf(vec3(p)))); };
+    return f;
+}
+
+namespace {
+
+// The loop every marching cubes has, with the per-cube steps given as functions.
+template <class Case, class Crossing, class Tris, class Emit>
+void march(const Field& f, Case&& case_of, Crossing&& crossing_of, Tris&& triangles_of, Emit&& emit) {
+    const kit::Grid3& g = f.grid;
+    const vec3 o = f.settings.origin, h = f.settings.spacing;
+    for (int z = 0; z + 1 < g.nz; ++z)
+        for (int y = 0; y + 1 < g.ny; ++y)
+            for (int x = 0; x + 1 < g.nx; ++x) {
+                Corners v;
+                bool nan = false;
+                for (int i = 0; i < 8; ++i) {
+                    ivec3 q = ivec3(x, y, z) + kit::mc::corner_offset[i];
+                    v[i] = g.at(q.x, q.y, q.z);
+                    nan = nan || std::isnan(v[i]);
+                }
+                if (nan) continue;  // the engine's policy: no triangles where data is missing
+                int c = case_of(v, f.settings.iso);
+                if (c == 0 || c == 255) continue;
+                std::array<vec3, 12> at{};
+                for (int e = 0; e < 12; ++e) {
+                    if (!(kit::mc::edge_table[c] >> e & 1)) continue;
+                    int a = kit::mc::edge_corners[e][0], b = kit::mc::edge_corners[e][1];
+                    vec3 pa = o + h * vec3(ivec3(x, y, z) + kit::mc::corner_offset[a]);
+                    vec3 pb = o + h * vec3(ivec3(x, y, z) + kit::mc::corner_offset[b]);
+                    at[e] = crossing_of(pa, pb, v[a], v[b], f.settings.iso);
+                }
+                for (const Triangle& t : triangles_of(c, at)) emit(ivec3(x, y, z), t);
+            }
+}
+
+void add_soup(kit::Mesh& m, const Triangle& t, bool flip) {
+    auto i = std::uint32_t(m.positions.size());
+    m.positions.insert(m.positions.end(), {t.a, t.b, t.c});
+    m.triangles.push_back(flip ? std::array<std::uint32_t, 3>{i, i + 2, i + 1} : std::array<std::uint32_t, 3>{i, i + 1, i + 2});
+}
+
+}  // namespace
+
+kit::Mesh student_marching_cubes(const Field& f, bool* soup) {
+    const bool flip = f.settings.outside == kit::Outside::below;  // yours point above iso
+    const ivec3 points(f.grid.nx, f.grid.ny, f.grid.nz);
+    const bool keys = kit::unfinished_task([&] { edge_key(ivec3(0), 0, points); }).empty();
+    if (soup) *soup = !keys;
+    kit::Mesh m;
+    std::unordered_map<std::int64_t, std::uint32_t> index;
+    march(f, cube_case, edge_crossing, cube_triangles, [&](ivec3 cell, const Triangle& t) {
+        if (!keys) return add_soup(m, t, flip);
+        std::array<std::uint32_t, 3> tri;
+        const vec3 p[3] = {t.a, t.b, t.c};
+        for (int k = 0; k < 3; ++k) {
+            auto [it, added] = index.emplace(edge_key(cell, t.edges[k], points), std::uint32_t(m.positions.size()));
+            if (added) m.positions.push_back(p[k]);
+            tri[k] = it->second;
+        }
+        if (flip) std::swap(tri[1], tri[2]);
+        m.triangles.push_back(tri);
+    });
+    return m;
+}
+
+kit::Mesh engine_soup(const Field& f) {
+    kit::Mesh m;
+    auto tris = [](int c, const std::array<vec3, 12>& at) {
+        std::vector<Triangle> out;
+        for (auto e : kit::cube_triangle_edges(c, kit::Outside::above)) out.push_back({at[e[0]], at[e[1]], at[e[2]], e});
+        return out;
+    };
+    const bool flip = f.settings.outside == kit::Outside::below;
+    march(f, kit::cube_case, kit::edge_crossing, tris, [&](ivec3, const Triangle& t) { add_soup(m, t, flip); });
+    return m;
+}
+
+kit::CubeView cube_view(int case_index, int step, float yaw_deg, float pitch_deg) {
+    namespace mc = kit::mc;
+    kit::CubeView v;
+    for (int i = 0; i < 8; ++i) v.values[i] = (case_index >> i & 1) ? -0.25f - 0.09f * i : 0.15f + 0.08f * ((i * 5) % 8);
+    v.step = step, v.yaw_deg = yaw_deg, v.pitch_deg = pitch_deg;
+    v.unfinished = kit::unfinished_task([&] {
+        v.case_index = cube_case(v.values, 0.0f);
+        std::array<vec3, 12> at{};
+        for (int e = 0; e < 12; ++e)
+            if (mc::edge_table[v.case_index] >> e & 1) {
+                int a = mc::edge_corners[e][0], b = mc::edge_corners[e][1];
+                at[e] = v.crossing[e] = edge_crossing(vec3(mc::corner_offset[a]), vec3(mc::corner_offset[b]), v.values[a], v.values[b], 0.0f);
+            }
+        for (const Triangle& t : cube_triangles(v.case_index, at)) v.triangles.push_back({t.a, t.b, t.c});
+    });
+    return v;
+}
+
+Meshes make_meshes(const std::string& input, int n) {
+    Meshes m{make_field(input, n)};
+    m.engine = kit::marching_cubes(m.field.grid, m.field.settings);
+    m.unfinished = kit::unfinished_task([&] { m.yours = student_marching_cubes(m.field, &m.soup); });
+    return m;
+}
+
+std::string checks(const char* who, const kit::Mesh& m, bool soup) {
+    kit::MeshCheck c = kit::check_mesh(m);
+    return std::string(who) + ": V " + std::to_string(c.vertices) + "  F " + std::to_string(c.triangles) + "  Euler " +
+           std::to_string(c.euler) + "  open edges " + std::to_string(c.boundary_edges) + (soup ? " (a soup: lab05.x1 indexes it)" : "");
+}
+
+}  // namespace lab05

@@ -1,0 +1,685 @@
+// The engine's marching cubes. How the fast mesher works:
+//   the grid is cut into z-slabs, meshed on all cores; each slab walks its cell layers with two
+//   point layers (A below, B above) holding each point's class (below iso, NaN) and the vertex
+//   index of every crossing on the x and y edges of that layer, plus one array for the z edges
+//   between them, so each crossing is computed once and shared by the (up to) four cubes around
+//   its edge. Rows whose points are all on one side are skipped without looking at cubes.
+//   A slab also computes the crossings of the layer on its top, in the same order as the next
+//   slab does for its bottom layer; the merge drops the copy and points at the next slab's, so
+//   the mesh is the same for any number of threads. Crossings that landed on grid corners are
+//   welded at the end (the policy in marching_cubes.hpp).
+// Index: per-cube steps · slabs · merge and weld · fields · error · the single-cube figure
+#include "kit/marching_cubes.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <bit>
+#include <cairo.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <type_traits>
+#include <stdexcept>
+#include <thread>
+
+namespace kit {
+
+// ---------------------------------------------------------------------------------------------
+// Per-cube steps
+// ---------------------------------------------------------------------------------------------
+
+int cube_case(const std::array<float, 8>& v, float iso) {
+    int c = 0;
+    for (int i = 0; i < 8; ++i)
+        if (v[size_t(i)] < iso) c |= 1 << i;
+    return c;
+}
+
+float crossing_t(float va, float vb, float iso) {
+    float t = (iso - va) / (vb - va);
+    if (t != t) return 0.5f;  // inf - inf, or va == vb == iso
+    return clamp(t, 0.0f, 1.0f);
+}
+
+vec3 edge_crossing(vec3 pa, vec3 pb, float va, float vb, float iso) {
+    if (va == vb) return 0.5f * (pa + pb);
+    return pa + crossing_t(va, vb, iso) * (pb - pa);
+}
+
+std::vector<std::array<int, 3>> cube_triangle_edges(int c, Outside outside) {
+    if (c < 0 || c > 255) throw std::out_of_range("cube_triangle_edges: case " + std::to_string(c) + " is not in 0..255");
+    std::vector<std::array<int, 3>> out;
+    const mc::TriRow& row = mc::tri_table[size_t(c)];
+    for (int i = 0; row[size_t(i)] >= 0; i += 3) {
+        // The table's normals point to the corners below iso; outside above means reversing.
+        if (outside == Outside::below) out.push_back({row[size_t(i)], row[size_t(i + 1)], row[size_t(i + 2)]});
+        else out.push_back({row[size_t(i)], row[size_t(i + 2)], row[size_t(i + 1)]});
+    }
+    return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Slabs
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+constexpr std::uint8_t kBelow = 1, kNan = 2;
+constexpr std::uint8_t kRowAbove = 0, kRowBelow = 1, kRowMixed = 2;
+
+// Case index from the column codes of a cube's two x positions (see Slab::cells).
+struct CaseLut {
+    std::uint8_t v[256];
+    CaseLut() {
+        for (int l = 0; l < 16; ++l)
+            for (int r = 0; r < 16; ++r) {
+                int c = (l & 1) | (l >> 1 & 1) << 3 | (l >> 2 & 1) << 4 | (l >> 3 & 1) << 7;
+                c |= (r & 1) << 1 | (r >> 1 & 1) << 2 | (r >> 2 & 1) << 5 | (r >> 3 & 1) << 6;
+                v[l | r << 4] = std::uint8_t(c);
+            }
+    }
+};
+const CaseLut kLut;
+
+// Scratch arrays, allocated once per worker and never zero-filled: an entry is only read
+// where the classes say it was written.
+template <class T> struct Scratch {
+    std::unique_ptr<T[]> p;
+    size_t n = 0;
+    void ensure(size_t size) {
+        if (size > n) p.reset(new T[size]), n = size;
+    }
+    T* data() { return p.get(); }
+    const T* data() const { return p.get(); }
+    T& operator[](size_t i) { return p[i]; }
+    const T& operator[](size_t i) const { return p[i]; }
+};
+
+// Per row of a layer: its class, and (Flying Edges' trim) the first and last x where a point's
+// class differs from the row's first / last point; outside [xl, xr] the row is constant.
+struct Layer {
+    Scratch<std::uint8_t> cls, row;
+    Scratch<int> xl, xr;
+    Scratch<std::int32_t> xe, ye;
+    bool has_nan = false;
+};
+
+struct Work {  // one worker's scratch
+    Layer a, b;
+    Scratch<std::int32_t> ze;
+    Scratch<std::uint8_t> col, nanc;
+};
+
+struct Slab {
+    int z0 = 0, z1 = 0;  // cell layers [z0, z1)
+    bool last = false;
+    std::vector<vec3> pos;
+    std::vector<std::array<std::uint32_t, 3>> tris;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> corners;  // (grid corner id, local vertex)
+    std::uint32_t bottom_end = 0, top_begin = 0;
+    long nan_cubes = 0;
+};
+
+struct Mesher {
+    const float* v;
+    int nx, ny, nz;
+    McSettings s;
+    dvec3 origin, spacing;
+
+    void classify(Layer& L, int z) const {
+        L.has_nan = false;
+        for (int iy = 0; iy < ny; ++iy) {
+            const float* src = v + (size_t(z) * ny + iy) * nx;
+            std::uint8_t* c = L.cls.data() + size_t(iy) * nx;
+            std::uint8_t orv = 0, andv = 1;
+            const float iso = s.iso;
+            int ix = 0;
+#ifdef __SSE2__
+            // 16 points at a time: compare, pack the lane masks to bytes, keep bits 1 and 2.
+            const __m128 viso = _mm_set1_ps(iso);
+            const __m128i one = _mm_set1_epi8(1), two = _mm_set1_epi8(2);
+            __m128i vor = _mm_setzero_si128(), vand = _mm_set1_epi8(-1);
+            for (; ix + 16 <= nx; ix += 16) {
+                __m128 x0 = _mm_loadu_ps(src + ix), x1 = _mm_loadu_ps(src + ix + 4);
+                __m128 x2 = _mm_loadu_ps(src + ix + 8), x3 = _mm_loadu_ps(src + ix + 12);
+                __m128i b = _mm_packs_epi16(
+                    _mm_packs_epi32(_mm_castps_si128(_mm_cmplt_ps(x0, viso)), _mm_castps_si128(_mm_cmplt_ps(x1, viso))),
+                    _mm_packs_epi32(_mm_castps_si128(_mm_cmplt_ps(x2, viso)), _mm_castps_si128(_mm_cmplt_ps(x3, viso))));
+                __m128i n = _mm_packs_epi16(
+                    _mm_packs_epi32(_mm_castps_si128(_mm_cmpunord_ps(x0, x0)), _mm_castps_si128(_mm_cmpunord_ps(x1, x1))),
+                    _mm_packs_epi32(_mm_castps_si128(_mm_cmpunord_ps(x2, x2)), _mm_castps_si128(_mm_cmpunord_ps(x3, x3))));
+                __m128i k = _mm_or_si128(_mm_and_si128(b, one), _mm_and_si128(n, two));
+                _mm_storeu_si128(reinterpret_cast<__m128i*>(c + ix), k);
+                vor = _mm_or_si128(vor, k), vand = _mm_and_si128(vand, k);
+            }
+            alignas(16) std::uint8_t lo[16], la[16];
+            _mm_store_si128(reinterpret_cast<__m128i*>(lo), vor);
+            _mm_store_si128(reinterpret_cast<__m128i*>(la), vand);
+            if (ix > 0)
+                for (int i = 0; i < 16; ++i) orv |= lo[i], andv &= la[i];
+#endif
+            for (; ix < nx; ++ix) {
+                float x = src[ix];
+                std::uint8_t k = std::uint8_t(x < iso) | std::uint8_t(std::uint8_t(x != x) << 1);
+                c[ix] = k;
+                orv |= k, andv &= k;
+            }
+            if (orv & kNan) L.has_nan = true;
+            L.row[size_t(iy)] = (orv & kNan) || orv != andv ? kRowMixed : orv;
+            int xl = 0, xr = nx - 1;
+            while (xl < nx && c[xl] == c[0]) ++xl;
+            while (xr >= 0 && c[xr] == c[nx - 1]) --xr;
+            L.xl[size_t(iy)] = xl, L.xr[size_t(iy)] = xr;
+        }
+    }
+
+    // A vertex on the edge from grid point (i, j, k) one step along `axis`.
+    std::uint32_t vertex(Slab& sl, int i, int j, int k, int axis, float va, float vb) const {
+        float t = crossing_t(va, vb, s.iso);
+        dvec3 a = origin + spacing * dvec3(i, j, k);
+        vec3 p(a);
+        double ca = a[axis], cb = a[axis] + spacing[axis];
+        p[axis] = float(ca + (cb - ca) * double(t));
+        const std::uint32_t id = std::uint32_t(sl.pos.size());
+        std::uint64_t corner = std::numeric_limits<std::uint64_t>::max();
+        if (t == 0.0f || p[axis] == float(ca)) corner = (std::uint64_t(k) * ny + j) * nx + i;
+        else if (t == 1.0f || p[axis] == float(cb)) {
+            ivec3 q(i, j, k);
+            q[axis] += 1;
+            corner = (std::uint64_t(q.z) * ny + q.y) * nx + q.x;
+        }
+        if (corner != std::numeric_limits<std::uint64_t>::max()) sl.corners.push_back({corner, id});
+        sl.pos.push_back(p);
+        return id;
+    }
+
+    // The points [lo, hi] of a set of rows outside which every row is constant and all agree.
+    struct Span { int lo, hi; };
+    template <size_t K> Span span(const std::array<const Layer*, K>& layers, const std::array<int, K>& rows) const {
+        int lo = nx, hi = -1;
+        bool same_first = true, same_last = true;
+        const std::uint8_t f0 = layers[0]->cls[size_t(rows[0]) * nx], l0 = layers[0]->cls[size_t(rows[0]) * nx + nx - 1];
+        for (size_t k = 0; k < K; ++k) {
+            const Layer& L = *layers[k];
+            lo = std::min(lo, L.xl[size_t(rows[k])]), hi = std::max(hi, L.xr[size_t(rows[k])]);
+            same_first = same_first && L.cls[size_t(rows[k]) * nx] == f0;
+            same_last = same_last && L.cls[size_t(rows[k]) * nx + nx - 1] == l0;
+        }
+        return {same_first ? lo : 0, same_last ? hi : nx - 1};
+    }
+
+    static bool crosses(std::uint8_t a, std::uint8_t b) { return ((a ^ b) & kBelow) && !((a | b) & kNan); }
+
+    void edges_xy(Slab& sl, Layer& L, int z) const {
+        const float* layer = v + size_t(z) * ny * nx;
+        for (int iy = 0; iy < ny; ++iy) {
+            if (L.row[size_t(iy)] != kRowMixed) continue;
+            const std::uint8_t* c = L.cls.data() + size_t(iy) * nx;
+            const float* f = layer + size_t(iy) * nx;
+            const int end = std::min(L.xr[size_t(iy)], nx - 2);
+            for (int ix = std::max(L.xl[size_t(iy)] - 1, 0); ix <= end; ++ix)
+                if (crosses(c[ix], c[ix + 1])) L.xe[size_t(iy) * nx + ix] = std::int32_t(vertex(sl, ix, iy, z, 0, f[ix], f[ix + 1]));
+        }
+        for (int iy = 0; iy + 1 < ny; ++iy) {
+            if (L.row[size_t(iy)] != kRowMixed && L.row[size_t(iy)] == L.row[size_t(iy + 1)]) continue;
+            const std::uint8_t* c = L.cls.data() + size_t(iy) * nx;
+            const float* f = layer + size_t(iy) * nx;
+            const Span sp = span<2>({&L, &L}, {iy, iy + 1});
+            for (int ix = sp.lo; ix <= sp.hi; ++ix)
+                if (crosses(c[ix], c[ix + nx])) L.ye[size_t(iy) * nx + ix] = std::int32_t(vertex(sl, ix, iy, z, 1, f[ix], f[ix + nx]));
+        }
+    }
+
+    void edges_z(Slab& sl, const Layer& A, const Layer& B, int z, Scratch<std::int32_t>& ze) const {
+        const float* fa = v + size_t(z) * ny * nx;
+        const float* fb = fa + size_t(ny) * nx;
+        for (int iy = 0; iy < ny; ++iy) {
+            if (A.row[size_t(iy)] != kRowMixed && A.row[size_t(iy)] == B.row[size_t(iy)]) continue;
+            const Span sp = span<2>({&A, &B}, {iy, iy});
+            for (int ix = sp.lo; ix <= sp.hi; ++ix) {
+                size_t i = size_t(iy) * nx + ix;
+                if (crosses(A.cls[i], B.cls[i])) ze[i] = std::int32_t(vertex(sl, ix, iy, z, 2, fa[i], fb[i]));
+            }
+        }
+    }
+
+    void cells(Slab& sl, const Layer& A, const Layer& B, const Scratch<std::int32_t>& ze,
+               Scratch<std::uint8_t>& col, Scratch<std::uint8_t>& nanc) const {
+        const bool nan = A.has_nan || B.has_nan;
+        const bool flip = s.outside == Outside::above;  // the table's normals point below
+        const std::int32_t* base[12] = {A.xe.data(), A.ye.data(), A.xe.data(), A.ye.data(),
+                                        B.xe.data(), B.ye.data(), B.xe.data(), B.ye.data(),
+                                        ze.data(),   ze.data(),   ze.data(),   ze.data()};
+        const size_t off[12] = {0, 1, size_t(nx), 0, 0, 1, size_t(nx), 0, 0, 1, size_t(nx) + 1, size_t(nx)};
+        for (int iy = 0; iy + 1 < ny; ++iy) {
+            std::uint8_t r = A.row[size_t(iy)];
+            if (r != kRowMixed && A.row[size_t(iy + 1)] == r && B.row[size_t(iy)] == r && B.row[size_t(iy + 1)] == r) continue;
+            const size_t row0 = size_t(iy) * nx, row1 = row0 + nx;
+            const Span sp = span<4>({&A, &A, &B, &B}, {iy, iy + 1, iy, iy + 1});
+            const int c0 = std::max(sp.lo - 1, 0), c1 = std::min(sp.hi, nx - 2);  // cubes [c0, c1]
+            for (int ix = c0; ix <= c1 + 1; ++ix) {
+                std::uint8_t a0 = A.cls[row0 + ix], a1 = A.cls[row1 + ix], b0 = B.cls[row0 + ix], b1 = B.cls[row1 + ix];
+                col[size_t(ix)] = std::uint8_t((a0 & 1) | (a1 & 1) << 1 | (b0 & 1) << 2 | (b1 & 1) << 3);
+                if (nan) nanc[size_t(ix)] = std::uint8_t((a0 | a1 | b0 | b1) & kNan);
+            }
+            for (int ix = c0; ix <= c1; ++ix) {
+                if (nan && (nanc[size_t(ix)] | nanc[size_t(ix + 1)])) {
+                    ++sl.nan_cubes;
+                    continue;
+                }
+                const int c = kLut.v[col[size_t(ix)] | col[size_t(ix + 1)] << 4];
+                if (c == 0 || c == 255) continue;
+                const mc::TriRow& row = mc::tri_table[size_t(c)];
+                const size_t at = row0 + ix;
+                for (int k = 0; row[size_t(k)] >= 0; k += 3) {
+                    std::uint32_t i0 = std::uint32_t(base[row[size_t(k)]][at + off[row[size_t(k)]]]);
+                    std::uint32_t i1 = std::uint32_t(base[row[size_t(k + 1)]][at + off[row[size_t(k + 1)]]]);
+                    std::uint32_t i2 = std::uint32_t(base[row[size_t(k + 2)]][at + off[row[size_t(k + 2)]]]);
+                    sl.tris.push_back(flip ? std::array<std::uint32_t, 3>{i0, i2, i1} : std::array<std::uint32_t, 3>{i0, i1, i2});
+                }
+            }
+        }
+    }
+
+    void run(Slab& sl, Work& w) const {
+        const size_t n = size_t(nx) * ny;
+        for (Layer* L : {&w.a, &w.b})
+            L->cls.ensure(n), L->row.ensure(size_t(ny)), L->xl.ensure(size_t(ny)), L->xr.ensure(size_t(ny)), L->xe.ensure(n), L->ye.ensure(n);
+        w.ze.ensure(n), w.col.ensure(size_t(nx)), w.nanc.ensure(size_t(nx));
+        Layer* pa = &w.a;
+        Layer* pb = &w.b;
+        classify(*pa, sl.z0);
+        edges_xy(sl, *pa, sl.z0);
+        sl.bottom_end = std::uint32_t(sl.pos.size());
+        for (int k = sl.z0; k < sl.z1; ++k) {
+            classify(*pb, k + 1);
+            edges_z(sl, *pa, *pb, k, w.ze);
+            if (k + 1 == sl.z1) sl.top_begin = std::uint32_t(sl.pos.size());
+            edges_xy(sl, *pb, k + 1);
+            cells(sl, *pa, *pb, w.ze, w.col, w.nanc);
+            std::swap(pa, pb);
+        }
+        if (sl.last) sl.top_begin = std::uint32_t(sl.pos.size());
+    }
+};
+
+// Scratch and slab buffers kept between calls: fresh memory costs a page fault per 4 KB, which
+// on a 256^3 grid is as long as the meshing itself. Taken and given back under a lock.
+struct Pool {
+    std::mutex lock;
+    std::vector<std::unique_ptr<Work>> work;
+    std::vector<std::unique_ptr<Slab>> slabs;
+};
+Pool& pool() {
+    static Pool p;
+    return p;
+}
+template <class T> std::vector<std::unique_ptr<T>> take(std::vector<std::unique_ptr<T>>& from, size_t n) {
+    std::vector<std::unique_ptr<T>> out;
+    std::lock_guard<std::mutex> g(pool().lock);
+    while (out.size() < n && !from.empty()) out.push_back(std::move(from.back())), from.pop_back();
+    while (out.size() < n) out.push_back(std::make_unique<T>());
+    return out;
+}
+template <class T> void give_back(std::vector<std::unique_ptr<T>>& to, std::vector<std::unique_ptr<T>>& items, size_t keep) {
+    std::lock_guard<std::mutex> g(pool().lock);
+    for (auto& it : items)
+        if (to.size() < keep) to.push_back(std::move(it));
+    items.clear();
+}
+
+int thread_count(int asked) {
+    if (asked > 0) return asked;
+    unsigned h = std::thread::hardware_concurrency();
+    return h == 0 ? 1 : int(h);
+}
+
+// Runs job(j) for j in [0, jobs) on up to `threads` threads; job(j, worker) if it takes two.
+template <class F> void run_parallel(int threads, int jobs, const F& job) {
+    std::atomic<int> next{0}, workers{0};
+    auto worker = [&] {
+        const int me = workers++;
+        for (int j = next++; j < jobs; j = next++) {
+            if constexpr (std::is_invocable_v<F, int, int>) job(j, me);
+            else job(j);
+        }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < std::min(threads, jobs); ++t) pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool) t.join();
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Merge and weld
+// ---------------------------------------------------------------------------------------------
+
+Mesh marching_cubes(const float* values, ivec3 n, const McSettings& s, McStats* stats) {
+    if (n.x < 2 || n.y < 2 || n.z < 2)
+        throw std::invalid_argument("marching_cubes: the grid is " + std::to_string(n.x) + " x " + std::to_string(n.y) +
+                                    " x " + std::to_string(n.z) + "; it needs at least 2 points per axis");
+    if (!(s.spacing.x > 0 && s.spacing.y > 0 && s.spacing.z > 0) || !all_finite(s.spacing) || !all_finite(s.origin))
+        throw std::invalid_argument("marching_cubes: spacing must be positive and finite, origin finite");
+    if (double(n.x) * n.y * n.z > double(std::numeric_limits<std::uint32_t>::max()) / 4)
+        throw std::invalid_argument("marching_cubes: grid too large for 32-bit vertex indices");
+    Mesher m{values, n.x, n.y, n.z, s, dvec3(s.origin), dvec3(s.spacing)};
+    // Small grids are not worth a thread start (about as long as meshing 64^3 points).
+    const int threads = s.threads == 0 && double(n.x) * n.y * n.z < 5e5 ? 1 : thread_count(s.threads);
+    const int layers = n.z - 1;
+    const int count = std::max(1, std::min(layers, threads == 1 ? 1 : std::max(threads * 6, layers / 16)));
+    std::vector<std::unique_ptr<Slab>> slab_ptrs = take(pool().slabs, size_t(count));
+    std::vector<Slab*> slabs;
+    for (int i = 0; i < count; ++i) {
+        Slab& sl = *slab_ptrs[size_t(i)];
+        sl.pos.clear(), sl.tris.clear(), sl.corners.clear();  // keeps their capacity
+        sl.z0 = int(long(layers) * i / count);
+        sl.z1 = int(long(layers) * (i + 1) / count);
+        sl.last = i + 1 == count;
+        sl.bottom_end = sl.top_begin = 0, sl.nan_cubes = 0;
+        slabs.push_back(&sl);
+    }
+    std::vector<std::unique_ptr<Work>> work = take(pool().work, size_t(std::min(threads, count)));
+    run_parallel(threads, count, [&](int i, int worker) { m.run((*slabs[size_t(i)]), *work[size_t(worker)]); });
+    give_back(pool().work, work, 64);
+
+    std::vector<std::uint32_t> voff(static_cast<size_t>(count) + 1, 0);
+    std::vector<size_t> toff(static_cast<size_t>(count) + 1, 0);
+    for (int i = 0; i < count; ++i) {
+        const Slab& sl = (*slabs[size_t(i)]);
+        if (!sl.last && sl.pos.size() - sl.top_begin != (*slabs[size_t(i + 1)]).bottom_end)
+            throw std::logic_error("marching_cubes: slab layers disagree (a kit bug)");
+        voff[size_t(i + 1)] = voff[size_t(i)] + sl.top_begin;
+        toff[size_t(i + 1)] = toff[size_t(i)] + sl.tris.size();
+    }
+    // Remap each slab's triangles in place (its top layer's vertices are the next slab's
+    // bottom ones), then append: no zero-filling of the output, one pass over it.
+    run_parallel(threads, count, [&](int i) {
+        Slab& sl = (*slabs[size_t(i)]);
+        const std::uint32_t own = voff[size_t(i)], next = voff[size_t(i + 1)], top = sl.top_begin;
+        for (auto& t : sl.tris)
+            for (auto& k : t) k = k < top ? own + k : next + (k - top);
+    });
+    Mesh mesh;
+    mesh.positions.reserve(voff.back());
+    mesh.triangles.reserve(toff.back());
+    for (const Slab* sp : slabs) {
+        const Slab& sl = *sp;
+        mesh.positions.insert(mesh.positions.end(), sl.pos.begin(), sl.pos.begin() + sl.top_begin);
+        mesh.triangles.insert(mesh.triangles.end(), sl.tris.begin(), sl.tris.end());
+    }
+    McStats st;
+    st.cubes = long(n.x - 1) * (n.y - 1) * (n.z - 1);
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> corners;
+    for (int i = 0; i < count; ++i) {
+        const Slab& sl = (*slabs[size_t(i)]);
+        st.nan_cubes += sl.nan_cubes;
+        for (auto [id, local] : sl.corners)
+            if (local < sl.top_begin) corners.push_back({id, voff[size_t(i)] + local});
+    }
+    slabs.clear();
+    give_back(pool().slabs, slab_ptrs, 256);
+    st.corner_vertices = long(corners.size());
+    if (!corners.empty()) {  // weld crossings on the same corner, drop what collapses
+        std::sort(corners.begin(), corners.end());
+        std::vector<std::uint32_t> to(mesh.positions.size());
+        for (size_t i = 0; i < to.size(); ++i) to[i] = std::uint32_t(i);
+        for (size_t i = 0; i < corners.size();) {
+            size_t j = i;
+            std::uint32_t keep = corners[i].second;
+            for (; j < corners.size() && corners[j].first == corners[i].first; ++j) keep = std::min(keep, corners[j].second);
+            std::uint64_t id = corners[i].first;
+            dvec3 g(double(id % std::uint64_t(n.x)), double(id / std::uint64_t(n.x) % std::uint64_t(n.y)),
+                    double(id / (std::uint64_t(n.x) * std::uint64_t(n.y))));
+            mesh.positions[keep] = vec3(m.origin + m.spacing * g);
+            for (size_t k = i; k < j; ++k) to[corners[k].second] = keep;
+            i = j;
+        }
+        std::vector<std::uint32_t> compact(mesh.positions.size(), 0);
+        std::uint32_t kept = 0;
+        for (size_t i = 0; i < to.size(); ++i)
+            if (to[i] == i) compact[i] = kept, mesh.positions[kept++] = mesh.positions[i];
+        mesh.positions.resize(kept);
+        size_t w = 0;
+        for (const auto& t : mesh.triangles) {
+            std::array<std::uint32_t, 3> r{compact[to[t[0]]], compact[to[t[1]]], compact[to[t[2]]]};
+            if (r[0] == r[1] || r[1] == r[2] || r[0] == r[2]) {
+                ++st.dropped_triangles;
+                continue;
+            }
+            mesh.triangles[w++] = r;
+        }
+        mesh.triangles.resize(w);
+    }
+    if (stats) *stats = st;
+    return mesh;
+}
+
+Mesh marching_cubes(const Grid3& g, const McSettings& s, McStats* stats) {
+    if (g.values.size() != size_t(std::max(g.nx, 0)) * size_t(std::max(g.ny, 0)) * size_t(std::max(g.nz, 0)))
+        throw std::invalid_argument("marching_cubes: the grid has " + std::to_string(g.values.size()) +
+                                    " values, not nx * ny * nz");
+    return marching_cubes(g.values.data(), {g.nx, g.ny, g.nz}, s, stats);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Fields
+// ---------------------------------------------------------------------------------------------
+
+vec3 grid_spacing(vec3 lo, vec3 hi, ivec3 n) { return (hi - lo) / vec3(max(n - 1, ivec3(1))); }
+
+Grid3 sample_grid(const std::function<float(vec3)>& f, vec3 lo, vec3 hi, ivec3 n) {
+    if (n.x < 1 || n.y < 1 || n.z < 1) throw std::invalid_argument("sample_grid: the size must be positive per axis");
+    Grid3 g;
+    g.nx = n.x, g.ny = n.y, g.nz = n.z;
+    g.values.resize(size_t(n.x) * n.y * n.z);
+    const dvec3 h = dvec3(grid_spacing(lo, hi, n));
+    run_parallel(thread_count(0), n.z, [&](int z) {
+        for (int y = 0; y < n.y; ++y)
+            for (int x = 0; x < n.x; ++x)
+                g.values[(size_t(z) * n.y + y) * n.x + x] = f(vec3(dvec3(lo) + h * dvec3(x, y, z)));
+    });
+    return g;
+}
+
+std::vector<Ball3> peers_balls3d(int count, std::uint64_t seed) {
+    std::uint64_t state = seed;
+    auto uniform = [&] {  // splitmix64, then (u64 >> 11) * 2^-53
+        state += 0x9E3779B97F4A7C15ull;
+        std::uint64_t z = state;
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        z ^= z >> 31;
+        return double(z >> 11) * (1.0 / 9007199254740992.0);
+    };
+    std::vector<Ball3> balls;
+    for (int i = 0; i < count; ++i) {
+        Ball3 b;
+        b.centre.x = 0.25 + 0.5 * uniform();
+        b.centre.y = 0.25 + 0.5 * uniform();
+        b.centre.z = 0.25 + 0.5 * uniform();
+        b.r = 0.05 + 0.07 * uniform();
+        balls.push_back(b);
+    }
+    return balls;
+}
+
+double metaball_field(const std::vector<Ball3>& balls, dvec3 p, dvec3* grad) {
+    double f = 0;
+    dvec3 g(0.0);
+    for (const Ball3& b : balls) {
+        dvec3 d = p - b.centre;
+        double d2 = std::max(d.x * d.x + d.y * d.y + d.z * d.z, 1e-12);
+        double t = b.r * b.r / d2;
+        f += t;
+        g += (-2.0 * t / d2) * d;
+    }
+    if (grad) *grad = g;
+    return f;
+}
+
+Grid3 sample_metaballs3d(const std::vector<Ball3>& balls, int n) {
+    if (n < 2) throw std::invalid_argument("sample_metaballs3d: n must be at least 2");
+    Grid3 g;
+    g.nx = g.ny = g.nz = n;
+    g.values.resize(size_t(n) * n * n);
+    std::vector<double> c(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) c[size_t(i)] = double(i) / double(n - 1);
+    run_parallel(thread_count(0), n, [&](int z) {
+        std::vector<double> acc(size_t(n) * n, 0.0);
+        // As mc3d.py: per ball in order, f += r^2 / max((dz^2 + dy^2) + dx^2, 1e-12).
+        for (const Ball3& b : balls) {
+            const double rr = b.r * b.r;  // ISO C++ mode: no FMA contraction, as numpy
+            double dz = c[size_t(z)] - b.centre.z, dz2 = dz * dz;
+            for (int y = 0; y < n; ++y) {
+                double dy = c[size_t(y)] - b.centre.y, zy = dz2 + dy * dy;
+                for (int x = 0; x < n; ++x) {
+                    double dx = c[size_t(x)] - b.centre.x;
+                    acc[size_t(y) * n + x] += rr / std::max(zy + dx * dx, 1e-12);
+                }
+            }
+        }
+        for (size_t i = 0; i < acc.size(); ++i) g.values[size_t(z) * n * n + i] = float(acc[i]);
+    });
+    return g;
+}
+
+double metaball_distance(const std::vector<Ball3>& balls, dvec3 p0, double iso) {
+    dvec3 p = p0;
+    for (int i = 0; i < 8; ++i) {
+        dvec3 g;
+        double f = metaball_field(balls, p, &g);
+        double g2 = glm::dot(g, g);
+        if (!(g2 > 0)) break;
+        p -= ((f - iso) / g2) * g;
+    }
+    return glm::length(p - p0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Error
+// ---------------------------------------------------------------------------------------------
+
+MeshError mesh_error(const Mesh& mesh, const std::function<double(dvec3)>& distance) {
+    MeshError e;
+    const size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
+    std::vector<double> dv(nv), dc(nt);
+    const int threads = thread_count(0), jobs = threads * 8;
+    run_parallel(threads, jobs, [&](int j) {
+        for (size_t i = nv * size_t(j) / size_t(jobs); i < nv * size_t(j + 1) / size_t(jobs); ++i)
+            dv[i] = distance(dvec3(mesh.positions[i]));
+        for (size_t t = nt * size_t(j) / size_t(jobs); t < nt * size_t(j + 1) / size_t(jobs); ++t) {
+            const auto& tri = mesh.triangles[t];
+            dvec3 c = (dvec3(mesh.positions[tri[0]]) + dvec3(mesh.positions[tri[1]]) + dvec3(mesh.positions[tri[2]])) / 3.0;
+            dc[t] = distance(c);
+        }
+    });
+    e.triangle.resize(nt);
+    for (size_t i = 0; i < nv; ++i) e.vertex_max = std::max(e.vertex_max, dv[i]), e.vertex_mean += dv[i];
+    for (size_t t = 0; t < nt; ++t) {
+        e.centroid_max = std::max(e.centroid_max, dc[t]), e.centroid_mean += dc[t];
+        const auto& tri = mesh.triangles[t];
+        e.triangle[t] = float(std::max({dc[t], dv[tri[0]], dv[tri[1]], dv[tri[2]]}));
+    }
+    if (nv) e.vertex_mean /= double(nv);
+    if (nt) e.centroid_mean /= double(nt);
+    return e;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The single-cube figure
+// ---------------------------------------------------------------------------------------------
+
+int cube_view_steps(const CubeView& v) {
+    if (v.case_index < 0) return 8;
+    return 8 + std::popcount(unsigned(mc::edge_table[size_t(v.case_index)])) + int(v.triangles.size());
+}
+
+void draw_cube_view(Canvas& cv, vec2 corner, vec2 size, const CubeView& v) {
+    cairo_t* cr = cv.cr();
+    const float yaw = radians(v.yaw_deg), pitch = radians(v.pitch_deg);
+    const mat3 ry(std::cos(yaw), 0, -std::sin(yaw), 0, 1, 0, std::sin(yaw), 0, std::cos(yaw));
+    const mat3 rx(1, 0, 0, 0, std::cos(pitch), std::sin(pitch), 0, -std::sin(pitch), std::cos(pitch));
+    const float scale = 0.54f * std::min(size.x, size.y - 140.0f);
+    const vec2 centre = corner + vec2(0.5f * size.x, 60.0f + 0.5f * (size.y - 140.0f));
+    // Cube coordinates (x right, y depth, z up) into view space (x right, y up, z toward us).
+    auto view = [&](vec3 p) { vec3 q = p - vec3(0.5f); return rx * (ry * vec3(q.x, q.z, -q.y)); };
+    auto screen = [&](vec3 p) { vec3 q = view(p); float k = 1.0f / (1.0f - 0.25f * q.z);
+                                 return centre + scale * k * vec2(q.x, -q.y); };
+    const int corners_shown = std::min(v.step, 8);
+    const int ncross = v.case_index < 0 ? 0 : std::popcount(unsigned(mc::edge_table[size_t(v.case_index)]));
+    const int cross_shown = std::clamp(v.step - 8, 0, ncross);
+    const int tris_shown = std::clamp(v.step - 8 - ncross, 0, int(v.triangles.size()));
+    // Edges of the cube.
+    for (int e = 0; e < 12; ++e) {
+        vec3 a(mc::corner_offset[size_t(mc::edge_corners[size_t(e)][0])]), b(mc::corner_offset[size_t(mc::edge_corners[size_t(e)][1])]);
+        float depth = view(0.5f * (a + b)).z;
+        cv.line(screen(a), screen(b), depth < -0.1f ? vec3(0.7f) : vec3(0.35f), depth < -0.1f ? 1.5 : 2.5);
+    }
+    // Triangles, back to front.
+    std::vector<std::pair<float, int>> order;
+    for (int t = 0; t < tris_shown; ++t) {
+        const auto& tri = v.triangles[size_t(t)];
+        order.push_back({view((tri[0] + tri[1] + tri[2]) / 3.0f).z, t});
+    }
+    std::sort(order.begin(), order.end());
+    for (auto [depth, t] : order) {
+        const auto& tri = v.triangles[size_t(t)];
+        vec3 n = cross(view(tri[1]) - view(tri[0]), view(tri[2]) - view(tri[0]));
+        bool front = n.z > 0;
+        float shade = 0.55f + 0.45f * std::abs(n.z) / std::max(length(n), 1e-9f);
+        vec3 c = (front ? vec3(0.95f, 0.62f, 0.2f) : vec3(0.35f, 0.55f, 0.85f)) * shade;
+        vec2 a = screen(tri[0]), b = screen(tri[1]), d = screen(tri[2]);
+        cairo_move_to(cr, a.x, a.y), cairo_line_to(cr, b.x, b.y), cairo_line_to(cr, d.x, d.y), cairo_close_path(cr);
+        cairo_set_source_rgba(cr, c.x, c.y, c.z, 0.82);
+        cairo_fill_preserve(cr);
+        cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+        cairo_set_line_width(cr, 1.5);
+        cairo_stroke(cr);
+    }
+    // Crossings, in edge order.
+    int shown = 0;
+    for (int e = 0; e < 12 && v.case_index >= 0; ++e) {
+        if (!(mc::edge_table[size_t(v.case_index)] >> e & 1)) continue;
+        if (shown++ >= cross_shown) break;
+        vec2 p = screen(v.crossing[size_t(e)]);
+        cv.disc(p, 7, vec3(0.85f, 0.1f, 0.1f));
+        cv.text(p + vec2(9, -6), "e" + std::to_string(e), text_size::small, vec3(0.6f, 0.05f, 0.05f));
+    }
+    // Corners: filled = below iso (bit set), hollow = above.
+    int bits = 0;
+    for (int i = 0; i < 8; ++i) {
+        vec2 p = screen(vec3(mc::corner_offset[size_t(i)]));
+        bool below = v.values[size_t(i)] < v.iso;
+        if (v.case_index < 0) {  // the case task is unfinished: no sides to show
+            cv.circle(p, 9, vec3(0.6f), 2);
+        } else if (i < corners_shown) {
+            if (below) bits |= 1 << i;
+            cv.disc(p, 11, below ? vec3(0.1f, 0.25f, 0.7f) : vec3(1.0f));
+            cv.circle(p, 11, vec3(0.1f, 0.25f, 0.7f), 2.5);
+            char buf[48];
+            std::snprintf(buf, sizeof buf, "%d: %.2f", i, double(v.values[size_t(i)]));
+            cv.text(p + vec2(14, 20), buf, text_size::small, vec3(0.1f));
+        } else {
+            cv.circle(p, 6, vec3(0.6f), 1.5);
+        }
+    }
+    std::string binary;
+    for (int i = 7; i >= 0; --i) binary += v.case_index < 0 ? '?' : i < corners_shown ? char('0' + (bits >> i & 1)) : '.';
+    std::string line = "case " + binary + " = " + (corners_shown == 8 && v.case_index >= 0 ? std::to_string(bits) : std::string("?"));
+    if (!v.unfinished.empty()) line += "   (" + v.unfinished + " not implemented)";
+    else if (v.case_index >= 0)
+        line += "   crossings " + std::to_string(cross_shown) + "/" + std::to_string(ncross) + "   triangles " +
+                std::to_string(tris_shown) + "/" + std::to_string(v.triangles.size());
+    cv.text(corner + vec2(16, size.y - 34), line, text_size::body, vec3(0.1f), Canvas::Align::left, true);
+    cv.text(corner + vec2(16, size.y - 8), "filled corner: below iso (bit set) \u00b7 red: crossings \u00b7 orange: front faces, blue: back",
+            text_size::small, vec3(0.3f));
+}
+
+}  // namespace kit
