@@ -157,11 +157,7 @@ int program(const LabOptions& o) {
         return std::string("view: ") + kViewNames[int(s.view)] + "   scene: " + s.scene.name +
                "   slice z = " + std::to_string(s.slice_z).substr(0, 5);
     };
-    WindowOptions w;
-    w.title = kInfo.title;
-    w.help = kInfo.keys;
-    w.record_dir = o.record_dir, w.script = o.script;
-    run_window(w, lab);
+    run_window(window_options(kInfo, o), lab);
     return 0;
 }
 

@@ -168,11 +168,7 @@ int program(const LabOptions& o) {
         plane = draw_ray_view(canvas, st.field, st.ray);
         return std::string(st.ray.sphere ? "sphere tracing" : "fixed steps") + "   scene: " + st.field.name;
     };
-    WindowOptions w;
-    w.title = kInfo.title;
-    w.help = kInfo.keys;
-    w.record_dir = o.record_dir, w.script = o.script;
-    run_window(w, lab);
+    run_window(window_options(kInfo, o), lab);
     return 0;
 }
 

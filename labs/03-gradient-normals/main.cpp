@@ -94,11 +94,7 @@ int program(const LabOptions& o) {
             hud += std::string("   method: ") + fd_method_name(s.method) + "   step " + std::to_string(s.step);
         return hud;
     };
-    WindowOptions w;
-    w.title = kInfo.title;
-    w.help = kInfo.keys;
-    w.record_dir = o.record_dir, w.script = o.script;
-    run_window(w, lab);
+    run_window(window_options(kInfo, o), lab);
     return 0;
 }
 

@@ -121,10 +121,7 @@ int program(const LabOptions& o) {
                std::to_string(v.setup.cells * v.setup.cells) + "   cells " + std::to_string(v.setup.cells) + "   " +
                (v.setup.balls.empty() ? "field " + v.setup.source : "drag a ball");
     };
-    WindowOptions w;
-    w.title = kInfo.title;
-    w.help = kInfo.keys;
-    w.record_dir = o.record_dir, w.script = o.script;
+    WindowOptions w = window_options(kInfo, o);
     w.animate = true;
     run_window(w, lab);
     return 0;

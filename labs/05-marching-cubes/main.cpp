@@ -138,11 +138,7 @@ int program(const LabOptions& o) {
         return std::string("view: ") + kViewNames[int(s.view)] + "   case " + std::to_string(s.case_index) + "   step " +
                std::to_string(s.step) + "   grid " + std::to_string(kSizes[s.size]) + "^3";
     };
-    WindowOptions w;
-    w.title = kInfo.title;
-    w.help = kInfo.keys;
-    w.record_dir = o.record_dir, w.script = o.script;
-    run_window(w, lab);
+    run_window(window_options(kInfo, o), lab);
     return 0;
 }
 

@@ -87,6 +87,15 @@ Scene options_scene(const LabOptions& o) {
     return s;
 }
 
+WindowOptions window_options(const LabInfo& info, const LabOptions& o) {
+    WindowOptions w;
+    w.title = info.title;
+    w.help = info.keys;
+    w.record_dir = o.record_dir, w.script = o.script;
+    w.screenshot_dir = o.out;  // S writes out/labNN/screenshot_NN.png, beside the figures
+    return w;
+}
+
 int run_lab_main(const LabInfo& info, int (*body)(const LabOptions&), int argc, char** argv) {
     LabOptions o = parse_lab_options(argc, argv, info);
     try {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "kit/scene.hpp"
+#include "kit/window.hpp"
 
 #include <string>
 #include <vector>
@@ -34,6 +35,9 @@ LabOptions parse_lab_options(int argc, char** argv, const LabInfo& info);
 
 /// The scene of the options (resolve_scene, then --size applied to its camera).
 Scene options_scene(const LabOptions& options);
+
+/// The window of a lab program: its title and key help, and --record / --script.
+WindowOptions window_options(const LabInfo& info, const LabOptions& options);
 
 /// Runs a lab program's body, turning exceptions into a one-line "program: error: ..." and
 /// exit code 1 (so a bad scene file reads as a message, not a crash).
