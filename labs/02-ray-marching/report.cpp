@@ -21,11 +21,7 @@ namespace lab02 {
 
 namespace {
 
-std::string fmt(double v, const char* f = "%.3g") {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, v);
-    return buf;
-}
+using kit::fmt;
 
 /// t_true of every pixel (double; no_hit for a miss), NaN where the field has no exact form.
 kit::Image exact_depth(const Field& f) {

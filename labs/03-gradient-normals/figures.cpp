@@ -5,6 +5,7 @@
 // Sections: the traced scene and the images of one method · the step view · the EXR files
 #include "figures.hpp"
 
+#include "kit/measure.hpp"
 #include "kit/figure.hpp"
 #include "kit/slice.hpp"
 #include "kit/task.hpp"
@@ -36,11 +37,8 @@ float FigureState::h() const { return std::pow(10.0f, float(h_exponent)); }
 
 namespace {
 
-std::string fmt(double v, const char* f = "%.3g") {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, f, v);
-    return buf;
-}
+using kit::fmt;
+
 std::string fmt_vec(vec3 v, const char* f = "%.4f") {
     return "(" + fmt(v.x, f) + ", " + fmt(v.y, f) + ", " + fmt(v.z, f) + ")";
 }

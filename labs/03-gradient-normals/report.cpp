@@ -26,13 +26,9 @@ namespace lab03 {
 
 namespace {
 
-using namespace kit;
+using kit::fmt;
 
-std::string fmt(double v, const char* f = "%.3g") {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, v);
-    return buf;
-}
+using namespace kit;
 
 constexpr double kNoDirectionDeg = 90;  // "no direction" counts as a random direction: 90 deg off
 const double kEpsF = std::numeric_limits<float>::epsilon(), kEpsD = std::numeric_limits<double>::epsilon();

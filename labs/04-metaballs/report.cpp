@@ -55,11 +55,7 @@ std::vector<char*> take_lab_options(int argc, char** argv, LabExtra& x, const st
 
 namespace {
 
-std::string fmt(double v, const char* f = "%.3g") {
-    char b[64];
-    std::snprintf(b, sizeof b, f, v);
-    return b;
-}
+using kit::fmt;
 
 struct Measured {
     kit::IsoError points, mids;

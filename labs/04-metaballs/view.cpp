@@ -2,6 +2,7 @@
 // (or the engine's), the step-by-step view, the methods figure and the case table.
 #include "view.hpp"
 
+#include "kit/measure.hpp"
 #include "kit/figure.hpp"
 #include "kit/task.hpp"
 
@@ -12,11 +13,7 @@ namespace lab04 {
 
 namespace {
 
-std::string fmt(double v, const char* f = "%.3g") {
-    char b[64];
-    std::snprintf(b, sizeof b, f, v);
-    return b;
-}
+using kit::fmt;
 
 const vec3 kInside(0.85f, 0.35f, 0.05f), kOutside(0.15f, 0.35f, 0.75f), kContour(0.6f, 0.0f, 0.1f);
 const vec3 kTrue(0.35f), kCurrent(1.0f, 0.75f, 0.0f), kGridLine(0.8f);

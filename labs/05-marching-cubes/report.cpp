@@ -22,11 +22,7 @@ namespace lab05 {
 
 namespace {
 
-std::string fmt(double v, const char* f = "%.3g") {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, v);
-    return buf;
-}
+using kit::fmt;
 
 struct Row {
     int n = 0;

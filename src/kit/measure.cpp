@@ -159,4 +159,10 @@ void write_sweep(const std::string& stem, const Sweep& sweep) {
     write_plot(stem, plot);
 }
 
+std::string fmt(double v, const char* format) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, format, v);
+    return buf;
+}
+
 } // namespace kit

@@ -46,4 +46,7 @@ void write_sweep(const std::string& stem, const Sweep& sweep);
 /// The Markdown table alone (also what write_sweep puts in the .md file).
 std::string sweep_markdown(const Sweep& sweep);
 
+/// A number printed with a printf format, for report tables: fmt(0.000123) is "0.000123".
+std::string fmt(double v, const char* format = "%.3g");
+
 }  // namespace kit
