@@ -78,13 +78,14 @@ Build it first: ./labkit build --solutions (or run ./labkit slides)"
       --resource-path=. --output "$out") 2>&1 | sed -u 's/^/   /' \
     || die "pandoc failed on $name.md (messages above)"
 
-  # Offline check: no image left as a file link, no http(s) reference anywhere.
+  # Offline check: no image left as a file link, no http(s):// reference anywhere (':' never
+  # occurs in the base64 of an inlined image, so this cannot match image data).
   if grep -o '<img[^>]*src="[^"]\{0,5\}' "$out" | grep -q -v 'src="data:'; then
     die "$out still links an image file instead of embedding it"
   fi
-  if grep -q -i 'http' "$out"; then
-    grep -n -o -i '.\{0,40\}http[^"<> ]*' "$out" | head -5 | sed 's/^/   /' >&2
-    die "$out mentions 'http' (lines above): it would not be fully offline"
+  if grep -q -i -E 'https?://' "$out"; then
+    grep -n -o -i -E '.{0,40}https?://[^"<> ]*' "$out" | head -5 | sed 's/^/   /' >&2
+    die "$out links an http(s):// address (lines above): it would not be fully offline"
   fi
   if grep -q 'missing table' "$out"; then die "$out has a missing report table (see above)"; fi
   say "   $out ($(du -k "$out" | cut -f1) KB, $(grep -c '<section' "$out") slides, offline)"

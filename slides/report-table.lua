@@ -52,7 +52,8 @@ function Div(div)
   if not file or not section then return missing("needs file= and section=") end
   local text = read_file(file)
   if not text then return missing(file .. " not found (run slides/build.sh)") end
-  local table = first_table_under(pandoc.read(text, "markdown"), section)
+  -- markdown-smart: keep quotes as the report writes them, so column names match the deck's
+  local table = first_table_under(pandoc.read(text, "markdown-smart"), section)
   if not table then return missing("no table under '" .. section .. "' in " .. file) end
 
   local simple = pandoc.utils.to_simple_table(table)
