@@ -25,8 +25,9 @@
 
 using namespace kit;
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
     std::vector<int> sizes{4096, 8192};
+    if (const char* q = std::getenv("QUICK"); q && std::string(q) == "1") sizes = {256, 1024};  // run_all.sh QUICK=1 writes these
     const char* env = std::getenv("PEERS_DATA");
     std::string data = env ? env : "/tmp/peers-out/data", peers = "/work/shared/peers";
     int threads = 2;
@@ -127,4 +128,13 @@ int main(int argc, char** argv) {
                      vtk.count(n) ? std::to_string(vtk[n] / t).substr(0, 5).c_str() : "-", t / read_s[n], t / pass_s[n]);
     }
     return 0;
+}
+
+int main(int argc, char** argv) {
+    try {
+        return run(argc, argv);
+    } catch (const std::exception& e) {  // a missing data file, say: a message, not an abort
+        std::cerr << "lab04_bench: error: " << e.what() << "\n";
+        return 1;
+    }
 }

@@ -50,10 +50,11 @@ std::map<std::pair<std::string, int>, double> peer_times(const std::string& path
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
     std::string data = std::getenv("PEERS_DATA") ? std::getenv("PEERS_DATA") : "";
     std::string results = std::getenv("PEERS_OUT") ? std::string(std::getenv("PEERS_OUT")) + "/results.jsonl" : "";
     std::string sizes = "64,128,256";
+    if (const char* q = std::getenv("QUICK"); q && std::string(q) == "1") sizes = "64,128";  // run_all.sh QUICK=1 writes these
     for (int i = 1; i + 1 < argc; i += 2) {
         std::string a = argv[i];
         if (a == "--data") data = argv[i + 1];
@@ -116,4 +117,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "(read s: the file's bytes into memory once; x read: meshing time over that; x FE3D: over "
                          "vtkFlyingEdges3D without normals in the same run; errors in domain units)\n");
     return 0;
+}
+
+int main(int argc, char** argv) {
+    try {
+        return run(argc, argv);
+    } catch (const std::exception& e) {  // a missing data file, say: a message, not an abort
+        std::cerr << "lab05_bench: error: " << e.what() << "\n";
+        return 1;
+    }
 }
