@@ -65,6 +65,8 @@ add_library(labkit_kit STATIC
   src/kit/mc_tables.cpp
   src/kit/marching_cubes.cpp
   src/kit/mesh.cpp
+  src/kit/interval.cpp
+  src/kit/prune.cpp
   src/kit/cli.cpp)
 target_include_directories(labkit_kit PUBLIC src)
 target_compile_definitions(labkit_kit PUBLIC GLM_FORCE_CTOR_INIT)
@@ -83,6 +85,7 @@ if(LABKIT_TESTS)
   target_link_libraries(labkit_grading PUBLIC Catch2::Catch2 labkit_kit)
 endif()
 
+labkit_add_bench(lab06)
 labkit_add_lab(01-sdf-modeling lab01 PROGRAM_SOURCES report.cpp)
 labkit_add_lab(02-ray-marching lab02 PROGRAM_SOURCES report.cpp views.cpp)
 labkit_add_lab(03-gradient-normals lab03 PROGRAM_SOURCES figures.cpp report.cpp)
@@ -112,6 +115,8 @@ if(LABKIT_TESTS)
     tests/kit/contour_test.cpp
     tests/kit/mesh_test.cpp
     tests/kit/marching_cubes_test.cpp
+    tests/kit/interval_test.cpp
+    tests/kit/prune_test.cpp
     tests/kit/measure_test.cpp)
   target_link_libraries(kit_tests PRIVATE labkit_kit labkit_grading Catch2::Catch2WithMain)
   target_compile_definitions(kit_tests PRIVATE LABKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

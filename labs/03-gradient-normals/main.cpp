@@ -59,7 +59,7 @@ int program(const LabOptions& o) {
     if (o.mode == LabOptions::Mode::headless) return headless(o, s);
     if (o.mode == LabOptions::Mode::report) return lab03::run_report(o);
 
-    std::vector<std::string> scenes = builtin_scene_names();
+    std::vector<std::string> scenes = window_scene_names();
     int scene_index = 0;
     std::optional<Canvas> frame;  // redrawn only when the state changes
     Lab lab;

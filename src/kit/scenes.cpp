@@ -85,10 +85,33 @@ Scene classic_far(float D, const char* name) {
 Scene far1e4() { return classic_far(1e4f, "far1e4"); }
 Scene far1e6() { return classic_far(1e6f, "far1e6"); }
 
+// Many primitives (Lab 06): a 12 x 12 field of small blended and intersected shapes on a floor,
+// 289 primitives in all, seen at an angle, so most shapes are far from most tiles of the image.
+Scene field() {
+    Scene s;
+    s.name = "field";
+    std::vector<Node> shapes;
+    for (int i = 0; i < 12; ++i)
+        for (int j = 0; j < 12; ++j) {
+            const vec3 at(float(i) - 5.5f, 0.0f, float(j) - 5.5f);
+            const float r = 0.22f + 0.04f * float((i * 7 + j * 3) % 5);
+            Node shape = (i + j) % 2 == 0
+                             ? smooth_unite(0.15f, {sphere(r), translate({0, r, 0}, sphere(0.6f * r))})
+                             : intersect({box(vec3(r)), sphere(1.3f * r)});
+            shapes.push_back(translate(at + vec3(0, r, 0), shape));
+        }
+    Node floor = translate({0, -0.02f, 0}, box({7.0f, 0.02f, 7.0f}));
+    s.root = unite({floor, unite(std::move(shapes))});
+    s.camera = Camera{{0.0f, 6.0f, 11.0f}, {0.0f, 0.0f, 1.0f}, {0, 1, 0}, 45.0f, 640, 360};
+    s.light = {4, 8, 6};
+    return s;
+}
+
 struct Entry {
     const char* name;
     const char* about;
     Scene (*make)();
+    bool many_primitives = false;  ///< left out of window_scene_names()
 };
 const Entry kScenes[] = {
     {"classic", "sphere, box and torus of the peer benchmarks (camera (8, 5, 7))", classic},
@@ -98,6 +121,8 @@ const Entry kScenes[] = {
     {"blend", "the classic shapes in a strong smooth union (k = 1.5): a bound, more steps", blend},
     {"far1e4", "the classic scene and camera moved 1e4 units along x (float precision of t)", far1e4},
     {"far1e6", "the classic scene and camera moved 1e6 units along x (float precision of t)", far1e6},
+    {"field", "many primitives: 12 x 12 blended and intersected shapes on a floor (Lab 06)", field,
+     true},
 };
 
 }  // namespace
@@ -105,6 +130,13 @@ const Entry kScenes[] = {
 std::vector<std::string> builtin_scene_names() {
     std::vector<std::string> names;
     for (const Entry& e : kScenes) names.push_back(e.name);
+    return names;
+}
+
+std::vector<std::string> window_scene_names() {
+    std::vector<std::string> names;
+    for (const Entry& e : kScenes)
+        if (!e.many_primitives) names.push_back(e.name);
     return names;
 }
 

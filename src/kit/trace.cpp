@@ -1,16 +1,31 @@
 // The tracer's non-template parts: tiles over threads, stop-reason names, the shading model,
-// and the fast path for compiled scenes (render_packets: 8 rays at a time, structure of arrays).
+// and the fast path for compiled scenes (render_packets: 48 rays at a time, structure of arrays).
 // Sections: names and shading, tiles, the packet tracer.
 #include "kit/trace.hpp"
 
+#include "kit/prune.hpp"
+
+// GCC contracts a * b + c into an FMA in C++ whenever the target has one (-ffp-contract=off is
+// only the default for ISO C), and the AVX-512 kernels below have FMA: keep every rounding the
+// scalar path's, so the packet images stay bit-identical.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("fp-contract=off")
+#endif
+
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace kit {
 
@@ -66,39 +81,46 @@ void parallel_tiles(int w, int h, int tile, int threads,
 
 // ---- the packet tracer ----------------------------------------------------------------------
 //
-// Why packets: one ray's loop is a chain of dependent scalar operations; eight rays side by side
-// are eight independent chains, and laid out as arrays (x of 8 points, then y, then z) each
-// instruction of the scene program becomes a loop of 8 the compiler turns into SIMD. A lane
-// whose ray stopped takes the tile's next pixel at once, so no lane idles while others finish.
-// The arithmetic is the scalar path's, operation for operation (glm's min/max/abs forms, the
-// same association), so the images are the same bit for bit.
+// Why packets: one ray's loop is a chain of dependent scalar operations; rays side by side are
+// independent chains, and laid out as arrays (x of a packet of points, then y, then z) each
+// instruction of the scene program becomes SIMD over the packet. kLanes = 48 rays march together
+// as three packets of 16 (one AVX-512 register each): one packet alone is bound by the latency
+// of its chain (sqrt after sqrt), three keep the units busy and share the interpreter's dispatch.
+// A lane whose ray stopped takes the tile's next ray at once, from a queue of directions made a
+// packet at a time. The arithmetic is the scalar path's, operation for operation (glm's min/max/
+// abs forms, the same association, no FMA contraction), so the images are the same bit for bit.
 //
-// Build flags (CMakeLists.txt, this file only): -O3 unrolls and vectorises the 8-lane loops
-// (-O2's cheap cost model does not always); -fno-math-errno lets sqrt vectorise (the kit never
-// reads errno; results are unchanged). On x86-64 the march is also compiled for AVX2 and picked
-// at run time (target_clones), so it uses 8-wide SIMD where the CPU has it and still runs on any
-// x86-64 (no -march=native: CI machines vary). AVX2 alone has no FMA, and ISO C++ mode does not
-// contract a * b + c, so both clones round exactly like the scalar path.
+// Build flags (CMakeLists.txt, this file only): -O3 vectorises the packet loops; -fno-math-errno
+// lets sqrt vectorise (the kit never reads errno; results are unchanged). On x86-64 the kernels
+// (trace_packet.inc) are compiled three times, for SSE2, AVX2 and AVX-512, and picked at run time
+// (kernels()), so any x86-64 runs them (no -march=native: CI machines vary).
+//
+// Pruning (TraceSettings::prune): per 16 x 16 tile, depth segments of [0, t_max] are halved while
+// the program pruned to the segment's box (kit/prune.hpp) is long; every ray marches each
+// segment's program in turn (parked at a segment's end, resumed in the next). The pruned program
+// computes the same floats inside its box, so the images are the same bit for bit.
+// FIXME(kit): pruning costs more than it saves so far (see lab06_bench): the interval pass over a
+// long program runs for every tile and segment; it needs cheaper intervals and larger top tiles.
 
 namespace {
 
-constexpr int kLanes = 8;
+constexpr int kLanes = 48;  ///< rays marched together: packets of kPacket, independent chains in flight
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__)
-#define KIT_PACKET_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define KIT_PACKET_CLONES
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define KIT_X86_DISPATCH 1
 #endif
-
-// glm's scalar forms (func_common.inl), so NaN and signed zeros behave as on the scalar path.
-inline float gmin(float x, float y) { return (y < x) ? y : x; }
-inline float gmax(float x, float y) { return (x < y) ? y : x; }
-inline float gabs(float x) { return x >= 0.0f ? x : -x; }
+#define KIT_INLINE [[gnu::always_inline]] inline
+// Packets are passed by value only between inlined functions: no ABI crosses the targets.
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 struct Compiled {
     std::vector<Program::Instr> code;
     std::vector<vec3> offset;  ///< per instruction: a translation folded into a primitive
+    /// per instruction: a primitive fused with the min that reads it (0: none; 1: min(other,
+    /// primitive); 2: min(primitive, other)), the other operand in its Instr's b
+    std::vector<unsigned char> fuse;
     int values = 0, points = 1, result = 0;
+    int length = 0;  ///< instructions of the program it was compiled from (node evaluations)
     static bool is_point_op(Program::Op op) {
         return op == Program::Op::translate || op == Program::Op::rotate ||
                op == Program::Op::scale_point || op == Program::Op::repeat;
@@ -107,10 +129,43 @@ struct Compiled {
         return op == Program::Op::sphere || op == Program::Op::box || op == Program::Op::torus ||
                op == Program::Op::cylinder || op == Program::Op::plane;
     }
-    explicit Compiled(const Program& p) {
-        const std::vector<Program::Instr>& in = p.code();
-        // The compiler emits the root's value last (Program::compile).
-        result = in.empty() ? -1 : in.back().dst;
+    /// A primitive read only by the min right after it computes that min itself: one pass over
+    /// the packet fewer, the same operands in the same order.
+    void fuse_min() {
+        std::vector<int> readers(size_t(values), 0);
+        for (const Program::Instr& x : code)
+            if (x.op == Program::Op::min || x.op == Program::Op::max ||
+                x.op == Program::Op::subtract || x.op == Program::Op::smooth_min)
+                ++readers[x.a], ++readers[x.b];
+            else if (x.op == Program::Op::scale_value) ++readers[x.a];
+        std::vector<Program::Instr> fused;
+        std::vector<vec3> fused_offset;
+        fuse.clear();
+        for (size_t k = 0; k < code.size(); ++k) {
+            Program::Instr x = code[k];
+            const vec3 off = offset[k];
+            unsigned char f = 0;
+            if (is_primitive(x.op) && k + 1 < code.size() && code[k + 1].op == Program::Op::min &&
+                x.dst != result && readers[x.dst] == 1) {
+                const Program::Instr& m = code[k + 1];
+                if (m.b == x.dst && m.a != x.dst) f = 1, x.b = m.a;
+                else if (m.a == x.dst && m.b != x.dst) f = 2, x.b = m.b;
+                if (f) x.dst = m.dst, ++k;
+            }
+            fused.push_back(x);
+            fused_offset.push_back(off);
+            fuse.push_back(f);
+        }
+        code = std::move(fused);
+        offset = std::move(fused_offset);
+    }
+    explicit Compiled(const Program& p) : Compiled(p.code(), p.code().empty() ? -1 : p.code().back().dst) {}
+    explicit Compiled(const Tape& t) : Compiled(t.code, t.result) {}
+    /// `in` in Program's form; the compiler emits the root's value last (Program::compile),
+    /// a pruned tape names it.
+    Compiled(const std::vector<Program::Instr>& in, int result_register) {
+        result = result_register;
+        length = int(in.size());
         // Point registers are written once. A translation read only by primitives is folded
         // into them (they compute p - offset themselves: the same subtraction, one pass fewer).
         std::vector<int> producer, readers_not_primitive;
@@ -141,118 +196,9 @@ struct Compiled {
             offset.push_back(off);
         }
         values = std::max(values, 1);
+        fuse_min();
     }
 };
-
-/// The program at 8 points: pt holds point registers (x[8], y[8], z[8] each), point 0 the input.
-/// Returns the 8 values.
-[[gnu::always_inline]] inline const float* eval_packet(const Compiled& c, float* __restrict val,
-                                                       float* __restrict pt) {
-    using Op = Program::Op;
-    constexpr int L = kLanes;
-    if (c.result < 0) {
-        for (int i = 0; i < L; ++i) val[i] = std::numeric_limits<float>::infinity();
-        return val;
-    }
-    for (size_t k = 0; k < c.code.size(); ++k) {
-        const Program::Instr& in = c.code[k];
-        const float fx = c.offset[k].x, fy = c.offset[k].y, fz = c.offset[k].z;
-        const float* __restrict px = pt + in.point * 3 * L;
-        const float* __restrict py = px + L;
-        const float* __restrict pz = py + L;
-        float* __restrict out = val + in.dst * L;
-        float* __restrict ox = pt + in.dst * 3 * L;
-        float* __restrict oy = ox + L;
-        float* __restrict oz = oy + L;
-        const float* __restrict a = val + in.a * L;
-        const float* __restrict b = val + in.b * L;
-        const float s = in.s, vx = in.v.x, vy = in.v.y, vz = in.v.z;
-        switch (in.op) {
-        // Primitives read p - offset (a folded translation; 0 otherwise: x - 0 is x exactly).
-        case Op::sphere:
-            for (int i = 0; i < L; ++i) {
-                float x = px[i] - fx, y = py[i] - fy, z = pz[i] - fz;
-                out[i] = std::sqrt(x * x + y * y + z * z) - s;
-            }
-            break;
-        case Op::box:
-            for (int i = 0; i < L; ++i) {
-                float qx = gabs(px[i] - fx) - vx, qy = gabs(py[i] - fy) - vy, qz = gabs(pz[i] - fz) - vz;
-                float mx = gmax(qx, 0.0f), my = gmax(qy, 0.0f), mz = gmax(qz, 0.0f);
-                out[i] = std::sqrt(mx * mx + my * my + mz * mz) + gmin(gmax(qx, gmax(qy, qz)), 0.0f);
-            }
-            break;
-        case Op::torus:
-            for (int i = 0; i < L; ++i) {
-                float x = px[i] - fx, y = py[i] - fy, z = pz[i] - fz;
-                float qx = std::sqrt(x * x + z * z) - vx;
-                out[i] = std::sqrt(qx * qx + y * y) - vy;
-            }
-            break;
-        case Op::cylinder:
-            for (int i = 0; i < L; ++i) {
-                float x = px[i] - fx, y = py[i] - fy, z = pz[i] - fz;
-                float dx = gabs(std::sqrt(x * x + z * z)) - vx, dy = gabs(y) - vy;
-                float mx = gmax(dx, 0.0f), my = gmax(dy, 0.0f);
-                out[i] = gmin(gmax(dx, dy), 0.0f) + std::sqrt(mx * mx + my * my);
-            }
-            break;
-        case Op::plane:
-            for (int i = 0; i < L; ++i)
-                out[i] = (px[i] - fx) * vx + (py[i] - fy) * vy + (pz[i] - fz) * vz + s;
-            break;
-        case Op::min:
-            for (int i = 0; i < L; ++i) out[i] = gmin(a[i], b[i]);
-            break;
-        case Op::max:
-            for (int i = 0; i < L; ++i) out[i] = gmax(a[i], b[i]);
-            break;
-        case Op::subtract:
-            for (int i = 0; i < L; ++i) out[i] = gmax(a[i], -b[i]);
-            break;
-        case Op::smooth_min:
-            if (!(s > 0.0f)) {
-                for (int i = 0; i < L; ++i) out[i] = gmin(a[i], b[i]);
-            } else {
-                for (int i = 0; i < L; ++i) {
-                    float h = gmax(s - std::abs(a[i] - b[i]), 0.0f) / s;
-                    out[i] = gmin(a[i], b[i]) - h * h * s * 0.25f;
-                }
-            }
-            break;
-        case Op::translate:
-            for (int i = 0; i < L; ++i) ox[i] = px[i] - vx, oy[i] = py[i] - vy, oz[i] = pz[i] - vz;
-            break;
-        case Op::rotate: {
-            const mat3& m = in.m;  // transposed at compile time: glm's m * p, written out
-            for (int i = 0; i < L; ++i) {
-                float x = px[i], y = py[i], z = pz[i];
-                ox[i] = m[0][0] * x + m[1][0] * y + m[2][0] * z;
-                oy[i] = m[0][1] * x + m[1][1] * y + m[2][1] * z;
-                oz[i] = m[0][2] * x + m[1][2] * y + m[2][2] * z;
-            }
-            break;
-        }
-        case Op::scale_point:
-            for (int i = 0; i < L; ++i) ox[i] = px[i] / s, oy[i] = py[i] / s, oz[i] = pz[i] / s;
-            break;
-        case Op::scale_value:
-            for (int i = 0; i < L; ++i) out[i] = a[i] * s;
-            break;
-        case Op::repeat:
-            for (int i = 0; i < L; ++i) {
-                ox[i] = px[i] - vx * std::round(px[i] / vx);
-                oy[i] = py[i] - vy * std::round(py[i] / vy);
-                oz[i] = pz[i] - vz * std::round(pz[i] / vz);
-            }
-            break;
-        case Op::constant:
-            for (int i = 0; i < L; ++i) out[i] = s;
-            break;
-        }
-    }
-    return val + c.result * L;
-}
 
 /// Camera::ray with the per-image parts (the look-at frame, the image-plane distance) computed
 /// once; the same operations, so the same rays.
@@ -270,115 +216,120 @@ struct RayGen {
     }
 };
 
+/// Rays of a tile stopped at the end of a depth segment, to resume in the next (pruned) one.
+struct Parked {
+    std::vector<int> pix, steps;
+    std::vector<float> t;
+};
+/// Which rays a march takes: all of the tile (resume null) or those parked; rays reaching
+/// t >= t_end are parked into `park` when it is set (else they march on to t_max).
+struct Segment {
+    const Parked* resume = nullptr;
+    Parked* park = nullptr;
+    float t_end = 0.0f;
+};
+
 struct Hit {
     int x, y;
     vec3 p;
 };
 
-/// Marches the pixels of one tile, writes depth, steps and reason, and returns the hits.
-KIT_PACKET_CLONES
-long march_tile(const Compiled& c, const RayGen& gen, const TraceSettings& s, int x0, int y0,
-                int x1, int y1, TraceImages& out, std::vector<float>& scratch, std::vector<Hit>& hits) {
-    constexpr int L = kLanes;
-    float* val = scratch.data();
-    float* pt = val + c.values * L;
-    const int w = x1 - x0, n = w * (y1 - y0);
-    int next = 0, active = 0;
-    alignas(32) int pix[L], steps[L], code[L];
-    alignas(32) float t[L], ox[L], oy[L], oz[L], dx[L], dy[L], dz[L];
-    const float eps = s.epsilon, t_max = s.t_max;
-    const int max_steps = s.max_steps;
-    long evals = 0;
-    auto finish = [&](int i, float ti, int st, StopReason r, const Ray& ray) {
-        int x = x0 + i % w, y = y0 + i / w;
-        bool hit = r == StopReason::hit;
-        out.depth.at(x, y) = hit ? ti : s.t_max;
-        out.steps.at(x, y) = float(st);
-        out.reason.at(x, y) = float(int(r));
-        evals += st;
-        if (hit && s.shade) hits.push_back({x, y, ray.at(ti)});
-        else if (s.shade) out.shaded.set_rgb(x, y, vec3(0.0f));  // the background
+// The kernels once per instruction set (see trace_packet.inc): generic x86-64 (SSE2) or any
+// other CPU, AVX2 and AVX-512, each compiled whole under its target so GCC's vector types and
+// loops use that target's registers; picked once at run time (kernels() below).
+#define KIT_ISA 0
+namespace generic {
+#include "kit/trace_packet.inc"
+}  // namespace generic
+#undef KIT_ISA
+#ifdef KIT_X86_DISPATCH
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#define KIT_ISA 256
+namespace avx2 {
+#include "kit/trace_packet.inc"
+}  // namespace avx2
+#undef KIT_ISA
+#pragma GCC pop_options
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+#define KIT_ISA 512
+namespace avx512 {
+#include "kit/trace_packet.inc"
+}  // namespace avx512
+#undef KIT_ISA
+#pragma GCC pop_options
+#endif
+
+/// The box holding every point a march evaluates between depths t0 and t1 on the rays of
+/// pixels [x0, x1) x [y0, y1): the pyramid of the tile's corner rays between two depths along
+/// its axis that enclose the shell t0 <= t <= t1, padded by `pad` (the shading's offsets) and
+/// by float rounding of o + t d.
+IntervalBox tile_box(const RayGen& gen, int x0, int y0, int x1, int y1, float t0, float t1,
+                     float pad) {
+    auto dir = [&](float x, float y) {
+        return normalize(gen.world_from_camera * vec3(x - gen.half_w, gen.half_h - y, -gen.z));
     };
-    auto fill = [&](int l) {
-        while (next < n) {
-            int i = next++;
-            Ray ray = gen.ray(x0 + i % w, y0 + i / w);
-            if (s.max_steps <= 0) {
-                finish(i, 0.0f, 0, StopReason::budget, ray);
-                continue;
-            }
-            pix[l] = i, steps[l] = 0, t[l] = 0.0f;
-            ox[l] = ray.origin.x, oy[l] = ray.origin.y, oz[l] = ray.origin.z;
-            dx[l] = ray.dir.x, dy[l] = ray.dir.y, dz[l] = ray.dir.z;
-            ++active;
-            return;
+    const vec3 axis = dir(0.5f * float(x0 + x1), 0.5f * float(y0 + y1));
+    const vec3 corner[4] = {dir(float(x0), float(y0)), dir(float(x1), float(y0)),
+                            dir(float(x0), float(y1)), dir(float(x1), float(y1))};
+    float cos_min = 1.0f;
+    for (const vec3& d : corner) cos_min = std::min(cos_min, dot(d, axis));
+    cos_min = std::max(cos_min - 1e-6f, 1e-3f);
+    vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+    for (float z : {t0 * cos_min, t1})
+        for (const vec3& d : corner) {
+            const vec3 p = gen.eye + (z / std::max(dot(d, axis), 1e-3f)) * d;
+            lo = min(lo, p), hi = max(hi, p);
         }
-        pix[l] = -1, t[l] = 0.0f;
-        ox[l] = oy[l] = oz[l] = dx[l] = dy[l] = dz[l] = 0.0f;
-    };
-    for (int l = 0; l < L; ++l) fill(l);
-    while (active > 0) {
-        for (int i = 0; i < L; ++i) {
-            pt[i] = ox[i] + t[i] * dx[i];
-            pt[L + i] = oy[i] + t[i] * dy[i];
-            pt[2 * L + i] = oz[i] + t[i] * dz[i];
-        }
-        const float* d = eval_packet(c, val, pt);
-        // The scalar loop's tests for all lanes at once (branch-free, so it vectorises):
-        // NaN -> bad value; d < epsilon -> hit; else t += d, then t >= t_max -> miss, and the
-        // budget. code -1: keep marching.
-        for (int i = 0; i < L; ++i) {
-            const float dl = d[i], tn = t[i] + dl;
-            const int st = steps[i] + 1;
-            const bool nan = dl != dl, hit = dl < eps;
-            t[i] = (nan || hit) ? t[i] : tn;
-            steps[i] = st;
-            code[i] = nan ? 3 : hit ? 0 : tn >= t_max ? 1 : st >= max_steps ? 2 : -1;
-        }
-        for (int l = 0; l < L; ++l) {
-            if (code[l] < 0 || pix[l] < 0) continue;
-            Ray ray{{ox[l], oy[l], oz[l]}, {dx[l], dy[l], dz[l]}};
-            --active;
-            finish(pix[l], t[l], steps[l], StopReason(code[l]), ray);
-            fill(l);
-        }
-    }
-    return evals;
+    const float big = std::max({max_component(abs(lo)), max_component(abs(hi)), 1.0f});
+    const vec3 margin(pad + 1e-5f * big + 1e-5f * t1);
+    return IntervalBox::of(lo - margin, hi + margin);
 }
 
-/// normal_central at every hit, 8 hits at a time, then shade_phong.
-KIT_PACKET_CLONES
-long shade_hits(const Compiled& c, const Camera& camera, const TraceSettings& s,
-                const std::vector<Hit>& hits, TraceImages& out, std::vector<float>& scratch) {
-    constexpr int L = kLanes;
-    float* val = scratch.data();
-    float* pt = val + c.values * L;
-    const float h = s.epsilon;
-    for (size_t first = 0; first < hits.size(); first += L) {
-        const int m = int(std::min<size_t>(L, hits.size() - first));
-        float f[6][L];
-        for (int k = 0; k < 6; ++k) {
-            const int axis = k / 2;
-            const float e = (k % 2 == 0) ? h : -h;
-            for (int i = 0; i < L; ++i) {
-                vec3 p = hits[first + std::min(i, m - 1)].p;
-                // p + vec3(h, 0, 0) and p - vec3(h, 0, 0), component by component, as glm does
-                pt[i] = k % 2 == 0 ? p.x + (axis == 0 ? e : 0.0f) : p.x - (axis == 0 ? h : 0.0f);
-                pt[L + i] = k % 2 == 0 ? p.y + (axis == 1 ? e : 0.0f) : p.y - (axis == 1 ? h : 0.0f);
-                pt[2 * L + i] = k % 2 == 0 ? p.z + (axis == 2 ? e : 0.0f) : p.z - (axis == 2 ? h : 0.0f);
-            }
-            const float* d = eval_packet(c, val, pt);
-            for (int i = 0; i < L; ++i) f[k][i] = d[i];
-        }
-        for (int i = 0; i < m; ++i) {
-            const Hit& hit = hits[first + i];
-            vec3 g(f[0][i] - f[1][i], f[2][i] - f[3][i], f[4][i] - f[5][i]);
-            float len = length(g);
-            vec3 n = (len > 0 && std::isfinite(len)) ? g / len : vec3(0.0f);
-            out.shaded.set_rgb(hit.x, hit.y, shade_phong(hit.p, n, camera.eye, s.light));
-        }
+/// One depth segment of a tile and the program pruned to it.
+struct Leaf {
+    float t0, t1;
+    Tape tape;
+};
+
+/// The segments of [t0, t1] for a tile: halved (depth first, in order of t) while the pruned
+/// program is longer than 16 instructions, at most 6 times (64 segments of t_max / 64).
+void split_depth(const Tape& parent, const RayGen& gen, int x0, int y0, int x1, int y1, float t0,
+                 float t1, float pad, int depth, std::vector<Leaf>& leaves) {
+    Tape tape = prune(parent, tile_box(gen, x0, y0, x1, y1, t0, t1, pad));
+    if (depth >= 6 || tape.size() <= 16) {
+        leaves.push_back({t0, t1, std::move(tape)});
+        return;
     }
-    return long(hits.size()) * 6;
+    const float mid = 0.5f * (t0 + t1);
+    split_depth(tape, gen, x0, y0, x1, y1, t0, mid, pad, depth + 1, leaves);
+    split_depth(tape, gen, x0, y0, x1, y1, mid, t1, pad, depth + 1, leaves);
+}
+
+// The kernels of one instruction set. (Not target_clones: GCC lowers the vector types of a
+// cloned function for the default target, so its AVX-512 clone would compare lane by lane.)
+struct Kernels {
+    long (*march)(const Compiled&, const RayGen&, const TraceSettings&, int, int, int, int,
+                  TraceImages&, std::vector<float>&, std::vector<Hit>&, const Segment&, long&);
+    long (*shade)(const Compiled&, const Camera&, const TraceSettings&, const std::vector<Hit>&,
+                  TraceImages&, std::vector<float>&);
+};
+const Kernels& kernels() {
+    // LABKIT_PACKET_ISA=generic or avx2 caps the choice (to test every copy on one machine).
+    static const Kernels k = [] {
+#ifdef KIT_X86_DISPATCH
+        const char* cap = std::getenv("LABKIT_PACKET_ISA");
+        const std::string isa = cap ? cap : "";
+        __builtin_cpu_init();
+        if (isa.empty() && __builtin_cpu_supports("avx512f"))
+            return Kernels{avx512::march_tile, avx512::shade_hits};
+        if (isa != "generic" && __builtin_cpu_supports("avx2"))
+            return Kernels{avx2::march_tile, avx2::shade_hits};
+#endif
+        return Kernels{generic::march_tile, generic::shade_hits};
+    }();
+    return k;
 }
 
 }  // namespace
@@ -392,17 +343,55 @@ void render_packets_into(const Program& program, const Camera& camera, const Tra
     fit(out.depth, 1), fit(out.steps, 1), fit(out.reason, 1);
     if (s.shade) fit(out.shaded, 3);
     else out.shaded = Image();
+    fit(out.program_length, 1);
     const Compiled c(program);
     const RayGen gen(camera);
-    std::atomic<long> evaluations{0};
-    parallel_tiles(W, H, 16, s.threads, [&](int x0, int y0, int x1, int y1) {
+    const Kernels& k = kernels();
+    const Tape full = tape_of(program);
+    std::atomic<long> evaluations{0}, nodes{0};
+    const int tile = 16;
+    parallel_tiles(W, H, tile, s.threads, [&](int x0, int y0, int x1, int y1) {
         std::vector<float> scratch(size_t(c.values + 3 * c.points) * kLanes, 0.0f);
         std::vector<Hit> hits;
-        long evals = march_tile(c, gen, s, x0, y0, x1, y1, out, scratch, hits);
-        if (s.shade) evals += shade_hits(c, camera, s, hits, out, scratch);
+        long evals = 0, n = 0;
+        if (!s.prune) {
+            evals = k.march(c, gen, s, x0, y0, x1, y1, out, scratch, hits, Segment{}, n);
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) out.program_length.at(x, y) = float(c.length);
+        } else {
+            // Depth segments [t0, t1): [0, t_max] halved while its pruned program is still
+            // long (each half pruned from its parent's program: nested, so cheap). Each ray
+            // marches every segment's program in turn and is parked at its end: the rays and
+            // their arithmetic are unchanged, only the instructions that cannot win are gone.
+            std::vector<Leaf> leaves;
+            split_depth(full, gen, x0, y0, x1, y1, 0.0f, s.t_max, s.epsilon, 0, leaves);
+            Parked queue[2];
+            const Parked* resume = nullptr;
+            for (size_t j = 0; j < leaves.size(); ++j) {
+                const bool last = j + 1 == leaves.size();
+                const Compiled ct(leaves[j].tape);
+                Parked& park = queue[resume == &queue[0] ? 1 : 0];
+                park.pix.clear(), park.t.clear(), park.steps.clear();
+                std::vector<float> seg_scratch(size_t(ct.values + 3 * ct.points) * kLanes, 0.0f);
+                evals += k.march(ct, gen, s, x0, y0, x1, y1, out, seg_scratch, hits,
+                                 Segment{resume, last ? nullptr : &park, leaves[j].t1}, n);
+                if (last || park.pix.empty()) break;
+                resume = &park;
+            }
+            // The heatmap: the tile's mean program length per evaluation of its march.
+            const float mean = evals > 0 ? float(double(n) / double(evals)) : 0.0f;
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) out.program_length.at(x, y) = mean;
+        }
+        if (s.shade) {
+            const long e = k.shade(c, camera, s, hits, out, scratch);
+            evals += e, n += e * long(c.length);
+        }
         evaluations += evals;
+        nodes += n;
     });
     out.evaluations = evaluations;
+    out.node_evaluations = nodes;
 }
 
 TraceImages render_packets(const Program& program, const Camera& camera, const TraceSettings& s) {

@@ -24,6 +24,10 @@ struct TraceSettings {
     bool shade = true;      ///< compute the shaded image (6 more evaluations per hit)
     vec3 light{4.0f, 8.0f, 6.0f};
     int threads = 0;        ///< 0: all cores
+    /// render_packets only: per tile and depth segment, march a program pruned to what can win
+    /// there (kit/prune.hpp). The same images, bit for bit (the pruned program computes the same
+    /// floats on the tile's rays); fewer node evaluations where a scene has many shapes.
+    bool prune = false;
 };
 
 struct RayResult {
@@ -81,6 +85,10 @@ struct TraceImages {
     Image reason;   ///< StopReason as a number
     Image shaded;   ///< RGB, black background (empty unless settings.shade)
     long evaluations = 0;  ///< all SDF evaluations, shading included
+    /// render_packets only: instructions executed (program length per evaluation, summed), and
+    /// the mean program length the march used per pixel (the pruning heatmap).
+    long node_evaluations = 0;
+    Image program_length;
 };
 
 /// Runs work(x0, y0, x1, y1) over square tiles of a w x h image on `threads` threads (0: all
@@ -123,7 +131,7 @@ TraceImages render(const Sdf& sdf, const Camera& camera, const TraceSettings& s)
 }
 
 /// The fast path for a compiled scene: the same images as render(program, camera, s), bit for
-/// bit, but rays are marched 8 at a time in structure-of-arrays form (a lane that stops takes
+/// bit, but rays are marched 48 at a time in structure-of-arrays form (a lane that stops takes
 /// the tile's next pixel), the program is evaluated on arrays the compiler vectorises, and the
 /// shading's normals are evaluated in packets too. Tiles on all cores, as render().
 TraceImages render_packets(const Program& program, const Camera& camera, const TraceSettings& s);

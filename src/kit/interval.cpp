@@ -1,0 +1,193 @@
+// Interval arithmetic: each operation bounds its float counterpart (outward by one ulp per
+// result, which covers the point evaluation's rounding and any order of association it uses).
+// Sections: the operations, a program over a box.
+#include "kit/interval.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+namespace kit {
+
+namespace {
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+/// The next float below x (x finite or +-inf, not NaN): std::nextafter(x, -inf) without the call.
+inline float down(float x) {
+    if (x == -kInf) return x;
+    if (x == 0.0f) return -std::numeric_limits<float>::denorm_min();
+    std::uint32_t u;
+    std::memcpy(&u, &x, 4);
+    u = x > 0.0f ? u - 1 : u + 1;
+    std::memcpy(&x, &u, 4);
+    return x;
+}
+inline float up(float x) { return -down(-x); }
+
+/// [lo, hi] widened by one ulp each way; NaN endpoints make it maybe-NaN.
+inline Interval outward(float lo, float hi, bool nan) {
+    if (lo != lo || hi != hi || nan) return Interval::unknown();
+    return {down(lo), up(hi), false};
+}
+bool any_nan(Interval a, Interval b) { return a.maybe_nan || b.maybe_nan; }
+}  // namespace
+
+Interval Interval::unknown() { return {-kInf, kInf, true}; }
+
+// --- the operations ----------------------------------------------------------------------------
+Interval operator+(Interval a, Interval b) {
+    if (any_nan(a, b)) return Interval::unknown();
+    // inf + -inf is NaN: possible only when the ranges reach opposite infinities.
+    bool nan = (a.hi == kInf && b.lo == -kInf) || (a.lo == -kInf && b.hi == kInf);
+    Interval r = outward(a.lo + b.lo, a.hi + b.hi, nan);
+    if (!r.maybe_nan && a.lo >= 0.0f && b.lo >= 0.0f) r.lo = std::max(r.lo, 0.0f);  // x + y >= 0
+    return r;
+}
+Interval operator-(Interval a) { return {-a.hi, -a.lo, a.maybe_nan}; }
+Interval operator-(Interval a, Interval b) { return a + (-b); }
+Interval operator*(Interval a, Interval b) {
+    if (any_nan(a, b)) return Interval::unknown();
+    const float p[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
+    bool nan = false;
+    for (float x : p) nan |= x != x;  // 0 * inf
+    return outward(std::min({p[0], p[1], p[2], p[3]}), std::max({p[0], p[1], p[2], p[3]}), nan);
+}
+Interval operator/(Interval a, Interval b) {
+    if (any_nan(a, b)) return Interval::unknown();
+    if (b.lo <= 0.0f && b.hi >= 0.0f) return Interval::unknown();  // a divisor that may be 0
+    const float p[4] = {a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi};
+    bool nan = false;
+    for (float x : p) nan |= x != x;  // inf / inf
+    return outward(std::min({p[0], p[1], p[2], p[3]}), std::max({p[0], p[1], p[2], p[3]}), nan);
+}
+Interval min(Interval a, Interval b) {
+    if (any_nan(a, b)) return Interval::unknown();
+    return {std::min(a.lo, b.lo), std::min(a.hi, b.hi), false};
+}
+Interval max(Interval a, Interval b) {
+    if (any_nan(a, b)) return Interval::unknown();
+    return {std::max(a.lo, b.lo), std::max(a.hi, b.hi), false};
+}
+Interval abs(Interval a) {
+    if (a.maybe_nan) return a;
+    if (a.lo >= 0.0f) return a;
+    if (a.hi <= 0.0f) return -a;
+    return {0.0f, std::max(-a.lo, a.hi), false};
+}
+Interval square(Interval a) {
+    if (a.maybe_nan) return a;
+    Interval m = abs(a), r = outward(m.lo * m.lo, m.hi * m.hi, false);
+    r.lo = std::max(r.lo, 0.0f);  // x * x is never negative
+    return r;
+}
+Interval sqrt(Interval a) {
+    if (a.maybe_nan || a.lo < 0.0f) return Interval::unknown();  // sqrt of a negative is NaN
+    return outward(std::sqrt(a.lo), std::sqrt(a.hi), false);
+}
+Interval length(Interval x, Interval y) { return sqrt(square(x) + square(y)); }
+Interval length(Interval x, Interval y, Interval z) {
+    return sqrt(square(x) + square(y) + square(z));
+}
+
+// --- a program over a box ----------------------------------------------------------------------
+namespace {
+struct IVec3 {
+    Interval x, y, z;
+};
+Interval clamp0_below(Interval a) { return max(a, Interval::point(0.0f)); }
+Interval clamp0_above(Interval a) { return min(a, Interval::point(0.0f)); }
+Interval times(float k, Interval a) { return Interval::point(k) * a; }
+
+/// The cell coordinate p - c * round(p / c) of one axis (opRepeat).
+Interval repeat_axis(Interval p, float c) {
+    if (p.maybe_nan) return p;
+    const float k_lo = std::round(p.lo / c), k_hi = std::round(p.hi / c);
+    if (k_lo == k_hi) return p - Interval::point(c * k_lo);  // one cell: a shift
+    return outward(-0.5f * c, 0.5f * c, false);               // several cells: the whole cell
+}
+}  // namespace
+
+std::vector<Interval> eval_intervals(const std::vector<Program::Instr>& code, const IntervalBox& box) {
+    using Op = Program::Op;
+    int values = 1, points = 1;
+    for (const Program::Instr& in : code) {
+        const bool point_op = in.op == Op::translate || in.op == Op::rotate ||
+                              in.op == Op::scale_point || in.op == Op::repeat;
+        if (point_op) points = std::max(points, in.dst + 1);
+        else values = std::max(values, in.dst + 1);
+    }
+    std::vector<Interval> val(values, Interval::unknown());
+    std::vector<IVec3> pt(points, {Interval::unknown(), Interval::unknown(), Interval::unknown()});
+    pt[0] = {box.x, box.y, box.z};
+    for (const Program::Instr& in : code) {
+        const IVec3& p = pt[in.point];
+        const Interval s = Interval::point(in.s);
+        switch (in.op) {
+        case Op::sphere: val[in.dst] = length(p.x, p.y, p.z) - s; break;
+        case Op::box: {
+            Interval qx = abs(p.x) - Interval::point(in.v.x), qy = abs(p.y) - Interval::point(in.v.y),
+                     qz = abs(p.z) - Interval::point(in.v.z);
+            val[in.dst] = length(clamp0_below(qx), clamp0_below(qy), clamp0_below(qz)) +
+                          clamp0_above(max(qx, max(qy, qz)));
+            break;
+        }
+        case Op::torus: {
+            Interval qx = length(p.x, p.z) - Interval::point(in.v.x);
+            val[in.dst] = length(qx, p.y) - Interval::point(in.v.y);
+            break;
+        }
+        case Op::cylinder: {
+            Interval dx = abs(length(p.x, p.z)) - Interval::point(in.v.x);
+            Interval dy = abs(p.y) - Interval::point(in.v.y);
+            val[in.dst] = clamp0_above(max(dx, dy)) + length(clamp0_below(dx), clamp0_below(dy));
+            break;
+        }
+        case Op::plane:
+            val[in.dst] = times(in.v.x, p.x) + times(in.v.y, p.y) + times(in.v.z, p.z) + s;
+            break;
+        case Op::min: val[in.dst] = min(val[in.a], val[in.b]); break;
+        case Op::max: val[in.dst] = max(val[in.a], val[in.b]); break;
+        case Op::subtract: val[in.dst] = max(val[in.a], -val[in.b]); break;
+        case Op::smooth_min: {
+            const Interval a = val[in.a], b = val[in.b];
+            if (!(in.s > 0.0f)) {
+                val[in.dst] = min(a, b);
+                break;
+            }
+            // min(a, b) - h^2 k / 4 with h in [0, 1]: at most k / 4 below the plain min.
+            const Interval h = clamp0_below(s - abs(a - b)) / s;
+            val[in.dst] = min(a, b) - square(h) * s * Interval::point(0.25f);
+            break;
+        }
+        case Op::translate:
+            pt[in.dst] = {p.x - Interval::point(in.v.x), p.y - Interval::point(in.v.y),
+                          p.z - Interval::point(in.v.z)};
+            break;
+        case Op::rotate: {
+            const mat3 m = glm::transpose(in.m);  // Program::eval's transpose(m) * p
+            IVec3 q;
+            q.x = times(m[0][0], p.x) + times(m[1][0], p.y) + times(m[2][0], p.z);
+            q.y = times(m[0][1], p.x) + times(m[1][1], p.y) + times(m[2][1], p.z);
+            q.z = times(m[0][2], p.x) + times(m[1][2], p.y) + times(m[2][2], p.z);
+            pt[in.dst] = q;
+            break;
+        }
+        case Op::scale_point: pt[in.dst] = {p.x / s, p.y / s, p.z / s}; break;
+        case Op::scale_value: val[in.dst] = val[in.a] * s; break;
+        case Op::repeat:
+            pt[in.dst] = {repeat_axis(p.x, in.v.x), repeat_axis(p.y, in.v.y), repeat_axis(p.z, in.v.z)};
+            break;
+        case Op::constant: val[in.dst] = {in.s, in.s, in.s != in.s}; break;
+        }
+    }
+    return val;
+}
+
+Interval eval_interval(const Program& program, const IntervalBox& box) {
+    if (program.code().empty()) return {kInf, kInf, false};
+    return eval_intervals(program.code(), box)[program.code().back().dst];
+}
+
+}  // namespace kit

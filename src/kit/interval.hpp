@@ -1,0 +1,50 @@
+// Interval arithmetic over the compiled scene: the range of every value of a kit::Program over
+// an axis-aligned box of space, for pruning (kit/prune.hpp). NaN-safe: a range that may be NaN says so.
+#pragma once
+
+#include "kit/scene.hpp"
+
+#include <vector>
+
+namespace kit {
+
+/// A closed range [lo, hi] of floats; maybe_nan when the value it bounds may be NaN (then lo
+/// and hi say nothing). An interval is never "empty": lo <= hi always, or maybe_nan.
+struct Interval {
+    float lo = 0.0f, hi = 0.0f;
+    bool maybe_nan = false;
+    static Interval point(float x) { return {x, x, x != x}; }
+    static Interval unknown();  ///< [-inf, inf], maybe NaN
+    bool contains(float x) const { return maybe_nan || (lo <= x && x <= hi); }
+};
+
+// Each bounds the float operation of the same name on every pair of values in its inputs
+// (endpoints rounded outward, so the ordinary rounding of the point evaluation stays inside).
+Interval operator+(Interval a, Interval b);
+Interval operator-(Interval a, Interval b);
+Interval operator-(Interval a);
+Interval operator*(Interval a, Interval b);
+Interval operator/(Interval a, Interval b);  ///< maybe NaN or infinite when b contains 0
+Interval min(Interval a, Interval b);
+Interval max(Interval a, Interval b);
+Interval abs(Interval a);
+Interval square(Interval a);  ///< x * x: never negative, unlike a * a
+Interval sqrt(Interval a);    ///< maybe NaN when a reaches below 0
+Interval length(Interval x, Interval y);
+Interval length(Interval x, Interval y, Interval z);
+
+/// A box of space, one interval per axis.
+struct IntervalBox {
+    Interval x, y, z;
+    static IntervalBox of(vec3 lo, vec3 hi) {
+        return {{lo.x, hi.x, false}, {lo.y, hi.y, false}, {lo.z, hi.z, false}};
+    }
+};
+
+/// The range of every value register of `code` (a Program's instructions, or a pruned subset
+/// of them, see kit/prune.hpp) over `box`, indexed by register; registers not written are unknown.
+std::vector<Interval> eval_intervals(const std::vector<Program::Instr>& code, const IntervalBox& box);
+/// The range of the program's distance over `box` (an empty scene: [inf, inf]).
+Interval eval_interval(const Program& program, const IntervalBox& box);
+
+}  // namespace kit

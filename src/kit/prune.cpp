@@ -1,0 +1,153 @@
+// Pruning: interval ranges of every register over the box (kit/interval), a choice per min/max,
+// then a backward pass that keeps only the instructions the result still reads.
+#include "kit/prune.hpp"
+
+#include "kit/sdf.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace kit {
+
+float Tape::eval(vec3 p) const {
+    if (result < 0) return std::numeric_limits<float>::infinity();
+    using Op = Program::Op;
+    using namespace sdf;
+    int values = 1, points = 1;
+    for (const Program::Instr& in : code) {
+        const bool point_op = in.op == Op::translate || in.op == Op::rotate ||
+                              in.op == Op::scale_point || in.op == Op::repeat;
+        (point_op ? points : values) = std::max(point_op ? points : values, in.dst + 1);
+    }
+    std::vector<float> val(values, 0.0f);
+    std::vector<vec3> pt(points, vec3(0.0f));
+    pt[0] = p;
+    for (const Program::Instr& in : code) {
+        switch (in.op) {
+        case Op::sphere: val[in.dst] = sdSphere(pt[in.point], in.s); break;
+        case Op::box: val[in.dst] = sdBox(pt[in.point], in.v); break;
+        case Op::torus: val[in.dst] = sdTorus(pt[in.point], vec2(in.v.x, in.v.y)); break;
+        case Op::cylinder: val[in.dst] = sdCylinder(pt[in.point], in.v.x, in.v.y); break;
+        case Op::plane: val[in.dst] = sdPlane(pt[in.point], in.v, in.s); break;
+        case Op::min: val[in.dst] = opUnion(val[in.a], val[in.b]); break;
+        case Op::max: val[in.dst] = opIntersection(val[in.a], val[in.b]); break;
+        case Op::subtract: val[in.dst] = opSubtraction(val[in.a], val[in.b]); break;
+        case Op::smooth_min: val[in.dst] = opSmoothUnion(val[in.a], val[in.b], in.s); break;
+        case Op::translate: pt[in.dst] = pt[in.point] - in.v; break;
+        case Op::rotate: pt[in.dst] = glm::transpose(in.m) * pt[in.point]; break;
+        case Op::scale_point: pt[in.dst] = pt[in.point] / in.s; break;
+        case Op::scale_value: val[in.dst] = val[in.a] * in.s; break;
+        case Op::repeat: pt[in.dst] = opRepeat(pt[in.point], in.v); break;
+        case Op::constant: val[in.dst] = in.s; break;
+        }
+    }
+    return val[result];
+}
+
+Tape tape_of(const Program& program) {
+    Tape t;
+    t.code = program.code();
+    t.result = t.code.empty() ? -1 : t.code.back().dst;
+    return t;
+}
+
+Choice prune_min(Interval a, Interval b) {
+    if (a.maybe_nan || b.maybe_nan) return Choice::both;  // never prune on a bound that may be NaN
+    if (b.lo >= a.hi) return Choice::a;                  // b < a never: glm's min returns a
+    if (b.hi < a.lo) return Choice::b;                   // b < a always
+    return Choice::both;
+}
+
+Choice prune_max(Interval a, Interval b) {
+    if (a.maybe_nan || b.maybe_nan) return Choice::both;
+    if (a.lo >= b.hi) return Choice::a;  // a < b never: glm's max returns a
+    if (a.hi < b.lo) return Choice::b;   // a < b always
+    return Choice::both;
+}
+
+namespace {
+bool is_point_op(Program::Op op) {
+    return op == Program::Op::translate || op == Program::Op::rotate ||
+           op == Program::Op::scale_point || op == Program::Op::repeat;
+}
+}  // namespace
+
+Tape prune(const Tape& tape, const IntervalBox& box) {
+    using Op = Program::Op;
+    if (tape.result < 0) return tape;
+    const std::vector<Interval> range = eval_intervals(tape.code, box);
+    // Forward: a min/max that has a winner becomes an alias of it (alias[r] = the register r
+    // reads as); a subtraction whose subtrahend always wins becomes b * -1 (exactly -b).
+    int values = 1;
+    for (const Program::Instr& in : tape.code)
+        if (!is_point_op(in.op)) values = std::max(values, in.dst + 1);
+    std::vector<int> alias(values);
+    for (int r = 0; r < values; ++r) alias[r] = r;
+    std::vector<Program::Instr> code;
+    code.reserve(tape.code.size());
+    for (Program::Instr in : tape.code) {
+        if (!is_point_op(in.op) && in.op != Op::sphere && in.op != Op::box && in.op != Op::torus &&
+            in.op != Op::cylinder && in.op != Op::plane && in.op != Op::constant) {
+            in.a = alias[in.a];
+            if (in.op != Op::scale_value) in.b = alias[in.b];
+        }
+        const Interval a = range[in.a], b = range[in.b];
+        Choice c = Choice::both;
+        switch (in.op) {
+        case Op::min: c = prune_min(a, b); break;
+        case Op::max: c = prune_max(a, b); break;
+        case Op::smooth_min:
+            // h = max(k - |a - b|, 0) / k is exactly 0 when |a - b| >= k: then it is min(a, b).
+            if (!(in.s > 0.0f)) c = prune_min(a, b);
+            else if (!a.maybe_nan && !b.maybe_nan) {
+                const Interval d = abs(a - b);
+                if (!d.maybe_nan && d.lo >= in.s) c = prune_min(a, b);
+            }
+            break;
+        case Op::subtract:
+            c = prune_max(a, -b);
+            if (c == Choice::b) {  // max(a, -b) is -b: b * -1 (exact), keeping the register
+                in.op = Op::scale_value, in.a = in.b, in.s = -1.0f;
+                c = Choice::both;
+            }
+            break;
+        default: break;
+        }
+        if (c == Choice::a) alias[in.dst] = in.a;
+        else if (c == Choice::b) alias[in.dst] = in.b;
+        else code.push_back(in);
+    }
+    Tape out;
+    out.result = alias[tape.result];
+    // Backward: keep what the result reads, through values and point registers.
+    std::vector<char> live_val(values, 0), live_pt;
+    for (const Program::Instr& in : code)
+        if (is_point_op(in.op)) live_pt.resize(std::max<size_t>(live_pt.size(), in.dst + 1), 0);
+    live_pt.resize(std::max<size_t>(live_pt.size(), 1), 0);
+    live_val[out.result] = 1;
+    std::vector<char> keep(code.size(), 0);
+    for (size_t k = code.size(); k-- > 0;) {
+        const Program::Instr& in = code[k];
+        if (is_point_op(in.op)) {
+            if (!live_pt[in.dst]) continue;
+            live_pt[in.point] = 1;
+        } else {
+            if (!live_val[in.dst]) continue;
+            switch (in.op) {
+            case Op::min: case Op::max: case Op::subtract: case Op::smooth_min:
+                live_val[in.a] = live_val[in.b] = 1;
+                break;
+            case Op::scale_value: live_val[in.a] = 1; break;
+            case Op::constant: break;
+            default: live_pt[in.point] = 1; break;  // primitives
+            }
+        }
+        keep[k] = 1;
+    }
+    for (size_t k = 0; k < code.size(); ++k)
+        if (keep[k]) out.code.push_back(code[k]);
+    return out;
+}
+
+}  // namespace kit

@@ -1,0 +1,37 @@
+// Pruning a compiled scene over a box: the branches of min/max (union, intersection, subtraction,
+// smooth union) that cannot win anywhere in the box are dropped, giving a shorter program (a Tape).
+#pragma once
+
+#include "kit/interval.hpp"
+#include "kit/scene.hpp"
+
+#include <vector>
+
+namespace kit {
+
+/// A program as a list of instructions in Program's form (registers as the Program numbers
+/// them), evaluated in order; its distance is register `result` (-1: no surface, +infinity).
+struct Tape {
+    std::vector<Program::Instr> code;
+    int result = -1;
+    int size() const { return int(code.size()); }
+    float eval(vec3 p) const;  ///< as Program::eval, instruction by instruction
+};
+
+/// The whole program as a tape.
+Tape tape_of(const Program& program);
+
+/// What pruning decided for one min/max instruction over a box.
+enum class Choice { both, a, b };
+/// The pruning rule for min(a, b) (glm's min: b < a ? b : a) over ranges a and b: `a` when
+/// b < a can never hold, `b` when it always holds, `both` otherwise or when a range may be NaN.
+Choice prune_min(Interval a, Interval b);
+/// The same for max(a, b) (glm's max: a < b ? b : a).
+Choice prune_max(Interval a, Interval b);
+
+/// `tape` over `box`: every value the result depends on is the same float at every point of the
+/// box (bit for bit), but branches that cannot win there are gone and so is what only they used.
+/// Pruning a pruned tape over a smaller box shortens it further (nested tiles).
+Tape prune(const Tape& tape, const IntervalBox& box);
+
+}  // namespace kit

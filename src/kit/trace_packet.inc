@@ -1,0 +1,328 @@
+// The packet kernels of the tracer (included by trace.cpp once per instruction set, inside a
+// namespace of its own and under a "#pragma GCC target"): evaluate, march, shade 16 rays at once.
+// Not a header: it uses trace.cpp's Compiled, RayGen, Hit and kLanes.
+
+// glm's scalar forms (func_common.inl), so NaN and signed zeros behave as on the scalar path.
+KIT_INLINE float gmin(float x, float y) { return (y < x) ? y : x; }
+KIT_INLINE float gmax(float x, float y) { return (x < y) ? y : x; }
+KIT_INLINE float gabs(float x) { return x >= 0.0f ? x : -x; }
+
+// A whole packet as one GCC vector (one zmm register with AVX-512, two ymm with AVX2), loaded
+// and stored unaligned; the same glm forms of min and max, lane by lane.
+// One register of this instruction set: 16 floats (AVX-512), 8 (AVX2) or 4 (SSE2). Wider GCC
+// vectors than the target's registers would have their compares lowered lane by lane.
+constexpr int kPacket = KIT_ISA == 512 ? 16 : KIT_ISA == 256 ? 8 : 4;
+static_assert(kLanes % kPacket == 0, "whole packets");
+typedef float Packet __attribute__((vector_size(kPacket * sizeof(float)), aligned(4), may_alias));
+KIT_INLINE Packet vin(const float* p) { return *reinterpret_cast<const Packet*>(p); }
+KIT_INLINE void vout(float* p, Packet v) { *reinterpret_cast<Packet*>(p) = v; }
+KIT_INLINE Packet splat(float x) { return Packet{} + x; }
+typedef int IPacket __attribute__((vector_size(kPacket * sizeof(int)), aligned(4), may_alias));
+
+/// The bit mask of the lanes where r >= 0, by this include's instruction set (KIT_ISA: 512,
+/// 256 or 0; GCC's C++ front end does not define __AVX512F__ under "#pragma GCC target").
+KIT_INLINE unsigned lanes_non_negative(IPacket r) {
+#if KIT_ISA == 512
+    return _mm512_cmpge_epi32_mask((__m512i)r, _mm512_setzero_si512());
+#elif KIT_ISA == 256
+    return ~unsigned(_mm256_movemask_ps(_mm256_castsi256_ps((__m256i)r))) & 0xFFu;
+#elif defined(__SSE2__)
+    return ~unsigned(_mm_movemask_ps(_mm_castsi128_ps((__m128i)r))) & 0xFu;
+#else
+    unsigned mask = 0;
+    for (int i = 0; i < kPacket; ++i) mask |= unsigned(r[i] >= 0) << i;
+    return mask;
+#endif
+}
+
+/// `stmt` once per packet of the kLanes lanes, with o the first lane of the packet.
+#define KIT_HALVES(...)                                           \
+    do {                                                          \
+        for (int o = 0; o < kLanes; o += kPacket) __VA_ARGS__;    \
+    } while (0)
+
+KIT_INLINE Packet vmin(Packet x, Packet y) { return (y < x) ? y : x; }
+KIT_INLINE Packet vmax(Packet x, Packet y) { return (x < y) ? y : x; }
+
+/// The program at kLanes points: pt holds point registers (x, y, z of kLanes each), point 0 the
+/// input. Returns the kLanes values.
+[[gnu::always_inline]] inline const float* eval_packet(const Compiled& c, float* __restrict val,
+                                                       float* __restrict pt) {
+    using Op = Program::Op;
+    constexpr int L = kLanes;
+    if (c.result < 0) {
+        for (int i = 0; i < L; ++i) val[i] = std::numeric_limits<float>::infinity();
+        return val;
+    }
+    for (size_t k = 0; k < c.code.size(); ++k) {
+        const Program::Instr& in = c.code[k];
+        const float fx = c.offset[k].x, fy = c.offset[k].y, fz = c.offset[k].z;
+        const float* __restrict px = pt + in.point * 3 * L;
+        const float* __restrict py = px + L;
+        const float* __restrict pz = py + L;
+        float* __restrict out = val + in.dst * L;
+        float* __restrict ox = pt + in.dst * 3 * L;
+        float* __restrict oy = ox + L;
+        float* __restrict oz = oy + L;
+        const float* __restrict a = val + in.a * L;
+        const float* __restrict b = val + in.b * L;
+        const float s = in.s, vx = in.v.x, vy = in.v.y, vz = in.v.z;
+        switch (in.op) {
+        // Primitives read p - offset (a folded translation; 0 otherwise: x - 0 is x exactly).
+        case Op::sphere:
+            for (int i = 0; i < L; ++i) {
+                float x = px[i] - fx, y = py[i] - fy, z = pz[i] - fz;
+                out[i] = std::sqrt(x * x + y * y + z * z) - s;
+            }
+            break;
+        case Op::box:
+            for (int i = 0; i < L; ++i) {
+                float qx = gabs(px[i] - fx) - vx, qy = gabs(py[i] - fy) - vy, qz = gabs(pz[i] - fz) - vz;
+                float mx = gmax(qx, 0.0f), my = gmax(qy, 0.0f), mz = gmax(qz, 0.0f);
+                out[i] = std::sqrt(mx * mx + my * my + mz * mz) + gmin(gmax(qx, gmax(qy, qz)), 0.0f);
+            }
+            break;
+        case Op::torus:
+            for (int i = 0; i < L; ++i) {
+                float x = px[i] - fx, y = py[i] - fy, z = pz[i] - fz;
+                float qx = std::sqrt(x * x + z * z) - vx;
+                out[i] = std::sqrt(qx * qx + y * y) - vy;
+            }
+            break;
+        case Op::cylinder:
+            for (int i = 0; i < L; ++i) {
+                float x = px[i] - fx, y = py[i] - fy, z = pz[i] - fz;
+                float dx = gabs(std::sqrt(x * x + z * z)) - vx, dy = gabs(y) - vy;
+                float mx = gmax(dx, 0.0f), my = gmax(dy, 0.0f);
+                out[i] = gmin(gmax(dx, dy), 0.0f) + std::sqrt(mx * mx + my * my);
+            }
+            break;
+        case Op::plane:
+            for (int i = 0; i < L; ++i)
+                out[i] = (px[i] - fx) * vx + (py[i] - fy) * vy + (pz[i] - fz) * vz + s;
+            break;
+        // The value-only ops on whole packets (GCC's vector types: a 16-lane loop this short is
+        // unrolled into scalar code before the vectoriser sees it).
+        case Op::min: KIT_HALVES(vout(out + o, vmin(vin(a + o), vin(b + o)))); break;
+        case Op::max: KIT_HALVES(vout(out + o, vmax(vin(a + o), vin(b + o)))); break;
+        case Op::subtract: KIT_HALVES(vout(out + o, vmax(vin(a + o), -vin(b + o)))); break;
+        case Op::smooth_min:
+            if (!(s > 0.0f)) {
+                KIT_HALVES(vout(out + o, vmin(vin(a + o), vin(b + o))));
+            } else {
+                KIT_HALVES({
+                    const Packet A = vin(a + o), B = vin(b + o), D = A - B, Z = splat(0.0f);
+                    const Packet h = vmax(splat(s) - vmax(D, -D), Z) / s;  // |D|, as std::abs
+                    vout(out + o, vmin(A, B) - h * h * s * 0.25f);
+                });
+            }
+            break;
+        case Op::translate:
+            for (int i = 0; i < L; ++i) ox[i] = px[i] - vx, oy[i] = py[i] - vy, oz[i] = pz[i] - vz;
+            break;
+        case Op::rotate: {
+            const mat3& m = in.m;  // transposed at compile time: glm's m * p, written out
+            for (int i = 0; i < L; ++i) {
+                float x = px[i], y = py[i], z = pz[i];
+                ox[i] = m[0][0] * x + m[1][0] * y + m[2][0] * z;
+                oy[i] = m[0][1] * x + m[1][1] * y + m[2][1] * z;
+                oz[i] = m[0][2] * x + m[1][2] * y + m[2][2] * z;
+            }
+            break;
+        }
+        case Op::scale_point:
+            for (int i = 0; i < L; ++i) ox[i] = px[i] / s, oy[i] = py[i] / s, oz[i] = pz[i] / s;
+            break;
+        case Op::scale_value: KIT_HALVES(vout(out + o, vin(a + o) * s)); break;
+        case Op::repeat:
+            for (int i = 0; i < L; ++i) {
+                ox[i] = px[i] - vx * std::round(px[i] / vx);
+                oy[i] = py[i] - vy * std::round(py[i] / vy);
+                oz[i] = pz[i] - vz * std::round(pz[i] / vz);
+            }
+            break;
+        case Op::constant:
+            for (int i = 0; i < L; ++i) out[i] = s;
+            break;
+        }
+        // A fused min (Compiled::fuse_min): glm's min with the operands in the program's order.
+        if (c.fuse[k] == 1) KIT_HALVES(vout(out + o, vmin(vin(b + o), vin(out + o))));
+        else if (c.fuse[k] == 2) KIT_HALVES(vout(out + o, vmin(vin(out + o), vin(b + o))));
+    }
+    return val + c.result * L;
+}
+
+/// The directions of the rays through pixels (px[i], py[i]), a packet at a time: RayGen::ray's
+/// operations in its order (glm's m * v, dot, 1 / sqrt), so the same floats.
+KIT_INLINE void ray_dirs(const RayGen& g, const int* px, const int* py, float* dx, float* dy,
+                         float* dz) {
+    constexpr int L = kPacket;
+    alignas(64) float fx[L], fy[L];
+    for (int i = 0; i < L; ++i) fx[i] = float(px[i]), fy[i] = float(py[i]);
+    const mat3& m = g.world_from_camera;
+    const Packet cx = (vin(fx) + 0.5f) - g.half_w, cy = g.half_h - (vin(fy) + 0.5f);
+    const float cz = -g.z;
+    const Packet wx = (m[0][0] * cx + m[1][0] * cy) + m[2][0] * cz;
+    const Packet wy = (m[0][1] * cx + m[1][1] * cy) + m[2][1] * cz;
+    const Packet wz = (m[0][2] * cx + m[1][2] * cy) + m[2][2] * cz;
+    const Packet dd = (wx * wx + wy * wy) + wz * wz;
+    Packet root;
+    for (int i = 0; i < L; ++i) root[i] = std::sqrt(dd[i]);
+    const Packet inv = 1.0f / root;
+    vout(dx, wx * inv), vout(dy, wy * inv), vout(dz, wz * inv);
+}
+
+/// Marches the pixels of one tile (or the rays `seg` resumes), writes depth, steps and reason,
+/// and returns the SDF evaluations; hits are queued for shading, rays reaching seg.t_end parked.
+/// The lane state lives in packets; each step is branch-free over the lanes but for the few
+/// that stop (a bit mask), which are finished and refilled one by one from a queue of rays
+/// prepared a packet at a time. Every ray starts at the eye.
+long march_tile(const Compiled& c, const RayGen& gen, const TraceSettings& s, int x0, int y0,
+                int x1, int y1, TraceImages& out, std::vector<float>& scratch, std::vector<Hit>& hits,
+                const Segment& seg, long& nodes) {
+    constexpr int L = kLanes;
+    float* val = scratch.data();
+    float* pt = val + c.values * L;
+    const int w = x1 - x0, n = seg.resume ? int(seg.resume->pix.size()) : w * (y1 - y0);
+    const float t_end = seg.park ? seg.t_end : std::numeric_limits<float>::infinity();
+    const long size = long(c.length);
+    const float eps = s.epsilon, t_max = s.t_max;
+    const int max_steps = s.max_steps;
+    const vec3 eye = gen.eye;
+    long evals = 0;
+    auto finish = [&](int i, float ti, int st, StopReason r, vec3 dir) {
+        const int x = x0 + i % w, y = y0 + i / w;
+        const bool hit = r == StopReason::hit;
+        out.depth.at(x, y) = hit ? ti : s.t_max;
+        out.steps.at(x, y) = float(st);
+        out.reason.at(x, y) = float(int(r));
+        evals += st;
+        if (hit && s.shade) hits.push_back({x, y, Ray{eye, dir}.at(ti)});
+        else if (s.shade) out.shaded.set_rgb(x, y, vec3(0.0f));  // the background
+    };
+    if (s.max_steps <= 0) {  // no step at all: every ray is out of budget at t = 0
+        for (int k = 0; k < n; ++k) {
+            const int i = seg.resume ? seg.resume->pix[k] : k;
+            finish(i, 0.0f, 0, StopReason::budget, gen.ray(x0 + i % w, y0 + i / w).dir);
+        }
+        return evals;
+    }
+    // The queue of prepared rays: pixel, steps and t so far, direction.
+    constexpr int Q = kPacket;
+    alignas(64) int q_pix[Q], q_steps[Q], q_px[Q], q_py[Q];
+    alignas(64) float q_t[Q], q_dx[Q], q_dy[Q], q_dz[Q];
+    int q_at = Q, q_n = Q, next = 0;
+    auto refill_queue = [&] {
+        q_at = 0, q_n = 0;
+        while (q_n < Q && next < n) {
+            const int k = next++, i = seg.resume ? seg.resume->pix[k] : k;
+            const float ti = seg.resume ? seg.resume->t[k] : 0.0f;
+            const int st = seg.resume ? seg.resume->steps[k] : 0;
+            if (seg.park && ti >= t_end) {  // stepped over this whole segment: on to the next
+                seg.park->pix.push_back(i), seg.park->t.push_back(ti), seg.park->steps.push_back(st);
+                continue;
+            }
+            q_pix[q_n] = i, q_t[q_n] = ti, q_steps[q_n] = st;
+            q_px[q_n] = x0 + i % w, q_py[q_n] = y0 + i / w;
+            ++q_n;
+        }
+        for (int j = q_n; j < Q; ++j) q_px[j] = x0, q_py[j] = y0;  // unused lanes: any pixel
+        ray_dirs(gen, q_px, q_py, q_dx, q_dy, q_dz);
+    };
+    alignas(64) int pix[L], steps[L], code[L];
+    alignas(64) float t[L], dx[L], dy[L], dz[L], live[L];
+    int active = 0;
+    auto fill = [&](int l) {
+        if (q_at == q_n && next < n) refill_queue();
+        if (q_at < q_n) {
+            const int j = q_at++;
+            pix[l] = q_pix[j], steps[l] = q_steps[j], t[l] = q_t[j], live[l] = 1.0f;
+            dx[l] = q_dx[j], dy[l] = q_dy[j], dz[l] = q_dz[j];
+            ++active;
+            return;
+        }
+        pix[l] = -1, t[l] = 0.0f, live[l] = 0.0f, steps[l] = 0;
+        dx[l] = dy[l] = dz[l] = 0.0f;
+    };
+    for (int l = 0; l < L; ++l) fill(l);
+    while (active > 0) {
+        KIT_HALVES({
+            const Packet T = vin(t + o);
+            vout(pt + o, eye.x + T * vin(dx + o));
+            vout(pt + L + o, eye.y + T * vin(dy + o));
+            vout(pt + 2 * L + o, eye.z + T * vin(dz + o));
+        });
+        const float* d = eval_packet(c, val, pt);
+        nodes += active * size;
+        // The scalar loop's tests for all lanes at once: NaN -> bad value (3); d < epsilon ->
+        // hit (0); else t += d, then t >= t_max -> miss (1), the budget (2), and past the
+        // segment -> parked (4). -1: marching on; idle lanes never stop.
+        static_assert(kLanes <= 64, "one bit per lane in a 64-bit mask");
+        unsigned long long mask = 0;
+        KIT_HALVES({
+            const Packet T = vin(t + o), D = vin(d + o), TN = T + D;
+            const IPacket nan = D != D, hit = D < eps;
+            const IPacket st = *reinterpret_cast<const IPacket*>(steps + o) + 1;
+            *reinterpret_cast<IPacket*>(steps + o) = st;
+            vout(t + o, (nan | hit) ? T : TN);
+            const IPacket none = IPacket{} - 1;
+            IPacket r = (TN >= t_end) ? IPacket{} + 4 : none;
+            r = (st >= max_steps) ? IPacket{} + 2 : r;
+            r = (TN >= t_max) ? IPacket{} + 1 : r;
+            r = hit ? IPacket{} : r;
+            r = nan ? IPacket{} + 3 : r;
+            r = (vin(live + o) > 0.0f) ? r : none;
+            *reinterpret_cast<IPacket*>(code + o) = r;
+            mask |= (unsigned long long)lanes_non_negative(r) << o;
+        });
+        while (mask) {
+            const int l = __builtin_ctzll(mask);
+            mask &= mask - 1;
+            --active;
+            if (code[l] == 4) {  // only past the segment: parked for the next one
+                seg.park->pix.push_back(pix[l]), seg.park->t.push_back(t[l]);
+                seg.park->steps.push_back(steps[l]);
+            } else {
+                finish(pix[l], t[l], steps[l], StopReason(code[l]), vec3(dx[l], dy[l], dz[l]));
+            }
+            fill(l);
+        }
+    }
+    return evals;
+}
+
+/// normal_central at every hit, kLanes hits at a time, then shade_phong.
+long shade_hits(const Compiled& c, const Camera& camera, const TraceSettings& s,
+                const std::vector<Hit>& hits, TraceImages& out, std::vector<float>& scratch) {
+    constexpr int L = kLanes;
+    float* val = scratch.data();
+    float* pt = val + c.values * L;
+    const float h = s.epsilon;
+    for (size_t first = 0; first < hits.size(); first += L) {
+        const int m = int(std::min<size_t>(L, hits.size() - first));
+        float f[6][L];
+        for (int k = 0; k < 6; ++k) {
+            const int axis = k / 2;
+            const float e = (k % 2 == 0) ? h : -h;
+            for (int i = 0; i < L; ++i) {
+                vec3 p = hits[first + std::min(i, m - 1)].p;
+                // p + vec3(h, 0, 0) and p - vec3(h, 0, 0), component by component, as glm does
+                pt[i] = k % 2 == 0 ? p.x + (axis == 0 ? e : 0.0f) : p.x - (axis == 0 ? h : 0.0f);
+                pt[L + i] = k % 2 == 0 ? p.y + (axis == 1 ? e : 0.0f) : p.y - (axis == 1 ? h : 0.0f);
+                pt[2 * L + i] = k % 2 == 0 ? p.z + (axis == 2 ? e : 0.0f) : p.z - (axis == 2 ? h : 0.0f);
+            }
+            const float* d = eval_packet(c, val, pt);
+            for (int i = 0; i < L; ++i) f[k][i] = d[i];
+        }
+        for (int i = 0; i < m; ++i) {
+            const Hit& hit = hits[first + i];
+            vec3 g(f[0][i] - f[1][i], f[2][i] - f[3][i], f[4][i] - f[5][i]);
+            float len = length(g);
+            vec3 n = (len > 0 && std::isfinite(len)) ? g / len : vec3(0.0f);
+            out.shaded.set_rgb(hit.x, hit.y, shade_phong(hit.p, n, camera.eye, s.light));
+        }
+    }
+    return long(hits.size()) * 6;
+}
+
+#undef KIT_HALVES

@@ -1,0 +1,77 @@
+// Tests of kit/interval: each operation bounds its float operation at sampled points, the
+// stiff cases (a divisor containing 0, sqrt below 0, infinities, NaN), and a program over a box.
+#include "kit/interval.hpp"
+
+#include "kit/scenes.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+using namespace kit;
+
+namespace {
+const float kInf = std::numeric_limits<float>::infinity();
+}
+
+TEST_CASE("interval operations contain the float results at sampled points", "[kit][interval]") {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-3.0f, 3.0f);
+    for (int k = 0; k < 2000; ++k) {
+        float a0 = u(rng), a1 = u(rng), b0 = u(rng), b1 = u(rng);
+        const Interval a{std::min(a0, a1), std::max(a0, a1)}, b{std::min(b0, b1), std::max(b0, b1)};
+        for (int j = 0; j < 10; ++j) {
+            // Samples inside the ranges (clamped: the interpolation itself rounds).
+            const float x = std::min(a.hi, a.lo + (a.hi - a.lo) * float(j) / 9.0f);
+            const float y = std::max(b.lo, b.hi - (b.hi - b.lo) * float(j) / 9.0f);
+            CAPTURE(a.lo, a.hi, b.lo, b.hi, x, y);
+            CHECK((a + b).contains(x + y));
+            CHECK((a - b).contains(x - y));
+            CHECK((a * b).contains(x * y));
+            CHECK(min(a, b).contains(std::fmin(x, y)));
+            CHECK(max(a, b).contains(std::fmax(x, y)));
+            CHECK(abs(a).contains(std::fabs(x)));
+            CHECK(square(a).contains(x * x));
+            CHECK(length(a, b).contains(std::sqrt(x * x + y * y)));
+            if (b.lo > 0.0f || b.hi < 0.0f) CHECK((a / b).contains(x / y));
+        }
+    }
+}
+
+TEST_CASE("interval stiff cases: zero divisors, sqrt below zero, infinities, NaN", "[kit][interval]") {
+    const Interval around0{-1.0f, 1.0f};
+    CHECK((Interval{1.0f, 2.0f} / around0).maybe_nan);  // may divide by 0
+    CHECK(sqrt(Interval{-1.0f, 4.0f}).maybe_nan);        // sqrt of a negative is NaN
+    CHECK(!sqrt(Interval{0.0f, 4.0f}).maybe_nan);
+    CHECK((Interval{-kInf, 0.0f} + Interval{0.0f, kInf}).maybe_nan);  // -inf + inf
+    CHECK((Interval{0.0f, 1.0f} * Interval{1.0f, kInf}).maybe_nan);   // 0 * inf
+    const Interval nan = Interval::point(std::nanf(""));
+    CHECK(nan.maybe_nan);
+    CHECK((nan + Interval{1.0f, 2.0f}).maybe_nan);
+    CHECK(min(nan, Interval{1.0f, 2.0f}).maybe_nan);
+    CHECK(square(Interval{-2.0f, 1.0f}).lo >= 0.0f);  // x * x is never negative
+    CHECK(!length(Interval{-1.0f, 1.0f}, Interval{-1.0f, 1.0f}).maybe_nan);
+}
+
+TEST_CASE("interval eval_interval of every built-in scene contains Program::eval in the box",
+          "[kit][interval]") {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (const std::string& name : builtin_scene_names()) {
+        const Scene scene = builtin_scene(name);
+        const Program program(scene.root);
+        for (int k = 0; k < 20; ++k) {
+            const vec3 c(8.0f * u(rng) - 4.0f, 4.0f * u(rng) - 2.0f, 8.0f * u(rng) - 4.0f);
+            const vec3 h(0.05f + u(rng), 0.05f + u(rng), 0.05f + u(rng));
+            const Interval r = eval_interval(program, IntervalBox::of(c - h, c + h));
+            for (int j = 0; j < 20; ++j) {
+                const vec3 p = c + h * vec3(2 * u(rng) - 1, 2 * u(rng) - 1, 2 * u(rng) - 1);
+                CAPTURE(name, c.x, c.y, c.z, p.x, p.y, p.z, r.lo, r.hi);
+                CHECK(r.contains(program.eval(p)));
+            }
+        }
+    }
+}
