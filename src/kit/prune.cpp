@@ -13,36 +13,13 @@ namespace kit {
 float Tape::eval(vec3 p) const {
     if (result < 0) return std::numeric_limits<float>::infinity();
     using Op = Program::Op;
-    using namespace sdf;
     int values = 1, points = 1;
     for (const Program::Instr& in : code) {
         const bool point_op = in.op == Op::translate || in.op == Op::rotate ||
                               in.op == Op::scale_point || in.op == Op::repeat;
         (point_op ? points : values) = std::max(point_op ? points : values, in.dst + 1);
     }
-    std::vector<float> val(values, 0.0f);
-    std::vector<vec3> pt(points, vec3(0.0f));
-    pt[0] = p;
-    for (const Program::Instr& in : code) {
-        switch (in.op) {
-        case Op::sphere: val[in.dst] = sdSphere(pt[in.point], in.s); break;
-        case Op::box: val[in.dst] = sdBox(pt[in.point], in.v); break;
-        case Op::torus: val[in.dst] = sdTorus(pt[in.point], vec2(in.v.x, in.v.y)); break;
-        case Op::cylinder: val[in.dst] = sdCylinder(pt[in.point], in.v.x, in.v.y); break;
-        case Op::plane: val[in.dst] = sdPlane(pt[in.point], in.v, in.s); break;
-        case Op::min: val[in.dst] = opUnion(val[in.a], val[in.b]); break;
-        case Op::max: val[in.dst] = opIntersection(val[in.a], val[in.b]); break;
-        case Op::subtract: val[in.dst] = opSubtraction(val[in.a], val[in.b]); break;
-        case Op::smooth_min: val[in.dst] = opSmoothUnion(val[in.a], val[in.b], in.s); break;
-        case Op::translate: pt[in.dst] = pt[in.point] - in.v; break;
-        case Op::rotate: pt[in.dst] = glm::transpose(in.m) * pt[in.point]; break;
-        case Op::scale_point: pt[in.dst] = pt[in.point] / in.s; break;
-        case Op::scale_value: val[in.dst] = val[in.a] * in.s; break;
-        case Op::repeat: pt[in.dst] = opRepeat(pt[in.point], in.v); break;
-        case Op::constant: val[in.dst] = in.s; break;
-        }
-    }
-    return val[result];
+    return Program::run(code, result, values, points, p);
 }
 
 Tape tape_of(const Program& program) {

@@ -176,7 +176,9 @@ int Program::compile(const Node& node, int point) {
     throw std::logic_error("Program: unknown node kind");
 }
 
-float Program::eval(vec3 p) const {
+float Program::eval(vec3 p) const { return run(code_, result_, values_, points_, p); }
+
+float Program::run(const std::vector<Instr>& code, int result, int values, int points, vec3 p) {
     // Registers live on the stack for ordinary scenes, on the heap for very large ones.
     constexpr int kStack = 64;
     float vs[kStack];
@@ -185,11 +187,11 @@ float Program::eval(vec3 p) const {
     thread_local std::vector<vec3> ph;
     float* val = vs;
     vec3* pt = ps;
-    if (values_ > kStack) val = (vh.resize(values_), vh.data());
-    if (points_ > kStack) pt = (ph.resize(points_), ph.data());
+    if (values > kStack) val = (vh.resize(values), vh.data());
+    if (points > kStack) pt = (ph.resize(points), ph.data());
     pt[0] = p;
     using namespace sdf;
-    for (const Instr& in : code_) {
+    for (const Instr& in : code) {
         switch (in.op) {
         case Op::sphere: val[in.dst] = sdSphere(pt[in.point], in.s); break;
         case Op::box: val[in.dst] = sdBox(pt[in.point], in.v); break;
@@ -208,7 +210,7 @@ float Program::eval(vec3 p) const {
         case Op::constant: val[in.dst] = in.s; break;
         }
     }
-    return val[result_];
+    return val[result];
 }
 
 // --- the plain evaluator ---------------------------------------------------------------------

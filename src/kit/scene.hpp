@@ -79,6 +79,9 @@ public:
         mat3 m;
     };
     const std::vector<Instr>& code() const { return code_; }
+    /// Runs an instruction list (this program's, or a shortened one) at p, with `values` and
+    /// `points` registers, and returns value register `result`.
+    static float run(const std::vector<Instr>& code, int result, int values, int points, vec3 p);
 
 private:
     int compile(const Node& node, int point);
