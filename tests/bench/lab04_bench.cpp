@@ -12,7 +12,6 @@
 #include "kit/measure.hpp"
 #include "kit/metaballs.hpp"
 
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -53,11 +52,9 @@ static int run(int argc, char** argv) {
     for (int n : sizes) {
         std::string path = data + "/metaballs2d_" + std::to_string(n) + ".f64";
         std::cerr << "== engine on " << path << "\n";
-        auto t0 = std::chrono::steady_clock::now();
-        Grid2 g = read_grid2(path);  // once: kit::read_grid2 takes seconds at 8192^2 (see below)
-        Timing read;
-        read.median_s = read.min_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        read.repeats = 1;
+        Grid2 g;
+        // Reading the file is timed like everything else (median of repeats, after a warm-up).
+        Timing read = time_runs([&] { g = read_grid2(path); }, 1, 3, 0.5);
         double sink = 0;
         Timing pass = time_runs([&] { double s = 0; for (double v : g.values) s += v; sink += s; }, 3, 10, 0.5);
         read_s[n] = read.median_s;
