@@ -93,9 +93,6 @@ Interval length(Interval x, Interval y, Interval z) {
 
 // --- a program over a box ----------------------------------------------------------------------
 namespace {
-struct IVec3 {
-    Interval x, y, z;
-};
 Interval clamp0_below(Interval a) { return max(a, Interval::point(0.0f)); }
 Interval clamp0_above(Interval a) { return min(a, Interval::point(0.0f)); }
 Interval times(float k, Interval a) { return Interval::point(k) * a; }
@@ -109,7 +106,34 @@ Interval repeat_axis(Interval p, float c) {
 }
 }  // namespace
 
-std::vector<Interval> eval_intervals(const std::vector<Program::Instr>& code, const IntervalBox& box) {
+Interval primitive_bound(const Program::Instr& in, const IntervalBox& p) {
+    using Op = Program::Op;
+    const Interval s = Interval::point(in.s);
+    switch (in.op) {
+    case Op::sphere: return length(p.x, p.y, p.z) - s;
+    case Op::box: {
+        Interval qx = abs(p.x) - Interval::point(in.v.x), qy = abs(p.y) - Interval::point(in.v.y),
+                 qz = abs(p.z) - Interval::point(in.v.z);
+        return length(clamp0_below(qx), clamp0_below(qy), clamp0_below(qz)) +
+               clamp0_above(max(qx, max(qy, qz)));
+    }
+    case Op::torus: {
+        Interval qx = length(p.x, p.z) - Interval::point(in.v.x);
+        return length(qx, p.y) - Interval::point(in.v.y);
+    }
+    case Op::cylinder: {
+        Interval dx = abs(length(p.x, p.z)) - Interval::point(in.v.x);
+        Interval dy = abs(p.y) - Interval::point(in.v.y);
+        return clamp0_above(max(dx, dy)) + length(clamp0_below(dx), clamp0_below(dy));
+    }
+    case Op::plane: return times(in.v.x, p.x) + times(in.v.y, p.y) + times(in.v.z, p.z) + s;
+    default: return Interval::unknown();  // not a primitive
+    }
+}
+
+void eval_intervals(const std::vector<Program::Instr>& code, const IntervalBox& box,
+                    std::vector<Interval>& val, std::vector<IntervalBox>& pt,
+                    const PrimitiveBoundFn* primitive) {
     using Op = Program::Op;
     int values = 1, points = 1;
     for (const Program::Instr& in : code) {
@@ -118,34 +142,16 @@ std::vector<Interval> eval_intervals(const std::vector<Program::Instr>& code, co
         if (point_op) points = std::max(points, in.dst + 1);
         else values = std::max(values, in.dst + 1);
     }
-    std::vector<Interval> val(values, Interval::unknown());
-    std::vector<IVec3> pt(points, {Interval::unknown(), Interval::unknown(), Interval::unknown()});
-    pt[0] = {box.x, box.y, box.z};
+    const Interval u = Interval::unknown();
+    val.assign(size_t(values), u);
+    pt.assign(size_t(points), {u, u, u});
+    pt[0] = box;
     for (const Program::Instr& in : code) {
-        const IVec3& p = pt[in.point];
+        const IntervalBox& p = pt[in.point];
         const Interval s = Interval::point(in.s);
         switch (in.op) {
-        case Op::sphere: val[in.dst] = length(p.x, p.y, p.z) - s; break;
-        case Op::box: {
-            Interval qx = abs(p.x) - Interval::point(in.v.x), qy = abs(p.y) - Interval::point(in.v.y),
-                     qz = abs(p.z) - Interval::point(in.v.z);
-            val[in.dst] = length(clamp0_below(qx), clamp0_below(qy), clamp0_below(qz)) +
-                          clamp0_above(max(qx, max(qy, qz)));
-            break;
-        }
-        case Op::torus: {
-            Interval qx = length(p.x, p.z) - Interval::point(in.v.x);
-            val[in.dst] = length(qx, p.y) - Interval::point(in.v.y);
-            break;
-        }
-        case Op::cylinder: {
-            Interval dx = abs(length(p.x, p.z)) - Interval::point(in.v.x);
-            Interval dy = abs(p.y) - Interval::point(in.v.y);
-            val[in.dst] = clamp0_above(max(dx, dy)) + length(clamp0_below(dx), clamp0_below(dy));
-            break;
-        }
-        case Op::plane:
-            val[in.dst] = times(in.v.x, p.x) + times(in.v.y, p.y) + times(in.v.z, p.z) + s;
+        case Op::sphere: case Op::box: case Op::torus: case Op::cylinder: case Op::plane:
+            val[in.dst] = primitive && *primitive ? (*primitive)(in, p) : primitive_bound(in, p);
             break;
         case Op::min: val[in.dst] = min(val[in.a], val[in.b]); break;
         case Op::max: val[in.dst] = max(val[in.a], val[in.b]); break;
@@ -167,7 +173,7 @@ std::vector<Interval> eval_intervals(const std::vector<Program::Instr>& code, co
             break;
         case Op::rotate: {
             const mat3 m = glm::transpose(in.m);  // Program::eval's transpose(m) * p
-            IVec3 q;
+            IntervalBox q;
             q.x = times(m[0][0], p.x) + times(m[1][0], p.y) + times(m[2][0], p.z);
             q.y = times(m[0][1], p.x) + times(m[1][1], p.y) + times(m[2][1], p.z);
             q.z = times(m[0][2], p.x) + times(m[1][2], p.y) + times(m[2][2], p.z);
@@ -182,6 +188,12 @@ std::vector<Interval> eval_intervals(const std::vector<Program::Instr>& code, co
         case Op::constant: val[in.dst] = {in.s, in.s, in.s != in.s}; break;
         }
     }
+}
+
+std::vector<Interval> eval_intervals(const std::vector<Program::Instr>& code, const IntervalBox& box) {
+    std::vector<Interval> val;
+    std::vector<IntervalBox> pt;
+    eval_intervals(code, box, val, pt);
     return val;
 }
 

@@ -4,6 +4,7 @@
 
 #include "kit/scene.hpp"
 
+#include <functional>
 #include <vector>
 
 namespace kit {
@@ -41,9 +42,19 @@ struct IntervalBox {
     }
 };
 
+/// The range of a primitive instruction of a program (sphere, box, torus, cylinder, plane) over
+/// `p`, the box of the point register it reads.
+Interval primitive_bound(const Program::Instr& primitive, const IntervalBox& p);
+using PrimitiveBoundFn = std::function<Interval(const Program::Instr&, const IntervalBox&)>;
+
 /// The range of every value register of `code` (a Program's instructions, or a pruned subset
 /// of them, see kit/prune.hpp) over `box`, indexed by register; registers not written are unknown.
 std::vector<Interval> eval_intervals(const std::vector<Program::Instr>& code, const IntervalBox& box);
+/// The same into `values` and `points` (resized as needed: reused, they allocate nothing), with
+/// `primitive` (when set) in place of primitive_bound.
+void eval_intervals(const std::vector<Program::Instr>& code, const IntervalBox& box,
+                    std::vector<Interval>& values, std::vector<IntervalBox>& points,
+                    const PrimitiveBoundFn* primitive = nullptr);
 /// The range of the program's distance over `box` (an empty scene: [inf, inf]).
 Interval eval_interval(const Program& program, const IntervalBox& box);
 

@@ -50,19 +50,43 @@ bool is_point_op(Program::Op op) {
 }
 }  // namespace
 
-Tape prune(const Tape& tape, const IntervalBox& box) {
+namespace {
+/// One thread's buffers for prune(), kept between calls: a tracer prunes thousands of times a
+/// frame, and allocating them each time cost more than the interval pass itself.
+struct Workspace {
+    std::vector<Interval> range;
+    std::vector<IntervalBox> points;
+    std::vector<int> alias;
+    std::vector<Program::Instr> code;
+    std::vector<char> live_val, live_pt, keep;
+};
+
+Tape prune_with(const Tape& tape, const IntervalBox& box, const PruneRules* rules, Interval* out_range) {
     using Op = Program::Op;
-    if (tape.result < 0) return tape;
-    const std::vector<Interval> range = eval_intervals(tape.code, box);
+    if (tape.result < 0) {
+        if (out_range) *out_range = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(), false};
+        return tape;
+    }
+    thread_local Workspace w;
+    eval_intervals(tape.code, box, w.range, w.points, rules ? &rules->primitive : nullptr);
+    const std::vector<Interval>& range = w.range;
+    if (out_range) *out_range = range[tape.result];
+    auto choose_min = [&](Interval a, Interval b) {
+        return rules && rules->min ? rules->min(a, b) : prune_min(a, b);
+    };
+    auto choose_max = [&](Interval a, Interval b) {
+        return rules && rules->max ? rules->max(a, b) : prune_max(a, b);
+    };
     // Forward: a min/max that has a winner becomes an alias of it (alias[r] = the register r
     // reads as); a subtraction whose subtrahend always wins becomes b * -1 (exactly -b).
     int values = 1;
     for (const Program::Instr& in : tape.code)
         if (!is_point_op(in.op)) values = std::max(values, in.dst + 1);
-    std::vector<int> alias(values);
+    std::vector<int>& alias = w.alias;
+    alias.resize(size_t(values));
     for (int r = 0; r < values; ++r) alias[r] = r;
-    std::vector<Program::Instr> code;
-    code.reserve(tape.code.size());
+    std::vector<Program::Instr>& code = w.code;
+    code.clear();
     for (Program::Instr in : tape.code) {
         if (!is_point_op(in.op) && in.op != Op::sphere && in.op != Op::box && in.op != Op::torus &&
             in.op != Op::cylinder && in.op != Op::plane && in.op != Op::constant) {
@@ -72,18 +96,18 @@ Tape prune(const Tape& tape, const IntervalBox& box) {
         const Interval a = range[in.a], b = range[in.b];
         Choice c = Choice::both;
         switch (in.op) {
-        case Op::min: c = prune_min(a, b); break;
-        case Op::max: c = prune_max(a, b); break;
+        case Op::min: c = choose_min(a, b); break;
+        case Op::max: c = choose_max(a, b); break;
         case Op::smooth_min:
             // h = max(k - |a - b|, 0) / k is exactly 0 when |a - b| >= k: then it is min(a, b).
-            if (!(in.s > 0.0f)) c = prune_min(a, b);
+            if (!(in.s > 0.0f)) c = choose_min(a, b);
             else if (!a.maybe_nan && !b.maybe_nan) {
                 const Interval d = abs(a - b);
-                if (!d.maybe_nan && d.lo >= in.s) c = prune_min(a, b);
+                if (!d.maybe_nan && d.lo >= in.s) c = choose_min(a, b);
             }
             break;
         case Op::subtract:
-            c = prune_max(a, -b);
+            c = choose_max(a, -b);
             if (c == Choice::b) {  // max(a, -b) is -b: b * -1 (exact), keeping the register
                 in.op = Op::scale_value, in.a = in.b, in.s = -1.0f;
                 c = Choice::both;
@@ -98,12 +122,11 @@ Tape prune(const Tape& tape, const IntervalBox& box) {
     Tape out;
     out.result = alias[tape.result];
     // Backward: keep what the result reads, through values and point registers.
-    std::vector<char> live_val(values, 0), live_pt;
-    for (const Program::Instr& in : code)
-        if (is_point_op(in.op)) live_pt.resize(std::max<size_t>(live_pt.size(), in.dst + 1), 0);
-    live_pt.resize(std::max<size_t>(live_pt.size(), 1), 0);
+    std::vector<char>&live_val = w.live_val, &live_pt = w.live_pt, &keep = w.keep;
+    live_val.assign(size_t(values), 0);
+    live_pt.assign(w.points.size(), 0);
     live_val[out.result] = 1;
-    std::vector<char> keep(code.size(), 0);
+    keep.assign(code.size(), 0);
     for (size_t k = code.size(); k-- > 0;) {
         const Program::Instr& in = code[k];
         if (is_point_op(in.op)) {
@@ -122,9 +145,21 @@ Tape prune(const Tape& tape, const IntervalBox& box) {
         }
         keep[k] = 1;
     }
+    size_t kept = 0;
+    for (char k : keep) kept += k;
+    out.code.reserve(kept);
     for (size_t k = 0; k < code.size(); ++k)
         if (keep[k]) out.code.push_back(code[k]);
     return out;
+}
+}  // namespace
+
+Tape prune(const Tape& tape, const IntervalBox& box, Interval* range) {
+    return prune_with(tape, box, nullptr, range);
+}
+
+Tape prune(const Tape& tape, const IntervalBox& box, const PruneRules& rules, Interval* range) {
+    return prune_with(tape, box, &rules, range);
 }
 
 }  // namespace kit

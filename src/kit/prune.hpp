@@ -5,6 +5,7 @@
 #include "kit/interval.hpp"
 #include "kit/scene.hpp"
 
+#include <functional>
 #include <vector>
 
 namespace kit {
@@ -29,9 +30,22 @@ Choice prune_min(Interval a, Interval b);
 /// The same for max(a, b) (glm's max: a < b ? b : a).
 Choice prune_max(Interval a, Interval b);
 
+/// The rules pruning decides with, each replaceable (Lab 06 plugs in the student's); an empty
+/// function is the engine's: primitive_bound (kit/interval.hpp), prune_min, prune_max.
+struct PruneRules {
+    /// The range of a primitive instruction (sphere, box, torus, cylinder, plane) over the box
+    /// of the point it reads.
+    std::function<Interval(const Program::Instr& primitive, const IntervalBox& p)> primitive;
+    std::function<Choice(Interval a, Interval b)> min, max;
+};
+
 /// `tape` over `box`: every value the result depends on is the same float at every point of the
 /// box (bit for bit), but branches that cannot win there are gone and so is what only they used.
-/// Pruning a pruned tape over a smaller box shortens it further (nested tiles).
-Tape prune(const Tape& tape, const IntervalBox& box);
+/// Pruning a pruned tape over a smaller box shortens it further (nested tiles). `range`, when
+/// given, receives the range of the result over the box.
+Tape prune(const Tape& tape, const IntervalBox& box, Interval* range = nullptr);
+/// The same with other rules (slower: a call per rule). Wrong rules give wrong tapes.
+Tape prune(const Tape& tape, const IntervalBox& box, const PruneRules& rules,
+           Interval* range = nullptr);
 
 }  // namespace kit
