@@ -67,6 +67,7 @@ add_library(labkit_kit STATIC
   src/kit/mesh.cpp
   src/kit/interval.cpp
   src/kit/prune.cpp
+  src/kit/scene_grid.cpp
   src/kit/cli.cpp)
 target_include_directories(labkit_kit PUBLIC src)
 target_compile_definitions(labkit_kit PUBLIC GLM_FORCE_CTOR_INIT)
@@ -117,6 +118,7 @@ if(LABKIT_TESTS)
     tests/kit/marching_cubes_test.cpp
     tests/kit/interval_test.cpp
     tests/kit/prune_test.cpp
+    tests/kit/scene_grid_test.cpp
     tests/kit/measure_test.cpp)
   target_link_libraries(kit_tests PRIVATE labkit_kit labkit_grading Catch2::Catch2WithMain)
   target_compile_definitions(kit_tests PRIVATE LABKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

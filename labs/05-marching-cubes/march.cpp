@@ -3,6 +3,7 @@
 
 #include "lab05.hpp"
 
+#include "kit/scene_grid.hpp"
 #include "kit/scenes.hpp"
 #include "kit/task.hpp"
 
@@ -69,7 +70,7 @@ Field make_field(const std::string& input, int n) {
     kit::Program sdf(scene.root);
     auto [lo, hi] = scene_bounds(sdf);
     f.name = "scene '" + scene.name + "'";
-    f.grid = kit::sample_grid([&](vec3 p) { return sdf(p); }, lo, hi, ivec3(n));
+    f.grid = kit::sample_scene(sdf, lo, hi, ivec3(n));  // pruned: blocks far from the surface hold a bound, same mesh
     f.settings.origin = lo, f.settings.spacing = kit::grid_spacing(lo, hi, ivec3(n));
     f.distance = [sdf](dvec3 p) { return double(std::abs(sdf(vec3(p)))); };
     return f;

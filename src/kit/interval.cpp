@@ -1,4 +1,4 @@
-// Interval arithmetic: each operation bounds its float counterpart (outward by one ulp per
+// Interval arithmetic: each operation bounds its float counterpart (outward by one or two ulps per
 // result, which covers the point evaluation's rounding and any order of association it uses).
 // Sections: the operations, a program over a box.
 #include "kit/interval.hpp"
@@ -14,17 +14,17 @@ namespace kit {
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-/// The next float below x (x finite or +-inf, not NaN): std::nextafter(x, -inf) without the call.
+/// A float below x by at least one ulp (x not NaN): x - (|x| 2^-23 + 2^-149), since |x| 2^-23 is
+/// at least an ulp of x, and exact (a power of two times x); the smallest subnormal covers 0 and
+/// subnormals. Branch-free (the interval pass runs it twice per operation); +inf stays +inf.
 inline float down(float x) {
-    if (x == -kInf) return x;
-    if (x == 0.0f) return -std::numeric_limits<float>::denorm_min();
-    std::uint32_t u;
-    std::memcpy(&u, &x, 4);
-    u = x > 0.0f ? u - 1 : u + 1;
-    std::memcpy(&x, &u, 4);
-    return x;
+    const float r = x - (std::fabs(x) * 0x1p-23f + 0x1p-149f);
+    return r == r ? r : x;  // inf - inf
 }
-inline float up(float x) { return -down(-x); }
+inline float up(float x) {
+    const float r = x + (std::fabs(x) * 0x1p-23f + 0x1p-149f);
+    return r == r ? r : x;
+}
 
 /// [lo, hi] widened by one ulp each way; NaN endpoints make it maybe-NaN.
 inline Interval outward(float lo, float hi, bool nan) {
@@ -100,13 +100,14 @@ Interval times(float k, Interval a) { return Interval::point(k) * a; }
 /// The cell coordinate p - c * round(p / c) of one axis (opRepeat).
 Interval repeat_axis(Interval p, float c) {
     if (p.maybe_nan) return p;
+    if (std::isinf(p.lo) || std::isinf(p.hi)) return Interval::unknown();  // inf - c * round(inf / c) is NaN
     const float k_lo = std::round(p.lo / c), k_hi = std::round(p.hi / c);
     if (k_lo == k_hi) return p - Interval::point(c * k_lo);  // one cell: a shift
     return outward(-0.5f * c, 0.5f * c, false);               // several cells: the whole cell
 }
 }  // namespace
 
-Interval primitive_bound(const Program::Instr& in, const IntervalBox& p) {
+[[gnu::flatten]] Interval primitive_bound(const Program::Instr& in, const IntervalBox& p) {
     using Op = Program::Op;
     const Interval s = Interval::point(in.s);
     switch (in.op) {
@@ -131,8 +132,8 @@ Interval primitive_bound(const Program::Instr& in, const IntervalBox& p) {
     }
 }
 
-void eval_intervals(const std::vector<Program::Instr>& code, const IntervalBox& box,
-                    std::vector<Interval>& val, std::vector<IntervalBox>& pt,
+[[gnu::flatten]] void eval_intervals(const std::vector<Program::Instr>& code, const IntervalBox& box,
+                                     std::vector<Interval>& val, std::vector<IntervalBox>& pt,
                     const PrimitiveBoundFn* primitive) {
     using Op = Program::Op;
     int values = 1, points = 1;

@@ -13,6 +13,8 @@
 #endif
 
 #include <algorithm>
+#include <array>
+#include <deque>
 #include <cmath>
 #include <cstdlib>
 #include <exception>
@@ -95,12 +97,13 @@ void parallel_tiles(int w, int h, int tile, int threads,
 // (trace_packet.inc) are compiled three times, for SSE2, AVX2 and AVX-512, and picked at run time
 // (kernels()), so any x86-64 runs them (no -march=native: CI machines vary).
 //
-// Pruning (TraceSettings::prune): per 16 x 16 tile, depth segments of [0, t_max] are halved while
-// the program pruned to the segment's box (kit/prune.hpp) is long; every ray marches each
-// segment's program in turn (parked at a segment's end, resumed in the next). The pruned program
-// computes the same floats inside its box, so the images are the same bit for bit.
-// FIXME(kit): pruning costs more than it saves so far (see lab06_bench): the interval pass over a
-// long program runs for every tile and segment; it needs cheaper intervals and larger top tiles.
+// Pruning (TraceSettings::prune): each 64 x 64 work unit is a tree of cells (PrunedMarch), a
+// rectangle of pixels and a depth range of their rays each, visited near to far. A cell prunes its
+// parent's program to its box (kit/prune.hpp), so the program shrinks as cells do; a cell whose
+// range is at least epsilon holds no stop, and its rays cross it without evaluating anything
+// (until then they travel as one group, not ray by ray). Where pruning keeps the floats (inside
+// a cell the pruned program computes exactly the full program's), skipping moves where a ray
+// resumes: the hits are the same and their depths agree to the tracer's epsilon, not bit for bit.
 
 namespace {
 
@@ -132,16 +135,15 @@ struct Compiled {
     /// A primitive read only by the min right after it computes that min itself: one pass over
     /// the packet fewer, the same operands in the same order.
     void fuse_min() {
-        std::vector<int> readers(size_t(values), 0);
+        readers.assign(size_t(values), 0);
         for (const Program::Instr& x : code)
             if (x.op == Program::Op::min || x.op == Program::Op::max ||
                 x.op == Program::Op::subtract || x.op == Program::Op::smooth_min)
                 ++readers[x.a], ++readers[x.b];
             else if (x.op == Program::Op::scale_value) ++readers[x.a];
-        std::vector<Program::Instr> fused;
-        std::vector<vec3> fused_offset;
         fuse.clear();
-        for (size_t k = 0; k < code.size(); ++k) {
+        size_t n = 0;  // fused in place: instruction n is written after k >= n is read
+        for (size_t k = 0; k < code.size(); ++k, ++n) {
             Program::Instr x = code[k];
             const vec3 off = offset[k];
             unsigned char f = 0;
@@ -152,42 +154,42 @@ struct Compiled {
                 else if (m.a == x.dst && m.b != x.dst) f = 2, x.b = m.b;
                 if (f) x.dst = m.dst, ++k;
             }
-            fused.push_back(x);
-            fused_offset.push_back(off);
+            code[n] = x, offset[n] = off;
             fuse.push_back(f);
         }
-        code = std::move(fused);
-        offset = std::move(fused_offset);
+        code.resize(n), offset.resize(n);
     }
-    explicit Compiled(const Program& p) : Compiled(p.code(), p.code().empty() ? -1 : p.code().back().dst) {}
-    explicit Compiled(const Tape& t) : Compiled(t.code, t.result) {}
-    /// `in` in Program's form; the compiler emits the root's value last (Program::compile),
-    /// a pruned tape names it.
-    Compiled(const std::vector<Program::Instr>& in, int result_register) {
+    Compiled() = default;
+    explicit Compiled(const Program& p) { compile(p.code(), p.code().empty() ? -1 : p.code().back().dst); }
+    void compile(const Tape& t) { compile(t.code, t.result); }
+    /// `in` in Program's form (the compiler emits the root's value last, Program::compile; a
+    /// pruned tape names it). Compiling again reuses the buffers: a pruned march compiles a
+    /// program per cell.
+    void compile(const std::vector<Program::Instr>& in, int result_register) {
         result = result_register;
         length = int(in.size());
+        values = 0, points = 1;
+        code.clear(), offset.clear();
         // Point registers are written once. A translation read only by primitives is folded
         // into them (they compute p - offset themselves: the same subtraction, one pass fewer).
-        std::vector<int> producer, readers_not_primitive;
+        producer.clear();
         for (size_t k = 0; k < in.size(); ++k)
             if (is_point_op(in[k].op)) {
                 if (int(producer.size()) <= in[k].dst) producer.resize(in[k].dst + 1, -1);
                 producer[in[k].dst] = int(k);
             }
-        readers_not_primitive.assign(producer.size() + 1, 0);
+        readers.assign(producer.size() + 1, 0);  // point-op readers of each point register
         for (const Program::Instr& x : in)
-            if (is_point_op(x.op) && x.point < int(readers_not_primitive.size()))
-                ++readers_not_primitive[x.point];
+            if (is_point_op(x.op) && x.point < int(readers.size())) ++readers[x.point];
         for (const Program::Instr& x : in) {
             if (is_point_op(x.op) && x.op == Program::Op::translate && x.dst < int(producer.size()) &&
-                readers_not_primitive[x.dst] == 0)
+                readers[x.dst] == 0)
                 continue;  // folded into its primitives below
             Program::Instr y = x;
             vec3 off(0.0f);
             if (is_primitive(y.op) && y.point < int(producer.size()) && producer[y.point] >= 0) {
                 const Program::Instr& t = in[producer[y.point]];
-                if (t.op == Program::Op::translate && readers_not_primitive[t.dst] == 0)
-                    off = t.v, y.point = t.point;
+                if (t.op == Program::Op::translate && readers[t.dst] == 0) off = t.v, y.point = t.point;
             }
             if (y.op == Program::Op::rotate) y.m = glm::transpose(y.m);  // object_from_world
             if (is_point_op(y.op)) points = std::max(points, y.dst + 1);
@@ -198,6 +200,9 @@ struct Compiled {
         values = std::max(values, 1);
         fuse_min();
     }
+
+private:
+    std::vector<int> producer, readers;  // compile()'s buffers
 };
 
 /// Camera::ray with the per-image parts (the look-at frame, the image-plane distance) computed
@@ -216,18 +221,25 @@ struct RayGen {
     }
 };
 
-/// Rays of a tile stopped at the end of a depth segment, to resume in the next (pruned) one.
-struct Parked {
-    std::vector<int> pix, steps;
-    std::vector<float> t;
+/// A ray on its way through the cells of a pruned march: its pixel index (in its work unit),
+/// t, steps and node evaluations so far.
+struct RayState {
+    int pix;
+    float t;
+    int steps, nodes;
 };
-/// Which rays a march takes: all of the tile (resume null) or those parked; rays reaching
-/// t >= t_end are parked into `park` when it is set (else they march on to t_max).
-struct Segment {
-    const Parked* resume = nullptr;
-    Parked* park = nullptr;
-    float t_end = 0.0f;
-};
+using Rays = std::vector<RayState>;
+
+/// The images of a ray that stopped: depth (t_max unless a hit), steps, reason, the mean program
+/// length of its evaluations, and the background unless it hit (a hit is shaded later).
+void write_stop(TraceImages& out, const TraceSettings& s, int x, int y, float depth, int steps,
+                int nodes, StopReason r) {
+    out.depth.at(x, y) = depth;
+    out.steps.at(x, y) = float(steps);
+    out.reason.at(x, y) = float(int(r));
+    out.program_length.at(x, y) = steps > 0 ? float(nodes) / float(steps) : 0.0f;
+    if (s.shade && r != StopReason::hit) out.shaded.set_rgb(x, y, vec3(0.0f));
+}
 
 struct Hit {
     int x, y;
@@ -287,31 +299,11 @@ IntervalBox tile_box(const RayGen& gen, int x0, int y0, int x1, int y1, float t0
     return IntervalBox::of(lo - margin, hi + margin);
 }
 
-/// One depth segment of a tile and the program pruned to it.
-struct Leaf {
-    float t0, t1;
-    Tape tape;
-};
-
-/// The segments of [t0, t1] for a tile: halved (depth first, in order of t) while the pruned
-/// program is longer than 16 instructions, at most 6 times (64 segments of t_max / 64).
-void split_depth(const Tape& parent, const RayGen& gen, int x0, int y0, int x1, int y1, float t0,
-                 float t1, float pad, int depth, std::vector<Leaf>& leaves) {
-    Tape tape = prune(parent, tile_box(gen, x0, y0, x1, y1, t0, t1, pad));
-    if (depth >= 6 || tape.size() <= 16) {
-        leaves.push_back({t0, t1, std::move(tape)});
-        return;
-    }
-    const float mid = 0.5f * (t0 + t1);
-    split_depth(tape, gen, x0, y0, x1, y1, t0, mid, pad, depth + 1, leaves);
-    split_depth(tape, gen, x0, y0, x1, y1, mid, t1, pad, depth + 1, leaves);
-}
-
 // The kernels of one instruction set. (Not target_clones: GCC lowers the vector types of a
 // cloned function for the default target, so its AVX-512 clone would compare lane by lane.)
 struct Kernels {
-    long (*march)(const Compiled&, const RayGen&, const TraceSettings&, int, int, int, int,
-                  TraceImages&, std::vector<float>&, std::vector<Hit>&, const Segment&, long&);
+    long (*march)(const Compiled&, const RayGen&, const TraceSettings&, int, int, int, const Rays&,
+                  Rays*, float, TraceImages&, std::vector<float>&, std::vector<Hit>&, long&);
     long (*shade)(const Compiled&, const Camera&, const TraceSettings&, const std::vector<Hit>&,
                   TraceImages&, std::vector<float>&);
 };
@@ -323,14 +315,150 @@ const Kernels& kernels() {
         const std::string isa = cap ? cap : "";
         __builtin_cpu_init();
         if (isa.empty() && __builtin_cpu_supports("avx512f"))
-            return Kernels{avx512::march_tile, avx512::shade_hits};
+            return Kernels{avx512::march_rays, avx512::shade_hits};
         if (isa != "generic" && __builtin_cpu_supports("avx2"))
-            return Kernels{avx2::march_tile, avx2::shade_hits};
+            return Kernels{avx2::march_rays, avx2::shade_hits};
 #endif
-        return Kernels{generic::march_tile, generic::shade_hits};
+        return Kernels{generic::march_rays, generic::shade_hits};
     }();
     return k;
 }
+
+
+/// A thread's buffers for marching tiles, kept from tile to tile: allocating them per tile cost
+/// more than the march of a pruned tile.
+struct Buffers {
+    Rays rays, none;
+    std::vector<float> scratch;
+    std::vector<Hit> hits;
+    Compiled compiled;
+    std::deque<std::array<Rays, 5>> level_rays;  ///< per level of a cell tree (a deque: growing it moves no level)
+};
+
+/// The pruned march of one work unit of the image: a tree of cells, each a rectangle of pixels
+/// and a depth range [t0, t1) of their rays, visited in order of depth. A cell prunes its
+/// parent's program to the box holding its part of the rays (tile_box). If that program's range
+/// there is at least epsilon, no ray can stop in the cell: its rays cross it without a step.
+/// Else it is split (in depth while it is deeper than wide, else into four) until its program is
+/// one instruction or the cell is small, and its rays march that program to the cell's end.
+struct PrunedMarch {
+    const RayGen& gen;
+    const Camera& camera;
+    const TraceSettings& s;
+    const Kernels& k;
+    TraceImages& out;
+    int bx0, by0, bw;  ///< the work unit: pixel index i is (bx0 + i % bw, by0 + i / bw)
+    Buffers& buf;
+    long evals = 0, nodes = 0;
+
+    static constexpr int kMinWidth = 16;  ///< pixels: cells are not split narrower
+
+
+    /// Marches the rays of the cell through it: `in` (rays in the cell's pixels, at t >= t0; it
+    /// is consumed), or when `fresh`, every pixel of the cell at t = t0 with no step yet (rays
+    /// that have only crossed empty cells, kept as one group until a cell needs them one by one).
+    /// Rays that leave the cell at t >= t1 are appended to `pass`, or, when the result is true,
+    /// they are all the cell's pixels, fresh at t1 (and nothing was appended).
+    bool visit(const Tape& parent, int x0, int y0, int x1, int y1, float t0, float t1, bool fresh,
+               Rays& in, Rays& pass, size_t level = 0) {
+        if (!fresh) {
+            size_t kept = 0;  // rays already past the cell go straight on
+            for (const RayState& r : in)
+                if (r.t >= t1) pass.push_back(r);
+                else in[kept++] = r;
+            in.resize(kept);
+            if (in.empty()) return false;
+        }
+        Interval range;
+        const Tape tape = prune(parent, tile_box(gen, x0, y0, x1, y1, t0, t1, s.epsilon), &range);
+        if (!range.maybe_nan && range.lo >= s.epsilon) {  // nothing to stop at: cross it
+            if (fresh) {
+                if (t1 < s.t_max) return true;
+                for (int y = y0; y < y1; ++y)
+                    for (int x = x0; x < x1; ++x) write_stop(out, s, x, y, s.t_max, 0, 0, StopReason::miss);
+                return false;
+            }
+            for (RayState r : in) {
+                if (t1 < s.t_max) {
+                    r.t = t1;
+                    pass.push_back(r);
+                    continue;
+                }
+                write_stop(out, s, bx0 + r.pix % bw, by0 + r.pix / bw, s.t_max, r.steps, r.nodes,
+                           StopReason::miss);
+                evals += r.steps;
+            }
+            return false;
+        }
+        const float width = float(x1 - x0) * t1 / gen.z;  // the cell's width at its far end
+        const bool deep = t1 - t0 > width;
+        if (single_primitive(tape) || (x1 - x0 <= kMinWidth && !deep)) {
+            if (fresh) add_fresh(in, x0, y0, x1, y1, t0);
+            march(tape, t1, in, pass);
+            return false;
+        }
+        if (buf.level_rays.size() <= level) buf.level_rays.resize(level + 1);
+        std::array<Rays, 5>& sub = buf.level_rays[level];
+        if (deep || x1 - x0 <= kMinWidth) {  // split the depth: the near half first
+            const float mid = 0.5f * (t0 + t1);
+            Rays& far = sub[4];
+            far.clear();
+            const bool near_fresh = visit(tape, x0, y0, x1, y1, t0, mid, fresh, in, far, level + 1);
+            return visit(tape, x0, y0, x1, y1, mid, t1, near_fresh, far, pass, level + 1);
+        }
+        const int xm = (x0 + x1) / 2, ym = std::max(y0 + 1, (y0 + y1) / 2);
+        const int qx0[4] = {x0, xm, x0, xm}, qx1[4] = {xm, x1, xm, x1};
+        const int qy0[4] = {y0, y0, ym, ym}, qy1[4] = {ym, ym, y1, y1};
+        for (int q = 0; q < 4; ++q) sub[q].clear();
+        if (!fresh)
+            for (const RayState& r : in) {
+                const int x = bx0 + r.pix % bw, y = by0 + r.pix / bw;
+                sub[(x >= xm ? 1 : 0) + (y >= ym ? 2 : 0)].push_back(r);
+            }
+        bool all_fresh = true, out_fresh[4];
+        const size_t first = pass.size();
+        for (int q = 0; q < 4; ++q) {
+            out_fresh[q] = qx0[q] < qx1[q] && qy0[q] < qy1[q] &&
+                           visit(tape, qx0[q], qy0[q], qx1[q], qy1[q], t0, t1, fresh, sub[q], pass, level + 1);
+            all_fresh = all_fresh && (out_fresh[q] || qx0[q] >= qx1[q] || qy0[q] >= qy1[q]);
+        }
+        if (all_fresh && pass.size() == first) return true;
+        for (int q = 0; q < 4; ++q)
+            if (out_fresh[q]) add_fresh(pass, qx0[q], qy0[q], qx1[q], qy1[q], t1);
+        return false;
+    }
+
+    /// Whether a program is one primitive (and its transforms): splitting its cell gains nothing.
+    static bool single_primitive(const Tape& tape) {
+        int primitives = 0;
+        for (const Program::Instr& in : tape.code) primitives += Compiled::is_primitive(in.op) ? 1 : 0;
+        return primitives <= 1;
+    }
+
+    /// Every pixel of [x0, x1) x [y0, y1) as a ray at t with no step yet, appended to `rays`.
+    void add_fresh(Rays& rays, int x0, int y0, int x1, int y1, float t) {
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) rays.push_back({(y - by0) * bw + (x - bx0), t, 0, 0});
+    }
+
+    /// The rays march the cell's program to t_end (parked into `pass` there, unless t_end is the
+    /// end of the march); the hits are shaded with it too (their offsets are inside the box).
+    void march(const Tape& tape, float t_end, const Rays& rays, Rays& pass) {
+        Compiled& c = buf.compiled;
+        c.compile(tape);
+        std::vector<float>& scratch = buf.scratch;
+        std::vector<Hit>& hits = buf.hits;
+        scratch.assign(size_t(c.values + 3 * c.points) * kLanes, 0.0f);
+        hits.clear();
+        const bool last = t_end >= s.t_max;
+        evals += k.march(c, gen, s, bx0, by0, bw, rays, last ? nullptr : &pass, t_end, out, scratch,
+                         hits, nodes);
+        if (s.shade) {
+            const long e = k.shade(c, camera, s, hits, out, scratch);
+            evals += e, nodes += e * long(c.length);
+        }
+    }
+};
 
 }  // namespace
 
@@ -344,45 +472,36 @@ void render_packets_into(const Program& program, const Camera& camera, const Tra
     if (s.shade) fit(out.shaded, 3);
     else out.shaded = Image();
     fit(out.program_length, 1);
-    const Compiled c(program);
     const RayGen gen(camera);
     const Kernels& k = kernels();
     const Tape full = tape_of(program);
     std::atomic<long> evaluations{0}, nodes{0};
-    const int tile = 16;
+    const bool pruned = s.prune && s.max_steps > 0;
+    // Work units: 16 x 16 tiles; pruned, 64 x 64 (a cell tree each, split down to 16 x 16), or
+    // 32 x 32 when that leaves fewer than 8 units a thread.
+    const int threads = s.threads > 0 ? s.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    const int tile = !pruned ? 16 : ((W + 63) / 64) * ((H + 63) / 64) >= 8 * threads ? 64 : 32;
+    const Compiled c(program);
     parallel_tiles(W, H, tile, s.threads, [&](int x0, int y0, int x1, int y1) {
-        std::vector<float> scratch(size_t(c.values + 3 * c.points) * kLanes, 0.0f);
-        std::vector<Hit> hits;
-        long evals = 0, n = 0;
-        if (!s.prune) {
-            evals = k.march(c, gen, s, x0, y0, x1, y1, out, scratch, hits, Segment{}, n);
-            for (int y = y0; y < y1; ++y)
-                for (int x = x0; x < x1; ++x) out.program_length.at(x, y) = float(c.length);
-        } else {
-            // Depth segments [t0, t1): [0, t_max] halved while its pruned program is still
-            // long (each half pruned from its parent's program: nested, so cheap). Each ray
-            // marches every segment's program in turn and is parked at its end: the rays and
-            // their arithmetic are unchanged, only the instructions that cannot win are gone.
-            std::vector<Leaf> leaves;
-            split_depth(full, gen, x0, y0, x1, y1, 0.0f, s.t_max, s.epsilon, 0, leaves);
-            Parked queue[2];
-            const Parked* resume = nullptr;
-            for (size_t j = 0; j < leaves.size(); ++j) {
-                const bool last = j + 1 == leaves.size();
-                const Compiled ct(leaves[j].tape);
-                Parked& park = queue[resume == &queue[0] ? 1 : 0];
-                park.pix.clear(), park.t.clear(), park.steps.clear();
-                std::vector<float> seg_scratch(size_t(ct.values + 3 * ct.points) * kLanes, 0.0f);
-                evals += k.march(ct, gen, s, x0, y0, x1, y1, out, seg_scratch, hits,
-                                 Segment{resume, last ? nullptr : &park, leaves[j].t1}, n);
-                if (last || park.pix.empty()) break;
-                resume = &park;
-            }
-            // The heatmap: the tile's mean program length per evaluation of its march.
-            const float mean = evals > 0 ? float(double(n) / double(evals)) : 0.0f;
-            for (int y = y0; y < y1; ++y)
-                for (int x = x0; x < x1; ++x) out.program_length.at(x, y) = mean;
+        // Each thread's buffers live on from tile to tile (and frame to frame).
+        thread_local Buffers buf;
+        Rays& rays = buf.rays;
+        rays.clear();
+        if (pruned) {
+            PrunedMarch m{gen, camera, s, k, out, x0, y0, x1 - x0, buf};
+            buf.none.clear();
+            m.visit(full, x0, y0, x1, y1, 0.0f, s.t_max, true, rays, buf.none);
+            evaluations += m.evals;
+            nodes += m.nodes;
+            return;
         }
+        for (int i = 0; i < (x1 - x0) * (y1 - y0); ++i) rays.push_back({i, 0.0f, 0, 0});
+        std::vector<float>& scratch = buf.scratch;
+        scratch.assign(size_t(c.values + 3 * c.points) * kLanes, 0.0f);
+        std::vector<Hit>& hits = buf.hits;
+        hits.clear();
+        long n = 0;
+        long evals = k.march(c, gen, s, x0, y0, x1 - x0, rays, nullptr, 0.0f, out, scratch, hits, n);
         if (s.shade) {
             const long e = k.shade(c, camera, s, hits, out, scratch);
             evals += e, n += e * long(c.length);

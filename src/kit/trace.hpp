@@ -24,9 +24,10 @@ struct TraceSettings {
     bool shade = true;      ///< compute the shaded image (6 more evaluations per hit)
     vec3 light{4.0f, 8.0f, 6.0f};
     int threads = 0;        ///< 0: all cores
-    /// render_packets only: per tile and depth segment, march a program pruned to what can win
-    /// there (kit/prune.hpp). The same images, bit for bit (the pruned program computes the same
-    /// floats on the tile's rays); fewer node evaluations where a scene has many shapes.
+    /// render_packets only: leave out what the scene does not need. Tiles and depth ranges of
+    /// their rays march a program pruned to what can win there (kit/prune.hpp), and cross ranges
+    /// that a bound proves empty without a step. The same hits; depths agree to about epsilon
+    /// (a ray resumes past an empty range where it would have stepped), and fewer steps.
     bool prune = false;
 };
 
@@ -86,7 +87,8 @@ struct TraceImages {
     Image shaded;   ///< RGB, black background (empty unless settings.shade)
     long evaluations = 0;  ///< all SDF evaluations, shading included
     /// render_packets only: instructions executed (program length per evaluation, summed), and
-    /// the mean program length the march used per pixel (the pruning heatmap).
+    /// per pixel the mean program length of its march's evaluations (the pruning heatmap; 0 for
+    /// a ray that crossed only empty space).
     long node_evaluations = 0;
     Image program_length;
 };

@@ -1,6 +1,6 @@
 // The packet kernels of the tracer (included by trace.cpp once per instruction set, inside a
 // namespace of its own and under a "#pragma GCC target"): evaluate, march, shade 16 rays at once.
-// Not a header: it uses trace.cpp's Compiled, RayGen, Hit and kLanes.
+// Not a header: it uses trace.cpp's Compiled, RayGen, RayState, Hit, write_stop and kLanes.
 
 // glm's scalar forms (func_common.inl), so NaN and signed zeros behave as on the scalar path.
 KIT_INLINE float gmin(float x, float y) { return (y < x) ? y : x; }
@@ -172,76 +172,73 @@ KIT_INLINE void ray_dirs(const RayGen& g, const int* px, const int* py, float* d
     vout(dx, wx * inv), vout(dy, wy * inv), vout(dz, wz * inv);
 }
 
-/// Marches the pixels of one tile (or the rays `seg` resumes), writes depth, steps and reason,
-/// and returns the SDF evaluations; hits are queued for shading, rays reaching seg.t_end parked.
-/// The lane state lives in packets; each step is branch-free over the lanes but for the few
-/// that stop (a bit mask), which are finished and refilled one by one from a queue of rays
-/// prepared a packet at a time. Every ray starts at the eye.
-long march_tile(const Compiled& c, const RayGen& gen, const TraceSettings& s, int x0, int y0,
-                int x1, int y1, TraceImages& out, std::vector<float>& scratch, std::vector<Hit>& hits,
-                const Segment& seg, long& nodes) {
+/// Marches the rays `in` (pixels x0 + i % w, y0 + i / w of their indices i, each at its t and
+/// steps so far), writes depth, steps, reason and program length of those that stop, and returns
+/// the SDF evaluations; hits are queued for shading. With `park`, a ray reaching t >= t_end stops
+/// there and is parked in it (for the next cell of a pruned march). The lane state lives in
+/// packets; each step is branch-free over the lanes but for the few that stop (a bit mask), which
+/// are finished and refilled one by one from a queue of rays prepared a packet at a time.
+long march_rays(const Compiled& c, const RayGen& gen, const TraceSettings& s, int x0, int y0, int w,
+                const Rays& in, Rays* park, float t_end, TraceImages& out, std::vector<float>& scratch,
+                std::vector<Hit>& hits, long& nodes) {
     constexpr int L = kLanes;
     float* val = scratch.data();
     float* pt = val + c.values * L;
-    const int w = x1 - x0, n = seg.resume ? int(seg.resume->pix.size()) : w * (y1 - y0);
-    const float t_end = seg.park ? seg.t_end : std::numeric_limits<float>::infinity();
-    const long size = long(c.length);
+    const int n = int(in.size());
+    if (!park) t_end = std::numeric_limits<float>::infinity();
+    const int size = c.length;
     const float eps = s.epsilon, t_max = s.t_max;
     const int max_steps = s.max_steps;
     const vec3 eye = gen.eye;
     long evals = 0;
-    auto finish = [&](int i, float ti, int st, StopReason r, vec3 dir) {
+    auto finish = [&](int i, float ti, int st, int nd, StopReason r, vec3 dir) {
         const int x = x0 + i % w, y = y0 + i / w;
         const bool hit = r == StopReason::hit;
-        out.depth.at(x, y) = hit ? ti : s.t_max;
-        out.steps.at(x, y) = float(st);
-        out.reason.at(x, y) = float(int(r));
+        write_stop(out, s, x, y, hit ? ti : s.t_max, st, nd, r);
         evals += st;
         if (hit && s.shade) hits.push_back({x, y, Ray{eye, dir}.at(ti)});
-        else if (s.shade) out.shaded.set_rgb(x, y, vec3(0.0f));  // the background
     };
     if (s.max_steps <= 0) {  // no step at all: every ray is out of budget at t = 0
         for (int k = 0; k < n; ++k) {
-            const int i = seg.resume ? seg.resume->pix[k] : k;
-            finish(i, 0.0f, 0, StopReason::budget, gen.ray(x0 + i % w, y0 + i / w).dir);
+            const int i = in[k].pix;
+            finish(i, 0.0f, 0, 0, StopReason::budget, gen.ray(x0 + i % w, y0 + i / w).dir);
         }
         return evals;
     }
-    // The queue of prepared rays: pixel, steps and t so far, direction.
+    // The queue of prepared rays: pixel, steps, nodes and t so far, direction.
     constexpr int Q = kPacket;
-    alignas(64) int q_pix[Q], q_steps[Q], q_px[Q], q_py[Q];
+    alignas(64) int q_pix[Q], q_steps[Q], q_nodes[Q], q_px[Q], q_py[Q];
     alignas(64) float q_t[Q], q_dx[Q], q_dy[Q], q_dz[Q];
     int q_at = Q, q_n = Q, next = 0;
     auto refill_queue = [&] {
         q_at = 0, q_n = 0;
         while (q_n < Q && next < n) {
-            const int k = next++, i = seg.resume ? seg.resume->pix[k] : k;
-            const float ti = seg.resume ? seg.resume->t[k] : 0.0f;
-            const int st = seg.resume ? seg.resume->steps[k] : 0;
-            if (seg.park && ti >= t_end) {  // stepped over this whole segment: on to the next
-                seg.park->pix.push_back(i), seg.park->t.push_back(ti), seg.park->steps.push_back(st);
+            const RayState& r = in[next++];
+            const int i = r.pix;
+            if (park && r.t >= t_end) {  // already past this cell: on to the next
+                park->push_back(r);
                 continue;
             }
-            q_pix[q_n] = i, q_t[q_n] = ti, q_steps[q_n] = st;
+            q_pix[q_n] = i, q_t[q_n] = r.t, q_steps[q_n] = r.steps, q_nodes[q_n] = r.nodes;
             q_px[q_n] = x0 + i % w, q_py[q_n] = y0 + i / w;
             ++q_n;
         }
         for (int j = q_n; j < Q; ++j) q_px[j] = x0, q_py[j] = y0;  // unused lanes: any pixel
         ray_dirs(gen, q_px, q_py, q_dx, q_dy, q_dz);
     };
-    alignas(64) int pix[L], steps[L], code[L];
+    alignas(64) int pix[L], steps[L], lane_nodes[L], code[L];
     alignas(64) float t[L], dx[L], dy[L], dz[L], live[L];
     int active = 0;
     auto fill = [&](int l) {
         if (q_at == q_n && next < n) refill_queue();
         if (q_at < q_n) {
             const int j = q_at++;
-            pix[l] = q_pix[j], steps[l] = q_steps[j], t[l] = q_t[j], live[l] = 1.0f;
-            dx[l] = q_dx[j], dy[l] = q_dy[j], dz[l] = q_dz[j];
+            pix[l] = q_pix[j], steps[l] = q_steps[j], lane_nodes[l] = q_nodes[j], t[l] = q_t[j];
+            live[l] = 1.0f, dx[l] = q_dx[j], dy[l] = q_dy[j], dz[l] = q_dz[j];
             ++active;
             return;
         }
-        pix[l] = -1, t[l] = 0.0f, live[l] = 0.0f, steps[l] = 0;
+        pix[l] = -1, t[l] = 0.0f, live[l] = 0.0f, steps[l] = 0, lane_nodes[l] = 0;
         dx[l] = dy[l] = dz[l] = 0.0f;
     };
     for (int l = 0; l < L; ++l) fill(l);
@@ -253,10 +250,10 @@ long march_tile(const Compiled& c, const RayGen& gen, const TraceSettings& s, in
             vout(pt + 2 * L + o, eye.z + T * vin(dz + o));
         });
         const float* d = eval_packet(c, val, pt);
-        nodes += active * size;
+        nodes += long(active) * size;
         // The scalar loop's tests for all lanes at once: NaN -> bad value (3); d < epsilon ->
         // hit (0); else t += d, then t >= t_max -> miss (1), the budget (2), and past the
-        // segment -> parked (4). -1: marching on; idle lanes never stop.
+        // cell -> parked (4). -1: marching on; idle lanes never stop.
         static_assert(kLanes <= 64, "one bit per lane in a 64-bit mask");
         unsigned long long mask = 0;
         KIT_HALVES({
@@ -264,6 +261,7 @@ long march_tile(const Compiled& c, const RayGen& gen, const TraceSettings& s, in
             const IPacket nan = D != D, hit = D < eps;
             const IPacket st = *reinterpret_cast<const IPacket*>(steps + o) + 1;
             *reinterpret_cast<IPacket*>(steps + o) = st;
+            *reinterpret_cast<IPacket*>(lane_nodes + o) = *reinterpret_cast<const IPacket*>(lane_nodes + o) + size;
             vout(t + o, (nan | hit) ? T : TN);
             const IPacket none = IPacket{} - 1;
             IPacket r = (TN >= t_end) ? IPacket{} + 4 : none;
@@ -279,12 +277,8 @@ long march_tile(const Compiled& c, const RayGen& gen, const TraceSettings& s, in
             const int l = __builtin_ctzll(mask);
             mask &= mask - 1;
             --active;
-            if (code[l] == 4) {  // only past the segment: parked for the next one
-                seg.park->pix.push_back(pix[l]), seg.park->t.push_back(t[l]);
-                seg.park->steps.push_back(steps[l]);
-            } else {
-                finish(pix[l], t[l], steps[l], StopReason(code[l]), vec3(dx[l], dy[l], dz[l]));
-            }
+            if (code[l] == 4) park->push_back({pix[l], t[l], steps[l], lane_nodes[l]});  // to the next cell
+            else finish(pix[l], t[l], steps[l], lane_nodes[l], StopReason(code[l]), vec3(dx[l], dy[l], dz[l]));
             fill(l);
         }
     }

@@ -2,13 +2,18 @@
 // bytes mc3d.py meshes), one JSON line per measurement in the peers' format, a table on stderr.
 //
 //   PEERS_OUT=/tmp/peers-out PEERS_EXTRA="build/bin/lab05_bench" bash ../shared/peers/run_all.sh
-//   lab05_bench [--data DIR] [--sizes 64,128,256] [--results FILE]
+//   lab05_bench [--data DIR] [--sizes 64,128,256] [--results FILE] [--tasks mc3d,sample_scene]
+// A second section (task sample_scene_<scene>) times sampling the "field" and "classic" scenes
+// on Lab 05's grids with kit::sample_scene's pruning off and on (sizes up to 128 of --sizes).
 // DIR defaults to $PEERS_DATA; FILE (the peers' results.jsonl, default $PEERS_OUT/results.jsonl)
 // gives the ratios to vtkFlyingEdges3D measured in the same run.
 #include "kit/marching_cubes.hpp"
 #include "kit/measure.hpp"
+#include "kit/scene_grid.hpp"
+#include "kit/scenes.hpp"
 
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -48,29 +53,97 @@ std::map<std::pair<std::string, int>, double> peer_times(const std::string& path
     return out;
 }
 
+// --- sampling a scene with and without pruning (kit/scene_grid) -------------------------------
+
+// The box Lab 05 meshes a scene in (labs/05-marching-cubes/march.cpp scene_bounds, copied: the
+// benchmark links the engine only): the cells of a coarse grid the surface reaches, plus 0.1.
+std::array<vec3, 2> lab05_scene_bounds(const Program& sdf) {
+    const int n = 48;
+    const float lo = -6.0f, h = 12.0f / float(n - 1);
+    vec3 a(INFINITY), b(-INFINITY);
+    for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                vec3 p = vec3(lo) + h * vec3(x, y, z);
+                if (std::abs(sdf(p)) <= h) a = min(a, p), b = max(b, p);
+            }
+    return {a - vec3(0.1f), b + vec3(0.1f)};
+}
+
+void bench_sample_scene(const std::vector<int>& sizes) {
+    std::fprintf(stderr, "\n%-8s %-5s %7s %10s %10s %8s %12s %12s %8s %9s %6s\n", "scene", "size", "threads", "off s",
+                 "on s", "x time", "off nodes", "on nodes", "x nodes", "skipped", "mesh");
+    const int threads = int(std::thread::hardware_concurrency());
+    for (const char* name : {"field", "classic"}) {
+        const Program sdf(builtin_scene(name).root);
+        const auto [lo, hi] = lab05_scene_bounds(sdf);
+        for (int n : sizes) {
+            if (n > 128) continue;  // unpruned "field" at 256^3: minutes
+            SceneGridStats st[2];
+            Grid3 g[2];
+            Timing t[2];
+            for (int on : {0, 1}) {
+                SceneGridSettings s;
+                s.prune = on == 1;
+                t[on] = time_runs([&] { g[on] = sample_scene(sdf, lo, hi, ivec3(n), &st[on], s); }, 1, 5, 2.0);
+            }
+            McSettings ms;
+            ms.origin = lo, ms.spacing = grid_spacing(lo, hi, ivec3(n));
+            const Mesh a = marching_cubes(g[0], ms), b = marching_cubes(g[1], ms);
+            const bool same = a.positions.size() == b.positions.size() && a.triangles == b.triangles &&
+                              std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * sizeof(vec3)) == 0;
+            for (int on : {0, 1})
+                std::printf("{\"tool\": \"implicit-lab.kit::sample_scene\", \"task\": \"sample_scene_%s\", \"size\": %d, "
+                            "\"method\": \"%s\", \"prune\": %s, \"seconds_median\": %.9g, \"seconds_min\": %.9g, \"repeats\": %d, \"threads\": %d, "
+                            "\"program_size\": %d, \"node_evaluations\": %ld, \"full_node_evaluations\": %ld, "
+                            "\"interval_evaluations\": %ld, \"corners\": %ld, \"corners_skipped\": %ld, \"blocks\": %ld, "
+                            "\"blocks_skipped\": %ld, \"triangles\": %zu, \"mesh_identical\": %s, \"time_ratio_off_over_on\": %.4g, "
+                            "\"node_ratio_off_over_on\": %.4g}\n",
+                            name, n, on ? "pruned" : "unpruned", on ? "true" : "false", t[on].median_s, t[on].min_s, t[on].repeats, threads, sdf.size(),
+                            st[on].node_evaluations, st[on].full_node_evaluations, st[on].interval_evaluations, st[on].corners,
+                            st[on].corners_skipped, st[on].blocks, st[on].blocks_skipped, (on ? b : a).triangles.size(),
+                            same ? "true" : "false", t[0].median_s / t[1].median_s,
+                            double(st[0].node_evaluations) / double(std::max(1L, st[1].node_evaluations)));
+            std::fflush(stdout);
+            std::fprintf(stderr, "%-8s %-5d %7d %10.4f %10.4f %8.2f %12ld %12ld %8.2f %8.1f%% %6s\n", name, n, threads,
+                         t[0].median_s, t[1].median_s, t[0].median_s / t[1].median_s, st[0].node_evaluations,
+                         st[1].node_evaluations, double(st[0].node_evaluations) / double(std::max(1L, st[1].node_evaluations)),
+                         100.0 * double(st[1].corners_skipped) / double(st[1].corners), same ? "same" : "DIFF");
+        }
+    }
+    std::fprintf(stderr, "(Lab 05's box around each scene; on nodes: instructions run at the corners evaluated, "
+                         "not counting the interval passes; mesh: the two grids' meshes compared bit for bit)\n");
+}
+
 }  // namespace
 
 static int run(int argc, char** argv) {
     std::string data = std::getenv("PEERS_DATA") ? std::getenv("PEERS_DATA") : "";
     std::string results = std::getenv("PEERS_OUT") ? std::string(std::getenv("PEERS_OUT")) + "/results.jsonl" : "";
-    std::string sizes = "64,128,256";
+    std::string sizes = "64,128,256", tasks = "mc3d,sample_scene";
     if (const char* q = std::getenv("QUICK"); q && std::string(q) == "1") sizes = "64,128";  // run_all.sh QUICK=1 writes these
     for (int i = 1; i + 1 < argc; i += 2) {
         std::string a = argv[i];
         if (a == "--data") data = argv[i + 1];
         else if (a == "--sizes") sizes = argv[i + 1];
         else if (a == "--results") results = argv[i + 1];
+        else if (a == "--tasks") tasks = argv[i + 1];
         else return std::cerr << "lab05_bench: unknown option " << a << "\n", 2;
     }
-    if (data.empty()) return std::cerr << "lab05_bench: no data folder: set PEERS_DATA or pass --data DIR\n", 2;
+    const bool mc3d = tasks.find("mc3d") != std::string::npos;
+    std::vector<int> size_list;
+    {
+        std::stringstream ss(sizes);
+        for (std::string tok; std::getline(ss, tok, ',');) size_list.push_back(std::atoi(tok.c_str()));
+    }
+    if (mc3d && data.empty()) return std::cerr << "lab05_bench: no data folder: set PEERS_DATA or pass --data DIR\n", 2;
     auto peers = peer_times(results);
     const auto balls = peers_balls3d();
     const int cores = int(std::thread::hardware_concurrency());
-    std::fprintf(stderr, "%-6s %-8s %10s %10s %9s %9s %9s %8s %6s %10s %10s\n", "size", "threads", "median s", "read s",
+    if (mc3d)
+        std::fprintf(stderr, "%-6s %-8s %10s %10s %9s %9s %9s %8s %6s %10s %10s\n", "size", "threads", "median s", "read s",
                  "x read", "vtkFE3D s", "x FE3D", "tris", "euler", "err_max", "err_cen");
-    std::stringstream ss(sizes);
-    for (std::string tok; std::getline(ss, tok, ',');) {
-        const int n = std::atoi(tok.c_str());
+    for (int n : mc3d ? size_list : std::vector<int>{}) {
         const std::string path = data + "/metaballs3d_" + std::to_string(n) + ".f32";
         Grid3 g;
         Timing read = time_runs([&] { g = read_grid3(path); }, 3, 5, 1.0);
@@ -114,8 +187,10 @@ static int run(int argc, char** argv) {
                          e.vertex_max, e.centroid_max);
         }
     }
-    std::fprintf(stderr, "(read s: the file's bytes into memory once; x read: meshing time over that; x FE3D: over "
+    if (mc3d)
+        std::fprintf(stderr, "(read s: the file's bytes into memory once; x read: meshing time over that; x FE3D: over "
                          "vtkFlyingEdges3D without normals in the same run; errors in domain units)\n");
+    if (tasks.find("sample_scene") != std::string::npos) bench_sample_scene(size_list);
     return 0;
 }
 

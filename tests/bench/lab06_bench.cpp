@@ -1,6 +1,7 @@
 // Lab 06 benchmark: the packet tracer with per-tile pruning off and on, on the classic scene and
 // the many-primitive scene ("field"): frame time, SDF node evaluations per pixel, their ratios,
-// and the largest image difference (the pruned images are meant to be the same, bit for bit).
+// and how the images differ (pixels whose stop reason differs, the largest depth difference of the
+// hits, the largest shaded difference): pruning keeps the hits, and their depths to about epsilon.
 //
 //   lab06_bench [--scenes classic,field] [--threads 2] [--size 640x360]
 //
@@ -28,6 +29,23 @@ double max_difference(const Image& a, const Image& b) {
     if (a.pixels.size() != b.pixels.size()) return INFINITY;
     double d = 0;
     for (size_t i = 0; i < a.pixels.size(); ++i) d = std::max(d, double(std::abs(a.pixels[i] - b.pixels[i])));
+    return d;
+}
+
+/// How two renders of one scene differ: pixels whose stop reason differs, the largest depth
+/// difference where both hit, and the largest shaded difference (0..1).
+struct Difference {
+    long reasons = 0;
+    double depth = 0, shaded = 0;
+};
+Difference compare(const TraceImages& a, const TraceImages& b) {
+    Difference d;
+    for (size_t i = 0; i < a.reason.pixels.size(); ++i) {
+        if (a.reason.pixels[i] != b.reason.pixels[i]) ++d.reasons;
+        else if (a.reason.pixels[i] == float(int(StopReason::hit)))
+            d.depth = std::max(d.depth, double(std::abs(a.depth.pixels[i] - b.depth.pixels[i])));
+    }
+    d.shaded = max_difference(a.shaded, b.shaded);
     return d;
 }
 
@@ -81,22 +99,19 @@ int main(int argc, char** argv) try {
                         t[prune].repeats, threads, program.size(), out.evaluations, nodes_px);
             std::fflush(stdout);
         }
-        const double diff = std::max({max_difference(img[0].depth, img[1].depth),
-                                      max_difference(img[0].steps, img[1].steps),
-                                      max_difference(img[0].reason, img[1].reason),
-                                      max_difference(img[0].shaded, img[1].shaded)});
+        const Difference diff = compare(img[0], img[1]);
         const double n0 = double(img[0].node_evaluations) / (double(W) * H);
         const double n1 = double(img[1].node_evaluations) / (double(W) * H);
         char row[512];
         std::snprintf(row, sizeof row,
-                      "%-8s %4d instr   off %9.2f ms (min %9.2f) %9.1f nodes/px   on %9.2f ms (min %9.2f) "
-                      "%9.1f nodes/px   nodes x%.2f fewer, time x%.2f   largest image difference %g",
-                      name.c_str(), program.size(), t[0].median_s * 1e3, t[0].min_s * 1e3, n0,
-                      t[1].median_s * 1e3, t[1].min_s * 1e3, n1, n0 / n1, t[0].median_s / t[1].median_s, diff);
+                      "%-8s %4d instr  off %8.2f ms %8.1f nodes/px  on %8.2f ms %7.1f nodes/px  "
+                      "nodes x%.1f fewer, time x%.2f  | reasons differ %ld px, depth %.2g, shaded %.2g",
+                      name.c_str(), program.size(), t[0].median_s * 1e3, n0, t[1].median_s * 1e3, n1,
+                      n0 / n1, t[0].median_s / t[1].median_s, diff.reasons, diff.depth, diff.shaded);
         table.push_back(row);
     }
     std::cerr << "\nlab06_bench: render_packets at " << size << ", " << threads
-              << " threads, pruning off and on (medians)\n";
+              << " threads, pruning off and on (medians; time x: how many times faster with it)\n";
     for (const std::string& r : table) std::cerr << r << "\n";
     return 0;
 } catch (const std::exception& e) {

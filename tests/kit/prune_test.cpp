@@ -2,11 +2,13 @@
 // program bit for bit inside their box, nesting shortens, and the pruned tracer's images.
 #include "kit/prune.hpp"
 
+#include "kit/scene_file.hpp"
 #include "kit/scenes.hpp"
 #include "kit/trace.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -51,24 +53,56 @@ TEST_CASE("prune tapes equal the full program bit for bit in their box, nested o
     }
 }
 
-TEST_CASE("prune the pruned tracer gives the unpruned images bit for bit", "[kit][prune][trace]") {
-    for (const char* name : {"classic", "csg", "grazing", "field"}) {
+TEST_CASE("prune the pruned tracer: the same hits, depths to epsilon, fewer evaluations",
+          "[kit][prune][trace]") {
+    // Pruning keeps every float a march computes inside a cell; crossing an empty cell moves where
+    // a ray resumes, so a hit's depth may move by up to about epsilon / cos(angle of incidence)
+    // (sphere tracing stops anywhere within epsilon of the surface). Grazing rays may flip
+    // between hit and budget at silhouettes: at most 0.5% of the pixels.
+    for (const char* name : {"classic", "csg", "grazing", "thin", "blend", "field", "far1e4"}) {
         const Scene scene = builtin_scene(name);
         const Program program(scene.root);
         Camera cam = scene.camera;
-        cam.width = 96, cam.height = 54;
+        cam.width = 160, cam.height = 90;
         TraceSettings s;
         s.threads = 2;
         s.light = scene.light;
         const TraceImages a = render_packets(program, cam, s);
         s.prune = true;
         const TraceImages b = render_packets(program, cam, s);
-        CAPTURE(name, a.node_evaluations, b.node_evaluations);
-        CHECK(a.depth.pixels == b.depth.pixels);
-        CHECK(a.steps.pixels == b.steps.pixels);
-        CHECK(a.reason.pixels == b.reason.pixels);
-        CHECK(a.shaded.pixels == b.shaded.pixels);
-        CHECK(a.evaluations == b.evaluations);
-        CHECK(b.node_evaluations <= a.node_evaluations);
+        long differ = 0, hits = 0;
+        float depth = 0.0f;
+        for (size_t i = 0; i < a.reason.pixels.size(); ++i) {
+            if (a.reason.pixels[i] != b.reason.pixels[i]) ++differ;
+            else if (a.reason.pixels[i] == float(int(StopReason::hit))) {
+                ++hits;
+                depth = std::max(depth, std::abs(a.depth.pixels[i] - b.depth.pixels[i]) / a.depth.pixels[i]);
+            }
+            CHECK(std::isfinite(b.depth.pixels[i]));
+        }
+        CAPTURE(name, a.node_evaluations, b.node_evaluations, differ, hits, depth);
+        CHECK(hits > 0);
+        CHECK(differ <= long(a.reason.pixels.size()) / 200);
+        CHECK(depth <= 20.0f * s.epsilon);  // relative: far1e4's t is float-rounded at 1e4
+        CHECK(b.node_evaluations < a.node_evaluations);
+        CHECK(b.evaluations <= a.evaluations);
+        for (float v : b.shaded.pixels) CHECK(std::isfinite(v));
     }
+}
+
+TEST_CASE("prune the pruned tracer stops on NaN and spends no budget in empty space",
+          "[kit][prune][trace]") {
+    // A scene that is NaN everywhere is never pruned or crossed: every ray stops with a bad value.
+    const Program nan_scene(parse_scene("smooth_union 1 { union { } union { } }").root);
+    Camera cam = builtin_scene("classic").camera;
+    cam.width = 40, cam.height = 24;
+    TraceSettings s;
+    s.prune = true;
+    s.threads = 2;
+    const TraceImages bad = render_packets(nan_scene, cam, s);
+    for (float r : bad.reason.pixels) CHECK(r == float(int(StopReason::bad_value)));
+    // A budget of 1 step: rays that would have spent it far from the surface cross to it first.
+    s.max_steps = 1;
+    const TraceImages one = render_packets(Program(builtin_scene("classic").root), cam, s);
+    for (float st : one.steps.pixels) CHECK(st <= 1.0f);
 }
