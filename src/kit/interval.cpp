@@ -51,7 +51,11 @@ Interval operator*(Interval a, Interval b) {
     if (any_nan(a, b)) return Interval::unknown();
     const float p[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
     bool nan = false;
-    for (float x : p) nan |= x != x;  // 0 * inf
+    for (float x : p) nan |= x != x;  // 0 * inf at the ends
+    // 0 * inf inside: one range holds 0, the other reaches an infinity
+    auto zero = [](Interval r) { return r.lo <= 0.0f && r.hi >= 0.0f; };
+    auto infinite = [](Interval r) { return std::isinf(r.lo) || std::isinf(r.hi); };
+    nan |= (zero(a) && infinite(b)) || (zero(b) && infinite(a));
     return outward(std::min({p[0], p[1], p[2], p[3]}), std::max({p[0], p[1], p[2], p[3]}), nan);
 }
 Interval operator/(Interval a, Interval b) {
@@ -84,7 +88,9 @@ Interval square(Interval a) {
 }
 Interval sqrt(Interval a) {
     if (a.maybe_nan || a.lo < 0.0f) return Interval::unknown();  // sqrt of a negative is NaN
-    return outward(std::sqrt(a.lo), std::sqrt(a.hi), false);
+    Interval r = outward(std::sqrt(a.lo), std::sqrt(a.hi), false);
+    r.lo = std::max(r.lo, 0.0f);  // a square root is never negative
+    return r;
 }
 Interval length(Interval x, Interval y) { return sqrt(square(x) + square(y)); }
 Interval length(Interval x, Interval y, Interval z) {

@@ -14,11 +14,12 @@
 
 #include <algorithm>
 #include <array>
-#include <deque>
 #include <cmath>
 #include <cstdlib>
+#include <deque>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -333,6 +334,30 @@ struct Buffers {
     std::vector<Hit> hits;
     Compiled compiled;
     std::deque<std::array<Rays, 5>> level_rays;  ///< per level of a cell tree (a deque: growing it moves no level)
+
+    /// A set of buffers from a shared pool, for one tile, returned when the lease ends.
+    struct Lease {
+        std::unique_ptr<Buffers> buffers;
+        Lease() {
+            std::lock_guard<std::mutex> lock(pool_mutex());
+            if (pool().empty()) buffers = std::make_unique<Buffers>();
+            else buffers = std::move(pool().back()), pool().pop_back();
+        }
+        ~Lease() {
+            std::lock_guard<std::mutex> lock(pool_mutex());
+            pool().push_back(std::move(buffers));
+        }
+        Lease(const Lease&) = delete;
+        Lease& operator=(const Lease&) = delete;
+    };
+    static std::vector<std::unique_ptr<Buffers>>& pool() {
+        static std::vector<std::unique_ptr<Buffers>> p;
+        return p;
+    }
+    static std::mutex& pool_mutex() {
+        static std::mutex m;
+        return m;
+    }
 };
 
 /// The pruned march of one work unit of the image: a tree of cells, each a rectangle of pixels
@@ -352,6 +377,7 @@ struct PrunedMarch {
     long evals = 0, nodes = 0;
 
     static constexpr int kMinWidth = 16;  ///< pixels: cells are not split narrower
+    static constexpr size_t kMaxLevel = 28;  ///< levels of the tree at most
 
 
     /// Marches the rays of the cell through it: `in` (rays in the cell's pixels, at t >= t0; it
@@ -391,8 +417,11 @@ struct PrunedMarch {
             return false;
         }
         const float width = float(x1 - x0) * t1 / gen.z;  // the cell's width at its far end
-        const bool deep = t1 - t0 > width;
-        if (single_primitive(tape) || (x1 - x0 <= kMinWidth && !deep)) {
+        const float mid = 0.5f * (t0 + t1);
+        const bool deep = t1 - t0 > width && t0 < mid && mid < t1;  // and still splittable
+        // A leaf: one primitive left, small enough, or as deep as cells go (far from the origin
+        // the boxes' rounding margins keep every cell near the eye from being proven empty).
+        if (single_primitive(tape) || (x1 - x0 <= kMinWidth && !deep) || level >= kMaxLevel) {
             if (fresh) add_fresh(in, x0, y0, x1, y1, t0);
             march(tape, t1, in, pass);
             return false;
@@ -400,7 +429,6 @@ struct PrunedMarch {
         if (buf.level_rays.size() <= level) buf.level_rays.resize(level + 1);
         std::array<Rays, 5>& sub = buf.level_rays[level];
         if (deep || x1 - x0 <= kMinWidth) {  // split the depth: the near half first
-            const float mid = 0.5f * (t0 + t1);
             Rays& far = sub[4];
             far.clear();
             const bool near_fresh = visit(tape, x0, y0, x1, y1, t0, mid, fresh, in, far, level + 1);
@@ -483,8 +511,10 @@ void render_packets_into(const Program& program, const Camera& camera, const Tra
     const int tile = !pruned ? 16 : ((W + 63) / 64) * ((H + 63) / 64) >= 8 * threads ? 64 : 32;
     const Compiled c(program);
     parallel_tiles(W, H, tile, s.threads, [&](int x0, int y0, int x1, int y1) {
-        // Each thread's buffers live on from tile to tile (and frame to frame).
-        thread_local Buffers buf;
+        // Buffers live on from tile to tile and frame to frame (the threads do not: fresh pages
+        // for every frame's buffers cost more than a pruned frame's march on this kind of VM).
+        Buffers::Lease lease;
+        Buffers& buf = *lease.buffers;
         Rays& rays = buf.rays;
         rays.clear();
         if (pruned) {

@@ -136,10 +136,18 @@ int main(int argc, char** argv) try {
         depth_only.shade = false;
         Timing t_depth =
             time_runs([&] { render_packets_into(program, cam, depth_only, depth_frame); }, 5, 40, 2.0);
+        // Leaving out what the image does not need (TraceSettings::prune): per tile only the shapes
+        // that can win, and no steps through space a bound proves empty.
+        TraceSettings pruned_settings = ts;
+        pruned_settings.prune = true;
+        TraceImages pruned;
+        Timing t_pruned =
+            time_runs([&] { render_packets_into(program, cam, pruned_settings, pruned); }, 5, 40, 2.0);
 
         // The image: against the scalar tracer, the exact intersections and llvmpipe's steps.
         double depth_vs_scalar = 0, depth_vs_exact = 0, shade_vs_scalar = 0;
-        long hits = 0, steps_sum = 0, hit_mismatch_exact = 0;
+        long hits = 0, steps_sum = 0, hit_mismatch_exact = 0, pruned_mismatch_exact = 0;
+        double pruned_depth_vs_exact = 0;
         for (int y = 0; y < size.y; ++y)
             for (int x = 0; x < size.x; ++x) {
                 depth_vs_scalar = std::max(depth_vs_scalar, double(std::abs(fast.depth.at(x, y) - scalar.depth.at(x, y))));
@@ -151,6 +159,10 @@ int main(int argc, char** argv) try {
                 bool true_hit = t_true < ts.t_max;
                 if (hit != true_hit) ++hit_mismatch_exact;
                 else if (hit) depth_vs_exact = std::max(depth_vs_exact, std::abs(double(fast.depth.at(x, y)) - t_true));
+                bool pruned_hit = pruned.reason.at(x, y) == float(int(StopReason::hit));
+                if (pruned_hit != true_hit) ++pruned_mismatch_exact;
+                else if (pruned_hit)
+                    pruned_depth_vs_exact = std::max(pruned_depth_vs_exact, std::abs(double(pruned.depth.at(x, y)) - t_true));
             }
         long steps_mismatch_glsl = -1, shade_levels_glsl = -1;
         std::string steps_png = o.out + "/steps_exact_sphere_" + name + ".png";
@@ -171,6 +183,7 @@ int main(int argc, char** argv) try {
         double evals_per_s = double(fast.evaluations) / t_fast.median_s;
         double ratio = peer.median / t_fast.median_s, ratio_min = peer.min / t_fast.min_s;
         double ratio_depth = peer.median / t_depth.median_s;
+        double ratio_pruned = peer.median / t_pruned.median_s;
         char line[2048];
         std::snprintf(line, sizeof line,
                       "{\"tool\": \"implicit-lab.kit.render_packets\", \"task\": \"trace_sphere\", "
@@ -182,21 +195,28 @@ int main(int argc, char** argv) try {
                       "\"ratio_vs_llvmpipe_no_shading\": %.4g, "
                       "\"depth_max_diff_vs_scalar\": %.6g, \"shaded_max_diff_vs_scalar\": %.6g, "
                       "\"depth_err_max_vs_exact\": %.6g, \"hit_mismatch_vs_exact\": %ld, "
-                      "\"steps_mismatch_pixels_vs_llvmpipe\": %ld, \"shaded_max_levels_vs_llvmpipe\": %ld}\n",
+                      "\"steps_mismatch_pixels_vs_llvmpipe\": %ld, \"shaded_max_levels_vs_llvmpipe\": %ld, "
+                      "\"seconds_median_pruned\": %.6g, \"ratio_vs_llvmpipe_pruned\": %.4g, "
+                      "\"evaluations_pruned\": %ld, \"depth_err_max_vs_exact_pruned\": %.6g, "
+                      "\"hit_mismatch_vs_exact_pruned\": %ld}\n",
                       name.c_str(), t_fast.median_s, t_fast.min_s, t_fast.repeats, o.threads, evals_per_s,
                       fast.evaluations, double(steps_sum) / (size.x * size.y), double(hits) / (size.x * size.y),
                       t_depth.median_s, t_scalar.median_s, fmt_or_nan(ratio), fmt_or_nan(ratio_min),
                       fmt_or_nan(ratio_depth), depth_vs_scalar, shade_vs_scalar, depth_vs_exact,
-                      hit_mismatch_exact, steps_mismatch_glsl, shade_levels_glsl);
+                      hit_mismatch_exact, steps_mismatch_glsl, shade_levels_glsl, t_pruned.median_s,
+                      fmt_or_nan(ratio_pruned), pruned.evaluations, pruned_depth_vs_exact, pruned_mismatch_exact);
         std::cout << line << std::flush;
-        char row[512];
+        char row[1024];
         std::snprintf(row, sizeof row,
                       "%-9s  llvmpipe %7.2f ms   packets %7.2f ms (x%.2f)   no shading %7.2f ms (x%.2f)   "
                       "scalar %7.2f ms   %6.0f M evals/s   depth diff vs scalar %g, vs exact %.3g   "
-                      "steps differing from llvmpipe: %ld px",
+                      "steps differing from llvmpipe: %ld px\n%-9s  pruned %7.2f ms (x%.2f vs llvmpipe)   "
+                      "%.2f evaluations/px (unpruned %.2f)   vs exact: depth %.3g, hits differ %ld px (unpruned %ld)",
                       name.c_str(), peer.median * 1e3, t_fast.median_s * 1e3, ratio, t_depth.median_s * 1e3,
                       ratio_depth, t_scalar.median_s * 1e3, evals_per_s / 1e6, depth_vs_scalar, depth_vs_exact,
-                      steps_mismatch_glsl);
+                      steps_mismatch_glsl, "", t_pruned.median_s * 1e3, ratio_pruned,
+                      double(pruned.evaluations) / (size.x * size.y), double(fast.evaluations) / (size.x * size.y),
+                      pruned_depth_vs_exact, pruned_mismatch_exact, hit_mismatch_exact);
         table.push_back(row);
     }
     std::cerr << "\nlab02_bench: classic scene, " << o.threads << " threads, frame times are medians\n";

@@ -1,0 +1,120 @@
+// Lab 06 — leaving out what a scene does not need: the program. A slice of the scene refined as
+// a quadtree of tiles, each running a program pruned with your rules (lab06.cpp) beside the
+// engine's, checked bit for bit; and the engine's pruned tracer with its program-length heatmap.
+#include "lab06.hpp"
+#include "report.hpp"
+#include "tiles.hpp"
+
+#include "kit/cli.hpp"
+#include "kit/scenes.hpp"
+#include "kit/window.hpp"
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+using namespace kit;
+
+namespace {
+
+const LabInfo kInfo{
+    "lab06-pruning", "Lab 06 — leaving out what a scene does not need",
+    "Slices the scene (default: the 289-primitive field, from above, just over the floor) and\n"
+    "refines it as a quadtree of tiles: each tile runs the program pruned over its box with your\n"
+    "rules (labs/06-pruning/lab06.cpp) beside the engine's, coloured by program length; every\n"
+    "sample is compared bit for bit with the whole program, and a wrong prune shows red. Tab: the\n"
+    "engine's pruned tracer, its program-length heatmap beside its step counts.",
+    "field", "out/lab06",
+    {"Space, Backspace  refine one level / go back", "Tab  slice tiles / 3D tracer",
+     "+/-  move the slice plane up / down (0.05)", "R  reset"}};
+
+constexpr int kSamples = 512;  // the slice is kSamples x kSamples
+constexpr int kMaxDepth = 7;   // 128 x 128 tiles of 4 x 4 samples
+
+// Everything the slice view needs for one scene and plane; rebuilt when either changes.
+struct Slice {
+    Program program;
+    lab06::StudentRules student = lab06::student_rules();
+    Image reference;
+    lab06::Quadtree engine, yours;
+    Slice(const Scene& scene, const SlicePlane& plane)
+        : program(scene.root), reference(lab06::reference_slice(program, plane, kSamples)),
+          engine(program, plane, kSamples, nullptr), yours(program, plane, kSamples, &student.rules) {}
+    void reach(int depth) {  // builds the levels up to depth
+        while (int(engine.levels.size()) <= depth) engine.refine();
+        if (!student.unfinished.empty()) return;
+        while (int(yours.levels.size()) <= depth) yours.refine();
+    }
+    std::string summary;  // the HUD's account of the last figure
+    Canvas figure(int depth, const std::string& name) {
+        reach(depth);
+        return lab06::level_figure(program, engine, student.unfinished.empty() ? &yours : nullptr,
+                                   student, depth, reference, name, &summary);
+    }
+};
+
+struct State {
+    Scene scene;
+    bool trace = false;
+    int depth = 0;
+    SlicePlane plane;  // +/- moves it up and down
+};
+
+State initial(const LabOptions& o) {
+    State s{options_scene(o)};
+    s.plane = lab06::default_slice(s.scene);
+    return s;
+}
+
+int headless(const LabOptions& o, const State& s) {
+    std::filesystem::create_directories(o.out);
+    Slice slice(s.scene, s.plane);
+    for (int d = 0; d <= kMaxDepth; ++d) {
+        progress(d + 1, kMaxDepth + 2, "drawing lab06_level_" + std::to_string(d));
+        slice.figure(d, s.scene.name).write_png(o.out + "/lab06_level_" + std::to_string(d) + ".png");
+    }
+    progress(kMaxDepth + 2, kMaxDepth + 2, "drawing lab06_trace (the engine's pruned tracer)");
+    lab06::trace_figure(s.scene).write_png(o.out + "/lab06_trace.png");
+    std::cout << "lab06: figures written to " << o.out << "/\n";
+    return 0;
+}
+
+int program(const LabOptions& o) {
+    State s = initial(o);
+    if (o.mode == LabOptions::Mode::headless) return headless(o, s);
+    if (o.mode == LabOptions::Mode::report) return lab06::run_report(o);
+
+    std::unique_ptr<Slice> slice;  // rebuilt when the plane moves
+    std::optional<Canvas> frame;   // redrawn only when the state changes
+    Lab lab;
+    lab.input = [&](const Input& in) {
+        if (in.kind != Input::Kind::key) return;
+        if (in.key == Key::step) s.depth = std::min(s.depth + 1, kMaxDepth);
+        else if (in.key == Key::step_back) s.depth = std::max(s.depth - 1, 0);
+        else if (in.key == Key::next_mode) s.trace = !s.trace;
+        else if (in.key == Key::plus || in.key == Key::minus) {
+            s.plane.origin.y += in.key == Key::plus ? 0.05f : -0.05f;
+            slice.reset();
+        } else if (in.key == Key::reset) s = initial(o), slice.reset();
+        else return;
+        frame.reset();
+    };
+    lab.draw = [&](Canvas& canvas) {  // the figure, scaled to fit above the HUD line
+        if (!slice && !s.trace) slice = std::make_unique<Slice>(s.scene, s.plane);
+        if (!frame) frame = s.trace ? lab06::trace_figure(s.scene) : slice->figure(s.depth, s.scene.name);
+        float k = std::min(float(canvas.width()) / float(frame->width()),
+                           float(canvas.height() - 48) / float(frame->height()));
+        canvas.image(frame->to_image(), {0, 0}, k * vec2(frame->width(), frame->height()));
+        if (s.trace) return "3D: the engine's tracer with pruning   scene: " + s.scene.name;
+        const int tiles = 1 << (2 * s.depth);
+        return "level " + std::to_string(s.depth) + "/" + std::to_string(kMaxDepth) + "   tiles " +
+               std::to_string(tiles) + "   engine " + slice->summary + "   y = " + std::to_string(s.plane.origin.y).substr(0, 4);
+    };
+    run_window(window_options(kInfo, o), lab);
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return run_lab_main(kInfo, program, argc, argv); }

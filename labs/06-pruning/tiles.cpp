@@ -1,0 +1,247 @@
+// Lab 06 — the quadtree of tiles over a slice: pruning level by level, the bit-for-bit check of
+// every sample against the whole program, and the figures (program length, tiles, wrong prunes).
+#include "tiles.hpp"
+
+#include "lab06.hpp"
+
+#include "kit/colormap.hpp"
+#include "kit/task.hpp"
+#include "kit/trace.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+namespace lab06 {
+
+using kit::Image;
+using kit::IntervalBox;
+using kit::Program;
+
+StudentRules student_rules() {
+    StudentRules s;
+    s.unfinished = kit::unfinished_task([] { choose_min(Interval::point(0), Interval::point(1)); choose_max(Interval::point(0), Interval::point(1)); });
+    if (!s.unfinished.empty()) return s;
+    s.rules.min = choose_min, s.rules.max = choose_max;
+    const IntervalBox unit = IntervalBox::of(vec3(0.0f), vec3(1.0f));
+    const std::string t2 = kit::unfinished_task([&] { sphere_bound(unit, 1), box_bound(unit, vec3(1)), torus_bound(unit, {1, 0.5f}); });
+    if (!t2.empty()) {
+        s.note = " (t2: engine's)";  // lab06.t2 unfinished: the engine's bounds
+        return s;
+    }
+    s.rules.primitive = [](const Program::Instr& in, const IntervalBox& p) {
+        using Op = Program::Op;
+        if (in.op == Op::sphere) return sphere_bound(p, in.s);
+        if (in.op == Op::box) return box_bound(p, in.v);
+        if (in.op == Op::torus) return torus_bound(p, {in.v.x, in.v.y});
+        return kit::primitive_bound(in, p);  // cylinder, plane: the engine's
+    };
+    return s;
+}
+
+kit::PruneRules midpoint_rules() {
+    kit::PruneRules r;
+    auto mid = [](Interval a) { return 0.5f * (a.lo + a.hi); };
+    r.min = [mid](Interval a, Interval b) { return a.maybe_nan || b.maybe_nan ? Choice::both : mid(b) < mid(a) ? Choice::b : Choice::a; };
+    r.max = [mid](Interval a, Interval b) { return a.maybe_nan || b.maybe_nan ? Choice::both : mid(a) < mid(b) ? Choice::b : Choice::a; };
+    return r;
+}
+
+kit::SlicePlane top_slice(float height, float half, vec2 centre) {
+    kit::SlicePlane plane;
+    plane.origin = vec3(centre.x, height, centre.y);
+    plane.axis_u = vec3(1, 0, 0), plane.axis_v = vec3(0, 0, -1);  // seen from above: x right, -z up
+    plane.lo = vec2(-half), plane.hi = vec2(half);
+    return plane;
+}
+
+kit::SlicePlane default_slice(const kit::Scene& scene) {
+    if (scene.name == "field") return top_slice(0.1f, 7.2f);  // just above the floor (y = 0)
+    const vec3 t = scene.camera.target;
+    return top_slice(t.y, 3.0f, {t.x, t.z});
+}
+
+// --- the quadtree --------------------------------------------------------------------------------
+
+int Quadtree::max_depth(int n) { return std::max(0, int(std::floor(std::log2(double(std::max(n, 1)))))); }
+
+namespace {
+/// The box of the sample points of pixels [x0, x1) x [y0, y1): every coordinate of a sample is
+/// monotone in its pixel index, so the corners' samples bound it.
+IntervalBox sample_box(const kit::SlicePlane& plane, int n, int x0, int y0, int x1, int y1) {
+    vec3 lo(INFINITY), hi(-INFINITY);
+    for (int x : {x0, x1 - 1})
+        for (int y : {y0, y1 - 1}) {
+            vec3 p = plane.pixel_point(x, y, n, n);
+            lo = kit::min(lo, p), hi = kit::max(hi, p);
+        }
+    return IntervalBox::of(lo, hi);
+}
+}  // namespace
+
+Quadtree::Quadtree(const Program& program, const kit::SlicePlane& plane_, int n_, const kit::PruneRules* rules_)
+    : full(kit::tape_of(program)), plane(plane_), n(n_), rules(rules_) {
+    for (const Program::Instr& in : full.code) {
+        bool point_op = in.op == Program::Op::translate || in.op == Program::Op::rotate ||
+                        in.op == Program::Op::scale_point || in.op == Program::Op::repeat;
+        (point_op ? points : values) = std::max(point_op ? points : values, in.dst + 1);
+    }
+    Level root;
+    Tile t{0, 0, n, n, {}};
+    IntervalBox box = sample_box(plane, n, 0, 0, n, n);
+    t.tape = rules ? kit::prune(full, box, *rules) : kit::prune(full, box);
+    root.tiles.push_back(std::move(t));
+    root.interval_nodes = full.size();
+    levels.push_back(std::move(root));
+}
+
+void Quadtree::refine() {
+    const Level& parent = levels.back();
+    const int depth = parent.depth + 1, k = 1 << depth;
+    if (depth > max_depth(n)) return;
+    Level level;
+    level.depth = depth;
+    level.tiles.resize(size_t(k) * k);
+    std::atomic<long> interval_nodes{0};
+    kit::parallel_tiles(k, k, 8, 0, [&](int i0, int j0, int i1, int j1) {
+        long nodes = 0;
+        for (int j = j0; j < j1; ++j)
+            for (int i = i0; i < i1; ++i) {
+                Tile& t = level.tiles[size_t(j) * k + i];
+                t = {int(long(n) * i / k), int(long(n) * j / k), int(long(n) * (i + 1) / k), int(long(n) * (j + 1) / k), {}};
+                const Tile& up = parent.tiles[size_t(j / 2) * (k / 2) + i / 2];
+                if (t.x1 <= t.x0 || t.y1 <= t.y0) continue;
+                IntervalBox box = sample_box(plane, n, t.x0, t.y0, t.x1, t.y1);
+                t.tape = rules ? kit::prune(up.tape, box, *rules) : kit::prune(up.tape, box);
+                nodes += up.tape.size();
+            }
+        interval_nodes += nodes;
+    });
+    level.interval_nodes = interval_nodes;
+    levels.push_back(std::move(level));
+}
+
+// --- the slice with every tile's program ------------------------------------------------------
+
+Image reference_slice(const Program& program, const kit::SlicePlane& plane, int n) {
+    return kit::sample_slice(program, plane, n, n);
+}
+
+SliceRun run_level(const Quadtree& tree, int depth, const Image& reference) {
+    const Level& level = tree.levels.at(size_t(depth));
+    const int n = tree.n, k = 1 << depth;
+    SliceRun r{Image(n, n, 1), Image(n, n, 1), Image(n, n, 1)};
+    std::atomic<long> nodes{0}, wrong{0};
+    std::atomic<int> longest{0};
+    kit::parallel_tiles(k, k, 4, 0, [&](int i0, int j0, int i1, int j1) {
+        long my_nodes = 0, my_wrong = 0;
+        int my_longest = 0;
+        for (int j = j0; j < j1; ++j)
+            for (int i = i0; i < i1; ++i) {
+                const Tile& t = level.tiles[size_t(j) * k + i];
+                my_longest = std::max(my_longest, t.tape.size());
+                for (int y = t.y0; y < t.y1; ++y)
+                    for (int x = t.x0; x < t.x1; ++x) {
+                        vec3 p = tree.plane.pixel_point(x, y, n, n);
+                        float d = t.tape.result < 0 ? INFINITY
+                                                    : Program::run(t.tape.code, t.tape.result, tree.values, tree.points, p);
+                        float ref = reference.at(x, y);
+                        bool differs = std::memcmp(&d, &ref, sizeof d) != 0;
+                        r.values.at(x, y) = d;
+                        r.length.at(x, y) = float(t.tape.size());
+                        r.wrong.at(x, y) = differs ? 1.0f : 0.0f;
+                        my_nodes += t.tape.size(), my_wrong += differs;
+                    }
+            }
+        nodes += my_nodes, wrong += my_wrong;
+        int seen = longest.load();
+        while (my_longest > seen && !longest.compare_exchange_weak(seen, my_longest)) {}
+    });
+    r.node_evaluations = nodes, r.wrong_pixels = wrong, r.max_length = longest;
+    r.mean_length = double(r.node_evaluations) / (double(n) * n);
+    return r;
+}
+
+// --- figures -------------------------------------------------------------------------------------
+
+kit::ColorScale length_scale(int full_length) {
+    return {1.0f, float(std::max(full_length, 2)), kit::Colormap::viridis, true};
+}
+
+namespace {
+/// Tile edges (a darker line on each tile's top and left side) over an RGB image.
+void draw_edges(Image& img, const Level& level) {
+    for (const Tile& t : level.tiles) {
+        if (t.x1 - t.x0 < 6) return;  // every tile of a level has about the same size
+        for (int x = t.x0; x < t.x1; ++x) img.set_rgb(x, t.y0, img.rgb(x, t.y0) * 0.35f);
+        for (int y = t.y0 + 1; y < t.y1; ++y) img.set_rgb(t.x0, y, img.rgb(t.x0, y) * 0.35f);
+    }
+}
+std::string one_decimal(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, v < 100 ? "%.1f" : "%.0f", v);
+    return buf;
+}
+}  // namespace
+
+Image length_image(const Quadtree& tree, int depth, const SliceRun& run, const kit::ColorScale& scale) {
+    Image img = kit::apply_colormap(run.length, scale);
+    draw_edges(img, tree.levels.at(size_t(depth)));
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x)
+            if (run.wrong.at(x, y) != 0.0f) img.set_rgb(x, y, vec3(1.0f, 0.0f, 0.0f));
+    return img;
+}
+
+kit::Canvas level_figure(const Program& program, const Quadtree& engine, const Quadtree* yours,
+                         const StudentRules& student, int depth, const Image& reference,
+                         const std::string& scene_name, std::string* summary) {
+    const kit::ColorScale scale = length_scale(program.size());
+    const int n = engine.n, tiles = 1 << (2 * depth);
+    Image field = kit::colour_slice(reference, 0.25f, engine.plane.pixel_size(n));
+    draw_edges(field, engine.levels.at(size_t(depth)));
+    SliceRun e = run_level(engine, depth, reference);
+    char y[32];
+    std::snprintf(y, sizeof y, "%.3g", engine.plane.origin.y);
+    kit::Panel slice{scene_name + ", slice y = " + y, field};
+    kit::Panel mine{"yours" + student.note, {}, student.unfinished};
+    std::string caption = "level " + std::to_string(depth) + ": " + std::to_string(tiles) +
+                          " tiles.  Node evaluations per sample: whole program " + std::to_string(program.size());
+    if (yours && student.unfinished.empty()) {
+        SliceRun y = run_level(*yours, depth, reference);
+        mine.title = "yours: mean " + one_decimal(y.mean_length) + ", max " + std::to_string(y.max_length) + student.note;
+        mine.image = length_image(*yours, depth, y, scale);
+        caption += ", yours " + one_decimal(y.mean_length);
+        caption += y.wrong_pixels ? ".  WRONG PRUNES (red): " + std::to_string(y.wrong_pixels) + " samples" : ".  Yours: 0 wrong samples";
+    }
+    caption += ", engine " + one_decimal(e.mean_length) + (e.wrong_pixels ? ".  ENGINE WRONG: " + std::to_string(e.wrong_pixels) : "");
+    if (summary)
+        *summary = "nodes/sample " + one_decimal(e.mean_length) + " (max " + std::to_string(e.max_length) + ") of " +
+                   std::to_string(program.size()) + ": " + one_decimal(program.size() / std::max(e.mean_length, 1e-9)) + "x fewer";
+    kit::Panel eng{"engine: mean " + one_decimal(e.mean_length) + ", max " + std::to_string(e.max_length),
+                   length_image(engine, depth, e, scale), "", scale, "length"};
+    return kit::draw_panels({slice, mine, eng}, {440, 440}, caption);
+}
+
+kit::Canvas trace_figure(const kit::Scene& scene) {
+    Program program(scene.root);
+    kit::TraceSettings ts;
+    ts.light = scene.light, ts.prune = true;
+    kit::TraceImages t = kit::render_packets(program, scene.camera, ts);
+    float most = 1.0f;
+    for (float s : t.steps.pixels) most = std::max(most, s);
+    kit::ColorScale steps{0.0f, most, kit::Colormap::magma, false};
+    kit::Panel shaded{"engine tracer, pruned per tile", t.shaded};
+    kit::Panel length{"program length", kit::apply_colormap(t.program_length, length_scale(program.size())), "",
+                      length_scale(program.size()), "nodes"};
+    kit::Panel step{"steps", kit::apply_colormap(t.steps, steps), "", steps, "steps"};
+    double unpruned = double(t.evaluations) * program.size();
+    std::string caption = "scene '" + scene.name + "': " + one_decimal(double(t.node_evaluations) / 1e6) +
+                          " M node evaluations with pruning, " + one_decimal(unpruned / 1e6) +
+                          " M without (" + one_decimal(unpruned / std::max(1.0, double(t.node_evaluations))) + "x fewer)";
+    return kit::draw_panels({shaded, length, step}, {scene.camera.width, scene.camera.height}, caption);
+}
+
+}  // namespace lab06
