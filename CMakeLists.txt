@@ -67,6 +67,7 @@ add_library(labkit_kit STATIC
   src/kit/mesh.cpp
   src/kit/interval.cpp
   src/kit/prune.cpp
+  src/kit/glsl.cpp
   src/kit/scene_grid.cpp
   src/kit/cli.cpp)
 target_include_directories(labkit_kit PUBLIC src)
@@ -119,10 +120,20 @@ if(LABKIT_TESTS)
     tests/kit/marching_cubes_test.cpp
     tests/kit/interval_test.cpp
     tests/kit/prune_test.cpp
+    tests/kit/glsl_test.cpp
     tests/kit/scene_grid_test.cpp
     tests/kit/measure_test.cpp)
   target_link_libraries(kit_tests PRIVATE labkit_kit labkit_grading Catch2::Catch2WithMain)
   target_compile_definitions(kit_tests PRIVATE LABKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  find_program(LABKIT_GLSLANG_VALIDATOR glslangValidator)  # glslang-tools: tests/kit/glsl_test.cpp
+  target_compile_definitions(kit_tests PRIVATE LABKIT_GLSLANG_VALIDATOR="${LABKIT_GLSLANG_VALIDATOR}")
+  find_package(OpenGL COMPONENTS EGL)  # Mesa headless: glsl_test renders the exported shader
+  if(OpenGL_EGL_FOUND)
+    target_link_libraries(kit_tests PRIVATE OpenGL::EGL)
+    target_compile_definitions(kit_tests PRIVATE LABKIT_HAVE_EGL=1)
+  else()
+    message(STATUS "Implicit Lab: no EGL (libegl-dev): glsl_test does not render on Mesa")
+  endif()
   catch_discover_tests(kit_tests TEST_PREFIX "kit:" PROPERTIES TIMEOUT 120
                        ENVIRONMENT "SDL_VIDEODRIVER=dummy")
 endif()

@@ -1,6 +1,7 @@
 // The shared command line of the lab programs.
 #include "kit/cli.hpp"
 
+#include "kit/glsl.hpp"
 #include "kit/scenes.hpp"
 
 #include <cstdio>
@@ -27,6 +28,9 @@ void print_help(const LabInfo& info) {
               << info.default_scene << ")\n"
               << "  --size WxH           image size, e.g. 640x360 (default: the scene's)\n"
               << "  --quick              smaller sweeps in --report (for smoke tests)\n"
+              << "  --export-glsl FILE   write --scene as a GLSL fragment shader and exit:\n"
+              << "                       FILE.frag desktop GLSL 3.30, any other name (scene.glsl)\n"
+              << "                       Shadertoy's mainImage, to paste into shadertoy.com\n"
               << "  -h, --help           this text\n\n"
               << "Built-in scenes\n";
     for (const auto& name : builtin_scene_names())
@@ -64,6 +68,7 @@ LabOptions parse_lab_options(int argc, char** argv, const LabInfo& info) {
         else if (a == "--out") o.out = value("a folder");
         else if (a == "--scene") o.scene = value("a built-in scene name or a scene file");
         else if (a == "--quick") o.quick = true;
+        else if (a == "--export-glsl") o.export_glsl = value("a file to write the shader to");
         else if (a == "--size") {
             std::string v = value("a size WxH, e.g. 640x360");
             int w = 0, h = 0;
@@ -99,6 +104,11 @@ WindowOptions window_options(const LabInfo& info, const LabOptions& o) {
 int run_lab_main(const LabInfo& info, int (*body)(const LabOptions&), int argc, char** argv) {
     LabOptions o = parse_lab_options(argc, argv, info);
     try {
+        if (!o.export_glsl.empty()) {  // the scene as a shader instead of the program's work
+            write_glsl(options_scene(o), o.export_glsl);
+            std::cout << o.export_glsl << "\n";
+            return 0;
+        }
         return body(o);
     } catch (const std::exception& e) {
         std::cerr << info.program << ": error: " << e.what() << "\n";

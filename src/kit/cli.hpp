@@ -1,5 +1,5 @@
 // The command line every lab program shares: window (default), --headless --out DIR,
-// --report, --record DIR --script "...", --scene NAME|FILE, --size WxH, --help.
+// --report, --record DIR --script "...", --scene NAME|FILE, --size WxH, --export-glsl FILE, --help.
 #pragma once
 
 #include "kit/scene.hpp"
@@ -27,6 +27,7 @@ struct LabOptions {
     std::string scene;         ///< name or file, as given
     int width = 0, height = 0; ///< 0: the scene camera's own size
     bool quick = false;        ///< --quick: smaller sweeps (for CI and smoke tests)
+    std::string export_glsl;   ///< --export-glsl FILE: write the scene as a shader and exit
 };
 
 /// Parses argv. Prints --help and exits 0 when asked; on a bad argument prints what was
