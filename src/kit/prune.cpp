@@ -57,6 +57,7 @@ struct Workspace {
     std::vector<Interval> range;
     std::vector<IntervalBox> points;
     std::vector<int> alias;
+    std::vector<float> cap;
     std::vector<Program::Instr> code;
     std::vector<char> live_val, live_pt, keep;
 };
@@ -77,26 +78,60 @@ Tape prune_with(const Tape& tape, const IntervalBox& box, const PruneRules* rule
     auto choose_max = [&](Interval a, Interval b) {
         return rules && rules->max ? rules->max(a, b) : prune_max(a, b);
     };
-    // Forward: a min/max that has a winner becomes an alias of it (alias[r] = the register r
-    // reads as); a subtraction whose subtrahend always wins becomes b * -1 (exactly -b).
     int values = 1;
     for (const Program::Instr& in : tape.code)
         if (!is_point_op(in.op)) values = std::max(values, in.dst + 1);
+    // Caps, from the result down: a register r of a chain of mins matters only where it is at
+    // most cap[r]. The result's cap is +inf; min(x, y) with cap C gives x the cap min(C, y.hi)
+    // (above y.hi, y wins; above C, the value is ignored further up) and y the cap min(C, x.hi);
+    // every other reader needs its inputs exactly (+inf). An operand whose range lies above its
+    // cap can be left out of its min: the result is the same float everywhere in the box. This
+    // is what prunes a long union chain, where each min alone sees only the shapes before it.
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    std::vector<float>& cap = w.cap;
+    cap.assign(size_t(values), -kInf);  // -inf: not read
+    cap[tape.result] = kInf;
+    for (size_t k = tape.code.size(); k-- > 0;) {
+        const Program::Instr& in = tape.code[k];
+        if (is_point_op(in.op) || in.op == Op::constant || in.op == Op::sphere || in.op == Op::box ||
+            in.op == Op::torus || in.op == Op::cylinder || in.op == Op::plane)
+            continue;
+        const float c = cap[in.dst];
+        if (c == -kInf) continue;
+        if (in.op == Op::scale_value) {
+            cap[in.a] = kInf;
+            continue;
+        }
+        const Interval a = range[in.a], b = range[in.b];
+        const bool bounded = in.op == Op::min && !a.maybe_nan && !b.maybe_nan;
+        cap[in.a] = std::max(cap[in.a], bounded ? std::min(c, b.hi) : kInf);
+        cap[in.b] = std::max(cap[in.b], bounded ? std::min(c, a.hi) : kInf);
+    }
+    // Forward: a min/max that has a winner becomes an alias of it (alias[r] = the register r
+    // reads as); a subtraction whose subtrahend always wins becomes b * -1 (exactly -b). The
+    // decisions read the ranges of the instruction's own operands (what the caps assume).
     std::vector<int>& alias = w.alias;
     alias.resize(size_t(values));
     for (int r = 0; r < values; ++r) alias[r] = r;
     std::vector<Program::Instr>& code = w.code;
     code.clear();
     for (Program::Instr in : tape.code) {
+        const Interval a = range[in.a], b = range[in.b];
         if (!is_point_op(in.op) && in.op != Op::sphere && in.op != Op::box && in.op != Op::torus &&
             in.op != Op::cylinder && in.op != Op::plane && in.op != Op::constant) {
             in.a = alias[in.a];
             if (in.op != Op::scale_value) in.b = alias[in.b];
         }
-        const Interval a = range[in.a], b = range[in.b];
         Choice c = Choice::both;
         switch (in.op) {
-        case Op::min: c = choose_min(a, b); break;
+        case Op::min:
+            c = choose_min(a, b);
+            if (c == Choice::both && !a.maybe_nan && !b.maybe_nan && cap[in.dst] != -kInf) {
+                const float c_dst = cap[in.dst];
+                if (a.lo > std::min(c_dst, b.hi)) c = Choice::b;       // a only where ignored
+                else if (b.lo > std::min(c_dst, a.hi)) c = Choice::a;  // b only where ignored
+            }
+            break;
         case Op::max: c = choose_max(a, b); break;
         case Op::smooth_min:
             // h = max(k - |a - b|, 0) / k is exactly 0 when |a - b| >= k: then it is min(a, b).

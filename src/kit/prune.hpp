@@ -39,8 +39,9 @@ struct PruneRules {
     std::function<Choice(Interval a, Interval b)> min, max;
 };
 
-/// `tape` over `box`: every value the result depends on is the same float at every point of the
-/// box (bit for bit), but branches that cannot win there are gone and so is what only they used.
+/// `tape` over `box`: the result is the same float at every point of the box (bit for bit), but
+/// branches that cannot win there are gone and so is what only they used (a min's operand goes
+/// when its rule says so, or when its range lies above every value where it could still matter).
 /// Pruning a pruned tape over a smaller box shortens it further (nested tiles). `range`, when
 /// given, receives the range of the result over the box.
 Tape prune(const Tape& tape, const IntervalBox& box, Interval* range = nullptr);
