@@ -26,8 +26,9 @@ struct TraceSettings {
     int threads = 0;        ///< 0: all cores
     /// render_packets only: leave out what the scene does not need. Tiles and depth ranges of
     /// their rays march a program pruned to what can win there (kit/prune.hpp), and cross ranges
-    /// that a bound proves empty without a step. The same hits; depths agree to about epsilon
-    /// (a ray resumes past an empty range where it would have stepped), and fewer steps.
+    /// that a bound proves empty without a step. The same hits, depths to about epsilon (a ray
+    /// resumes past an empty range where it would have stepped), fewer steps; so a ray that spent
+    /// the budget unpruned (grazing a floor) may now end in a hit or a miss.
     bool prune = false;
 };
 

@@ -57,8 +57,9 @@ TEST_CASE("prune the pruned tracer: the same hits, depths to epsilon, fewer eval
           "[kit][prune][trace]") {
     // Pruning keeps every float a march computes inside a cell; crossing an empty cell moves where
     // a ray resumes, so a hit's depth may move by up to about epsilon / cos(angle of incidence)
-    // (sphere tracing stops anywhere within epsilon of the surface). Grazing rays may flip
-    // between hit and budget at silhouettes: at most 0.5% of the pixels.
+    // (sphere tracing stops anywhere within epsilon of the surface). A ray that spent its budget
+    // unpruned (grazing a floor) may now reach a hit or a miss with steps to spare; any other
+    // change of stop reason (a silhouette ray far from the origin) is rare: at most 0.1%.
     for (const char* name : {"classic", "csg", "grazing", "thin", "blend", "field", "far1e4"}) {
         const Scene scene = builtin_scene(name);
         const Program program(scene.root);
@@ -73,7 +74,8 @@ TEST_CASE("prune the pruned tracer: the same hits, depths to epsilon, fewer eval
         long differ = 0, hits = 0;
         float depth = 0.0f;
         for (size_t i = 0; i < a.reason.pixels.size(); ++i) {
-            if (a.reason.pixels[i] != b.reason.pixels[i]) ++differ;
+            if (a.reason.pixels[i] != b.reason.pixels[i])
+                differ += a.reason.pixels[i] != float(int(StopReason::budget));
             else if (a.reason.pixels[i] == float(int(StopReason::hit))) {
                 ++hits;
                 depth = std::max(depth, std::abs(a.depth.pixels[i] - b.depth.pixels[i]) / a.depth.pixels[i]);
@@ -82,7 +84,7 @@ TEST_CASE("prune the pruned tracer: the same hits, depths to epsilon, fewer eval
         }
         CAPTURE(name, a.node_evaluations, b.node_evaluations, differ, hits, depth);
         CHECK(hits > 0);
-        CHECK(differ <= long(a.reason.pixels.size()) / 200);
+        CHECK(differ <= long(a.reason.pixels.size()) / 1000);
         CHECK(depth <= 20.0f * s.epsilon);  // relative: far1e4's t is float-rounded at 1e4
         CHECK(b.node_evaluations < a.node_evaluations);
         CHECK(b.evaluations <= a.evaluations);
