@@ -59,5 +59,6 @@ endfunction()
 function(labkit_add_bench lab)
   add_executable(${lab}_bench "${PROJECT_SOURCE_DIR}/tests/bench/${lab}_bench.cpp")
   target_link_libraries(${lab}_bench PRIVATE labkit_kit)
+  target_compile_definitions(${lab}_bench PRIVATE LABKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # its data files
   set_target_properties(${lab}_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 endfunction()

@@ -1,15 +1,26 @@
 // Lab figures: panels with titles and colorbars.
 #include "kit/figure.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace kit {
 
 namespace {
 constexpr int kGap = 24, kTitle = 44, kCaption = 40, kBar = 110;
 }
 
+/// The width a panel's colorbar takes: the bar and its ticks, or its no-value label if wider.
+int bar_width(const Canvas& measure, const Panel& p) {
+    if (!p.scale) return 0;
+    const double label = p.no_value_label.empty() ? 0.0 : 16 + 22 + 10 + measure.text_width(p.no_value_label, text_size::small) + 8;
+    return std::max(kBar, int(std::ceil(label)));
+}
+
 Canvas draw_panels(const std::vector<Panel>& panels, ivec2 size, const std::string& caption) {
     int width = kGap, height = size.y + kTitle + kGap + (caption.empty() ? 0 : kCaption);
-    for (const Panel& p : panels) width += size.x + (p.scale ? kBar : 0) + kGap;
+    const Canvas measure(1, 1);
+    for (const Panel& p : panels) width += size.x + bar_width(measure, p) + kGap;
     Canvas c(width, height);
     c.clear(vec3(1.0f));
     float x = kGap;
@@ -24,7 +35,7 @@ Canvas draw_panels(const std::vector<Panel>& panels, ivec2 size, const std::stri
         if (p.scale) {
             c.colorbar({x + 16.0f, kTitle + 30.0f}, {22.0f, float(size.y) - 90.0f}, *p.scale,
                        p.scale_title, 5, p.no_value_label);
-            x += kBar;
+            x += float(bar_width(measure, p));
         }
         x += kGap;
     }

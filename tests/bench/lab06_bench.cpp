@@ -3,7 +3,7 @@
 // and how the images differ (pixels whose stop reason differs, the largest depth difference of the
 // hits, the largest shaded difference): pruning keeps the hits, and their depths to about epsilon.
 //
-//   lab06_bench [--scenes classic,field] [--threads 2] [--size 640x360]
+//   lab06_bench [--scenes classic,field,FILE] [--threads 2] [--size 640x360]
 //
 // stdout: one JSON line per scene and mode (the peers' fields: tool, task, size, seconds_median,
 // seconds_min, repeats, ...); stderr: a table with the ratios. QUICK=1: 320x180.
@@ -52,7 +52,8 @@ Difference compare(const TraceImages& a, const TraceImages& b) {
 }  // namespace
 
 int main(int argc, char** argv) try {
-    std::vector<std::string> scenes{"classic", "field"};
+    // A scene name or file: the classic scene, and the many-primitive scenes (built in and a file).
+    std::vector<std::string> scenes{"classic", "field", std::string(LABKIT_SOURCE_DIR) + "/labs/06-pruning/forest.scene"};
     int threads = 2, W = 640, H = 360;
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
@@ -77,7 +78,7 @@ int main(int argc, char** argv) try {
     const std::string size = std::to_string(W) + "x" + std::to_string(H);
     std::vector<std::string> table;
     for (const std::string& name : scenes) {
-        const Scene scene = builtin_scene(name);
+        const Scene scene = resolve_scene(name);
         const Program program(scene.root);
         Camera cam = scene.camera;
         cam.width = W, cam.height = H;
@@ -95,7 +96,7 @@ int main(int argc, char** argv) try {
                         "\"size\": \"%s\", \"seconds_median\": %.6g, \"seconds_min\": %.6g, \"repeats\": %d, "
                         "\"threads\": %d, \"program_length\": %d, \"sdf_evaluations\": %ld, "
                         "\"node_evaluations_per_pixel\": %.6g}\n",
-                        prune ? "+prune" : "", name.c_str(), size.c_str(), t[prune].median_s, t[prune].min_s,
+                        prune ? "+prune" : "", scene.name.c_str(), size.c_str(), t[prune].median_s, t[prune].min_s,
                         t[prune].repeats, threads, program.size(), out.evaluations, nodes_px);
             std::fflush(stdout);
         }
@@ -104,9 +105,9 @@ int main(int argc, char** argv) try {
         const double n1 = double(img[1].node_evaluations) / (double(W) * H);
         char row[512];
         std::snprintf(row, sizeof row,
-                      "%-8s %4d instr  off %8.2f ms %8.1f nodes/px  on %8.2f ms %7.1f nodes/px  "
+                      "%-13s %4d instr  off %8.2f ms %8.1f nodes/px  on %8.2f ms %7.1f nodes/px  "
                       "nodes x%.1f fewer, time x%.2f  | reasons differ %ld px, depth %.2g, shaded %.2g",
-                      name.c_str(), program.size(), t[0].median_s * 1e3, n0, t[1].median_s * 1e3, n1,
+                      scene.name.c_str(), program.size(), t[0].median_s * 1e3, n0, t[1].median_s * 1e3, n1,
                       n0 / n1, t[0].median_s / t[1].median_s, diff.reasons, diff.depth, diff.shaded);
         table.push_back(row);
     }

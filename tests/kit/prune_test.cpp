@@ -60,8 +60,10 @@ TEST_CASE("prune the pruned tracer: the same hits, depths to epsilon, fewer eval
     // (sphere tracing stops anywhere within epsilon of the surface). A ray that spent its budget
     // unpruned (grazing a floor) may now reach a hit or a miss with steps to spare; any other
     // change of stop reason (a silhouette ray far from the origin) is rare: at most 0.1%.
-    for (const char* name : {"classic", "csg", "grazing", "thin", "blend", "field", "far1e4"}) {
-        const Scene scene = builtin_scene(name);
+    // The many-primitive scenes: the built-in field, and a file of 289 primitives (Lab 06's).
+    const std::string forest = std::string(LABKIT_SOURCE_DIR) + "/labs/06-pruning/forest.scene";
+    for (const std::string& name : {"classic", "csg", "grazing", "thin", "blend", "field", "far1e4", forest.c_str()}) {
+        const Scene scene = resolve_scene(name);
         const Program program(scene.root);
         Camera cam = scene.camera;
         cam.width = 160, cam.height = 90;
