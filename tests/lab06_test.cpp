@@ -29,6 +29,13 @@ std::string show(Interval r) {
     if (r.maybe_nan) return "maybe NaN";
     return "[" + std::to_string(r.lo) + ", " + std::to_string(r.hi) + "]";
 }
+/// CHECK that `expr` is exactly [lo, hi], saying what it was when not.
+#define CHECK_RANGE(expr, lo, hi)                                                               \
+    do {                                                                                        \
+        const Interval got_ = (expr);                                                           \
+        INFO(#expr " = " << show(got_) << ", expected [" << (lo) << ", " << (hi) << "]");      \
+        CHECK(same(got_, lo, hi));                                                              \
+    } while (0)
 const char* show(Choice c) { return c == Choice::a ? "a" : c == Choice::b ? "b" : "both"; }
 bool bits_equal(float x, float y) { return std::memcmp(&x, &y, sizeof x) == 0; }
 
@@ -55,32 +62,31 @@ IntervalBox random_box(kit::Random& rng, float scale) {
 // ---------------------------------------------------------------------------------------------
 
 TEST_CASE("lab06.t1 iadd, isub, imul, idiv give the exact ranges", "[lab06][t1][points=3]") {
-    CHECK(same(lab06::iadd(iv(1, 2), iv(3, 5)), 4, 7));
-    CHECK(same(lab06::isub(iv(1, 2), iv(3, 5)), -4, -1));
-    CHECK(same(lab06::isub(iv(-1, 1), iv(-1, 1)), -2, 2));  // x - x is 0, but x and y are independent
-    CHECK(same(lab06::imul(iv(-2, 3), iv(-1, 4)), -8, 12));
-    CHECK(same(lab06::imul(iv(-3, -2), iv(-5, -1)), 2, 15));
-    CHECK(same(lab06::imul(iv(-1, 1), iv(-1, 1)), -1, 1));  // x * y, not x * x
-    CHECK(same(lab06::idiv(iv(1, 2), iv(4, 8)), 0.125f, 0.5f));
-    CHECK(same(lab06::idiv(iv(-2, 1), iv(-4, -2)), -0.5f, 1));
-    INFO("[1, 2] * [3, 5] = " << show(lab06::imul(iv(1, 2), iv(3, 5))));
-    CHECK(same(lab06::imul(iv(1, 2), iv(3, 5)), 3, 10));
+    CHECK_RANGE(lab06::iadd(iv(1, 2), iv(3, 5)), 4, 7);
+    CHECK_RANGE(lab06::isub(iv(1, 2), iv(3, 5)), -4, -1);
+    CHECK_RANGE(lab06::isub(iv(-1, 1), iv(-1, 1)), -2, 2);  // x - x is 0, but x and y are independent
+    CHECK_RANGE(lab06::imul(iv(-2, 3), iv(-1, 4)), -8, 12);
+    CHECK_RANGE(lab06::imul(iv(-3, -2), iv(-5, -1)), 2, 15);
+    CHECK_RANGE(lab06::imul(iv(-1, 1), iv(-1, 1)), -1, 1);  // x * y, not x * x
+    CHECK_RANGE(lab06::idiv(iv(1, 2), iv(4, 8)), 0.125f, 0.5f);
+    CHECK_RANGE(lab06::idiv(iv(-2, 1), iv(-4, -2)), -0.5f, 1);
+    CHECK_RANGE(lab06::imul(iv(1, 2), iv(3, 5)), 3, 10);
 }
 
 TEST_CASE("lab06.t1 imin, imax, iabs, isqrt, ilength give the exact ranges", "[lab06][t1][points=3]") {
-    CHECK(same(lab06::imin(iv(1, 5), iv(2, 3)), 1, 3));
-    CHECK(same(lab06::imax(iv(1, 5), iv(2, 3)), 2, 5));
-    CHECK(same(lab06::iabs(iv(-3, 2)), 0, 3));
-    CHECK(same(lab06::iabs(iv(-3, -1)), 1, 3));
-    CHECK(same(lab06::iabs(iv(1, 3)), 1, 3));
-    CHECK(same(lab06::isqrt(iv(4, 9)), 2, 3));
-    CHECK(same(lab06::isqrt(iv(0, 0)), 0, 0));
-    CHECK(same(lab06::ilength(iv(3, 3), iv(4, 4)), 5, 5));
-    CHECK(same(lab06::ilength(iv(1, 2), iv(2, 2), iv(2, 4)), 3, std::sqrt(24.0f)));
+    CHECK_RANGE(lab06::imin(iv(1, 5), iv(2, 3)), 1, 3);
+    CHECK_RANGE(lab06::imax(iv(1, 5), iv(2, 3)), 2, 5);
+    CHECK_RANGE(lab06::iabs(iv(-3, 2)), 0, 3);
+    CHECK_RANGE(lab06::iabs(iv(-3, -1)), 1, 3);
+    CHECK_RANGE(lab06::iabs(iv(1, 3)), 1, 3);
+    CHECK_RANGE(lab06::isqrt(iv(4, 9)), 2, 3);
+    CHECK_RANGE(lab06::isqrt(iv(0, 0)), 0, 0);
+    CHECK_RANGE(lab06::ilength(iv(3, 3), iv(4, 4)), 5, 5);
+    CHECK_RANGE(lab06::ilength(iv(1, 2), iv(2, 2), iv(2, 4)), 3, std::sqrt(24.0f));
     // The squares of a range across 0 are [0, ...]: with imul(x, x) this would be sqrt([-2, 2]).
     Interval l = lab06::ilength(iv(-1, 1), iv(-1, 1));
     INFO("ilength([-1, 1], [-1, 1]) = " << show(l) << ", expected [0, sqrt 2]");
-    CHECK(same(l, 0, std::sqrt(2.0f)));
+    CHECK_RANGE(l, 0, std::sqrt(2.0f));
 }
 
 TEST_CASE("lab06.t1 every result holds the float result at every point of the inputs", "[lab06][t1][points=3]") {
@@ -119,11 +125,12 @@ TEST_CASE("lab06.t1 stiff cases: 0 under sqrt and division, infinities, NaN and 
     CHECK(lab06::idiv(iv(1, 2), iv(0, 1)).maybe_nan);
     CHECK(lab06::idiv(iv(0, 0), iv(0, 0)).maybe_nan);
     CHECK(lab06::iadd(iv(0, kInf), iv(-kInf, 0)).maybe_nan);  // inf + -inf
-    CHECK(same(lab06::iadd(iv(0, kInf), iv(1, 2)), 1, kInf));  // an infinity alone is a number
+    CHECK(lab06::isub(iv(0, kInf), iv(0, kInf)).maybe_nan);   // inf - inf, through isub
+    CHECK_RANGE(lab06::iadd(iv(0, kInf), iv(1, 2)), 1, kInf);  // an infinity alone is a number
     CHECK(lab06::imul(iv(0, 0), iv(1, kInf)).maybe_nan);      // 0 * inf at a corner
     CHECK(lab06::imul(iv(-1, 1), iv(1, kInf)).maybe_nan);     // 0 * inf inside a
     CHECK(lab06::idiv(iv(1, kInf), iv(1, kInf)).maybe_nan);   // inf / inf
-    CHECK(same(lab06::isqrt(iv(-0.0f, 4)), -0.0f, 2));        // -0 is not below 0: sqrt(-0) = -0
+    CHECK_RANGE(lab06::isqrt(iv(-0.0f, 4)), -0.0f, 2);        // -0 is not below 0: sqrt(-0) = -0
     // A range that may be NaN says nothing: whatever it meets, the result may be NaN too.
     for (Interval x : {kUnknown, Interval{1, 2, true}, Interval{2, 1, false} /* empty: lo > hi */,
                        Interval{NAN, 1, false}}) {
@@ -227,7 +234,9 @@ TEST_CASE("lab06.t2 pruning the field scene with your bounds keeps every float",
         for (int k = 0; k < 30; ++k) {
             vec3 p = kit::clamp(rng.in_box(lo, hi), lo, hi);  // inside the box, rounding or not
             CAPTURE(p.x, p.y, p.z);
-            CHECK(bits_equal(yours.eval(p), program.eval(p)));
+            const float mine = yours.eval(p), whole = program.eval(p);
+            CAPTURE(mine, whole);
+            CHECK(bits_equal(mine, whole));
         }
     }
 }
@@ -305,7 +314,9 @@ TEST_CASE("lab06.t3 pruning the field scene with your rule keeps every float", "
         for (int k = 0; k < 30; ++k) {
             vec3 p = kit::clamp(rng.in_box(lo, hi), lo, hi);  // inside the box, rounding or not
             CAPTURE(p.x, p.y, p.z);
-            CHECK(bits_equal(yours.eval(p), program.eval(p)));
+            const float mine = yours.eval(p), whole = program.eval(p);
+            CAPTURE(mine, whole);
+            CHECK(bits_equal(mine, whole));
         }
     }
 }

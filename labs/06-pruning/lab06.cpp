@@ -94,18 +94,19 @@ Interval ilength(Interval x, Interval y, Interval z) {
 // ---------------------------------------------------------------------------------------------
 
 Interval sphere_bound(const IntervalBox& p, float r) {
-    // TODO(lab06.t2): sdSphere is length(p) - r: kit::length(p.x, p.y, p.z) - Interval::point(r).
+    // TODO(lab06.t2): sdSphere (kit/sdf.hpp) written with the engine's interval operators
+    // (kit::length, -); a constant enters as Interval::point(c).
     not_implemented("lab06.t2");
 }
 
 Interval box_bound(const IntervalBox& p, vec3 b) {
-    // TODO(lab06.t2): q = kit::abs(p) - b per axis; kit::length of kit::max(q, 0) per axis, plus
-    // kit::min(the largest q, 0). Constants enter as Interval::point(c).
+    // TODO(lab06.t2): sdBox's formula axis by axis, each step an interval operation (kit::abs,
+    // kit::max, kit::min, kit::length). Why not x * x for a length? Think of x in [-1, 1].
     not_implemented("lab06.t2");
 }
 
 Interval torus_bound(const IntervalBox& p, vec2 t) {
-    // TODO(lab06.t2): qx = kit::length(p.x, p.z) - t.x, then kit::length(qx, p.y) - t.y.
+    // TODO(lab06.t2): sdTorus: a length in the xz plane, then a length with y (kit::length).
     not_implemented("lab06.t2");
 }
 

@@ -57,12 +57,12 @@ Depths depth_section(const kit::LabOptions& o, const StudentRules& student) {
        << " over a square of half-size " << fmt(half, "%g") << " with " << n << "^2 samples. At depth d "
        << "the slice is cut into 2^d x 2^d tiles, each running its parent's program pruned over the box of its "
           "samples. *Interval nodes* are the instructions evaluated over intervals to prune (every level down to d); "
-          "*point nodes* those evaluated at the samples. Time: pruning every level plus evaluating every sample (median "
-          "of repeats, all cores). Every sample is compared bit for bit with the whole program: *wrong* must be 0.\n\n"
+          "*point nodes* those evaluated at the samples. Time: pruning every level plus evaluating every sample (the fastest "
+          "of the repeats, all cores: the machine is shared). Every sample is compared bit for bit with the whole program: *wrong* must be 0.\n\n"
        << "| rules | depth | tiles | mean program length | point nodes / sample | interval nodes / sample | "
           "total vs whole program | time | wrong samples |\n|---|--:|--:|--:|--:|--:|--:|--:|--:|\n";
     kit::Timing whole = kit::time_runs([&] { reference_slice(program, plane, n); }, o.quick ? 1 : 3, o.quick ? 2 : 15, o.quick ? 0.1 : 1.0);
-    md << "| no pruning | – | 1 | " << program.size() << " | " << program.size() << " | 0 | 1 | " << fmt(whole.median_s * 1e3, "%.1f")
+    md << "| no pruning | – | 1 | " << program.size() << " | " << program.size() << " | 0 | 1 | " << fmt(whole.min_s * 1e3, "%.1f")
        << " ms | 0 |\n";
     kit::SweepRow none{"no pruning", "quadtree depth", 0, 0, 0, whole, double(program.size()) * samples, "the whole program"};
     out.sweep.rows.push_back(none);
@@ -85,7 +85,7 @@ Depths depth_section(const kit::LabOptions& o, const StudentRules& student) {
             double total = (double(run.node_evaluations) + double(interval)) / (double(program.size()) * samples);
             md << "| " << m.name << " | " << d << " | " << (1 << (2 * d)) << " | " << fmt(run.mean_length, "%.1f") << " | "
                << fmt(double(run.node_evaluations) / samples, "%.1f") << " | " << fmt(double(interval) / samples, "%.2f") << " | "
-               << fmt(total, "%.3f") << " | " << fmt(time.median_s * 1e3, "%.1f") << " ms | "
+               << fmt(total, "%.3f") << " | " << fmt(time.min_s * 1e3, "%.1f") << " ms | "
                << (run.wrong_pixels ? "**" + std::to_string(run.wrong_pixels) + "**" : "0") << " |\n";
             out.sweep.rows.push_back({m.name, "quadtree depth", double(d), double(run.wrong_pixels), std::nan(""), time,
                                       double(run.node_evaluations + interval),
@@ -94,9 +94,9 @@ Depths depth_section(const kit::LabOptions& o, const StudentRules& student) {
     }
     if (!student.unfinished.empty())
         md << "| your pruning | " << student.unfinished << " is not implemented yet | | | | | | | |\n";
-    md << "\nPruning costs interval work once per tile and saves point work at every sample inside it: deeper "
-          "levels shorten the programs until the tiles are so small that the interval passes cost more than they "
-          "save.\n\n";
+    md << "\nPruning costs interval work once per tile and saves point work at every sample inside it. The node "
+          "counts keep falling with depth, but an interval node costs several point nodes and every tile pays a "
+          "fixed price (three passes over its parent's program): past a few levels the time rises again.\n\n";
     out.md = md.str();
     return out;
 }
@@ -105,7 +105,7 @@ Depths depth_section(const kit::LabOptions& o, const StudentRules& student) {
 std::string interval_section() {
     std::ostringstream md;
     md << "## Stiff cases of interval arithmetic (lab06.t1)\n\n"
-       << "Your functions beside the engine's operators (`kit/interval.hpp`, which also round outward by one ulp). "
+       << "Your functions beside the engine's operators (`kit/interval.hpp`, which also round outward by an ulp or two). "
           "*maybe NaN* is a range that says nothing: it is never pruned on.\n\n"
        << "| case | yours | engine | expected |\n|---|---|---|---|\n";
     auto iv = [](float lo, float hi) { return Interval{lo, hi, false}; };
@@ -172,7 +172,8 @@ std::string loose_section(const kit::LabOptions& o, const StudentRules& student)
     std::ostringstream md;
     md << "## Loose bounds: less pruning, never a wrong one\n\n"
        << "Depth " << depth << " (" << (1 << depth) << "^2 tiles), " << n << "^2 samples at y = 0.1. A smooth union "
-          "can only be pruned where its operands are k apart; a rotation turns the tile's box into a larger box "
+          "can only be pruned where its operands are k apart (there it is a plain min), and the caps that let a "
+          "union chain drop every shape that cannot matter are k looser through it; a rotation turns the tile's box into a larger box "
           "around the rotated one (the wrapping effect), so every range grows. The 'blend' scene is the classic "
           "shapes in a smooth union of k = 1.5 (sliced through its camera's target).\n\n"
        << "| scene | program | mean length, engine | yours | wrong, engine | wrong, yours |\n|---|--:|--:|--:|--:|--:|\n";
@@ -258,13 +259,14 @@ std::string trace_section(const kit::LabOptions& o) {
             kit::Timing t = kit::time_runs([&] { kit::render_packets(program, s.camera, ts); }, o.quick ? 1 : 3, o.quick ? 2 : 15, o.quick ? 0.1 : 1.0);
             const kit::TraceImages& img = prune ? on : off;
             md << "| " << name << " | " << s.camera.width << "x" << s.camera.height << " | " << (prune ? "on" : "off") << " | "
-               << fmt(t.median_s * 1e3, "%.1f") << " ms | " << fmt(double(img.node_evaluations) / px, "%.0f") << " | "
+               << fmt(t.min_s * 1e3, "%.1f") << " ms | " << fmt(double(img.node_evaluations) / px, "%.0f") << " | "
                << (prune ? std::to_string(differ) + " | " + fmt(worst) + " | " + std::to_string(reasons) : " | | ") << " |\n";
         }
     }
-    md << "\nThe tracer's contract (kit/trace.hpp) is the same images bit for bit; the issue asks for the same hits "
-          "and depths within the tracer's epsilon (1e-4). Any non-zero count above is the engine's, measured, not "
-          "hidden.\n";
+    md << "\nEvery evaluation of the pruned tracer computes the whole program's float, bit for bit. The image is "
+          "not bit for bit the same: the tracer also crosses depth ranges a bound proves empty without a step, so a "
+          "ray resumes where the unpruned one would have stepped. The hits are the same (a ray that spent its budget "
+          "may now finish) and the depths agree to the tracer's epsilon (1e-4); the columns above count both.\n";
     md << "\n![the engine's pruned tracer: program length beside step count](lab06_trace.png)\n\n";
     lab06::trace_figure(kit::builtin_scene("field")).write_png(o.out + "/lab06_trace.png");
     return md.str();
@@ -283,11 +285,11 @@ int run_report(const kit::LabOptions& o) {
     double wrong = 0;
     for (const kit::SweepRow& r : depths.sweep.rows) wrong += r.error;
     plot.title = "Pruning the slice of '" + kit::options_scene(o).name + "' (" + fmt(wrong, "%.0f") + " wrong)";
-    plot.x_label = "median time (s)", plot.y_label = "node evaluations (point + interval)";
+    plot.x_label = "time, fastest of the repeats (s)", plot.y_label = "node evaluations (point + interval)";
     for (const kit::SweepRow& r : depths.sweep.rows) {
         auto s = std::find_if(plot.series.begin(), plot.series.end(), [&](const kit::Series& x) { return x.name == r.method; });
         if (s == plot.series.end()) s = plot.series.insert(plot.series.end(), kit::Series{r.method});
-        s->x.push_back(r.time.median_s), s->y.push_back(r.work);
+        s->x.push_back(r.time.min_s), s->y.push_back(r.work);
     }
     kit::write_plot(o.out + "/lab06_sweep", plot);
     std::string md = "# Lab 06 — leaving out what a scene does not need: report\n\n" + depths.md +

@@ -206,9 +206,10 @@ kit::Canvas level_figure(const Program& program, const Quadtree& engine, const Q
     char y[32];
     std::snprintf(y, sizeof y, "%.3g", engine.plane.origin.y);
     kit::Panel slice{scene_name + ", slice y = " + y, field};
-    kit::Panel mine{"yours" + student.note, {}, student.unfinished};
+    kit::Panel mine{"yours" + student.note, {},
+                    student.unfinished.empty() ? "" : student.unfinished + ": this panel prunes with your rule"};
     std::string caption = "level " + std::to_string(depth) + ": " + std::to_string(tiles) +
-                          " tiles.  Node evaluations per sample: whole program " + std::to_string(program.size());
+                          (tiles == 1 ? " tile" : " tiles") + ".  Node evaluations per sample: whole program " + std::to_string(program.size());
     if (yours && student.unfinished.empty()) {
         SliceRun y = run_level(*yours, depth, reference);
         mine.title = "yours: mean " + one_decimal(y.mean_length) + ", max " + std::to_string(y.max_length) + student.note;

@@ -26,12 +26,15 @@ inline float up(float x) {
     return r == r ? r : x;
 }
 
-/// [lo, hi] widened by one ulp each way; NaN endpoints make it maybe-NaN.
+/// [lo, hi] widened by an ulp or two each way; NaN endpoints make it maybe-NaN.
 inline Interval outward(float lo, float hi, bool nan) {
     if (lo != lo || hi != hi || nan) return Interval::unknown();
     return {down(lo), up(hi), false};
 }
-bool any_nan(Interval a, Interval b) { return a.maybe_nan || b.maybe_nan; }
+/// A range that says nothing: maybe NaN, or malformed (lo > hi, or a NaN end: never made by
+/// these operations, but a caller's may be); every operation answers unknown() for it.
+bool unusable(Interval a) { return a.maybe_nan || !(a.lo <= a.hi); }
+bool any_nan(Interval a, Interval b) { return unusable(a) || unusable(b); }
 }  // namespace
 
 Interval Interval::unknown() { return {-kInf, kInf, true}; }
@@ -75,19 +78,19 @@ Interval max(Interval a, Interval b) {
     return {std::max(a.lo, b.lo), std::max(a.hi, b.hi), false};
 }
 Interval abs(Interval a) {
-    if (a.maybe_nan) return a;
+    if (unusable(a)) return Interval::unknown();
     if (a.lo >= 0.0f) return a;
     if (a.hi <= 0.0f) return -a;
     return {0.0f, std::max(-a.lo, a.hi), false};
 }
 Interval square(Interval a) {
-    if (a.maybe_nan) return a;
+    if (unusable(a)) return Interval::unknown();
     Interval m = abs(a), r = outward(m.lo * m.lo, m.hi * m.hi, false);
     r.lo = std::max(r.lo, 0.0f);  // x * x is never negative
     return r;
 }
 Interval sqrt(Interval a) {
-    if (a.maybe_nan || a.lo < 0.0f) return Interval::unknown();  // sqrt of a negative is NaN
+    if (unusable(a) || a.lo < 0.0f) return Interval::unknown();  // sqrt of a negative is NaN
     Interval r = outward(std::sqrt(a.lo), std::sqrt(a.hi), false);
     r.lo = std::max(r.lo, 0.0f);  // a square root is never negative
     return r;
@@ -105,11 +108,15 @@ Interval times(float k, Interval a) { return Interval::point(k) * a; }
 
 /// The cell coordinate p - c * round(p / c) of one axis (opRepeat).
 Interval repeat_axis(Interval p, float c) {
-    if (p.maybe_nan) return p;
+    if (unusable(p)) return Interval::unknown();
     if (std::isinf(p.lo) || std::isinf(p.hi)) return Interval::unknown();  // inf - c * round(inf / c) is NaN
     const float k_lo = std::round(p.lo / c), k_hi = std::round(p.hi / c);
     if (k_lo == k_hi) return p - Interval::point(c * k_lo);  // one cell: a shift
-    return outward(-0.5f * c, 0.5f * c, false);               // several cells: the whole cell
+    // Several cells: the whole cell, widened by the rounding of c * k (about an ulp of |p|, far
+    // more than an ulp of c / 2 when p is many cells away) and of p / c at a cell's edge.
+    const float slack = (std::max(std::fabs(p.lo), std::fabs(p.hi)) + std::fabs(c)) * 0x1p-21f;
+    const float half = 0.5f * std::fabs(c) + slack;
+    return outward(-half, half, false);
 }
 }  // namespace
 

@@ -10,7 +10,8 @@
 namespace kit {
 
 /// A closed range [lo, hi] of floats; maybe_nan when the value it bounds may be NaN (then lo
-/// and hi say nothing). An interval is never "empty": lo <= hi always, or maybe_nan.
+/// and hi say nothing). An interval is never "empty": lo <= hi always, or maybe_nan (every
+/// operation treats a malformed one, lo > hi, as unknown).
 struct Interval {
     float lo = 0.0f, hi = 0.0f;
     bool maybe_nan = false;

@@ -81,13 +81,27 @@ Tape prune_with(const Tape& tape, const IntervalBox& box, const PruneRules* rule
     int values = 1;
     for (const Program::Instr& in : tape.code)
         if (!is_point_op(in.op)) values = std::max(values, in.dst + 1);
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    // The cap of operand x of min or smooth_min `in` (other operand y), from the cap c of `in`.
+    // min: min(c, y.hi). smooth_min with k > 0: x at least y + k makes h exactly 0 (the value
+    // is y, whatever x is); and x above c + 1.25 k leaves the value y or above c (where y is
+    // within k of x, min(x, y) > c + k / 4 and the blend takes at most k / 4 off), for the old
+    // x and the new alike (smooth_min grows with x). So min(c + 1.25 k, y.hi + k), rounded up.
+    const auto operand_cap = [&](const Program::Instr& in, float c, Interval x, Interval y) {
+        if (x.maybe_nan || y.maybe_nan) return kInf;
+        const auto up = [](float v) { return std::isfinite(v) ? v + (std::fabs(v) * 0x1p-20f + 0x1p-126f) : v; };
+        if (in.op == Op::min || (in.op == Op::smooth_min && !(in.s > 0.0f))) return std::min(c, y.hi);
+        if (in.op == Op::smooth_min) return std::min(up(c + 1.25f * in.s), up(y.hi + in.s));
+        return kInf;  // max, subtract: their inputs are needed exactly
+    };
     // Caps, from the result down: a register r of a chain of mins matters only where it is at
     // most cap[r]. The result's cap is +inf; min(x, y) with cap C gives x the cap min(C, y.hi)
     // (above y.hi, y wins; above C, the value is ignored further up) and y the cap min(C, x.hi);
-    // every other reader needs its inputs exactly (+inf). An operand whose range lies above its
-    // cap can be left out of its min: the result is the same float everywhere in the box. This
-    // is what prunes a long union chain, where each min alone sees only the shapes before it.
-    constexpr float kInf = std::numeric_limits<float>::infinity();
+    // a smooth min, operand_cap's; every other reader needs its inputs exactly (+inf). Where a
+    // value is above its cap, the new program's is too, and below it they are equal: so an
+    // operand whose range lies above its cap can be left out, and the result (cap +inf) is the
+    // same float everywhere in the box. This is what prunes a long union chain, where each min
+    // alone sees only the shapes before it.
     std::vector<float>& cap = w.cap;
     cap.assign(size_t(values), -kInf);  // -inf: not read
     cap[tape.result] = kInf;
@@ -103,9 +117,8 @@ Tape prune_with(const Tape& tape, const IntervalBox& box, const PruneRules* rule
             continue;
         }
         const Interval a = range[in.a], b = range[in.b];
-        const bool bounded = in.op == Op::min && !a.maybe_nan && !b.maybe_nan;
-        cap[in.a] = std::max(cap[in.a], bounded ? std::min(c, b.hi) : kInf);
-        cap[in.b] = std::max(cap[in.b], bounded ? std::min(c, a.hi) : kInf);
+        cap[in.a] = std::max(cap[in.a], operand_cap(in, c, a, b));
+        cap[in.b] = std::max(cap[in.b], operand_cap(in, c, b, a));
     }
     // Forward: a min/max that has a winner becomes an alias of it (alias[r] = the register r
     // reads as); a subtraction whose subtrahend always wins becomes b * -1 (exactly -b). The
@@ -126,11 +139,6 @@ Tape prune_with(const Tape& tape, const IntervalBox& box, const PruneRules* rule
         switch (in.op) {
         case Op::min:
             c = choose_min(a, b);
-            if (c == Choice::both && !a.maybe_nan && !b.maybe_nan && cap[in.dst] != -kInf) {
-                const float c_dst = cap[in.dst];
-                if (a.lo > std::min(c_dst, b.hi)) c = Choice::b;       // a only where ignored
-                else if (b.lo > std::min(c_dst, a.hi)) c = Choice::a;  // b only where ignored
-            }
             break;
         case Op::max: c = choose_max(a, b); break;
         case Op::smooth_min:
@@ -149,6 +157,12 @@ Tape prune_with(const Tape& tape, const IntervalBox& box, const PruneRules* rule
             }
             break;
         default: break;
+        }
+        // An operand of a min or smooth min whose range lies above its cap: the value is the
+        // other operand wherever it matters.
+        if (c == Choice::both && (in.op == Op::min || in.op == Op::smooth_min) && cap[in.dst] != -kInf) {
+            if (a.lo > operand_cap(in, cap[in.dst], a, b)) c = Choice::b;
+            else if (b.lo > operand_cap(in, cap[in.dst], b, a)) c = Choice::a;
         }
         if (c == Choice::a) alias[in.dst] = in.a;
         else if (c == Choice::b) alias[in.dst] = in.b;

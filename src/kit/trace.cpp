@@ -231,16 +231,44 @@ struct RayState {
 };
 using Rays = std::vector<RayState>;
 
-/// The images of a ray that stopped: depth (t_max unless a hit), steps, reason, the mean program
-/// length of its evaluations, and the background unless it hit (a hit is shaded later).
-void write_stop(TraceImages& out, const TraceSettings& s, int x, int y, float depth, int steps,
-                int nodes, StopReason r) {
-    out.depth.at(x, y) = depth;
-    out.steps.at(x, y) = float(steps);
-    out.reason.at(x, y) = float(int(r));
-    out.program_length.at(x, y) = steps > 0 ? float(nodes) / float(steps) : 0.0f;
-    if (s.shade && r != StopReason::hit) out.shaded.set_rgb(x, y, vec3(0.0f));
-}
+/// A work unit's images while it is marched. Its rays stop in any order, so their pixels are
+/// written here (kilobytes, in cache) and copied to the frame's images a row at a time when the
+/// unit is done: scattered writes straight into five frame-sized images cost a third of a frame.
+struct UnitImages {
+    int x0 = 0, y0 = 0, w = 0, h = 0;
+    bool shade = false;
+    std::vector<float> depth, steps, reason, length, rgb;
+    void start(int ux0, int uy0, int uw, int uh, bool with_shading) {
+        x0 = ux0, y0 = uy0, w = uw, h = uh, shade = with_shading;
+        const size_t n = size_t(w) * size_t(h);
+        depth.resize(n), steps.resize(n), reason.resize(n), length.resize(n);
+        rgb.resize(shade ? 3 * n : 0);
+    }
+    /// A ray of pixel (x, y) of the frame stopped: depth (t_max unless a hit), steps, reason,
+    /// the mean program length of its evaluations, and the background unless it hit (a hit is
+    /// shaded later).
+    void stop(int x, int y, float t, int st, int nodes, StopReason r) {
+        const size_t i = size_t(y - y0) * size_t(w) + size_t(x - x0);
+        depth[i] = t, steps[i] = float(st), reason[i] = float(int(r));
+        length[i] = st > 0 ? float(nodes) / float(st) : 0.0f;
+        if (shade && r != StopReason::hit) rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = 0.0f;
+    }
+    void set_rgb(int x, int y, vec3 c) {
+        const size_t i = 3 * (size_t(y - y0) * size_t(w) + size_t(x - x0));
+        rgb[i] = c.r, rgb[i + 1] = c.g, rgb[i + 2] = c.b;
+    }
+    void copy_to(TraceImages& out) const {
+        for (int r = 0; r < h; ++r) {
+            const size_t from = size_t(r) * size_t(w), n = size_t(w);
+            auto row = [&](const std::vector<float>& v, Image& img, int channels) {
+                std::copy_n(v.begin() + channels * from, channels * n, &img.at(x0, y0 + r));
+            };
+            row(depth, out.depth, 1), row(steps, out.steps, 1), row(reason, out.reason, 1);
+            row(length, out.program_length, 1);
+            if (shade) row(rgb, out.shaded, 3);
+        }
+    }
+};
 
 struct Hit {
     int x, y;
@@ -304,9 +332,9 @@ IntervalBox tile_box(const RayGen& gen, int x0, int y0, int x1, int y1, float t0
 // cloned function for the default target, so its AVX-512 clone would compare lane by lane.)
 struct Kernels {
     long (*march)(const Compiled&, const RayGen&, const TraceSettings&, int, int, int, const Rays&,
-                  Rays*, float, TraceImages&, std::vector<float>&, std::vector<Hit>&, long&);
+                  Rays*, float, UnitImages&, std::vector<float>&, std::vector<Hit>&, long&);
     long (*shade)(const Compiled&, const Camera&, const TraceSettings&, const std::vector<Hit>&,
-                  TraceImages&, std::vector<float>&);
+                  UnitImages&, std::vector<float>&);
 };
 const Kernels& kernels() {
     // LABKIT_PACKET_ISA=generic or avx2 caps the choice (to test every copy on one machine).
@@ -333,6 +361,7 @@ struct Buffers {
     std::vector<float> scratch;
     std::vector<Hit> hits;
     Compiled compiled;
+    UnitImages unit;
     std::deque<std::array<Rays, 5>> level_rays;  ///< per level of a cell tree (a deque: growing it moves no level)
 
     /// A set of buffers from a shared pool, for one tile, returned when the lease ends.
@@ -371,7 +400,7 @@ struct PrunedMarch {
     const Camera& camera;
     const TraceSettings& s;
     const Kernels& k;
-    TraceImages& out;
+    UnitImages& out;
     int bx0, by0, bw;  ///< the work unit: pixel index i is (bx0 + i % bw, by0 + i / bw)
     Buffers& buf;
     long evals = 0, nodes = 0;
@@ -401,7 +430,7 @@ struct PrunedMarch {
             if (fresh) {
                 if (t1 < s.t_max) return true;
                 for (int y = y0; y < y1; ++y)
-                    for (int x = x0; x < x1; ++x) write_stop(out, s, x, y, s.t_max, 0, 0, StopReason::miss);
+                    for (int x = x0; x < x1; ++x) out.stop(x, y, s.t_max, 0, 0, StopReason::miss);
                 return false;
             }
             for (RayState r : in) {
@@ -410,8 +439,7 @@ struct PrunedMarch {
                     pass.push_back(r);
                     continue;
                 }
-                write_stop(out, s, bx0 + r.pix % bw, by0 + r.pix / bw, s.t_max, r.steps, r.nodes,
-                           StopReason::miss);
+                out.stop(bx0 + r.pix % bw, by0 + r.pix / bw, s.t_max, r.steps, r.nodes, StopReason::miss);
                 evals += r.steps;
             }
             return false;
@@ -517,10 +545,12 @@ void render_packets_into(const Program& program, const Camera& camera, const Tra
         Buffers& buf = *lease.buffers;
         Rays& rays = buf.rays;
         rays.clear();
+        buf.unit.start(x0, y0, x1 - x0, y1 - y0, s.shade);
         if (pruned) {
-            PrunedMarch m{gen, camera, s, k, out, x0, y0, x1 - x0, buf};
+            PrunedMarch m{gen, camera, s, k, buf.unit, x0, y0, x1 - x0, buf};
             buf.none.clear();
             m.visit(full, x0, y0, x1, y1, 0.0f, s.t_max, true, rays, buf.none);
+            buf.unit.copy_to(out);
             evaluations += m.evals;
             nodes += m.nodes;
             return;
@@ -531,11 +561,12 @@ void render_packets_into(const Program& program, const Camera& camera, const Tra
         std::vector<Hit>& hits = buf.hits;
         hits.clear();
         long n = 0;
-        long evals = k.march(c, gen, s, x0, y0, x1 - x0, rays, nullptr, 0.0f, out, scratch, hits, n);
+        long evals = k.march(c, gen, s, x0, y0, x1 - x0, rays, nullptr, 0.0f, buf.unit, scratch, hits, n);
         if (s.shade) {
-            const long e = k.shade(c, camera, s, hits, out, scratch);
+            const long e = k.shade(c, camera, s, hits, buf.unit, scratch);
             evals += e, n += e * long(c.length);
         }
+        buf.unit.copy_to(out);
         evaluations += evals;
         nodes += n;
     });

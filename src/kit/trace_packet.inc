@@ -1,6 +1,6 @@
 // The packet kernels of the tracer (included by trace.cpp once per instruction set, inside a
 // namespace of its own and under a "#pragma GCC target"): evaluate, march, shade 16 rays at once.
-// Not a header: it uses trace.cpp's Compiled, RayGen, RayState, Hit, write_stop and kLanes.
+// Not a header: it uses trace.cpp's Compiled, RayGen, RayState, Hit, UnitImages and kLanes.
 
 // glm's scalar forms (func_common.inl), so NaN and signed zeros behave as on the scalar path.
 KIT_INLINE float gmin(float x, float y) { return (y < x) ? y : x; }
@@ -179,7 +179,7 @@ KIT_INLINE void ray_dirs(const RayGen& g, const int* px, const int* py, float* d
 /// packets; each step is branch-free over the lanes but for the few that stop (a bit mask), which
 /// are finished and refilled one by one from a queue of rays prepared a packet at a time.
 long march_rays(const Compiled& c, const RayGen& gen, const TraceSettings& s, int x0, int y0, int w,
-                const Rays& in, Rays* park, float t_end, TraceImages& out, std::vector<float>& scratch,
+                const Rays& in, Rays* park, float t_end, UnitImages& out, std::vector<float>& scratch,
                 std::vector<Hit>& hits, long& nodes) {
     constexpr int L = kLanes;
     float* val = scratch.data();
@@ -194,7 +194,7 @@ long march_rays(const Compiled& c, const RayGen& gen, const TraceSettings& s, in
     auto finish = [&](int i, float ti, int st, int nd, StopReason r, vec3 dir) {
         const int x = x0 + i % w, y = y0 + i / w;
         const bool hit = r == StopReason::hit;
-        write_stop(out, s, x, y, hit ? ti : s.t_max, st, nd, r);
+        out.stop(x, y, hit ? ti : s.t_max, st, nd, r);
         evals += st;
         if (hit && s.shade) hits.push_back({x, y, Ray{eye, dir}.at(ti)});
     };
@@ -287,7 +287,7 @@ long march_rays(const Compiled& c, const RayGen& gen, const TraceSettings& s, in
 
 /// normal_central at every hit, kLanes hits at a time, then shade_phong.
 long shade_hits(const Compiled& c, const Camera& camera, const TraceSettings& s,
-                const std::vector<Hit>& hits, TraceImages& out, std::vector<float>& scratch) {
+                const std::vector<Hit>& hits, UnitImages& out, std::vector<float>& scratch) {
     constexpr int L = kLanes;
     float* val = scratch.data();
     float* pt = val + c.values * L;
@@ -313,7 +313,7 @@ long shade_hits(const Compiled& c, const Camera& camera, const TraceSettings& s,
             vec3 g(f[0][i] - f[1][i], f[2][i] - f[3][i], f[4][i] - f[5][i]);
             float len = length(g);
             vec3 n = (len > 0 && std::isfinite(len)) ? g / len : vec3(0.0f);
-            out.shaded.set_rgb(hit.x, hit.y, shade_phong(hit.p, n, camera.eye, s.light));
+            out.set_rgb(hit.x, hit.y, shade_phong(hit.p, n, camera.eye, s.light));
         }
     }
     return long(hits.size()) * 6;

@@ -75,3 +75,22 @@ TEST_CASE("interval eval_interval of every built-in scene contains Program::eval
         }
     }
 }
+
+TEST_CASE("interval repeat many cells away: the rounding of c * round(p / c) stays inside",
+          "[kit][interval]") {
+    // p - c round(p / c) computed in float can exceed c / 2 by about an ulp of |p| (the product
+    // c * k is rounded), far more than an ulp of c / 2: the bound of a range spanning several
+    // cells must allow for it, or a plane beside it is pruned wrongly (a reviewer's repro).
+    const Program program(unite({repeat(vec3(1.3f, 1e9f, 1e9f), plane({1, 0, 0}, 0)),
+                                 plane({0, 1, 0}, 0.6500004f)}));
+    const IntervalBox box = IntervalBox::of(vec3(-20.0f, 0.0f, 0.0f), vec3(20.0f, 0.0f, 0.0f));
+    const Interval r = eval_interval(program, box);
+    long outside = 0;
+    for (int i = 0; i <= 400000; ++i) {
+        const vec3 p(-20.0f + 40.0f * float(i) / 400000.0f, 0.0f, 0.0f);
+        outside += r.contains(program.eval(p)) ? 0 : 1;
+    }
+    CAPTURE(r.lo, r.hi);
+    CHECK(outside == 0);
+    CHECK(r.contains(program.eval(vec3(-14.9499989f, 0.0f, 0.0f))));
+}

@@ -110,3 +110,17 @@ TEST_CASE("prune the pruned tracer stops on NaN and spends no budget in empty sp
     const TraceImages one = render_packets(Program(builtin_scene("classic").root), cam, s);
     for (float st : one.steps.pixels) CHECK(st <= 1.0f);
 }
+
+TEST_CASE("prune a repeat many cells away is not pruned on a bound its rounding escapes",
+          "[kit][prune]") {
+    const Program program(unite({repeat(vec3(1.3f, 1e9f, 1e9f), plane({1, 0, 0}, 0)),
+                                 plane({0, 1, 0}, 0.6500004f)}));
+    const Tape pruned = prune(tape_of(program), IntervalBox::of(vec3(-20.0f, 0.0f, 0.0f), vec3(20.0f, 0.0f, 0.0f)));
+    for (int i = 0; i <= 400001; ++i) {
+        const vec3 p(i == 400001 ? -14.9499989f : -20.0f + 40.0f * float(i) / 400000.0f, 0.0f, 0.0f);
+        if (pruned.eval(p) != program.eval(p)) {
+            CAPTURE(p.x, pruned.eval(p), program.eval(p), pruned.size(), program.size());
+            FAIL("the pruned program differs from the whole program");
+        }
+    }
+}

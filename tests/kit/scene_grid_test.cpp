@@ -82,8 +82,8 @@ long check_grid(const Grid3& full, const Grid3& pruned, float iso) {
 void check_same_mesh(const Mesh& a, const Mesh& b) {
     REQUIRE(b.positions.size() == a.positions.size());
     REQUIRE(b.triangles.size() == a.triangles.size());
-    CHECK(std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * sizeof(vec3)) ==
-          0);
+    if (!a.positions.empty())  // memcmp of an empty vector's null data is undefined
+        CHECK(std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * sizeof(vec3)) == 0);
     CHECK(a.triangles == b.triangles);
 }
 
