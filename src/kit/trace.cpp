@@ -222,10 +222,10 @@ struct RayGen {
     }
 };
 
-/// A ray on its way through the cells of a pruned march: its pixel index (in its work unit),
-/// t, steps and node evaluations so far.
+/// A ray on its way through the cells of a pruned march: its pixel, t, steps and node
+/// evaluations so far.
 struct RayState {
-    int pix;
+    int x, y;
     float t;
     int steps, nodes;
 };
@@ -331,8 +331,7 @@ IntervalBox tile_box(const RayGen& gen, int x0, int y0, int x1, int y1, float t0
 // The kernels of one instruction set. (Not target_clones: GCC lowers the vector types of a
 // cloned function for the default target, so its AVX-512 clone would compare lane by lane.)
 struct Kernels {
-    long (*march)(const Compiled&, const RayGen&, const TraceSettings&, int, int, int, const Rays&,
-                  Rays*, float, UnitImages&, std::vector<float>&, std::vector<Hit>&, long&);
+    long (*march)(const Compiled&, const RayGen&, const TraceSettings&, const Rays&, Rays*, float, UnitImages&, std::vector<float>&, std::vector<Hit>&, long&);
     long (*shade)(const Compiled&, const Camera&, const TraceSettings&, const std::vector<Hit>&,
                   UnitImages&, std::vector<float>&);
 };
@@ -401,7 +400,6 @@ struct PrunedMarch {
     const TraceSettings& s;
     const Kernels& k;
     UnitImages& out;
-    int bx0, by0, bw;  ///< the work unit: pixel index i is (bx0 + i % bw, by0 + i / bw)
     Buffers& buf;
     long evals = 0, nodes = 0;
 
@@ -439,7 +437,7 @@ struct PrunedMarch {
                     pass.push_back(r);
                     continue;
                 }
-                out.stop(bx0 + r.pix % bw, by0 + r.pix / bw, s.t_max, r.steps, r.nodes, StopReason::miss);
+                out.stop(r.x, r.y, s.t_max, r.steps, r.nodes, StopReason::miss);
                 evals += r.steps;
             }
             return false;
@@ -467,10 +465,7 @@ struct PrunedMarch {
         const int qy0[4] = {y0, y0, ym, ym}, qy1[4] = {ym, ym, y1, y1};
         for (int q = 0; q < 4; ++q) sub[q].clear();
         if (!fresh)
-            for (const RayState& r : in) {
-                const int x = bx0 + r.pix % bw, y = by0 + r.pix / bw;
-                sub[(x >= xm ? 1 : 0) + (y >= ym ? 2 : 0)].push_back(r);
-            }
+            for (const RayState& r : in) sub[(r.x >= xm ? 1 : 0) + (r.y >= ym ? 2 : 0)].push_back(r);
         bool all_fresh = true, out_fresh[4];
         const size_t first = pass.size();
         for (int q = 0; q < 4; ++q) {
@@ -494,7 +489,7 @@ struct PrunedMarch {
     /// Every pixel of [x0, x1) x [y0, y1) as a ray at t with no step yet, appended to `rays`.
     void add_fresh(Rays& rays, int x0, int y0, int x1, int y1, float t) {
         for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) rays.push_back({(y - by0) * bw + (x - bx0), t, 0, 0});
+            for (int x = x0; x < x1; ++x) rays.push_back({x, y, t, 0, 0});
     }
 
     /// The rays march the cell's program to t_end (parked into `pass` there, unless t_end is the
@@ -507,7 +502,7 @@ struct PrunedMarch {
         scratch.assign(size_t(c.values + 3 * c.points) * kLanes, 0.0f);
         hits.clear();
         const bool last = t_end >= s.t_max;
-        evals += k.march(c, gen, s, bx0, by0, bw, rays, last ? nullptr : &pass, t_end, out, scratch,
+        evals += k.march(c, gen, s, rays, last ? nullptr : &pass, t_end, out, scratch,
                          hits, nodes);
         if (s.shade) {
             const long e = k.shade(c, camera, s, hits, out, scratch);
@@ -547,7 +542,7 @@ void render_packets_into(const Program& program, const Camera& camera, const Tra
         rays.clear();
         buf.unit.start(x0, y0, x1 - x0, y1 - y0, s.shade);
         if (pruned) {
-            PrunedMarch m{gen, camera, s, k, buf.unit, x0, y0, x1 - x0, buf};
+            PrunedMarch m{gen, camera, s, k, buf.unit, buf};
             buf.none.clear();
             m.visit(full, x0, y0, x1, y1, 0.0f, s.t_max, true, rays, buf.none);
             buf.unit.copy_to(out);
@@ -555,13 +550,14 @@ void render_packets_into(const Program& program, const Camera& camera, const Tra
             nodes += m.nodes;
             return;
         }
-        for (int i = 0; i < (x1 - x0) * (y1 - y0); ++i) rays.push_back({i, 0.0f, 0, 0});
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) rays.push_back({x, y, 0.0f, 0, 0});
         std::vector<float>& scratch = buf.scratch;
         scratch.assign(size_t(c.values + 3 * c.points) * kLanes, 0.0f);
         std::vector<Hit>& hits = buf.hits;
         hits.clear();
         long n = 0;
-        long evals = k.march(c, gen, s, x0, y0, x1 - x0, rays, nullptr, 0.0f, buf.unit, scratch, hits, n);
+        long evals = k.march(c, gen, s, rays, nullptr, 0.0f, buf.unit, scratch, hits, n);
         if (s.shade) {
             const long e = k.shade(c, camera, s, hits, buf.unit, scratch);
             evals += e, n += e * long(c.length);

@@ -172,14 +172,12 @@ KIT_INLINE void ray_dirs(const RayGen& g, const int* px, const int* py, float* d
     vout(dx, wx * inv), vout(dy, wy * inv), vout(dz, wz * inv);
 }
 
-/// Marches the rays `in` (pixels x0 + i % w, y0 + i / w of their indices i, each at its t and
-/// steps so far), writes depth, steps, reason and program length of those that stop, and returns
+/// Marches the rays `in` (each at its pixel, t and steps so far), writes depth, steps, reason and program length of those that stop, and returns
 /// the SDF evaluations; hits are queued for shading. With `park`, a ray reaching t >= t_end stops
 /// there and is parked in it (for the next cell of a pruned march). The lane state lives in
 /// packets; each step is branch-free over the lanes but for the few that stop (a bit mask), which
 /// are finished and refilled one by one from a queue of rays prepared a packet at a time.
-long march_rays(const Compiled& c, const RayGen& gen, const TraceSettings& s, int x0, int y0, int w,
-                const Rays& in, Rays* park, float t_end, UnitImages& out, std::vector<float>& scratch,
+long march_rays(const Compiled& c, const RayGen& gen, const TraceSettings& s, const Rays& in, Rays* park, float t_end, UnitImages& out, std::vector<float>& scratch,
                 std::vector<Hit>& hits, long& nodes) {
     constexpr int L = kLanes;
     float* val = scratch.data();
@@ -191,8 +189,7 @@ long march_rays(const Compiled& c, const RayGen& gen, const TraceSettings& s, in
     const int max_steps = s.max_steps;
     const vec3 eye = gen.eye;
     long evals = 0;
-    auto finish = [&](int i, float ti, int st, int nd, StopReason r, vec3 dir) {
-        const int x = x0 + i % w, y = y0 + i / w;
+    auto finish = [&](int x, int y, float ti, int st, int nd, StopReason r, vec3 dir) {
         const bool hit = r == StopReason::hit;
         out.stop(x, y, hit ? ti : s.t_max, st, nd, r);
         evals += st;
@@ -200,45 +197,43 @@ long march_rays(const Compiled& c, const RayGen& gen, const TraceSettings& s, in
     };
     if (s.max_steps <= 0) {  // no step at all: every ray is out of budget at t = 0
         for (int k = 0; k < n; ++k) {
-            const int i = in[k].pix;
-            finish(i, 0.0f, 0, 0, StopReason::budget, gen.ray(x0 + i % w, y0 + i / w).dir);
+            finish(in[k].x, in[k].y, 0.0f, 0, 0, StopReason::budget, gen.ray(in[k].x, in[k].y).dir);
         }
         return evals;
     }
     // The queue of prepared rays: pixel, steps, nodes and t so far, direction.
     constexpr int Q = kPacket;
-    alignas(64) int q_pix[Q], q_steps[Q], q_nodes[Q], q_px[Q], q_py[Q];
+    alignas(64) int q_steps[Q], q_nodes[Q], q_px[Q], q_py[Q];
     alignas(64) float q_t[Q], q_dx[Q], q_dy[Q], q_dz[Q];
     int q_at = Q, q_n = Q, next = 0;
     auto refill_queue = [&] {
         q_at = 0, q_n = 0;
         while (q_n < Q && next < n) {
             const RayState& r = in[next++];
-            const int i = r.pix;
             if (park && r.t >= t_end) {  // already past this cell: on to the next
                 park->push_back(r);
                 continue;
             }
-            q_pix[q_n] = i, q_t[q_n] = r.t, q_steps[q_n] = r.steps, q_nodes[q_n] = r.nodes;
-            q_px[q_n] = x0 + i % w, q_py[q_n] = y0 + i / w;
+            q_t[q_n] = r.t, q_steps[q_n] = r.steps, q_nodes[q_n] = r.nodes;
+            q_px[q_n] = r.x, q_py[q_n] = r.y;
             ++q_n;
         }
-        for (int j = q_n; j < Q; ++j) q_px[j] = x0, q_py[j] = y0;  // unused lanes: any pixel
+        for (int j = q_n; j < Q; ++j) q_px[j] = q_px[0], q_py[j] = q_py[0];  // unused lanes: any pixel
         ray_dirs(gen, q_px, q_py, q_dx, q_dy, q_dz);
     };
-    alignas(64) int pix[L], steps[L], lane_nodes[L], code[L];
+    alignas(64) int px[L], py[L], steps[L], lane_nodes[L], code[L];
     alignas(64) float t[L], dx[L], dy[L], dz[L], live[L];
     int active = 0;
     auto fill = [&](int l) {
         if (q_at == q_n && next < n) refill_queue();
         if (q_at < q_n) {
             const int j = q_at++;
-            pix[l] = q_pix[j], steps[l] = q_steps[j], lane_nodes[l] = q_nodes[j], t[l] = q_t[j];
+            px[l] = q_px[j], py[l] = q_py[j], steps[l] = q_steps[j], lane_nodes[l] = q_nodes[j], t[l] = q_t[j];
             live[l] = 1.0f, dx[l] = q_dx[j], dy[l] = q_dy[j], dz[l] = q_dz[j];
             ++active;
             return;
         }
-        pix[l] = -1, t[l] = 0.0f, live[l] = 0.0f, steps[l] = 0, lane_nodes[l] = 0;
+        px[l] = py[l] = 0, t[l] = 0.0f, live[l] = 0.0f, steps[l] = 0, lane_nodes[l] = 0;
         dx[l] = dy[l] = dz[l] = 0.0f;
     };
     for (int l = 0; l < L; ++l) fill(l);
@@ -277,8 +272,8 @@ long march_rays(const Compiled& c, const RayGen& gen, const TraceSettings& s, in
             const int l = __builtin_ctzll(mask);
             mask &= mask - 1;
             --active;
-            if (code[l] == 4) park->push_back({pix[l], t[l], steps[l], lane_nodes[l]});  // to the next cell
-            else finish(pix[l], t[l], steps[l], lane_nodes[l], StopReason(code[l]), vec3(dx[l], dy[l], dz[l]));
+            if (code[l] == 4) park->push_back({px[l], py[l], t[l], steps[l], lane_nodes[l]});  // to the next cell
+            else finish(px[l], py[l], t[l], steps[l], lane_nodes[l], StopReason(code[l]), vec3(dx[l], dy[l], dz[l]));
             fill(l);
         }
     }
