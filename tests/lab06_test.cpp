@@ -54,6 +54,28 @@ Interval random_range(kit::Random& rng, float scale) {
 IntervalBox random_box(kit::Random& rng, float scale) {
     return {random_range(rng, scale), random_range(rng, scale), random_range(rng, scale)};
 }
+/// Prunes the field scene over 40 random tiles with `rules` (the engine's pruning with a
+/// student's rule plugged in) and checks, at 30 points of each tile, that the pruned program
+/// gives the whole program's float bit for bit; sizes(yours, engine's, whole) checks the lengths.
+template <class Sizes> void check_field_tiles(const kit::PruneRules& rules, unsigned seed, Sizes sizes) {
+    const kit::Program program(kit::builtin_scene("field").root);
+    const kit::Tape full = kit::tape_of(program);
+    kit::Random rng(seed);
+    for (int tile = 0; tile < 40; ++tile) {
+        const vec3 c = rng.in_box({-7, 0, -7}, {7, 0.6f, 7});
+        const vec3 lo = c - vec3(0.4f, 0.05f, 0.4f), hi = c + vec3(0.4f, 0.05f, 0.4f);
+        const IntervalBox box = IntervalBox::of(lo, hi);
+        const kit::Tape yours = kit::prune(full, box, rules), engine = kit::prune(full, box);
+        CAPTURE(tile, c.x, c.y, c.z, yours.size(), engine.size(), full.size());
+        sizes(yours.size(), engine.size(), full.size());
+        for (int k = 0; k < 30; ++k) {
+            const vec3 p = kit::clamp(rng.in_box(lo, hi), lo, hi);  // inside the box, rounding or not
+            const float mine = yours.eval(p), whole = program.eval(p);
+            CAPTURE(p.x, p.y, p.z, mine, whole);
+            CHECK(bits_equal(mine, whole));
+        }
+    }
+}
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -214,8 +236,6 @@ TEST_CASE("lab06.t2 a box that may be NaN gives a bound that may be NaN", "[lab0
 TEST_CASE("lab06.t2 pruning the field scene with your bounds keeps every float", "[lab06][t2][points=2]") {
     // The engine prunes with your primitive bounds (its own min/max rule): evaluating the pruned
     // program must give the same float as the whole program, bit for bit, at points of the tile.
-    kit::Program program(kit::builtin_scene("field").root);
-    kit::Tape full = kit::tape_of(program);
     kit::PruneRules rules;
     rules.primitive = [](const kit::Program::Instr& in, const IntervalBox& p) {
         using Op = kit::Program::Op;
@@ -224,21 +244,9 @@ TEST_CASE("lab06.t2 pruning the field scene with your bounds keeps every float",
         if (in.op == Op::torus) return lab06::torus_bound(p, {in.v.x, in.v.y});
         return kit::primitive_bound(in, p);
     };
-    kit::Random rng(64);
-    for (int tile = 0; tile < 40; ++tile) {
-        vec3 c = rng.in_box({-7, 0, -7}, {7, 0.6f, 7}), lo = c - vec3(0.4f, 0.05f, 0.4f), hi = c + vec3(0.4f, 0.05f, 0.4f);
-        IntervalBox box = IntervalBox::of(lo, hi);
-        kit::Tape yours = kit::prune(full, box, rules), engine = kit::prune(full, box);
-        CAPTURE(tile, c.x, c.y, c.z, yours.size(), engine.size(), full.size());
-        CHECK(yours.size() <= engine.size() + 2);  // as tight as the engine's: as short a program
-        for (int k = 0; k < 30; ++k) {
-            vec3 p = kit::clamp(rng.in_box(lo, hi), lo, hi);  // inside the box, rounding or not
-            CAPTURE(p.x, p.y, p.z);
-            const float mine = yours.eval(p), whole = program.eval(p);
-            CAPTURE(mine, whole);
-            CHECK(bits_equal(mine, whole));
-        }
-    }
+    check_field_tiles(rules, 64, [](int yours, int engine, int) {
+        CHECK(yours <= engine + 2);  // as tight as the engine's: as short a program
+    });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -298,25 +306,11 @@ TEST_CASE("lab06.t3 pruning the field scene with your rule keeps every float", "
     // The engine prunes with your min/max rule (its own primitive bounds) over tiles of the
     // field; the pruned program must give the whole program's float, bit for bit, and be as
     // short as the engine's (same rule, same decisions).
-    kit::Program program(kit::builtin_scene("field").root);
-    kit::Tape full = kit::tape_of(program);
     kit::PruneRules rules;
     rules.min = lab06::choose_min;
     rules.max = lab06::choose_max;
-    kit::Random rng(65);
-    for (int tile = 0; tile < 40; ++tile) {
-        vec3 c = rng.in_box({-7, 0, -7}, {7, 0.6f, 7}), lo = c - vec3(0.4f, 0.05f, 0.4f), hi = c + vec3(0.4f, 0.05f, 0.4f);
-        IntervalBox box = IntervalBox::of(lo, hi);
-        kit::Tape yours = kit::prune(full, box, rules), engine = kit::prune(full, box);
-        CAPTURE(tile, c.x, c.y, c.z, yours.size(), engine.size(), full.size());
-        CHECK(yours.size() == engine.size());
-        CHECK(yours.size() < full.size());
-        for (int k = 0; k < 30; ++k) {
-            vec3 p = kit::clamp(rng.in_box(lo, hi), lo, hi);  // inside the box, rounding or not
-            CAPTURE(p.x, p.y, p.z);
-            const float mine = yours.eval(p), whole = program.eval(p);
-            CAPTURE(mine, whole);
-            CHECK(bits_equal(mine, whole));
-        }
-    }
+    check_field_tiles(rules, 65, [](int yours, int engine, int full) {
+        CHECK(yours == engine);
+        CHECK(yours < full);
+    });
 }

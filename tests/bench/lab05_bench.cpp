@@ -12,7 +12,6 @@
 #include "kit/scene_grid.hpp"
 #include "kit/scenes.hpp"
 
-#include <chrono>
 #include <cstring>
 #include <cmath>
 #include <cstdio>
