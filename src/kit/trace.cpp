@@ -415,10 +415,12 @@ struct PrunedMarch {
     bool visit(const Tape& parent, int x0, int y0, int x1, int y1, float t0, float t1, bool fresh,
                Rays& in, Rays& pass, size_t level = 0) {
         if (!fresh) {
-            size_t kept = 0;  // rays already past the cell go straight on
-            for (const RayState& r : in)
-                if (r.t >= t1) pass.push_back(r);
-                else in[kept++] = r;
+            // Rays already past the cell go straight on (usually none: a read-only scan).
+            size_t kept = 0;
+            while (kept < in.size() && in[kept].t < t1) ++kept;
+            for (size_t j = kept; j < in.size(); ++j)
+                if (in[j].t >= t1) pass.push_back(in[j]);
+                else in[kept++] = in[j];
             in.resize(kept);
             if (in.empty()) return false;
         }
@@ -431,12 +433,13 @@ struct PrunedMarch {
                     for (int x = x0; x < x1; ++x) out.stop(x, y, s.t_max, 0, 0, StopReason::miss);
                 return false;
             }
-            for (RayState r : in) {
-                if (t1 < s.t_max) {
-                    r.t = t1;
-                    pass.push_back(r);
-                    continue;
-                }
+            if (t1 < s.t_max) {
+                const size_t first = pass.size();
+                pass.insert(pass.end(), in.begin(), in.end());
+                for (size_t j = first; j < pass.size(); ++j) pass[j].t = t1;
+                return false;
+            }
+            for (const RayState& r : in) {
                 out.stop(r.x, r.y, s.t_max, r.steps, r.nodes, StopReason::miss);
                 evals += r.steps;
             }
