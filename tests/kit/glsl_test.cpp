@@ -9,6 +9,8 @@
 #include "kit/scenes.hpp"
 #include "kit/trace.hpp"
 
+#include "every_kind_scene.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -92,24 +94,9 @@ const char* target_name(GlslTarget t) {
     return t == GlslTarget::desktop ? "desktop" : "shadertoy";
 }
 
-/// Every node kind once, as a scene file (the scene_file test's text).
-const char* kAllKinds = R"(
-    camera eye 3 4 9 target 0 0 0 up 0 1 0 fov 40
-    union {
-      sphere 1.5
-      box 0.5 1 0.25
-      torus 1 0.3
-      cylinder 0.5 1.5
-      plane 0 1 0 2
-      intersection { box 1 1 1 sphere 1.2 }
-      subtraction { box 1 1 1 sphere 1.2 }
-      smooth_union 0.4 { sphere 1 translate 1 0 0 { sphere 0.5 } }
-      translate 1 -2 3 { torus 1 0.2 }
-      rotate 0 0 1 30 { box 0.2 1 0.3 }
-      scale 2 { sphere 0.5 cylinder 0.1 2 }
-      repeat 2 3 4 { sphere 0.25 }
-    }
-)";
+/// Every node kind once, as a scene file (the scene_file test's text), with a camera.
+const std::string kAllKinds =
+    std::string("camera eye 3 4 9 target 0 0 0 up 0 1 0 fov 40\n") + kit_test::kEveryKind;
 
 void collect_kinds(const Node& n, std::vector<bool>& used) {
     used[size_t(n.kind)] = true;

@@ -7,6 +7,8 @@
 #include "kit/exactness.hpp"  // kit::Random
 #include "kit/scenes.hpp"
 
+#include "every_kind_scene.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -73,22 +75,7 @@ Caught parse_error(const std::string& text, const std::string& file = "bad.scene
 // --- parsing ---------------------------------------------------------------------------------
 
 TEST_CASE("scene_file parses every node keyword into the builders' tree", "[kit][scene_file]") {
-    const std::string text = R"(
-        union {
-          sphere 1.5
-          box 0.5 1 0.25
-          torus 1 0.3
-          cylinder 0.5 1.5
-          plane 0 1 0 2
-          intersection { box 1 1 1 sphere 1.2 }
-          subtraction { box 1 1 1 sphere 1.2 }
-          smooth_union 0.4 { sphere 1 translate 1 0 0 { sphere 0.5 } }
-          translate 1 -2 3 { torus 1 0.2 }
-          rotate 0 0 1 30 { box 0.2 1 0.3 }
-          scale 2 { sphere 0.5 cylinder 0.1 2 }
-          repeat 2 3 4 { sphere 0.25 }
-        }
-    )";
+    const std::string text = kit_test::kEveryKind;
     const Scene s = parse_scene(text, "all.scene");
     REQUIRE(s.root.kind == NodeKind::union_);
     REQUIRE(s.root.children.size() == 12);
