@@ -13,10 +13,8 @@
 #endif
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdlib>
-#include <deque>
 #include <exception>
 #include <limits>
 #include <memory>
@@ -47,7 +45,8 @@ vec3 shade_phong(vec3 p, vec3 n, vec3 eye, vec3 light) {
     vec3 L = normalize(light - p), V = normalize(eye - p), R = reflect(-L, n);
     float ndl = dot(n, L), rdv = dot(R, V);
     if (ndl > 0) colour += vec3(0.75f, 0.55f, 0.35f) * ndl;
-    if (rdv > 0) colour += vec3(0.6f) * std::pow(rdv, 16.0f);
+    const float r2 = rdv * rdv, r4 = r2 * r2, r8 = r4 * r4;  // rdv^16 (4 products, not powf)
+    if (rdv > 0) colour += vec3(0.6f) * (r8 * r8);
     return min(colour, vec3(1.0f));
 }
 
@@ -222,8 +221,7 @@ struct RayGen {
     }
 };
 
-/// A ray on its way through the cells of a pruned march: its pixel, t, steps and node
-/// evaluations so far.
+/// A ray of the unpruned march: its pixel, t, steps and node evaluations so far.
 struct RayState {
     int x, y;
     float t;
@@ -267,6 +265,53 @@ struct UnitImages {
             row(length, out.program_length, 1);
             if (shade) row(rgb, out.shaded, 3);
         }
+    }
+};
+
+/// A work unit's rays during a pruned march, a pixel each, row by row: t so far, the steps and
+/// node evaluations, and why the ray stopped (-1 while it marches on). The cells of the march
+/// are rectangles of these pixels and depth ranges: a cell's rays are the pixels of its
+/// rectangle still marching below its far end, so nothing is copied from cell to cell. Padded
+/// by a packet, so a packet loaded at the end of the last row stays inside.
+struct UnitRays {
+    static constexpr int kPad = 16;
+    int x0 = 0, y0 = 0, w = 0, h = 0;
+    std::vector<float> t;
+    std::vector<int> steps, nodes, code;
+    void start(int ux0, int uy0, int uw, int uh) {
+        x0 = ux0, y0 = uy0, w = uw, h = uh;
+        const size_t n = size_t(w) * size_t(h) + kPad;
+        t.assign(n, 0.0f), steps.assign(n, 0), nodes.assign(n, 0), code.assign(n, -1);
+    }
+    size_t index(int x, int y) const { return size_t(y - y0) * size_t(w) + size_t(x - x0); }
+    /// Whether a ray of [rx0, rx1) x [ry0, ry1) still marches at t < t1.
+    bool any_marching(int rx0, int ry0, int rx1, int ry1, float t1) const {
+        for (int y = ry0; y < ry1; ++y)
+            for (size_t i = index(rx0, y), e = i + size_t(rx1 - rx0); i < e; ++i)
+                if (code[i] < 0 && t[i] < t1) return true;
+        return false;
+    }
+    /// The rays of [rx0, rx1) x [ry0, ry1) still marching at t < t1 cross to t1 without a step
+    /// (a cell where nothing can stop them); at t_max they miss.
+    void cross(int rx0, int ry0, int rx1, int ry1, float t1, float t_max) {
+        const int reached = t1 >= t_max ? int(StopReason::miss) : -1;
+        for (int y = ry0; y < ry1; ++y)
+            for (size_t i = index(rx0, y), e = i + size_t(rx1 - rx0); i < e; ++i)
+                if (code[i] < 0 && t[i] < t1) t[i] = t1, code[i] = reached;
+    }
+    /// Every ray stopped: their depth (t_max unless a hit), steps, reason and mean program
+    /// length into the unit's images, and black where no hit will be shaded.
+    void finish(UnitImages& out, float t_max) const {
+        const size_t n = size_t(w) * size_t(h);
+        for (size_t i = 0; i < n; ++i) {
+            const int c = code[i] < 0 ? int(StopReason::miss) : code[i];  // (none is left)
+            out.depth[i] = c == int(StopReason::hit) ? t[i] : t_max;
+            out.steps[i] = float(steps[i]), out.reason[i] = float(c);
+            out.length[i] = steps[i] > 0 ? float(nodes[i]) / float(steps[i]) : 0.0f;
+        }
+        if (out.shade)
+            for (size_t i = 0; i < n; ++i)
+                if (code[i] != int(StopReason::hit)) out.rgb[3 * i] = out.rgb[3 * i + 1] = out.rgb[3 * i + 2] = 0.0f;
     }
 };
 
@@ -331,7 +376,10 @@ IntervalBox tile_box(const RayGen& gen, int x0, int y0, int x1, int y1, float t0
 // The kernels of one instruction set. (Not target_clones: GCC lowers the vector types of a
 // cloned function for the default target, so its AVX-512 clone would compare lane by lane.)
 struct Kernels {
-    long (*march)(const Compiled&, const RayGen&, const TraceSettings&, const Rays&, Rays*, float, UnitImages&, std::vector<float>&, std::vector<Hit>&, long&);
+    long (*march)(const Compiled&, const RayGen&, const TraceSettings&, const Rays&, UnitImages&,
+                  std::vector<float>&, std::vector<Hit>&, long&);
+    long (*march_cell)(const Compiled&, const RayGen&, const TraceSettings&, UnitRays&, int, int,
+                       int, int, float, std::vector<float>&, std::vector<Hit>&, long&);
     long (*shade)(const Compiled&, const Camera&, const TraceSettings&, const std::vector<Hit>&,
                   UnitImages&, std::vector<float>&);
 };
@@ -343,11 +391,11 @@ const Kernels& kernels() {
         const std::string isa = cap ? cap : "";
         __builtin_cpu_init();
         if (isa.empty() && __builtin_cpu_supports("avx512f"))
-            return Kernels{avx512::march_rays, avx512::shade_hits};
+            return Kernels{avx512::march_rays, avx512::march_cell, avx512::shade_hits};
         if (isa != "generic" && __builtin_cpu_supports("avx2"))
-            return Kernels{avx2::march_rays, avx2::shade_hits};
+            return Kernels{avx2::march_rays, avx2::march_cell, avx2::shade_hits};
 #endif
-        return Kernels{generic::march_rays, generic::shade_hits};
+        return Kernels{generic::march_rays, generic::march_cell, generic::shade_hits};
     }();
     return k;
 }
@@ -356,12 +404,12 @@ const Kernels& kernels() {
 /// A thread's buffers for marching tiles, kept from tile to tile: allocating them per tile cost
 /// more than the march of a pruned tile.
 struct Buffers {
-    Rays rays, none;
+    Rays rays;
+    UnitRays unit_rays;
     std::vector<float> scratch;
     std::vector<Hit> hits;
     Compiled compiled;
     UnitImages unit;
-    std::deque<std::array<Rays, 5>> level_rays;  ///< per level of a cell tree (a deque: growing it moves no level)
 
     /// A set of buffers from a shared pool, for one tile, returned when the lease ends.
     struct Lease {
@@ -393,57 +441,29 @@ struct Buffers {
 /// parent's program to the box holding its part of the rays (tile_box). If that program's range
 /// there is at least epsilon, no ray can stop in the cell: its rays cross it without a step.
 /// Else it is split (in depth while it is deeper than wide, else into four) until its program is
-/// one instruction or the cell is small, and its rays march that program to the cell's end.
+/// one primitive or the cell is small, and its rays march that program to the cell's end.
 struct PrunedMarch {
     const RayGen& gen;
     const Camera& camera;
     const TraceSettings& s;
     const Kernels& k;
+    UnitRays& rays;
     UnitImages& out;
     Buffers& buf;
     long evals = 0, nodes = 0;
 
     static constexpr int kMinWidth = 16;  ///< pixels: cells are not split narrower
-    static constexpr size_t kMaxLevel = 28;  ///< levels of the tree at most
+    static constexpr int kMaxLevel = 28;  ///< levels of the tree at most
 
-
-    /// Marches the rays of the cell through it: `in` (rays in the cell's pixels, at t >= t0; it
-    /// is consumed), or when `fresh`, every pixel of the cell at t = t0 with no step yet (rays
-    /// that have only crossed empty cells, kept as one group until a cell needs them one by one).
-    /// Rays that leave the cell at t >= t1 are appended to `pass`, or, when the result is true,
-    /// they are all the cell's pixels, fresh at t1 (and nothing was appended).
-    bool visit(const Tape& parent, int x0, int y0, int x1, int y1, float t0, float t1, bool fresh,
-               Rays& in, Rays& pass, size_t level = 0) {
-        if (!fresh) {
-            // Rays already past the cell go straight on (usually none: a read-only scan).
-            size_t kept = 0;
-            while (kept < in.size() && in[kept].t < t1) ++kept;
-            for (size_t j = kept; j < in.size(); ++j)
-                if (in[j].t >= t1) pass.push_back(in[j]);
-                else in[kept++] = in[j];
-            in.resize(kept);
-            if (in.empty()) return false;
-        }
+    /// Takes every ray of the cell that is still marching (its pixels, at t0 <= t < t1) to t1 or
+    /// to its stop.
+    void visit(const Tape& parent, int x0, int y0, int x1, int y1, float t0, float t1, int level = 0) {
+        if (!rays.any_marching(x0, y0, x1, y1, t1)) return;  // all stopped or past it already
         Interval range;
         const Tape tape = prune(parent, tile_box(gen, x0, y0, x1, y1, t0, t1, s.epsilon), &range);
         if (!range.maybe_nan && range.lo >= s.epsilon) {  // nothing to stop at: cross it
-            if (fresh) {
-                if (t1 < s.t_max) return true;
-                for (int y = y0; y < y1; ++y)
-                    for (int x = x0; x < x1; ++x) out.stop(x, y, s.t_max, 0, 0, StopReason::miss);
-                return false;
-            }
-            if (t1 < s.t_max) {
-                const size_t first = pass.size();
-                pass.insert(pass.end(), in.begin(), in.end());
-                for (size_t j = first; j < pass.size(); ++j) pass[j].t = t1;
-                return false;
-            }
-            for (const RayState& r : in) {
-                out.stop(r.x, r.y, s.t_max, r.steps, r.nodes, StopReason::miss);
-                evals += r.steps;
-            }
-            return false;
+            rays.cross(x0, y0, x1, y1, t1, s.t_max);
+            return;
         }
         const float width = float(x1 - x0) * t1 / gen.z;  // the cell's width at its far end
         const float mid = 0.5f * (t0 + t1);
@@ -451,35 +471,21 @@ struct PrunedMarch {
         // A leaf: one primitive left, small enough, or as deep as cells go (far from the origin
         // the boxes' rounding margins keep every cell near the eye from being proven empty).
         if (single_primitive(tape) || (x1 - x0 <= kMinWidth && !deep) || level >= kMaxLevel) {
-            if (fresh) add_fresh(in, x0, y0, x1, y1, t0);
-            march(tape, t1, in, pass);
-            return false;
+            march(tape, x0, y0, x1, y1, t1);
+            return;
         }
-        if (buf.level_rays.size() <= level) buf.level_rays.resize(level + 1);
-        std::array<Rays, 5>& sub = buf.level_rays[level];
         if (deep || x1 - x0 <= kMinWidth) {  // split the depth: the near half first
-            Rays& far = sub[4];
-            far.clear();
-            const bool near_fresh = visit(tape, x0, y0, x1, y1, t0, mid, fresh, in, far, level + 1);
-            return visit(tape, x0, y0, x1, y1, mid, t1, near_fresh, far, pass, level + 1);
+            visit(tape, x0, y0, x1, y1, t0, mid, level + 1);
+            visit(tape, x0, y0, x1, y1, mid, t1, level + 1);
+            return;
         }
         const int xm = (x0 + x1) / 2, ym = std::max(y0 + 1, (y0 + y1) / 2);
-        const int qx0[4] = {x0, xm, x0, xm}, qx1[4] = {xm, x1, xm, x1};
-        const int qy0[4] = {y0, y0, ym, ym}, qy1[4] = {ym, ym, y1, y1};
-        for (int q = 0; q < 4; ++q) sub[q].clear();
-        if (!fresh)
-            for (const RayState& r : in) sub[(r.x >= xm ? 1 : 0) + (r.y >= ym ? 2 : 0)].push_back(r);
-        bool all_fresh = true, out_fresh[4];
-        const size_t first = pass.size();
-        for (int q = 0; q < 4; ++q) {
-            out_fresh[q] = qx0[q] < qx1[q] && qy0[q] < qy1[q] &&
-                           visit(tape, qx0[q], qy0[q], qx1[q], qy1[q], t0, t1, fresh, sub[q], pass, level + 1);
-            all_fresh = all_fresh && (out_fresh[q] || qx0[q] >= qx1[q] || qy0[q] >= qy1[q]);
+        visit(tape, x0, y0, xm, ym, t0, t1, level + 1);
+        visit(tape, xm, y0, x1, ym, t0, t1, level + 1);
+        if (ym < y1) {
+            visit(tape, x0, ym, xm, y1, t0, t1, level + 1);
+            visit(tape, xm, ym, x1, y1, t0, t1, level + 1);
         }
-        if (all_fresh && pass.size() == first) return true;
-        for (int q = 0; q < 4; ++q)
-            if (out_fresh[q]) add_fresh(pass, qx0[q], qy0[q], qx1[q], qy1[q], t1);
-        return false;
     }
 
     /// Whether a program is one primitive (and its transforms): splitting its cell gains nothing.
@@ -489,24 +495,16 @@ struct PrunedMarch {
         return primitives <= 1;
     }
 
-    /// Every pixel of [x0, x1) x [y0, y1) as a ray at t with no step yet, appended to `rays`.
-    void add_fresh(Rays& rays, int x0, int y0, int x1, int y1, float t) {
-        for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) rays.push_back({x, y, t, 0, 0});
-    }
-
-    /// The rays march the cell's program to t_end (parked into `pass` there, unless t_end is the
-    /// end of the march); the hits are shaded with it too (their offsets are inside the box).
-    void march(const Tape& tape, float t_end, const Rays& rays, Rays& pass) {
+    /// The cell's rays march its program to t1; the hits are shaded with it too (their offsets
+    /// are inside the box).
+    void march(const Tape& tape, int x0, int y0, int x1, int y1, float t1) {
         Compiled& c = buf.compiled;
         c.compile(tape);
         std::vector<float>& scratch = buf.scratch;
         std::vector<Hit>& hits = buf.hits;
         scratch.assign(size_t(c.values + 3 * c.points) * kLanes, 0.0f);
         hits.clear();
-        const bool last = t_end >= s.t_max;
-        evals += k.march(c, gen, s, rays, last ? nullptr : &pass, t_end, out, scratch,
-                         hits, nodes);
+        evals += k.march_cell(c, gen, s, rays, x0, y0, x1, y1, t1, scratch, hits, nodes);
         if (s.shade) {
             const long e = k.shade(c, camera, s, hits, out, scratch);
             evals += e, nodes += e * long(c.length);
@@ -541,18 +539,19 @@ void render_packets_into(const Program& program, const Camera& camera, const Tra
         // for every frame's buffers cost more than a pruned frame's march on this kind of VM).
         Buffers::Lease lease;
         Buffers& buf = *lease.buffers;
-        Rays& rays = buf.rays;
-        rays.clear();
         buf.unit.start(x0, y0, x1 - x0, y1 - y0, s.shade);
         if (pruned) {
-            PrunedMarch m{gen, camera, s, k, buf.unit, buf};
-            buf.none.clear();
-            m.visit(full, x0, y0, x1, y1, 0.0f, s.t_max, true, rays, buf.none);
+            buf.unit_rays.start(x0, y0, x1 - x0, y1 - y0);
+            PrunedMarch m{gen, camera, s, k, buf.unit_rays, buf.unit, buf};
+            m.visit(full, x0, y0, x1, y1, 0.0f, s.t_max);
+            buf.unit_rays.finish(buf.unit, s.t_max);
             buf.unit.copy_to(out);
             evaluations += m.evals;
             nodes += m.nodes;
             return;
         }
+        Rays& rays = buf.rays;
+        rays.clear();
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) rays.push_back({x, y, 0.0f, 0, 0});
         std::vector<float>& scratch = buf.scratch;
@@ -560,7 +559,7 @@ void render_packets_into(const Program& program, const Camera& camera, const Tra
         std::vector<Hit>& hits = buf.hits;
         hits.clear();
         long n = 0;
-        long evals = k.march(c, gen, s, rays, nullptr, 0.0f, buf.unit, scratch, hits, n);
+        long evals = k.march(c, gen, s, rays, buf.unit, scratch, hits, n);
         if (s.shade) {
             const long e = k.shade(c, camera, s, hits, buf.unit, scratch);
             evals += e, n += e * long(c.length);

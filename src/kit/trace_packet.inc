@@ -18,6 +18,8 @@ KIT_INLINE Packet vin(const float* p) { return *reinterpret_cast<const Packet*>(
 KIT_INLINE void vout(float* p, Packet v) { *reinterpret_cast<Packet*>(p) = v; }
 KIT_INLINE Packet splat(float x) { return Packet{} + x; }
 typedef int IPacket __attribute__((vector_size(kPacket * sizeof(int)), aligned(4), may_alias));
+KIT_INLINE IPacket iin(const int* p) { return *reinterpret_cast<const IPacket*>(p); }
+KIT_INLINE void iout(int* p, IPacket v) { *reinterpret_cast<IPacket*>(p) = v; }
 
 /// The bit mask of the lanes where r >= 0, by this include's instruction set (KIT_ISA: 512,
 /// 256 or 0; GCC's C++ front end does not define __AVX512F__ under "#pragma GCC target").
@@ -34,6 +36,9 @@ KIT_INLINE unsigned lanes_non_negative(IPacket r) {
     return mask;
 #endif
 }
+
+/// The bit mask of the lanes where m is true (-1).
+KIT_INLINE unsigned lanes_set(IPacket m) { return lanes_non_negative(~m); }
 
 /// `stmt` once per packet of the kLanes lanes, with o the first lane of the packet.
 #define KIT_HALVES(...)                                           \
@@ -172,18 +177,18 @@ KIT_INLINE void ray_dirs(const RayGen& g, const int* px, const int* py, float* d
     vout(dx, wx * inv), vout(dy, wy * inv), vout(dz, wz * inv);
 }
 
-/// Marches the rays `in` (each at its pixel, t and steps so far), writes depth, steps, reason and program length of those that stop, and returns
-/// the SDF evaluations; hits are queued for shading. With `park`, a ray reaching t >= t_end stops
-/// there and is parked in it (for the next cell of a pruned march). The lane state lives in
-/// packets; each step is branch-free over the lanes but for the few that stop (a bit mask), which
-/// are finished and refilled one by one from a queue of rays prepared a packet at a time.
-long march_rays(const Compiled& c, const RayGen& gen, const TraceSettings& s, const Rays& in, Rays* park, float t_end, UnitImages& out, std::vector<float>& scratch,
-                std::vector<Hit>& hits, long& nodes) {
+/// Marches the rays `in` (each at its pixel with no step yet: the unpruned path), writes depth,
+/// steps, reason and program length of each and returns the SDF evaluations; hits are queued for
+/// shading. The lane state lives in packets; each step is branch-free over the lanes but for the
+/// few that stop (a bit mask), which are finished and refilled one by one from a queue of rays
+/// prepared a packet at a time: rays of one tile take from 1 to max_steps steps, and a lane that
+/// waited for its packet's slowest ray would idle most of the march.
+long march_rays(const Compiled& c, const RayGen& gen, const TraceSettings& s, const Rays& in,
+                UnitImages& out, std::vector<float>& scratch, std::vector<Hit>& hits, long& nodes) {
     constexpr int L = kLanes;
     float* val = scratch.data();
     float* pt = val + c.values * L;
     const int n = int(in.size());
-    if (!park) t_end = std::numeric_limits<float>::infinity();
     const int size = c.length;
     const float eps = s.epsilon, t_max = s.t_max;
     const int max_steps = s.max_steps;
@@ -210,10 +215,6 @@ long march_rays(const Compiled& c, const RayGen& gen, const TraceSettings& s, co
         q_at = 0, q_n = 0;
         while (q_n < Q && next < n) {
             const RayState& r = in[next++];
-            if (park && r.t >= t_end) {  // already past this cell: on to the next
-                park->push_back(r);
-                continue;
-            }
             q_t[q_n] = r.t, q_steps[q_n] = r.steps, q_nodes[q_n] = r.nodes;
             q_px[q_n] = r.x, q_py[q_n] = r.y;
             ++q_n;
@@ -247,68 +248,199 @@ long march_rays(const Compiled& c, const RayGen& gen, const TraceSettings& s, co
         const float* d = eval_packet(c, val, pt);
         nodes += long(active) * size;
         // The scalar loop's tests for all lanes at once: NaN -> bad value (3); d < epsilon ->
-        // hit (0); else t += d, then t >= t_max -> miss (1), the budget (2), and past the
-        // cell -> parked (4). -1: marching on; idle lanes never stop.
+        // hit (0); else t += d, then t >= t_max -> miss (1), the budget (2). -1: marching on;
+        // idle lanes never stop.
         static_assert(kLanes <= 64, "one bit per lane in a 64-bit mask");
         unsigned long long mask = 0;
         KIT_HALVES({
             const Packet T = vin(t + o), D = vin(d + o), TN = T + D;
             const IPacket nan = D != D, hit = D < eps;
-            const IPacket st = *reinterpret_cast<const IPacket*>(steps + o) + 1;
-            *reinterpret_cast<IPacket*>(steps + o) = st;
-            *reinterpret_cast<IPacket*>(lane_nodes + o) = *reinterpret_cast<const IPacket*>(lane_nodes + o) + size;
+            const IPacket st = iin(steps + o) + 1;
+            iout(steps + o, st);
+            iout(lane_nodes + o, iin(lane_nodes + o) + size);
             vout(t + o, (nan | hit) ? T : TN);
             const IPacket none = IPacket{} - 1;
-            IPacket r = (TN >= t_end) ? IPacket{} + 4 : none;
-            r = (st >= max_steps) ? IPacket{} + 2 : r;
+            IPacket r = (st >= max_steps) ? IPacket{} + 2 : none;
             r = (TN >= t_max) ? IPacket{} + 1 : r;
             r = hit ? IPacket{} : r;
             r = nan ? IPacket{} + 3 : r;
             r = (vin(live + o) > 0.0f) ? r : none;
-            *reinterpret_cast<IPacket*>(code + o) = r;
+            iout(code + o, r);
             mask |= (unsigned long long)lanes_non_negative(r) << o;
         });
         while (mask) {
             const int l = __builtin_ctzll(mask);
             mask &= mask - 1;
             --active;
-            if (code[l] == 4) park->push_back({px[l], py[l], t[l], steps[l], lane_nodes[l]});  // to the next cell
-            else finish(px[l], py[l], t[l], steps[l], lane_nodes[l], StopReason(code[l]), vec3(dx[l], dy[l], dz[l]));
+            finish(px[l], py[l], t[l], steps[l], lane_nodes[l], StopReason(code[l]), vec3(dx[l], dy[l], dz[l]));
             fill(l);
         }
     }
     return evals;
 }
 
-/// normal_central at every hit, kLanes hits at a time, then shade_phong.
+/// The leaf of a pruned march (PrunedMarch in trace.cpp): every ray of pixels [x0, x1) x
+/// [y0, y1) of the unit that still marches at t < t1 marches c until it stops or reaches t1,
+/// where it waits for the next cell (its state stays in `u`). Returns the SDF evaluations; hits
+/// are queued for shading. Unlike march_rays, a packet holds neighbouring pixels of a row and
+/// is refilled only once all its lanes are done: in a pruned cell the rays take a few steps each,
+/// alike, and loading and storing them a packet at a time costs less than the lanes a slow ray
+/// keeps idle.
+long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, UnitRays& u,
+                int x0, int y0, int x1, int y1, float t1, std::vector<float>& scratch,
+                std::vector<Hit>& hits, long& nodes) {
+    constexpr int L = kLanes, P = kLanes / kPacket;
+    float* val = scratch.data();
+    float* pt = val + c.values * L;
+    const int size = c.length;
+    const float eps = s.epsilon, t_max = s.t_max;
+    const int max_steps = s.max_steps;
+    const vec3 eye = gen.eye;
+    // The cell's row sections: kPacket pixels of a row each (the last of a row may be short).
+    const int per_row = (x1 - x0 + kPacket - 1) / kPacket, sections = per_row * (y1 - y0);
+    int next = 0;
+    long evals = 0;
+    IPacket lane_x;
+    for (int i = 0; i < kPacket; ++i) lane_x[i] = i;
+    alignas(64) float t[L], dx[L], dy[L], dz[L];
+    alignas(64) int steps[L], lane_nodes[L], code[L];
+    int sec_x[P], sec_y[P];
+    IPacket act[P];  // -1 in the lanes still marching in this cell
+    // Packet j takes the next section with a ray to march; false when there is none.
+    auto load = [&](int j) {
+        const int o = j * kPacket;
+        while (next < sections) {
+            const int x = x0 + (next % per_row) * kPacket, y = y0 + next / per_row;
+            ++next;
+            const size_t i = u.index(x, y);
+            const Packet T = vin(&u.t[i]);
+            const IPacket C = iin(&u.code[i]);
+            const IPacket a = ((lane_x + x) < x1) & (C < 0) & (T < t1);
+            if (!lanes_set(a)) continue;
+            sec_x[j] = x, sec_y[j] = y, act[j] = a;
+            vout(t + o, T), iout(code + o, C);
+            iout(steps + o, iin(&u.steps[i])), iout(lane_nodes + o, iin(&u.nodes[i]));
+            alignas(64) int px[kPacket], py[kPacket];
+            for (int l = 0; l < kPacket; ++l) px[l] = x + l, py[l] = y;
+            ray_dirs(gen, px, py, dx + o, dy + o, dz + o);
+            return true;
+        }
+        act[j] = IPacket{};
+        return false;
+    };
+    // Packet j's rays back into the unit's state (its lanes inside the cell only).
+    auto store = [&](int j) {
+        const int o = j * kPacket, x = sec_x[j];
+        const size_t i = u.index(x, sec_y[j]);
+        if (x + kPacket <= x1) {
+            vout(&u.t[i], vin(t + o)), iout(&u.code[i], iin(code + o));
+            iout(&u.steps[i], iin(steps + o)), iout(&u.nodes[i], iin(lane_nodes + o));
+            return;
+        }
+        for (int l = 0; l < x1 - x; ++l) {
+            u.t[i + l] = t[o + l], u.code[i + l] = code[o + l];
+            u.steps[i + l] = steps[o + l], u.nodes[i + l] = lane_nodes[o + l];
+        }
+    };
+    int in_flight = 0;
+    for (int j = 0; j < P; ++j) in_flight += load(j) ? 1 : 0;
+    while (in_flight > 0) {
+        KIT_HALVES({
+            const Packet T = vin(t + o);
+            vout(pt + o, eye.x + T * vin(dx + o));
+            vout(pt + L + o, eye.y + T * vin(dy + o));
+            vout(pt + 2 * L + o, eye.z + T * vin(dz + o));
+        });
+        const float* d = eval_packet(c, val, pt);
+        for (int j = 0; j < P; ++j) {
+            const IPacket A = act[j];
+            const unsigned marching = lanes_set(A);
+            if (!marching) continue;
+            const int o = j * kPacket, live = __builtin_popcount(marching);
+            evals += live, nodes += long(live) * size;
+            // march_rays' tests, in the lanes still marching; and t >= t1: on to the next cell.
+            const Packet T = vin(t + o), D = vin(d + o), TN = T + D;
+            const IPacket nan = D != D, hit = D < eps;
+            const IPacket st = iin(steps + o) - A;  // + 1 where marching
+            iout(steps + o, st);
+            iout(lane_nodes + o, iin(lane_nodes + o) + (A & size));
+            vout(t + o, (A & ~(nan | hit)) ? TN : T);
+            const IPacket none = IPacket{} - 1;
+            IPacket r = (st >= max_steps) ? IPacket{} + 2 : none;
+            r = (TN >= t_max) ? IPacket{} + 1 : r;
+            r = hit ? IPacket{} : r;
+            r = nan ? IPacket{} + 3 : r;
+            iout(code + o, A ? r : iin(code + o));
+            act[j] = A & (r < 0) & (TN < t1);
+            if (s.shade)
+                for (unsigned m = lanes_set(A & (r == 0)); m; m &= m - 1) {
+                    const int l = __builtin_ctz(m);
+                    hits.push_back({sec_x[j] + l, sec_y[j],
+                                    Ray{eye, vec3(dx[o + l], dy[o + l], dz[o + l])}.at(t[o + l])});
+                }
+            if (!lanes_set(act[j])) {
+                store(j);
+                if (!load(j)) --in_flight;
+            }
+        }
+    }
+    return evals;
+}
+
+/// normal_central at every hit, kLanes hits at a time, then shade_phong on the whole packet:
+/// both written out with glm's operations in glm's order (length, g / len, normalize as
+/// v * (1 / sqrt(dot)), reflect, dot as (x + y) + z), so the colours are shade_phong's bit for bit.
 long shade_hits(const Compiled& c, const Camera& camera, const TraceSettings& s,
                 const std::vector<Hit>& hits, UnitImages& out, std::vector<float>& scratch) {
     constexpr int L = kLanes;
     float* val = scratch.data();
     float* pt = val + c.values * L;
     const float h = s.epsilon;
+    const vec3 eye = camera.eye, light = s.light;
     for (size_t first = 0; first < hits.size(); first += L) {
         const int m = int(std::min<size_t>(L, hits.size() - first));
-        float f[6][L];
+        alignas(64) float f[6][L], hx[L], hy[L], hz[L], rgb[3][L];
+        for (int i = 0; i < L; ++i) {
+            const vec3 p = hits[first + std::min(i, m - 1)].p;
+            hx[i] = p.x, hy[i] = p.y, hz[i] = p.z;
+        }
         for (int k = 0; k < 6; ++k) {
             const int axis = k / 2;
-            const float e = (k % 2 == 0) ? h : -h;
-            for (int i = 0; i < L; ++i) {
-                vec3 p = hits[first + std::min(i, m - 1)].p;
-                // p + vec3(h, 0, 0) and p - vec3(h, 0, 0), component by component, as glm does
-                pt[i] = k % 2 == 0 ? p.x + (axis == 0 ? e : 0.0f) : p.x - (axis == 0 ? h : 0.0f);
-                pt[L + i] = k % 2 == 0 ? p.y + (axis == 1 ? e : 0.0f) : p.y - (axis == 1 ? h : 0.0f);
-                pt[2 * L + i] = k % 2 == 0 ? p.z + (axis == 2 ? e : 0.0f) : p.z - (axis == 2 ? h : 0.0f);
-            }
+            // p + vec3(h, 0, 0) and p - vec3(h, 0, 0), component by component, as glm does
+            const float e = k % 2 == 0 ? h : -h, zero = k % 2 == 0 ? 0.0f : -0.0f;
+            const float ex = axis == 0 ? e : zero, ey = axis == 1 ? e : zero, ez = axis == 2 ? e : zero;
+            for (int i = 0; i < L; ++i) pt[i] = hx[i] + ex, pt[L + i] = hy[i] + ey, pt[2 * L + i] = hz[i] + ez;
             const float* d = eval_packet(c, val, pt);
             for (int i = 0; i < L; ++i) f[k][i] = d[i];
         }
+        for (int i = 0; i < L; ++i) {
+            const float gx = f[0][i] - f[1][i], gy = f[2][i] - f[3][i], gz = f[4][i] - f[5][i];
+            const float len = std::sqrt((gx * gx + gy * gy) + gz * gz);
+            const bool ok = len > 0.0f && len <= std::numeric_limits<float>::max();  // > 0, finite
+            const float nx = ok ? gx / len : 0.0f, ny = ok ? gy / len : 0.0f, nz = ok ? gz / len : 0.0f;
+            const float lx = light.x - hx[i], ly = light.y - hy[i], lz = light.z - hz[i];
+            const float il = 1.0f / std::sqrt((lx * lx + ly * ly) + lz * lz);
+            const float Lx = lx * il, Ly = ly * il, Lz = lz * il;
+            const float vx = eye.x - hx[i], vy = eye.y - hy[i], vz = eye.z - hz[i];
+            const float iv = 1.0f / std::sqrt((vx * vx + vy * vy) + vz * vz);
+            const float Vx = vx * iv, Vy = vy * iv, Vz = vz * iv;
+            const float Ix = -Lx, Iy = -Ly, Iz = -Lz;  // reflect(-L, n) = I - n * dot(n, I) * 2
+            const float ni = (nx * Ix + ny * Iy) + nz * Iz;
+            const float Rx = Ix - nx * ni * 2.0f, Ry = Iy - ny * ni * 2.0f, Rz = Iz - nz * ni * 2.0f;
+            const float ndl = (nx * Lx + ny * Ly) + nz * Lz, rdv = (Rx * Vx + Ry * Vy) + Rz * Vz;
+            const float r2 = rdv * rdv, r4 = r2 * r2, r8 = r4 * r4, spec = 0.6f * (r8 * r8);
+            float cr = 0.15f, cg = 0.15f, cb = 0.15f;
+            cr = ndl > 0.0f ? cr + 0.75f * ndl : cr;
+            cg = ndl > 0.0f ? cg + 0.55f * ndl : cg;
+            cb = ndl > 0.0f ? cb + 0.35f * ndl : cb;
+            cr = rdv > 0.0f ? cr + spec : cr;
+            cg = rdv > 0.0f ? cg + spec : cg;
+            cb = rdv > 0.0f ? cb + spec : cb;
+            rgb[0][i] = gmin(cr, 1.0f), rgb[1][i] = gmin(cg, 1.0f), rgb[2][i] = gmin(cb, 1.0f);
+        }
         for (int i = 0; i < m; ++i) {
             const Hit& hit = hits[first + i];
-            vec3 g(f[0][i] - f[1][i], f[2][i] - f[3][i], f[4][i] - f[5][i]);
-            float len = length(g);
-            vec3 n = (len > 0 && std::isfinite(len)) ? g / len : vec3(0.0f);
-            out.set_rgb(hit.x, hit.y, shade_phong(hit.p, n, camera.eye, s.light));
+            out.set_rgb(hit.x, hit.y, vec3(rgb[0][i], rgb[1][i], rgb[2][i]));
         }
     }
     return long(hits.size()) * 6;
