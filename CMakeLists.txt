@@ -136,4 +136,11 @@ if(LABKIT_TESTS)
   endif()
   catch_discover_tests(kit_tests TEST_PREFIX "kit:" PROPERTIES TIMEOUT 120
                        ENVIRONMENT "SDL_VIDEODRIVER=dummy")
+  # The packet tracer's kernels exist once per instruction set and the CPU picks one; these run
+  # the tracer's tests on the other copies too (on a CPU without the wider sets they repeat).
+  foreach(isa generic avx2)
+    add_test(NAME "kit:tracer kernels for ${isa}" COMMAND kit_tests "[trace],[prune]")
+    set_tests_properties("kit:tracer kernels for ${isa}" PROPERTIES TIMEOUT 300
+                         ENVIRONMENT "SDL_VIDEODRIVER=dummy;LABKIT_PACKET_ISA=${isa}")
+  endforeach()
 endif()

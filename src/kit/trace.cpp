@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
 #include <cstdlib>
 #include <exception>
 #include <limits>
@@ -29,7 +30,6 @@
 #endif
 
 namespace kit {
-
 const char* stop_reason_name(StopReason r) {
     switch (r) {
     case StopReason::hit: return "hit";
@@ -50,6 +50,83 @@ vec3 shade_phong(vec3 p, vec3 n, vec3 eye, vec3 light) {
     return min(colour, vec3(1.0f));
 }
 
+namespace {
+
+/// Threads kept from call to call of parallel_tiles, so a frame does not start threads (a
+/// pruned frame of the classic scene is a few milliseconds; a new thread also starts with cold
+/// thread-local buffers and its own malloc arena). One job at a time: a call made while the pool
+/// is busy (from another thread, or from inside a tile) starts threads of its own instead.
+class TilePool {
+public:
+    static TilePool& get() {
+        static TilePool pool;
+        return pool;
+    }
+    /// Runs job() on `helpers` pool threads and on the calling thread; returns once all are
+    /// done, or false at once (nothing run) when the pool is busy. job must not throw.
+    bool run(int helpers, const std::function<void()>& job) {
+        if (in_job()) return false;
+        std::unique_lock<std::mutex> one_at_a_time(call_, std::try_to_lock);
+        if (!one_at_a_time.owns_lock()) return false;
+        {
+            std::lock_guard<std::mutex> lock(m_);
+            while (int(threads_.size()) < helpers) {
+                const int index = int(threads_.size());
+                threads_.emplace_back([this, index] { loop(index); });
+            }
+            job_ = &job, wanted_ = helpers, running_ = helpers, ++generation_;
+        }
+        wake_.notify_all();
+        in_job() = true;
+        job();
+        in_job() = false;
+        std::unique_lock<std::mutex> lock(m_);
+        done_.wait(lock, [&] { return running_ == 0; });
+        job_ = nullptr;
+        return true;
+    }
+    ~TilePool() {
+        {
+            std::lock_guard<std::mutex> lock(m_);
+            stop_ = true;
+        }
+        wake_.notify_all();
+        for (std::thread& t : threads_) t.join();
+    }
+
+private:
+    static bool& in_job() {
+        thread_local bool inside = false;
+        return inside;
+    }
+    void loop(int index) {
+        long seen = 0;
+        std::unique_lock<std::mutex> lock(m_);
+        for (;;) {
+            wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+            if (stop_) return;
+            seen = generation_;
+            if (index >= wanted_) continue;
+            const std::function<void()>* job = job_;
+            lock.unlock();
+            in_job() = true;
+            (*job)();
+            in_job() = false;
+            lock.lock();
+            if (--running_ == 0) done_.notify_all();
+        }
+    }
+    std::mutex call_, m_;
+    std::condition_variable wake_, done_;
+    std::vector<std::thread> threads_;
+    const std::function<void()>* job_ = nullptr;
+    int wanted_ = 0, running_ = 0;
+    long generation_ = 0;
+    bool stop_ = false;
+};
+
+}  // namespace
+
 void parallel_tiles(int w, int h, int tile, int threads,
                     const std::function<void(int, int, int, int)>& work) {
     if (tile <= 0) throw std::invalid_argument("parallel_tiles: the tile size must be > 0");
@@ -62,7 +139,7 @@ void parallel_tiles(int w, int h, int tile, int threads,
     std::atomic<bool> failed{false};
     std::exception_ptr error;
     std::mutex error_mutex;
-    auto worker = [&] {
+    const std::function<void()> worker = [&] {
         for (int i; !failed && (i = next++) < count;) {
             int x0 = (i % tiles_x) * tile, y0 = (i / tiles_x) * tile;
             try {
@@ -74,10 +151,14 @@ void parallel_tiles(int w, int h, int tile, int threads,
             }
         }
     };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < n; ++t) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
+    if (n == 1) {
+        worker();
+    } else if (!TilePool::get().run(n - 1, worker)) {
+        std::vector<std::thread> pool;
+        for (int t = 1; t < n; ++t) pool.emplace_back(worker);
+        worker();
+        for (auto& t : pool) t.join();
+    }
     if (error) std::rethrow_exception(error);
 }
 
@@ -229,6 +310,17 @@ struct RayState {
 };
 using Rays = std::vector<RayState>;
 
+/// Where shading writes its colours: an RGB image's floats, row by row, pixel (x0, y0) first.
+struct RgbOut {
+    float* data;
+    size_t stride;  ///< floats from a row to the next
+    int x0, y0;
+    void set(int x, int y, vec3 c) const {
+        float* p = data + size_t(y - y0) * stride + 3 * size_t(x - x0);
+        p[0] = c.r, p[1] = c.g, p[2] = c.b;
+    }
+};
+
 /// A work unit's images while it is marched. Its rays stop in any order, so their pixels are
 /// written here (kilobytes, in cache) and copied to the frame's images a row at a time when the
 /// unit is done: scattered writes straight into five frame-sized images cost a third of a frame.
@@ -251,18 +343,18 @@ struct UnitImages {
         length[i] = st > 0 ? float(nodes) / float(st) : 0.0f;
         if (shade && r != StopReason::hit) rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = 0.0f;
     }
-    void set_rgb(int x, int y, vec3 c) {
-        const size_t i = 3 * (size_t(y - y0) * size_t(w) + size_t(x - x0));
-        rgb[i] = c.r, rgb[i + 1] = c.g, rgb[i + 2] = c.b;
-    }
+    RgbOut rgb_out() { return {rgb.data(), 3 * size_t(w), x0, y0}; }
     void copy_to(TraceImages& out) const {
         for (int r = 0; r < h; ++r) {
             const size_t from = size_t(r) * size_t(w), n = size_t(w);
             auto row = [&](const std::vector<float>& v, Image& img, int channels) {
                 std::copy_n(v.begin() + channels * from, channels * n, &img.at(x0, y0 + r));
             };
-            row(depth, out.depth, 1), row(steps, out.steps, 1), row(reason, out.reason, 1);
-            row(length, out.program_length, 1);
+            row(depth, out.depth, 1);
+            if (!out.steps.empty()) {  // diagnostics
+                row(steps, out.steps, 1), row(reason, out.reason, 1);
+                row(length, out.program_length, 1);
+            }
             if (shade) row(rgb, out.shaded, 3);
         }
     }
@@ -284,34 +376,62 @@ struct UnitRays {
         t.assign(n, 0.0f), steps.assign(n, 0), nodes.assign(n, 0), code.assign(n, -1);
     }
     size_t index(int x, int y) const { return size_t(y - y0) * size_t(w) + size_t(x - x0); }
-    /// Whether a ray of [rx0, rx1) x [ry0, ry1) still marches at t < t1.
+    /// Whether a ray of [rx0, rx1) x [ry0, ry1) still marches at t < t1. (Both loops here are
+    /// written without branches, a row at a time, so that they vectorise: a cell's rows are
+    /// scanned once per visit, and crossing empty cells is most of the sky's work.)
     bool any_marching(int rx0, int ry0, int rx1, int ry1, float t1) const {
-        for (int y = ry0; y < ry1; ++y)
-            for (size_t i = index(rx0, y), e = i + size_t(rx1 - rx0); i < e; ++i)
-                if (code[i] < 0 && t[i] < t1) return true;
+        for (int y = ry0; y < ry1; ++y) {
+            const size_t i0 = index(rx0, y);
+            int found = 0;
+            for (int j = 0; j < rx1 - rx0; ++j) found |= int(code[i0 + j] < 0) & int(t[i0 + j] < t1);
+            if (found) return true;
+        }
         return false;
     }
     /// The rays of [rx0, rx1) x [ry0, ry1) still marching at t < t1 cross to t1 without a step
     /// (a cell where nothing can stop them); at t_max they miss.
     void cross(int rx0, int ry0, int rx1, int ry1, float t1, float t_max) {
         const int reached = t1 >= t_max ? int(StopReason::miss) : -1;
-        for (int y = ry0; y < ry1; ++y)
-            for (size_t i = index(rx0, y), e = i + size_t(rx1 - rx0); i < e; ++i)
-                if (code[i] < 0 && t[i] < t1) t[i] = t1, code[i] = reached;
+        for (int y = ry0; y < ry1; ++y) {
+            float* __restrict ty = &t[index(rx0, y)];
+            int* __restrict cy = &code[index(rx0, y)];
+            for (int j = 0; j < rx1 - rx0; ++j) {
+                const int in = int(cy[j] < 0) & int(ty[j] < t1);
+                ty[j] = in ? t1 : ty[j];
+                cy[j] = in ? reached : cy[j];
+            }
+        }
     }
     /// Every ray stopped: their depth (t_max unless a hit), steps, reason and mean program
-    /// length into the unit's images, and black where no hit will be shaded.
-    void finish(UnitImages& out, float t_max) const {
-        const size_t n = size_t(w) * size_t(h);
-        for (size_t i = 0; i < n; ++i) {
-            const int c = code[i] < 0 ? int(StopReason::miss) : code[i];  // (none is left)
-            out.depth[i] = c == int(StopReason::hit) ? t[i] : t_max;
-            out.steps[i] = float(steps[i]), out.reason[i] = float(c);
-            out.length[i] = steps[i] > 0 ? float(nodes[i]) / float(steps[i]) : 0.0f;
+    /// length into the frame's images, and black where there was no hit to shade. (Straight
+    /// into the frame, row by row: in order, unlike the stops themselves.)
+    void finish(TraceImages& out, float t_max, const float* shaded) const {
+        const int hit = int(StopReason::hit), miss = int(StopReason::miss);
+        const bool diagnostics = !out.steps.empty();
+        for (int r = 0; r < h; ++r) {
+            const size_t i0 = size_t(r) * size_t(w);
+            const float* __restrict ti = t.data() + i0;
+            const int* __restrict ci = code.data() + i0;
+            float* __restrict depth = &out.depth.at(x0, y0 + r);
+            for (int j = 0; j < w; ++j) depth[j] = ci[j] == hit ? ti[j] : t_max;
+            if (diagnostics) {
+                const int* __restrict si = steps.data() + i0;
+                const int* __restrict ni = nodes.data() + i0;
+                float* __restrict st = &out.steps.at(x0, y0 + r);
+                float* __restrict reason = &out.reason.at(x0, y0 + r);
+                float* __restrict length = &out.program_length.at(x0, y0 + r);
+                for (int j = 0; j < w; ++j) {
+                    const float k = float(si[j]);
+                    st[j] = k, reason[j] = float(ci[j] < 0 ? miss : ci[j]);  // (none is left)
+                    length[j] = float(ni[j]) / (k > 0.0f ? k : 1.0f);       // 0 / 1 without a step
+                }
+            }
+            if (shaded) {
+                const float* __restrict from = shaded + 3 * i0;
+                float* __restrict rgb = &out.shaded.at(x0, y0 + r);
+                for (int j = 0; j < 3 * w; ++j) rgb[j] = ci[j / 3] == hit ? from[j] : 0.0f;
+            }
         }
-        if (out.shade)
-            for (size_t i = 0; i < n; ++i)
-                if (code[i] != int(StopReason::hit)) out.rgb[3 * i] = out.rgb[3 * i + 1] = out.rgb[3 * i + 2] = 0.0f;
     }
 };
 
@@ -381,7 +501,7 @@ struct Kernels {
     long (*march_cell)(const Compiled&, const RayGen&, const TraceSettings&, UnitRays&, int, int,
                        int, int, float, std::vector<float>&, std::vector<Hit>&, long&);
     long (*shade)(const Compiled&, const Camera&, const TraceSettings&, const std::vector<Hit>&,
-                  UnitImages&, std::vector<float>&);
+                  const RgbOut&, std::vector<float>&);
 };
 const Kernels& kernels() {
     // LABKIT_PACKET_ISA=generic or avx2 caps the choice (to test every copy on one machine).
@@ -448,7 +568,7 @@ struct PrunedMarch {
     const TraceSettings& s;
     const Kernels& k;
     UnitRays& rays;
-    UnitImages& out;
+    RgbOut rgb;  ///< the frame's shaded image
     Buffers& buf;
     long evals = 0, nodes = 0;
 
@@ -458,7 +578,7 @@ struct PrunedMarch {
     /// Takes every ray of the cell that is still marching (its pixels, at t0 <= t < t1) to t1 or
     /// to its stop.
     void visit(const Tape& parent, int x0, int y0, int x1, int y1, float t0, float t1, int level = 0) {
-        if (!rays.any_marching(x0, y0, x1, y1, t1)) return;  // all stopped or past it already
+        if (!rays.any_marching(x0, y0, x1, y1, t1)) return;
         Interval range;
         const Tape tape = prune(parent, tile_box(gen, x0, y0, x1, y1, t0, t1, s.epsilon), &range);
         if (!range.maybe_nan && range.lo >= s.epsilon) {  // nothing to stop at: cross it
@@ -506,7 +626,7 @@ struct PrunedMarch {
         hits.clear();
         evals += k.march_cell(c, gen, s, rays, x0, y0, x1, y1, t1, scratch, hits, nodes);
         if (s.shade) {
-            const long e = k.shade(c, camera, s, hits, out, scratch);
+            const long e = k.shade(c, camera, s, hits, rgb, scratch);
             evals += e, nodes += e * long(c.length);
         }
     }
@@ -520,10 +640,11 @@ void render_packets_into(const Program& program, const Camera& camera, const Tra
     auto fit = [&](Image& img, int channels) {
         if (img.width != W || img.height != H || img.channels != channels) img = Image(W, H, channels);
     };
-    fit(out.depth, 1), fit(out.steps, 1), fit(out.reason, 1);
+    fit(out.depth, 1);
     if (s.shade) fit(out.shaded, 3);
     else out.shaded = Image();
-    fit(out.program_length, 1);
+    if (s.diagnostics) fit(out.steps, 1), fit(out.reason, 1), fit(out.program_length, 1);
+    else out.steps = out.reason = out.program_length = Image();
     const RayGen gen(camera);
     const Kernels& k = kernels();
     const Tape full = tape_of(program);
@@ -539,13 +660,12 @@ void render_packets_into(const Program& program, const Camera& camera, const Tra
         // for every frame's buffers cost more than a pruned frame's march on this kind of VM).
         Buffers::Lease lease;
         Buffers& buf = *lease.buffers;
-        buf.unit.start(x0, y0, x1 - x0, y1 - y0, s.shade);
         if (pruned) {
             buf.unit_rays.start(x0, y0, x1 - x0, y1 - y0);
-            PrunedMarch m{gen, camera, s, k, buf.unit_rays, buf.unit, buf};
+            buf.unit.start(x0, y0, x1 - x0, y1 - y0, s.shade);
+            PrunedMarch m{gen, camera, s, k, buf.unit_rays, buf.unit.rgb_out(), buf};
             m.visit(full, x0, y0, x1, y1, 0.0f, s.t_max);
-            buf.unit_rays.finish(buf.unit, s.t_max);
-            buf.unit.copy_to(out);
+            buf.unit_rays.finish(out, s.t_max, s.shade ? buf.unit.rgb.data() : nullptr);
             evaluations += m.evals;
             nodes += m.nodes;
             return;
@@ -554,6 +674,7 @@ void render_packets_into(const Program& program, const Camera& camera, const Tra
         rays.clear();
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) rays.push_back({x, y, 0.0f, 0, 0});
+        buf.unit.start(x0, y0, x1 - x0, y1 - y0, s.shade);
         std::vector<float>& scratch = buf.scratch;
         scratch.assign(size_t(c.values + 3 * c.points) * kLanes, 0.0f);
         std::vector<Hit>& hits = buf.hits;
@@ -561,7 +682,7 @@ void render_packets_into(const Program& program, const Camera& camera, const Tra
         long n = 0;
         long evals = k.march(c, gen, s, rays, buf.unit, scratch, hits, n);
         if (s.shade) {
-            const long e = k.shade(c, camera, s, hits, buf.unit, scratch);
+            const long e = k.shade(c, camera, s, hits, buf.unit.rgb_out(), scratch);
             evals += e, n += e * long(c.length);
         }
         buf.unit.copy_to(out);

@@ -22,6 +22,11 @@ struct TraceSettings {
     float t_max = 100.0f;   ///< miss when t >= t_max
     int max_steps = 255;    ///< the step budget: SDF evaluations per ray
     bool shade = true;      ///< compute the shaded image (6 more evaluations per hit)
+    /// write the steps and reason images (and render_packets' program_length): what heatmaps
+    /// and stop-reason figures show. Off, they are left empty and a frame writes depth and
+    /// shaded only: 16 bytes a pixel instead of 28, which is most of a pruned frame's memory
+    /// traffic (the march itself stays in cache).
+    bool diagnostics = true;
     vec3 light{4.0f, 8.0f, 6.0f};
     int threads = 0;        ///< 0: all cores
     /// render_packets only: leave out what the scene does not need. Tiles and depth ranges of
@@ -83,13 +88,13 @@ vec3 shade_phong(vec3 p, vec3 n, vec3 eye, vec3 light);
 
 struct TraceImages {
     Image depth;    ///< t at the hit; t_max where the ray did not hit (a far plane, never NaN)
-    Image steps;    ///< SDF evaluations per pixel (without the shading's)
-    Image reason;   ///< StopReason as a number
+    Image steps;    ///< SDF evaluations per pixel (without the shading's); empty without diagnostics
+    Image reason;   ///< StopReason as a number; empty without diagnostics
     Image shaded;   ///< RGB, black background (empty unless settings.shade)
     long evaluations = 0;  ///< all SDF evaluations, shading included
     /// render_packets only: instructions executed (program length per evaluation, summed), and
     /// per pixel the mean program length of its march's evaluations (the pruning heatmap; 0 for
-    /// a ray that crossed only empty space).
+    /// a ray that crossed only empty space; empty without diagnostics).
     long node_evaluations = 0;
     Image program_length;
 };
@@ -105,8 +110,7 @@ TraceImages render(const Sdf& sdf, const Camera& camera, const TraceSettings& s)
     const int W = camera.width, H = camera.height;
     TraceImages out;
     out.depth = Image(W, H, 1);
-    out.steps = Image(W, H, 1);
-    out.reason = Image(W, H, 1);
+    if (s.diagnostics) out.steps = Image(W, H, 1), out.reason = Image(W, H, 1);
     if (s.shade) out.shaded = Image(W, H, 3);
     std::atomic<long> evaluations{0};
     parallel_tiles(W, H, 16, s.threads, [&](int x0, int y0, int x1, int y1) {
@@ -118,8 +122,10 @@ TraceImages render(const Sdf& sdf, const Camera& camera, const TraceSettings& s)
                 evals += r.steps;
                 bool hit = r.reason == StopReason::hit;
                 out.depth.at(x, y) = hit ? r.t : s.t_max;
-                out.steps.at(x, y) = float(r.steps);
-                out.reason.at(x, y) = float(int(r.reason));
+                if (s.diagnostics) {
+                    out.steps.at(x, y) = float(r.steps);
+                    out.reason.at(x, y) = float(int(r.reason));
+                }
                 if (s.shade && hit) {
                     vec3 p = ray.at(r.t);
                     vec3 n = normal_central(sdf, p, s.epsilon);

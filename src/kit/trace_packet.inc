@@ -391,7 +391,7 @@ long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, Un
 /// both written out with glm's operations in glm's order (length, g / len, normalize as
 /// v * (1 / sqrt(dot)), reflect, dot as (x + y) + z), so the colours are shade_phong's bit for bit.
 long shade_hits(const Compiled& c, const Camera& camera, const TraceSettings& s,
-                const std::vector<Hit>& hits, UnitImages& out, std::vector<float>& scratch) {
+                const std::vector<Hit>& hits, const RgbOut& out, std::vector<float>& scratch) {
     constexpr int L = kLanes;
     float* val = scratch.data();
     float* pt = val + c.values * L;
@@ -440,7 +440,7 @@ long shade_hits(const Compiled& c, const Camera& camera, const TraceSettings& s,
         }
         for (int i = 0; i < m; ++i) {
             const Hit& hit = hits[first + i];
-            out.set_rgb(hit.x, hit.y, vec3(rgb[0][i], rgb[1][i], rgb[2][i]));
+            out.set(hit.x, hit.y, vec3(rgb[0][i], rgb[1][i], rgb[2][i]));
         }
     }
     return long(hits.size()) * 6;

@@ -15,6 +15,7 @@
 #include <limits>
 #include <mutex>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 using namespace kit;
@@ -320,6 +321,34 @@ TEST_CASE("trace parallel_tiles rethrows an exception from a tile", "[kit][trace
                     std::domain_error);
 }
 
+TEST_CASE("trace parallel_tiles called from inside a tile and from two threads at once",
+          "[kit][trace]") {
+    // The pool runs one call at a time; a call from inside a tile or beside another call runs on
+    // threads of its own. Either way every pixel is visited exactly once.
+    const int w = 40, h = 24;
+    auto count_once = [&](int threads) {
+        std::vector<std::atomic<int>> seen(w * h);
+        parallel_tiles(w, h, 8, threads, [&](int x0, int y0, int x1, int y1) {
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) ++seen[y * w + x];
+        });
+        int wrong = 0;
+        for (auto& s : seen) wrong += s != 1;
+        return wrong;
+    };
+    std::atomic<int> inner_wrong{0};
+    parallel_tiles(4, 4, 2, 2, [&](int, int, int, int) { inner_wrong += count_once(2); });
+    CHECK(inner_wrong == 0);
+    std::atomic<int> wrong{0};
+    std::vector<std::thread> callers;
+    for (int c = 0; c < 3; ++c)
+        callers.emplace_back([&] {
+            for (int r = 0; r < 20; ++r) wrong += count_once(2);
+        });
+    for (std::thread& t : callers) t.join();
+    CHECK(wrong == 0);
+}
+
 // --- kit/figure --------------------------------------------------------------------------------
 
 namespace {
@@ -449,6 +478,34 @@ TEST_CASE("trace render_packets gives the same images as render, bit for bit", "
             CHECK(a.evaluations == b.evaluations);
         }
     }
+}
+
+TEST_CASE("trace without diagnostics writes depth and shaded only, the same floats", "[kit][trace]") {
+    const Scene scene = builtin_scene("classic");
+    const Program sdf(scene.root);
+    const Camera cam = small_classic_camera(scene);
+    for (bool prune : {false, true}) {
+        TraceSettings s = settings_with_threads(2);
+        s.light = scene.light;
+        s.prune = prune;
+        TraceImages with = render_packets(sdf, cam, s);
+        s.diagnostics = false;
+        TraceImages without = with;  // a frame reused: the images it no longer needs are dropped
+        render_packets_into(sdf, cam, s, without);
+        CAPTURE(prune);
+        CHECK(without.steps.empty());
+        CHECK(without.reason.empty());
+        CHECK(without.program_length.empty());
+        CHECK(without.depth.pixels == with.depth.pixels);
+        CHECK(without.shaded.pixels == with.shaded.pixels);
+        CHECK(without.evaluations == with.evaluations);
+    }
+    TraceSettings s = settings_with_threads(2);
+    s.diagnostics = false;
+    const TraceImages scalar = render(sdf, cam, s);
+    CHECK(scalar.steps.empty());
+    CHECK(scalar.reason.empty());
+    CHECK(scalar.depth.pixels == render(sdf, cam, settings_with_threads(2)).depth.pixels);
 }
 
 TEST_CASE("trace render_packets handles the step budget, zero steps and an empty scene",
