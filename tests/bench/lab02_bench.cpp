@@ -143,6 +143,19 @@ int main(int argc, char** argv) try {
         TraceImages pruned;
         Timing t_pruned =
             time_runs([&] { render_packets_into(program, cam, pruned_settings, pruned); }, 5, 40, 2.0);
+        // The image alone, as llvmpipe's timed frame writes its colour only: depth and shaded,
+        // without the steps, reason and program-length images (TraceSettings::diagnostics).
+        TraceSettings image_only = ts, pruned_image_only = pruned_settings;
+        image_only.diagnostics = pruned_image_only.diagnostics = false;
+        TraceImages fast_image, pruned_image;
+        Timing t_image =
+            time_runs([&] { render_packets_into(program, cam, image_only, fast_image); }, 5, 40, 2.0);
+        Timing t_pruned_image = time_runs(
+            [&] { render_packets_into(program, cam, pruned_image_only, pruned_image); }, 5, 40, 2.0);
+        const bool image_only_same = fast_image.depth.pixels == fast.depth.pixels &&
+                                     fast_image.shaded.pixels == fast.shaded.pixels &&
+                                     pruned_image.depth.pixels == pruned.depth.pixels &&
+                                     pruned_image.shaded.pixels == pruned.shaded.pixels;
 
         // The image: against the scalar tracer, the exact intersections and llvmpipe's steps.
         double depth_vs_scalar = 0, depth_vs_exact = 0, shade_vs_scalar = 0;
@@ -184,7 +197,9 @@ int main(int argc, char** argv) try {
         double ratio = peer.median / t_fast.median_s, ratio_min = peer.min / t_fast.min_s;
         double ratio_depth = peer.median / t_depth.median_s;
         double ratio_pruned = peer.median / t_pruned.median_s;
-        char line[2048];
+        double ratio_image = peer.median / t_image.median_s;
+        double ratio_pruned_image = peer.median / t_pruned_image.median_s;
+        char line[3072];
         std::snprintf(line, sizeof line,
                       "{\"tool\": \"implicit-lab.kit.render_packets\", \"task\": \"trace_sphere\", "
                       "\"size\": \"%s\", \"seconds_median\": %.6g, \"seconds_min\": %.6g, \"repeats\": %d, "
@@ -198,25 +213,37 @@ int main(int argc, char** argv) try {
                       "\"steps_mismatch_pixels_vs_llvmpipe\": %ld, \"shaded_max_levels_vs_llvmpipe\": %ld, "
                       "\"seconds_median_pruned\": %.6g, \"ratio_vs_llvmpipe_pruned\": %.4g, "
                       "\"evaluations_pruned\": %ld, \"depth_err_max_vs_exact_pruned\": %.6g, "
-                      "\"hit_mismatch_vs_exact_pruned\": %ld}\n",
+                      "\"hit_mismatch_vs_exact_pruned\": %ld, "
+                      "\"seconds_median_image_only\": %.6g, \"ratio_vs_llvmpipe_image_only\": %.4g, "
+                      "\"seconds_median_pruned_image_only\": %.6g, "
+                      "\"ratio_vs_llvmpipe_pruned_image_only\": %.4g, \"image_only_same_floats\": %s}\n",
                       name.c_str(), t_fast.median_s, t_fast.min_s, t_fast.repeats, o.threads, evals_per_s,
                       fast.evaluations, double(steps_sum) / (size.x * size.y), double(hits) / (size.x * size.y),
                       t_depth.median_s, t_scalar.median_s, fmt_or_nan(ratio), fmt_or_nan(ratio_min),
                       fmt_or_nan(ratio_depth), depth_vs_scalar, shade_vs_scalar, depth_vs_exact,
                       hit_mismatch_exact, steps_mismatch_glsl, shade_levels_glsl, t_pruned.median_s,
-                      fmt_or_nan(ratio_pruned), pruned.evaluations, pruned_depth_vs_exact, pruned_mismatch_exact);
+                      fmt_or_nan(ratio_pruned), pruned.evaluations, pruned_depth_vs_exact, pruned_mismatch_exact,
+                      t_image.median_s, fmt_or_nan(ratio_image), t_pruned_image.median_s,
+                      fmt_or_nan(ratio_pruned_image), image_only_same ? "true" : "false");
         std::cout << line << std::flush;
-        char row[1024];
+        char row[2048];
         std::snprintf(row, sizeof row,
-                      "%-9s  llvmpipe %7.2f ms   packets %7.2f ms (x%.2f)   no shading %7.2f ms (x%.2f)   "
-                      "scalar %7.2f ms   %6.0f M evals/s   depth diff vs scalar %g, vs exact %.3g   "
-                      "steps differing from llvmpipe: %ld px\n%-9s  pruned %7.2f ms (x%.2f vs llvmpipe)   "
-                      "%.2f evaluations/px (unpruned %.2f)   vs exact: depth %.3g, hits differ %ld px (unpruned %ld)",
-                      name.c_str(), peer.median * 1e3, t_fast.median_s * 1e3, ratio, t_depth.median_s * 1e3,
-                      ratio_depth, t_scalar.median_s * 1e3, evals_per_s / 1e6, depth_vs_scalar, depth_vs_exact,
-                      steps_mismatch_glsl, "", t_pruned.median_s * 1e3, ratio_pruned,
-                      double(pruned.evaluations) / (size.x * size.y), double(fast.evaluations) / (size.x * size.y),
-                      pruned_depth_vs_exact, pruned_mismatch_exact, hit_mismatch_exact);
+                      "%-9s  llvmpipe %7.2f ms  (its timed frame writes the colour image only)\n"
+                      "           kit, all images     packets %7.2f ms (x%.2f)   pruned %7.2f ms (x%.2f)\n"
+                      "           kit, depth + shaded packets %7.2f ms (x%.2f)   pruned %7.2f ms (x%.2f)   "
+                      "(the same floats: %s)\n"
+                      "           packets: no shading %.2f ms (x%.2f), scalar %.2f ms, %.0f M evals/s, depth "
+                      "diff vs scalar %g, vs exact %.3g, steps differing from llvmpipe %ld px\n"
+                      "           pruned: %.2f evaluations/px (unpruned %.2f), vs exact: depth %.3g, hits "
+                      "differ %ld px (unpruned %ld)",
+                      name.c_str(), peer.median * 1e3, t_fast.median_s * 1e3, ratio,
+                      t_pruned.median_s * 1e3, ratio_pruned, t_image.median_s * 1e3, ratio_image,
+                      t_pruned_image.median_s * 1e3, ratio_pruned_image, image_only_same ? "yes" : "NO",
+                      t_depth.median_s * 1e3, ratio_depth, t_scalar.median_s * 1e3, evals_per_s / 1e6,
+                      depth_vs_scalar, depth_vs_exact, steps_mismatch_glsl,
+                      double(pruned.evaluations) / (size.x * size.y),
+                      double(fast.evaluations) / (size.x * size.y), pruned_depth_vs_exact,
+                      pruned_mismatch_exact, hit_mismatch_exact);
         table.push_back(row);
     }
     std::cerr << "\nlab02_bench: classic scene, " << o.threads << " threads, frame times are medians\n";
