@@ -194,6 +194,11 @@ constexpr int kLanes = 48;  ///< rays marched together: packets of kPacket, inde
 #define KIT_X86_DISPATCH 1
 #endif
 #define KIT_INLINE [[gnu::always_inline]] inline
+#ifdef KIT_X86_DISPATCH
+#define KIT_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define KIT_CLONES
+#endif
 // Packets are passed by value only between inlined functions: no ABI crosses the targets.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
@@ -332,7 +337,7 @@ struct UnitImages {
         x0 = ux0, y0 = uy0, w = uw, h = uh, shade = with_shading;
         const size_t n = size_t(w) * size_t(h);
         depth.resize(n), steps.resize(n), reason.resize(n), length.resize(n);
-        rgb.resize(shade ? 3 * n : 0);
+        rgb.assign(shade ? 3 * n : 0, 0.0f);  // black where nothing is shaded
     }
     /// A ray of pixel (x, y) of the frame stopped: depth (t_max unless a hit), steps, reason,
     /// the mean program length of its evaluations, and the background unless it hit (a hit is
@@ -360,6 +365,35 @@ struct UnitImages {
     }
 };
 
+/// UnitRays' scans of a rectangle of its pixels (rows of `cols` from `first`, `stride` apart),
+/// written without branches so that they vectorise, and compiled for AVX-512 and AVX2 too (the
+/// CPU picks): a cell's rows are scanned once per visit, and crossing empty cells is most of
+/// the sky's work. Whether a ray there still marches at t < t1:
+KIT_CLONES bool unit_any_marching(const float* t, const int* code, size_t first, size_t stride,
+                                  int cols, int rows, float t1) {
+    for (int r = 0; r < rows; ++r) {
+        const float* __restrict tr = t + first + size_t(r) * stride;
+        const int* __restrict cr = code + first + size_t(r) * stride;
+        int found = 0;
+        for (int j = 0; j < cols; ++j) found |= int(cr[j] < 0) & int(tr[j] < t1);
+        if (found) return true;
+    }
+    return false;
+}
+/// Those rays cross to t1, their code becoming `reached` (-1, or a miss at t_max).
+KIT_CLONES void unit_cross(float* t, int* code, size_t first, size_t stride, int cols, int rows,
+                           float t1, int reached) {
+    for (int r = 0; r < rows; ++r) {
+        float* __restrict tr = t + first + size_t(r) * stride;
+        int* __restrict cr = code + first + size_t(r) * stride;
+        for (int j = 0; j < cols; ++j) {
+            const int in = int(cr[j] < 0) & int(tr[j] < t1);
+            tr[j] = in ? t1 : tr[j];
+            cr[j] = in ? reached : cr[j];
+        }
+    }
+}
+
 /// A work unit's rays during a pruned march, a pixel each, row by row: t so far, the steps and
 /// node evaluations, and why the ray stopped (-1 while it marches on). The cells of the march
 /// are rectangles of these pixels and depth ranges: a cell's rays are the pixels of its
@@ -380,31 +414,18 @@ struct UnitRays {
     /// written without branches, a row at a time, so that they vectorise: a cell's rows are
     /// scanned once per visit, and crossing empty cells is most of the sky's work.)
     bool any_marching(int rx0, int ry0, int rx1, int ry1, float t1) const {
-        for (int y = ry0; y < ry1; ++y) {
-            const size_t i0 = index(rx0, y);
-            int found = 0;
-            for (int j = 0; j < rx1 - rx0; ++j) found |= int(code[i0 + j] < 0) & int(t[i0 + j] < t1);
-            if (found) return true;
-        }
-        return false;
+        return unit_any_marching(t.data(), code.data(), index(rx0, ry0), size_t(w), rx1 - rx0,
+                                 ry1 - ry0, t1);
     }
     /// The rays of [rx0, rx1) x [ry0, ry1) still marching at t < t1 cross to t1 without a step
     /// (a cell where nothing can stop them); at t_max they miss.
     void cross(int rx0, int ry0, int rx1, int ry1, float t1, float t_max) {
-        const int reached = t1 >= t_max ? int(StopReason::miss) : -1;
-        for (int y = ry0; y < ry1; ++y) {
-            float* __restrict ty = &t[index(rx0, y)];
-            int* __restrict cy = &code[index(rx0, y)];
-            for (int j = 0; j < rx1 - rx0; ++j) {
-                const int in = int(cy[j] < 0) & int(ty[j] < t1);
-                ty[j] = in ? t1 : ty[j];
-                cy[j] = in ? reached : cy[j];
-            }
-        }
+        unit_cross(t.data(), code.data(), index(rx0, ry0), size_t(w), rx1 - rx0, ry1 - ry0, t1,
+                   t1 >= t_max ? int(StopReason::miss) : -1);
     }
-    /// Every ray stopped: their depth (t_max unless a hit), steps, reason and mean program
-    /// length into the frame's images, and black where there was no hit to shade. (Straight
-    /// into the frame, row by row: in order, unlike the stops themselves.)
+    /// Every ray stopped: their depth (t_max unless a hit) and, with diagnostics, steps, reason
+    /// and mean program length into the frame's images, and the unit's shaded pixels (black where
+    /// nothing hit). Straight into the frame, row by row: in order, unlike the stops themselves.
     void finish(TraceImages& out, float t_max, const float* shaded) const {
         const int hit = int(StopReason::hit), miss = int(StopReason::miss);
         const bool diagnostics = !out.steps.empty();
@@ -413,7 +434,10 @@ struct UnitRays {
             const float* __restrict ti = t.data() + i0;
             const int* __restrict ci = code.data() + i0;
             float* __restrict depth = &out.depth.at(x0, y0 + r);
-            for (int j = 0; j < w; ++j) depth[j] = ci[j] == hit ? ti[j] : t_max;
+            for (int j = 0; j < w; ++j) {
+                const float tj = ti[j];  // read unconditionally: the loop vectorises
+                depth[j] = ci[j] == hit ? tj : t_max;
+            }
             if (diagnostics) {
                 const int* __restrict si = steps.data() + i0;
                 const int* __restrict ni = nodes.data() + i0;
@@ -426,11 +450,7 @@ struct UnitRays {
                     length[j] = float(ni[j]) / (k > 0.0f ? k : 1.0f);       // 0 / 1 without a step
                 }
             }
-            if (shaded) {
-                const float* __restrict from = shaded + 3 * i0;
-                float* __restrict rgb = &out.shaded.at(x0, y0 + r);
-                for (int j = 0; j < 3 * w; ++j) rgb[j] = ci[j / 3] == hit ? from[j] : 0.0f;
-            }
+            if (shaded) std::copy_n(shaded + 3 * i0, 3 * size_t(w), &out.shaded.at(x0, y0 + r));
         }
     }
 };

@@ -303,7 +303,7 @@ long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, Un
     IPacket lane_x;
     for (int i = 0; i < kPacket; ++i) lane_x[i] = i;
     alignas(64) float t[L], dx[L], dy[L], dz[L];
-    alignas(64) int steps[L], lane_nodes[L], code[L];
+    alignas(64) int steps[L], first_steps[L], lane_nodes[L], code[L];  // (nodes as loaded)
     int sec_x[P], sec_y[P];
     IPacket act[P];  // -1 in the lanes still marching in this cell
     // Packet j takes the next section with a ray to march; false when there is none.
@@ -320,6 +320,7 @@ long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, Un
             sec_x[j] = x, sec_y[j] = y, act[j] = a;
             vout(t + o, T), iout(code + o, C);
             iout(steps + o, iin(&u.steps[i])), iout(lane_nodes + o, iin(&u.nodes[i]));
+            iout(first_steps + o, iin(steps + o));
             alignas(64) int px[kPacket], py[kPacket];
             for (int l = 0; l < kPacket; ++l) px[l] = x + l, py[l] = y;
             ray_dirs(gen, px, py, dx + o, dy + o, dz + o);
@@ -328,9 +329,11 @@ long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, Un
         act[j] = IPacket{};
         return false;
     };
-    // Packet j's rays back into the unit's state (its lanes inside the cell only).
+    // Packet j's rays back into the unit's state (its lanes inside the cell only). Every step
+    // in the cell evaluated `size` nodes.
     auto store = [&](int j) {
         const int o = j * kPacket, x = sec_x[j];
+        iout(lane_nodes + o, iin(lane_nodes + o) + (iin(steps + o) - iin(first_steps + o)) * size);
         const size_t i = u.index(x, sec_y[j]);
         if (x + kPacket <= x1) {
             vout(&u.t[i], vin(t + o)), iout(&u.code[i], iin(code + o));
@@ -363,21 +366,22 @@ long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, Un
             const IPacket nan = D != D, hit = D < eps;
             const IPacket st = iin(steps + o) - A;  // + 1 where marching
             iout(steps + o, st);
-            iout(lane_nodes + o, iin(lane_nodes + o) + (A & size));
             vout(t + o, (A & ~(nan | hit)) ? TN : T);
-            const IPacket none = IPacket{} - 1;
-            IPacket r = (st >= max_steps) ? IPacket{} + 2 : none;
-            r = (TN >= t_max) ? IPacket{} + 1 : r;
-            r = hit ? IPacket{} : r;
-            r = nan ? IPacket{} + 3 : r;
-            iout(code + o, A ? r : iin(code + o));
-            act[j] = A & (r < 0) & (TN < t1);
-            if (s.shade)
-                for (unsigned m = lanes_set(A & (r == 0)); m; m &= m - 1) {
-                    const int l = __builtin_ctz(m);
-                    hits.push_back({sec_x[j] + l, sec_y[j],
-                                    Ray{eye, vec3(dx[o + l], dy[o + l], dz[o + l])}.at(t[o + l])});
-                }
+            const IPacket stop = A & (nan | hit | (TN >= t_max) | (st >= max_steps));
+            act[j] = A & ~stop & (TN < t1);
+            if (lanes_set(stop)) {  // why, for the few lanes that stopped (march_rays' order)
+                IPacket r = (st >= max_steps) ? IPacket{} + 2 : IPacket{} - 1;
+                r = (TN >= t_max) ? IPacket{} + 1 : r;
+                r = hit ? IPacket{} : r;
+                r = nan ? IPacket{} + 3 : r;
+                iout(code + o, stop ? r : iin(code + o));
+                if (s.shade)
+                    for (unsigned m = lanes_set(stop & (r == 0)); m; m &= m - 1) {
+                        const int l = __builtin_ctz(m);
+                        hits.push_back({sec_x[j] + l, sec_y[j],
+                                        Ray{eye, vec3(dx[o + l], dy[o + l], dz[o + l])}.at(t[o + l])});
+                    }
+            }
             if (!lanes_set(act[j])) {
                 store(j);
                 if (!load(j)) --in_flight;
