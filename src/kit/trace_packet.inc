@@ -37,8 +37,18 @@ KIT_INLINE unsigned lanes_non_negative(IPacket r) {
 #endif
 }
 
-/// The bit mask of the lanes where m is true (-1).
-KIT_INLINE unsigned lanes_set(IPacket m) { return lanes_non_negative(~m); }
+/// The bit mask of the lanes where m is true (-1; a comparison's result).
+KIT_INLINE unsigned lanes_set(IPacket m) {
+#if KIT_ISA == 512
+    return _mm512_test_epi32_mask((__m512i)m, (__m512i)m);
+#elif KIT_ISA == 256
+    return unsigned(_mm256_movemask_ps(_mm256_castsi256_ps((__m256i)m)));
+#elif defined(__SSE2__)
+    return unsigned(_mm_movemask_ps(_mm_castsi128_ps((__m128i)m)));
+#else
+    return lanes_non_negative(~m);
+#endif
+}
 
 /// `stmt` once per packet of the kLanes lanes, with o the first lane of the packet.
 #define KIT_HALVES(...)                                           \
