@@ -235,9 +235,16 @@ std::string trace_section(const kit::LabOptions& o) {
           "pixels whose stop reason (hit, miss, budget) changed.\n\n"
        << "| scene | pixels | prune | time | node evaluations / pixel | depths differing | max depth difference | stop reasons differing |\n"
           "|---|--:|---|--:|--:|--:|--:|--:|\n";
-    for (const char* name : {"field", "classic"}) {
-        kit::progress(name[0] == 'f' ? 1 : 2, 2, std::string("tracing '") + name + "' with and without pruning");
-        kit::Scene s = kit::builtin_scene(name);
+    // The chosen scene (the one the figure shows), then the field and the classic scene for
+    // comparison: many primitives against a handful.
+    const kit::Scene chosen = kit::options_scene(o);
+    std::vector<kit::Scene> scenes{chosen};
+    for (const char* name : {"field", "classic"})
+        if (chosen.name != name) scenes.push_back(kit::builtin_scene(name));
+    for (size_t i = 0; i < scenes.size(); ++i) {
+        kit::Scene s = scenes[i];
+        const std::string& name = s.name;
+        kit::progress(int(i + 1), int(scenes.size()), "tracing '" + name + "' with and without pruning");
         if (o.quick) s.camera.width /= 2, s.camera.height /= 2;  // --quick: a quarter of the pixels
         kit::Program program(s.root);
         kit::TraceSettings ts;
@@ -267,8 +274,9 @@ std::string trace_section(const kit::LabOptions& o) {
           "not bit for bit the same: the tracer also crosses depth ranges a bound proves empty without a step, so a "
           "ray resumes where the unpruned one would have stepped. The hits are the same (a ray that spent its budget "
           "may now finish) and the depths agree to the tracer's epsilon (1e-4); the columns above count both.\n";
-    md << "\n![the engine's pruned tracer: program length beside step count](lab06_trace.png)\n\n";
-    lab06::trace_figure(kit::builtin_scene("field")).write_png(o.out + "/lab06_trace.png");
+    md << "\nThe figure: scene '" << chosen.name << "' traced with pruning, its program length beside its step count.\n"
+       << "\n![the engine's pruned tracer on '" << chosen.name << "': program length beside step count](lab06_trace.png)\n\n";
+    lab06::trace_figure(chosen).write_png(o.out + "/lab06_trace.png");
     return md.str();
 }
 
@@ -290,6 +298,8 @@ int run_report(const kit::LabOptions& o) {
         auto s = std::find_if(plot.series.begin(), plot.series.end(), [&](const kit::Series& x) { return x.name == r.method; });
         if (s == plot.series.end()) s = plot.series.insert(plot.series.end(), kit::Series{r.method});
         s->x.push_back(r.time.min_s), s->y.push_back(r.work);
+        // Each point says its depth, so the plot reads without the table (the whole program is one point).
+        s->labels.push_back(r.method == "no pruning" ? "" : "depth " + fmt(r.value, "%.0f"));
     }
     kit::write_plot(o.out + "/lab06_sweep", plot);
     std::string md = "# Lab 06 — leaving out what a scene does not need: report\n\n" + depths.md +

@@ -57,10 +57,40 @@ kit::SlicePlane top_slice(float height, float half, vec2 centre) {
     return plane;
 }
 
+namespace {
+/// Grows [lo, hi] (x and z) to cover the cells of the square (centre c, half-size `half`) of the
+/// plane y = `height` where the scene may come within `near` of the plane: the interval bound
+/// over a cell drops it with everything inside, the other cells are split down to `depth`
+/// levels, each pruning its parent's tape (so the small cells are cheap).
+void footprint(const kit::Tape& tape, float height, vec2 c, float half, int depth, float near, vec2& lo, vec2& hi) {
+    if (c.x - half >= lo.x && c.x + half <= hi.x && c.y - half >= lo.y && c.y + half <= hi.y)
+        return;  // inside what is already found: cannot widen it
+    kit::Interval range;
+    const IntervalBox box = IntervalBox::of(vec3(c.x - half, height, c.y - half), vec3(c.x + half, height, c.y + half));
+    const kit::Tape shorter = kit::prune(tape, box, &range);
+    if (shorter.result < 0 || (!range.maybe_nan && range.lo > near)) return;  // nothing near here
+    if (depth == 0) {
+        lo = kit::min(lo, c - half), hi = kit::max(hi, c + half);
+        return;
+    }
+    for (vec2 d : {vec2(-1, -1), vec2(1, -1), vec2(-1, 1), vec2(1, 1)})
+        footprint(shorter, height, c + 0.5f * half * d, 0.5f * half, depth - 1, near, lo, hi);
+}
+}  // namespace
+
 kit::SlicePlane default_slice(const kit::Scene& scene) {
     if (scene.name == "field") return top_slice(0.1f, 7.2f);  // just above the floor (y = 0)
+    // Any other scene: through its camera's target, over the square of what the plane meets.
+    // Searched within the camera's distance of the target, to cells of 1/256 of that square;
+    // "meets" is "comes within 0.25", the slice's band spacing, so every shape keeps its first
+    // band around it. A plane that meets nothing keeps a square of half-size 3 at the target.
     const vec3 t = scene.camera.target;
-    return top_slice(t.y, 3.0f, {t.x, t.z});
+    const float search = std::max(1.0f, kit::length(scene.camera.eye - t));
+    if (!std::isfinite(search)) return top_slice(t.y, 3.0f, {t.x, t.z});
+    vec2 lo(INFINITY), hi(-INFINITY);
+    footprint(kit::tape_of(Program(scene.root)), t.y, {t.x, t.z}, search, 8, 0.25f, lo, hi);
+    if (!(lo.x <= hi.x && lo.y <= hi.y)) return top_slice(t.y, 3.0f, {t.x, t.z});
+    return top_slice(t.y, 0.5f * std::max(hi.x - lo.x, hi.y - lo.y), 0.5f * (lo + hi));
 }
 
 // --- the quadtree --------------------------------------------------------------------------------

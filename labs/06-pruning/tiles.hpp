@@ -26,7 +26,8 @@ kit::PruneRules midpoint_rules();
 /// half-size `half` around (centre.x, centre.y) in x and z.
 kit::SlicePlane top_slice(float height, float half, kit::vec2 centre = kit::vec2(0.0f));
 /// The default slice of a scene: "field" just above its floor; any other scene through its
-/// camera's target.
+/// camera's target, over the square the scene covers there (found with interval bounds: every
+/// shape the plane meets, with a band of 0.25 around it).
 kit::SlicePlane default_slice(const kit::Scene& scene);
 
 struct Tile {

@@ -63,6 +63,17 @@ cairo_surface_t* upload(const Image& img) {
     return s;
 }
 
+/// The value at a colorbar's end, to 3 significant digits, in the style of its tick labels:
+/// "3.2e-3" beside ticks written "1e-3", otherwise as tick_label writes it ("137", "0.785").
+std::string end_label(double v, bool exponent) {
+    if (v == 0) return "0";
+    int e = int(std::floor(std::log10(std::abs(v))));
+    if (!exponent) return tick_label(v, std::pow(10.0, e - 2));
+    double m = std::round(v / std::pow(10.0, e) * 100) / 100;
+    if (std::abs(m) >= 10) m /= 10, ++e;  // 9.996e-3 rounds to 1e-2
+    return tick_label(m, 0.01) + "e" + std::to_string(e);
+}
+
 } // namespace
 
 // ---- lifetime ----
@@ -263,13 +274,28 @@ void Canvas::colorbar(vec2 corner, vec2 size, const ColorScale& scale, const std
             const double y = bottom - scale.to_unit(float(v)) * h;
             line({x + w, y}, {x + w + 4, y}, ink, 1);
         }
+        // The top end gets its value (scale.hi, which round ticks rarely hit) unless a
+        // tick already sits there; a tick label too close to it loses its text, not its mark.
+        bool top_labelled = false;
+        for (double v : tk.major)
+            top_labelled |= scale.to_unit(float(v)) * h > h - 1.5;
+        const double crowded = 1.1 * fs;  // label rows closer than this overlap
         for (size_t i = 0; i < tk.major.size(); ++i) {
             const double y = bottom - scale.to_unit(float(tk.major[i])) * h;
             line({x + w, y}, {x + w + 8, y}, ink, 1.5);
-            text({x + w + 12, y + 0.36 * fs}, tk.labels[i], fs, ink);
+            if (top_labelled || y - top >= crowded)
+                text({x + w + 12, y + 0.36 * fs}, tk.labels[i], fs, ink);
+        }
+        if (!top_labelled) {
+            const bool exponent = std::any_of(tk.labels.begin(), tk.labels.end(), [](const std::string& l) {
+                return l.find('e') != std::string::npos;
+            });
+            line({x + w, top}, {x + w + 8, top}, ink, 1.5);
+            text({x + w + 12, top + 0.36 * fs}, end_label(scale.hi, exponent), fs, ink);
         }
     }
-    if (!title.empty()) text({x, top - 0.6 * text_size::small}, title, text_size::body, ink);
+    // The title sits high enough that the top label's digits clear its descenders.
+    if (!title.empty()) text({x, top - 0.85 * text_size::small}, title, text_size::body, ink);
     if (!no_value_label.empty()) {
         const double sw = std::clamp(w, 12.0, 28.0), y = bottom + 14;
         fill_rect({x, y}, {sw, sw}, no_value_colour);
@@ -398,8 +424,11 @@ Ticks linear_ticks(double lo, double hi, int count) {
 Ticks log_ticks(double lo, double hi, int count) {
     if (lo > hi) std::swap(lo, hi);
     if (!(lo > 0) || !std::isfinite(hi)) return {};
-    const int k0 = int(std::ceil(std::log10(lo) - 1e-9)),
-              k1 = int(std::floor(std::log10(hi) + 1e-9));
+    // 1e-6, as in linear_ticks: a colorbar's range arrives as floats (1e-2f is 0.0099999998 and
+    // must still end on the 1e-2 tick).
+    const double tol = 1e-6;
+    const int k0 = int(std::ceil(std::log10(lo) - tol)),
+              k1 = int(std::floor(std::log10(hi) + tol));
     const int n = k1 - k0 + 1;
     Ticks t;
     const bool plain = k0 >= -2 && k1 <= 3; // 0.01 .. 1000 read better than 1e-2 .. 1e3
@@ -413,7 +442,7 @@ Ticks log_ticks(double lo, double hi, int count) {
         for (int k = k0 - 1; k <= k1; ++k)
             for (int m = 1; m <= 9; ++m) {
                 const double v = m * std::pow(10.0, k);
-                if (v < lo * (1 - 1e-9) || v > hi * (1 + 1e-9)) continue;
+                if (v < lo * (1 - tol) || v > hi * (1 + tol)) continue;
                 if (m == 1 ? (k - k0) % stride == 0 : n == 2 && (m == 2 || m == 5))
                     t.major.push_back(v), t.labels.push_back(label(m, k));
                 else if (m == 1 || stride == 1)
@@ -424,7 +453,7 @@ Ticks log_ticks(double lo, double hi, int count) {
     for (int k = k0 - 1; k <= k1; ++k) // within about one decade: 1, 2, 5 times a power of ten
         for (int m : {1, 2, 5}) {
             const double v = m * std::pow(10.0, k);
-            if (v >= lo * (1 - 1e-9) && v <= hi * (1 + 1e-9))
+            if (v >= lo * (1 - tol) && v <= hi * (1 + tol))
                 t.major.push_back(v), t.labels.push_back(label(m, k));
         }
     if (t.major.size() >= 2) return t;

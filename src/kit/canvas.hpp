@@ -54,8 +54,9 @@ public:
     /// Draws an RGB(A) float image (sRGB values) with its top-left at `at`, scaled to `size`
     /// (nearest-neighbour when enlarging, so pixels stay visible).
     void image(const Image& img, vec2 at, vec2 size);
-    /// A vertical colorbar in the rectangle, with about `ticks` labelled ticks on its right,
-    /// a title above, and, if `no_value_label` is not empty, a swatch of no_value_colour below.
+    /// A vertical colorbar in the rectangle, with about `ticks` labelled ticks on its right
+    /// and its top end labelled with scale.hi (3 significant digits) where no tick falls, a
+    /// title above, and, if `no_value_label` is not empty, a swatch of no_value_colour below.
     void colorbar(vec2 corner, vec2 size, const ColorScale& scale, const std::string& title,
                   int ticks = 5, const std::string& no_value_label = "");
     /// "NOT IMPLEMENTED <task>" pattern (grey stripes and the task ID) over a rectangle.

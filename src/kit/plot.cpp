@@ -106,6 +106,71 @@ struct Box {
     }
 };
 
+bool intersects(const Box& a, const Box& b) {
+    return a.corner.x < b.corner.x + b.size.x && b.corner.x < a.corner.x + a.size.x &&
+           a.corner.y < b.corner.y + b.size.y && b.corner.y < a.corner.y + a.size.y;
+}
+
+/// The series' point labels, each in the first free spot around its marker: right, left, above,
+/// below, then the diagonals. First a spot clear of lines too, then one that only covers a line
+/// (drawn on a light backing); never over another label, a marker or the legend.
+template <class ToScreen>
+void draw_point_labels(Canvas& canvas, const PlotSpec& spec, const Box& axes,
+                       const std::optional<Box>& legend, const ToScreen& to_screen, const Axis& xa,
+                       const Axis& ya, double s) {
+    const double fs = text_size::small * s, r = 4.8 * s, gap = 5 * s;
+    const float height = float(fs), pad = float(2 * s);  // ascenders to descenders
+    std::vector<Box> markers, taken;
+    std::vector<std::pair<vec2, vec2>> segments;
+    for (const Series& sr : spec.series)
+        for (const auto& run : runs(sr, xa, ya))
+            for (size_t i = 0; i < run.size(); ++i) {
+                const vec2 p = to_screen(run[i]);
+                markers.push_back({p - vec2(r), vec2(2 * r)});
+                if (i > 0) segments.push_back({to_screen(run[i - 1]), p});
+            }
+    if (legend) taken.push_back(*legend);
+    const auto on_line = [&](const Box& b) {
+        for (const auto& [q, p] : segments)
+            for (int k = 0; k <= 24; ++k)
+                if (b.contains(mix(q, p, k / 24.0f))) return true;
+        return false;
+    };
+    const auto free_of = [&](const Box& b, const std::vector<Box>& boxes) {
+        return std::none_of(boxes.begin(), boxes.end(), [&](const Box& o) { return intersects(b, o); });
+    };
+    const Box inside{axes.corner + vec2(pad), axes.size - vec2(2 * pad)};
+    for (size_t i = 0; i < spec.series.size(); ++i) {
+        const Series& sr = spec.series[i];
+        const vec3 colour = mix(series_colour(i), ink, 0.35f);
+        for (size_t j = 0; j < std::min({sr.x.size(), sr.y.size(), sr.labels.size()}); ++j) {
+            if (sr.labels[j].empty() || !xa.valid(sr.x[j]) || !ya.valid(sr.y[j])) continue;
+            const vec2 p = to_screen({sr.x[j], sr.y[j]});
+            const float w = float(canvas.text_width(sr.labels[j], fs)), d = float(r + gap);
+            const vec2 size(w + 2 * pad, height + 2 * pad);
+            std::vector<Box> spots;  // the label's box (with its padding), in order of preference
+            for (vec2 c : {vec2(p.x + d, p.y - size.y / 2), vec2(p.x - d - size.x, p.y - size.y / 2),
+                           vec2(p.x - size.x / 2, p.y - d - size.y), vec2(p.x - size.x / 2, p.y + d),
+                           vec2(p.x + d, p.y - d - size.y), vec2(p.x + d, p.y + d),
+                           vec2(p.x - d - size.x, p.y - d - size.y), vec2(p.x - d - size.x, p.y + d)})
+                spots.push_back({c, size});
+            const auto fits = [&](const Box& b) {
+                return inside.contains(b.corner) && inside.contains(b.corner + b.size) &&
+                       free_of(b, taken) && free_of(b, markers);
+            };
+            std::optional<Box> spot;
+            for (const Box& b : spots)
+                if (!spot && fits(b) && !on_line(b)) spot = b;
+            for (const Box& b : spots)
+                if (!spot && fits(b)) spot = b;
+            if (!spot) continue;
+            taken.push_back(*spot);
+            canvas.fill_rect(spot->corner, spot->size, vec3(1.0f), 0.8);
+            canvas.text(spot->corner + vec2(pad, pad + 0.76f * float(fs)), sr.labels[j], fs, colour);
+        }
+    }
+}
+
 } // namespace
 
 void draw_plot(Canvas& canvas, vec2 corner, vec2 size, const PlotSpec& spec) {
@@ -228,6 +293,7 @@ void draw_plot(Canvas& canvas, vec2 corner, vec2 size, const PlotSpec& spec) {
         }
     cairo_restore(cr);
     canvas.rect(a, axes.size, ink, 1.5 * s);
+    if (has_data) draw_point_labels(canvas, spec, axes, legend, to_screen, xa, ya, s);
 
     for (double v : xt.minor)
         canvas.line({xpos(v), z.y}, {xpos(v), z.y + tick_len * 0.55f}, ink, 1 * s);

@@ -15,6 +15,11 @@ struct Series {
     std::vector<double> x{}, y{};  ///< non-finite or (on log axes) non-positive points are skipped
     bool markers = true;
     bool line = true;
+    /// Optional, one per point ("" for none): text beside its marker, e.g. the value swept.
+    /// Placed where it covers no other label, marker or the legend (and no line, if it can); a
+    /// label that fits nowhere is left out, not drawn over another. Last, so that positional
+    /// initializers such as Series{"", {}, {}, false, true} keep their meaning.
+    std::vector<std::string> labels{};
 };
 
 struct PlotSpec {

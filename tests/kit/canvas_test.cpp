@@ -125,6 +125,23 @@ TEST_CASE("canvas colorbar shows the map top to bottom and the no-value swatch",
     CHECK(count_pixels(img, {70, 30}, {200, 250}, dark) > 100); // tick labels on the right
 }
 
+TEST_CASE("canvas colorbar labels its top value, clear of the next tick label", "[kit][canvas]") {
+    // Bar from y = 40 (top) to 240, labels from x = 76. The ticks of [0, 137] end at 120: the top
+    // gets "137" (centred on y = 40, rows about 34 to 46).
+    auto dark = [](vec3 v) { return v.x < 0.5f && v.y < 0.5f; };
+    Canvas c(200, 300);
+    c.colorbar({40, 40}, {24, 200}, ColorScale{0.0f, 137.0f, Colormap::viridis}, "", 5);
+    CHECK(count_pixels(c.to_image(), {74, 33}, {200, 47}, dark) > 20);
+    // [0, 125]: the 120 tick is 8 px below the top, too close for its label (rows 42 to 54):
+    // its mark stays, its text goes, so rows 49 to 56 stay clear.
+    Canvas d(200, 300);
+    d.colorbar({40, 40}, {24, 200}, ColorScale{0.0f, 125.0f, Colormap::viridis}, "", 5);
+    const Image img = d.to_image();
+    CHECK(count_pixels(img, {74, 33}, {200, 47}, dark) > 20);  // "125"
+    CHECK(count_pixels(img, {74, 49}, {200, 57}, dark) == 0);  // no "120"
+    CHECK(count_pixels(img, {65, 47}, {72, 50}, dark) > 3);    // the 120 tick mark
+}
+
 TEST_CASE("canvas not_implemented shows stripes and dark headline text", "[kit][canvas]") {
     Canvas c(640, 360);
     c.not_implemented({0, 0}, {640, 360}, "lab02.t3");
@@ -220,4 +237,7 @@ TEST_CASE("canvas log_ticks put labelled ticks at decades and minors at 2..9", "
     CHECK(log_ticks(1e-300, 1e300, 5).major.size() <= 9); // wide range: every n-th decade
     CHECK(log_ticks(3, 8, 5).major.size() >= 2);          // under a decade: still ticks
     CHECK(log_ticks(0, 1, 5).major.empty());
+    const Ticks floats = log_ticks(1e-7f, 1e-2f, 5);  // a colorbar's float range keeps its end decades
+    CHECK(floats.labels.front() == "1e-7");
+    CHECK(floats.labels.back() == "1e-2");
 }

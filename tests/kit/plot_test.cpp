@@ -128,3 +128,40 @@ TEST_CASE("plot draws each series in its own colour and skips invalid points", "
     spec.log_x = spec.log_y = true;
     CHECK_NOTHROW(draw_plot(c, {0, 0}, {400, 300}, spec));
 }
+
+TEST_CASE("plot point labels are drawn beside their points, never over each other", "[kit][plot]") {
+    PlotSpec spec;
+    spec.log_x = spec.log_y = false;
+    Series s{"a", {0, 1, 2}, {0, 2, 1}};
+    spec.series = {s};
+    Canvas plain(400, 300);
+    draw_plot(plain, {0, 0}, {400, 300}, spec);
+    auto dark_pixels = [](const Image& img) {
+        long n = 0;
+        for (float v : img.pixels) n += v < 0.45f;
+        return n;
+    };
+    const long without = dark_pixels(plain.to_image());
+    spec.series[0].labels = {"depth 0", "depth 1", "depth 2"};
+    Canvas labelled(400, 300);
+    draw_plot(labelled, {0, 0}, {400, 300}, spec);
+    const long with = dark_pixels(labelled.to_image());
+    CHECK(with > without + 100);  // three labels' worth of text
+    // Two labels for one spot: the second goes beside the first, not over it, so it adds as
+    // much ink as the first did (text drawn over text would add almost none).
+    spec.series = {Series{"b", {0, 1, 1, 2}, {0, 1, 1, 2}}};
+    Canvas none(400, 300), one(400, 300), two(400, 300);
+    draw_plot(none, {0, 0}, {400, 300}, spec);
+    spec.series[0].labels = {"", "here", "", ""};
+    draw_plot(one, {0, 0}, {400, 300}, spec);
+    spec.series[0].labels = {"", "here", "here", ""};
+    draw_plot(two, {0, 0}, {400, 300}, spec);
+    const long first = dark_pixels(one.to_image()) - dark_pixels(none.to_image());
+    const long second = dark_pixels(two.to_image()) - dark_pixels(one.to_image());
+    CAPTURE(first, second);
+    CHECK(first > 30);
+    CHECK(second > first * 3 / 4);
+    // Fewer labels than points is fine.
+    spec.series[0].labels = {"only the first"};
+    CHECK_NOTHROW(draw_plot(two, {0, 0}, {400, 300}, spec));
+}
