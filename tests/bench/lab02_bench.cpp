@@ -177,19 +177,25 @@ int main(int argc, char** argv) try {
                 else if (pruned_hit)
                     pruned_depth_vs_exact = std::max(pruned_depth_vs_exact, std::abs(double(pruned.depth.at(x, y)) - t_true));
             }
-        long steps_mismatch_glsl = -1, shade_levels_glsl = -1;
+        long steps_mismatch_glsl = -1, shade_levels_glsl = -1, pruned_levels_glsl = -1;
+        long pruned_pixels_off_glsl = -1;  // pixels more than 1 level (of 255) from llvmpipe's
         std::string steps_png = o.out + "/steps_exact_sphere_" + name + ".png";
         std::string shaded_png = o.out + "/trace_sphere_" + name + ".png";
         if (o.peer && std::filesystem::exists(steps_png)) {
             Image glsl_steps = read_image(steps_png), glsl_shaded = read_image(shaded_png);
-            steps_mismatch_glsl = 0, shade_levels_glsl = 0;
+            steps_mismatch_glsl = 0, shade_levels_glsl = 0, pruned_levels_glsl = 0, pruned_pixels_off_glsl = 0;
+            auto levels_off = [&](const Image& img, int x, int y) {  // of 255, as an 8-bit PNG stores it
+                vec3 a = glsl_shaded.rgb(x, y), b = img.rgb(x, y);
+                return std::lround(255.0 * max_component(abs(a - glm::round(b * 255.0f) / 255.0f)));
+            };
             for (int y = 0; y < size.y; ++y)
                 for (int x = 0; x < size.x; ++x) {
                     long theirs = std::lround(glsl_steps.at(x, y) * 255.0f);
                     if (theirs != long(fast.steps.at(x, y))) ++steps_mismatch_glsl;
-                    vec3 a = glsl_shaded.rgb(x, y), b = fast.shaded.rgb(x, y);
-                    long levels = std::lround(255.0 * max_component(abs(a - glm::round(b * 255.0f) / 255.0f)));
-                    shade_levels_glsl = std::max(shade_levels_glsl, levels);
+                    shade_levels_glsl = std::max(shade_levels_glsl, levels_off(fast.shaded, x, y));
+                    const long p = levels_off(pruned.shaded, x, y);
+                    pruned_levels_glsl = std::max(pruned_levels_glsl, p);
+                    pruned_pixels_off_glsl += p > 1;
                 }
         }
         Peer peer = peers.count(name) ? peers[name] : Peer{};
@@ -216,7 +222,9 @@ int main(int argc, char** argv) try {
                       "\"hit_mismatch_vs_exact_pruned\": %ld, "
                       "\"seconds_median_image_only\": %.6g, \"ratio_vs_llvmpipe_image_only\": %.4g, "
                       "\"seconds_median_pruned_image_only\": %.6g, "
-                      "\"ratio_vs_llvmpipe_pruned_image_only\": %.4g, \"image_only_same_floats\": %s}\n",
+                      "\"ratio_vs_llvmpipe_pruned_image_only\": %.4g, \"image_only_same_floats\": %s, "
+                      "\"shaded_max_levels_vs_llvmpipe_pruned\": %ld, "
+                      "\"shaded_pixels_over_1_level_vs_llvmpipe_pruned\": %ld}\n",
                       name.c_str(), t_fast.median_s, t_fast.min_s, t_fast.repeats, o.threads, evals_per_s,
                       fast.evaluations, double(steps_sum) / (size.x * size.y), double(hits) / (size.x * size.y),
                       t_depth.median_s, t_scalar.median_s, fmt_or_nan(ratio), fmt_or_nan(ratio_min),
@@ -224,7 +232,8 @@ int main(int argc, char** argv) try {
                       hit_mismatch_exact, steps_mismatch_glsl, shade_levels_glsl, t_pruned.median_s,
                       fmt_or_nan(ratio_pruned), pruned.evaluations, pruned_depth_vs_exact, pruned_mismatch_exact,
                       t_image.median_s, fmt_or_nan(ratio_image), t_pruned_image.median_s,
-                      fmt_or_nan(ratio_pruned_image), image_only_same ? "true" : "false");
+                      fmt_or_nan(ratio_pruned_image), image_only_same ? "true" : "false",
+                      pruned_levels_glsl, pruned_pixels_off_glsl);
         std::cout << line << std::flush;
         char row[2048];
         std::snprintf(row, sizeof row,
@@ -233,17 +242,19 @@ int main(int argc, char** argv) try {
                       "           kit, depth + shaded packets %7.2f ms (x%.2f)   pruned %7.2f ms (x%.2f)   "
                       "(the same floats: %s)\n"
                       "           packets: no shading %.2f ms (x%.2f), scalar %.2f ms, %.0f M evals/s, depth "
-                      "diff vs scalar %g, vs exact %.3g, steps differing from llvmpipe %ld px\n"
+                      "diff vs scalar %g, vs exact %.3g, steps differing from llvmpipe %ld px, shaded "
+                      "within %ld level of llvmpipe's\n"
                       "           pruned: %.2f evaluations/px (unpruned %.2f), vs exact: depth %.3g, hits "
-                      "differ %ld px (unpruned %ld)",
+                      "differ %ld px (unpruned %ld); shaded against llvmpipe's: at most %ld levels off, "
+                      "%ld px more than 1",
                       name.c_str(), peer.median * 1e3, t_fast.median_s * 1e3, ratio,
                       t_pruned.median_s * 1e3, ratio_pruned, t_image.median_s * 1e3, ratio_image,
                       t_pruned_image.median_s * 1e3, ratio_pruned_image, image_only_same ? "yes" : "NO",
                       t_depth.median_s * 1e3, ratio_depth, t_scalar.median_s * 1e3, evals_per_s / 1e6,
-                      depth_vs_scalar, depth_vs_exact, steps_mismatch_glsl,
+                      depth_vs_scalar, depth_vs_exact, steps_mismatch_glsl, shade_levels_glsl,
                       double(pruned.evaluations) / (size.x * size.y),
                       double(fast.evaluations) / (size.x * size.y), pruned_depth_vs_exact,
-                      pruned_mismatch_exact, hit_mismatch_exact);
+                      pruned_mismatch_exact, hit_mismatch_exact, pruned_levels_glsl, pruned_pixels_off_glsl);
         table.push_back(row);
     }
     std::cerr << "\nlab02_bench: classic scene, " << o.threads << " threads, frame times are medians\n";
