@@ -181,10 +181,19 @@ void parallel_tiles(int w, int h, int tile, int threads,
 // Pruning (TraceSettings::prune): each 64 x 64 work unit is a tree of cells (PrunedMarch), a
 // rectangle of pixels and a depth range of their rays each, visited near to far. A cell prunes its
 // parent's program to its box (kit/prune.hpp), so the program shrinks as cells do; a cell whose
-// range is at least epsilon holds no stop, and its rays cross it without evaluating anything
-// (until then they travel as one group, not ray by ray). Where pruning keeps the floats (inside
-// a cell the pruned program computes exactly the full program's), skipping moves where a ray
-// resumes: the hits are the same and their depths agree to the tracer's epsilon, not bit for bit.
+// range is at least epsilon holds no stop, and its rays cross it without evaluating anything.
+// The unit's rays live in per-pixel arrays (UnitRays), so a cell's rays are its pixels still
+// marching below its far end: nothing is copied from cell to cell. A leaf marches packets of
+// neighbouring pixels of a row (march_cell), refilled once all their lanes are done: pruned
+// cells take a few steps a ray, and a lane queue's bookkeeping cost more than the idle lanes.
+// Where pruning keeps the floats (inside a cell the pruned program computes exactly the full
+// program's), skipping moves where a ray resumes: the hits are the same and their depths agree
+// to the tracer's epsilon, not bit for bit.
+//
+// Threads (parallel_tiles) are kept from frame to frame, and every frame writes its images
+// once, a work unit's rows at a time: a pruned frame is a few milliseconds, and writing the
+// five float images (28 bytes a pixel) is a good part of it when both cores share the memory.
+// TraceSettings::diagnostics = false leaves out the three that only heatmaps read.
 
 namespace {
 
