@@ -235,26 +235,39 @@ int main(int argc, char** argv) try {
                       fmt_or_nan(ratio_pruned_image), image_only_same ? "true" : "false",
                       pruned_levels_glsl, pruned_pixels_off_glsl);
         std::cout << line << std::flush;
-        char row[2048];
-        std::snprintf(row, sizeof row,
-                      "%-9s  llvmpipe %7.2f ms  (its timed frame writes the colour image only)\n"
-                      "           kit, all images     packets %7.2f ms (x%.2f)   pruned %7.2f ms (x%.2f)\n"
-                      "           kit, depth + shaded packets %7.2f ms (x%.2f)   pruned %7.2f ms (x%.2f)   "
-                      "(the same floats: %s)\n"
-                      "           packets: no shading %.2f ms (x%.2f), scalar %.2f ms, %.0f M evals/s, depth "
-                      "diff vs scalar %g, vs exact %.3g, steps differing from llvmpipe %ld px, shaded "
-                      "within %ld level of llvmpipe's\n"
+        // The table: each time with its ratio to llvmpipe's, when llvmpipe ran.
+        const bool have_peer = std::isfinite(peer.median);
+        auto timed = [&](double seconds) {
+            char t[64];
+            if (have_peer) std::snprintf(t, sizeof t, "%7.2f ms (x%.2f)", seconds * 1e3, peer.median / seconds);
+            else std::snprintf(t, sizeof t, "%7.2f ms", seconds * 1e3);
+            return std::string(t);
+        };
+        char head[128], packets[512], pruned_row[512];
+        if (have_peer) std::snprintf(head, sizeof head, "%-9s  llvmpipe %7.2f ms  (its timed frame writes the colour image only)", name.c_str(), peer.median * 1e3);
+        else std::snprintf(head, sizeof head, "%-9s  llvmpipe not run", name.c_str());
+        std::snprintf(packets, sizeof packets,
+                      "           packets: no shading %s, scalar %.2f ms, %.0f M evals/s, depth diff vs "
+                      "scalar %g, vs exact %.3g",
+                      timed(t_depth.median_s).c_str(), t_scalar.median_s * 1e3, evals_per_s / 1e6,
+                      depth_vs_scalar, depth_vs_exact);
+        std::snprintf(pruned_row, sizeof pruned_row,
                       "           pruned: %.2f evaluations/px (unpruned %.2f), vs exact: depth %.3g, hits "
-                      "differ %ld px (unpruned %ld); shaded against llvmpipe's: at most %ld levels off, "
-                      "%ld px more than 1",
-                      name.c_str(), peer.median * 1e3, t_fast.median_s * 1e3, ratio,
-                      t_pruned.median_s * 1e3, ratio_pruned, t_image.median_s * 1e3, ratio_image,
-                      t_pruned_image.median_s * 1e3, ratio_pruned_image, image_only_same ? "yes" : "NO",
-                      t_depth.median_s * 1e3, ratio_depth, t_scalar.median_s * 1e3, evals_per_s / 1e6,
-                      depth_vs_scalar, depth_vs_exact, steps_mismatch_glsl, shade_levels_glsl,
+                      "differ %ld px (unpruned %ld)",
                       double(pruned.evaluations) / (size.x * size.y),
                       double(fast.evaluations) / (size.x * size.y), pruned_depth_vs_exact,
-                      pruned_mismatch_exact, hit_mismatch_exact, pruned_levels_glsl, pruned_pixels_off_glsl);
+                      pruned_mismatch_exact, hit_mismatch_exact);
+        std::string row = std::string(head) + "\n           kit, all images     packets " + timed(t_fast.median_s) +
+                          "   pruned " + timed(t_pruned.median_s) + "\n           kit, depth + shaded packets " +
+                          timed(t_image.median_s) + "   pruned " + timed(t_pruned_image.median_s) +
+                          "   (the same floats: " + (image_only_same ? "yes" : "NO") + ")\n" + packets;
+        if (steps_mismatch_glsl >= 0)
+            row += ", steps differing from llvmpipe " + std::to_string(steps_mismatch_glsl) +
+                   " px, shaded within " + std::to_string(shade_levels_glsl) + " level of llvmpipe's";
+        row += std::string("\n") + pruned_row;
+        if (pruned_levels_glsl >= 0)
+            row += "; shaded against llvmpipe's: at most " + std::to_string(pruned_levels_glsl) +
+                   " levels off, " + std::to_string(pruned_pixels_off_glsl) + " px more than 1";
         table.push_back(row);
     }
     std::cerr << "\nlab02_bench: classic scene, " << o.threads << " threads, frame times are medians\n";
