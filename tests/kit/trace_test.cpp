@@ -280,16 +280,23 @@ TEST_CASE("trace render of a NaN field marks bad values and keeps depth finite",
 
 // --- parallel_tiles ----------------------------------------------------------------------------
 
+namespace {
+/// Pixels of a w x h image that parallel_tiles (tiles of 8) did not visit exactly once.
+int pixels_not_visited_once(int w, int h, int threads) {
+    std::vector<std::atomic<int>> seen(size_t(w) * size_t(h));
+    parallel_tiles(w, h, 8, threads, [&](int x0, int y0, int x1, int y1) {
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) ++seen[size_t(y) * size_t(w) + size_t(x)];
+    });
+    int wrong = 0;
+    for (auto& s : seen) wrong += s != 1;
+    return wrong;
+}
+}  // namespace
+
 TEST_CASE("trace parallel_tiles covers every pixel exactly once", "[kit][trace]") {
     for (int threads : {1, 2, 3}) {
-        const int w = 37, h = 21;  // not multiples of the tile size
-        std::vector<std::atomic<int>> seen(w * h);
-        parallel_tiles(w, h, 8, threads, [&](int x0, int y0, int x1, int y1) {
-            for (int y = y0; y < y1; ++y)
-                for (int x = x0; x < x1; ++x) ++seen[y * w + x];
-        });
-        int wrong = 0;
-        for (auto& s : seen) wrong += s != 1;
+        const int wrong = pixels_not_visited_once(37, 21, threads);  // not multiples of the tile
         CAPTURE(threads, wrong);
         CHECK(wrong == 0);
     }
@@ -325,25 +332,14 @@ TEST_CASE("trace parallel_tiles called from inside a tile and from two threads a
           "[kit][trace]") {
     // The pool runs one call at a time; a call from inside a tile or beside another call runs on
     // threads of its own. Either way every pixel is visited exactly once.
-    const int w = 40, h = 24;
-    auto count_once = [&](int threads) {
-        std::vector<std::atomic<int>> seen(w * h);
-        parallel_tiles(w, h, 8, threads, [&](int x0, int y0, int x1, int y1) {
-            for (int y = y0; y < y1; ++y)
-                for (int x = x0; x < x1; ++x) ++seen[y * w + x];
-        });
-        int wrong = 0;
-        for (auto& s : seen) wrong += s != 1;
-        return wrong;
-    };
     std::atomic<int> inner_wrong{0};
-    parallel_tiles(4, 4, 2, 2, [&](int, int, int, int) { inner_wrong += count_once(2); });
+    parallel_tiles(4, 4, 2, 2, [&](int, int, int, int) { inner_wrong += pixels_not_visited_once(40, 24, 2); });
     CHECK(inner_wrong == 0);
     std::atomic<int> wrong{0};
     std::vector<std::thread> callers;
     for (int c = 0; c < 3; ++c)
         callers.emplace_back([&] {
-            for (int r = 0; r < 20; ++r) wrong += count_once(2);
+            for (int r = 0; r < 20; ++r) wrong += pixels_not_visited_once(40, 24, 2);
         });
     for (std::thread& t : callers) t.join();
     CHECK(wrong == 0);
