@@ -169,24 +169,24 @@ void parallel_tiles(int w, int h, int tile, int threads,
 // instruction of the scene program becomes SIMD over the packet. kLanes = 48 rays march together
 // as three packets of 16 (one AVX-512 register each): one packet alone is bound by the latency
 // of its chain (sqrt after sqrt), three keep the units busy and share the interpreter's dispatch.
-// A lane whose ray stopped takes the tile's next ray at once, from a queue of directions made a
-// packet at a time. The arithmetic is the scalar path's, operation for operation (glm's min/max/
-// abs forms, the same association, no FMA contraction), so the images are the same bit for bit.
+// A packet holds neighbouring pixels of a row and takes the next row section once all its
+// lanes are done (march_cell): a queue refilling lanes one by one, as rays stop, kept more
+// lanes busy but cost more than the idle ones (a quarter of the unpruned frame). A work unit's
+// rays live in per-pixel arrays (UnitRays). The arithmetic is the scalar path's, operation for
+// operation (glm's min/max/abs forms, the same association, no FMA contraction), so the images
+// are the same bit for bit.
 //
 // Build flags (CMakeLists.txt, this file only): -O3 vectorises the packet loops; -fno-math-errno
 // lets sqrt vectorise (the kit never reads errno; results are unchanged). On x86-64 the kernels
 // (trace_packet.inc) are compiled three times, for SSE2, AVX2 and AVX-512, and picked at run time
 // (kernels()), so any x86-64 runs them (no -march=native: CI machines vary).
 //
-// Pruning (TraceSettings::prune): each 64 x 64 work unit is a tree of cells (PrunedMarch), a
+// Pruning (TraceSettings::prune): each 64 x 64 work unit is a tree of cells (UnitMarch), a
 // rectangle of pixels and a depth range of their rays each, visited near to far. A cell prunes its
 // parent's program to its box (kit/prune.hpp), so the program shrinks as cells do; a cell whose
 // range is at least epsilon holds no stop, and its rays cross it without evaluating anything.
-// The unit's rays live in per-pixel arrays (UnitRays), so a cell's rays are its pixels still
-// marching below its far end: nothing is copied from cell to cell. A leaf marches packets of
-// neighbouring pixels of a row (march_cell), refilled once all their lanes are done: pruned
-// cells take a few steps a ray, and a lane queue's bookkeeping cost more than the idle lanes.
-// Where pruning keeps the floats (inside a cell the pruned program computes exactly the full
+// A cell's rays are its pixels still marching below its far end: nothing is copied from cell to
+// cell, and a leaf marches them with its program to its far end. Where pruning keeps the floats (inside a cell the pruned program computes exactly the full
 // program's), skipping moves where a ray resumes: the hits are the same and their depths agree
 // to the tracer's epsilon, not bit for bit.
 //
@@ -316,14 +316,6 @@ struct RayGen {
     }
 };
 
-/// A ray of the unpruned march: its pixel, t, steps and node evaluations so far.
-struct RayState {
-    int x, y;
-    float t;
-    int steps, nodes;
-};
-using Rays = std::vector<RayState>;
-
 /// Where shading writes its colours: an RGB image's floats, row by row, pixel (x0, y0) first.
 struct RgbOut {
     float* data;
@@ -332,45 +324,6 @@ struct RgbOut {
     void set(int x, int y, vec3 c) const {
         float* p = data + size_t(y - y0) * stride + 3 * size_t(x - x0);
         p[0] = c.r, p[1] = c.g, p[2] = c.b;
-    }
-};
-
-/// A work unit's images while it is marched. Its rays stop in any order, so their pixels are
-/// written here (kilobytes, in cache) and copied to the frame's images a row at a time when the
-/// unit is done: scattered writes straight into five frame-sized images cost a third of a frame.
-struct UnitImages {
-    int x0 = 0, y0 = 0, w = 0, h = 0;
-    bool shade = false;
-    std::vector<float> depth, steps, reason, length, rgb;
-    void start(int ux0, int uy0, int uw, int uh, bool with_shading) {
-        x0 = ux0, y0 = uy0, w = uw, h = uh, shade = with_shading;
-        const size_t n = size_t(w) * size_t(h);
-        depth.resize(n), steps.resize(n), reason.resize(n), length.resize(n);
-        rgb.assign(shade ? 3 * n : 0, 0.0f);  // black where nothing is shaded
-    }
-    /// A ray of pixel (x, y) of the frame stopped: depth (t_max unless a hit), steps, reason,
-    /// the mean program length of its evaluations, and the background unless it hit (a hit is
-    /// shaded later).
-    void stop(int x, int y, float t, int st, int nodes, StopReason r) {
-        const size_t i = size_t(y - y0) * size_t(w) + size_t(x - x0);
-        depth[i] = t, steps[i] = float(st), reason[i] = float(int(r));
-        length[i] = st > 0 ? float(nodes) / float(st) : 0.0f;
-        if (shade && r != StopReason::hit) rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = 0.0f;
-    }
-    RgbOut rgb_out() { return {rgb.data(), 3 * size_t(w), x0, y0}; }
-    void copy_to(TraceImages& out) const {
-        for (int r = 0; r < h; ++r) {
-            const size_t from = size_t(r) * size_t(w), n = size_t(w);
-            auto row = [&](const std::vector<float>& v, Image& img, int channels) {
-                std::copy_n(v.begin() + channels * from, channels * n, &img.at(x0, y0 + r));
-            };
-            row(depth, out.depth, 1);
-            if (!out.steps.empty()) {  // diagnostics
-                row(steps, out.steps, 1), row(reason, out.reason, 1);
-                row(length, out.program_length, 1);
-            }
-            if (shade) row(rgb, out.shaded, 3);
-        }
     }
 };
 
@@ -403,21 +356,27 @@ KIT_CLONES void unit_cross(float* t, int* code, size_t first, size_t stride, int
     }
 }
 
-/// A work unit's rays during a pruned march, a pixel each, row by row: t so far, the steps and
-/// node evaluations, and why the ray stopped (-1 while it marches on). The cells of the march
-/// are rectangles of these pixels and depth ranges: a cell's rays are the pixels of its
-/// rectangle still marching below its far end, so nothing is copied from cell to cell. Padded
-/// by a packet, so a packet loaded at the end of the last row stays inside.
+/// A work unit's rays while they march, a pixel each, row by row: t so far, the steps and node
+/// evaluations, why the ray stopped (-1 while it marches on), and the shaded colour of the hits.
+/// The cells of a pruned march are rectangles of these pixels and depth ranges: a cell's rays are
+/// the pixels of its rectangle still marching below its far end, so nothing is copied from cell
+/// to cell. The unit's images go to the frame's when it is done, a row at a time: rays stop in
+/// any order, and scattered writes straight into five frame-sized images cost a third of a
+/// frame. Padded by a packet, so a packet loaded at the end of the last row stays inside.
 struct UnitRays {
     static constexpr int kPad = 16;
     int x0 = 0, y0 = 0, w = 0, h = 0;
-    std::vector<float> t;
+    std::vector<float> t, rgb;
     std::vector<int> steps, nodes, code;
-    void start(int ux0, int uy0, int uw, int uh) {
+    void start(int ux0, int uy0, int uw, int uh, bool shade) {
         x0 = ux0, y0 = uy0, w = uw, h = uh;
         const size_t n = size_t(w) * size_t(h) + kPad;
         t.assign(n, 0.0f), steps.assign(n, 0), nodes.assign(n, 0), code.assign(n, -1);
+        rgb.assign(shade ? 3 * n : 0, 0.0f);  // black where nothing is shaded
     }
+    RgbOut rgb_out() { return {rgb.data(), 3 * size_t(w), x0, y0}; }
+    /// A step budget of 0: every ray is out of it at t = 0, without a step.
+    void out_of_budget() { std::fill(code.begin(), code.end(), int(StopReason::budget)); }
     size_t index(int x, int y) const { return size_t(y - y0) * size_t(w) + size_t(x - x0); }
     /// Whether a ray of [rx0, rx1) x [ry0, ry1) still marches at t < t1. (Both loops here are
     /// written without branches, a row at a time, so that they vectorise: a cell's rows are
@@ -435,7 +394,7 @@ struct UnitRays {
     /// Every ray stopped: their depth (t_max unless a hit) and, with diagnostics, steps, reason
     /// and mean program length into the frame's images, and the unit's shaded pixels (black where
     /// nothing hit). Straight into the frame, row by row: in order, unlike the stops themselves.
-    void finish(TraceImages& out, float t_max, const float* shaded) const {
+    void finish(TraceImages& out, float t_max) const {
         const int hit = int(StopReason::hit), miss = int(StopReason::miss);
         const bool diagnostics = !out.steps.empty();
         for (int r = 0; r < h; ++r) {
@@ -459,7 +418,7 @@ struct UnitRays {
                     length[j] = float(ni[j]) / (k > 0.0f ? k : 1.0f);       // 0 / 1 without a step
                 }
             }
-            if (shaded) std::copy_n(shaded + 3 * i0, 3 * size_t(w), &out.shaded.at(x0, y0 + r));
+            if (!rgb.empty()) std::copy_n(rgb.data() + 3 * i0, 3 * size_t(w), &out.shaded.at(x0, y0 + r));
         }
     }
 };
@@ -525,8 +484,6 @@ IntervalBox tile_box(const RayGen& gen, int x0, int y0, int x1, int y1, float t0
 // The kernels of one instruction set. (Not target_clones: GCC lowers the vector types of a
 // cloned function for the default target, so its AVX-512 clone would compare lane by lane.)
 struct Kernels {
-    long (*march)(const Compiled&, const RayGen&, const TraceSettings&, const Rays&, UnitImages&,
-                  std::vector<float>&, std::vector<Hit>&, long&);
     long (*march_cell)(const Compiled&, const RayGen&, const TraceSettings&, UnitRays&, int, int,
                        int, int, float, std::vector<float>&, std::vector<Hit>&, long&);
     long (*shade)(const Compiled&, const Camera&, const TraceSettings&, const std::vector<Hit>&,
@@ -540,11 +497,11 @@ const Kernels& kernels() {
         const std::string isa = cap ? cap : "";
         __builtin_cpu_init();
         if (isa.empty() && __builtin_cpu_supports("avx512f"))
-            return Kernels{avx512::march_rays, avx512::march_cell, avx512::shade_hits};
+            return Kernels{avx512::march_cell, avx512::shade_hits};
         if (isa != "generic" && __builtin_cpu_supports("avx2"))
-            return Kernels{avx2::march_rays, avx2::march_cell, avx2::shade_hits};
+            return Kernels{avx2::march_cell, avx2::shade_hits};
 #endif
-        return Kernels{generic::march_rays, generic::march_cell, generic::shade_hits};
+        return Kernels{generic::march_cell, generic::shade_hits};
     }();
     return k;
 }
@@ -553,12 +510,10 @@ const Kernels& kernels() {
 /// A thread's buffers for marching tiles, kept from tile to tile: allocating them per tile cost
 /// more than the march of a pruned tile.
 struct Buffers {
-    Rays rays;
-    UnitRays unit_rays;
+    UnitRays unit;
     std::vector<float> scratch;
     std::vector<Hit> hits;
     Compiled compiled;
-    UnitImages unit;
 
     /// A set of buffers from a shared pool, for one tile, returned when the lease ends.
     struct Lease {
@@ -585,19 +540,19 @@ struct Buffers {
     }
 };
 
-/// The pruned march of one work unit of the image: a tree of cells, each a rectangle of pixels
+/// The march of one work unit of the image; pruned, a tree of cells, each a rectangle of pixels
 /// and a depth range [t0, t1) of their rays, visited in order of depth. A cell prunes its
 /// parent's program to the box holding its part of the rays (tile_box). If that program's range
 /// there is at least epsilon, no ray can stop in the cell: its rays cross it without a step.
 /// Else it is split (in depth while it is deeper than wide, else into four) until its program is
 /// one primitive or the cell is small, and its rays march that program to the cell's end.
-struct PrunedMarch {
+/// Unpruned, the unit is one cell: march() with the whole program to t_max.
+struct UnitMarch {
     const RayGen& gen;
     const Camera& camera;
     const TraceSettings& s;
     const Kernels& k;
     UnitRays& rays;
-    RgbOut rgb;  ///< the frame's shaded image
     Buffers& buf;
     long evals = 0, nodes = 0;
 
@@ -647,15 +602,17 @@ struct PrunedMarch {
     /// The cell's rays march its program to t1; the hits are shaded with it too (their offsets
     /// are inside the box).
     void march(const Tape& tape, int x0, int y0, int x1, int y1, float t1) {
-        Compiled& c = buf.compiled;
-        c.compile(tape);
+        buf.compiled.compile(tape);
+        march(buf.compiled, x0, y0, x1, y1, t1);
+    }
+    void march(const Compiled& c, int x0, int y0, int x1, int y1, float t1) {
         std::vector<float>& scratch = buf.scratch;
         std::vector<Hit>& hits = buf.hits;
         scratch.assign(size_t(c.values + 3 * c.points) * kLanes, 0.0f);
         hits.clear();
         evals += k.march_cell(c, gen, s, rays, x0, y0, x1, y1, t1, scratch, hits, nodes);
         if (s.shade) {
-            const long e = k.shade(c, camera, s, hits, rgb, scratch);
+            const long e = k.shade(c, camera, s, hits, rays.rgb_out(), scratch);
             evals += e, nodes += e * long(c.length);
         }
     }
@@ -679,44 +636,24 @@ void render_packets_into(const Program& program, const Camera& camera, const Tra
     const Tape full = tape_of(program);
     std::atomic<long> evaluations{0}, nodes{0};
     const bool pruned = s.prune && s.max_steps > 0;
-    // Work units: 16 x 16 tiles; pruned, 64 x 64 (a cell tree each, split down to 16 x 16), or
+    // Work units: 32 x 32 tiles; pruned, 64 x 64 (a cell tree each, split down to 16 x 16), or
     // 32 x 32 when that leaves fewer than 8 units a thread.
     const int threads = s.threads > 0 ? s.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-    const int tile = !pruned ? 16 : ((W + 63) / 64) * ((H + 63) / 64) >= 8 * threads ? 64 : 32;
+    const int tile = pruned && ((W + 63) / 64) * ((H + 63) / 64) >= 8 * threads ? 64 : 32;
     const Compiled c(program);
     parallel_tiles(W, H, tile, s.threads, [&](int x0, int y0, int x1, int y1) {
-        // Buffers live on from tile to tile and frame to frame (the threads do not: fresh pages
-        // for every frame's buffers cost more than a pruned frame's march on this kind of VM).
+        // Buffers live on from tile to tile and frame to frame (fresh pages for every frame's
+        // buffers cost more than a pruned frame's march on this kind of VM).
         Buffers::Lease lease;
         Buffers& buf = *lease.buffers;
-        if (pruned) {
-            buf.unit_rays.start(x0, y0, x1 - x0, y1 - y0);
-            buf.unit.start(x0, y0, x1 - x0, y1 - y0, s.shade);
-            PrunedMarch m{gen, camera, s, k, buf.unit_rays, buf.unit.rgb_out(), buf};
-            m.visit(full, x0, y0, x1, y1, 0.0f, s.t_max);
-            buf.unit_rays.finish(out, s.t_max, s.shade ? buf.unit.rgb.data() : nullptr);
-            evaluations += m.evals;
-            nodes += m.nodes;
-            return;
-        }
-        Rays& rays = buf.rays;
-        rays.clear();
-        for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) rays.push_back({x, y, 0.0f, 0, 0});
         buf.unit.start(x0, y0, x1 - x0, y1 - y0, s.shade);
-        std::vector<float>& scratch = buf.scratch;
-        scratch.assign(size_t(c.values + 3 * c.points) * kLanes, 0.0f);
-        std::vector<Hit>& hits = buf.hits;
-        hits.clear();
-        long n = 0;
-        long evals = k.march(c, gen, s, rays, buf.unit, scratch, hits, n);
-        if (s.shade) {
-            const long e = k.shade(c, camera, s, hits, buf.unit.rgb_out(), scratch);
-            evals += e, n += e * long(c.length);
-        }
-        buf.unit.copy_to(out);
-        evaluations += evals;
-        nodes += n;
+        UnitMarch m{gen, camera, s, k, buf.unit, buf};
+        if (s.max_steps <= 0) buf.unit.out_of_budget();
+        else if (pruned) m.visit(full, x0, y0, x1, y1, 0.0f, s.t_max);
+        else m.march(c, x0, y0, x1, y1, s.t_max);
+        buf.unit.finish(out, s.t_max);
+        evaluations += m.evals;
+        nodes += m.nodes;
     });
     out.evaluations = evaluations;
     out.node_evaluations = nodes;

@@ -140,9 +140,9 @@ TraceImages render(const Sdf& sdf, const Camera& camera, const TraceSettings& s)
 }
 
 /// The fast path for a compiled scene: the same images as render(program, camera, s), bit for
-/// bit, but rays are marched 48 at a time in structure-of-arrays form (a lane that stops takes
-/// the tile's next pixel), the program is evaluated on arrays the compiler vectorises, and the
-/// shading's normals are evaluated in packets too. Tiles on all cores, as render().
+/// bit, but rays are marched 48 at a time in structure-of-arrays form (packets of neighbouring
+/// pixels), the program is evaluated on arrays the compiler vectorises, and the shading's
+/// normals and colours are computed in packets too. Tiles on all cores, as render().
 TraceImages render_packets(const Program& program, const Camera& camera, const TraceSettings& s);
 /// render_packets into `out`, reusing its images when they already have the right size: a frame
 /// loop (the window, a benchmark) then allocates nothing per frame. Every pixel is written.

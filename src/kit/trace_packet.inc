@@ -1,6 +1,6 @@
 // The packet kernels of the tracer (included by trace.cpp once per instruction set, inside a
 // namespace of its own and under a "#pragma GCC target"): evaluate, march, shade 16 rays at once.
-// Not a header: it uses trace.cpp's Compiled, RayGen, RayState, Hit, UnitImages and kLanes.
+// Not a header: it uses trace.cpp's Compiled, RayGen, UnitRays, RgbOut, Hit and kLanes.
 
 // glm's scalar forms (func_common.inl), so NaN and signed zeros behave as on the scalar path.
 KIT_INLINE float gmin(float x, float y) { return (y < x) ? y : x; }
@@ -187,115 +187,17 @@ KIT_INLINE void ray_dirs(const RayGen& g, const int* px, const int* py, float* d
     vout(dx, wx * inv), vout(dy, wy * inv), vout(dz, wz * inv);
 }
 
-/// Marches the rays `in` (each at its pixel with no step yet: the unpruned path), writes depth,
-/// steps, reason and program length of each and returns the SDF evaluations; hits are queued for
-/// shading. The lane state lives in packets; each step is branch-free over the lanes but for the
-/// few that stop (a bit mask), which are finished and refilled one by one from a queue of rays
-/// prepared a packet at a time: rays of one tile take from 1 to max_steps steps, and a lane that
-/// waited for its packet's slowest ray would idle most of the march.
-long march_rays(const Compiled& c, const RayGen& gen, const TraceSettings& s, const Rays& in,
-                UnitImages& out, std::vector<float>& scratch, std::vector<Hit>& hits, long& nodes) {
-    constexpr int L = kLanes;
-    float* val = scratch.data();
-    float* pt = val + c.values * L;
-    const int n = int(in.size());
-    const int size = c.length;
-    const float eps = s.epsilon, t_max = s.t_max;
-    const int max_steps = s.max_steps;
-    const vec3 eye = gen.eye;
-    long evals = 0;
-    auto finish = [&](int x, int y, float ti, int st, int nd, StopReason r, vec3 dir) {
-        const bool hit = r == StopReason::hit;
-        out.stop(x, y, hit ? ti : s.t_max, st, nd, r);
-        evals += st;
-        if (hit && s.shade) hits.push_back({x, y, Ray{eye, dir}.at(ti)});
-    };
-    if (s.max_steps <= 0) {  // no step at all: every ray is out of budget at t = 0
-        for (int k = 0; k < n; ++k) {
-            finish(in[k].x, in[k].y, 0.0f, 0, 0, StopReason::budget, gen.ray(in[k].x, in[k].y).dir);
-        }
-        return evals;
-    }
-    // The queue of prepared rays: pixel, steps, nodes and t so far, direction.
-    constexpr int Q = kPacket;
-    alignas(64) int q_steps[Q], q_nodes[Q], q_px[Q], q_py[Q];
-    alignas(64) float q_t[Q], q_dx[Q], q_dy[Q], q_dz[Q];
-    int q_at = Q, q_n = Q, next = 0;
-    auto refill_queue = [&] {
-        q_at = 0, q_n = 0;
-        while (q_n < Q && next < n) {
-            const RayState& r = in[next++];
-            q_t[q_n] = r.t, q_steps[q_n] = r.steps, q_nodes[q_n] = r.nodes;
-            q_px[q_n] = r.x, q_py[q_n] = r.y;
-            ++q_n;
-        }
-        for (int j = q_n; j < Q; ++j) q_px[j] = q_px[0], q_py[j] = q_py[0];  // unused lanes: any pixel
-        ray_dirs(gen, q_px, q_py, q_dx, q_dy, q_dz);
-    };
-    alignas(64) int px[L], py[L], steps[L], lane_nodes[L], code[L];
-    alignas(64) float t[L], dx[L], dy[L], dz[L], live[L];
-    int active = 0;
-    auto fill = [&](int l) {
-        if (q_at == q_n && next < n) refill_queue();
-        if (q_at < q_n) {
-            const int j = q_at++;
-            px[l] = q_px[j], py[l] = q_py[j], steps[l] = q_steps[j], lane_nodes[l] = q_nodes[j], t[l] = q_t[j];
-            live[l] = 1.0f, dx[l] = q_dx[j], dy[l] = q_dy[j], dz[l] = q_dz[j];
-            ++active;
-            return;
-        }
-        px[l] = py[l] = 0, t[l] = 0.0f, live[l] = 0.0f, steps[l] = 0, lane_nodes[l] = 0;
-        dx[l] = dy[l] = dz[l] = 0.0f;
-    };
-    for (int l = 0; l < L; ++l) fill(l);
-    while (active > 0) {
-        KIT_HALVES({
-            const Packet T = vin(t + o);
-            vout(pt + o, eye.x + T * vin(dx + o));
-            vout(pt + L + o, eye.y + T * vin(dy + o));
-            vout(pt + 2 * L + o, eye.z + T * vin(dz + o));
-        });
-        const float* d = eval_packet(c, val, pt);
-        nodes += long(active) * size;
-        // The scalar loop's tests for all lanes at once: NaN -> bad value (3); d < epsilon ->
-        // hit (0); else t += d, then t >= t_max -> miss (1), the budget (2). -1: marching on;
-        // idle lanes never stop.
-        static_assert(kLanes <= 64, "one bit per lane in a 64-bit mask");
-        unsigned long long mask = 0;
-        KIT_HALVES({
-            const Packet T = vin(t + o), D = vin(d + o), TN = T + D;
-            const IPacket nan = D != D, hit = D < eps;
-            const IPacket st = iin(steps + o) + 1;
-            iout(steps + o, st);
-            iout(lane_nodes + o, iin(lane_nodes + o) + size);
-            vout(t + o, (nan | hit) ? T : TN);
-            const IPacket none = IPacket{} - 1;
-            IPacket r = (st >= max_steps) ? IPacket{} + 2 : none;
-            r = (TN >= t_max) ? IPacket{} + 1 : r;
-            r = hit ? IPacket{} : r;
-            r = nan ? IPacket{} + 3 : r;
-            r = (vin(live + o) > 0.0f) ? r : none;
-            iout(code + o, r);
-            mask |= (unsigned long long)lanes_non_negative(r) << o;
-        });
-        while (mask) {
-            const int l = __builtin_ctzll(mask);
-            mask &= mask - 1;
-            --active;
-            finish(px[l], py[l], t[l], steps[l], lane_nodes[l], StopReason(code[l]), vec3(dx[l], dy[l], dz[l]));
-            fill(l);
-        }
-    }
-    return evals;
-}
-
-/// The leaf of a pruned march (PrunedMarch in trace.cpp): every ray of pixels [x0, x1) x
-/// [y0, y1) of the unit that still marches at t < t1 marches c until it stops or reaches t1,
-/// where it waits for the next cell (its state stays in `u`). Returns the SDF evaluations; hits
-/// are queued for shading. Unlike march_rays, a packet holds neighbouring pixels of a row and
-/// is refilled only once all its lanes are done: in a pruned cell the rays take a few steps each,
-/// alike, and loading and storing them a packet at a time costs less than the lanes a slow ray
-/// keeps idle.
+/// Marches the rays of pixels [x0, x1) x [y0, y1) of a work unit that still march at t < t1:
+/// each evaluates c, stops on NaN (bad value), d < epsilon (hit), t >= t_max (miss) or its step
+/// budget, else steps t += d; at t >= t1 it waits for the next cell of a pruned march (the whole
+/// frame is one cell with t1 = t_max when unpruned). Their state stays in `u`. Returns the SDF
+/// evaluations; hits are queued for shading.
+///
+/// A packet holds kPacket neighbouring pixels of a row, kLanes / kPacket packets march side by
+/// side, and a packet takes the next row section only once all its lanes are done: each step is
+/// branch-free over the lanes, and loading and storing rays a packet at a time costs less than
+/// the lanes a slow ray keeps idle (a queue refilling lanes one by one was slower, both pruned,
+/// where rays take a few steps in a cell, and unpruned).
 long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, UnitRays& u,
                 int x0, int y0, int x1, int y1, float t1, std::vector<float>& scratch,
                 std::vector<Hit>& hits, long& nodes) {
@@ -371,7 +273,7 @@ long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, Un
             if (!marching) continue;
             const int o = j * kPacket, live = __builtin_popcount(marching);
             evals += live, nodes += long(live) * size;
-            // march_rays' tests, in the lanes still marching; and t >= t1: on to the next cell.
+            // The scalar loop's tests, in the lanes still marching; and t >= t1: on to the next cell.
             const Packet T = vin(t + o), D = vin(d + o), TN = T + D;
             const IPacket nan = D != D, hit = D < eps;
             const IPacket st = iin(steps + o) - A;  // + 1 where marching
@@ -379,7 +281,7 @@ long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, Un
             vout(t + o, (A & ~(nan | hit)) ? TN : T);
             const IPacket stop = A & (nan | hit | (TN >= t_max) | (st >= max_steps));
             act[j] = A & ~stop & (TN < t1);
-            if (lanes_set(stop)) {  // why, for the few lanes that stopped (march_rays' order)
+            if (lanes_set(stop)) {  // why, for the few lanes that stopped (NaN, hit, miss, budget)
                 IPacket r = (st >= max_steps) ? IPacket{} + 2 : IPacket{} - 1;
                 r = (TN >= t_max) ? IPacket{} + 1 : r;
                 r = hit ? IPacket{} : r;
