@@ -636,10 +636,10 @@ void render_packets_into(const Program& program, const Camera& camera, const Tra
     const Tape full = tape_of(program);
     std::atomic<long> evaluations{0}, nodes{0};
     const bool pruned = s.prune && s.max_steps > 0;
-    // Work units: 32 x 32 tiles; pruned, 64 x 64 (a cell tree each, split down to 16 x 16), or
-    // 32 x 32 when that leaves fewer than 8 units a thread.
+    // Work units: 64 x 64 tiles (pruned, a cell tree each, split down to 16 x 16), or 32 x 32
+    // when that leaves fewer than 8 units a thread.
     const int threads = s.threads > 0 ? s.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-    const int tile = pruned && ((W + 63) / 64) * ((H + 63) / 64) >= 8 * threads ? 64 : 32;
+    const int tile = ((W + 63) / 64) * ((H + 63) / 64) >= 8 * threads ? 64 : 32;
     const Compiled c(program);
     parallel_tiles(W, H, tile, s.threads, [&](int x0, int y0, int x1, int y1) {
         // Buffers live on from tile to tile and frame to frame (fresh pages for every frame's
