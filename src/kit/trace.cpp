@@ -170,9 +170,10 @@ void parallel_tiles(int w, int h, int tile, int threads,
 // as three packets of 16 (one AVX-512 register each): one packet alone is bound by the latency
 // of its chain (sqrt after sqrt), three keep the units busy and share the interpreter's dispatch.
 // A packet holds neighbouring pixels of a row and takes the next row section once all its
-// lanes are done (march_cell): a queue refilling lanes one by one, as rays stop, kept more
-// lanes busy but cost more than the idle ones (a quarter of the unpruned frame). A work unit's
-// rays live in per-pixel arrays (UnitRays). The arithmetic is the scalar path's, operation for
+// lanes are done (march_cell): for short programs, such as the classic scene's, refilling lanes
+// one by one as rays stop kept more lanes busy but cost more than the idle ones (a quarter of
+// the unpruned frame); long programs refill lanes one by one. A work unit's rays live in
+// per-pixel arrays (UnitRays). The arithmetic is the scalar path's, operation for
 // operation (glm's min/max/abs forms, the same association, no FMA contraction), so the images
 // are the same bit for bit.
 //

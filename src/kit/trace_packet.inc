@@ -12,6 +12,9 @@ KIT_INLINE float gabs(float x) { return x >= 0.0f ? x : -x; }
 // One register of this instruction set: 16 floats (AVX-512), 8 (AVX2) or 4 (SSE2). Wider GCC
 // vectors than the target's registers would have their compares lowered lane by lane.
 constexpr int kPacket = KIT_ISA == 512 ? 16 : KIT_ISA == 256 ? 8 : 4;
+/// Programs at least this long march with lanes refilled one by one (march_cell): measured on
+/// the built-in scenes, 16 instructions is about where an idle lane starts to cost more.
+constexpr size_t kRefillLength = 16;
 static_assert(kLanes % kPacket == 0, "whole packets");
 typedef float Packet __attribute__((vector_size(kPacket * sizeof(float)), aligned(4), may_alias));
 KIT_INLINE Packet vin(const float* p) { return *reinterpret_cast<const Packet*>(p); }
@@ -195,9 +198,9 @@ KIT_INLINE void ray_dirs(const RayGen& g, const int* px, const int* py, float* d
 ///
 /// A packet holds kPacket neighbouring pixels of a row, kLanes / kPacket packets march side by
 /// side, and a packet takes the next row section only once all its lanes are done: each step is
-/// branch-free over the lanes, and loading and storing rays a packet at a time costs less than
-/// the lanes a slow ray keeps idle (a queue refilling lanes one by one was slower, both pruned,
-/// where rays take a few steps in a cell, and unpruned).
+/// branch-free over the lanes, and for a short program loading and storing rays a packet at a
+/// time costs less than the lanes a slow ray keeps idle. For a long one it does not, and a lane
+/// whose ray stopped takes the cell's next ray at once (kRefillLength).
 long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, UnitRays& u,
                 int x0, int y0, int x1, int y1, float t1, std::vector<float>& scratch,
                 std::vector<Hit>& hits, long& nodes) {
@@ -216,6 +219,7 @@ long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, Un
     for (int i = 0; i < kPacket; ++i) lane_x[i] = i;
     alignas(64) float t[L], dx[L], dy[L], dz[L];
     alignas(64) int steps[L], first_steps[L], lane_nodes[L], code[L];  // (nodes as loaded)
+    alignas(64) int lx[L], ly[L];  // each lane's pixel
     int sec_x[P], sec_y[P];
     IPacket act[P];  // -1 in the lanes still marching in this cell
     // Packet j takes the next section with a ray to march; false when there is none.
@@ -233,13 +237,35 @@ long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, Un
             vout(t + o, T), iout(code + o, C);
             iout(steps + o, iin(&u.steps[i])), iout(lane_nodes + o, iin(&u.nodes[i]));
             iout(first_steps + o, iin(steps + o));
-            alignas(64) int px[kPacket], py[kPacket];
-            for (int l = 0; l < kPacket; ++l) px[l] = x + l, py[l] = y;
-            ray_dirs(gen, px, py, dx + o, dy + o, dz + o);
+            for (int l = 0; l < kPacket; ++l) lx[o + l] = x + l, ly[o + l] = y;
+            ray_dirs(gen, lx + o, ly + o, dx + o, dy + o, dz + o);
             return true;
         }
         act[j] = IPacket{};
         return false;
+    };
+    // A long program (the field unpruned: hundreds of instructions a step) makes an idle lane
+    // cost more than filling it: then a lane whose ray stopped takes the cell's next ray at once.
+    const bool refill_lanes = c.code.size() >= kRefillLength;
+    int cx = x0, cy = y0;  // the next pixel for a lane
+    auto load_lane = [&](int l) {
+        for (; cy < y1; cx = cx + 1 < x1 ? cx + 1 : (++cy, x0)) {
+            const size_t i = u.index(cx, cy);
+            if (u.code[i] >= 0 || !(u.t[i] < t1)) continue;
+            t[l] = u.t[i], code[l] = u.code[i], steps[l] = first_steps[l] = u.steps[i];
+            lane_nodes[l] = u.nodes[i], lx[l] = cx, ly[l] = cy;
+            const vec3 dir = gen.ray(cx, cy).dir;  // ray_dirs' floats
+            dx[l] = dir.x, dy[l] = dir.y, dz[l] = dir.z;
+            cx = cx + 1 < x1 ? cx + 1 : (++cy, x0);
+            return true;
+        }
+        t[l] = 0.0f, dx[l] = dy[l] = dz[l] = 0.0f;  // an idle lane: any point
+        return false;
+    };
+    auto store_lane = [&](int l) {
+        const size_t i = u.index(lx[l], ly[l]);
+        u.t[i] = t[l], u.code[i] = code[l], u.steps[i] = steps[l];
+        u.nodes[i] = lane_nodes[l] + (steps[l] - first_steps[l]) * size;
     };
     // Packet j's rays back into the unit's state (its lanes inside the cell only). Every step
     // in the cell evaluated `size` nodes.
@@ -258,7 +284,15 @@ long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, Un
         }
     };
     int in_flight = 0;
-    for (int j = 0; j < P; ++j) in_flight += load(j) ? 1 : 0;
+    for (int j = 0; j < P; ++j) {
+        if (refill_lanes) {
+            act[j] = IPacket{};
+            for (int l = 0; l < kPacket; ++l) act[j][l] = load_lane(j * kPacket + l) ? -1 : 0;
+            in_flight += lanes_set(act[j]) ? 1 : 0;
+        } else {
+            in_flight += load(j) ? 1 : 0;
+        }
+    }
     while (in_flight > 0) {
         KIT_HALVES({
             const Packet T = vin(t + o);
@@ -290,9 +324,18 @@ long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, Un
                 if (s.shade)
                     for (unsigned m = lanes_set(stop & (r == 0)); m; m &= m - 1) {
                         const int l = __builtin_ctz(m);
-                        hits.push_back({sec_x[j] + l, sec_y[j],
+                        hits.push_back({lx[o + l], ly[o + l],
                                         Ray{eye, vec3(dx[o + l], dy[o + l], dz[o + l])}.at(t[o + l])});
                     }
+            }
+            if (refill_lanes) {
+                for (unsigned done = marching & ~lanes_set(act[j]); done; done &= done - 1) {
+                    const int l = __builtin_ctz(done);
+                    store_lane(o + l);
+                    if (load_lane(o + l)) act[j][l] = -1;
+                }
+                if (!lanes_set(act[j])) --in_flight;
+                continue;
             }
             if (!lanes_set(act[j])) {
                 store(j);
