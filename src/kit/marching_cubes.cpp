@@ -650,7 +650,9 @@ void draw_cube_view(Canvas& cv, vec2 corner, vec2 size, const CubeView& v) {
         if (shown++ >= cross_shown) break;
         vec2 p = screen(v.crossing[size_t(e)]);
         cv.disc(p, 7, vec3(0.85f, 0.1f, 0.1f));
-        cv.text(p + vec2(9, -6), "e" + std::to_string(e), text_size::small, vec3(0.6f, 0.05f, 0.05f));
+        char label[8];  // (not "e" + std::to_string(e): GCC 12 warns falsely there, -Wrestrict)
+        std::snprintf(label, sizeof label, "e%d", e);
+        cv.text(p + vec2(9, -6), label, text_size::small, vec3(0.6f, 0.05f, 0.05f));
     }
     // Corners: filled = below iso (bit set), hollow = above.
     int bits = 0;
