@@ -24,23 +24,9 @@ typedef int IPacket __attribute__((vector_size(kPacket * sizeof(int)), aligned(4
 KIT_INLINE IPacket iin(const int* p) { return *reinterpret_cast<const IPacket*>(p); }
 KIT_INLINE void iout(int* p, IPacket v) { *reinterpret_cast<IPacket*>(p) = v; }
 
-/// The bit mask of the lanes where r >= 0, by this include's instruction set (KIT_ISA: 512,
-/// 256 or 0; GCC's C++ front end does not define __AVX512F__ under "#pragma GCC target").
-KIT_INLINE unsigned lanes_non_negative(IPacket r) {
-#if KIT_ISA == 512
-    return _mm512_cmpge_epi32_mask((__m512i)r, _mm512_setzero_si512());
-#elif KIT_ISA == 256
-    return ~unsigned(_mm256_movemask_ps(_mm256_castsi256_ps((__m256i)r))) & 0xFFu;
-#elif defined(__SSE2__)
-    return ~unsigned(_mm_movemask_ps(_mm_castsi128_ps((__m128i)r))) & 0xFu;
-#else
-    unsigned mask = 0;
-    for (int i = 0; i < kPacket; ++i) mask |= unsigned(r[i] >= 0) << i;
-    return mask;
-#endif
-}
-
-/// The bit mask of the lanes where m is true (-1; a comparison's result).
+/// The bit mask of the lanes where m is true (-1; a comparison's result), by this include's
+/// instruction set (KIT_ISA: 512, 256 or 0; GCC's C++ front end does not define __AVX512F__
+/// under "#pragma GCC target").
 KIT_INLINE unsigned lanes_set(IPacket m) {
 #if KIT_ISA == 512
     return _mm512_test_epi32_mask((__m512i)m, (__m512i)m);
@@ -49,7 +35,9 @@ KIT_INLINE unsigned lanes_set(IPacket m) {
 #elif defined(__SSE2__)
     return unsigned(_mm_movemask_ps(_mm_castsi128_ps((__m128i)m)));
 #else
-    return lanes_non_negative(~m);
+    unsigned mask = 0;
+    for (int i = 0; i < kPacket; ++i) mask |= unsigned(m[i] != 0) << i;
+    return mask;
 #endif
 }
 
