@@ -1,7 +1,7 @@
 # labkit_add_lab(<NN-slug> <labNN> [PROGRAM_SOURCES file...]): wires one lab like every other.
-#   (PROGRAM_SOURCES: more files of the lab program beside main.cpp, e.g. report.cpp)
+#   (PROGRAM_SOURCES: more files of the lab program in labs/NN-slug/program/ beside main.cpp)
 #   labNN_impl      the student's labNN.cpp (labs/) or the reference (solutions/), per LABKIT_SOLUTIONS
-#   labNN-<slug>    the lab program (labs/NN-slug/main.cpp), in <build>/bin
+#   labNN-<slug>    the lab program (labs/NN-slug/program/main.cpp), in <build>/bin
 #   labNN_test      the graded tests (tests/labNN_test.cpp) against labNN_impl, labelled "graded;labNN"
 #   labNN_skeleton_test   the same tests against the committed skeleton, when LABKIT_SKELETON_DIR is set
 function(labkit_add_lab dir lab)
@@ -18,8 +18,9 @@ function(labkit_add_lab dir lab)
   string(REGEX REPLACE "^[0-9]+-" "" slug "${dir}")
   set(program "${lab}-${slug}")
   cmake_parse_arguments(PARSE_ARGV 2 ARG "" "" "PROGRAM_SOURCES")
-  list(TRANSFORM ARG_PROGRAM_SOURCES PREPEND "${lab_src}/")
-  add_executable(${program} "${lab_src}/main.cpp" ${ARG_PROGRAM_SOURCES})
+  list(TRANSFORM ARG_PROGRAM_SOURCES PREPEND "${lab_src}/program/")
+  add_executable(${program} "${lab_src}/program/main.cpp" ${ARG_PROGRAM_SOURCES})
+  target_include_directories(${program} PRIVATE "${lab_src}/program")
   target_link_libraries(${program} PRIVATE ${lab}_impl)
   set_target_properties(${program} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 

@@ -2,8 +2,11 @@
 #include "kit/cli.hpp"
 
 #include "kit/glsl.hpp"
+#include "kit/measure.hpp"
 #include "kit/scenes.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -31,8 +34,17 @@ void print_help(const LabInfo& info) {
               << "  --export-glsl FILE   write --scene as a GLSL fragment shader and exit:\n"
               << "                       FILE.frag desktop GLSL 3.30, any other name (scene.glsl)\n"
               << "                       Shadertoy's mainImage, to paste into shadertoy.com\n"
-              << "  -h, --help           this text\n\n"
-              << "Built-in scenes\n";
+              << "  -h, --help           this text\n\n";
+    if (!info.options.empty()) {
+        std::cout << "Options of this lab\n";
+        for (const LabOption& l : info.options) {
+            std::string head = l.name + " " + l.value;
+            std::cout << "  " << head << std::string(head.size() < 20 ? 21 - head.size() : 1, ' ')
+                      << l.help << "\n";
+        }
+        std::cout << "\n";
+    }
+    std::cout << "Built-in scenes\n";
     for (const auto& name : builtin_scene_names())
         std::cout << "  " << name << std::string(name.size() < 20 ? 21 - name.size() : 1, ' ')
                   << builtin_scene_description(name) << "\n";
@@ -78,12 +90,43 @@ LabOptions parse_lab_options(int argc, char** argv, const LabInfo& info) {
                 usage_error(info, "--size expects WxH with each side 1..8192, e.g. 640x360; got '" +
                                       v + "'");
             o.width = w, o.height = h;
+        } else if (auto lab = std::find_if(info.options.begin(), info.options.end(),
+                                           [&](const LabOption& l) { return l.name == a; });
+                   lab != info.options.end()) {
+            o.lab_values[a] = value(lab->value.c_str());
         } else usage_error(info, "unknown option '" + a + "'");
     }
     if (o.mode == LabOptions::Mode::record && o.script.empty())
         usage_error(info, "--record needs --script \"...\" (the keys to press, one per frame)");
     if (!o.script.empty() && o.mode == LabOptions::Mode::window) o.mode = LabOptions::Mode::record;
     return o;
+}
+
+std::string LabOptions::text(const std::string& name, const std::string& fallback) const {
+    auto it = lab_values.find(name);
+    return it == lab_values.end() ? fallback : it->second;
+}
+
+double LabOptions::number(const std::string& name, double fallback, double lo, double hi) const {
+    auto it = lab_values.find(name);
+    if (it == lab_values.end()) return fallback;
+    char* end = nullptr;
+    double v = std::strtod(it->second.c_str(), &end);
+    if (it->second.empty() || *end || !std::isfinite(v) || v < lo || v > hi)
+        throw UsageError(name + " expects a number in [" + fmt(lo) + ", " + fmt(hi) + "], got '" +
+                         it->second + "'");
+    return v;
+}
+
+int LabOptions::integer(const std::string& name, int fallback, int lo, int hi) const {
+    if (!given(name)) return fallback;
+    char* end = nullptr;
+    const std::string& t = lab_values.at(name);
+    long v = std::strtol(t.c_str(), &end, 10);
+    if (t.empty() || *end || v < lo || v > hi)
+        throw UsageError(name + " expects a whole number in " + std::to_string(lo) + ".." +
+                         std::to_string(hi) + ", got '" + t + "'");
+    return int(v);
 }
 
 Scene options_scene(const LabOptions& o) {
@@ -110,6 +153,9 @@ int run_lab_main(const LabInfo& info, int (*body)(const LabOptions&), int argc, 
             return 0;
         }
         return body(o);
+    } catch (const UsageError& e) {
+        std::cerr << info.program << ": " << e.what() << "\n(see " << info.program << " --help)\n";
+        return 2;
     } catch (const std::exception& e) {
         std::cerr << info.program << ": error: " << e.what() << "\n";
         return 1;

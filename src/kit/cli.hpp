@@ -5,10 +5,19 @@
 #include "kit/scene.hpp"
 #include "kit/window.hpp"
 
+#include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace kit {
+
+/// An option of one lab's own (`--cells N`), parsed by the kit beside the shared ones.
+struct LabOption {
+    std::string name;   ///< "--cells"
+    std::string value;  ///< what it takes, for --help and errors: "N"
+    std::string help;   ///< "cells per side of the grid, 2..256 (default 16)"
+};
 
 /// What a lab program says about itself in --help.
 struct LabInfo {
@@ -18,6 +27,7 @@ struct LabInfo {
     std::string default_scene = "classic";
     std::string default_out;  ///< "out/lab01"
     std::vector<std::string> keys;  ///< lab-specific key help lines ("Tab  next view")
+    std::vector<LabOption> options; ///< the lab's own options, listed in --help
 };
 
 struct LabOptions {
@@ -28,6 +38,21 @@ struct LabOptions {
     int width = 0, height = 0; ///< 0: the scene camera's own size
     bool quick = false;        ///< --quick: smaller sweeps (for CI and smoke tests)
     std::string export_glsl;   ///< --export-glsl FILE: write the scene as a shader and exit
+    std::map<std::string, std::string> lab_values;  ///< the lab's own options, as given
+
+    /// The value given for a lab option (LabInfo::options), or `fallback`.
+    std::string text(const std::string& name, const std::string& fallback = "") const;
+    bool given(const std::string& name) const { return lab_values.count(name) > 0; }
+    /// A lab option as a finite number in [lo, hi], or `fallback` when not given; anything else
+    /// throws UsageError naming the option, the range and what was given.
+    double number(const std::string& name, double fallback, double lo, double hi) const;
+    int integer(const std::string& name, int fallback, int lo, int hi) const;
+};
+
+/// A bad command-line value found after parsing: run_lab_main prints it with a pointer to
+/// --help and exits 2, as for the shared options.
+struct UsageError : std::invalid_argument {
+    using std::invalid_argument::invalid_argument;
 };
 
 /// Parses argv. Prints --help and exits 0 when asked; on a bad argument prints what was

@@ -17,27 +17,54 @@ int bar_width(const Canvas& measure, const Panel& p) {
     return std::max(kBar, int(std::ceil(label)));
 }
 
+std::vector<vec2> panel_origins(const std::vector<Panel>& panels, ivec2 size) {
+    const Canvas measure(1, 1);
+    std::vector<vec2> at;
+    float x = kGap;
+    for (const Panel& p : panels) {
+        at.push_back({x, float(kTitle)});
+        x += float(size.x + bar_width(measure, p) + kGap);
+    }
+    return at;
+}
+
+std::optional<PanelPixel> panel_pixel(const std::vector<Panel>& panels, ivec2 size, vec2 q) {
+    std::vector<vec2> at = panel_origins(panels, size);
+    for (size_t i = 0; i < at.size(); ++i) {
+        vec2 local = q - at[i];
+        if (local.x >= 0 && local.y >= 0 && local.x < float(size.x) && local.y < float(size.y))
+            return PanelPixel{int(i), ivec2(local)};
+    }
+    return std::nullopt;
+}
+
+FigureFit draw_fitted(Canvas& window, const Canvas& figure) {
+    constexpr int kHudBar = 48;  // the window's HUD bar (window.cpp)
+    float k = std::min(float(window.width()) / float(figure.width()),
+                       float(window.height() - kHudBar) / float(figure.height()));
+    window.image(figure.to_image(), {0, 0}, k * vec2(figure.width(), figure.height()));
+    return {k};
+}
+
 Canvas draw_panels(const std::vector<Panel>& panels, ivec2 size, const std::string& caption) {
     int width = kGap, height = size.y + kTitle + kGap + (caption.empty() ? 0 : kCaption);
     const Canvas measure(1, 1);
     for (const Panel& p : panels) width += size.x + bar_width(measure, p) + kGap;
     Canvas c(width, height);
     c.clear(vec3(1.0f));
-    float x = kGap;
-    for (const Panel& p : panels) {
-        vec2 at(x, kTitle);
+    std::vector<vec2> origins = panel_origins(panels, size);
+    for (size_t i = 0; i < panels.size(); ++i) {
+        const Panel& p = panels[i];
+        vec2 at = origins[i];
+        float x = at.x;
         c.text({x, kTitle - 12.0f}, p.title, text_size::body, vec3(0.1f), Canvas::Align::left, true);
         if (!p.unfinished.empty() || p.image.empty())
             c.not_implemented(at, vec2(size), p.unfinished.empty() ? "no image" : p.unfinished);
         else
             c.image(p.image, at, vec2(size));
-        x += float(size.x);
-        if (p.scale) {
-            c.colorbar({x + 16.0f, kTitle + 30.0f}, {22.0f, float(size.y) - 90.0f}, *p.scale,
-                       p.scale_title, 5, p.no_value_label);
-            x += float(bar_width(measure, p));
-        }
-        x += kGap;
+        if (p.scale)
+            c.colorbar({x + float(size.x) + 16.0f, kTitle + 30.0f}, {22.0f, float(size.y) - 90.0f},
+                       *p.scale, p.scale_title, 5, p.no_value_label);
     }
     if (!caption.empty())
         c.text({float(kGap), float(height) - 16.0f}, caption, text_size::small, vec3(0.25f));

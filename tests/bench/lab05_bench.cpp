@@ -54,7 +54,7 @@ std::map<std::pair<std::string, int>, double> peer_times(const std::string& path
 
 // --- sampling a scene with and without pruning (kit/scene_grid) -------------------------------
 
-// The box Lab 05 meshes a scene in (labs/05-marching-cubes/march.cpp scene_bounds, copied: the
+// The box Lab 05 meshes a scene in (labs/05-marching-cubes/program/views.cpp scene_bounds, copied: the
 // benchmark links the engine only): the cells of a coarse grid the surface reaches, plus 0.1.
 std::array<vec3, 2> lab05_scene_bounds(const Program& sdf) {
     const int n = 48;

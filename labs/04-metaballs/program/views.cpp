@@ -1,6 +1,6 @@
 // Lab 04 — the program's pieces: the field, marching squares cell by cell with your functions
 // (or the engine's), the step-by-step view, the methods figure and the case table.
-#include "view.hpp"
+#include "views.hpp"
 
 #include "kit/measure.hpp"
 #include "kit/figure.hpp"

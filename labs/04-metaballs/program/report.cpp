@@ -1,9 +1,9 @@
-// Lab 04 — the lab's options and the --report: blocky, midpoint and interpolated contours of
+// Lab 04 — the --report: blocky, midpoint and interpolated contours of
 // the peers' 8 balls over grid sizes (distance to the true iso-line, length, time), and the
 // stiff cases, each run through the engine and, where it applies, your functions.
 #include "report.hpp"
 
-#include "view.hpp"
+#include "views.hpp"
 
 #include "kit/measure.hpp"
 #include "kit/task.hpp"
@@ -18,40 +18,6 @@
 #include <sstream>
 
 namespace lab04 {
-
-std::vector<char*> take_lab_options(int argc, char** argv, LabExtra& x, const std::string& program) {
-    std::vector<char*> rest{argv[0]};
-    bool iso_given = false;
-    auto fail = [&](const std::string& m) {
-        std::cerr << program << ": " << m << "\n(see " << program << " --help)\n";
-        std::exit(2);
-    };
-    for (int i = 1; i < argc; ++i) {
-        std::string a = argv[i];
-        auto value = [&](const char* what) -> std::string {
-            if (i + 1 >= argc) fail(a + " expects " + what);
-            return argv[++i];
-        };
-        char* end = nullptr;
-        if (a == "--balls") x.balls = value("a ball set name (trio, peers, pair, single, tiny)");
-        else if (a == "--field") x.field = value("a raw .f32/.f64 grid or an image file");
-        else if (a == "--iso") {
-            std::string v = value("a number");
-            x.iso = std::strtod(v.c_str(), &end), iso_given = true;
-            if (*end || !std::isfinite(x.iso)) fail("--iso expects a finite number, got '" + v + "'");
-        } else if (a == "--cells") {
-            std::string v = value("a number of cells 2..256");
-            long n = std::strtol(v.c_str(), &end, 10);
-            if (*end || n < 2 || n > 256) fail("--cells expects 2..256, got '" + v + "'");
-            x.cells = int(n);
-        } else rest.push_back(argv[i]);
-    }
-    std::string ext = std::filesystem::path(x.field).extension().string();
-    if (!x.field.empty() && !iso_given && ext != ".f32" && ext != ".f64") x.iso = 0.5;
-    rest.push_back(nullptr);
-    rest.pop_back();
-    return rest;
-}
 
 namespace {
 
@@ -250,7 +216,7 @@ std::string stiff_section() {
 
 }  // namespace
 
-int run_report(const kit::LabOptions& o, const LabExtra&) {
+int run_report(const kit::LabOptions& o) {
     std::filesystem::create_directories(o.out);
     kit::Sweep sweep{"Lab 04: marching squares on the peers' 8 balls", "max distance to the true iso-line",
                      "domain units", "cells", {}};

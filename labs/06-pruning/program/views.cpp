@@ -1,6 +1,6 @@
 // Lab 06 — the quadtree of tiles over a slice: pruning level by level, the bit-for-bit check of
 // every sample against the whole program, and the figures (program length, tiles, wrong prunes).
-#include "tiles.hpp"
+#include "views.hpp"
 
 #include "lab06.hpp"
 

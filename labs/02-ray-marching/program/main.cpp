@@ -129,7 +129,7 @@ int program(const LabOptions& o) {
     if (o.mode == LabOptions::Mode::report) return run_report(o);
     std::optional<Canvas> heat;  // redrawn only when the scene changes
     SlicePlane plane;
-    float fig_scale = 1;
+    FigureFit fit;
     Lab lab;
     lab.input = [&](const Input& in) {
         RayView& v = st.ray;
@@ -145,7 +145,7 @@ int program(const LabOptions& o) {
                 v.settings.max_steps = std::max(255, int(std::ceil(v.settings.t_max / v.settings.dt)));
             } else if (in.key == Key::reset) st = initial(o), heat.reset();
         } else if (in.kind == Input::Kind::click && st.heatmaps) {  // a pixel of either panel
-            vec2 q = in.mouse / fig_scale - vec2(24, 44);
+            vec2 q = fit.to_figure(in.mouse) - vec2(24, 44);
             int w = st.field.camera.width, x = int(q.x) % (w + 24), y = int(q.y);
             if (q.x >= 0 && x < w && y >= 0 && y < st.field.camera.height)
                 v.ray = st.field.camera.ray(x + 0.5f, y + 0.5f), v.step = 1, st.heatmaps = false;
@@ -161,8 +161,7 @@ int program(const LabOptions& o) {
         canvas.clear(vec3(1.0f));
         if (st.heatmaps) {
             if (!heat) heat = heatmap_figure(st);
-            fig_scale = std::min(float(canvas.width()) / float(heat->width()), float(canvas.height() - 48) / float(heat->height()));
-            canvas.image(heat->to_image(), {0, 0}, fig_scale * vec2(heat->width(), heat->height()));
+            fit = draw_fitted(canvas, *heat);
             return "heatmaps   scene: " + st.field.name + "   click a pixel to follow its ray";
         }
         plane = draw_ray_view(canvas, st.field, st.ray);

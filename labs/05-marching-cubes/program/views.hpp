@@ -1,4 +1,4 @@
-// Lab 05 — the program's meshing (march.cpp): the inputs (an SDF scene, the peers' metaballs, a
+// Lab 05 — the program's meshing (views.cpp): the inputs (an SDF scene, the peers' metaballs, a
 // raw grid) as a sampled field, and marching cubes built from your lab05.cpp functions.
 #pragma once
 

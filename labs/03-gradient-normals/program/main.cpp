@@ -1,10 +1,11 @@
 // Lab 03 — gradient normals: the program. The engine traces the scene; your normals
 // (lab03.cpp) are drawn as normal maps, shaded, and as their angular error against the exact
 // normal, and one normal is built step by step, evaluation by evaluation.
-#include "figures.hpp"
+#include "views.hpp"
 #include "report.hpp"
 
 #include "kit/cli.hpp"
+#include "kit/figure.hpp"
 #include "kit/scenes.hpp"
 #include "kit/window.hpp"
 
@@ -85,9 +86,7 @@ int program(const LabOptions& o) {
     };
     lab.draw = [&](Canvas& canvas) {  // the figure, scaled to fit above the HUD line
         if (!frame) frame = lab03::draw_figure(s);
-        float k = std::min(float(canvas.width()) / float(frame->width()),
-                           float(canvas.height() - 48) / float(frame->height()));
-        canvas.image(frame->to_image(), {0, 0}, k * vec2(frame->width(), frame->height()));
+        draw_fitted(canvas, *frame);
         std::string hud = std::string("view: ") + lab03::view_name(s.view) + "   scene: " + s.scene.name +
                           "   h = 1e" + std::to_string(s.h_exponent);
         if (s.view == View::steps)

@@ -1,4 +1,4 @@
-// Lab 04 — the program's pieces (view.cpp): the field being contoured, marching squares run
+// Lab 04 — the program's pieces (views.cpp): the field being contoured, marching squares run
 // cell by cell with your functions (or the engine's), and the figures the window shows.
 #pragma once
 

@@ -151,9 +151,7 @@ int program(const LabOptions& o) {
     };
     lab.draw = [&](Canvas& canvas) {  // the figure, scaled to fit above the HUD line
         if (!frame) frame = figure(s);
-        float k = std::min(float(canvas.width()) / float(frame->width()),
-                           float(canvas.height() - 48) / float(frame->height()));
-        canvas.image(frame->to_image(), {0, 0}, k * vec2(frame->width(), frame->height()));
+        draw_fitted(canvas, *frame);
         return std::string("view: ") + kViewNames[int(s.view)] + "   scene: " + s.scene.name +
                "   slice z = " + std::to_string(s.slice_z).substr(0, 5);
     };

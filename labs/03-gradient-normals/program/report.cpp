@@ -5,7 +5,7 @@
 // Sections: sample points · error against h · error against run time · stiff cases
 #include "report.hpp"
 
-#include "figures.hpp"
+#include "views.hpp"
 
 #include "kit/exactness.hpp"
 #include "kit/measure.hpp"

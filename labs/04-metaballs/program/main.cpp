@@ -2,7 +2,7 @@
 // grid one cell at a time with your functions (lab04.cpp); drag the balls, switch the method.
 #include "lab04.hpp"
 #include "report.hpp"
-#include "view.hpp"
+#include "views.hpp"
 
 #include "kit/cli.hpp"
 #include "kit/window.hpp"
@@ -22,21 +22,28 @@ const LabInfo kInfo{
     "lab04-metaballs", "Lab 04 — 2D metaballs and marching squares",
     "Steps marching squares through a grid one cell at a time with your functions from\n"
     "labs/04-metaballs/lab04.cpp (the engine's where a task is unfinished): corners, case index,\n"
-    "table entry, crossings, segments. Lab options (besides the ones below):\n"
-    "  --balls NAME   ball set: trio (default), peers, pair, single, tiny\n"
-    "  --field FILE   contour a raw .f32/.f64 grid or any image instead of metaballs\n"
-    "  --iso V        the iso level (default 1 for metaballs and grids, 0.5 for images)\n"
-    "  --cells N      cells per side of the grid, 2..256 (default 16)",
+    "table entry, crossings, segments.",
     "classic", "out/lab04",
     {"Space, Backspace  next / previous cell", "Right, Left  next / previous crossed cell",
      "Tab  blocky / midpoint / interpolated", "+/-  grid resolution", "drag  move a ball",
-     "Up  animate the balls"}};
+     "Up  animate the balls"},
+    {{"--balls", "NAME", "ball set: trio (default), peers, pair, single, tiny"},
+     {"--field", "FILE", "contour a raw .f32/.f64 grid or any image instead of metaballs"},
+     {"--iso", "V", "the iso level (default 1 for metaballs and grids, 0.5 for images)"},
+     {"--cells", "N", "cells per side of the grid, 2..256 (default 16)"}}};
 
-LabExtra extra;  // the lab's own options, taken out of argv before the kit parses it
+// The grid of the options: --balls or --field, --iso and --cells.
+Setup options_setup(const LabOptions& o) {
+    std::string field = o.text("--field");
+    std::string ext = std::filesystem::path(field).extension().string();
+    bool image = !field.empty() && ext != ".f32" && ext != ".f64";
+    double iso = o.number("--iso", image ? 0.5 : 1.0, -1e30, 1e30);
+    return make_setup(o.text("--balls", "trio"), field, iso, o.integer("--cells", 16, 2, 256));
+}
 
 int headless(const LabOptions& o) {
     std::filesystem::create_directories(o.out);
-    Setup s = make_setup(extra.balls, extra.field, extra.iso, extra.cells);
+    Setup s = options_setup(o);
     StepView v{s, Method::interpolated, 0};
     kit::Grid2 g = s.corners();
     int total = s.cells * s.cells;  // a step in the middle that shows a saddle or a crossing
@@ -63,8 +70,8 @@ int headless(const LabOptions& o) {
 
 int program(const LabOptions& o) {
     if (o.mode == LabOptions::Mode::headless) return headless(o);
-    if (o.mode == LabOptions::Mode::report) return run_report(o, extra);
-    StepView v{make_setup(extra.balls, extra.field, extra.iso, extra.cells), Method::interpolated, 0};
+    if (o.mode == LabOptions::Mode::report) return run_report(o);
+    StepView v{options_setup(o), Method::interpolated, 0};
     const std::vector<kit::Ball> start = v.setup.balls;
     const int sizes[] = {2, 4, 6, 8, 12, 16, 24, 32, 48, 64};
     std::optional<Canvas> frame;
@@ -129,7 +136,4 @@ int program(const LabOptions& o) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-    std::vector<char*> args = take_lab_options(argc, argv, extra, kInfo.program);
-    return run_lab_main(kInfo, program, int(args.size()), args.data());
-}
+int main(int argc, char** argv) { return run_lab_main(kInfo, program, argc, argv); }

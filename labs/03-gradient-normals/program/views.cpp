@@ -3,7 +3,7 @@
 // and the step view, which records the evaluations your function really makes.
 //
 // Sections: the traced scene and the images of one method · the step view · the EXR files
-#include "figures.hpp"
+#include "views.hpp"
 
 #include "kit/measure.hpp"
 #include "kit/figure.hpp"

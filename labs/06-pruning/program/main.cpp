@@ -3,9 +3,10 @@
 // engine's, checked bit for bit; and the engine's pruned tracer with its program-length heatmap.
 #include "lab06.hpp"
 #include "report.hpp"
-#include "tiles.hpp"
+#include "views.hpp"
 
 #include "kit/cli.hpp"
+#include "kit/figure.hpp"
 #include "kit/scenes.hpp"
 #include "kit/window.hpp"
 
@@ -103,9 +104,7 @@ int program(const LabOptions& o) {
     lab.draw = [&](Canvas& canvas) {  // the figure, scaled to fit above the HUD line
         if (!slice && !s.trace) slice = std::make_unique<Slice>(s.scene, s.plane);
         if (!frame) frame = s.trace ? lab06::trace_figure(s.scene) : slice->figure(s.depth, s.scene.name);
-        float k = std::min(float(canvas.width()) / float(frame->width()),
-                           float(canvas.height() - 48) / float(frame->height()));
-        canvas.image(frame->to_image(), {0, 0}, k * vec2(frame->width(), frame->height()));
+        draw_fitted(canvas, *frame);
         if (s.trace) return "3D: the engine's tracer with pruning   scene: " + s.scene.name;
         const int tiles = 1 << (2 * s.depth);
         return "level " + std::to_string(s.depth) + "/" + std::to_string(kMaxDepth) + "   tiles " +

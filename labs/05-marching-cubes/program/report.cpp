@@ -3,7 +3,7 @@
 #include "report.hpp"
 
 #include "lab05.hpp"
-#include "march.hpp"
+#include "views.hpp"
 
 #include "kit/exactness.hpp"
 #include "kit/figure.hpp"

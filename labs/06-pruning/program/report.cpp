@@ -5,7 +5,7 @@
 #include "report.hpp"
 
 #include "lab06.hpp"
-#include "tiles.hpp"
+#include "views.hpp"
 
 #include "kit/measure.hpp"
 #include "kit/scenes.hpp"

@@ -2,7 +2,7 @@
 // then the whole field meshed with your functions beside the engine's, shaded, error-coloured,
 // checked for watertightness and written as PLY and OBJ.
 #include "lab05.hpp"
-#include "march.hpp"
+#include "views.hpp"
 #include "report.hpp"
 
 #include "kit/figure.hpp"
@@ -133,8 +133,7 @@ int program(const LabOptions& o) {
     lab.draw = [&](Canvas& canvas) {  // the figure, scaled to fit above the HUD line
         if (!meshes && s.view != View::cube) meshes = lab05::make_meshes(o.scene, kSizes[s.size]);
         if (!frame) frame = s.view == View::cube ? figure(s, lab05::Meshes{}) : figure(s, *meshes);
-        float k = std::min(float(canvas.width()) / float(frame->width()), float(canvas.height() - 48) / float(frame->height()));
-        canvas.image(frame->to_image(), {0, 0}, k * vec2(frame->width(), frame->height()));
+        draw_fitted(canvas, *frame);
         return std::string("view: ") + kViewNames[int(s.view)] + "   case " + std::to_string(s.case_index) + "   step " +
                std::to_string(s.step) + "   grid " + std::to_string(kSizes[s.size]) + "^3";
     };

@@ -1,5 +1,5 @@
 // Lab 05 — the program's meshing: inputs as sampled fields, and your marching cubes.
-#include "march.hpp"
+#include "views.hpp"
 
 #include "lab05.hpp"
 

@@ -1,4 +1,4 @@
-// Lab 03 — the program's figures (figures.cpp): normal maps, shaded renders and angular-error
+// Lab 03 — the program's figures (views.cpp): normal maps, shaded renders and angular-error
 // heatmaps per method, and the 2D step-by-step view of one finite-difference normal.
 #pragma once
 
