@@ -1,5 +1,5 @@
 # Implicit Lab: the engine (src/kit), the labs (labs/ or solutions/), their programs and tests.
-# Configure with a preset: cmake --preset solutions   (or student, debug-asan); ./labkit does it for you.
+# Configure with a preset: cmake --preset solutions   (or student, sanitize); ./labkit does it for you.
 cmake_minimum_required(VERSION 3.22...3.25)
 project(implicit_lab VERSION 0.1 LANGUAGES CXX)
 
@@ -12,7 +12,13 @@ endif()
 
 option(LABKIT_SOLUTIONS "Build each lab from solutions/ instead of the student files in labs/" OFF)
 option(LABKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(LABKIT_TESTS "Build the kit's tests and the graded lab tests" ON)
+option(LABKIT_TESTS "Build the graded lab tests" ON)
+# The engine's own tests and benchmarks are the instructor's (the student kit leaves them out).
+if(EXISTS "${CMAKE_SOURCE_DIR}/tests/kit")
+  option(LABKIT_ENGINE_CHECKS "Build the engine's own tests and the benchmarks" ON)
+else()
+  set(LABKIT_ENGINE_CHECKS OFF CACHE BOOL "No tests/kit here: the student kit" FORCE)
+endif()
 
 # --- dependencies (Debian 12 packages; see README "Install") ----------------------------------
 find_package(SDL2 2.0 REQUIRED CONFIG)
@@ -34,6 +40,11 @@ if(LABKIT_SOLUTIONS)
 else()
   message(STATUS "Implicit Lab: labs built from the student files (labs/)")
 endif()
+
+# Every target, the student's files included, warns as any course's build would. (The kit
+# builds its aggregates from partial brace lists on purpose, Panel{"title", image}: GCC's
+# missing-field-initializers would flag each one although every member has a default.)
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 
 if(LABKIT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -72,7 +83,6 @@ add_library(labkit_kit STATIC
   src/kit/cli.cpp)
 target_include_directories(labkit_kit PUBLIC src)
 target_compile_definitions(labkit_kit PUBLIC GLM_FORCE_CTOR_INIT)
-target_compile_options(labkit_kit PRIVATE -Wall -Wextra)
 set_source_files_properties(src/kit/trace.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")  # the packet tracer: see trace.cpp
 set_source_files_properties(src/kit/marching_cubes.cpp PROPERTIES COMPILE_OPTIONS "-O3")  # the mesher: see marching_cubes.cpp
 target_link_libraries(labkit_kit PUBLIC glm::glm PkgConfig::CAIRO PkgConfig::OIIO SDL2::SDL2
@@ -87,20 +97,20 @@ if(LABKIT_TESTS)
   target_link_libraries(labkit_grading PUBLIC Catch2::Catch2 labkit_kit)
 endif()
 
-labkit_add_bench(lab06)
 labkit_add_lab(01-sdf-modeling lab01 PROGRAM_SOURCES report.cpp)
 labkit_add_lab(02-ray-marching lab02 PROGRAM_SOURCES views.cpp report.cpp)
 labkit_add_lab(03-gradient-normals lab03 PROGRAM_SOURCES views.cpp report.cpp)
 labkit_add_lab(04-metaballs lab04 PROGRAM_SOURCES views.cpp report.cpp)
 labkit_add_lab(05-marching-cubes lab05 PROGRAM_SOURCES views.cpp report.cpp)
 labkit_add_lab(06-pruning lab06 PROGRAM_SOURCES views.cpp report.cpp)
-labkit_add_bench(lab02)
-labkit_add_bench(lab03)
-labkit_add_bench(lab04)
-labkit_add_bench(lab05)
+if(LABKIT_ENGINE_CHECKS)
+  foreach(lab lab02 lab03 lab04 lab05 lab06)
+    labkit_add_bench(${lab})
+  endforeach()
+endif()
 
 # --- the kit's own tests ---------------------------------------------------------------------
-if(LABKIT_TESTS)
+if(LABKIT_TESTS AND LABKIT_ENGINE_CHECKS)
   add_executable(kit_tests
     tests/kit/camera_test.cpp
     tests/kit/image_test.cpp
