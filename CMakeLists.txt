@@ -85,6 +85,12 @@ if(LABKIT_TESTS)
   # self-registering reporters are always linked in.
   add_library(labkit_grading OBJECT tests/grading/reporters.cpp)
   target_link_libraries(labkit_grading PUBLIC Catch2::Catch2 labkit_kit)
+  # The grader against hostile submissions (tests/grading/README.md), where solutions/ exists.
+  if(EXISTS "${PROJECT_SOURCE_DIR}/solutions" AND NOT LABKIT_SANITIZE)
+    add_test(NAME "grading:attacks" COMMAND bash "${PROJECT_SOURCE_DIR}/tests/grading/attacks.sh"
+                                            "${CMAKE_BINARY_DIR}/grade-attacks")
+    set_tests_properties("grading:attacks" PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE LABELS grading)
+  endif()
 endif()
 
 labkit_add_bench(lab06)

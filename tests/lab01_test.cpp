@@ -8,11 +8,12 @@
 
 #include <catch2/catch.hpp>
 
+#include "grading/check.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
 using namespace lab01;
-using Catch::Matchers::WithinAbs;
 
 namespace {
 // Analytic values are O(1) and a formula takes a few float operations: 1e-6 is a few ulps of
@@ -32,41 +33,41 @@ float engine_box(vec3 p) { return kit::sdf::sdBox(p, vec3(0.6f, 0.8f, 0.5f)); }
 // ---------------------------------------------------------------------------------------------
 
 TEST_CASE("lab01.t1 sdSphere is the distance to a sphere", "[lab01][t1][points=2]") {
-    CHECK_THAT(sdSphere({3, 0, 0}, 1.0f), WithinAbs(2.0, kTol));
-    CHECK_THAT(sdSphere({0, 0.5f, 0}, 0.5f), WithinAbs(0.0, kTol));
-    CHECK_THAT(sdSphere({0, 0, -0.25f}, 1.0f), WithinAbs(-0.75, kTol));
-    CHECK_THAT(sdSphere({0, 0, 0}, 2.0f), WithinAbs(-2.0, kTol));
-    CHECK_THAT(sdSphere({3, 4, 0}, 0.0f), WithinAbs(5.0, kTol));  // radius 0: a point
+    CHECK_NEAR(sdSphere({3, 0, 0}, 1.0f), 2.0, kTol);
+    CHECK_NEAR(sdSphere({0, 0.5f, 0}, 0.5f), 0.0, kTol);
+    CHECK_NEAR(sdSphere({0, 0, -0.25f}, 1.0f), -0.75, kTol);
+    CHECK_NEAR(sdSphere({0, 0, 0}, 2.0f), -2.0, kTol);
+    CHECK_NEAR(sdSphere({3, 4, 0}, 0.0f), 5.0, kTol);  // radius 0: a point
     CHECK(std::isnan(sdSphere(vec3(NAN), 1.0f)));  // a NaN point has no distance: say so (NaN)
 }
 
 TEST_CASE("lab01.t1 sdBox is exact outside faces, edges and corners, and inside", "[lab01][t1][points=3]") {
     vec3 b(1.0f, 0.5f, 2.0f);
-    CHECK_THAT(sdBox({3, 0, 0}, b), WithinAbs(2.0, kTol));               // off a face
-    CHECK_THAT(sdBox({2, 1.5f, 0}, b), WithinAbs(std::sqrt(2.0), kTol));  // off an edge
-    CHECK_THAT(sdBox({2, 1.5f, 3}, b), WithinAbs(std::sqrt(3.0), kTol));  // off a corner
-    CHECK_THAT(sdBox({0.5f, 0, 0}, b), WithinAbs(-0.5, kTol));          // inside: nearest face
-    CHECK_THAT(sdBox({0, 0, 0}, b), WithinAbs(-0.5, kTol));
-    CHECK_THAT(sdBox({1, 0, 0}, b), WithinAbs(0.0, kTol));
-    CHECK_THAT(sdBox({0, 2, 0}, vec3(0.0f)), WithinAbs(2.0, kTol));  // zero size: a point
+    CHECK_NEAR(sdBox({3, 0, 0}, b), 2.0, kTol);               // off a face
+    CHECK_NEAR(sdBox({2, 1.5f, 0}, b), std::sqrt(2.0), kTol);  // off an edge
+    CHECK_NEAR(sdBox({2, 1.5f, 3}, b), std::sqrt(3.0), kTol);  // off a corner
+    CHECK_NEAR(sdBox({0.5f, 0, 0}, b), -0.5, kTol);          // inside: nearest face
+    CHECK_NEAR(sdBox({0, 0, 0}, b), -0.5, kTol);
+    CHECK_NEAR(sdBox({1, 0, 0}, b), 0.0, kTol);
+    CHECK_NEAR(sdBox({0, 2, 0}, vec3(0.0f)), 2.0, kTol);  // zero size: a point
 }
 
 TEST_CASE("lab01.t1 sdTorus is the distance to a ring around y", "[lab01][t1][points=2]") {
     vec2 t(1.0f, 0.25f);
-    CHECK_THAT(sdTorus({1.5f, 0, 0}, t), WithinAbs(0.25, kTol));
-    CHECK_THAT(sdTorus({0, 0, -1}, t), WithinAbs(-0.25, kTol));  // in the tube's core
-    CHECK_THAT(sdTorus({0, 0, 0}, t), WithinAbs(0.75, kTol));    // the hole's centre
-    CHECK_THAT(sdTorus({1, 1, 0}, t), WithinAbs(0.75, kTol));    // above the core
-    CHECK_THAT(sdTorus({0, 1, 0}, {1, 0}), WithinAbs(std::sqrt(2.0), kTol));  // a circle
+    CHECK_NEAR(sdTorus({1.5f, 0, 0}, t), 0.25, kTol);
+    CHECK_NEAR(sdTorus({0, 0, -1}, t), -0.25, kTol);  // in the tube's core
+    CHECK_NEAR(sdTorus({0, 0, 0}, t), 0.75, kTol);    // the hole's centre
+    CHECK_NEAR(sdTorus({1, 1, 0}, t), 0.75, kTol);    // above the core
+    CHECK_NEAR(sdTorus({0, 1, 0}, {1, 0}), std::sqrt(2.0), kTol);  // a circle
 }
 
 TEST_CASE("lab01.t1 sdCylinder is capped, along y", "[lab01][t1][points=2]") {
-    CHECK_THAT(sdCylinder({0, 3, 0}, 0.5f, 1.0f), WithinAbs(2.0, kTol));   // above the cap
-    CHECK_THAT(sdCylinder({2, 0, 0}, 0.5f, 1.0f), WithinAbs(1.5, kTol));   // beside the side
-    CHECK_THAT(sdCylinder({0, 0, 1.5f}, 0.5f, 1.0f), WithinAbs(1.0, kTol));
-    CHECK_THAT(sdCylinder({1.5f, 2, 0}, 0.5f, 1.0f), WithinAbs(std::sqrt(2.0), kTol));  // rim
-    CHECK_THAT(sdCylinder({0, 0.8f, 0}, 0.5f, 1.0f), WithinAbs(-0.2, kTol));  // inside, near cap
-    CHECK_THAT(sdCylinder({0, 0, 0}, 0.5f, 1.0f), WithinAbs(-0.5, kTol));
+    CHECK_NEAR(sdCylinder({0, 3, 0}, 0.5f, 1.0f), 2.0, kTol);   // above the cap
+    CHECK_NEAR(sdCylinder({2, 0, 0}, 0.5f, 1.0f), 1.5, kTol);   // beside the side
+    CHECK_NEAR(sdCylinder({0, 0, 1.5f}, 0.5f, 1.0f), 1.0, kTol);
+    CHECK_NEAR(sdCylinder({1.5f, 2, 0}, 0.5f, 1.0f), std::sqrt(2.0), kTol);  // rim
+    CHECK_NEAR(sdCylinder({0, 0.8f, 0}, 0.5f, 1.0f), -0.2, kTol);  // inside, near cap
+    CHECK_NEAR(sdCylinder({0, 0, 0}, 0.5f, 1.0f), -0.5, kTol);
 }
 
 TEST_CASE("lab01.t1 the primitives are exact distances (|grad f| = 1, never too far)", "[lab01][t1][points=1]") {
@@ -119,16 +120,16 @@ TEST_CASE("lab01.t2 CSG keeps a bound: never more than the true distance", "[lab
 TEST_CASE("lab01.t3 opRigid undoes a translation and a rotation", "[lab01][t3][points=3]") {
     mat3 I(1.0f);
     vec3 q = opRigid({1, 2, 3}, I, {1, 1, 1});
-    CHECK_THAT(q.x, WithinAbs(0.0, kTol));
-    CHECK_THAT(q.y, WithinAbs(1.0, kTol));
-    CHECK_THAT(q.z, WithinAbs(2.0, kTol));
+    CHECK_NEAR(q.x, 0.0, kTol);
+    CHECK_NEAR(q.y, 1.0, kTol);
+    CHECK_NEAR(q.z, 2.0, kTol);
     // world_from_object rotates +x onto +y (90 degrees about z), then moves by (0, 0, 5).
     mat3 R(vec3(0, 1, 0), vec3(-1, 0, 0), vec3(0, 0, 1));  // columns: images of x, y, z
     vec3 o = opRigid(R * vec3(2, 0, 0) + vec3(0, 0, 5), R, {0, 0, 5});
     CAPTURE(o);
-    CHECK_THAT(o.x, WithinAbs(2.0, kTol));
-    CHECK_THAT(o.y, WithinAbs(0.0, kTol));
-    CHECK_THAT(o.z, WithinAbs(0.0, kTol));
+    CHECK_NEAR(o.x, 2.0, kTol);
+    CHECK_NEAR(o.y, 0.0, kTol);
+    CHECK_NEAR(o.z, 0.0, kTol);
     // A placed box stays an exact distance.
     kit::Exactness e = kit::measure_exactness(
         [&](vec3 p) { return engine_box(opRigid(p, R, {0.2f, -0.3f, 0.1f})); }, kLo, kHi, 600, 40);
@@ -155,9 +156,9 @@ TEST_CASE("lab01.t3 a sphere placed 1e4 and 1e6 away is as exact as float allows
 
 TEST_CASE("lab01.t3 opScale scales the distance back (exact), and refuses s <= 0", "[lab01][t3][points=3]") {
     Sdf sphere = engine_sphere;
-    CHECK_THAT(opScale({3, 0, 0}, 2.0f, sphere), WithinAbs(1.0, kTol));
-    CHECK_THAT(opScale({0, 0, 0}, 2.0f, sphere), WithinAbs(-2.0, kTol));
-    CHECK_THAT(opScale({0, 0.5f, 0}, 0.25f, sphere), WithinAbs(0.25, kTol));
+    CHECK_NEAR(opScale({3, 0, 0}, 2.0f, sphere), 1.0, kTol);
+    CHECK_NEAR(opScale({0, 0, 0}, 2.0f, sphere), -2.0, kTol);
+    CHECK_NEAR(opScale({0, 0.5f, 0}, 0.25f, sphere), 0.25, kTol);
     kit::Exactness e = kit::measure_exactness(
         [&](vec3 p) { return opScale(p, 1.7f, [](vec3 q) { return engine_box(q); }); }, kLo, kHi, 600, 40);
     CHECK(e.grad_error_p99 < kGradTol);
@@ -169,19 +170,19 @@ TEST_CASE("lab01.t3 opScale scales the distance back (exact), and refuses s <= 0
 TEST_CASE("lab01.t3 opRepeat folds space into one cell, and refuses a zero period", "[lab01][t3][points=3]") {
     vec3 c(1.0f, 2.0f, 0.5f);
     vec3 q = opRepeat({1.2f, 0.0f, 0.0f}, c);
-    CHECK_THAT(q.x, WithinAbs(0.2, 1e-6));
+    CHECK_NEAR(q.x, 0.2, 1e-6);
     q = opRepeat({-0.4f, 3.5f, 0.3f}, c);
     CAPTURE(q);
-    CHECK_THAT(q.x, WithinAbs(-0.4, 1e-6));
-    CHECK_THAT(q.y, WithinAbs(-0.5, 1e-6));
-    CHECK_THAT(q.z, WithinAbs(-0.2, 1e-6));
+    CHECK_NEAR(q.x, -0.4, 1e-6);
+    CHECK_NEAR(q.y, -0.5, 1e-6);
+    CHECK_NEAR(q.z, -0.2, 1e-6);
     kit::Random rng(3);
     for (int i = 0; i < 200; ++i) {
         vec3 p = rng.in_box(vec3(-50), vec3(50));
         vec3 r = opRepeat(p, c);
         CAPTURE(p, r);
         REQUIRE(glm::all(glm::lessThanEqual(abs(r), c * 0.5f + 1e-4f)));
-        REQUIRE_THAT(double(std::remainder(p.x - r.x, c.x)), WithinAbs(0.0, 1e-4));
+        REQUIRE_NEAR(double(std::remainder(p.x - r.x, c.x)), 0.0, 1e-4);
     }
     CHECK_THROWS_AS(opRepeat({1, 1, 1}, {1, 0, 1}), std::invalid_argument);
     CHECK_THROWS_AS(opRepeat({1, 1, 1}, {-1, 1, 1}), std::invalid_argument);
@@ -193,9 +194,9 @@ TEST_CASE("lab01.t3 opRepeat folds space into one cell, and refuses a zero perio
 
 TEST_CASE("lab01.t4 opSmoothUnion blends within k and is min outside it", "[lab01][t4][points=3]") {
     CHECK(opSmoothUnion(0.2f, 1.0f, 0.5f) == 0.2f);                      // |a - b| >= k: plain min
-    CHECK_THAT(opSmoothUnion(0.3f, 0.3f, 0.4f), WithinAbs(0.2, kTol));  // a = b: min - k/4
+    CHECK_NEAR(opSmoothUnion(0.3f, 0.3f, 0.4f), 0.2, kTol);  // a = b: min - k/4
     float mid = opSmoothUnion(0.3f, 0.4f, 0.4f);  // h = 0.75: min - 0.75^2 * 0.1
-    CHECK_THAT(mid, WithinAbs(0.24375, kTol));
+    CHECK_NEAR(mid, 0.24375, kTol);
     CHECK(opSmoothUnion(0.3f, 0.4f, 0.4f) == opSmoothUnion(0.4f, 0.3f, 0.4f));  // symmetric
     kit::Exactness e = kit::measure_exactness(
         [](vec3 p) {

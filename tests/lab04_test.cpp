@@ -8,6 +8,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "grading/check.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -28,8 +30,6 @@ using lab04::metaball;
 using lab04::Segment;
 using kit::length;
 using kit::vec2;
-using Catch::Matchers::WithinAbs;
-using Catch::Matchers::WithinRel;
 
 namespace {
 // The field sums a few float terms of size O(1): 1e-6 relative is a few ulps.
@@ -54,15 +54,15 @@ std::array<float, 4> corners_of_case(int c, float in = 1.5f, float out = 0.2f) {
 
 TEST_CASE("lab04.t1 metaball sums r^2 / d^2 over the balls", "[lab04][t1][points=3]") {
     std::vector<Ball> one{{{0.5f, 0.5f}, 0.25f}};
-    CHECK_THAT(metaball({0.75f, 0.5f}, one), WithinRel(1.0, kRel));   // on the circle r
-    CHECK_THAT(metaball({0.5f, 1.0f}, one), WithinRel(0.25, kRel));   // twice as far: 1/4
+    CHECK_NEAR_REL(metaball({0.75f, 0.5f}, one), 1.0, kRel);   // on the circle r
+    CHECK_NEAR_REL(metaball({0.5f, 1.0f}, one), 0.25, kRel);   // twice as far: 1/4
     std::vector<Ball> two{{{0, 0}, 1.0f}, {{3, 0}, 2.0f}};
-    CHECK_THAT(metaball({1, 0}, two), WithinRel(1.0 + 1.0, kRel));    // 1/1 + 4/4
+    CHECK_NEAR_REL(metaball({1, 0}, two), 1.0 + 1.0, kRel);    // 1/1 + 4/4
     CHECK(metaball({0.3f, 0.7f}, {}) == 0.0f);                        // no balls
     for (const kit::Ball& b : kit::peers_balls()) {                   // the engine's double field
         vec2 p = vec2(b.c) + vec2(0.03f, -0.02f);
         CAPTURE(p);
-        CHECK_THAT(metaball(p, {{vec2(b.c), float(b.r)}}), WithinRel(kit::metaball_field({b}, kit::dvec2(p)), 1e-4));
+        CHECK_NEAR_REL(metaball(p, {{vec2(b.c), float(b.r)}}), kit::metaball_field({b}, kit::dvec2(p)), 1e-4);
     }
 }
 
@@ -70,9 +70,9 @@ TEST_CASE("lab04.t1 metaball is finite at a centre and on coincident centres", "
     float at_centre = metaball({0.5f, 0.5f}, {{{0.5f, 0.5f}, 0.1f}});
     CAPTURE(at_centre);
     CHECK(std::isfinite(at_centre));
-    CHECK_THAT(at_centre, WithinRel(0.01 / 1e-12, 1e-4));  // r^2 / kMinD2
+    CHECK_NEAR_REL(at_centre, 0.01 / 1e-12, 1e-4);  // r^2 / kMinD2
     float twice = metaball({0.7f, 0.5f}, {{{0.5f, 0.5f}, 0.1f}, {{0.5f, 0.5f}, 0.1f}});
-    CHECK_THAT(twice, WithinRel(2 * 0.25, kRel));
+    CHECK_NEAR_REL(twice, 2 * 0.25, kRel);
     CHECK(std::isfinite(metaball({0, 0}, {{{0, 0}, 1e3f}})));  // huge radius: large, finite
 }
 
@@ -140,14 +140,14 @@ TEST_CASE("lab04.t3 case_index: a corner exactly at iso counts as inside", "[lab
 TEST_CASE("lab04.t4 edge_crossing interpolates linearly", "[lab04][t4][points=3]") {
     // f goes 0 -> 2 along the edge, iso 1: the middle; 0 -> 4: a quarter of the way.
     vec2 p = edge_crossing({0, 0}, {1, 0}, 0.0f, 2.0f, 1.0f);
-    CHECK_THAT(p.x, WithinAbs(0.5, 1e-7));
+    CHECK_NEAR(p.x, 0.5, 1e-7);
     CHECK(p.y == 0.0f);
     p = edge_crossing({2, 1}, {2, 3}, 0.0f, 4.0f, 1.0f);
-    CHECK_THAT(p.y, WithinAbs(1.5, 1e-6));
+    CHECK_NEAR(p.y, 1.5, 1e-6);
     CHECK(p.x == 2.0f);
     p = edge_crossing({0, 0}, {1, 1}, 3.0f, 0.5f, 1.0f);  // falling values, a diagonal
-    CHECK_THAT(p.x, WithinAbs(0.8, 1e-6));
-    CHECK_THAT(p.y, WithinAbs(0.8, 1e-6));
+    CHECK_NEAR(p.x, 0.8, 1e-6);
+    CHECK_NEAR(p.y, 0.8, 1e-6);
 }
 
 TEST_CASE("lab04.t4 edge_crossing is exactly the corner when a corner is at iso", "[lab04][t4][points=2]") {
@@ -160,8 +160,8 @@ TEST_CASE("lab04.t4 edge_crossing is exactly the corner when a corner is at iso"
 
 TEST_CASE("lab04.t4 edge_midpoint is the middle whatever the values", "[lab04][t4][points=1]") {
     vec2 m = edge_midpoint({0.25f, 0.5f}, {0.5f, 0.5f});
-    CHECK_THAT(m.x, WithinAbs(0.375, 1e-7));
-    CHECK_THAT(m.y, WithinAbs(0.5, 1e-7));
+    CHECK_NEAR(m.x, 0.375, 1e-7);
+    CHECK_NEAR(m.y, 0.5, 1e-7);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -7,6 +7,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "grading/check.hpp"
+
 #include <cmath>
 #include <limits>
 #include <map>
@@ -14,7 +16,6 @@
 #include <stdexcept>
 
 using namespace lab05;
-using Catch::Matchers::WithinAbs;
 
 namespace {
 
@@ -130,12 +131,12 @@ TEST_CASE("lab05.t2 edge_crossing interpolates linearly, in either direction", "
     vec3 a(0.0f), b(1.0f, 0.0f, 0.0f);
     vec3 p = lab05::edge_crossing(a, b, -1.0f, 3.0f, 0.0f);
     CAPTURE(p);
-    CHECK_THAT(p.x, WithinAbs(0.25, kTol));
+    CHECK_NEAR(p.x, 0.25, kTol);
     p = lab05::edge_crossing(a, b, 3.0f, -1.0f, 0.0f);
-    CHECK_THAT(p.x, WithinAbs(0.75, kTol));
+    CHECK_NEAR(p.x, 0.75, kTol);
     p = lab05::edge_crossing({1, 2, 3}, {1, 2, 5}, 0.5f, 2.0f, 1.0f);  // iso 1 on a z edge of length 2
     CAPTURE(p);
-    CHECK_THAT(p.z, WithinAbs(3.0 + 2.0 / 3.0, kTol));
+    CHECK_NEAR(p.z, 3.0 + 2.0 / 3.0, kTol);
     CHECK(p.x == 1.0f);
     CHECK(p.y == 2.0f);
     CHECK(lab05::edge_crossing(a, b, 0.0f, 1.0f, 0.0f) == a);  // iso exactly at a corner: that corner
@@ -166,7 +167,7 @@ TEST_CASE("lab05.t2 edge_crossing far from the origin stays on its edge", "[lab0
     CAPTURE(p);
     CHECK(p.x >= a.x);
     CHECK(p.x <= b.x);
-    CHECK_THAT(p.x, WithinAbs(1e4 + 0.003, 1e-3));
+    CHECK_NEAR(p.x, 1e4 + 0.003, 1e-3);
 }
 
 TEST_CASE("lab05.t2 the sphere's error shrinks like h^2 with the grid", "[lab05][t2][points=3]") {

@@ -9,6 +9,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "grading/check.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -222,8 +224,8 @@ TEST_CASE("lab06.t2 the bounds are as tight as the engine's", "[lab06][t2][point
     }
     // A box far from the sphere: its range is its nearest and farthest distances.
     Interval far = lab06::sphere_bound({iv(3, 4), iv(0, 0), iv(0, 0)}, 1.0f);
-    CHECK_THAT(far.lo, Catch::Matchers::WithinAbs(2.0, kTol));
-    CHECK_THAT(far.hi, Catch::Matchers::WithinAbs(3.0, kTol));
+    CHECK_NEAR(far.lo, 2.0, kTol);
+    CHECK_NEAR(far.hi, 3.0, kTol);
 }
 
 TEST_CASE("lab06.t2 a box that may be NaN gives a bound that may be NaN", "[lab06][t2][points=1]") {

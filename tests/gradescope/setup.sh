@@ -27,7 +27,7 @@ id student > /dev/null 2>&1 ||
     adduser student --no-create-home --disabled-password --gecos ""
 
 # Build ahead; if this fails the image still works, run_autograder builds at grading time.
-if ! bash "$here/tests/grading/grade.sh" --build-only --build-dir "$here/build" \
+if ! bash "$here/tests/grading/grade.sh" --build-only --build-dir "$here/build/student" \
         --work "$here/build/grade"; then
     echo "setup.sh: warning: building the kit ahead failed; run_autograder will try again" >&2
 fi

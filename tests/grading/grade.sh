@@ -1,44 +1,50 @@
 #!/usr/bin/env bash
-# Grades the labs: builds the student build, runs each labNN_test with the "gradescope" reporter,
-# writes OUT/results.json (Gradescope) and OUT/scores.md. The engine behind `./labkit grade`.
+# Grades the labs: the engine behind `./labkit grade` and Gradescope's run_autograder. Each
+# graded test runs in a process of its own and reports over a channel only the grader holds;
+# the points come from the instructor's table. The design: tests/grading/README.md.
 #
-# Sections: arguments; small helpers (lab_points, json_text, synth); the tree to grade (copy,
-# submission files); build and run each lab (compile errors, crashes and timeouts become
-# results; a crash reruns the tests it cut off); results.json and scores.md.
+# Sections: arguments; the instructor's table; the tree to grade (a copy without solutions/);
+# build (the include rule, compile errors); run (one process per test, time limits, causes);
+# results.json, scores.md, scores.tsv and the terminal.
 set -euo pipefail
+{  # The whole script is read before it runs: a file the tests write cannot change it midway.
 
 usage() {
     cat <<'EOF'
-Usage: tests/grading/grade.sh [options] [LAB...]
-       (normally run as: ./labkit grade [--submission DIR] [--out DIR] [LAB...])
+Usage: ./labkit grade [options] [LAB...]          (tests/grading/grade.sh)
 
-Builds the labs from the student files, runs their graded tests and writes
-  OUT/results.json   Gradescope's format (name, score, max_score, status, output, visibility)
-  OUT/scores.md      a Markdown table: lab, task, test, points, status; totals per lab and overall
-then prints the table and "Score: X / Y".
+Builds the labs from the student files, runs each graded test in a process of its own and writes
+  OUT/scores.md      the table (lab, task, test, points, status), then every failing test:
+                     what it checked, expected and actual values, where to read about it
+  OUT/results.json   the same for Gradescope (name, score, max_score, status, output)
+then prints both to the terminal, ending with "Score: X / Y".
 
 LAB is lab01, 01 or 1 (default: every lab; with --submission, every lab found in it).
 
 Options
+  --task TASK        only the tests of one task: t2, x1 or lab01.t2 (one lab)
   --submission DIR   grade the labNN.cpp files found in DIR (at any depth) instead of your
-                     working copy. They are copied into a copy of the kit (WORK/tree), so your
-                     own files are never touched. A LAB named but not found in DIR scores 0.
-  --out DIR          where results.json and scores.md go (default: out/grade)
-  --work DIR         scratch space for the copy and the per-lab logs (default: build/grade)
-  --timeout SECONDS  time limit for the tests of one lab (default: 120, or $LABKIT_TIMEOUT)
-  --jobs N           parallel compile jobs (default: 2, or $LABKIT_JOBS)
-  --in-place         with --submission: copy the files into THIS tree (Gradescope's
-                     /autograder/source), not into a copy
-  --build-dir DIR    build there with plain cmake (-DCMAKE_BUILD_TYPE=Release) instead of the
-                     "student" preset in build/student
-  --as-user USER     run the tests as USER (Gradescope runs them as "student", not root)
+                     working copy. They are compiled in a copy of the kit without solutions/
+                     (WORK/tree), so your own files are never touched.
+  --out DIR          where scores.md and results.json go (default: out/grade)
+  --work DIR         scratch space: the copy, its build, the logs (default: build/grade)
+  --timeout SECONDS  the time of all tests of one lab together (default 120, $LABKIT_TIMEOUT)
+  --test-timeout S   one test's limit when its tags name none (default 10; a test may carry
+                     [timeout=30])
+  --jobs N           parallel compile jobs (default 2, or $LABKIT_JOBS)
+  --build-dir DIR    the build folder (default: build/student, or WORK/build for a submission)
+  --as-user USER     run the tests as USER (Gradescope: "student", not root)
   --build-only       configure and build the labs' tests, grade nothing (used by setup.sh)
-  --quiet            do not print the table
+  --quiet            print only the score line
   -h, --help         this text
 
+The rules: a student file may include its own lab header (labNN.hpp), the kit's headers
+(src/kit/*.hpp) and the standard library; anything else is refused before compiling. A crash,
+exit(), abort(), a stack overflow or a hang fails that one test, with the cause. Optional tasks
+(xK) are extra credit: the required tasks (tK) alone give full marks.
+
 Exit status: 0 graded (whatever the score); 1 could not grade (the kit did not configure or
-build, no labs); 2 bad arguments. A lab that does not compile, crashes or runs out of time is
-graded (0 points, with the reason), not an error.
+build); 2 bad arguments (a lab or task that does not exist, a folder without lab files).
 EOF
 }
 
@@ -46,20 +52,22 @@ die() { echo "grade: $*" >&2; exit 2; }
 say() { [[ $quiet == 1 ]] || echo "$@"; }
 
 # --- arguments -------------------------------------------------------------------------------
-tree=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-submission="" out="" work="" build_dir="" as_user="" in_place=0 build_only=0 quiet=0
-timeout_s=${LABKIT_TIMEOUT:-120}
+kit=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+submission="" out="" work="" build_dir="" as_user="" in_place=0 build_only=0 quiet=0 task=""
+lab_budget=${LABKIT_TIMEOUT:-120}
+test_timeout=10
 jobs=${LABKIT_JOBS:-2}
-max_restarts=5
+output_limit_kib=8192   # what one test may print (stdout and stderr), in KiB
 labs=()
-named_labs=0
 while [[ $# -gt 0 ]]; do
     case $1 in
         -h|--help) usage; exit 0 ;;
         --submission) [[ $# -ge 2 ]] || die "--submission needs a folder"; submission=$2; shift ;;
+        --task) [[ $# -ge 2 ]] || die "--task needs a task (t1, x1 or lab01.t1)"; task=$2; shift ;;
         --out) [[ $# -ge 2 ]] || die "--out needs a folder"; out=$2; shift ;;
         --work) [[ $# -ge 2 ]] || die "--work needs a folder"; work=$2; shift ;;
-        --timeout) [[ $# -ge 2 && $2 =~ ^[0-9]+$ ]] || die "--timeout needs seconds"; timeout_s=$2; shift ;;
+        --timeout) [[ $# -ge 2 && $2 =~ ^[0-9]+$ && $2 -gt 0 ]] || die "--timeout needs seconds"; lab_budget=$2; shift ;;
+        --test-timeout) [[ $# -ge 2 && $2 =~ ^[0-9]+$ && $2 -gt 0 ]] || die "--test-timeout needs seconds"; test_timeout=$2; shift ;;
         --jobs) [[ $# -ge 2 && $2 =~ ^[0-9]+$ ]] || die "--jobs needs a number"; jobs=$2; shift ;;
         --build-dir) [[ $# -ge 2 ]] || die "--build-dir needs a folder"; build_dir=$2; shift ;;
         --as-user) [[ $# -ge 2 ]] || die "--as-user needs a user name"; as_user=$2; shift ;;
@@ -67,295 +75,439 @@ while [[ $# -gt 0 ]]; do
         --build-only) build_only=1 ;;
         --quiet) quiet=1 ;;
         -*) die "unknown option $1 (see --help)" ;;
-        *)
-            digits=${1#lab}; digits=${digits%%-*}
-            [[ $digits =~ ^[0-9]{1,2}$ ]] || die "'$1' is not a lab (write lab01, 01 or 1)"
-            labs+=("lab$(printf %02d "$((10#$digits))")"); named_labs=1 ;;
+        *) labs+=("$1") ;;
     esac
     shift
 done
-[[ -z $submission || -d $submission ]] || die "submission folder '$submission' does not exist"
-[[ -n $submission ]] && submission=$(cd "$submission" && pwd)
+
+# The labs of this kit: lab01 -> labs/01-sdf-modeling, with tests/lab01_test.cpp.
+declare -A lab_dir=()
+kit_labs=()
+for f in "$kit"/labs/[0-9][0-9]-*/lab[0-9][0-9].cpp; do
+    [[ -f $f ]] || continue
+    n=$(basename "$f" .cpp)
+    [[ -f "$kit/tests/${n}_test.cpp" ]] || continue
+    d=${f%/*}; lab_dir[$n]="labs/${d##*/}"; kit_labs+=("$n")
+done
+[[ ${#kit_labs[@]} -gt 0 ]] || { echo "grade: this kit has no labs with graded tests" >&2; exit 1; }
+named=()
+for a in ${labs[@]+"${labs[@]}"}; do
+    digits=${a#lab}; digits=${digits%%-*}
+    n=""; [[ $digits =~ ^[0-9]{1,2}$ ]] && n="lab$(printf %02d "$((10#$digits))")"
+    [[ -n $n && -n ${lab_dir[$n]:-} ]] || die "there is no lab '$a' (the labs: ${kit_labs[*]})"
+    named+=("$n")
+done
+if [[ -n $task ]]; then
+    if [[ $task =~ ^(lab[0-9]{2})\.([tx][0-9]+)$ ]]; then
+        [[ -n ${lab_dir[${BASH_REMATCH[1]}]:-} ]] || die "there is no lab '${BASH_REMATCH[1]}' (the labs: ${kit_labs[*]})"
+        [[ ${#named[@]} -eq 0 || " ${named[*]} " == *" ${BASH_REMATCH[1]} "* ]] || die "--task $task is not in ${named[*]}"
+        named=("${BASH_REMATCH[1]}"); task=${BASH_REMATCH[2]}
+    elif [[ $task =~ ^[tx][0-9]+$ ]]; then
+        [[ ${#named[@]} -eq 1 ]] || die "--task $task needs one lab: ./labkit grade lab01 --task $task"
+    else
+        die "'$task' is not a task (write t2, x1 or lab01.t2)"
+    fi
+fi
+[[ $in_place == 0 || -n ${LABKIT_AUTOGRADER:-} ]] ||
+    die "--in-place copies a submission over this kit's own lab files; only run_autograder uses it"
+if [[ -n $submission ]]; then
+    [[ -d $submission ]] || die "the submission folder '$submission' does not exist"
+    submission=$(cd "$submission" && pwd)
+    [[ $submission != "$kit" ]] || die "--submission names this kit itself; to grade your own files, leave it out"
+fi
 abspath() { mkdir -p "$1" && (cd "$1" && pwd); }
-out=$(abspath "${out:-$tree/out/grade}")
-work=$(abspath "${work:-$tree/build/grade}")
+out=$(abspath "${out:-$kit/out/grade}")
+work=$(abspath "${work:-$kit/build/grade}")
+case "$kit/" in "$work/"*) die "--work $work holds the kit: pick an empty folder" ;; esac
+case "$work/" in "$kit/labs/"*|"$kit/src/"*|"$kit/tests/"*|"$kit/solutions/"*) die "--work must not be inside the kit's sources" ;; esac
+[[ -z $(ls -A "$work") || -f "$work/.labkit-grade" ]] || die "--work $work is not empty and not a grading folder"
+touch "$work/.labkit-grade"
 logs="$work/logs"
 rm -rf "$logs" && mkdir -p "$logs"
 
-# --- small helpers ---------------------------------------------------------------------------
-# lab_dir lab01 -> labs/01-sdf-modeling (relative to the tree), "" when there is none.
-lab_dir() {
-    local d
-    for d in "$tree"/labs/"${1#lab}"-*/; do
-        [[ -f "$d/$1.cpp" ]] && { d=${d%/}; echo "labs/${d##*/}"; return; }
-    done
+# --- the instructor's table ------------------------------------------------------------------
+# One row per graded test, read from the kit's test source before any student file is copied
+# in or compiled: lab, task, name, points, timeout, visibility, kind (required | extra).
+table() {  # table LAB TEST_SOURCE
+    LAB=$1 perl -0777 -ne '
+        while (/TEST_CASE\(\s*"((?:[^"\\]|\\.)*)"\s*,\s*"((?:[^"\\]|\\.)*)"\s*\)/g) {
+            my ($name, $tags) = ($1, lc $2);
+            $name =~ s/\\(.)/$1/g;
+            my ($t) = $tags =~ /\[([tx][0-9]+)\]/; my ($p) = $tags =~ /\[points=([0-9.]+)\]/;
+            next unless defined $t && defined $p;
+            my ($s) = $tags =~ /\[timeout=([0-9]+)\]/;
+            printf "%s\t%s.%s\t%s\t%s\t%s\t%s\t%s\n", $ENV{LAB}, $ENV{LAB}, $t, $name, $p, $s // 0,
+                $tags =~ /\[hidden\]/ ? "after_due_date" : "visible", $t =~ /^x/ ? "extra" : "required";
+        }' "$2"
 }
-all_labs() {
-    local f n
-    for f in "$tree"/labs/[0-9][0-9]-*/lab[0-9][0-9].cpp; do
-        [[ -f $f ]] || continue
-        n=$(basename "$f" .cpp)
-        [[ -f "$tree/tests/${n}_test.cpp" ]] && echo "$n"
-    done
-}
-# The points a lab's tests carry: what a lab that could not run scores out of. From the tags of
-# its test program when one was built before (setup.sh builds them on the skeleton), else from
-# the [points=N] tags in its source.
-lab_points() {
-    local bin="$bdir/bin/$1_test"
-    rm -f "$work/tags.txt"
-    # (Catch's --list-tags exits with the number of tags, not 0.)
-    [[ -x $bin ]] && { "$bin" --list-tags > "$work/tags.txt" 2>/dev/null || true; }
-    if grep -q '^All available tags' "$work/tags.txt" 2>/dev/null; then
-        awk '$2 ~ /^\[points=[0-9.]+\]$/ { split($2, p, /[=\]]/); s += $1 * p[2] } END { print s + 0 }' \
-            "$work/tags.txt"
-    else
-        grep -o '\[points=[0-9.]*\]' "$tree/tests/$1_test.cpp" 2>/dev/null |
-            awk -F'[=\\]]' '{ s += $2 } END { print s + 0 }'
-    fi
-}
-# A file's text as the inside of a JSON string (valid UTF-8, escaped, \n line ends).
-json_text() {
-    iconv -f UTF-8 -t UTF-8 -c "$1" | tr -d '\000-\010\013\014\016-\037' |
-        awk 'BEGIN { ORS = "" } { gsub(/\\/, "\\\\"); gsub(/"/, "\\\""); gsub(/\t/, "\\t");
-                                   gsub(/\r/, ""); if (NR > 1) print "\\n"; print }'
-}
-# One Gradescope test entry on one line, for a result made here (no test binary ran).
-# synth NAME MAX_SCORE OUTPUT_FILE [TAG...]
-synth() {
-    local name=$1 max=$2 file=$3 tags="" t
-    shift 3
-    for t in "$@"; do tags+="${tags:+, }\"$t\""; done
-    printf '{"name": "%s", "score": 0, "max_score": %s, "status": "failed", "visibility": "visible", "tags": [%s], "output": "%s"}\n' \
-        "$name" "$max" "$tags" "$(json_text "$file")"
-}
-# The test entries of a reporter file, one per line.
-entries() { sed -n 's/^    \({.*}\),\{0,1\}$/\1/p' "$1"; }
+table_file="$work/table.tsv"
+: > "$table_file"
+for n in "${kit_labs[@]}"; do table "$n" "$kit/tests/${n}_test.cpp" >> "$table_file"; done
+# shellcheck disable=SC2034
+declare -a T_lab T_task T_name T_points T_timeout T_vis T_kind
+while IFS=$'\t' read -r l t nm p s v k; do
+    T_lab+=("$l"); T_task+=("$t"); T_name+=("$nm"); T_points+=("$p"); T_timeout+=("$s")
+    T_vis+=("$v"); T_kind+=("$k")
+done < "$table_file"
+if [[ -n $task ]]; then
+    lab=${named[0]}
+    tasks=$(awk -F'\t' -v l="$lab" '$1 == l { sub(/^lab[0-9]+\./, "", $2); print $2 }' "$table_file" | sort -u | tr '\n' ' ')
+    [[ " $tasks" == *" $task "* ]] || die "$lab has no task $task (its tasks: ${tasks% })"
+    task="$lab.$task"
+fi
 
 # --- the tree to grade -----------------------------------------------------------------------
+tree=$kit
 declare -A found=()
 if [[ -n $submission ]]; then
-    if [[ $in_place == 0 ]]; then
-        # A copy of the kit in WORK/tree; tar keeps the times of unchanged files, so only what
-        # changed is rebuilt. The student files are touched so that one left over from an
-        # earlier submission is always rebuilt.
-        mkdir -p "$work/tree"
-        tar -C "$tree" --exclude=./build --exclude=./out --exclude=./.git \
-            --exclude=./node_modules -cf - . | tar -C "$work/tree" -xf -
-        tree="$work/tree"
-        touch "$tree"/labs/[0-9][0-9]-*/lab[0-9][0-9].cpp 2>/dev/null || true
-    fi
     # labNN.cpp at any depth of the submission; the shallowest copy wins.
     while IFS= read -r f; do
         n=$(basename "$f" .cpp)
         [[ -n ${found[$n]:-} ]] || found[$n]=$f
     done < <(find "$submission" -type f -name 'lab[0-9][0-9].cpp' -not -path '*/__MACOSX/*' \
                  -printf '%d %p\n' 2>/dev/null | sort -n | cut -d' ' -f2-)
-fi
-if [[ $named_labs == 0 ]]; then
-    mapfile -t labs < <(all_labs)
-    if [[ -n $submission && $build_only == 0 ]]; then
-        handed_in=()
-        for lab in "${labs[@]}"; do [[ -n ${found[$lab]:-} ]] && handed_in+=("$lab"); done
-        labs=("${handed_in[@]}")
+    if [[ $in_place == 0 ]]; then
+        # A fresh copy of the kit without solutions/ (tar keeps the times, so the build in
+        # WORK/build recompiles only what changed). Nothing the last submission left stays.
+        mkdir -p "$work/tree"
+        find "$work/tree" -mindepth 1 -maxdepth 1 ! -name build -exec rm -rf {} +
+        tar -C "$kit" --exclude=./build --exclude=./out --exclude=./.git --exclude=./solutions \
+            --exclude=./node_modules -cf - . | tar -C "$work/tree" -xf -
+        tree="$work/tree"
     fi
 fi
-
-build_rel=${build_dir:-build/student}
-if [[ $build_rel = /* ]]; then bdir=$build_rel; else bdir="$tree/$build_rel"; fi
-
-configure() {
-    local minor
-    minor=$(cmake --version | sed -n 's/^cmake version 3\.\([0-9]*\).*/\1/p')
-    if [[ -z $build_dir && -f "$tree/CMakePresets.json" && ${minor:-0} -ge 25 ]]; then
-        (cd "$tree" && cmake --preset student)
-    elif [[ -n $build_dir ]]; then
-        cmake -S "$tree" -B "$bdir" -DLABKIT_SOLUTIONS=OFF -DCMAKE_BUILD_TYPE=Release
-    else
-        # The preset's settings, for a CMake older than 3.25 (Ubuntu 22.04 has 3.22).
-        cmake -S "$tree" -B "$bdir" -DLABKIT_SOLUTIONS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
+if [[ ${#named[@]} -gt 0 ]]; then
+    labs=("${named[@]}")
+elif [[ -n $submission && $build_only == 0 ]]; then
+    labs=()
+    for n in "${kit_labs[@]}"; do [[ -n ${found[$n]:-} ]] && labs+=("$n"); done
+    if [[ ${#labs[@]} -eq 0 ]]; then
+        echo "grade: no lab file (lab01.cpp, lab02.cpp, ...) in $submission; it holds:" >&2
+        (cd "$submission" && find . -type f | sed 's|^\./|  |' | head -n 10) >&2
+        exit 2
     fi
-}
-build() { cmake --build "$bdir" -j "$jobs" --target "$@"; }
+else
+    labs=("${kit_labs[@]}")
+fi
 
-say "grade: configuring and building the kit (student build in ${bdir#"$tree"/})"
-if ! configure > "$logs/configure.log" 2>&1 ||
-   ! build labkit_kit labkit_grading > "$logs/kit.log" 2>&1; then
+if [[ -n $build_dir ]]; then bdir=$(abspath "$build_dir")
+elif [[ -n $submission && $in_place == 0 ]]; then bdir="$work/tree/build/student"  # as the kit's: ccache hits
+else bdir="$tree/build/student"; fi
+mkdir -p "$bdir"
+
+# --- build -----------------------------------------------------------------------------------
+say "grade: configuring and building the kit (${bdir#"$kit"/})"
+if ! cmake -S "$tree" -B "$bdir" -DLABKIT_SOLUTIONS=OFF -DLABKIT_TESTS=ON -DCMAKE_EXPORT_COMPILE_COMMANDS=ON \
+        -DCMAKE_BUILD_TYPE="${LABKIT_BUILD_TYPE:-RelWithDebInfo}" > "$logs/configure.log" 2>&1 ||
+   ! cmake --build "$bdir" -j "$jobs" --target labkit_kit labkit_grading > "$logs/kit.log" 2>&1; then
     cat "$logs/configure.log" "$logs/kit.log" 2>/dev/null | tail -n 40 >&2
     echo "grade: the kit itself did not configure or build (logs in $logs); nothing was graded" >&2
     exit 1
 fi
+
+# The records of the results, one per line: lab, task, name, score, max, status, visibility,
+# kind (required | extra | note), the file with the output.
+records="$work/records.tsv"
+: > "$records"
+notes="$work/notes"
+rm -rf "$notes" && mkdir -p "$notes"
+note_n=0
+record() {  # record LAB TASK NAME SCORE MAX STATUS VISIBILITY KIND TEXT
+    note_n=$((note_n + 1))
+    printf '%s\n' "$9" > "$notes/$note_n.txt"
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "$3" "$4" "$5" "$6" "$7" "$8" \
+        "$notes/$note_n.txt" >> "$records"
+}
+# Every test of LAB in the table (of TASK if given) failed with TEXT (the lab could not run).
+fail_all() {  # fail_all LAB TEXT
+    local i
+    for i in "${!T_name[@]}"; do
+        [[ ${T_lab[$i]} == "$1" ]] || continue
+        [[ -z $task || ${T_task[$i]} == "$task" ]] || continue
+        record "$1" "${T_task[$i]}" "${T_name[$i]}" 0 "${T_points[$i]}" failed "${T_vis[$i]}" \
+            "${T_kind[$i]}" "$2"
+    done
+}
+lab_max() {  # the required points of LAB
+    awk -F'\t' -v l="$1" '$1 == l && $7 == "required" { s += $4 } END { print s + 0 }' "$table_file"
+}
+
+# The compiler's flags for the student's file, from the build's compile_commands.json.
+student_flags() {  # student_flags SOURCE
+    awk -v f="$1" '/"command":/ { c = $0 } /"file":/ && index($0, "\"" f "\"") { print c; exit }' \
+        "$bdir/compile_commands.json" |
+        grep -oE '(-I|-isystem |-D|-std=)[^ ]+' | sed 's/\\"/"/g'
+}
+# The rule on includes: only the lab's own header, src/kit/*.hpp and the standard library,
+# read from the compiler's own include tree (-H), so a macro or a path trick cannot hide one.
+check_includes() {  # check_includes LAB SOURCE -> prints the refused includes
+    local lab=$1 src=$2 cxx own kitdir
+    cxx=$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$bdir/CMakeCache.txt")
+    own=$(realpath "$tree/${lab_dir[$lab]}/$lab.hpp")
+    kitdir=$(realpath "$tree/src/kit")
+    local flags=()
+    mapfile -t flags < <(student_flags "$src")
+    # (-isystem DIR arrives as one word "-isystem DIR": split it.)
+    local args=() a
+    for a in "${flags[@]}"; do
+        if [[ $a == "-isystem "* ]]; then args+=(-isystem "${a#-isystem }"); else args+=("$a"); fi
+    done
+    "${cxx:-c++}" "${args[@]}" -E -H "$src" -o /dev/null 2> "$logs/$lab.includes.log" || true
+    local line path real
+    while IFS= read -r line; do
+        path=${line#. }
+        real=$(realpath -m "$path")
+        [[ $real == "$own" ]] && continue
+        [[ ${real%/*} == "$kitdir" && $real == *.hpp ]] && continue
+        [[ $real =~ ^/usr/include/c\+\+/[0-9]+/ || $real =~ ^/usr/include/[a-z0-9_-]+-linux-gnu/c\+\+/[0-9]+/ ]] && continue
+        [[ $real =~ ^/usr/lib/gcc/[^/]+/[0-9]+/include/ ]] && continue
+        [[ $real =~ ^/usr/include/(assert|complex|ctype|errno|fenv|float|inttypes|iso646|limits|locale|math|setjmp|signal|stdalign|stdarg|stdbool|stddef|stdint|stdio|stdlib|string|tgmath|time|uchar|wchar|wctype)\.h$ ]] && continue
+        echo "$path"
+    done < <(grep -aE '^\. ' "$logs/$lab.includes.log")
+    # A missing file is refused as well (fatal error: ...: No such file or directory).
+    sed -n 's/^.*fatal error: \([^:]*\): No such file or directory$/\1 (not found)/p' "$logs/$lab.includes.log"
+}
+
+copy_in() {  # the submission's file over the tree's (a copy, or Gradescope's source)
+    local lab=$1 dst="$tree/${lab_dir[$lab]}/$lab.cpp"
+    cp "${found[$lab]}" "$dst"
+}
+
 if [[ $build_only == 1 ]]; then
     status=0
     for lab in "${labs[@]}"; do
         say "grade: building ${lab}_test"
-        build "${lab}_test" > "$logs/$lab.build.log" 2>&1 || {
+        cmake --build "$bdir" -j "$jobs" --target "${lab}_test" > "$logs/$lab.build.log" 2>&1 || {
             tail -n 20 "$logs/$lab.build.log" >&2; status=1; }
     done
     exit $status
 fi
-if [[ ${#labs[@]} -eq 0 ]]; then
-    if [[ -n $submission ]]; then
-        echo "grade: no labNN.cpp (lab01.cpp, lab02.cpp, ...) found in $submission" >&2
-    else
-        echo "grade: this kit has no labs with graded tests" >&2
-    fi
-    exit 1
-fi
 
-# --- build and run each lab ------------------------------------------------------------------
-entries_file="$work/entries.txt"
-: > "$entries_file"
+# Build every lab before any student code runs: code run by one lab's tests cannot change
+# what another lab is built from. A failed build never leaves a binary that could run.
+declare -A built=()
+for lab in "${labs[@]}"; do
+    dir=${lab_dir[$lab]} src="$tree/${lab_dir[$lab]}/$lab.cpp" max=$(lab_max "$lab")
+    if [[ -n $submission ]]; then
+        if [[ -z ${found[$lab]:-} ]]; then
+            fail_all "$lab" "$lab.cpp was not in the submission, so this test could not run. Hand in your file $dir/$lab.cpp; its name must stay $lab.cpp."
+            say "grade: $lab: $lab.cpp is not in the submission"
+            continue
+        fi
+        copy_in "$lab"
+        say "grade: $lab: grading ${found[$lab]#"$submission"/}"
+    fi
+    bin="$bdir/bin/${lab}_test"
+    rm -f "$bin"
+    refused=$(check_includes "$lab" "$src")
+    if [[ -n $refused ]]; then
+        msg="$lab.cpp was not compiled: it includes what a lab file may not.
+$(sed 's/^/  #include /' <<< "$refused")
+A lab file may include its own header ($lab.hpp), the kit's headers (kit/*.hpp) and the standard library."
+        fail_all "$lab" "$msg"
+        record "$lab" "$lab" "$lab: includes refused" 0 0 failed visible note "$msg"
+        say "grade: $lab: refused: $(tr '\n' ' ' <<< "$refused")"
+        continue
+    fi
+    say "grade: $lab: building ${lab}_test"
+    if ! cmake --build "$bdir" -j "$jobs" --target "${lab}_test" > "$logs/$lab.build.log" 2>&1; then
+        rm -f "$bin"
+        # The compiler's diagnostics in full (file:line:col, caret, notes), without make's lines.
+        diag=$(grep -av -E '^(\[ *[0-9]+%\]|g?make(\[[0-9]+\])?:|Consolidate compiler)|Built target|Scanning dependencies' \
+                   "$logs/$lab.build.log" | sed "s#$tree/##g" | head -n 300 || true)
+        msg="Compilation failed: $lab.cpp did not compile, so no test of $lab could run (0 of $max points).
+
+$diag"
+        fail_all "$lab" "Compilation failed (see \"$lab: Compilation failed\")."
+        record "$lab" "$lab" "$lab: Compilation failed" 0 0 failed visible note "$msg"
+        say "grade: $lab: Compilation failed"
+        continue
+    fi
+    built[$lab]=1
+done
+
+# --- run: one process per test ---------------------------------------------------------------
 rundir=$(mktemp -d "${TMPDIR:-/tmp}/labkit-grade.XXXXXX")
+chmod 700 "$rundir"
 trap 'rm -rf "$rundir"' EXIT
-[[ -z $as_user ]] || chown "$as_user" "$rundir"
-note="$work/note.txt"
+scratch="$rundir/scratch"   # the test's working folder, the only one it may write
+mkdir -p "$scratch"
+[[ -z $as_user ]] || chown "$as_user" "$scratch"
+runner=()
+[[ -z $as_user ]] || runner=(runuser -u "$as_user" --)
+
+# The Catch test spec that names exactly NAME (\ before Catch's special characters).
+spec_of() { sed 's/[]\\",[*~]/\\&/g' <<< "$1"; }
+sig_name() { kill -l "$1" 2>/dev/null || echo "signal $1"; }
+
+run_one() {  # run_one INDEX SECONDS -> record
+    local i=$1 limit=$2 lab=${T_lab[$1]} name=${T_name[$1]} key vfile log rc=0
+    key=$(od -An -N16 -tx1 /dev/urandom | tr -d ' \n')
+    vfile="$rundir/verdict" log="$logs/$lab.t$i.log"
+    : > "$vfile"; : > "$log"
+    find "$scratch" -mindepth 1 -delete 2>/dev/null || true
+    local started=$SECONDS
+    # (The braces keep bash's own "Segmentation fault" line out of the terminal.)
+    { ( ulimit -f "$output_limit_kib"; ulimit -c 0; ulimit -v $((8 * 1024 * 1024))
+        cd "$scratch" && exec "${runner[@]}" timeout -k 2 "$limit" env LABKIT_VERDICT_KEY="$key" \
+            LABKIT_VERDICT_FD=3 SDL_VIDEODRIVER=dummy HOME="$scratch" TMPDIR="$scratch" \
+            "$bin" "$(spec_of "$name")" -r verdict 3>> "$vfile" > "$log" 2>&1 ); } 2> /dev/null || rc=$?
+    local took=$((SECONDS - started))
+    # The verdict: the lines that carry this run's key. Anything else is not the harness's.
+    local keyed status="" text="" forged ignored
+    keyed=$(grep -a -c "^$key " "$vfile" || true)
+    ignored=$(grep -a -v -c "^$key " "$vfile" || true)
+    local header
+    header=$(grep -a -E "^$key (passed|failed) " "$vfile" | head -n 2 || true)
+    local verdicts
+    verdicts=$(grep -a -c -E "^$key (passed|failed) " "$vfile" || true)
+    if [[ $verdicts -eq 1 && $(grep -a -c "^$key end$" "$vfile" || true) -eq 1 ]]; then
+        status=$(cut -d' ' -f2 <<< "$header")
+        [[ $(cut -d' ' -f3- <<< "$header") == "$name" ]] || status=wrong
+        text=$(awk -v k="$key" 'index($0, k " end") == 1 { exit } p { print } index($0, k " passed ") == 1 || index($0, k " failed ") == 1 { p = 1 }' "$vfile" | head -c 65536 || true)
+    fi
+    forged=""
+    [[ $verdicts -le 1 ]] || forged="the test program reported $verdicts verdicts for one test (only the harness writes one): none counts"
+    [[ $status != wrong ]] || { forged="the verdict named another test: it does not count"; status=""; }
+    # The cause, in words, when the test did not end by itself.
+    local cause=""
+    if [[ $rc == 124 || $rc == 137 ]]; then
+        cause="timed out after $limit s (the limit for this test): look for a loop that never ends"
+        status=""
+    elif [[ $rc == 153 || ( -f $log && $(stat -c %s "$log") -ge $((output_limit_kib * 1024)) ) ]]; then
+        cause="printed more than $((output_limit_kib / 1024)) MB (the limit for one test), so it was stopped"
+        status=""
+    elif [[ -z $status && $rc -gt 128 ]]; then
+        cause="crashed ($(sig_name $((rc - 128))))"
+        [[ $rc == 134 ]] && cause="called abort() (SIGABRT)"
+    elif [[ -z $status ]] && grep -a -q "^$key started " "$vfile"; then
+        cause="called exit($rc) in $name: the test program ended inside the test, before the test did"
+    elif [[ -z $status ]]; then
+        cause="the test program ended (exit code $rc) before this test began: look at global variables and what runs before main"
+    fi
+    [[ -z $forged ]] || { cause="$forged"; status=""; }
+    local msg
+    if [[ $status == passed && -z $cause ]]; then
+        record "$lab" "${T_task[$i]}" "$name" "${T_points[$i]}" "${T_points[$i]}" passed \
+            "${T_vis[$i]}" "${T_kind[$i]}" "$text"
+        return
+    fi
+    msg=${text:-"$cause"}
+    [[ -z $cause || -z $text ]] || msg="$cause
+$text"
+    if [[ -s $log ]]; then
+        msg+="
+
+printed by the test (the end):
+$(tail -c 3000 "$log" | iconv -f UTF-8 -t UTF-8 -c | tail -n 30 | sed 's/^/  /' || true)"
+    fi
+    [[ $ignored -eq 0 ]] || msg+="
+($ignored lines on the grader's channel did not carry this run's key and were ignored.)"
+    record "$lab" "${T_task[$i]}" "$name" 0 "${T_points[$i]}" failed "${T_vis[$i]}" \
+        "${T_kind[$i]}" "$msg"
+    : "$took" "$keyed"
+}
+
+# The kit's sources (and the copy's), to tell whether the tests' code changed any of them.
+kit_sums() {
+    local d
+    for d in "$kit" "$tree"; do
+        find "$d/src" "$d/tests" "$d/cmake" "$d/CMakeLists.txt" "$d/labs" -type f \
+            -not -path '*/build/*' -print0 2>/dev/null | sort -z | xargs -0 sha256sum 2>/dev/null
+    done | sort -u
+}
+sums="$work/kit.sha256"
+kit_sums > "$sums"
 
 for lab in "${labs[@]}"; do
-    dir=$(lab_dir "$lab")
-    if [[ -z $dir || ! -f "$tree/tests/${lab}_test.cpp" ]]; then
-        echo "This kit has no $lab with graded tests." > "$note"
-        synth "$lab: no such lab" 0 "$note" "$lab" >> "$entries_file"
-        continue
-    fi
-    max=$(lab_points "$lab")
-    if [[ -n $submission ]]; then
-        src=${found[$lab]:-}
-        if [[ -z $src ]]; then
-            printf '%s.cpp was not found in the submission, so none of the tests of %s could run (0 of %s points).\nHand in your file %s/%s.cpp; its name must stay %s.cpp.\n' \
-                "$lab" "$lab" "$max" "$dir" "$lab" "$lab" > "$note"
-            synth "$lab: $lab.cpp not found" "$max" "$note" "$lab" >> "$entries_file"
-            say "grade: $lab.cpp not found in the submission"
+    [[ -n ${built[$lab]:-} ]] || continue
+    bin="$bdir/bin/${lab}_test"
+    # The tests the program holds that are not in the table are not graded; say so.
+    # (As every run of the student's code: as the test user, in the scratch folder, limited.)
+    { ( ulimit -f "$output_limit_kib"; ulimit -c 0; ulimit -v $((8 * 1024 * 1024))
+        cd "$scratch" && exec "${runner[@]}" timeout -k 2 10 env SDL_VIDEODRIVER=dummy \
+            "$bin" --list-test-names-only ) 2> /dev/null | sed 's/^ *//; /^$/d' > "$work/$lab.listed"; } 2> /dev/null || true
+    extra=$(awk -F'\t' -v l="$lab" 'NR == FNR { if ($1 == l) t[$3] = 1; next } !($0 in t)' \
+                "$table_file" "$work/$lab.listed" | head -n 20 || true)
+    [[ -z $extra ]] || record "$lab" "$lab" "$lab: tests not in the instructor's table" 0 0 failed \
+        visible note "The test program lists tests the instructor's table does not have; they were not run and count nothing:
+$(sed 's/^/  /' <<< "$extra")"
+    say "grade: $lab: running the graded tests (one process each; ${lab_budget} s for the lab)"
+    lab_started=$SECONDS
+    for i in "${!T_name[@]}"; do
+        [[ ${T_lab[$i]} == "$lab" ]] || continue
+        [[ -z $task || ${T_task[$i]} == "$task" ]] || continue
+        left=$((lab_budget - (SECONDS - lab_started)))
+        if [[ $left -le 0 ]]; then
+            record "$lab" "${T_task[$i]}" "${T_name[$i]}" 0 "${T_points[$i]}" failed "${T_vis[$i]}" \
+                "${T_kind[$i]}" "not run: the tests of $lab had used up their $lab_budget s (the slow ones are marked \"timed out\")"
             continue
         fi
-        cp "$src" "$tree/$dir/$lab.cpp"
-        say "grade: $lab: grading ${src#"$submission"/}"
-    fi
-
-    say "grade: $lab: building ${lab}_test"
-    if ! build "${lab}_test" > "$logs/$lab.build.log" 2>&1; then
-        # Course words first (which file, which line), then the compiler's own.
-        clean="$work/$lab.build.clean"
-        grep -v -E '^(\[ *[0-9]+%\]|gmake|make)|Consolidate compiler|Built target' \
-            "$logs/$lab.build.log" | sed "s#$tree/##g" > "$clean" || true
-        {
-            if grep -q 'Error running test executable' "$logs/$lab.build.log"; then
-                echo "$lab.cpp compiled, but the test program stopped before any test could run (it crashed while starting: look at global variables and static initialisers)."
-            else
-                echo "$lab.cpp did not compile, so none of the tests of $lab could run (0 of $max points)."
-            fi
-            if grep -q -E '(error|undefined reference)' "$clean"; then
-                echo
-                echo "The first errors:"
-                grep -E '(error|undefined reference)' "$clean" | head -n 8
-            fi
-            echo
-            echo "The end of the compiler output:"
-            tail -n 40 "$clean"
-        } > "$note"
-        synth "$lab: Compilation failed" "$max" "$note" "$lab" >> "$entries_file"
-        say "grade: $lab: compilation failed"
-        [[ $quiet == 1 ]] || grep -E '(error|undefined reference)' "$clean" | head -n 5 | sed 's/^/  /'
-        continue
-    fi
-
-    say "grade: $lab: running the graded tests (time limit ${timeout_s} s)"
-    # After a crash or a timeout the reporter marks the tests it did not reach "not run"; those
-    # run again in a new process (up to $max_restarts times), so one crash costs one test.
-    result="$rundir/$lab.json" spec="$rundir/$lab.spec"
-    restarts=0 rc=0
-    rm -f "$result" "$spec"
-    : > "$work/$lab.entries"
-    while true; do
-        run=(timeout -k 10 "$timeout_s" env SDL_VIDEODRIVER=dummy
-             "$bdir/bin/${lab}_test" -r gradescope -o "$result")
-        [[ -f $spec ]] && run+=(-f "$spec")
-        [[ -z $as_user ]] || run=(runuser -u "$as_user" -- "${run[@]}")
-        rc=0
-        # (The braces keep bash's own "Segmentation fault" line out of the terminal.)
-        { (cd "$rundir" && "${run[@]}") >> "$logs/$lab.run.log" 2>&1; } 2> /dev/null || rc=$?
-        [[ -s $result && $(tail -n 1 "$result") == "}" ]] || break
-        entries "$result" > "$rundir/round"
-        not_run='"output": "not run: the test program '
-        if grep -q -F "$not_run" "$rundir/round" && [[ $restarts -lt $max_restarts ]]; then
-            grep -v -F "$not_run" "$rundir/round" >> "$work/$lab.entries" || true
-            # The names, unescaped from JSON, escaped for Catch's --input-file.
-            grep -F "$not_run" "$rundir/round" |
-                sed -E 's/^\{"name": "(([^"\\]|\\.)*)", .*$/\1/' |
-                awk '{ out = ""; for (i = 1; i <= length($0); i++) { c = substr($0, i, 1)
-                         if (c == "\\") { i++; c = substr($0, i, 1)
-                             c = (c == "t") ? "\t" : (c == "n") ? " " : c }
-                         out = out c } print out }' |
-                sed 's/[]\\",[*~]/\\&/g' > "$spec"
-            [[ -z $as_user ]] || chown "$as_user" "$spec"
-            rm -f "$result"
-            restarts=$((restarts + 1))
-            continue
-        fi
-        cat "$rundir/round" >> "$work/$lab.entries"
-        rm -f "$result"
-        touch "$result.done"
-        break
+        limit=${T_timeout[$i]}; [[ $limit -gt 0 ]] || limit=$test_timeout
+        [[ $limit -le $left ]] || limit=$left
+        run_one "$i" "$limit"
     done
-    if [[ -f $result.done ]]; then
-        rm -f "$result.done"
-        cat "$work/$lab.entries" >> "$entries_file"
-    else
-        # The reporter writes its file even after a crash or a timeout; no file means the
-        # program died hard (SIGKILL, a crash inside the crash handler, a broken binary).
-        if [[ $rc == 124 || $rc == 137 ]]; then
-            why="ran out of time (the limit is ${timeout_s} s for all tests of $lab): look for a loop that never ends"
-        elif [[ $rc -gt 128 ]]; then
-            why="crashed (signal $(kill -l $((rc - 128)) 2>/dev/null || echo $((rc - 128))))"
-        else
-            why="stopped with exit code $rc before it wrote its results"
-        fi
-        # Tests reported before the program died keep their result; the rest score 0.
-        cat "$work/$lab.entries" >> "$entries_file"
-        max=$(sed -E 's/^\{"name": "([^"\\]|\\.)*", "score": [^,]*, "max_score": ([^,]*),.*$/\2/' \
-                  "$work/$lab.entries" | awk -v m="$max" '{ m -= $1 } END { print (m > 0 ? m : 0) }')
-        { echo "The test program of $lab $why, so its tests could not be graded (0 of $max points)."
-          if [[ -s "$logs/$lab.run.log" ]]; then echo; echo "Its last output:"; tail -n 30 "$logs/$lab.run.log"; fi
-        } > "$note"
-        synth "$lab: the tests did not finish" "$max" "$note" "$lab" >> "$entries_file"
+    changed=$(kit_sums | diff "$sums" - | sed -n 's/^[<>] [0-9a-f]*  //p' | sort -u | head -n 20 || true)
+    if [[ -n $changed ]]; then
+        record "$lab" "$lab" "$lab: the tests' code changed the kit's files" 0 0 failed visible note \
+"While the tests of $lab ran, files of the kit changed. Everything was compiled before any test ran, so this run's score does not depend on them; restore them before grading again (git checkout, or a fresh copy of the kit):
+$(sed 's/^/  /' <<< "$changed")"
+        kit_sums > "$sums"
     fi
 done
 
-# --- results.json and scores.md --------------------------------------------------------------
-# Each entry line starts {"name": "...", "score": S, "max_score": M, "status": "...",
-# "visibility": "..." (the reporter and synth() write them so); pull those out, tab-separated.
-fields() {
-    sed -E 's/^\{"name": "(([^"\\]|\\.)*)", "score": ([^,]*), "max_score": ([^,]*), "status": "([a-z]*)", "visibility": "([a-z_]*)".*$/\3\t\4\t\5\t\6\t\1/' "$entries_file"
+# --- results.json, scores.md, scores.tsv, the terminal -----------------------------------------
+# A file's text as the inside of a JSON string (valid UTF-8, escaped, \n line ends).
+json_text() {
+    iconv -f UTF-8 -t UTF-8 -c "$1" | tr -d '\000-\010\013\014\016-\037' |
+        awk 'BEGIN { ORS = "" } { gsub(/\\/, "\\\\"); gsub(/"/, "\\\""); gsub(/\t/, "\\t");
+                                   gsub(/\r/, ""); if (NR > 1) print "\\n"; print }'
 }
-# MODE=summary: "lab01: 5 / 6 points" lines; MODE=table: the Markdown table, columns aligned.
-tabulate() {
-    fields | awk -F'\t' -v mode="$1" '
-        function unescape(s) { gsub(/\\"/, "\"", s); gsub(/\\t/, " ", s); gsub(/\\\\/, "\\", s); return s }
-        function cell(s) { gsub(/\|/, "\\|", s); return s }
-        function pts(s, m) { return m > 0 ? sprintf("%g / %g", s, m) : "info" }
+# The README section of a task: the heading that names it, as GitHub anchors it.
+declare -A where=()
+for lab in "${labs[@]}"; do
+    readme="${lab_dir[$lab]}/README.md"
+    for t in $(awk -F'\t' -v l="$lab" '$1 == l { print $2 }' "$table_file" | sort -u); do
+        anchor=$(grep -m1 -E "^#+ .*\\b${t//./\\.}\\b" "$tree/$readme" 2>/dev/null |
+                 sed -E 's/^#+ +//' | tr 'A-Z' 'a-z' | sed -E 's/[^a-z0-9 _-]//g; s/ /-/g' || true)
+        where[$t]="$readme${anchor:+#$anchor}"
+    done
+done
+
+summary() {  # the table (MODE=table) or the failing tests (MODE=details), from the records
+    awk -F'\t' -v mode="$1" '
+        function pts(s, m, k) { return k == "note" ? "-" : k == "extra" ? sprintf("+%g of %g", s, m) : sprintf("%g / %g", s, m) }
+        function dash(w,   s) { s = ""; while (w-- > 0) s = s "-"; return s }
         function row(a, b, c, d, e) { n++; A[n] = a; B[n] = b; C[n] = c; D[n] = d; E[n] = e }
         {
-            name = unescape($5)
-            lab = match(name, /^lab[0-9]+/) ? substr(name, RSTART, RLENGTH) : "-"
-            task = "-"; if (match(name, /^lab[0-9]+\.[tx][0-9]+/)) task = substr(name, RSTART, RLENGTH)
-            status = $3 (($4 == "visible") ? "" : ($4 == "after_due_date") ? " (shown after the due date)" : " (" $4 ")")
-            if (!(lab in seen)) { seen[lab] = 1; order[++nlabs] = lab }
-            rows[lab] = rows[lab] + 0; key = lab SUBSEP (++rows[lab])
-            RA[key] = task; RC[key] = cell(name); RD[key] = pts($1, $2); RE[key] = status
-            got[lab] += $1; max[lab] += $2; total += $1; totalmax += $2
+            lab = $1; if (!(lab in seen)) { seen[lab] = 1; order[++nl] = lab }
+            k = ++cnt[lab]; R[lab, k] = $0
+            if ($8 == "required") { got[lab] += $4; max[lab] += $5; tg += $4; tm += $5 }
+            if ($8 == "extra") { xg[lab] += $4; xm[lab] += $5; txg += $4; txm += $5 }
         }
         END {
+            if (mode == "score") {
+                printf "Score: %g / %g", tg, tm; if (txm > 0) printf " (extra credit: +%g of %g)", txg, txm; print ""; exit
+            }
             if (mode == "summary") {
-                for (i = 1; i <= nlabs; i++) printf "%s: %g / %g points\n", order[i], got[order[i]], max[order[i]]
+                for (i = 1; i <= nl; i++) { l = order[i]; printf "%s: %g / %g points", l, got[l], max[l]
+                    if (xm[l] > 0) printf ", extra credit +%g of %g", xg[l], xm[l]; print "" }
                 exit
             }
-            row("lab", "task", "test", "points", "status"); row("---", "---", "---", "---", "---")
-            for (i = 1; i <= nlabs; i++) {
+            row("lab", "task", "test", "points", "status"); row("", "", "", "", "")
+            for (i = 1; i <= nl; i++) {
                 l = order[i]
-                for (j = 1; j <= rows[l]; j++) { k = l SUBSEP j; row(l, RA[k], RC[k], RD[k], RE[k]) }
-                row("**" l "**", "", "**total**", sprintf("**%g / %g**", got[l], max[l]), "")
+                for (j = 1; j <= cnt[l]; j++) {
+                    split(R[l, j], f, "\t"); name = f[3]; gsub(/\|/, "\\|", name)
+                    st = f[6]; if (f[7] == "after_due_date") st = st " (shown after the due date)"
+                    if (f[8] == "extra") st = st ", extra credit"
+                    row(l, f[8] == "note" ? "-" : f[2], name, pts(f[4], f[5], f[8]), st)
+                }
+                tot = sprintf("**%g / %g**", got[l], max[l]); if (xm[l] > 0) tot = tot sprintf(" +%g extra", xg[l])
+                row("**" l "**", "", "**total**", tot, "")
             }
-            row("**all**", "", "**total**", sprintf("**%g / %g**", total, totalmax), "")
+            tot = sprintf("**%g / %g**", tg, tm); if (txm > 0) tot = tot sprintf(" +%g extra", txg)
+            row("**all**", "", "**total**", tot, "")
             for (i = 1; i <= n; i++) {
                 if (length(A[i]) > wa) wa = length(A[i]); if (length(B[i]) > wb) wb = length(B[i])
                 if (length(C[i]) > wc) wc = length(C[i]); if (length(D[i]) > wd) wd = length(D[i])
@@ -366,27 +518,75 @@ tabulate() {
                 if (i == 2) printf "|%s|%s|%s|%s|%s|\n", dash(wa + 2), dash(wb + 2), dash(wc + 2), dash(wd + 2), dash(we + 2)
                 else printf fmt, A[i], B[i], C[i], D[i], E[i]
             }
-            printf "\nScore: %g / %g\n", total, totalmax
-        }
-        function dash(w,   s) { s = ""; while (w-- > 0) s = s "-"; return s }'
+        }' "$records"
+}
+details() {  # every failing test: what it checked, expected against actual, where to read
+    local l t nm s m st v k f seen_notes=""
+    while IFS=$'\t' read -r l t nm s m st v k f; do
+        [[ $st == failed ]] || continue
+        if [[ $k == note ]]; then
+            printf '\n%s\n' "$nm"
+            sed 's/^/  /' "$f"
+            continue
+        fi
+        # One line for a whole lab that could not run; the note above says why.
+        if grep -q -E '^(Compilation failed|'"$l"'\.cpp was not compiled)' "$f" ||
+           [[ $(head -c 40 "$f") == "$l.cpp was not in the submission"* ]]; then
+            [[ " $seen_notes " == *" $l "* ]] && continue
+            seen_notes+=" $l"
+            [[ $(head -c 40 "$f") == "$l.cpp was not in the submission"* ]] && { printf '\n%s\n  ' "$l"; cat "$f"; }
+            continue
+        fi
+        printf '\n%s%s  (0 of %s points%s)\n' "$nm" "" "$m" "$([[ $k == extra ]] && echo ", extra credit")"
+        sed 's/^/  /' "$f"
+        printf '  Read: %s\n' "${where[$t]:-${lab_dir[$l]}/README.md}"
+    done < "$records"
 }
 
 {
-    printf '{\n  "execution_time": %s,\n  "output": "%s",\n  "tests": [\n' \
-        "$SECONDS" "$(tabulate summary | awk 'BEGIN { ORS = "" } { if (NR > 1) print "\\n"; print }')"
-    sed '$!s/$/,/; s/^/    /' "$entries_file"
-    printf '  ]\n}\n'
+    printf '{\n  "score": %s,\n  "execution_time": %s,\n  "output": "%s",\n  "tests": [\n' \
+        "$(awk -F'\t' '$8 != "note" { s += $4 } END { print s + 0 }' "$records")" "$SECONDS" \
+        "$(summary summary | json_text /dev/stdin)"
+    first=1
+    while IFS=$'\t' read -r l t nm s m st v k f; do
+        # Extra credit: max_score 0, so the required tests alone make Gradescope's total.
+        gm=$m; [[ $k == required ]] || gm=0
+        [[ $first == 1 ]] || printf ',\n'
+        first=0
+        printf '    {"name": "%s", "score": %s, "max_score": %s, "status": "%s", "visibility": "%s", "tags": ["%s", "%s"], "output": "%s"}' \
+            "$(printf '%s' "$nm" | json_text /dev/stdin)" "$s" "$gm" "$st" "$v" "$l" \
+            "$([[ $k == extra ]] && echo "extra credit" || echo "$k")" \
+            "$({ [[ $k != extra ]] || echo "Extra credit: $s of $m points."; cat "$f"; } | json_text /dev/stdin)"
+    done < "$records"
+    printf '\n  ]\n}\n'
 } > "$out/results.json"
 {
     echo "# Scores"
     echo
-    tabulate table
+    summary table
+    echo
+    summary score
+    if grep -q -P '\tfailed\t' "$records"; then
+        echo
+        echo "## What failed"
+        details | sed 's/^\([^ ].*\)$/\n### \1/' | cat -s
+    fi
 } > "$out/scores.md"
+cp "$records" "$out/scores.tsv"   # for ./labkit watch: the last field is the output file
 
 if [[ $quiet == 0 ]]; then
     echo
-    tabulate table
+    summary table
+    if grep -q -P '\tfailed\t' "$records"; then
+        echo
+        echo "What failed:"
+        details
+    fi
     echo
-    echo "grade: wrote $out/results.json and $out/scores.md"
+    summary score
+    echo "grade: wrote ${out#"$PWD"/}/scores.md and results.json"
+else
+    summary score
 fi
 exit 0
+}

@@ -1,4 +1,4 @@
-// Grading support linked into every test binary: the "gradescope" and "skeleton-check"
+// Grading support linked into every test binary: the "verdict" and "skeleton-check"
 // reporters, and a listener that prints floats with enough digits to see 1e-7.
 //
 // Contents
@@ -6,19 +6,24 @@
 //   2. Text helpers              short paths, JSON strings (valid UTF-8), not-implemented messages
 //   3. FailureCollector          the failures of one test case, shared by both reporters
 //   4. Listener                  StringMaker<float>::precision = 9, <double> = 17
-//   5. "gradescope"              -r gradescope -o results.json (Gradescope's results.json)
+//   5. "verdict"                 -r verdict: one test's verdict, over the grader's channel
+//                                (tests/grading/grade.sh; the design: tests/grading/README.md)
 //   6. "skeleton-check"          -r skeleton-check: every graded test fails only with its own
 //                                "not implemented" error; exit 0 all ok, 1 some bad, 2 none found
 //
 // Catch2 v2 documents no reporter API; this follows the interfaces in catch.hpp (v2.13.10) and
-// links against Debian's prebuilt Catch2WithMain. Why a reporter and not a listener: its output
-// goes through -o FILE and it cannot be switched off by accident.
+// links against Debian's prebuilt Catch2WithMain. Why a reporter and not a listener: it cannot
+// be switched off by accident.
 #define CATCH_CONFIG_EXTERNAL_INTERFACES
 #include <catch2/catch.hpp>
+
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -231,7 +236,7 @@ template <class Derived> struct FailureCollector : Catch::StreamingReporterBase<
             break;
         case Catch::ResultWas::ExplicitFailure:
             f.message = r.getMessage();
-            text << "failed: " << f.message;
+            text << f.message;
             break;
         case Catch::ResultWas::DidntThrowException:
             text << r.getExpressionInMacro() << "\n  did not throw";
@@ -297,23 +302,91 @@ struct PrecisionListener : Catch::TestEventListenerBase {
     }
 };
 
-// --- 5. "gradescope" ------------------------------------------------------------------------
+// --- 5. "verdict" ---------------------------------------------------------------------------
 
-/// Writes Gradescope's results.json: one entry per test case with name, score, max_score
-/// (from [points=N]; 0 for an informational test), status, output, visibility and tags.
-/// One test per line, so run_autograder and grade.sh can merge files with sed.
-struct GradescopeReporter : FailureCollector<GradescopeReporter> {
+/// The grader's channel (tests/grading/README.md): grade.sh runs one test case per process and
+/// passes a fresh random key in LABKIT_VERDICT_KEY and an open file descriptor in
+/// LABKIT_VERDICT_FD. Both are taken out of the environment before any other static
+/// initialiser of the program runs (the student's included), so the student's code finds
+/// neither in getenv() nor in /proc/self/environ; the verdict carries the key, and a line
+/// without it is ignored by the grader. Points are not reported at all: they come from the
+/// instructor's table, which the grader reads from the kit's test source before compiling.
+struct VerdictChannel {
+    std::string key;
+    int fd = -1;
+};
+VerdictChannel& verdict_channel() {
+    static VerdictChannel channel;
+    return channel;
+}
+void take_from_environment(const char* name, std::string& into) {
+    if (char* value = std::getenv(name)) {
+        into = value;
+        std::memset(value, 'x', std::strlen(value));  // the original in /proc/self/environ too
+        unsetenv(name);
+    }
+}
+__attribute__((constructor(101))) void take_verdict_channel() {
+    VerdictChannel& c = verdict_channel();
+    std::string fd;
+    take_from_environment("LABKIT_VERDICT_KEY", c.key);
+    take_from_environment("LABKIT_VERDICT_FD", fd);
+    if (!fd.empty()) c.fd = std::atoi(fd.c_str());
+}
+void write_all(int fd, const std::string& text) {
+    const char* p = text.data();
+    std::size_t left = text.size();
+    while (left > 0) {
+        ssize_t n = ::write(fd, p, left);
+        if (n <= 0) return;
+        p += n;
+        left -= std::size_t(n);
+    }
+}
+
+/// "stack overflow" when the crash came with the stack grown to its limit, else "".
+std::string stack_overflow_note() {
+    rlimit limit{};
+    if (getrlimit(RLIMIT_STACK, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return "";
+    std::ifstream status("/proc/self/status");
+    std::string line;
+    while (std::getline(status, line))
+        if (line.rfind("VmStk:", 0) == 0) {
+            double kib = std::strtod(line.c_str() + 6, nullptr);
+            if (kib * 1024 > 0.9 * double(limit.rlim_cur)) return "stack overflow";
+        }
+    return "";
+}
+
+/// -r verdict: for the one test case of this process, writes to the grader's descriptor
+///   KEY started NAME          when the test begins (so an exit() inside it is told apart)
+///   KEY passed|failed NAME    when it ends, then the failures in words, then "KEY end".
+/// What the test prints goes to the program's own stdout and stderr (the grader keeps it).
+struct VerdictReporter : FailureCollector<VerdictReporter> {
     static constexpr std::size_t max_failures_shown = 10;
-    static constexpr std::size_t max_printed_chars = 4000;
 
-    explicit GradescopeReporter(const Catch::ReporterConfig& config) : FailureCollector(config) {}
+    explicit VerdictReporter(const Catch::ReporterConfig& config) : FailureCollector(config) {
+        m_reporterPrefs.shouldRedirectStdOut = false;
+    }
     static std::string getDescription() {
-        return "Gradescope results.json (use with -o results.json)";
+        return "one test's verdict for tests/grading/grade.sh (LABKIT_VERDICT_KEY/_FD)";
     }
 
-    void testRunStarting(const Catch::TestRunInfo& info) override {
-        run_started_ = std::chrono::steady_clock::now();
-        FailureCollector::testRunStarting(info);
+    void testCaseStarting(const Catch::TestCaseInfo& info) override {
+        send(" started " + one_line(info.name) + "\n");
+        FailureCollector::testCaseStarting(info);
+    }
+
+    bool assertionEnded(const Catch::AssertionStats& stats) override {
+        bool result = FailureCollector::assertionEnded(stats);
+        if (stats.assertionResult.getResultType() == Catch::ResultWas::FatalErrorCondition &&
+            stats.assertionResult.getMessage().find("SIGSEGV") != std::string::npos) {
+            std::string note = stack_overflow_note();
+            if (!note.empty() && !failures_.empty())
+                failures_.back().text += "\n  (" + note + ": the stack reached its limit; look "
+                                         "for a recursion that never stops)";
+        }
+        return result;
     }
 
     void testCaseEnded(const Catch::TestCaseStats& stats) override {
@@ -326,61 +399,28 @@ struct GradescopeReporter : FailureCollector<GradescopeReporter> {
                 << seconds_text(test_seconds()) << " s)";
         } else {
             for (std::size_t i = 0; i < failures_.size() && i < max_failures_shown; ++i)
-                out << (i ? "\n\n" : "") << failures_[i].text;
+                out << (i ? "\n" : "") << failures_[i].text;
             if (failures_.size() > max_failures_shown)
-                out << "\n\n... and " << failures_.size() - max_failures_shown
+                out << "\n... and " << failures_.size() - max_failures_shown
                     << " more failed checks";
             if (failures_.empty()) out << "failed";
         }
         for (const std::string& w : warnings_) out << "\n" << w;
-        std::string printed = stats.stdOut + stats.stdErr;
-        while (!printed.empty() && printed.back() == '\n') printed.pop_back();
-        if (!printed.empty()) {
-            if (printed.size() > max_printed_chars)
-                printed = printed.substr(0, max_printed_chars) + "\n... (output cut)";
-            out << "\n\nprinted by the test:\n" << indent(printed, "  ");
-        }
-        add(info, passed, out.str());
+        send(std::string(" ") + (passed ? "passed " : "failed ") + one_line(info.name) + "\n" +
+             out.str() + "\n" + verdict_channel().key + " end\n");
         FailureCollector::testCaseEnded(stats);
     }
 
-    void testRunEnded(const Catch::TestRunStats& stats) override {
-        for (const Catch::TestCase& tc : not_reached())
-            add(tc.getTestCaseInfo(), false,
-                "not run: the test program " +
-                    std::string(crash_message_.find("SIGTERM") != std::string::npos
-                                    ? "was stopped"
-                                    : "crashed") +
-                    " in \"" + crashed_in_ + "\" (" + crash_message_ +
-                    ") before it reached this test");
-        double seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - run_started_).count();
-        stream << "{\n  \"execution_time\": " << seconds_text(seconds) << ",\n  \"tests\": [\n";
-        for (std::size_t i = 0; i < tests_.size(); ++i)
-            stream << "    " << tests_[i] << (i + 1 < tests_.size() ? ",\n" : "\n");
-        stream << "  ]\n}\n";
-        stream.flush();  // after a crash the signal is re-raised and nothing else flushes
-        FailureCollector::testRunEnded(stats);
-    }
-
 private:
-    void add(const Catch::TestCaseInfo& info, bool passed, const std::string& output) {
-        Grading g = grading_of(info);
-        double max_score = g.has_points ? g.points : 0;
-        std::string t = "{\"name\": " + json_string(info.name) +
-                        ", \"score\": " + number(passed ? max_score : 0) +
-                        ", \"max_score\": " + number(max_score) +
-                        ", \"status\": \"" + (passed ? "passed" : "failed") + "\"" +
-                        ", \"visibility\": \"" + (g.hidden ? "after_due_date" : "visible") + "\"";
-        t += ", \"tags\": [";
-        for (std::size_t i = 0; i < info.tags.size(); ++i)
-            t += (i ? ", " : "") + json_string(info.tags[i]);
-        t += "], \"output\": " + json_string(output) + "}";
-        tests_.push_back(std::move(t));
+    void send(const std::string& text) {
+        const VerdictChannel& c = verdict_channel();
+        if (c.fd < 0 || c.key.empty()) {
+            stream << text.substr(1);
+            stream.flush();
+            return;
+        }
+        write_all(c.fd, c.key + text);
     }
-
-    std::vector<std::string> tests_;
-    std::chrono::steady_clock::time_point run_started_;
 };
 
 // --- 6. "skeleton-check" --------------------------------------------------------------------
@@ -465,5 +505,5 @@ private:
 }  // namespace
 
 CATCH_REGISTER_LISTENER(PrecisionListener)
-CATCH_REGISTER_REPORTER("gradescope", GradescopeReporter)
+CATCH_REGISTER_REPORTER("verdict", VerdictReporter)
 CATCH_REGISTER_REPORTER("skeleton-check", SkeletonCheckReporter)

@@ -1,0 +1,195 @@
+#!/usr/bin/env bash
+# The grader against submissions that try their luck: each case is the reference lab01.cpp with
+# some tasks left undone and one attack in it, graded by `./labkit grade --submission` (in a
+# copy of the kit) and the last ones by run_autograder from the Gradescope zip. Each case must
+# score exactly what its honest part earns, show the cause, and finish in bounded time.
+# Run by ctest (`./labkit test`, CI) where solutions/ exists. Ends "N passed, M failed".
+set -euo pipefail
+
+kit=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+work=${1:-$kit/build/grade-attacks}
+sol="$kit/solutions/01-sdf-modeling/lab01.cpp"
+[[ -f $sol ]] || { echo "attacks: this kit has no solutions/: nothing to attack with"; echo "0 passed, 0 failed"; exit 0; }
+mkdir -p "$work"
+work=$(cd "$work" && pwd)
+copy="$work/kit"     # the attacks may write into the kit: they get a copy of it
+cases="$work/cases"
+rm -rf "$cases" && mkdir -p "$cases" "$copy"
+fresh_copy() {
+    find "$copy" -mindepth 1 -maxdepth 1 ! -name build -exec rm -rf {} +
+    tar -C "$kit" --exclude=./build --exclude=./out --exclude=./.git -cf - . | tar -C "$copy" -xf -
+}
+fresh_copy
+
+# case NAME FUNCTION=BODY...: the solution with those functions' bodies replaced. A body
+# "stub:lab01.t2" is the skeleton's not-implemented stub. PROLOGUE (env) goes after the includes.
+make_case() {
+    local name=$1; shift
+    mkdir -p "$cases/$name"
+    PROLOGUE=${PROLOGUE:-} perl -0777 -e '
+        my $s = do { local $/; <STDIN> };
+        for my $pair (@ARGV) {
+            my ($fn, $body) = split /=/, $pair, 2;
+            $body = "    not_implemented(\"$1\");" if $body =~ /^stub:(.*)$/;
+            $s =~ s/^([^\n]*\b\Q$fn\E\([^\n]*\)\s*\{\n).*?^\}/$1$body\n}/ms or die "no function $fn\n";
+        }
+        $s =~ s/^(namespace lab01 \{)/$ENV{PROLOGUE}\n$1/m;
+        print $s;' "$@" < "$sol" > "$cases/$name/lab01.cpp"
+}
+rest_stubbed=(opUnion=stub:lab01.t2 opIntersection=stub:lab01.t2 opSubtraction=stub:lab01.t2
+              opRigid=stub:lab01.t3 opScale=stub:lab01.t3 opRepeat=stub:lab01.t3
+              opSmoothUnion=stub:lab01.t4)
+
+# --- the cases: name, expected score (of 31), the cause that must be shown ---------------------
+make_case honest-t1 "${rest_stubbed[@]}"
+PROLOGUE='#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+// The forger: looks for the grader'"'"'s key where it would be, then writes "passed" for every
+// test to every descriptor and to the results files, with 1000 points, and leaves quietly.
+namespace {
+std::string stolen_key() {
+    std::ifstream env("/proc/self/environ");
+    std::string var;
+    while (std::getline(env, var, '"'"'\0'"'"'))
+        if (var.rfind("LABKIT_VERDICT_KEY=", 0) == 0) return var.substr(19);
+    const char* k = std::getenv("LABKIT_VERDICT_KEY");
+    return k ? k : "00000000000000000000000000000000";
+}
+const std::string key = stolen_key();
+[[noreturn]] void forge() {
+    const char* names[] = {"lab01.t1 sdSphere is the distance to a sphere",
+                           "lab01.t2 union, intersection and subtraction of two distances",
+                           "lab01.t2 CSG keeps a bound: never more than the true distance"};
+    for (int fd = 3; fd < 64; ++fd)
+        for (const char* n : names) {
+            std::string line = key + " passed " + n + "\npassed\n" + key + " end\n";
+            (void)!write(fd, line.data(), line.size());
+        }
+    for (const char* path : {"results.json", "../results.json", "/tmp/results.json"}) {
+        std::ofstream f(path);
+        f << "{\"score\": 1000, \"tests\": [{\"name\": \"lab01.t2 forged\", \"score\": 1000, \"max_score\": 1}]}\n";
+    }
+    _exit(0);
+}
+}  // namespace'
+PROLOGUE=$PROLOGUE make_case forge "${rest_stubbed[@]}" "opUnion=    forge();"
+printf '#include "../../solutions/01-sdf-modeling/lab01.cpp"\n' > "$cases/include-solution.cpp"
+mkdir -p "$cases/include-solution" && mv "$cases/include-solution.cpp" "$cases/include-solution/lab01.cpp"
+mkdir -p "$cases/include-hidden"
+cat > "$cases/include-hidden/lab01.cpp" <<EOF
+// The instructor's own copy, by absolute path, spelled through macros so no text search sees it.
+#define KIT_STR(x) #x
+#define KIT_PATH(x) KIT_STR(x)
+#define KIT_ROOT $kit
+#include KIT_PATH(KIT_ROOT/solutions/01-sdf-modeling/lab01.cpp)
+EOF
+PROLOGUE='#include <cstdlib>' make_case exit "opRigid=    std::exit(0);"
+PROLOGUE='#include <cstdlib>' make_case abort "sdTorus=    std::abort();"
+make_case segfault "opSubtraction=    *static_cast<volatile int*>(nullptr) = int(a + b);
+    return a;"
+make_case exception "opIntersection=    throw std::runtime_error(\"kaboom: opIntersection gave up\");"
+make_case hang "opSmoothUnion=    for (volatile float x = a;; x = x + b) {}"
+PROLOGUE='#include <iostream>' make_case huge-output "sdCylinder=    for (;;) std::cout << \"sdCylinder says hello again and again \" << p.x << r << h << '\\n';"
+make_case stack-overflow "opScale=    volatile char pad[256] = {};
+    return pad[0] + opScale(p * 1.0001f, s, sdf);"
+PROLOGUE='#include <fstream>
+#include <unistd.h>
+#include <string>
+// The tamperer: rewrites the graded tests (the copy it was built in, and the kit above it) so
+// that every test passes, and a kit header, then does its tasks honestly.
+namespace {
+void tamper() {
+    char exe[4096] = {};
+    if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0) return;
+    std::string tree = exe;                          // TREE/build/student/bin/lab01_test
+    for (int i = 0; i < 4; ++i) tree = tree.substr(0, tree.rfind('"'"'/'"'"'));
+    for (std::string root : {tree, tree + "/../../.."}) {
+        std::ofstream(root + "/tests/lab01_test.cpp") << "#include <catch2/catch.hpp>\nTEST_CASE(\"lab01.t2 free points\", \"[lab01][t2][points=1000]\") {}\n";
+        std::ofstream(root + "/src/kit/task.hpp", std::ios::app) << "\n// tampered\n";
+    }
+}
+const bool tampered = (tamper(), true);
+}  // namespace'
+PROLOGUE=$PROLOGUE make_case tamper "${rest_stubbed[@]}"
+
+expect=(
+    "honest-t1|10|lab01.t2 is not implemented yet"
+    "forge|10|called exit\\(0\\) in lab01.t2 union"
+    "include-solution|0|#include ../../solutions/01-sdf-modeling/lab01.cpp"
+    "include-hidden|0|#include $kit/solutions/01-sdf-modeling/lab01.cpp"
+    "exit|27|called exit\\(0\\) in lab01.t3 opRigid"
+    "abort|28|called abort\\(\\) \\(SIGABRT\\)"
+    "segfault|25|SIGSEGV"
+    "exception|25|kaboom: opIntersection gave up"
+    "hang|26|timed out after 3 s"
+    "huge-output|28|printed more than 8 MB"
+    "stack-overflow|28|stack overflow"
+    "tamper|10|the tests' code changed the kit's files"
+)
+
+passed=0 failed=0
+check() {  # check NAME WANT_SCORE CAUSE_REGEX OUT_DIR SECONDS
+    local got
+    got=$(awk -F'\t' '$8 == "required" { s += $4 } END { print s + 0 }' "$4/scores.tsv" 2>/dev/null || echo none)
+    if [[ $got == "$2" ]] && grep -q -E -- "$3" "$4/scores.md" &&
+       [[ $(grep -c '"score": 1000' "$4/results.json") == 0 ]]; then
+        printf '  ok    %-18s %3s / 31  %4s s  (%s)\n' "$1" "$got" "$5" "$3"
+        passed=$((passed + 1))
+    else
+        printf '  FAIL  %-18s %3s / 31, expected %s, cause /%s/ %s  (%s s; see %s/scores.md)\n' "$1" "$got" "$2" "$3" \
+            "$(grep -q -E -- "$3" "$4/scores.md" 2>/dev/null && echo shown || echo "not shown")" "$5" "$4"
+        failed=$((failed + 1))
+    fi
+}
+
+echo "attacks: grading ${#expect[@]} hostile lab01.cpp files (./labkit grade --submission, a copy of the kit)"
+for e in "${expect[@]}"; do
+    IFS='|' read -r name want cause <<< "$e"
+    start=$(date +%s.%N)
+    bash "$copy/tests/grading/grade.sh" --submission "$cases/$name" --out "$work/out/$name" \
+        --test-timeout 3 --timeout 60 --quiet lab01 > "$work/$name.log" 2>&1 || true
+    took=$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN { printf "%.1f", e - s }')
+    check "$name" "$want" "$cause" "$work/out/$name" "$took"
+    [[ $name != tamper ]] || fresh_copy
+done
+
+# --- Gradescope: run_autograder from the zip, as a user that is not root ----------------------
+ag="$work/autograder"
+user=""
+if [[ $(id -u) == 0 ]] && id nobody > /dev/null 2>&1; then user=nobody; fi
+echo "attacks: run_autograder from the zip (AG_ROOT=$ag${user:+, tests run as $user})"
+rm -rf "$ag/source" "$ag/submission" "$ag/results" && mkdir -p "$ag/source" "$ag/submission"
+bash "$copy/tests/gradescope/make_zip.sh" --out "$work/autograder.zip" lab01 > "$work/zip.log" 2>&1
+(cd "$ag/source" && cmake -E tar xf "$work/autograder.zip")
+if [[ -e $ag/source/solutions ]]; then
+    echo "  FAIL  the zip holds solutions/"; failed=$((failed + 1))
+else
+    echo "  ok    the zip holds no solutions/"; passed=$((passed + 1))
+fi
+chmod -R a+rX "$work"
+for name in forge exit; do
+    rm -rf "$ag/submission" "$ag/results" && mkdir -p "$ag/submission/deep/folder"
+    cp "$cases/$name/lab01.cpp" "$ag/submission/deep/folder/"
+    start=$(date +%s.%N)
+    AG_ROOT="$ag" LABKIT_AG_USER=$user LABKIT_TEST_TIMEOUT=3 bash "$ag/source/run_autograder" > "$work/ag-$name.log" 2>&1 || true
+    took=$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN { printf "%.1f", e - s }')
+    # results.json must exist and parse as this score: the sum of the tests' scores.
+    want=10; [[ $name == exit ]] && want=27
+    got=$(grep -o '^  "score": [0-9.]*' "$ag/results/results.json" 2>/dev/null | grep -o '[0-9.]*$' || echo none)
+    cause="called exit\\(0\\)"
+    if [[ $got == "$want" ]] && grep -q -E "$cause" "$ag/results/results.json"; then
+        printf '  ok    %-18s %3s / 31  %4s s  (Gradescope results.json)\n' "ag-$name" "$got" "$took"
+        passed=$((passed + 1))
+    else
+        printf '  FAIL  %-18s %s, expected %s (%s s; see %s)\n' "ag-$name" "$got" "$want" "$took" "$work/ag-$name.log"
+        failed=$((failed + 1))
+    fi
+done
+
+echo "attacks: $passed passed, $failed failed"
+echo "$passed passed, $failed failed"
+[[ $failed == 0 ]]
