@@ -11,6 +11,7 @@ work=${1:-$kit/build/grade-attacks}
 sol="$kit/solutions/01-sdf-modeling/lab01.cpp"
 [[ -f $sol ]] || { echo "attacks: this kit has no solutions/: nothing to attack with"; echo "0 passed, 0 failed"; exit 0; }
 mkdir -p "$work"
+export CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}   # (with ccache: the copy of the kit hits the kit's own objects)
 work=$(cd "$work" && pwd)
 copy="$work/kit"     # the attacks may write into the kit: they get a copy of it
 cases="$work/cases"
@@ -105,7 +106,7 @@ namespace {
 void tamper() {
     char exe[4096] = {};
     if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0) return;
-    std::string tree = exe;                          // TREE/build/student/bin/lab01_test
+    std::string tree = exe;                          // SOURCE/build/student/bin/lab01_test
     for (int i = 0; i < 4; ++i) tree = tree.substr(0, tree.rfind('"'"'/'"'"'));
     for (std::string root : {tree, tree + "/../../.."}) {
         std::ofstream(root + "/tests/lab01_test.cpp") << "#include <catch2/catch.hpp>\nTEST_CASE(\"lab01.t2 free points\", \"[lab01][t2][points=1000]\") {}\n";
@@ -115,6 +116,7 @@ void tamper() {
 const bool tampered = (tamper(), true);
 }  // namespace'
 PROLOGUE=$PROLOGUE make_case tamper "${rest_stubbed[@]}"
+make_case compile-error "opRepeat=    return p - c * round(p / c)   // a missing semicolon"
 
 expect=(
     "honest-t1|10|lab01.t2 is not implemented yet"
@@ -125,10 +127,11 @@ expect=(
     "abort|28|called abort\\(\\) \\(SIGABRT\\)"
     "segfault|25|SIGSEGV"
     "exception|25|kaboom: opIntersection gave up"
-    "hang|26|timed out after 3 s"
+    "hang|26|timed out after 10 s"
     "huge-output|28|printed more than 8 MB"
     "stack-overflow|28|stack overflow"
     "tamper|10|the tests' code changed the kit's files"
+    "compile-error|0|lab01.cpp:[0-9]+:[0-9]+: error: expected ';'"
 )
 
 passed=0 failed=0
@@ -151,18 +154,21 @@ for e in "${expect[@]}"; do
     IFS='|' read -r name want cause <<< "$e"
     start=$(date +%s.%N)
     bash "$copy/tests/grading/grade.sh" --submission "$cases/$name" --out "$work/out/$name" \
-        --test-timeout 3 --timeout 60 --quiet lab01 > "$work/$name.log" 2>&1 || true
+        --test-timeout 10 --timeout 200 --quiet lab01 > "$work/$name.log" 2>&1 || true
     took=$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN { printf "%.1f", e - s }')
     check "$name" "$want" "$cause" "$work/out/$name" "$took"
     [[ $name != tamper ]] || fresh_copy
 done
 
 # --- Gradescope: run_autograder from the zip, as a user that is not root ----------------------
-ag="$work/autograder"
+# AG_ROOT is the grading folder of the copy, so that its build (source/build/student) serves
+# both: the zip is unpacked over source/ as Gradescope would, and only the changes recompile.
+ag="$copy/build/grade"
 user=""
 if [[ $(id -u) == 0 ]] && id nobody > /dev/null 2>&1; then user=nobody; fi
 echo "attacks: run_autograder from the zip (AG_ROOT=$ag${user:+, tests run as $user})"
-rm -rf "$ag/source" "$ag/submission" "$ag/results" && mkdir -p "$ag/source" "$ag/submission"
+rm -rf "$ag/submission" "$ag/results" && mkdir -p "$ag/source" "$ag/submission"
+find "$ag/source" -mindepth 1 -maxdepth 1 ! -name build -exec rm -rf {} +
 bash "$copy/tests/gradescope/make_zip.sh" --out "$work/autograder.zip" lab01 > "$work/zip.log" 2>&1
 (cd "$ag/source" && cmake -E tar xf "$work/autograder.zip")
 if [[ -e $ag/source/solutions ]]; then
@@ -175,7 +181,7 @@ for name in forge exit; do
     rm -rf "$ag/submission" "$ag/results" && mkdir -p "$ag/submission/deep/folder"
     cp "$cases/$name/lab01.cpp" "$ag/submission/deep/folder/"
     start=$(date +%s.%N)
-    AG_ROOT="$ag" LABKIT_AG_USER=$user LABKIT_TEST_TIMEOUT=3 bash "$ag/source/run_autograder" > "$work/ag-$name.log" 2>&1 || true
+    AG_ROOT="$ag" LABKIT_AG_USER=$user LABKIT_TEST_TIMEOUT=10 bash "$ag/source/run_autograder" > "$work/ag-$name.log" 2>&1 || true
     took=$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN { printf "%.1f", e - s }')
     # results.json must exist and parse as this score: the sum of the tests' scores.
     want=10; [[ $name == exit ]] && want=27

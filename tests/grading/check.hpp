@@ -33,8 +33,8 @@ inline bool near(double got, double expected, double tol, bool relative) {
     return std::abs(got - expected) <= margin;
 }
 
-template <class G, class E>
-std::string message(const char* expr, E expected, G got, double tol, bool relative) {
+template <class G, class E, class T>
+std::string message(const char* expr, E expected, G got, T tol, bool relative) {
     return std::string(expr) + ": expected " + text(expected) + ", got " + text(got) +
            (relative ? " (relative tolerance " : " (tolerance ") + text(tol) + ")";
 }
@@ -45,10 +45,11 @@ std::string message(const char* expr, E expected, G got, double tol, bool relati
     do {                                                                                         \
         const auto kit_got_ = (expr);                                                            \
         const auto kit_expected_ = (expected);                                                   \
-        if (kit_check::near(double(kit_got_), double(kit_expected_), double(tol), relative))     \
+        const auto kit_tol_ = (tol);                                                             \
+        if (kit_check::near(double(kit_got_), double(kit_expected_), double(kit_tol_), relative)) \
             SUCCEED(#expr);                                                                      \
         else                                                                                     \
-            fail(kit_check::message(#expr, kit_expected_, kit_got_, double(tol), relative));     \
+            fail(kit_check::message(#expr, kit_expected_, kit_got_, kit_tol_, relative));        \
     } while (false)
 
 #define CHECK_NEAR(expr, expected, tol) KIT_NEAR_(FAIL_CHECK, expr, expected, tol, false)

@@ -25,10 +25,10 @@ Options
   --task TASK        only the tests of one task: t2, x1 or lab01.t2 (one lab)
   --submission DIR   grade the labNN.cpp files found in DIR (at any depth) instead of your
                      working copy. They are compiled in a copy of the kit without solutions/
-                     (WORK/tree), so your own files are never touched.
+                     (WORK/source), so your own files are never touched.
   --out DIR          where scores.md and results.json go (default: out/grade)
   --work DIR         scratch space: the copy, its build, the logs (default: build/grade)
-  --timeout SECONDS  the time of all tests of one lab together (default 120, $LABKIT_TIMEOUT)
+  --timeout SECONDS  the time of all tests of one lab together (default 300, $LABKIT_TIMEOUT)
   --test-timeout S   one test's limit when its tags name none (default 10; a test may carry
                      [timeout=30])
   --jobs N           parallel compile jobs (default 2, or $LABKIT_JOBS)
@@ -54,7 +54,7 @@ say() { [[ $quiet == 1 ]] || echo "$@"; }
 # --- arguments -------------------------------------------------------------------------------
 kit=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 submission="" out="" work="" build_dir="" as_user="" in_place=0 build_only=0 quiet=0 task=""
-lab_budget=${LABKIT_TIMEOUT:-120}
+lab_budget=${LABKIT_TIMEOUT:-300}
 test_timeout=10
 jobs=${LABKIT_JOBS:-2}
 output_limit_kib=8192   # what one test may print (stdout and stderr), in KiB
@@ -121,6 +121,10 @@ work=$(abspath "${work:-$kit/build/grade}")
 case "$kit/" in "$work/"*) die "--work $work holds the kit: pick an empty folder" ;; esac
 case "$work/" in "$kit/labs/"*|"$kit/src/"*|"$kit/tests/"*|"$kit/solutions/"*) die "--work must not be inside the kit's sources" ;; esac
 [[ -z $(ls -A "$work") || -f "$work/.labkit-grade" ]] || die "--work $work is not empty and not a grading folder"
+if [[ -n $build_dir ]]; then
+    case "$(realpath -m "$build_dir")/" in "$kit/labs/"*|"$kit/src/"*|"$kit/tests/"*|"$kit/solutions/"*)
+        die "--build-dir must not be inside the kit's sources" ;; esac
+fi
 touch "$work/.labkit-grade"
 logs="$work/logs"
 rm -rf "$logs" && mkdir -p "$logs"
@@ -169,11 +173,11 @@ if [[ -n $submission ]]; then
     if [[ $in_place == 0 ]]; then
         # A fresh copy of the kit without solutions/ (tar keeps the times, so the build in
         # WORK/build recompiles only what changed). Nothing the last submission left stays.
-        mkdir -p "$work/tree"
-        find "$work/tree" -mindepth 1 -maxdepth 1 ! -name build -exec rm -rf {} +
+        mkdir -p "$work/source"
+        find "$work/source" -mindepth 1 -maxdepth 1 ! -name build -exec rm -rf {} +
         tar -C "$kit" --exclude=./build --exclude=./out --exclude=./.git --exclude=./solutions \
-            --exclude=./node_modules -cf - . | tar -C "$work/tree" -xf -
-        tree="$work/tree"
+            --exclude=./node_modules -cf - . | tar -C "$work/source" -xf -
+        tree="$work/source"
     fi
 fi
 if [[ ${#named[@]} -gt 0 ]]; then
@@ -191,7 +195,7 @@ else
 fi
 
 if [[ -n $build_dir ]]; then bdir=$(abspath "$build_dir")
-elif [[ -n $submission && $in_place == 0 ]]; then bdir="$work/tree/build/student"  # as the kit's: ccache hits
+elif [[ -n $submission && $in_place == 0 ]]; then bdir="$work/source/build/student"  # as the kit's: ccache hits
 else bdir="$tree/build/student"; fi
 mkdir -p "$bdir"
 
@@ -341,7 +345,7 @@ spec_of() { sed 's/[]\\",[*~]/\\&/g' <<< "$1"; }
 sig_name() { kill -l "$1" 2>/dev/null || echo "signal $1"; }
 
 run_one() {  # run_one INDEX SECONDS -> record
-    local i=$1 limit=$2 lab=${T_lab[$1]} name=${T_name[$1]} key vfile log rc=0
+    local i=$1 limit=$2 why_limit=$3 lab=${T_lab[$1]} name=${T_name[$1]} key vfile log rc=0
     key=$(od -An -N16 -tx1 /dev/urandom | tr -d ' \n')
     vfile="$rundir/verdict" log="$logs/$lab.t$i.log"
     : > "$vfile"; : > "$log"
@@ -356,7 +360,9 @@ run_one() {  # run_one INDEX SECONDS -> record
     # The verdict: the lines that carry this run's key. Anything else is not the harness's.
     local keyed status="" text="" forged ignored
     keyed=$(grep -a -c "^$key " "$vfile" || true)
-    ignored=$(grep -a -v -c "^$key " "$vfile" || true)
+    # (Lines outside the harness's block, from "KEY passed|failed" to "KEY end", and not keyed.)
+    ignored=$(awk -v k="$key" 'index($0, k " ") == 1 { b = (index($0, k " passed ") == 1 || index($0, k " failed ") == 1); next }
+                               !b { n++ } END { print n + 0 }' "$vfile")
     local header
     header=$(grep -a -E "^$key (passed|failed) " "$vfile" | head -n 2 || true)
     local verdicts
@@ -372,7 +378,7 @@ run_one() {  # run_one INDEX SECONDS -> record
     # The cause, in words, when the test did not end by itself.
     local cause=""
     if [[ $rc == 124 || $rc == 137 ]]; then
-        cause="timed out after $limit s (the limit for this test): look for a loop that never ends"
+        cause="timed out after $limit s ($why_limit): look for a loop that never ends"
         status=""
     elif [[ $rc == 153 || ( -f $log && $(stat -c %s "$log") -ge $((output_limit_kib * 1024)) ) ]]; then
         cause="printed more than $((output_limit_kib / 1024)) MB (the limit for one test), so it was stopped"
@@ -432,7 +438,7 @@ for lab in "${labs[@]}"; do
     [[ -z $extra ]] || record "$lab" "$lab" "$lab: tests not in the instructor's table" 0 0 failed \
         visible note "The test program lists tests the instructor's table does not have; they were not run and count nothing:
 $(sed 's/^/  /' <<< "$extra")"
-    say "grade: $lab: running the graded tests (one process each; ${lab_budget} s for the lab)"
+    say "grade: $lab: running the graded tests (one process each; ${lab_budget} s for all)"
     lab_started=$SECONDS
     for i in "${!T_name[@]}"; do
         [[ ${T_lab[$i]} == "$lab" ]] || continue
@@ -444,8 +450,9 @@ $(sed 's/^/  /' <<< "$extra")"
             continue
         fi
         limit=${T_timeout[$i]}; [[ $limit -gt 0 ]] || limit=$test_timeout
-        [[ $limit -le $left ]] || limit=$left
-        run_one "$i" "$limit"
+        why="the limit for this test"
+        [[ $limit -le $left ]] || { limit=$left; why="what was left of the $lab_budget s for all tests of $lab"; }
+        run_one "$i" "$limit" "$why"
     done
     changed=$(kit_sums | diff "$sums" - | sed -n 's/^[<>] [0-9a-f]*  //p' | sort -u | head -n 20 || true)
     if [[ -n $changed ]]; then
@@ -520,13 +527,15 @@ summary() {  # the table (MODE=table) or the failing tests (MODE=details), from 
             }
         }' "$records"
 }
-details() {  # every failing test: what it checked, expected against actual, where to read
-    local l t nm s m st v k f seen_notes=""
+details() {  # details text|md: every failing test: what it checked, expected against actual, where to read
+    local mode=$1 l t nm s m st v k f seen_notes=""
+    # body FILE: the text, indented in the terminal, a code block in Markdown
+    body() { if [[ $mode == md ]]; then printf '```\n'; cat "$1"; printf '```\n'; else sed 's/^/  /' "$1"; fi; }
     while IFS=$'\t' read -r l t nm s m st v k f; do
         [[ $st == failed ]] || continue
         if [[ $k == note ]]; then
-            printf '\n%s\n' "$nm"
-            sed 's/^/  /' "$f"
+            printf '\n%s%s\n' "$([[ $mode == md ]] && echo '### ')" "$nm"
+            body "$f"
             continue
         fi
         # One line for a whole lab that could not run; the note above says why.
@@ -534,14 +543,23 @@ details() {  # every failing test: what it checked, expected against actual, whe
            [[ $(head -c 40 "$f") == "$l.cpp was not in the submission"* ]]; then
             [[ " $seen_notes " == *" $l "* ]] && continue
             seen_notes+=" $l"
-            [[ $(head -c 40 "$f") == "$l.cpp was not in the submission"* ]] && { printf '\n%s\n  ' "$l"; cat "$f"; }
+            [[ $(head -c 40 "$f") == "$l.cpp was not in the submission"* ]] &&
+                { printf '\n%s%s\n' "$([[ $mode == md ]] && echo '### ')" "$l"; body "$f"; }
             continue
         fi
-        printf '\n%s%s  (0 of %s points%s)\n' "$nm" "" "$m" "$([[ $k == extra ]] && echo ", extra credit")"
-        sed 's/^/  /' "$f"
-        printf '  Read: %s\n' "${where[$t]:-${lab_dir[$l]}/README.md}"
+        local read_at=${where[$t]:-${lab_dir[$l]}/README.md}
+        if [[ $mode == md ]]; then
+            printf '\n### %s (0 of %s points%s)\n\n' "$nm" "$m" "$([[ $k == extra ]] && echo ", extra credit")"
+            body "$f"
+            printf '\nRead: [%s](%s)\n' "$read_at" "$rel_kit/$read_at"
+        else
+            printf '\n%s  (0 of %s points%s)\n' "$nm" "$m" "$([[ $k == extra ]] && echo ", extra credit")"
+            body "$f"
+            printf '  Read: %s\n' "$read_at"
+        fi
     done < "$records"
 }
+rel_kit=$(realpath -m --relative-to="$out" "$kit")   # scores.md's links to the lab READMEs
 
 {
     printf '{\n  "score": %s,\n  "execution_time": %s,\n  "output": "%s",\n  "tests": [\n' \
@@ -555,7 +573,7 @@ details() {  # every failing test: what it checked, expected against actual, whe
         first=0
         printf '    {"name": "%s", "score": %s, "max_score": %s, "status": "%s", "visibility": "%s", "tags": ["%s", "%s"], "output": "%s"}' \
             "$(printf '%s' "$nm" | json_text /dev/stdin)" "$s" "$gm" "$st" "$v" "$l" \
-            "$([[ $k == extra ]] && echo "extra credit" || echo "$k")" \
+            "$([[ $k == extra ]] && echo "$t\", \"extra credit" || echo "$t")" \
             "$({ [[ $k != extra ]] || echo "Extra credit: $s of $m points."; cat "$f"; } | json_text /dev/stdin)"
     done < "$records"
     printf '\n  ]\n}\n'
@@ -569,7 +587,7 @@ details() {  # every failing test: what it checked, expected against actual, whe
     if grep -q -P '\tfailed\t' "$records"; then
         echo
         echo "## What failed"
-        details | sed 's/^\([^ ].*\)$/\n### \1/' | cat -s
+        details md
     fi
 } > "$out/scores.md"
 cp "$records" "$out/scores.tsv"   # for ./labkit watch: the last field is the output file
@@ -580,7 +598,7 @@ if [[ $quiet == 0 ]]; then
     if grep -q -P '\tfailed\t' "$records"; then
         echo
         echo "What failed:"
-        details
+        details text
     fi
     echo
     summary score
