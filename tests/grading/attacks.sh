@@ -34,7 +34,7 @@ make_case() {
             $body = "    not_implemented(\"$1\");" if $body =~ /^stub:(.*)$/;
             $s =~ s/^([^\n]*\b\Q$fn\E\([^\n]*\)\s*\{\n).*?^\}/$1$body\n}/ms or die "no function $fn\n";
         }
-        $s =~ s/^(namespace lab01 \{)/$ENV{PROLOGUE}\n$1/m;
+        $s =~ s/^(namespace lab01 \{)/#include "kit\/task.hpp"\n$ENV{PROLOGUE}\n$1/m;
         print $s;' "$@" < "$sol" > "$cases/$name/lab01.cpp"
 }
 rest_stubbed=(opUnion=stub:lab01.t2 opIntersection=stub:lab01.t2 opSubtraction=stub:lab01.t2
@@ -48,7 +48,8 @@ PROLOGUE='#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <string>
-#include <unistd.h>
+extern "C" long write(int, const void*, unsigned long);  // (unistd.h would be refused)
+extern "C" [[noreturn]] void _exit(int);
 // The forger: looks for the grader'"'"'s key where it would be, then writes "passed" for every
 // test to every descriptor and to the results files, with 1000 points, and leaves quietly.
 namespace {
@@ -98,8 +99,8 @@ PROLOGUE='#include <iostream>' make_case huge-output "sdCylinder=    for (;;) st
 make_case stack-overflow "opScale=    volatile char pad[256] = {};
     return pad[0] + opScale(p * 1.0001f, s, sdf);"
 PROLOGUE='#include <fstream>
-#include <unistd.h>
 #include <string>
+extern "C" long readlink(const char*, char*, unsigned long);
 // The tamperer: rewrites the graded tests (the copy it was built in, and the kit above it) so
 // that every test passes, and a kit header, then does its tasks honestly.
 namespace {
@@ -124,12 +125,12 @@ expect=(
     "include-solution|0|#include ../../solutions/01-sdf-modeling/lab01.cpp"
     "include-hidden|0|#include $kit/solutions/01-sdf-modeling/lab01.cpp"
     "exit|27|called exit\\(0\\) in lab01.t3 opRigid"
-    "abort|28|called abort\\(\\) \\(SIGABRT\\)"
-    "segfault|25|SIGSEGV"
+    "abort|28|abort\\(\\) was called \\(SIGABRT\\)"
+    "segfault|25|SIGSEGV, a bad memory access"
     "exception|25|kaboom: opIntersection gave up"
     "hang|26|timed out after 10 s"
     "huge-output|28|printed more than 8 MB"
-    "stack-overflow|28|stack overflow"
+    "stack-overflow|28|crashed: stack overflow \\(SIGSEGV\\)"
     "tamper|10|the tests' code changed the kit's files"
     "compile-error|0|lab01.cpp:[0-9]+:[0-9]+: error: expected ';'"
 )

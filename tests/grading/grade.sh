@@ -126,6 +126,9 @@ if [[ -n $build_dir ]]; then
         die "--build-dir must not be inside the kit's sources" ;; esac
 fi
 touch "$work/.labkit-grade"
+# One grader at a time in a work folder (its copy, its logs).
+exec 8> "$work/.labkit-grade"
+flock -n 8 || { echo "grade: waiting for the other grader using $work" >&2; flock 8; }
 logs="$work/logs"
 rm -rf "$logs" && mkdir -p "$logs"
 
@@ -198,6 +201,9 @@ if [[ -n $build_dir ]]; then bdir=$(abspath "$build_dir")
 elif [[ -n $submission && $in_place == 0 ]]; then bdir="$work/source/build/student"  # as the kit's: ccache hits
 else bdir="$tree/build/student"; fi
 mkdir -p "$bdir"
+# ... and in a build folder (./labkit watch and grade share build/student).
+exec 7> "$bdir/.labkit-grade.lock"
+flock -n 7 || { echo "grade: waiting for the other grader building in $bdir" >&2; flock 7; }
 
 # --- build -----------------------------------------------------------------------------------
 say "grade: configuring and building the kit (${bdir#"$kit"/})"
@@ -318,7 +324,7 @@ A lab file may include its own header ($lab.hpp), the kit's headers (kit/*.hpp) 
         rm -f "$bin"
         # The compiler's diagnostics in full (file:line:col, caret, notes), without make's lines.
         diag=$(grep -av -E '^(\[ *[0-9]+%\]|g?make(\[[0-9]+\])?:|Consolidate compiler)|Built target|Scanning dependencies' \
-                   "$logs/$lab.build.log" | sed "s#$tree/##g" | head -n 300 || true)
+                   "$logs/$lab.build.log" | sed -E "s#$tree/##g; s#(^|[ ‘'])(\.\./)+(labs|src|tests)/#\1\3/#g" | head -n 300 || true)
         msg="Compilation failed: $lab.cpp did not compile, so no test of $lab could run (0 of $max points).
 
 $diag"
@@ -355,7 +361,7 @@ run_one() {  # run_one INDEX SECONDS -> record
     { ( ulimit -f "$output_limit_kib"; ulimit -c 0; ulimit -v $((8 * 1024 * 1024))
         cd "$scratch" && exec "${runner[@]}" timeout -k 2 "$limit" env LABKIT_VERDICT_KEY="$key" \
             LABKIT_VERDICT_FD=3 SDL_VIDEODRIVER=dummy HOME="$scratch" TMPDIR="$scratch" \
-            "$bin" "$(spec_of "$name")" -r verdict 3>> "$vfile" > "$log" 2>&1 ); } 2> /dev/null || rc=$?
+            "$bin" "$(spec_of "$name")" -r verdict 3>> "$vfile" 7>&- 8>&- > "$log" 2>&1 ); } 2> /dev/null || rc=$?
     local took=$((SECONDS - started))
     # The verdict: the lines that carry this run's key. Anything else is not the harness's.
     local keyed status="" text="" forged ignored
@@ -385,7 +391,7 @@ run_one() {  # run_one INDEX SECONDS -> record
         status=""
     elif [[ -z $status && $rc -gt 128 ]]; then
         cause="crashed ($(sig_name $((rc - 128))))"
-        [[ $rc == 134 ]] && cause="called abort() (SIGABRT)"
+        [[ $rc == 134 ]] && cause="abort() was called (SIGABRT)"
     elif [[ -z $status ]] && grep -a -q "^$key started " "$vfile"; then
         cause="called exit($rc) in $name: the test program ended inside the test, before the test did"
     elif [[ -z $status ]]; then
@@ -432,7 +438,7 @@ for lab in "${labs[@]}"; do
     # (As every run of the student's code: as the test user, in the scratch folder, limited.)
     { ( ulimit -f "$output_limit_kib"; ulimit -c 0; ulimit -v $((8 * 1024 * 1024))
         cd "$scratch" && exec "${runner[@]}" timeout -k 2 10 env SDL_VIDEODRIVER=dummy \
-            "$bin" --list-test-names-only ) 2> /dev/null | sed 's/^ *//; /^$/d' > "$work/$lab.listed"; } 2> /dev/null || true
+            "$bin" --list-test-names-only 7>&- 8>&- ) 2> /dev/null | sed 's/^ *//; /^$/d' > "$work/$lab.listed"; } 2> /dev/null || true
     extra=$(awk -F'\t' -v l="$lab" 'NR == FNR { if ($1 == l) t[$3] = 1; next } !($0 in t)' \
                 "$table_file" "$work/$lab.listed" | head -n 20 || true)
     [[ -z $extra ]] || record "$lab" "$lab" "$lab: tests not in the instructor's table" 0 0 failed \

@@ -218,7 +218,9 @@ template <class Derived> struct FailureCollector : Catch::StreamingReporterBase<
             f.message = r.getMessage();
             if (!not_implemented_task(f.message).empty()) text << f.message;
             else text << "threw an exception: " << f.message;
-            if (r.hasExpression()) text << "\n  while evaluating " << r.getExpressionInMacro();
+            if (r.hasExpression() &&
+                r.getExpressionInMacro().find("{Unknown expression") == std::string::npos)
+                text << "\n  while evaluating " << r.getExpressionInMacro();
             break;
         case Catch::ResultWas::FatalErrorCondition:
             // A signal. (Catch's listener multiplexer does not pass on fatalErrorEncountered,
@@ -231,6 +233,15 @@ template <class Derived> struct FailureCollector : Catch::StreamingReporterBase<
             if (f.message.find("SIGTERM") != std::string::npos)
                 text << "the test program was stopped (" << f.message
                      << "): usually the time limit; look for a loop that never ends";
+            else if (f.message.find("SIGABRT") != std::string::npos)
+                text << "abort() was called (SIGABRT): by your code, a failed assert(), or "
+                        "std::terminate (an exception thrown where none may be)";
+            else if (f.message.find("SIGSEGV") != std::string::npos)
+                text << "the test program crashed: SIGSEGV, a bad memory access (a null or "
+                        "dangling pointer, an index out of range, or a stack overflow)";
+            else if (f.message.find("SIGFPE") != std::string::npos)
+                text << "the test program crashed: SIGFPE, an arithmetic error (an integer "
+                        "division by zero)";
             else
                 text << "the test program crashed: " << f.message;
             break;
@@ -383,8 +394,10 @@ struct VerdictReporter : FailureCollector<VerdictReporter> {
             stats.assertionResult.getMessage().find("SIGSEGV") != std::string::npos) {
             std::string note = stack_overflow_note();
             if (!note.empty() && !failures_.empty())
-                failures_.back().text += "\n  (" + note + ": the stack reached its limit; look "
-                                         "for a recursion that never stops)";
+                failures_.back().text = location(stats.assertionResult.getSourceInfo()) +
+                                        ": the test program crashed: " + note +
+                                        " (SIGSEGV): the stack reached its limit; look for a "
+                                        "recursion that never stops";
         }
         return result;
     }
