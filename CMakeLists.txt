@@ -88,7 +88,7 @@ if(LABKIT_TESTS)
 endif()
 
 labkit_add_bench(lab06)
-labkit_add_lab(01-sdf-modeling lab01 PROGRAM_SOURCES report.cpp)
+labkit_add_lab(01-sdf-modeling lab01 PROGRAM_SOURCES views.cpp report.cpp)
 labkit_add_lab(02-ray-marching lab02 PROGRAM_SOURCES views.cpp report.cpp)
 labkit_add_lab(03-gradient-normals lab03 PROGRAM_SOURCES views.cpp report.cpp)
 labkit_add_lab(04-metaballs lab04 PROGRAM_SOURCES views.cpp report.cpp)

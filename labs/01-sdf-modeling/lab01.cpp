@@ -19,25 +19,27 @@ namespace lab01 {
 // ---------------------------------------------------------------------------------------------
 
 float sdSphere(vec3 p, float r) {
-    // TODO(lab01.t1): the distance from p to the sphere: how far p is from the centre, minus r.
+    // TODO(lab01.t1): the exact signed distance from p to the sphere of radius r centred at the
+    // origin: negative inside, 0 on the surface. r = 0 is a point. Slide "1. Primitives".
     not_implemented("lab01.t1");
 }
 
 float sdBox(vec3 p, vec3 b) {
-    // TODO(lab01.t1): fold p into the positive octant (abs), measure q = |p| - b per axis;
-    // outside: the length of the positive part of q; inside: the largest (least negative) q.
+    // TODO(lab01.t1): the exact signed distance to the box with half-extents b (b >= 0; b = 0 is
+    // a point): outside, to the nearest point of the box, corners and edges included; inside,
+    // minus the distance to the nearest face. Slide "1. Primitives".
     not_implemented("lab01.t1");
 }
 
 float sdTorus(vec3 p, vec2 t) {
-    // TODO(lab01.t1): in the plane through the y axis and p, the tube is a circle of radius
-    // t.y centred t.x from the axis: q = (length(xz(p)) - t.x, p.y), then a 2D circle.
+    // TODO(lab01.t1): the exact signed distance to the ring around the y axis with major radius
+    // t.x and tube radius t.y (t.y = 0: a circle). Slide "1. Primitives: reduce to 2D".
     not_implemented("lab01.t1");
 }
 
 float sdCylinder(vec3 p, float r, float h) {
-    // TODO(lab01.t1): like sdBox, but in 2D (distance from the axis, height):
-    // d = abs(vec2(length(xz(p)), p.y)) - vec2(r, h).
+    // TODO(lab01.t1): the exact signed distance to the capped cylinder around the y axis with
+    // radius r, from y = -h to y = h, near its rims too. Slide "1. Primitives: reduce to 2D".
     not_implemented("lab01.t1");
 }
 
@@ -46,17 +48,20 @@ float sdCylinder(vec3 p, float r, float h) {
 // ---------------------------------------------------------------------------------------------
 
 float opUnion(float a, float b) {
-    // TODO(lab01.t2): inside either shape.
+    // TODO(lab01.t2): from the distances a and b of two shapes, the union: inside where either
+    // is inside; exact outside, a bound inside. Slide "2. CSG".
     not_implemented("lab01.t2");
 }
 
 float opIntersection(float a, float b) {
-    // TODO(lab01.t2): inside both shapes.
+    // TODO(lab01.t2): the intersection: inside where both are inside; a bound.
+    // Slide "2. CSG".
     not_implemented("lab01.t2");
 }
 
 float opSubtraction(float a, float b) {
-    // TODO(lab01.t2): inside a and outside b (what is outside b has -b inside).
+    // TODO(lab01.t2): a with b cut away: inside where a is inside and b is not; a bound.
+    // Slide "2. CSG" (subtraction is an intersection with something).
     not_implemented("lab01.t2");
 }
 
@@ -65,19 +70,22 @@ float opSubtraction(float a, float b) {
 // ---------------------------------------------------------------------------------------------
 
 vec3 opRigid(vec3 p, mat3 R, vec3 t) {
-    // TODO(lab01.t3): undo world = R * object + t. The inverse of a rotation is its transpose.
+    // TODO(lab01.t3): the object-space point of the world point p, for a shape placed by
+    // world = R * object + t (R a rotation). Slide "3. Transforms: move the point, not the shape".
     not_implemented("lab01.t3");
 }
 
 float opScale(vec3 p, float s, const Sdf& sdf) {
-    // TODO(lab01.t3): evaluate the shape at p / s and scale the distance back by s.
-    // s <= 0 has no inverse: throw std::invalid_argument saying so.
+    // TODO(lab01.t3): the exact distance, in world units, to the shape `sdf` scaled by s about
+    // the origin. s <= 0 (or NaN) has no inverse: throw std::invalid_argument naming s.
+    // Slide "3. Transforms: scale".
     not_implemented("lab01.t3");
 }
 
 vec3 opRepeat(vec3 p, vec3 c) {
-    // TODO(lab01.t3): p minus the centre of its cell, c * round(p / c).
-    // A period of 0 divides by zero: throw std::invalid_argument for any component <= 0.
+    // TODO(lab01.t3): p moved into its repetition cell, each component in [-c/2, c/2], so a
+    // shape evaluated there repeats every c. A component of c that is not > 0 (NaN too):
+    // throw std::invalid_argument naming c. Slide "3. Transforms: repetition".
     not_implemented("lab01.t3");
 }
 
@@ -86,8 +94,9 @@ vec3 opRepeat(vec3 p, vec3 c) {
 // ---------------------------------------------------------------------------------------------
 
 float opSmoothUnion(float a, float b, float k) {
-    // TODO(lab01.t4): h = max(k - |a - b|, 0) / k; the result is min(a, b) - h * h * k / 4.
-    // k <= 0 means no blend at all: return the plain min (and never divide by zero).
+    // TODO(lab01.t4): the union of a and b with a blend of width k (distance units): min(a, b)
+    // where |a - b| >= k, below it where they are closer, continuous and smooth across; a bound.
+    // k <= 0 (or NaN): the plain min, never a division by zero. Slide "4. Smooth union".
     not_implemented("lab01.t4");
 }
 

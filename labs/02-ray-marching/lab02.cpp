@@ -20,10 +20,11 @@ namespace lab02 {
 // ---------------------------------------------------------------------------------------------
 
 RayResult fixed_step_march(const Sdf& sdf, const Ray& ray, const MarchSettings& s) {
-    // TODO(lab02.t1): throw std::invalid_argument unless dt is finite and > 0. Then for
-    // i = 0 .. max_steps-1: d = sdf(ray.at(t)); NaN -> bad_value; d <= 0 -> hit; else
-    // t = (i + 1) * dt (multiply, do not add: no rounding piles up); t >= t_max -> miss.
-    // After the loop: budget. steps = the number of evaluations.
+    // TODO(lab02.t1): sample the ray at t = 0, dt, 2 dt, ... and return {t, steps, reason} as
+    // lab02.hpp says: hit at the first sample with d <= 0; bad_value for a NaN d; miss once t
+    // reaches t_max; budget after max_steps evaluations. The k-th sample lies at k * dt even
+    // after thousands of steps. dt not a finite number > 0: std::invalid_argument naming dt.
+    // Slide "1. Fixed steps (lab02.t1)".
     not_implemented("lab02.t1");
 }
 
@@ -32,9 +33,11 @@ RayResult fixed_step_march(const Sdf& sdf, const Ray& ray, const MarchSettings& 
 // ---------------------------------------------------------------------------------------------
 
 RayResult sphere_trace(const Sdf& sdf, const Ray& ray, const MarchSettings& s) {
-    // TODO(lab02.t2): like fixed steps, but the hit test is d < epsilon and the step is the
-    // distance itself, t += d / lipschitz (throw std::invalid_argument unless lipschitz is
-    // finite and > 0). Check NaN first: every comparison with NaN is false.
+    // TODO(lab02.t2): step by what the field promises is empty (d, over lipschitz) and return
+    // {t, steps, reason}: hit when d < epsilon; bad_value for a NaN d (no comparison with NaN
+    // is ever true); miss once t reaches t_max; budget after max_steps evaluations. lipschitz
+    // not a finite number > 0: std::invalid_argument naming lipschitz.
+    // Slide "2. Sphere tracing (lab02.t2)".
     not_implemented("lab02.t2");
 }
 
@@ -43,9 +46,9 @@ RayResult sphere_trace(const Sdf& sdf, const Ray& ray, const MarchSettings& s) {
 // ---------------------------------------------------------------------------------------------
 
 RayResult sphere_trace_relaxed(const Sdf& sdf, const Ray& ray, const MarchSettings& s) {
-    // TODO(lab02.x1): step omega * d (omega in [1, 2), else std::invalid_argument). Keep the
-    // previous point (prev_t, prev_d). If omega > 1 and |d| + prev_d < t - prev_t the two
-    // spheres leave a gap: set t = prev_t + prev_d, omega = 1, and evaluate again.
+    // TODO(lab02.x1): over-relaxed steps with the fall-back rule of lab02.hpp (Keinert et al.
+    // 2014): never report a hit beyond the first surface. Same stop rules as sphere_trace;
+    // omega outside [1, 2): std::invalid_argument naming omega. Slide "Optional: lab02.x1".
     not_implemented("lab02.x1");
 }
 
@@ -54,7 +57,9 @@ RayResult sphere_trace_relaxed(const Sdf& sdf, const Ray& ray, const MarchSettin
 // ---------------------------------------------------------------------------------------------
 
 RayResult sphere_trace_footprint(const Sdf& sdf, const Ray& ray, const MarchSettings& s) {
-    // TODO(lab02.x2): sphere tracing with the hit test d < max(epsilon, pixel_angle * t).
+    // TODO(lab02.x2): sphere tracing whose hit tolerance is the larger of epsilon and the
+    // pixel's footprint at t (lab02.hpp). Same stop rules and guards as sphere_trace.
+    // Slide "Optional: lab02.x2".
     not_implemented("lab02.x2");
 }
 

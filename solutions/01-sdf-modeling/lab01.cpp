@@ -8,6 +8,8 @@
 // Test: ./labkit grade lab01
 #include "lab01.hpp"
 
+#include "kit/task.hpp"
+
 #include <stdexcept>
 
 namespace lab01 {

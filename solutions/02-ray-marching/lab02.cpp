@@ -8,6 +8,8 @@
 // Test: ./labkit grade lab02
 #include "lab02.hpp"
 
+#include "kit/task.hpp"
+
 #include <cmath>
 #include <stdexcept>
 

@@ -2,21 +2,20 @@
 // engine's, with a slice of the field and where it is an exact distance or only a bound.
 #include "lab01.hpp"
 #include "report.hpp"
+#include "views.hpp"
 
 #include "kit/cli.hpp"
 #include "kit/figure.hpp"
-#include "kit/scene.hpp"
 #include "kit/scenes.hpp"
-#include "kit/slice.hpp"
-#include "kit/task.hpp"
-#include "kit/trace.hpp"
 #include "kit/window.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 
 using namespace kit;
+using namespace lab01;
 
 namespace {
 
@@ -24,34 +23,13 @@ const LabInfo kInfo{
     "lab01-sdf-modeling", "Lab 01 — SDF modeling",
     "Renders a scene with your functions from labs/01-sdf-modeling/lab01.cpp beside the\n"
     "engine's reference, with their difference; a slice of the field with iso-lines; and\n"
-    "| |grad f| - 1 |, which is 0 where the field is an exact distance.",
+    "| |grad f| - 1 |, which is 0 where the field is an exact distance. A function you have\n"
+    "not done yet is filled in from the engine, and the figure says so. The lab's scenes, one\n"
+    "per task: t1-primitives, t2-csg, t3-transforms, t4-smooth (--scene, or Space).",
     "csg", "out/lab01",
     {"Tab  render / slice / |grad f| - 1", "+/-  move the slice plane (z)",
      "Space, Backspace  next / previous built-in scene", "drag  orbit the camera"}};
 
-// The student's functions, in the form the engine's tree evaluator calls.
-SdfOps student_ops() {
-    return {lab01::sdSphere,       lab01::sdBox,         lab01::sdTorus,
-            lab01::sdCylinder,     lab01::opUnion,       lab01::opIntersection,
-            lab01::opSubtraction,  lab01::opSmoothUnion, lab01::opRigid,
-            lab01::opScale,        lab01::opRepeat};
-}
-
-// The first unfinished task in task order, if the scene reaches any unfinished function.
-std::string first_unfinished(const Node& root) {
-    if (unfinished_task([&] { eval_tree(root, vec3(0.3f), student_ops()); }).empty()) return {};
-    using namespace lab01;
-    const std::function<void()> tasks[] = {
-        [] { sdSphere(vec3(1), 1), sdBox(vec3(1), vec3(1)), sdTorus(vec3(1), vec2(1)), sdCylinder(vec3(1), 1, 1); },
-        [] { opUnion(0, 1), opIntersection(0, 1), opSubtraction(0, 1); },
-        [] { opRigid(vec3(1), mat3(1), vec3(0)), opRepeat(vec3(1), vec3(1)), opScale(vec3(1), 1, [](vec3) { return 0.0f; }); },
-        [] { opSmoothUnion(0, 1, 1); }};
-    for (const auto& probe : tasks)
-        if (std::string task = unfinished_task(probe); !task.empty()) return task;
-    return {};
-}
-
-enum class View { render, slice, gradient };
 const char* kViewNames[] = {"render", "slice", "|grad f| - 1"};
 
 struct State {
@@ -60,67 +38,44 @@ struct State {
     float slice_z = 0.0f;
 };
 
-// One figure of the state: what the window shows and what --headless writes.
-Canvas figure(const State& s) {
-    const Node& root = s.scene.root;
-    auto student = [&](vec3 p) { return eval_tree(root, p, student_ops()); };
-    Program reference(root);
-    std::string unfinished = first_unfinished(root);
-    const Camera& cam = s.scene.camera;
-    ivec2 size(cam.width, cam.height);
-    SlicePlane plane;
-    plane.origin = vec3(0, 0, s.slice_z);
-    float aspect = float(size.x) / float(size.y);
-    plane.lo = vec2(-2.25f * aspect, -2.25f), plane.hi = vec2(2.25f * aspect, 2.25f);
-    if (s.view == View::render) {
-        TraceSettings ts;
-        ts.light = s.scene.light;
-        Image ref = render(reference, cam, ts).shaded;
-        Panel mine{"your lab01.cpp", {}, unfinished}, diff{"difference x4", {}, unfinished};
-        if (unfinished.empty()) {
-            mine.image = render(student, cam, ts).shaded;
-            ColorScale scale;
-            diff.image = difference_heatmap(mine.image, ref, 4.0f, &scale);
-            diff.scale = scale, diff.scale_title = "x4";
-        }
-        return draw_panels({mine, {"reference (engine)", ref}, diff}, size,
-                           "scene '" + s.scene.name + "': sphere traced, eps 1e-4, 255 steps");
-    }
-    if (s.view == View::slice) {
-        float px = plane.pixel_size(size.x);
-        Panel mine{"your field, z = " + std::to_string(s.slice_z).substr(0, 5), {}, unfinished};
-        if (unfinished.empty()) mine.image = colour_slice(sample_slice(student, plane, size.x, size.y), 0.25f, px);
-        Panel ref{"reference", colour_slice(sample_slice(reference, plane, size.x, size.y), 0.25f, px)};
-        return draw_panels({mine, ref}, size, "iso-lines every 0.25; white: the surface f = 0");
-    }
-    ColorScale scale{1e-3f, 1.0f, Colormap::magma, true};
-    Panel mine{"your | |grad f| - 1 |", {}, unfinished, scale, "error"};
-    if (unfinished.empty())
-        mine.image = apply_colormap(gradient_error_slice(student, plane, size.x, size.y, 1e-3f), scale);
-    Panel ref{"reference", apply_colormap(gradient_error_slice(reference, plane, size.x, size.y, 1e-3f), scale),
-              "", scale, "error"};
-    return draw_panels({mine, ref}, size, "dark: an exact distance; bright: only a bound (or worse)");
+Canvas figure(const State& s) { return lab01::figure(s.scene, s.view, s.slice_z); }
+
+// --size applies to every scene; --scene is a task scene of this lab, a kit scene or a file.
+Scene sized(Scene s, const LabOptions& o) {
+    if (o.width > 0) s.camera.width = o.width, s.camera.height = o.height;
+    return s;
 }
+Scene initial_scene(const LabOptions& o) { return sized(lab_scene(o.scene), o); }
 
 int headless(const LabOptions& o, State s) {
     std::filesystem::create_directories(o.out);
     const char* names[] = {"lab01_render", "lab01_slice", "lab01_gradient"};
+    std::vector<std::string> tasks = task_scene_names();
+    const int n = 3 + int(tasks.size());
     for (int v = 0; v < 3; ++v) {
-        progress(v + 1, 3, std::string("drawing ") + names[v]);
+        progress(v + 1, n, std::string("drawing ") + names[v]);
         s.view = View(v);
         figure(s).write_png(o.out + "/" + names[v] + ".png");
+    }
+    for (size_t i = 0; i < tasks.size(); ++i) {  // one render per task: lab01_t1_primitives.png ...
+        std::string file = "lab01_" + tasks[i];
+        std::replace(file.begin(), file.end(), '-', '_');
+        progress(4 + int(i), n, "drawing " + file);
+        task_figure(sized(lab_scene(tasks[i]), o)).write_png(o.out + "/" + file + ".png");
     }
     std::cout << "lab01: figures written to " << o.out << "/\n";
     return 0;
 }
 
 int program(const LabOptions& o) {
-    State s{options_scene(o)};
+    State s{initial_scene(o)};
     if (o.mode == LabOptions::Mode::headless) return headless(o, s);
     if (o.mode == LabOptions::Mode::report) return lab01::run_report(o);
 
-    std::vector<std::string> scenes = window_scene_names();
-    int scene_index = 0;
+    std::vector<std::string> scenes = task_scene_names();  // the lab's, then the kit's
+    for (const std::string& name : window_scene_names()) scenes.push_back(name);
+    auto found = std::find(scenes.begin(), scenes.end(), s.scene.name);
+    int scene_index = found == scenes.end() ? -1 : int(found - scenes.begin());  // -1: from --scene
     std::optional<Canvas> frame;  // redrawn only when the state changes
     vec2 drag_from(0.0f);
     auto change = [&] { frame.reset(); };
@@ -132,9 +87,9 @@ int program(const LabOptions& o) {
             else if (in.key == Key::minus) s.slice_z -= 0.1f;
             else if (in.key == Key::step || in.key == Key::step_back) {
                 int n = int(scenes.size());
-                scene_index = (scene_index + (in.key == Key::step ? 1 : n - 1)) % n;
-                s.scene = builtin_scene(scenes[scene_index]);
-            } else if (in.key == Key::reset) s = State{options_scene(o)};
+                scene_index = (scene_index + (in.key == Key::step ? 1 : n - 1) + n) % n;
+                s.scene = lab_scene(scenes[scene_index]);
+            } else if (in.key == Key::reset) s = State{initial_scene(o)};
             else return;
             change();
         } else if (in.kind == Input::Kind::click) {

@@ -47,12 +47,12 @@ Canvas heatmap_figure(const State& st, Frame* fixed_out = nullptr, Frame* sphere
     const Field& f = st.field;
     ivec2 size(f.camera.width, f.camera.height);
     MarchSettings s = st.s;
-    Frame fixed = trace_frame(f, [s](const Sdf& sdf, const Ray& r) { return fixed_step_march(sdf, r, s); });
-    Frame sphere = trace_frame(f, [s](const Sdf& sdf, const Ray& r) { return sphere_trace(sdf, r, s); });
+    Frame fixed, sphere;
+    trace_both(f, s, &fixed, &sphere);
     ColorScale scale{1.0f, float(s.max_steps), Colormap::magma, true};
-    Panel a{"fixed steps, dt " + std::to_string(s.dt).substr(0, 5) + ": " + std::to_string(fixed.evaluations / 1000) + "k evals",
+    Panel a{who(fixed) + "fixed steps, dt " + std::to_string(s.dt).substr(0, 5) + ": " + std::to_string(fixed.evaluations / 1000) + "k evals",
             fixed.unfinished.empty() ? steps_image(fixed, float(s.max_steps)) : Image(), fixed.unfinished};
-    Panel b{"sphere tracing: " + std::to_string(sphere.evaluations / 1000) + "k evals",
+    Panel b{who(sphere) + "sphere tracing: " + std::to_string(sphere.evaluations / 1000) + "k evals",
             sphere.unfinished.empty() ? steps_image(sphere, float(s.max_steps)) : Image(), sphere.unfinished,
             scale, "steps", "budget"};
     if (fixed_out) *fixed_out = fixed;
@@ -69,8 +69,8 @@ int headless(const LabOptions& o, State st) {
     progress(2, 4, "stop reasons, depth, shading");
     ivec2 size(st.field.camera.width, st.field.camera.height);
     std::string legend = "hit: orange   miss: navy   budget spent: grey   bad value (NaN): magenta";
-    draw_panels({{"fixed steps: why each ray stopped", fixed.unfinished.empty() ? reason_image(fixed.reason) : Image(), fixed.unfinished},
-                 {"sphere tracing", sphere.unfinished.empty() ? reason_image(sphere.reason) : Image(), sphere.unfinished}},
+    draw_panels({{who(fixed) + "fixed steps, why each ray stopped", fixed.unfinished.empty() ? reason_image(fixed.reason) : Image(), fixed.unfinished},
+                 {who(sphere) + "sphere tracing", sphere.unfinished.empty() ? reason_image(sphere.reason) : Image(), sphere.unfinished}},
                 size, legend).write_png(p + "reasons.png");
     TraceSettings ts;
     ts.epsilon = st.s.epsilon, ts.t_max = st.s.t_max, ts.max_steps = st.s.max_steps, ts.light = st.field.light;
@@ -82,8 +82,9 @@ int headless(const LabOptions& o, State st) {
     Image hit_mask(size.x, size.y, 1);
     for (size_t i = 0; i < hit_mask.pixels.size(); ++i) hit_mask.pixels[i] = ref.reason.pixels[i] == 0.0f;
     Panel depth{"depth t (engine)", apply_colormap(ref.depth, depth_scale, &hit_mask), "", depth_scale, "t", "no hit"};
-    Panel mine{"your sphere tracing, shaded", {}, sphere.unfinished}, diff{"|your t - engine t|", {}, sphere.unfinished};
-    if (sphere.unfinished.empty()) {
+    const std::string t2 = sphere.engine ? "lab02.t2" : sphere.unfinished;  // this figure is t2's alone
+    Panel mine{"your sphere tracing, shaded", {}, t2}, diff{"|your t - engine t|", {}, t2};
+    if (t2.empty()) {
         write_image(p + "depth_yours.exr", sphere.t);
         mine.image = Image(size.x, size.y, 3);
         Image d(size.x, size.y, 1);

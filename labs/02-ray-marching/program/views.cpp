@@ -95,6 +95,24 @@ Frame trace_frame(const Field& f, const Marcher& march, int threads) {
     return out;
 }
 
+Marcher engine_marcher(bool sphere, const MarchSettings& s) {
+    kit::TraceSettings ts;
+    ts.epsilon = s.epsilon, ts.t_max = s.t_max, ts.max_steps = s.max_steps;
+    if (sphere) return [ts](const Sdf& sdf, const Ray& r) { return kit::sphere_trace(sdf, r, ts); };
+    return [ts, dt = s.dt](const Sdf& sdf, const Ray& r) { return kit::fixed_step_trace(sdf, r, dt, ts); };
+}
+
+void trace_both(const Field& f, const MarchSettings& s, Frame* fixed, Frame* sphere) {
+    *fixed = trace_frame(f, [s](const Sdf& sdf, const Ray& r) { return fixed_step_march(sdf, r, s); });
+    *sphere = trace_frame(f, [s](const Sdf& sdf, const Ray& r) { return sphere_trace(sdf, r, s); });
+    if (!fixed->unfinished.empty() && sphere->unfinished.empty())
+        *fixed = trace_frame(f, engine_marcher(false, s)), fixed->engine = true;
+    if (!sphere->unfinished.empty() && fixed->unfinished.empty())
+        *sphere = trace_frame(f, engine_marcher(true, s)), sphere->engine = true;
+}
+
+std::string who(const Frame& f) { return f.engine ? "engine: " : "yours: "; }
+
 vec3 reason_colour(StopReason r) {
     switch (r) {
     case StopReason::hit: return {0.96f, 0.72f, 0.33f};
@@ -133,9 +151,7 @@ std::vector<Sample> record_march(const Field& f, const RayView& v, RayResult* re
     *engine_used = !missing.empty();
     if (*engine_used) {  // the engine's marcher, so the view still runs
         samples.clear();
-        kit::TraceSettings ts;
-        ts.epsilon = v.settings.epsilon, ts.t_max = v.settings.t_max, ts.max_steps = v.settings.max_steps;
-        r = v.sphere ? kit::sphere_trace(rec, v.ray, ts) : kit::fixed_step_trace(rec, v.ray, v.settings.dt, ts);
+        r = engine_marcher(v.sphere, v.settings)(rec, v.ray);
     }
     *result = r;
     return samples;
@@ -176,7 +192,7 @@ kit::SlicePlane draw_ray_view(kit::Canvas& c, const Field& f, const RayView& v) 
     }
     cairo_restore(c.cr());
     const std::string method = v.sphere ? "sphere tracing (lab02.t2)" : "fixed steps (lab02.t1)";
-    c.text({20, 40}, method + (engine ? ": the engine's (your task is not implemented yet)" : ": your code"),
+    c.text({20, 40}, method + (engine ? ": engine (yours is not implemented yet)" : ": yours"),
            kit::text_size::title * 0.8, vec3(0.1f), kit::Canvas::Align::left, true);
     // The HUD: step, t, d, the parameter; the stop once the last step is shown.
     std::string hud = "step " + std::to_string(shown) + " / " + std::to_string(samples.size());

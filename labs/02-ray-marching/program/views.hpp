@@ -38,9 +38,18 @@ struct Frame {
     kit::Image t, steps, reason;  ///< 1 channel each; reason = int(StopReason)
     long evaluations = 0;
     std::string unfinished;       ///< the task ID when the marcher is not implemented yet
+    bool engine = false;          ///< the engine's marcher stood in for an unfinished task
 };
 using Marcher = std::function<RayResult(const Sdf&, const Ray&)>;
 Frame trace_frame(const Field& f, const Marcher& march, int threads = 0);
+/// The engine's fixed steps (lab02.t1) or sphere tracing (lab02.t2) with the same settings.
+Marcher engine_marcher(bool sphere, const MarchSettings& s);
+/// Your fixed steps and sphere tracing over the field. When one of the two tasks is not done
+/// and the other is, the engine's marcher stands in for it (Frame::engine), so each task shows
+/// on its own; when neither is done, both frames say so (Frame::unfinished).
+void trace_both(const Field& f, const MarchSettings& s, Frame* fixed, Frame* sphere);
+/// "yours: " or "engine: ", for a panel title.
+std::string who(const Frame& f);
 
 /// The colour of each stop reason (budget spent: kit::no_value_colour, the reserved grey).
 vec3 reason_colour(StopReason r);
