@@ -166,7 +166,7 @@ Canvas figure(const Scene& scene, View view, float slice_z) {
     auto yours = [&](vec3 p) { return eval_tree(root, p, mix.ops); };
     Program reference(root);
     std::string unfinished = none_yours(root, mix), label = engine_label(root, mix);
-    const std::string who = label.empty() ? "your lab01.cpp" : "yours + engine";
+    const std::string who = label.empty() || !unfinished.empty() ? "your lab01.cpp" : "yours + engine";
     const std::string mixed = label.empty() ? "" : "   |   " + label;
     const Camera& cam = scene.camera;
     ivec2 size(cam.width, cam.height);
@@ -175,7 +175,7 @@ Canvas figure(const Scene& scene, View view, float slice_z) {
         TraceSettings ts;
         ts.light = scene.light;
         Image ref = render(reference, cam, ts).shaded;
-        Panel mine{who, {}, unfinished}, diff{"difference x4", {}, unfinished, ColorScale{}, "x4"};
+        Panel mine{who, {}, unfinished}, diff{"difference x4", {}, unfinished, ColorScale{0, 1, Colormap::magma, false}, "x4"};
         if (unfinished.empty()) unfinished = unfinished_task([&] { mine.image = render(yours, cam, ts).shaded; });
         if (unfinished.empty()) {
             diff.image = difference_heatmap(mine.image, ref, 4.0f, &*diff.scale);
