@@ -21,9 +21,10 @@ namespace lab03 {
 // ---------------------------------------------------------------------------------------------
 
 Normal normal_central(const Sdf& f, vec3 p, float h) {
-    // TODO(lab03.t1): h must be finite and > 0, else throw std::invalid_argument naming h.
-    // g = (f(p + h ex) - f(p - h ex), ... for y and z): 6 evaluations. No need to divide by 2h:
-    // only the direction is wanted. A zero or non-finite |g| has no direction: std::nullopt.
+    // TODO(lab03.t1): the unit normal at p from central differences, one pair of samples a
+    // step h either side of p along each axis: exactly 6 evaluations of f. A step h that is not
+    // a finite number > 0: std::invalid_argument naming h. No direction (a zero, NaN or Inf
+    // gradient): std::nullopt, never a NaN. Slides: "1. Central differences (lab03.t1)".
     not_implemented("lab03.t1");
 }
 
@@ -32,8 +33,9 @@ Normal normal_central(const Sdf& f, vec3 p, float h) {
 // ---------------------------------------------------------------------------------------------
 
 Normal normal_forward(const Sdf& f, vec3 p, float h) {
-    // TODO(lab03.t2): as t1, but g_i = f(p + h e_i) - f(p), with f(p) evaluated once:
-    // 4 evaluations. Guard h, and return std::nullopt for a zero or non-finite gradient.
+    // TODO(lab03.t2): as t1, but each axis compares a step forward with p itself: exactly 4
+    // evaluations of f (f(p) only once). The same guards: h, and no direction -> std::nullopt.
+    // Slides: "2. Forward differences (lab03.t2)".
     not_implemented("lab03.t2");
 }
 
@@ -42,8 +44,9 @@ Normal normal_forward(const Sdf& f, vec3 p, float h) {
 // ---------------------------------------------------------------------------------------------
 
 Normal normal_tetrahedron(const Sdf& f, vec3 p, float h) {
-    // TODO(lab03.x1): k = vec2(1, -1); sum k.xyy f(p + k.xyy h) + k.yyx f(p + k.yyx h)
-    // + k.yxy f(...) + k.xxx f(...): 4 evaluations, every axis treated alike. Guard as before.
+    // TODO(lab03.x1): the normal from the four corners of a tetrahedron (lab03.hpp lists
+    // them), each sampled once at p + h k: exactly 4 evaluations, no axis treated first. The
+    // same guards as t1. Slides: "3. The tetrahedron (lab03.x1, optional)".
     not_implemented("lab03.x1");
 }
 

@@ -24,8 +24,9 @@ namespace lab04 {
 // ---------------------------------------------------------------------------------------------
 
 float metaball(vec2 p, const std::vector<Ball>& balls) {
-    // TODO(lab04.t1): sum r^2 / max(dot(d, d), kMinD2) over the balls, d = p - c;
-    // throw std::invalid_argument naming the ball when a radius is negative.
+    // TODO(lab04.t1): the field at p, one bump per ball, as lab04.hpp defines it: finite even
+    // at a centre (the kMinD2 clamp), 0 for no balls. A negative radius: std::invalid_argument
+    // naming the ball (its index). Slides: "1. The field (lab04.t1)".
     not_implemented("lab04.t1");
 }
 
@@ -35,8 +36,9 @@ float metaball(vec2 p, const std::vector<Ball>& balls) {
 
 std::vector<unsigned char> classify_cells(const std::function<float(vec2)>& f, const CellGrid& g,
                                           float iso) {
-    // TODO(lab04.t2): reject an empty grid (std::invalid_argument); then one flag per cell,
-    // row by row from the bottom: f at the centre lo + h * (i + 0.5, j + 0.5) >= iso.
+    // TODO(lab04.t2): one flag per cell (cells_x * cells_y of them, row by row from the
+    // bottom), 1 when f at the cell's centre is >= iso. An empty grid (cells_x or cells_y < 1,
+    // h <= 0): std::invalid_argument. Slides: "2. Blocky (lab04.t2)".
     not_implemented("lab04.t2");
 }
 
@@ -45,7 +47,9 @@ std::vector<unsigned char> classify_cells(const std::function<float(vec2)>& f, c
 // ---------------------------------------------------------------------------------------------
 
 int case_index(const std::array<float, 4>& f, float iso) {
-    // TODO(lab04.t3): set bit k when corner k is inside (f[k] >= iso).
+    // TODO(lab04.t3): the case 0..15 of a cell from its four corner values: bit k says
+    // whether corner k is inside; a corner exactly at iso is inside. Slides: "3. The case
+    // index (lab04.t3)" and "The 16 cases".
     not_implemented("lab04.t3");
 }
 
@@ -54,13 +58,14 @@ int case_index(const std::array<float, 4>& f, float iso) {
 // ---------------------------------------------------------------------------------------------
 
 vec2 edge_crossing(vec2 a, vec2 b, float fa, float fb, float iso) {
-    // TODO(lab04.t4): t = (iso - fa) / (fb - fa), then a + t * (b - a); return a or b
-    // themselves when fa or fb equals iso (so a corner at iso is exactly that corner).
+    // TODO(lab04.t4): where the straight line through (a, fa) and (b, fb) reaches iso. A
+    // corner exactly at iso is its own crossing: return a or b itself, bit for bit (the
+    // neighbouring cell must find the same point). Slides: "4. The edge crossing (lab04.t4)".
     not_implemented("lab04.t4");
 }
 
 vec2 edge_midpoint(vec2 a, vec2 b) {
-    // TODO(lab04.t4): the middle of a..b.
+    // TODO(lab04.t4): the crude variant: the middle of the edge, whatever the values.
     not_implemented("lab04.t4");
 }
 
@@ -69,9 +74,10 @@ vec2 edge_midpoint(vec2 a, vec2 b) {
 // ---------------------------------------------------------------------------------------------
 
 std::vector<EdgePair> cell_segments(const std::array<float, 4>& f, float iso) {
-    // TODO(lab04.t5): compute the case index; cases 0 and 15 have no segment; a run of
-    // inside corners first..last is cut off from edge `last` to edge `first - 1` (mod 4); the
-    // saddles 5 and 10 give two segments, and the mean of the corners decides which two.
+    // TODO(lab04.t5): the edge pairs of the cell's case: none for 0 and 15, one segment that
+    // cuts the inside corners off from the outside ones, two for the saddles 5 and 10, where
+    // the mean of the corners (>= iso: the inside corners join through the centre) decides.
+    // Edges are numbered 0..3 (lab04.hpp). Slides: "5. Segments and saddles (lab04.t5)".
     not_implemented("lab04.t5");
 }
 
@@ -80,8 +86,9 @@ std::vector<EdgePair> cell_segments(const std::array<float, 4>& f, float iso) {
 // ---------------------------------------------------------------------------------------------
 
 std::vector<std::vector<vec2>> join_segments(const std::vector<Segment>& segments) {
-    // TODO(lab04.x1): start from an unused segment, keep appending an unused segment that
-    // touches the last point (in either direction), then grow the other end if it is open.
+    // TODO(lab04.x1): every segment used once, in either direction; segments that share an
+    // end point (exactly equal) joined; a closed loop repeats its first point at the end.
+    // No slide of its own: see "## lab04.x1" in this lab's README.
     not_implemented("lab04.x1");
 }
 

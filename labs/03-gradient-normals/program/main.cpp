@@ -36,15 +36,19 @@ int headless(const LabOptions& o, FigureState s) {
         const char* name;
         View view;
         int h_exponent, point;
+        FdMethod method = FdMethod::central;
     };
     const Fig figs[] = {{"lab03_normals", View::normals, -3, 0}, {"lab03_shaded", View::shaded, -3, 0},
                         {"lab03_error", View::error, -3, 0},     {"lab03_error_h1e-1", View::error, -1, 0},
                         {"lab03_steps", View::steps, -1, 0},     {"lab03_steps_edge", View::steps, -1, 2},
-                        {"lab03_steps_tiny", View::steps, -7, 0}};
+                        {"lab03_steps_tiny", View::steps, -7, 0},
+                        {"lab03_steps_forward", View::steps, -1, 0, FdMethod::forward},
+                        {"lab03_steps_tetrahedron", View::steps, -1, 0, FdMethod::tetrahedron}};
     int n = int(std::size(figs)) + 1;
     for (int i = 0; i < n - 1; ++i) {
         progress(i + 1, n, std::string("drawing ") + figs[i].name);
         s.view = figs[i].view, s.h_exponent = figs[i].h_exponent, s.point_index = figs[i].point;
+        s.method = figs[i].method;
         s.step = 100;  // every evaluation and the result
         lab03::draw_figure(s).write_png(o.out + "/" + figs[i].name + ".png");
     }

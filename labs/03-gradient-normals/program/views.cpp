@@ -203,7 +203,8 @@ template <class F> Run record(const Program& prog, const F& method) {
 
 void draw_run(Canvas& c, vec2 at, vec2 size, const std::string& title, const Run& r, const Program& prog,
               vec3 p, float h, int step, const std::optional<vec3>& exact) {
-    c.text({at.x, at.y - 12}, title, text_size::body, vec3(0.1f), Canvas::Align::left, true);
+    std::string count = r.unfinished.empty() ? ": " + std::to_string(r.evals.size()) + " evaluations of f" : "";
+    c.text({at.x, at.y - 12}, title + count, text_size::body, vec3(0.1f), Canvas::Align::left, true);
     if (!r.unfinished.empty()) {
         c.not_implemented(at, size, r.unfinished);
         return;

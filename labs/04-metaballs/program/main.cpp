@@ -45,20 +45,22 @@ int headless(const LabOptions& o) {
     std::filesystem::create_directories(o.out);
     Setup s = options_setup(o);
     StepView v{s, Method::interpolated, 0};
-    kit::Grid2 g = s.corners();
+    kit::Grid2 g = s.corners(engine_parts());
     int total = s.cells * s.cells;  // a step in the middle that shows a saddle or a crossing
     for (int k = total / 2; k < total && v.step == 0; ++k)
-        if (!run_cell(s, g, k % s.cells, k / s.cells, Method::interpolated, false).edges.empty()) v.step = k + 1;
-    progress(1, 4, "drawing lab04_step");
+        if (!run_cell(s, g, k % s.cells, k / s.cells, Method::interpolated, engine_parts()).edges.empty()) v.step = k + 1;
+    progress(1, 5, "drawing lab04_field");
+    draw_field(s, {1280, 480}).write_png(o.out + "/lab04_field.png");
+    progress(2, 5, "drawing lab04_step");
     draw_step_view(v, {1280, 720}).write_png(o.out + "/lab04_step.png");
-    progress(2, 4, "drawing lab04_methods");
-    draw_methods(s, {1280, 520}).write_png(o.out + "/lab04_methods.png");
-    progress(3, 4, "drawing lab04_cases");
-    draw_cases({1280, 430}).write_png(o.out + "/lab04_cases.png");
-    progress(4, 4, "writing the contour (CSV, SVG)");
+    progress(3, 5, "drawing lab04_methods");
+    draw_methods(s, {1280, 580}).write_png(o.out + "/lab04_methods.png");
+    progress(4, 5, "drawing lab04_cases");
+    draw_cases({1280, 470}).write_png(o.out + "/lab04_cases.png");
+    progress(5, 5, "writing the contour (CSV, SVG)");
     Setup fine = s;
     fine.cells = 128;
-    Contour c = contour_grid(fine.corners(), {s.iso, s.lo, dvec2(fine.h()), ContourMethod::interpolated, 0});
+    Contour c = contour_grid(fine.corners(engine_parts()), {s.iso, s.lo, dvec2(fine.h()), ContourMethod::interpolated, 0});
     std::vector<Polyline> lines = join_segments(c);
     write_segments_csv(o.out + "/lab04_segments.csv", c);
     write_polylines_csv(o.out + "/lab04_polylines.csv", lines);
@@ -81,7 +83,8 @@ int program(const LabOptions& o) {
     ivec2 size(1280, 720);
     auto crossed = [&](int step) {  // does cell `step - 1` hold a segment?
         int n = v.setup.cells;
-        return !run_cell(v.setup, v.setup.corners(), (step - 1) % n, (step - 1) / n, Method::interpolated, false).edges.empty();
+        Parts e = engine_parts();
+        return !run_cell(v.setup, v.setup.corners(e), (step - 1) % n, (step - 1) / n, Method::interpolated, e).edges.empty();
     };
     Lab lab;
     lab.input = [&](const Input& in) {

@@ -57,7 +57,7 @@ std::string sweep_section(const kit::LabOptions& o, kit::Sweep& sweep) {
     Setup fine = s;
     fine.cells = o.quick ? 2048 : 4096;
     kit::progress(1, 3, "the true length (" + std::to_string(fine.cells) + " cells)");
-    double true_length = kit::contour_length(kit::contour_grid(fine.corners(), {1.0, s.lo, kit::dvec2(fine.h()), kit::ContourMethod::interpolated, 0}));
+    double true_length = kit::contour_length(kit::contour_grid(fine.corners(engine_parts()), {1.0, s.lo, kit::dvec2(fine.h()), kit::ContourMethod::interpolated, 0}));
     std::vector<int> sizes = o.quick ? std::vector<int>{8, 16, 32, 64, 128} : std::vector<int>{8, 16, 32, 64, 128, 256, 512, 1024};
     std::ofstream csv(o.out + "/lab04_convergence.csv");
     csv << "method,cells,h,err_max,err_mean,err_mid_max,err_mid_mean,length,length_error,segments,cells_total,seconds_median,seconds_min,repeats\n";
@@ -83,9 +83,9 @@ std::string sweep_section(const kit::LabOptions& o, kit::Sweep& sweep) {
         Measured last;
         for (int n : sizes) {
             s.cells = n;
-            kit::Grid2 g = s.corners();
+            kit::Grid2 g = s.corners(your_parts());
             std::vector<Segment> segs;
-            kit::Timing t = kit::time_runs([&] { segs = run_contour(s, g, m, true); }, 3, 15, o.quick ? 0.05 : 0.3);
+            kit::Timing t = kit::time_runs([&] { segs = run_contour(s, g, m, your_parts()); }, 3, 15, o.quick ? 0.05 : 0.3);
             Measured r = measure(s, segs, t);
             order = prev > 0 ? std::log2(prev / r.points.max) : NAN;
             order_mid = prev_mid > 0 ? std::log2(prev_mid / r.mids.max) : NAN;
@@ -109,7 +109,7 @@ std::string sweep_section(const kit::LabOptions& o, kit::Sweep& sweep) {
     // The engine on the same grids, all cores, for scale.
     for (int n : sizes) {
         s.cells = n;
-        kit::Grid2 g = s.corners();
+        kit::Grid2 g = s.corners(engine_parts());
         kit::Contour c;
         kit::Timing t = kit::time_runs([&] { c = kit::contour_grid(g, {1.0, s.lo, kit::dvec2(s.h()), kit::ContourMethod::interpolated, 0}); }, 3, 25, o.quick ? 0.05 : 0.3);
         kit::IsoError e = kit::iso_distance(s.balls, c.points, 1.0, s.h());
@@ -196,7 +196,7 @@ std::string stiff_section() {
        << " | error naming the ball |\n";
     // Balls smaller than a cell: which components does a coarse grid lose?
     Setup tiny = make_setup("tiny", "", 1.0, 16);
-    kit::Grid2 g = tiny.corners();
+    kit::Grid2 g = tiny.corners(engine_parts());
     std::string lost;
     for (size_t i = 0; i < tiny.balls.size(); ++i) {
         bool caught = false;  // any inside corner within the ball's own radius of its centre?

@@ -8,6 +8,7 @@
 #include "kit/contour.hpp"
 #include "kit/metaballs.hpp"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,21 @@ inline const char* method_name(Method m) {
     return m == Method::blocky ? "blocky" : m == Method::midpoint ? "midpoint" : "interpolated";
 }
 
+/// Which of the pieces run your lab04.cpp: "" for your function, else why the engine's stands
+/// in ("lab04.t3 not done", or "engine" for the reference run). A task not done yet is filled
+/// in by the engine, so each done task shows on its own, and every figure says whose is whose.
+struct Parts {
+    std::string field, blocky, case_index, midpoint, crossing, segments;
+};
+/// Your functions where they are done (each task probed once, on its own).
+const Parts& your_parts();
+/// The engine's throughout: the reference every figure compares with.
+Parts engine_parts();
+/// What feeds method m's contour, as two lines: "yours: field (t1), ..." and "engine: ...".
+std::array<std::string, 2> parts_lines(Method m, const Parts& p);
+/// True when none of the pieces of method m is yours (the panel shows NOT IMPLEMENTED).
+bool none_yours(Method m, const Parts& p);
+
 /// What is contoured: a cells x cells grid over [lo, hi] of metaballs or of a loaded field.
 struct Setup {
     std::vector<kit::Ball> balls;  ///< the metaballs (empty for a loaded field)
@@ -27,8 +43,10 @@ struct Setup {
     double iso = 1.0;
     dvec2 lo{0.0}, hi{1.0};
     double h() const { return (hi.x - lo.x) / cells; }
-    double field(dvec2 p) const;     ///< the true field (bilinear for a loaded one)
-    kit::Grid2 corners() const;      ///< its values at the (cells + 1)^2 corners
+    /// The field: your metaball (lab04.t1) when p.field is "", else the engine's (bilinear for
+    /// a loaded one, which lab04.t1 does not compute).
+    double field(dvec2 q, const Parts& p) const;
+    kit::Grid2 corners(const Parts& p) const;  ///< its values at the (cells + 1)^2 corners
     vec2 corner(int ix, int iy) const { return vec2(lo + h() * dvec2(ix, iy)); }
 };
 /// A Setup of a built-in ball set, or of a raw .f32/.f64 grid or an image (`file`).
@@ -43,12 +61,14 @@ struct CellView {
     std::vector<EdgePair> edges;
     std::vector<Segment> segments;
     bool inside_centre = false;  ///< blocky: the cell's centre value >= iso
+    int dropped = 0;  ///< answers that cannot be drawn (an edge outside 0..3, a case outside 0..15)
 };
-/// Cell (ix, iy) with your functions (t2 for blocky; t3, t4, t5) or with the engine's.
-CellView run_cell(const Setup& s, const kit::Grid2& corners, int ix, int iy, Method m, bool yours);
-/// The whole contour, cell by cell in row order, with your functions or the engine's; blocky
-/// outlines the cells your t2 marks inside.
-std::vector<Segment> run_contour(const Setup& s, const kit::Grid2& corners, Method m, bool yours);
+/// Cell (ix, iy) of the corner grid g, each piece from your function or the engine's (p).
+CellView run_cell(const Setup& s, const kit::Grid2& g, int ix, int iy, Method m, const Parts& p);
+/// The whole contour, cell by cell in row order; blocky outlines the cells marked inside.
+/// `dropped` counts the answers that could not be drawn (and flags missing or extra, blocky).
+std::vector<Segment> run_contour(const Setup& s, const kit::Grid2& g, Method m, const Parts& p,
+                                 int* dropped = nullptr);
 /// The first unfinished task a method needs ("" when all are done).
 std::string unfinished(Method m);
 
@@ -63,6 +83,9 @@ kit::Canvas draw_step_view(const StepView& v, ivec2 size);
 kit::Canvas draw_methods(const Setup& s, ivec2 size);
 /// The 16 cases and both saddle resolutions, from your t3 and t5.
 kit::Canvas draw_cases(ivec2 size);
+/// Your field (lab04.t1) beside the engine's, and their relative difference; panels of
+/// size.y - 120 pixels, the width as they need.
+kit::Canvas draw_field(const Setup& s, ivec2 size);
 
 /// Where the grid panel of draw_step_view maps the domain, for mouse picking.
 struct PanelMap {
