@@ -8,6 +8,7 @@
 #include "kit/task.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -58,10 +59,10 @@ namespace {
 // The pieces that shape method m's contour, with their names on the figures. The case index
 // shapes it only when the engine's table turns it into segments (your cell_segments finds
 // its own case).
-std::vector<std::pair<std::string, std::string>> pieces(Method m, const Parts& p) {
+std::vector<std::pair<std::string, std::string>> pieces(Method m, const Parts& p, bool with_case = false) {
     std::vector<std::pair<std::string, std::string>> v{{"field (t1)", p.field}};
     if (m == Method::blocky) return v.push_back({"cells (t2)", p.blocky}), v;
-    if (!p.segments.empty()) v.push_back({"case index (t3)", p.case_index});
+    if (with_case || !p.segments.empty()) v.push_back({"case index (t3)", p.case_index});
     v.push_back({m == Method::midpoint ? "midpoints (t4)" : "crossings (t4)", m == Method::midpoint ? p.midpoint : p.crossing});
     v.push_back({"segments (t5)", p.segments});
     return v;
@@ -69,9 +70,9 @@ std::vector<std::pair<std::string, std::string>> pieces(Method m, const Parts& p
 
 }  // namespace
 
-std::array<std::string, 2> parts_lines(Method m, const Parts& p) {
+std::array<std::string, 2> parts_lines(Method m, const Parts& p, bool with_case) {
     std::string yours, engine;
-    for (auto& [name, why] : pieces(m, p)) {
+    for (auto& [name, why] : pieces(m, p, with_case)) {
         if (why.empty()) yours += (yours.empty() ? "" : ", ") + name;
         else engine += (engine.empty() ? "" : ", ") + name + (why.find("needs") != std::string::npos ? " (" + why + ")" : "");
     }
@@ -346,7 +347,7 @@ kit::Canvas draw_step_view(const StepView& v, ivec2 size) {
         cv.text({x, y}, t, kit::text_size::body, col, kit::Canvas::Align::left, bold);
         y += 30;
     };
-    y = draw_parts(cv, {x, y}, parts_lines(v.method, p), kit::text_size::small, 22, float(size.x) - x - 10) + 12;
+    y = draw_parts(cv, {x, y}, parts_lines(v.method, p, true), kit::text_size::small, 22, float(size.x) - x - 10) + 12;
     if (dropped > 0) line(std::to_string(dropped) + " answers not drawable (edge outside 0..3?)", true, kEngine);
     if (step == 0 || step >= total) {
         line(step == 0 ? "Space: the first cell, P: play" : "all " + std::to_string(total) + " cells done");
@@ -525,9 +526,13 @@ kit::Canvas draw_field(const Setup& s, ivec2 size) {
         caption += "; a loaded field does not use lab04.t1";
     } else if (p.field.empty()) {
         kit::Image yours = sample(p), d(px, px, 1);
+        float largest = 0;
         for (int y = 0; y < px; ++y)
-            for (int x = 0; x < px; ++x)  // relative difference; no value where either is not finite
+            for (int x = 0; x < px; ++x) {  // relative difference; no value where either is not finite
                 d.at(x, y) = std::max(std::abs(yours.at(x, y) - ref.at(x, y)) / std::max(std::abs(ref.at(x, y)), 1e-30f), 1e-9f);
+                largest = std::isfinite(d.at(x, y)) ? std::max(largest, d.at(x, y)) : INFINITY;
+            }
+        caption += "; the largest relative difference: " + fmt(largest, "%.2g");
         panels.push_back({"yours (lab04.t1)", kit::apply_colormap(yours, scale), "", scale, "f (log)", "NaN / Inf"});
         panels.push_back({"the engine's", kit::apply_colormap(ref, scale), "", scale, "f (log)"});
         panels.push_back({"|yours - engine's| / engine's", kit::apply_colormap(d, diff), "", diff, "relative", "NaN / Inf"});

@@ -29,8 +29,9 @@ struct Parts {
 const Parts& your_parts();
 /// The engine's throughout: the reference every figure compares with.
 Parts engine_parts();
-/// What feeds method m's contour, as two lines: "yours: field (t1), ..." and "engine: ...".
-std::array<std::string, 2> parts_lines(Method m, const Parts& p);
+/// What feeds method m's contour (and the case index, which the step view shows, when
+/// `with_case`), as two lines: "yours: field (t1), ..." and "engine ...: ...".
+std::array<std::string, 2> parts_lines(Method m, const Parts& p, bool with_case = false);
 /// True when none of the pieces of method m is yours (the panel shows NOT IMPLEMENTED).
 bool none_yours(Method m, const Parts& p);
 
