@@ -13,7 +13,7 @@ src="$(ls labs/"$lab"-*/lab"$lab".cpp 2>/dev/null | head -1)"
 sol="$(ls solutions/"$lab"-*/lab"$lab".cpp 2>/dev/null | head -1)"
 [ -n "$src" ] && [ -n "$sol" ] || { echo "$0: no labs/$lab-*/lab$lab.cpp or no solutions/ for it" >&2; exit 2; }
 git diff --quiet HEAD -- "$src" || { echo "$0: $src has changes not committed; commit or stash them first (this script overwrites it while it runs)" >&2; exit 2; }
-target="$(basename "$(dirname "$src")")"
+target="lab$(basename "$(dirname "$src")")"  # lab04-metaballs
 [ -d build/student ] || { echo "$0: no build/student; run ./labkit build first" >&2; exit 2; }
 
 out="${TASK_FIGURES_OUT:-/tmp/task_figures}/lab$lab"
