@@ -19,6 +19,7 @@ target="lab$(basename "$(dirname "$src")")"  # lab04-metaballs
 out="${TASK_FIGURES_OUT:-/tmp/task_figures}/lab$lab"
 rm -rf "$out" && mkdir -p "$out/src"
 trap 'git checkout -q HEAD -- "$src"' EXIT
+trap 'exit 130' INT TERM
 
 # Write the variants into $out/src/<name>.cpp.
 python3 - "$lab" "$src" "$sol" "$out/src" <<'EOF'

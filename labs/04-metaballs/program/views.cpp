@@ -47,12 +47,13 @@ const Parts& your_parts() {
         q.midpoint = probe("lab04.t4", [] { edge_midpoint({0, 0}, {1, 0}); });
         q.crossing = probe("lab04.t4", [] { edge_crossing({0, 0}, {1, 0}, 0, 2, 1); });
         q.segments = probe("lab04.t5", [&] { cell_segments(f, 1); });
+        q.polylines = probe("lab04.x1", [] { join_segments({}); });
         return q;
     }();
     return p;
 }
 
-Parts engine_parts() { return {"engine", "engine", "engine", "engine", "engine", "engine"}; }
+Parts engine_parts() { return {"engine", "engine", "engine", "engine", "engine", "engine", "engine"}; }
 
 namespace {
 
@@ -65,6 +66,7 @@ std::vector<std::pair<std::string, std::string>> pieces(Method m, const Parts& p
     if (with_case || !p.segments.empty()) v.push_back({"case index (t3)", p.case_index});
     v.push_back({m == Method::midpoint ? "midpoints (t4)" : "crossings (t4)", m == Method::midpoint ? p.midpoint : p.crossing});
     v.push_back({"segments (t5)", p.segments});
+    if (m == Method::interpolated && p.polylines.empty()) v.push_back({"polylines (x1)", ""});  // optional: only when done
     return v;
 }
 
@@ -355,7 +357,7 @@ kit::Canvas draw_step_view(const StepView& v, ivec2 size) {
         if (step >= total) {
             Parts e = engine_parts();
             line("the engine's: " + std::to_string(run_contour(s, s.corners(e), v.method, e).size()) + " segments");
-            if (kit::unfinished_task([] { join_segments({}); }).empty() && v.method != Method::blocky) {
+            if (p.polylines.empty() && v.method != Method::blocky) {
                 auto lines = join_segments(segs);
                 int closed = 0;
                 for (auto& l : lines) closed += l.size() > 2 && l.front() == l.back();
@@ -437,7 +439,7 @@ kit::Canvas draw_methods(const Setup& s, ivec2 size) {
                             std::to_string(run_contour(s, ge, ms[i], e).size()) + ")";
         if (dropped > 0) count += ", " + std::to_string(dropped) + " answers not drawable";
         cv.text({m.origin.x, y}, count, kit::text_size::small, vec3(0.0f));
-        if (ms[i] == Method::interpolated && kit::unfinished_task([] { join_segments({}); }).empty()) {
+        if (ms[i] == Method::interpolated && p.polylines.empty()) {
             auto lines = join_segments(segs);
             int closed = 0;
             for (auto& l : lines) closed += l.size() > 2 && l.front() == l.back();

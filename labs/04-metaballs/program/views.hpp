@@ -23,7 +23,7 @@ inline const char* method_name(Method m) {
 /// in ("lab04.t3 not done", or "engine" for the reference run). A task not done yet is filled
 /// in by the engine, so each done task shows on its own, and every figure says whose is whose.
 struct Parts {
-    std::string field, blocky, case_index, midpoint, crossing, segments;
+    std::string field, blocky, case_index, midpoint, crossing, segments, polylines;
 };
 /// Your functions where they are done (each task probed once, on its own).
 const Parts& your_parts();
