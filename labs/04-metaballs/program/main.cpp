@@ -56,7 +56,7 @@ int headless(const LabOptions& o) {
     progress(3, 5, "drawing lab04_methods");
     draw_methods(s, {1280, 580}).write_png(o.out + "/lab04_methods.png");
     progress(4, 5, "drawing lab04_cases");
-    draw_cases({1280, 470}).write_png(o.out + "/lab04_cases.png");
+    draw_cases({1280, 500}).write_png(o.out + "/lab04_cases.png");
     progress(5, 5, "writing the contour (CSV, SVG)");
     Setup fine = s;
     fine.cells = 128;

@@ -471,7 +471,7 @@ kit::Canvas draw_cases(ivec2 size) {
         return cv;
     }
     draw_parts(cv, {20, 62}, whose, kit::text_size::small, 20, float(size.x) - 40);
-    float cellw = (size.x - 40) / 9.0f, side = std::min(cellw - 40, (size.y - 170) / 2.0f - 50);
+    float cellw = (size.x - 40) / 9.0f, side = std::min(cellw - 40, (size.y - 190) / 2.0f - 50);
     int wrong = 0;
     for (int k = 0; k < 18; ++k) {
         // Corner values giving case k (the saddles twice: separated, then joined).
@@ -487,17 +487,18 @@ kit::Canvas draw_cases(ivec2 size) {
                                       : shown >= 0 && shown <= 15 ? truth : std::vector<EdgePair>{};
         edges.erase(std::remove_if(edges.begin(), edges.end(), [](EdgePair e) {
                         return e.from < 0 || e.from > 3 || e.to < 0 || e.to > 3; }), edges.end());
-        vec2 at(30 + (k % 9) * cellw, 110 + (k / 9) * (side + 70));
+        vec2 at(30 + (k % 9) * cellw, 110 + (k / 9) * (side + 90));
         draw_glyph(cv, at + vec2(10, 10), side, shown, edges);
         std::string label = "case " + std::to_string(shown);
         if (c == 5 || c == 10) label += k < 16 ? " apart" : " joined";
         bool ok = shown == c && undirected(edges) == undirected(truth);
-        if (!ok) {  // where yours and the engine's disagree: a red frame and the engine's case
+        cv.text(at + vec2(10, side + 45), label, kit::text_size::small, ok ? vec3(0.0f) : kEngine);
+        if (!ok) {  // where yours and the engine's disagree: a red frame and what the engine says
             ++wrong;
             cv.rect(at + vec2(2, 2), vec2(side + 16), kEngine, 3);
-            label += " (engine: " + std::to_string(c) + ")";
+            cv.text(at + vec2(10, side + 66), shown != c ? "engine: case " + std::to_string(c) : "engine: other segments",
+                    kit::text_size::small, kEngine);
         }
-        cv.text(at + vec2(10, side + 45), label, kit::text_size::small, ok ? vec3(0.0f) : kEngine, kit::Canvas::Align::left, !ok);
     }
     if (wrong > 0)
         cv.text({float(size.x) - 20, 62}, std::to_string(wrong) + " of 18 differ from the engine's (red frames)",
