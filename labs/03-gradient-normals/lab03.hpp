@@ -23,16 +23,18 @@ using Normal = std::optional<vec3>;
 // std::invalid_argument naming h. Each evaluates f exactly as often as said (tests count).
 
 // --- lab03.t1 central differences --------------------------------------------------------------
-/// g_i = f(p + h e_i) - f(p - h e_i) for i = x, y, z (6 evaluations); returns g / |g|.
+/// Samples f at p + h e_i and p - h e_i for i = x, y, z (6 evaluations); returns the unit
+/// vector along the central-difference gradient.
 Normal normal_central(const Sdf& f, vec3 p, float h);
 
 // --- lab03.t2 forward differences --------------------------------------------------------------
-/// g_i = f(p + h e_i) - f(p) (4 evaluations: f(p) once); returns g / |g|.
+/// Samples f at p and at p + h e_i for i = x, y, z (4 evaluations: f(p) once); returns the
+/// unit vector along the forward-difference gradient.
 Normal normal_forward(const Sdf& f, vec3 p, float h);
 
 // --- lab03.x1 (optional) the tetrahedron technique ---------------------------------------------
 /// g = sum over the corners k of a tetrahedron, k in {(1,-1,-1), (-1,-1,1), (-1,1,-1), (1,1,1)},
-/// of k f(p + h k) (4 evaluations, no axis treated first); returns g / |g|.
+/// of k f(p + h k) (4 evaluations, no axis treated first); returns the unit vector along g.
 Normal normal_tetrahedron(const Sdf& f, vec3 p, float h);
 
 }  // namespace lab03

@@ -48,9 +48,9 @@ std::vector<unsigned char> classify_cells(const std::function<float(vec2)>& f, c
 int case_index(const std::array<float, 4>& f, float iso);
 
 // --- lab04.t4 where the contour crosses an edge ------------------------------------------
-/// The point on segment a..b where the linear interpolation of fa..fb equals iso:
-/// a + t (b - a) with t = (iso - fa) / (fb - fa). Exactly a when fa == iso, exactly b when
-/// fb == iso. Called only when the edge is crossed (one end inside, one outside).
+/// The point on segment a..b where the linear interpolation of the values fa (at a) and fb
+/// (at b) equals iso. Exactly a when fa == iso, exactly b when fb == iso. Called only when
+/// the edge is crossed (one end inside, one outside).
 vec2 edge_crossing(vec2 a, vec2 b, float fa, float fb, float iso);
 /// The crude variant: the middle of the edge, whatever the values.
 vec2 edge_midpoint(vec2 a, vec2 b);
