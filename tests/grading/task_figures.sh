@@ -18,7 +18,13 @@ target="lab$(basename "$(dirname "$src")")"  # lab04-metaballs
 
 out="${TASK_FIGURES_OUT:-/tmp/task_figures}/lab$lab"
 rm -rf "$out" && mkdir -p "$out/src"
-trap 'git checkout -q HEAD -- "$src"' EXIT
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}" CMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-ccache}"
+restore() {  # the student file as committed, and its program built from it again (not a variant's)
+  git checkout -q HEAD -- "$src"
+  cmake --build build/student --target "$target" -j2 >"$out/restore.build.log" 2>&1 \
+    || echo "$0: rebuilding $target from $src failed: $out/restore.build.log" >&2
+}
+trap restore EXIT
 trap 'exit 130' INT TERM
 
 # Write the variants into $out/src/<name>.cpp.
@@ -84,7 +90,6 @@ for t in tasks:
     open(f"{dst}/bug-{t}.cpp", "w").write(full.replace(old, new))
 EOF
 
-export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}" CMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-ccache}"
 cmake -S . -B build/student -DLABKIT_SOLUTIONS=OFF >/dev/null
 run() {  # build the variant as the student file, write its figures into $out/<name>
   local name="$1"

@@ -526,7 +526,7 @@ kit::Canvas draw_field(const Setup& s, ivec2 size) {
                           " (the engine's marching squares at 256 cells)";
     if (!s.file.values.empty()) {  // lab04.t1 computes metaballs only
         panels.push_back({"the loaded field (bilinear)", kit::apply_colormap(ref, scale), "", scale, "f (log)"});
-        caption += "; a loaded field does not use lab04.t1";
+        caption = "white: f = " + fmt(s.iso) + "; a loaded field does not use lab04.t1";
     } else if (p.field.empty()) {
         kit::Image yours = sample(p), d(px, px, 1);
         float largest = 0;
