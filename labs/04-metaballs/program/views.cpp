@@ -525,7 +525,11 @@ kit::Canvas draw_field(const Setup& s, ivec2 size) {
     std::string caption = "field '" + s.source + "'; white: its iso-line f = " + fmt(s.iso) +
                           " (the engine's marching squares at 256 cells)";
     if (!s.file.values.empty()) {  // lab04.t1 computes metaballs only
-        panels.push_back({"the loaded field (bilinear)", kit::apply_colormap(ref, scale), "", scale, "f (log)"});
+        float lo = INFINITY, hi = -INFINITY;  // any values, so a linear scale over their range
+        for (float v : ref.pixels)
+            if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+        kit::ColorScale linear{std::isfinite(lo) ? lo : 0.0f, hi > lo ? hi : lo + 1.0f, kit::Colormap::viridis, false};
+        panels.push_back({"the loaded field (bilinear)", kit::apply_colormap(ref, linear), "", linear, "f"});
         caption = "white: f = " + fmt(s.iso) + "; a loaded field does not use lab04.t1";
     } else if (p.field.empty()) {
         kit::Image yours = sample(p), d(px, px, 1);
