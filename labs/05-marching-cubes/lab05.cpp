@@ -22,8 +22,10 @@ namespace lab05 {
 // ---------------------------------------------------------------------------------------------
 
 int cube_case(const Corners& v, float iso) {
-    // TODO(lab05.t1): start from 0 and set bit i (1 << i) for every corner i whose value is
-    // below iso. Use <, not <=: a value equal to iso is not below, and neither is NaN.
+    // TODO(lab05.t1): return the case index 0..255 of the eight corner values: bit i says
+    // whether corner i (numbered as in kit::mc::corner_offset) is below iso. "Below" is strict:
+    // a value equal to iso is not below (so two cubes sharing a corner agree), and neither is
+    // NaN. Slides: 05-marching-cubes, "1. The cube case".
     not_implemented("lab05.t1");
 }
 
@@ -32,8 +34,10 @@ int cube_case(const Corners& v, float iso) {
 // ---------------------------------------------------------------------------------------------
 
 vec3 edge_crossing(vec3 pa, vec3 pb, float va, float vb, float iso) {
-    // TODO(lab05.t2): t = (iso - va) / (vb - va), the point pa + t * (pb - pa). Guards first:
-    // va == vb has no single crossing (return the midpoint), a NaN t too; clamp t to [0, 1].
+    // TODO(lab05.t2): return the point of the edge pa..pb where the straight line through
+    // (pa, va) and (pb, vb) reaches iso. Stay on the edge (never outside pa..pb); where there is
+    // no single answer (equal values, or a NaN on the way) return the edge's midpoint; never a
+    // NaN for finite pa, pb. Slides: "2. The crossing on an edge".
     not_implemented("lab05.t2");
 }
 
@@ -42,9 +46,11 @@ vec3 edge_crossing(vec3 pa, vec3 pb, float va, float vb, float iso) {
 // ---------------------------------------------------------------------------------------------
 
 std::vector<Triangle> cube_triangles(int cube_case, const std::array<vec3, 12>& crossing) {
-    // TODO(lab05.t3): throw std::out_of_range for a case outside 0..255. Then walk
-    // kit::mc::tri_table[cube_case] three edges at a time until -1; each triple is a triangle
-    // at crossing[e]. The table's normals point below iso: swap two corners to point above.
+    // TODO(lab05.t3): return the triangles of case `cube_case` as kit::mc::tri_table lists
+    // them (edge numbers, ended by -1), each corner at crossing[edge], with the edges it lies
+    // on. Wind each so cross(b - a, c - a) points to the corners above iso: the table's rows
+    // point the other way. A case outside 0..255 throws std::out_of_range. Slides: "3. The
+    // triangles of a cube".
     not_implemented("lab05.t3");
 }
 
@@ -53,9 +59,11 @@ std::vector<Triangle> cube_triangles(int cube_case, const std::array<vec3, 12>& 
 // ---------------------------------------------------------------------------------------------
 
 std::int64_t edge_key(ivec3 cell, int edge, ivec3 points) {
-    // TODO(lab05.x1): the grid point of the edge's lower corner is
-    // cell + kit::mc::corner_offset[kit::mc::edge_corners[edge][0]]; number it
-    // (z * ny + y) * nx + x with points = (nx, ny, nz); the key is 3 * that + the edge's axis.
+    // TODO(lab05.x1): return one number per grid edge: the cubes around a grid edge (up to
+    // four, each seeing it as a different cube edge) must get the same number, different grid
+    // edges different numbers, for any grid of `points` points per axis (lab05.hpp says how
+    // to count). kit::mc has the corners of each edge and its axis. Slides: "lab05.x1: share
+    // the crossings".
     not_implemented("lab05.x1");
 }
 

@@ -37,55 +37,59 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 // ---------------------------------------------------------------------------------------------
 
 Interval iadd(Interval a, Interval b) {
-    // TODO(lab06.t1): [a.lo + b.lo, a.hi + b.hi]: float + is monotone, so this holds every float
-    // sum. Unusable inputs, or inf + -inf (one range reaching +inf, the other -inf): unknown().
+    // TODO(lab06.t1): the smallest range holding the float x + y for every x in a, y in b.
+    // An unusable input (helper above) gives unknown(); so does a sum that may be inf + -inf.
+    // Why the endpoints' own float sums are safe: slides 06-pruning, "1. Interval arithmetic".
     not_implemented("lab06.t1");
 }
 
 Interval isub(Interval a, Interval b) {
-    // TODO(lab06.t1): x - y is exactly x + (-y): add the negated range [-b.hi, -b.lo].
+    // TODO(lab06.t1): the range of x - y. Which range holds -y for y in b? Then reuse iadd.
     not_implemented("lab06.t1");
 }
 
 Interval imul(Interval a, Interval b) {
-    // TODO(lab06.t1): the smallest and largest of the four corner products. 0 * inf is NaN:
-    // when one range contains 0 and the other reaches an infinity, unknown().
+    // TODO(lab06.t1): the range of x * y. With signs mixed, which products can be the
+    // extremes? 0 * inf is NaN: a range containing 0 times one reaching an infinity is unknown().
     not_implemented("lab06.t1");
 }
 
 Interval idiv(Interval a, Interval b) {
-    // TODO(lab06.t1): a divisor range containing 0 gives anything (inf, NaN): unknown(). So does
-    // inf / inf. Otherwise the smallest and largest of the four corner quotients.
+    // TODO(lab06.t1): the range of x / y. A divisor range containing 0 can give inf or NaN
+    // (unknown()); so can inf / inf. Otherwise, as for imul.
     not_implemented("lab06.t1");
 }
 
 Interval imin(Interval a, Interval b) {
-    // TODO(lab06.t1): min is monotone in both operands: the min of the los, the min of the his.
+    // TODO(lab06.t1): the range of min(x, y). min never decreases when an operand grows.
     not_implemented("lab06.t1");
 }
 
 Interval imax(Interval a, Interval b) {
-    // TODO(lab06.t1): the max of the los, the max of the his.
+    // TODO(lab06.t1): the range of max(x, y), the mirror of imin.
     not_implemented("lab06.t1");
 }
 
 Interval iabs(Interval a) {
-    // TODO(lab06.t1): three cases: all >= 0 (a), all <= 0 (negated), or across 0 ([0, ...]).
+    // TODO(lab06.t1): the range of |x|, never below 0. Where can a range lie relative to 0?
     not_implemented("lab06.t1");
 }
 
 Interval isqrt(Interval a) {
-    // TODO(lab06.t1): sqrt is monotone on [0, inf]. Any part below 0 may give NaN: unknown().
+    // TODO(lab06.t1): the range of sqrt(x). A range reaching below 0 may give NaN: unknown()
+    // (all below 0 too: there is no empty interval, lab06.hpp).
     not_implemented("lab06.t1");
 }
 
 Interval ilength(Interval x, Interval y) {
-    // TODO(lab06.t1): isqrt of the sum of squares, with isquare (above), not imul(x, x).
+    // TODO(lab06.t1): the range of sqrt(x*x + y*y), from your operators. Why is x * x not
+    // imul(x, x) here? Try x in [-1, 1]; the helpers above are yours to use.
     not_implemented("lab06.t1");
 }
 
 Interval ilength(Interval x, Interval y, Interval z) {
-    // TODO(lab06.t1): the same in 3D, summed in the order x, y, z (as glm::length does).
+    // TODO(lab06.t1): the same in 3D. Add in the order glm::length does (x, then y, then z):
+    // the endpoints must round as the point evaluation rounds.
     not_implemented("lab06.t1");
 }
 
@@ -94,19 +98,21 @@ Interval ilength(Interval x, Interval y, Interval z) {
 // ---------------------------------------------------------------------------------------------
 
 Interval sphere_bound(const IntervalBox& p, float r) {
-    // TODO(lab06.t2): sdSphere (kit/sdf.hpp) written with the engine's interval operators
-    // (kit::length, -); a constant enters as Interval::point(c).
+    // TODO(lab06.t2): a range holding sdSphere's float at every point of the box p: its formula
+    // (lab06.hpp) step by step with the engine's interval operators; a constant c enters as
+    // Interval::point(c). Slides: "2. The bound of a primitive".
     not_implemented("lab06.t2");
 }
 
 Interval box_bound(const IntervalBox& p, vec3 b) {
-    // TODO(lab06.t2): sdBox's formula axis by axis, each step an interval operation (kit::abs,
-    // kit::max, kit::min, kit::length). Why not x * x for a length? Think of x in [-1, 1].
+    // TODO(lab06.t2): the same for sdBox (lab06.hpp): each step of its formula becomes the
+    // interval operation of the same name, axis by axis. The tests ask for the engine's
+    // tightness: no step may be looser than the formula's own.
     not_implemented("lab06.t2");
 }
 
 Interval torus_bound(const IntervalBox& p, vec2 t) {
-    // TODO(lab06.t2): sdTorus: a length in the xz plane, then a length with y (kit::length).
+    // TODO(lab06.t2): the same for sdTorus (lab06.hpp): two lengths, one inside the other.
     not_implemented("lab06.t2");
 }
 
@@ -115,13 +121,15 @@ Interval torus_bound(const IntervalBox& p, vec2 t) {
 // ---------------------------------------------------------------------------------------------
 
 Choice choose_min(Interval a, Interval b) {
-    // TODO(lab06.t3): Choice::both if either may be NaN. glm's min is b < a ? b : a: Choice::a
-    // when b < a holds nowhere in the ranges, Choice::b when it holds everywhere. Mind the ties.
+    // TODO(lab06.t3): which operand of glm's min (b < a ? b : a) can win over the ranges:
+    // Choice::a when b < a holds for no pair of values, Choice::b when it holds for every pair,
+    // else Choice::both; Choice::both whenever a range may be NaN. A tie returns a, and the
+    // bits must be the same (min(+0, -0) is +0). Slides: "3. The pruning rule".
     not_implemented("lab06.t3");
 }
 
 Choice choose_max(Interval a, Interval b) {
-    // TODO(lab06.t3): the same for glm's max, a < b ? b : a.
+    // TODO(lab06.t3): the same for glm's max, a < b ? b : a (where does its tie go?).
     not_implemented("lab06.t3");
 }
 

@@ -658,7 +658,7 @@ void draw_cube_view(Canvas& cv, vec2 corner, vec2 size, const CubeView& v) {
     int bits = 0;
     for (int i = 0; i < 8; ++i) {
         vec2 p = screen(vec3(mc::corner_offset[size_t(i)]));
-        bool below = v.values[size_t(i)] < v.iso;
+        bool below = v.case_index >= 0 && (v.case_index >> i & 1);  // as the case index says
         if (v.case_index < 0) {  // the case task is unfinished: no sides to show
             cv.circle(p, 9, vec3(0.6f), 2);
         } else if (i < corners_shown) {
@@ -675,7 +675,7 @@ void draw_cube_view(Canvas& cv, vec2 corner, vec2 size, const CubeView& v) {
     std::string binary;
     for (int i = 7; i >= 0; --i) binary += v.case_index < 0 ? '?' : i < corners_shown ? char('0' + (bits >> i & 1)) : '.';
     std::string line = "case " + binary + " = " + (corners_shown == 8 && v.case_index >= 0 ? std::to_string(bits) : std::string("?"));
-    if (!v.unfinished.empty()) line += "   (" + v.unfinished + " not implemented)";
+    if (!v.unfinished.empty()) line += "   (" + v.unfinished + ")";
     else if (v.case_index >= 0)
         line += "   crossings " + std::to_string(cross_shown) + "/" + std::to_string(ncross) + "   triangles " +
                 std::to_string(tris_shown) + "/" + std::to_string(v.triangles.size());

@@ -94,8 +94,9 @@ struct MeshError {
 MeshError mesh_error(const Mesh& mesh, const std::function<double(dvec3)>& distance);
 
 // --- the single-cube figure --------------------------------------------------------------------
-/// One cube as the lab's step-by-step view draws it: corner values, which corners are below,
-/// the crossings, the triangles, and how far the steps have got.
+/// One cube as the lab's step-by-step view draws it: corner values, which corners are below (the
+/// bits of case_index, so a wrong case shows), the crossings, the triangles, and how far the
+/// steps have got.
 struct CubeView {
     std::array<float, 8> values{};
     float iso = 0.0f;
@@ -104,7 +105,7 @@ struct CubeView {
     std::vector<std::array<vec3, 3>> triangles;  ///< in the unit cube
     int step = 0;                         ///< 0..cube_view_steps(): corners, crossings, triangles
     float yaw_deg = 35.0f, pitch_deg = 25.0f;
-    std::string unfinished;               ///< a task ID: what cannot be shown yet
+    std::string unfinished;               ///< what cannot be shown yet ("lab05.t2 not implemented")
 };
 /// Steps of the view: 8 corners, one per crossing, one per triangle.
 int cube_view_steps(const CubeView& view);

@@ -69,7 +69,8 @@ Tape prune_with(const Tape& tape, const IntervalBox& box, const PruneRules* rule
         return tape;
     }
     thread_local Workspace w;
-    eval_intervals(tape.code, box, w.range, w.points, rules ? &rules->primitive : nullptr);
+    if (rules && rules->intervals) rules->intervals(tape.code, box, w.range, w.points, &rules->primitive);
+    else eval_intervals(tape.code, box, w.range, w.points, rules ? &rules->primitive : nullptr);
     const std::vector<Interval>& range = w.range;
     if (out_range) *out_range = range[tape.result];
     auto choose_min = [&](Interval a, Interval b) {

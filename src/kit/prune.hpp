@@ -37,6 +37,11 @@ struct PruneRules {
     /// of the point it reads.
     std::function<Interval(const Program::Instr& primitive, const IntervalBox& p)> primitive;
     std::function<Choice(Interval a, Interval b)> min, max;
+    /// The interval pass itself, in place of eval_intervals (same arguments; it is given
+    /// `primitive`, possibly empty). Lab 06 plugs in one made of the student's operators.
+    std::function<void(const std::vector<Program::Instr>& code, const IntervalBox& box, std::vector<Interval>& values,
+                       std::vector<IntervalBox>& points, const PrimitiveBoundFn* primitive)>
+        intervals;
 };
 
 /// `tape` over `box`: the result is the same float at every point of the box (bit for bit), but

@@ -45,8 +45,10 @@ Canvas figure(const State& s, const lab05::Meshes& m) {
     if (s.view == View::cube) {
         Canvas c(1280, 720);
         c.clear(vec3(1.0f));
-        CubeView v = lab05::cube_view(s.case_index, s.step, s.yaw, s.pitch);
+        const lab05::Steps steps = lab05::mixed_steps();
+        CubeView v = lab05::cube_view(s.case_index, s.step, s.yaw, s.pitch, steps);
         draw_cube_view(c, {0, 0}, {1280, 720}, v);
+        if (steps.any_yours) c.text({24, 64}, steps.label, text_size::small, vec3(0.3f));
         char edges[16];
         std::snprintf(edges, sizeof edges, "0x%03x", unsigned(mc::edge_table[s.case_index]));
         c.text({24, 36}, "case " + std::to_string(s.case_index) + ":  edge_table = " + edges + ",  " +
@@ -70,7 +72,7 @@ Canvas figure(const State& s, const lab05::Meshes& m) {
         }
         return render_mesh(mesh, cam);
     };
-    Panel mine{"your lab05.cpp", {}, m.unfinished}, ref{"reference (engine)", shade(m.engine)};
+    Panel mine{m.steps.brief == "all yours" ? "your lab05.cpp" : "your lab05.cpp (" + m.steps.brief + ")", {}, m.unfinished}, ref{"reference (engine)", shade(m.engine)};
     if (m.unfinished.empty()) mine.image = shade(m.yours);
     if (error && m.field.distance) ref.scale = scale, ref.scale_title = "distance";
     std::string caption = lab05::checks("engine", m.engine, false) + (m.unfinished.empty() ? "   |   " + lab05::checks("yours", m.yours, m.soup) : "");
@@ -110,7 +112,7 @@ int program(const LabOptions& o) {
     vec2 drag_from(0.0f);
     Lab lab;
     lab.input = [&](const Input& in) {
-        const int steps = cube_view_steps(lab05::cube_view(s.case_index, s.step, s.yaw, s.pitch));
+        const int steps = cube_view_steps(lab05::cube_view(s.case_index, s.step, s.yaw, s.pitch, lab05::mixed_steps()));
         if (in.kind == Input::Kind::key) {
             if (in.key == Key::next_mode) s.view = View((int(s.view) + 1) % 3);
             else if (in.key == Key::plus || in.key == Key::minus) {

@@ -47,9 +47,9 @@ std::string sweep_section(const kit::LabOptions& o) {
         rows.push_back(e);
         Row y{n, "yours (lab05.cpp)"};
         if (n <= 128) {
-            y.unfinished = kit::unfinished_task([&] { y.mesh = student_marching_cubes(f); });
+            y.unfinished = kit::unfinished_task([&] { y.mesh = march_mesh(f, your_steps()); });
             if (y.unfinished.empty())
-                y.time = kit::time_runs([&] { y.mesh = student_marching_cubes(f); }, 1, 5, o.quick ? 0.1 : 0.4);
+                y.time = kit::time_runs([&] { y.mesh = march_mesh(f, your_steps()); }, 1, 5, o.quick ? 0.1 : 0.4);
             rows.push_back(y);
         }
         for (size_t r = rows.size() - (n <= 128 ? 2 : 1); r < rows.size(); ++r)
@@ -192,7 +192,7 @@ std::string stiff_section(const kit::LabOptions& o) {
         }
         try {
             std::string task = kit::unfinished_task([&] {
-                kit::MeshCheck c = kit::check_mesh(student_marching_cubes(f));
+                kit::MeshCheck c = kit::check_mesh(march_mesh(f, your_steps()));
                 yours = std::to_string(c.triangles) + ", " + std::to_string(c.euler) + ", " + std::to_string(c.boundary_edges) + ", " +
                         std::to_string(c.degenerate_triangles);
             });

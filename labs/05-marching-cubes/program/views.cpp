@@ -78,9 +78,27 @@ Field make_field(const std::string& input, int n) {
 
 namespace {
 
-// The loop every marching cubes has, with the per-cube steps given as functions.
-template <class Case, class Crossing, class Tris, class Emit>
-void march(const Field& f, Case&& case_of, Crossing&& crossing_of, Tris&& triangles_of, Emit&& emit) {
+// The engine's triangles of a case, in the form of lab05.t3.
+std::vector<Triangle> engine_triangles(int c, const std::array<vec3, 12>& at) {
+    std::vector<Triangle> out;
+    for (auto e : kit::cube_triangle_edges(c, kit::Outside::above)) out.push_back({at[e[0]], at[e[1]], at[e[2]], e});
+    return out;
+}
+
+// Whether a task's function is done: it runs without kit::NotImplemented (any other error is
+// the function's own, and shows where it is used).
+template <class F> bool done(F&& f) {
+    try {
+        return kit::unfinished_task(f).empty();
+    } catch (const std::exception&) {
+        return true;
+    }
+}
+
+// The loop every marching cubes has, with the per-cube steps given as functions. Each edge's
+// crossing is computed from its lower grid corner to its upper one, so the cubes around a grid
+// edge compute the very same point (welding by position then closes the mesh).
+template <class Emit> void march(const Field& f, const Steps& steps, Emit&& emit) {
     const kit::Grid3& g = f.grid;
     const vec3 o = f.settings.origin, h = f.settings.spacing;
     for (int z = 0; z + 1 < g.nz; ++z)
@@ -94,17 +112,21 @@ void march(const Field& f, Case&& case_of, Crossing&& crossing_of, Tris&& triang
                     nan = nan || std::isnan(v[i]);
                 }
                 if (nan) continue;  // the engine's policy: no triangles where data is missing
-                int c = case_of(v, f.settings.iso);
+                const int c = steps.cube_case(v, f.settings.iso);
+                if (c < 0 || c > 255)
+                    throw std::runtime_error("lab05.t1: cube_case gave " + std::to_string(c) + " for the cube at (" + std::to_string(x) + ", " +
+                                             std::to_string(y) + ", " + std::to_string(z) + "); a case is in 0..255");
                 if (c == 0 || c == 255) continue;
                 std::array<vec3, 12> at{};
                 for (int e = 0; e < 12; ++e) {
                     if (!(kit::mc::edge_table[c] >> e & 1)) continue;
                     int a = kit::mc::edge_corners[e][0], b = kit::mc::edge_corners[e][1];
+                    if (e == 2 || e == 3 || e == 6 || e == 7) std::swap(a, b);  // these run downwards
                     vec3 pa = o + h * vec3(ivec3(x, y, z) + kit::mc::corner_offset[a]);
                     vec3 pb = o + h * vec3(ivec3(x, y, z) + kit::mc::corner_offset[b]);
-                    at[e] = crossing_of(pa, pb, v[a], v[b], f.settings.iso);
+                    at[e] = steps.edge_crossing(pa, pb, v[a], v[b], f.settings.iso);
                 }
-                for (const Triangle& t : triangles_of(c, at)) emit(ivec3(x, y, z), t);
+                for (const Triangle& t : steps.cube_triangles(c, at)) emit(ivec3(x, y, z), t);
             }
 }
 
@@ -116,62 +138,91 @@ void add_soup(kit::Mesh& m, const Triangle& t, bool flip) {
 
 }  // namespace
 
-kit::Mesh student_marching_cubes(const Field& f, bool* soup) {
+Steps your_steps() {
+    const bool keys = done([] { edge_key(ivec3(0), 0, ivec3(2)); });
+    return {cube_case, edge_crossing, cube_triangles, keys ? edge_key : nullptr, false, true, "", ""};
+}
+
+Steps mixed_steps() {
+    Steps s = your_steps();
+    const bool yours[4] = {done([] { cube_case(Corners{}, 0.0f); }),
+                           done([] { edge_crossing(vec3(0), vec3(1), -1.0f, 1.0f, 0.0f); }),
+                           done([] { cube_triangles(1, {}); }), s.edge_key != nullptr};
+    s.any_yours = yours[0] || yours[1] || yours[2] || yours[3];
+    if (!s.any_yours) return s;
+    if (!yours[0]) s.cube_case = kit::cube_case;
+    if (!yours[1]) s.edge_crossing = kit::edge_crossing;
+    if (!yours[2]) s.cube_triangles = engine_triangles;
+    s.weld = !yours[3];
+    const char* names[4] = {"t1 case index", "t2 crossings", "t3 triangles", "x1 shared vertices"};
+    std::string mine, engine;
+    for (int k = 0; k < 4; ++k) {
+        s.label += std::string(k ? "   " : "") + names[k] + (yours[k] ? ": yours" : ": engine");
+        (yours[k] ? mine : engine) += std::string(" ") + names[k][0] + names[k][1];
+    }
+    s.brief = engine.empty() ? "all yours" : "yours:" + mine + ", engine:" + engine;
+    return s;
+}
+
+kit::Mesh march_mesh(const Field& f, const Steps& steps, bool* soup) {
     const bool flip = f.settings.outside == kit::Outside::below;  // yours point above iso
     const ivec3 points(f.grid.nx, f.grid.ny, f.grid.nz);
-    const bool keys = kit::unfinished_task([&] { edge_key(ivec3(0), 0, points); }).empty();
-    if (soup) *soup = !keys;
     kit::Mesh m;
     std::unordered_map<std::int64_t, std::uint32_t> index;
-    march(f, cube_case, edge_crossing, cube_triangles, [&](ivec3 cell, const Triangle& t) {
-        if (!keys) return add_soup(m, t, flip);
+    march(f, steps, [&](ivec3 cell, const Triangle& t) {
+        if (!steps.edge_key) return add_soup(m, t, flip);
         std::array<std::uint32_t, 3> tri;
         const vec3 p[3] = {t.a, t.b, t.c};
         for (int k = 0; k < 3; ++k) {
-            auto [it, added] = index.emplace(edge_key(cell, t.edges[k], points), std::uint32_t(m.positions.size()));
+            auto [it, added] = index.emplace(steps.edge_key(cell, t.edges[k], points), std::uint32_t(m.positions.size()));
             if (added) m.positions.push_back(p[k]);
             tri[k] = it->second;
         }
         if (flip) std::swap(tri[1], tri[2]);
         m.triangles.push_back(tri);
     });
+    if (steps.edge_key == nullptr && steps.weld) m = kit::weld_vertices(m);
+    if (soup) *soup = steps.edge_key == nullptr && !steps.weld;
     return m;
 }
 
 kit::Mesh engine_soup(const Field& f) {
     kit::Mesh m;
-    auto tris = [](int c, const std::array<vec3, 12>& at) {
-        std::vector<Triangle> out;
-        for (auto e : kit::cube_triangle_edges(c, kit::Outside::above)) out.push_back({at[e[0]], at[e[1]], at[e[2]], e});
-        return out;
-    };
+    const Steps engine{kit::cube_case, kit::edge_crossing, engine_triangles, nullptr, false, false, "", ""};
     const bool flip = f.settings.outside == kit::Outside::below;
-    march(f, kit::cube_case, kit::edge_crossing, tris, [&](ivec3, const Triangle& t) { add_soup(m, t, flip); });
+    march(f, engine, [&](ivec3, const Triangle& t) { add_soup(m, t, flip); });
     return m;
 }
 
-kit::CubeView cube_view(int case_index, int step, float yaw_deg, float pitch_deg) {
+kit::CubeView cube_view(int case_index, int step, float yaw_deg, float pitch_deg, const Steps& steps) {
     namespace mc = kit::mc;
     kit::CubeView v;
     for (int i = 0; i < 8; ++i) v.values[i] = (case_index >> i & 1) ? -0.25f - 0.09f * i : 0.15f + 0.08f * ((i * 5) % 8);
     v.step = step, v.yaw_deg = yaw_deg, v.pitch_deg = pitch_deg;
     v.unfinished = kit::unfinished_task([&] {
-        v.case_index = cube_case(v.values, 0.0f);
+        const int c = steps.cube_case(v.values, 0.0f);
+        if (c < 0 || c > 255) {  // no row of the tables: nothing more to show
+            v.unfinished = "lab05.t1 gave " + std::to_string(c) + ", not a case in 0..255";
+            return;
+        }
+        v.case_index = c;
         std::array<vec3, 12> at{};
         for (int e = 0; e < 12; ++e)
-            if (mc::edge_table[v.case_index] >> e & 1) {
+            if (mc::edge_table[c] >> e & 1) {
                 int a = mc::edge_corners[e][0], b = mc::edge_corners[e][1];
-                at[e] = v.crossing[e] = edge_crossing(vec3(mc::corner_offset[a]), vec3(mc::corner_offset[b]), v.values[a], v.values[b], 0.0f);
+                at[e] = v.crossing[e] = steps.edge_crossing(vec3(mc::corner_offset[a]), vec3(mc::corner_offset[b]), v.values[a], v.values[b], 0.0f);
             }
-        for (const Triangle& t : cube_triangles(v.case_index, at)) v.triangles.push_back({t.a, t.b, t.c});
+        for (const Triangle& t : steps.cube_triangles(c, at)) v.triangles.push_back({t.a, t.b, t.c});
     });
+    if (!v.unfinished.empty() && v.unfinished.find(' ') == std::string::npos) v.unfinished += " not implemented";
     return v;
 }
 
 Meshes make_meshes(const std::string& input, int n) {
     Meshes m{make_field(input, n)};
     m.engine = kit::marching_cubes(m.field.grid, m.field.settings);
-    m.unfinished = kit::unfinished_task([&] { m.yours = student_marching_cubes(m.field, &m.soup); });
+    m.steps = mixed_steps();
+    m.unfinished = kit::unfinished_task([&] { m.yours = march_mesh(m.field, m.steps, &m.soup); });
     return m;
 }
 

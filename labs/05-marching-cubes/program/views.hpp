@@ -2,6 +2,8 @@
 // raw grid) as a sampled field, and marching cubes built from your lab05.cpp functions.
 #pragma once
 
+#include "lab05.hpp"
+
 #include "kit/marching_cubes.hpp"
 
 #include <functional>
@@ -21,24 +23,44 @@ struct Field {
 /// SDF scene (built-in name or file) sampled on n points per axis. Files are read as they are.
 Field make_field(const std::string& input, int n);
 
-/// Your marching cubes: lab05.t1, t2, t3 over every cube; with lab05.x1 an indexed mesh, without
-/// it a triangle soup (three vertices per triangle). Throws kit::NotImplemented for an
-/// unfinished task. `soup` says which one was built.
-kit::Mesh student_marching_cubes(const Field& f, bool* soup = nullptr);
-/// The same loop with the engine's per-cube functions, as a soup in the same triangle order (to
+/// The per-cube steps a mesh is made with (lab05.t1, t2, t3, x1): yours, or the engine's in
+/// place of a task that is not done yet, and a line saying which is which.
+struct Steps {
+    int (*cube_case)(const Corners&, float);
+    kit::vec3 (*edge_crossing)(kit::vec3, kit::vec3, float, float, float);
+    std::vector<Triangle> (*cube_triangles)(int, const std::array<kit::vec3, 12>&);
+    std::int64_t (*edge_key)(kit::ivec3, int, kit::ivec3);  ///< nullptr: no keys (see weld)
+    bool weld = false;     ///< no keys: the engine welds the soup (else it stays a soup)
+    bool any_yours = false;
+    std::string label;     ///< "t1 case index: yours   t2 crossings: engine   ..."
+    std::string brief;     ///< "yours: t1 t3, engine: t2 x1"
+};
+/// Yours only: an unfinished t1..t3 throws kit::NotImplemented when used; without lab05.x1 a
+/// triangle soup (three vertices per triangle). For the --report, which measures your code.
+Steps your_steps();
+/// Yours where done, the engine's for the rest (its welding for lab05.x1), labelled; when no
+/// task is done, your_steps() (so the figures say "not implemented").
+Steps mixed_steps();
+
+/// Marching cubes over every cube of the field with `steps`. `soup` says whether the mesh is a
+/// triangle soup. Throws std::runtime_error naming the cube when cube_case gives a case outside
+/// 0..255 (the tables have no row for it).
+kit::Mesh march_mesh(const Field& f, const Steps& steps, bool* soup = nullptr);
+/// The same loop with the engine's per-cube steps, as a soup in the same triangle order (to
 /// compare triangle by triangle with a soup of yours).
 kit::Mesh engine_soup(const Field& f);
 
-/// The cube of a case (corner values chosen so crossings are not midpoints), run through your
-/// lab05.t1..t3 for the step-by-step view; what is unfinished is named in `unfinished`.
-kit::CubeView cube_view(int case_index, int step, float yaw_deg, float pitch_deg);
+/// The cube of a case (corner values chosen so crossings are not midpoints), run through
+/// `steps` for the step-by-step view; what is unfinished is named in `unfinished`.
+kit::CubeView cube_view(int case_index, int step, float yaw_deg, float pitch_deg, const Steps& steps);
 
 /// The field and both meshes (the engine's and yours), made once per input and grid size.
 struct Meshes {
     Field field;
     kit::Mesh engine, yours;
+    Steps steps;             ///< what yours was made with (mixed_steps())
     std::string unfinished;  ///< a task ID when your mesh could not be made
-    bool soup = false;       ///< yours is a triangle soup (lab05.x1 unfinished)
+    bool soup = false;       ///< yours is a triangle soup
 };
 Meshes make_meshes(const std::string& input, int n);
 /// "who: V .. F .. Euler .. open edges ..", for captions.

@@ -20,24 +20,104 @@ using kit::Image;
 using kit::IntervalBox;
 using kit::Program;
 
+namespace {
+
+// Whether a task's functions are done: they run without kit::NotImplemented (any other error
+// is theirs, and shows where they are used).
+template <class F> bool done(F&& f) {
+    try {
+        return kit::unfinished_task(f).empty();
+    } catch (const std::exception&) {
+        return true;
+    }
+}
+
+// The interval pass of the pruning made of your lab06.t1 operators: the engine's eval_intervals
+// (kit/interval.cpp) instruction for instruction, primitives from `primitive` (your t2 or the
+// engine's), repetition from the engine (it needs round(), which t1 has no operator for).
+void your_intervals(const std::vector<Program::Instr>& code, const IntervalBox& box, std::vector<Interval>& val,
+                    std::vector<IntervalBox>& pt, const kit::PrimitiveBoundFn* primitive) {
+    using Op = Program::Op;
+    int values = 1, points = 1;
+    for (const Program::Instr& in : code) {
+        const bool point_op = in.op == Op::translate || in.op == Op::rotate || in.op == Op::scale_point || in.op == Op::repeat;
+        (point_op ? points : values) = std::max(point_op ? points : values, in.dst + 1);
+    }
+    const Interval u = Interval::unknown();
+    val.assign(size_t(values), u);
+    pt.assign(size_t(points), {u, u, u});
+    pt[0] = box;
+    const auto k = [](float c) { return Interval::point(c); };
+    for (const Program::Instr& in : code) {
+        const IntervalBox p = pt[size_t(in.point)];
+        const Interval a = val[size_t(in.a)], b = val[size_t(in.b)], s = k(in.s);
+        Interval& v = val[size_t(in.dst)];
+        switch (in.op) {
+        case Op::sphere: case Op::box: case Op::torus: case Op::cylinder: case Op::plane:
+            v = primitive && *primitive ? (*primitive)(in, p) : kit::primitive_bound(in, p);
+            break;
+        case Op::min: v = imin(a, b); break;
+        case Op::max: v = imax(a, b); break;
+        case Op::subtract: v = imax(a, isub(k(0.0f), b)); break;
+        case Op::smooth_min:
+            if (!(in.s > 0.0f)) v = imin(a, b);
+            else {
+                const Interval h = idiv(imax(isub(s, iabs(isub(a, b))), k(0.0f)), s);
+                v = isub(imin(a, b), imul(imul(imul(h, h), s), k(0.25f)));
+            }
+            break;
+        case Op::translate: pt[size_t(in.dst)] = {isub(p.x, k(in.v.x)), isub(p.y, k(in.v.y)), isub(p.z, k(in.v.z))}; break;
+        case Op::rotate: {
+            const kit::mat3 m = glm::transpose(in.m);  // Program::run's transpose(m) * p
+            auto row = [&](int r) { return iadd(iadd(imul(k(m[0][r]), p.x), imul(k(m[1][r]), p.y)), imul(k(m[2][r]), p.z)); };
+            pt[size_t(in.dst)] = {row(0), row(1), row(2)};
+            break;
+        }
+        case Op::scale_point: pt[size_t(in.dst)] = {idiv(p.x, s), idiv(p.y, s), idiv(p.z, s)}; break;
+        case Op::scale_value: v = imul(a, s); break;
+        case Op::repeat: {
+            Program::Instr one = in;
+            one.point = 0, one.dst = 1;
+            std::vector<Interval> unused;
+            std::vector<IntervalBox> q;
+            kit::eval_intervals({one}, p, unused, q);
+            pt[size_t(in.dst)] = q[1];
+            break;
+        }
+        case Op::constant: v = s; break;
+        }
+    }
+}
+
+}  // namespace
+
 StudentRules student_rules() {
     StudentRules s;
-    s.unfinished = kit::unfinished_task([] { choose_min(Interval::point(0), Interval::point(1)); choose_max(Interval::point(0), Interval::point(1)); });
-    if (!s.unfinished.empty()) return s;
-    s.rules.min = choose_min, s.rules.max = choose_max;
+    const Interval x = Interval::point(1), y = Interval::point(2);
     const IntervalBox unit = IntervalBox::of(vec3(0.0f), vec3(1.0f));
-    const std::string t2 = kit::unfinished_task([&] { sphere_bound(unit, 1), box_bound(unit, vec3(1)), torus_bound(unit, {1, 0.5f}); });
-    if (!t2.empty()) {
-        s.note = " (t2: engine's)";  // lab06.t2 unfinished: the engine's bounds
+    const bool yours[3] = {
+        done([&] { iadd(x, y), isub(x, y), imul(x, y), idiv(x, y), imin(x, y), imax(x, y), iabs(x), isqrt(x), ilength(x, y), ilength(x, y, x); }),
+        done([&] { sphere_bound(unit, 1), box_bound(unit, vec3(1)), torus_bound(unit, {1, 0.5f}); }),
+        done([&] { choose_min(x, y), choose_max(x, y); })};
+    if (!yours[0] && !yours[1] && !yours[2]) {
+        s.unfinished = "lab06.t1, t2, t3";
         return s;
     }
-    s.rules.primitive = [](const Program::Instr& in, const IntervalBox& p) {
-        using Op = Program::Op;
-        if (in.op == Op::sphere) return sphere_bound(p, in.s);
-        if (in.op == Op::box) return box_bound(p, in.v);
-        if (in.op == Op::torus) return torus_bound(p, {in.v.x, in.v.y});
-        return kit::primitive_bound(in, p);  // cylinder, plane: the engine's
-    };
+    if (yours[0]) s.rules.intervals = your_intervals;
+    if (yours[1])
+        s.rules.primitive = [](const Program::Instr& in, const IntervalBox& p) {
+            using Op = Program::Op;
+            if (in.op == Op::sphere) return sphere_bound(p, in.s);
+            if (in.op == Op::box) return box_bound(p, in.v);
+            if (in.op == Op::torus) return torus_bound(p, {in.v.x, in.v.y});
+            return kit::primitive_bound(in, p);  // cylinder, plane: the engine's
+        };
+    if (yours[2]) s.rules.min = choose_min, s.rules.max = choose_max;
+    std::string mine, engine;
+    for (int t = 0; t < 3; ++t) (yours[t] ? mine : engine) += " t" + std::to_string(t + 1);
+    if (!engine.empty()) s.note = " (engine:" + engine + ")";
+    const char* names[3] = {"t1 interval arithmetic", "t2 primitive bounds", "t3 pruning rule"};
+    for (int t = 0; t < 3; ++t) s.label += std::string(t ? "   " : "") + names[t] + (yours[t] ? ": yours" : ": engine");
     return s;
 }
 
@@ -236,8 +316,7 @@ kit::Canvas level_figure(const Program& program, const Quadtree& engine, const Q
     char y[32];
     std::snprintf(y, sizeof y, "%.3g", engine.plane.origin.y);
     kit::Panel slice{scene_name + ", slice y = " + y, field};
-    kit::Panel mine{"yours" + student.note, {},
-                    student.unfinished.empty() ? "" : student.unfinished + ": this panel prunes with your rule"};
+    kit::Panel mine{"yours", {}, student.unfinished.empty() ? "" : student.unfinished + ": any one fills this panel"};
     std::string caption = "level " + std::to_string(depth) + ": " + std::to_string(tiles) +
                           (tiles == 1 ? " tile" : " tiles") + ".  Node evaluations per sample: whole program " + std::to_string(program.size());
     if (yours && student.unfinished.empty()) {

@@ -12,11 +12,12 @@
 
 namespace lab06 {
 
-/// The rules of the student's pruning: t2's bounds and t3's rule, the engine's for what is
-/// unfinished (t2) or the task that stops it (`unfinished`, t3), and a note saying which.
+/// The rules of the student's pruning: t1's interval arithmetic (the interval pass), t2's
+/// bounds and t3's rule, the engine's for each task not done yet; `note` (" (engine: t2)") and
+/// `label` say which. `unfinished` names the tasks when none is done (then nothing is yours).
 struct StudentRules {
     kit::PruneRules rules;
-    std::string unfinished, note;
+    std::string unfinished, note, label;
 };
 StudentRules student_rules();
 /// A deliberately wrong rule, for the report: it keeps the operand whose midpoint wins.
