@@ -96,8 +96,9 @@ template <class F> bool done(F&& f) {
 }
 
 // The loop every marching cubes has, with the per-cube steps given as functions. Each edge's
-// crossing is computed from its lower grid corner to its upper one, so the cubes around a grid
-// edge compute the very same point (welding by position then closes the mesh).
+// crossing is computed from its lower grid corner to its upper one (kit::mc::edge_corners
+// lists that one first), so the cubes around a grid edge compute the very same point: welding
+// by position then closes the mesh.
 template <class Emit> void march(const Field& f, const Steps& steps, Emit&& emit) {
     const kit::Grid3& g = f.grid;
     const vec3 o = f.settings.origin, h = f.settings.spacing;
@@ -121,7 +122,6 @@ template <class Emit> void march(const Field& f, const Steps& steps, Emit&& emit
                 for (int e = 0; e < 12; ++e) {
                     if (!(kit::mc::edge_table[c] >> e & 1)) continue;
                     int a = kit::mc::edge_corners[e][0], b = kit::mc::edge_corners[e][1];
-                    if (e == 2 || e == 3 || e == 6 || e == 7) std::swap(a, b);  // these run downwards
                     vec3 pa = o + h * vec3(ivec3(x, y, z) + kit::mc::corner_offset[a]);
                     vec3 pb = o + h * vec3(ivec3(x, y, z) + kit::mc::corner_offset[b]);
                     at[e] = steps.edge_crossing(pa, pb, v[a], v[b], f.settings.iso);
