@@ -23,7 +23,9 @@ git diff --quiet HEAD -- "$FILE" || { echo "task_figures: $FILE has uncommitted 
 PROG="lab$NN-${LAB#*-}"
 BUILD="$ROOT/build/student"
 export CCACHE_BASEDIR="${CCACHE_BASEDIR:-/work}" SDL_VIDEODRIVER=dummy
-trap 'git checkout -q HEAD -- "$FILE"' EXIT
+STUB="$(mktemp)"
+git show "HEAD:$FILE" > "$STUB"
+trap 'git checkout -q HEAD -- "$FILE"; rm -f "$STUB"' EXIT
 
 # The deliberate bugs: "task|text in the solution|what it becomes".
 case "$NN" in
@@ -41,7 +43,7 @@ esac
 
 # A variant of the student file: $1 = stub | solution | only-tK | bug-tK.
 make_variant() {
-  python3 - "$FILE" "$SOL" "$NN" "$1" "${BUGS[@]+"${BUGS[@]}"}" <<'EOF'
+  python3 - "$STUB" "$SOL" "$NN" "$1" "${BUGS[@]+"${BUGS[@]}"}" <<'EOF'
 import difflib, re, sys
 stub_path, sol_path, nn, variant, *bugs = sys.argv[1:]
 stub, sol = open(stub_path).read().splitlines(True), open(sol_path).read().splitlines(True)
@@ -68,7 +70,7 @@ sys.stdout.write("".join(out))
 EOF
 }
 
-TASKS="$(grep -oE "not_implemented\(\"lab$NN\.[tx][0-9]+\"\)" "$FILE" | sed -E 's/.*\.([tx][0-9]+).*/\1/' | sort -u)"
+TASKS="$(grep -oE "not_implemented\(\"lab$NN\.[tx][0-9]+\"\)" "$STUB" | sed -E 's/.*\.([tx][0-9]+).*/\1/' | sort -u)"
 [ -d "$BUILD" ] || cmake --preset student >/dev/null
 rm -rf "$OUT"; mkdir -p "$OUT"
 start=$(date +%s)
