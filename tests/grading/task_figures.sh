@@ -27,17 +27,17 @@ STUB="$(mktemp)"
 git show "HEAD:$FILE" > "$STUB"
 trap 'git checkout -q HEAD -- "$FILE"; rm -f "$STUB"' EXIT
 
-# The deliberate bugs: "task|text in the solution|what it becomes".
+# The deliberate bugs: "task @@ text in the solution @@ what it becomes".
 case "$NN" in
 05) BUGS=(
-  't1|index |= 1 << i;|index |= 1 << (7 - i);'
-  't2|float t = (iso - va) / (vb - va);|float t = (iso - vb) / (va - vb);'
-  't3|int e0 = row[i], e1 = row[i + 2], e2 = row[i + 1];|int e0 = row[i], e1 = row[i + 1], e2 = row[i + 2];'
-  'x1|return 3 * index + kit::mc::edge_axis[edge];|return 3 * index;') ;;
+  't1 @@ index |= 1 << i; @@ index |= 1 << (7 - i);'
+  't2 @@ float t = (iso - va) / (vb - va); @@ float t = (iso - vb) / (va - vb);'
+  't3 @@ int e0 = row[i], e1 = row[i + 2], e2 = row[i + 1]; @@ int e0 = row[i], e1 = row[i + 1], e2 = row[i + 2];'
+  'x1 @@ return 3 * index + kit::mc::edge_axis[edge]; @@ return 3 * index;') ;;
 06) BUGS=(
-  't1|return {std::min(a.lo, b.lo), std::min(a.hi, b.hi), false};|return {std::min(a.lo, b.lo), std::max(a.hi, b.hi), false};'
-  't2|kit::min(kit::max(qx, kit::max(qy, qz)), zero);|kit::max(kit::max(qx, kit::max(qy, qz)), zero);'
-  't3|if (a.lo >= b.hi) return Choice::a;  // a < b nowhere|if (b.lo >= a.hi) return Choice::a;  // a < b nowhere') ;;
+  't1 @@ return {std::min(a.lo, b.lo), std::min(a.hi, b.hi), false}; @@ return {std::min(a.lo, b.lo), std::max(a.hi, b.hi), false};'
+  't2 @@ kit::min(kit::max(qx, kit::max(qy, qz)), zero); @@ kit::max(kit::max(qx, kit::max(qy, qz)), zero);'
+  't3 @@ if (a.lo >= b.hi) return Choice::a;  // a < b nowhere @@ if (b.lo >= a.hi) return Choice::a;  // a < b nowhere') ;;
 *) BUGS=() ;;
 esac
 
@@ -59,7 +59,7 @@ else:
     task = variant[4:]
     text = "".join(sol)
     for b in bugs:
-        t, old, new = b.split("|", 2)
+        t, old, new = b.split(" @@ ", 2)
         if t == task:
             if text.count(old) != 1: sys.exit("task_figures: the bug for %s: %r is not once in %s" % (task, old, sol_path))
             text = text.replace(old, new)
@@ -93,7 +93,7 @@ for t in $TASKS; do
   run "only-$t"
   printf '  only-%-4s vs stub: ' "$t"; a=$(differ "only-$t" stub 2>"$OUT/d"); echo "$a ($(cat "$OUT/d"))"
   [ "$a" -gt 0 ] || fail=1
-  if printf '%s\n' "${BUGS[@]+"${BUGS[@]}"}" | grep -q "^$t|"; then
+  if printf '%s\n' "${BUGS[@]+"${BUGS[@]}"}" | grep -q "^$t @@ "; then
     run "bug-$t"
     printf '  bug-%-5s vs solution: ' "$t"; b=$(differ "bug-$t" solution 2>"$OUT/d"); echo "$b ($(cat "$OUT/d"))"
     [ "$b" -gt 0 ] || fail=1

@@ -116,8 +116,6 @@ StudentRules student_rules() {
     std::string mine, engine;
     for (int t = 0; t < 3; ++t) (yours[t] ? mine : engine) += " t" + std::to_string(t + 1);
     if (!engine.empty()) s.note = " (engine:" + engine + ")";
-    const char* names[3] = {"t1 interval arithmetic", "t2 primitive bounds", "t3 pruning rule"};
-    for (int t = 0; t < 3; ++t) s.label += std::string(t ? "   " : "") + names[t] + (yours[t] ? ": yours" : ": engine");
     return s;
 }
 
