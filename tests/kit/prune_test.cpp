@@ -27,6 +27,30 @@ TEST_CASE("prune rules for min and max, and never on a bound that may be NaN", "
     CHECK(prune_min(Interval{0.0f, 1.0f}, Interval{1.0f, 2.0f}) == Choice::a);
 }
 
+TEST_CASE("prune with another interval pass: the engine's own gives the same tape, one that knows nothing prunes nothing",
+          "[kit][prune]") {
+    const Program program(builtin_scene("field").root);
+    const Tape full = tape_of(program);
+    const IntervalBox box = IntervalBox::of(vec3(-1.0f, 0.0f, -1.0f), vec3(0.0f, 0.5f, 0.0f));
+    PruneRules same, nothing;
+    int calls = 0;
+    same.intervals = [&](const std::vector<Program::Instr>& code, const IntervalBox& b, std::vector<Interval>& values,
+                         std::vector<IntervalBox>& points, const PrimitiveBoundFn* primitive) {
+        ++calls;
+        eval_intervals(code, b, values, points, primitive);
+    };
+    nothing.intervals = [](const std::vector<Program::Instr>& code, const IntervalBox& b, std::vector<Interval>& values,
+                           std::vector<IntervalBox>& points, const PrimitiveBoundFn*) {
+        eval_intervals(code, b, values, points);
+        std::fill(values.begin(), values.end(), Interval::unknown());
+    };
+    const Tape engine = prune(full, box), with_same = prune(full, box, same);
+    CHECK(calls == 1);
+    CHECK(with_same.size() == engine.size());
+    CHECK(engine.size() < full.size());
+    CHECK(prune(full, box, nothing).size() == full.size());
+}
+
 TEST_CASE("prune tapes equal the full program bit for bit in their box, nested ones are shorter",
           "[kit][prune]") {
     std::mt19937 rng(11);

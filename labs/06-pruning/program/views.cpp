@@ -115,7 +115,7 @@ StudentRules student_rules() {
     if (yours[2]) s.rules.min = choose_min, s.rules.max = choose_max;
     std::string mine, engine;
     for (int t = 0; t < 3; ++t) (yours[t] ? mine : engine) += " t" + std::to_string(t + 1);
-    if (!engine.empty()) s.note = " (engine:" + engine + ")";
+    if (!engine.empty()) s.note = " (engine:" + engine + ")", s.who = mine.substr(1) + " yours," + engine + " the engine's";
     return s;
 }
 
@@ -317,14 +317,16 @@ kit::Canvas level_figure(const Program& program, const Quadtree& engine, const Q
     kit::Panel mine{"yours", {}, student.unfinished.empty() ? "" : student.unfinished + ": any one fills this panel"};
     std::string caption = "level " + std::to_string(depth) + ": " + std::to_string(tiles) +
                           (tiles == 1 ? " tile" : " tiles") + ".  Node evaluations per sample: whole program " + std::to_string(program.size());
+    std::string verdict;
     if (yours && student.unfinished.empty()) {
         SliceRun y = run_level(*yours, depth, reference);
-        mine.title = "yours: mean " + one_decimal(y.mean_length) + ", max " + std::to_string(y.max_length) + student.note;
+        mine.title = std::string(student.who.empty() ? "yours" : "yours + engine") + ": mean " + one_decimal(y.mean_length) +
+                     ", max " + std::to_string(y.max_length);
         mine.image = length_image(*yours, depth, y, scale);
-        caption += ", yours " + one_decimal(y.mean_length);
-        caption += y.wrong_pixels ? ".  WRONG PRUNES (red): " + std::to_string(y.wrong_pixels) + " samples" : ".  Yours: 0 wrong samples";
+        caption += ", yours " + one_decimal(y.mean_length) + (student.who.empty() ? "" : " (" + student.who + ")");
+        verdict = y.wrong_pixels ? ".  WRONG PRUNES (red): " + std::to_string(y.wrong_pixels) + " samples" : ".  Yours: 0 wrong samples";
     }
-    caption += ", engine " + one_decimal(e.mean_length) + (e.wrong_pixels ? ".  ENGINE WRONG: " + std::to_string(e.wrong_pixels) : "");
+    caption += ", engine " + one_decimal(e.mean_length) + verdict + (e.wrong_pixels ? ".  ENGINE WRONG: " + std::to_string(e.wrong_pixels) : "");
     if (summary)
         *summary = "nodes/sample " + one_decimal(e.mean_length) + " (max " + std::to_string(e.max_length) + ") of " +
                    std::to_string(program.size()) + ": " + one_decimal(program.size() / std::max(e.mean_length, 1e-9)) + "x fewer";

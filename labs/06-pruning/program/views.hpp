@@ -13,11 +13,12 @@
 namespace lab06 {
 
 /// The rules of the student's pruning: t1's interval arithmetic (the interval pass), t2's
-/// bounds and t3's rule, the engine's for each task not done yet; `note` (" (engine: t2)") says
-/// which. `unfinished` names the tasks when none is done (then nothing is yours).
+/// bounds and t3's rule, the engine's for each task not done yet; `note` (" (engine: t2)") and
+/// `who` ("t1 t3 yours, t2 the engine's"; empty when all are yours) say which. `unfinished`
+/// names the tasks when none is done (then nothing is yours).
 struct StudentRules {
     kit::PruneRules rules;
-    std::string unfinished, note;
+    std::string unfinished, note, who;
 };
 StudentRules student_rules();
 /// A deliberately wrong rule, for the report: it keeps the operand whose midpoint wins.
