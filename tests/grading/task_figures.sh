@@ -35,7 +35,7 @@ case "$NN" in
   't3 @@ int e0 = row[i], e1 = row[i + 2], e2 = row[i + 1]; @@ int e0 = row[i], e1 = row[i + 1], e2 = row[i + 2];'
   'x1 @@ return 3 * index + kit::mc::edge_axis[edge]; @@ return 3 * index;') ;;
 06) BUGS=(
-  't1 @@ return {std::min(a.lo, b.lo), std::min(a.hi, b.hi), false}; @@ return {std::min(a.lo, b.lo), std::max(a.hi, b.hi), false};'
+  't1 @@ return iadd(a, {-b.hi, -b.lo, b.maybe_nan}); @@ return iadd(a, {-b.lo, -b.hi, b.maybe_nan});'
   't2 @@ kit::min(kit::max(qx, kit::max(qy, qz)), zero); @@ kit::max(kit::max(qx, kit::max(qy, qz)), zero);'
   't3 @@ if (a.lo >= b.hi) return Choice::a;  // a < b nowhere @@ if (b.lo >= a.hi) return Choice::a;  // a < b nowhere') ;;
 *) BUGS=() ;;
