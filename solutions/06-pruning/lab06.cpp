@@ -22,11 +22,11 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 /// A range that says nothing: maybe NaN, or malformed (lo > hi, a NaN endpoint: "empty").
-bool unusable(Interval a) { return a.maybe_nan || !(a.lo <= a.hi); }
-bool contains_zero(Interval a) { return a.lo <= 0.0f && 0.0f <= a.hi; }
-bool reaches_inf(Interval a) { return a.lo == -kInf || a.hi == kInf; }
+[[maybe_unused]] bool unusable(Interval a) { return a.maybe_nan || !(a.lo <= a.hi); }
+[[maybe_unused]] bool contains_zero(Interval a) { return a.lo <= 0.0f && 0.0f <= a.hi; }
+[[maybe_unused]] bool reaches_inf(Interval a) { return a.lo == -kInf || a.hi == kInf; }
 /// The range of x * x: never negative (a * a of [-1, 1] would say [-1, 1]).
-Interval isquare(Interval a) {
+[[maybe_unused]] Interval isquare(Interval a) {
     Interval m = iabs(a);
     return m.maybe_nan ? m : Interval{m.lo * m.lo, m.hi * m.hi, false};
 }
