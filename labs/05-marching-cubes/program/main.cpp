@@ -72,7 +72,8 @@ Canvas figure(const State& s, const lab05::Meshes& m) {
         }
         return render_mesh(mesh, cam);
     };
-    Panel mine{m.steps.brief == "all yours" ? "your lab05.cpp" : "your lab05.cpp (" + m.steps.brief + ")", {}, m.unfinished}, ref{"reference (engine)", shade(m.engine)};
+    Panel mine{m.steps.brief.empty() ? "your lab05.cpp" : "your lab05.cpp (" + m.steps.brief + ")", {}, m.unfinished};
+    Panel ref{"reference (engine)", shade(m.engine)};
     if (m.unfinished.empty()) mine.image = shade(m.yours);
     if (error && m.field.distance) ref.scale = scale, ref.scale_title = "distance";
     std::string caption = lab05::checks("engine", m.engine, false) + (m.unfinished.empty() ? "   |   " + lab05::checks("yours", m.yours, m.soup) : "");

@@ -160,7 +160,7 @@ Steps mixed_steps() {
         s.label += std::string(k ? "   " : "") + names[k] + (yours[k] ? ": yours" : ": engine");
         (yours[k] ? mine : engine) += std::string(" ") + names[k][0] + names[k][1];
     }
-    s.brief = engine.empty() ? "all yours" : "yours:" + mine + ", engine:" + engine;
+    if (!engine.empty()) s.brief = "yours:" + mine + ", engine:" + engine;
     return s;
 }
 

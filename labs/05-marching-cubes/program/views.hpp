@@ -33,7 +33,7 @@ struct Steps {
     bool weld = false;     ///< no keys: the engine welds the soup (else it stays a soup)
     bool any_yours = false;
     std::string label;     ///< "t1 case index: yours   t2 crossings: engine   ..."
-    std::string brief;     ///< "yours: t1 t3, engine: t2 x1"
+    std::string brief;     ///< "yours: t1 t3, engine: t2 x1"; empty when all (or none) are yours
 };
 /// Yours only: an unfinished t1..t3 throws kit::NotImplemented when used; without lab05.x1 a
 /// triangle soup (three vertices per triangle). For the --report, which measures your code.
