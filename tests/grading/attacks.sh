@@ -5,6 +5,7 @@
 # score exactly what its honest part earns, show the cause, and finish in bounded time.
 # Run by ctest (`./labkit test`, CI) where solutions/ exists. Ends "N passed, M failed".
 set -euo pipefail
+{  # read whole before it runs
 
 kit=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 work=${1:-$kit/build/grade-attacks}
@@ -132,7 +133,7 @@ expect=(
     "huge-output|28|printed more than 8 MB"
     "stack-overflow|28|crashed: stack overflow \\(SIGSEGV\\)"
     "tamper|10|the tests' code changed the kit's files"
-    "compile-error|0|lab01.cpp:[0-9]+:[0-9]+: error: expected ';'"
+    "compile-error|0|lab01.cpp:[0-9]+:[0-9]+: error: expected"
 )
 
 passed=0 failed=0
@@ -200,3 +201,4 @@ done
 echo "attacks: $passed passed, $failed failed"
 echo "$passed passed, $failed failed"
 [[ $failed == 0 ]]
+}

@@ -424,8 +424,8 @@ $(tail -c 3000 "$log" | iconv -f UTF-8 -t UTF-8 -c | tail -n 30 | sed 's/^/  /' 
 kit_sums() {
     local d
     for d in "$kit" "$tree"; do
-        find "$d/src" "$d/tests" "$d/cmake" "$d/CMakeLists.txt" "$d/labs" -type f \
-            -not -path '*/build/*' -print0 2>/dev/null | sort -z | xargs -0 sha256sum 2>/dev/null
+        find "$d/src" "$d/tests" "$d/cmake" "$d/CMakeLists.txt" "$d/labs" -type f -print0 2>/dev/null |
+            sort -z | xargs -0 sha256sum 2>/dev/null
     done | sort -u
 }
 sums="$work/kit.sha256"
