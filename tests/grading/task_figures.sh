@@ -4,7 +4,7 @@
 #   stub       the student file as committed (every task a stub)
 #   solution   the reference solution
 #   only-tK    the solution's tK, every other task a stub (the engine fills in the rest)
-#   bug-tK     the solution with one deliberate bug in tK (listed below, per lab)
+#   bug-tK     the solution with one deliberate bug in tK (solutions/NN-name/task_bugs.txt)
 # A task passes when only-tK differs from stub in at least one figure and bug-tK differs from
 # solution in at least one. The student file is restored at the end, whatever happens.
 #
@@ -27,19 +27,10 @@ STUB="$(mktemp)"
 git show "HEAD:$FILE" > "$STUB"
 trap 'git checkout -q HEAD -- "$FILE"; rm -f "$STUB"' EXIT
 
-# The deliberate bugs: "task @@ text in the solution @@ what it becomes".
-case "$NN" in
-05) BUGS=(
-  't1 @@ index |= 1 << i; @@ index |= 1 << (7 - i);'
-  't2 @@ float t = (iso - va) / (vb - va); @@ float t = (iso - vb) / (va - vb);'
-  't3 @@ int e0 = row[i], e1 = row[i + 2], e2 = row[i + 1]; @@ int e0 = row[i], e1 = row[i + 1], e2 = row[i + 2];'
-  'x1 @@ return 3 * index + kit::mc::edge_axis[edge]; @@ return 3 * index;') ;;
-06) BUGS=(
-  't1 @@ return iadd(a, {-b.hi, -b.lo, b.maybe_nan}); @@ return iadd(a, {-b.lo, -b.hi, b.maybe_nan});'
-  't2 @@ kit::min(kit::max(qx, kit::max(qy, qz)), zero); @@ kit::max(kit::max(qx, kit::max(qy, qz)), zero);'
-  't3 @@ if (a.lo >= b.hi) return Choice::a;  // a < b nowhere @@ if (b.lo >= a.hi) return Choice::a;  // a < b nowhere') ;;
-*) BUGS=() ;;
-esac
+# The deliberate bugs, beside the solution (the student kit has neither): one line per task,
+# "task @@ text in the solution @@ what it becomes"; lines starting with # are comments.
+BUGS=()
+[ -f "solutions/$LAB/task_bugs.txt" ] && mapfile -t BUGS < <(grep -v '^#' "solutions/$LAB/task_bugs.txt" | grep .)
 
 # A variant of the student file: $1 = stub | solution | only-tK | bug-tK.
 make_variant() {
