@@ -1,125 +1,95 @@
 #!/usr/bin/env bash
-# Every task visible on its own: builds a lab program from variants of the student file and
-# compares its --headless figures. Variants: the skeleton, the solution, "only tK" (the skeleton
-# with task tK's bodies from the solution) and "bug tK" (the solution with one deliberate bug in
-# tK). Each "only tK" must change a figure against the skeleton, each "bug tK" one against the
-# solution. Usage: tests/grading/task_figures.sh NN   (needs solutions/ and build/student)
+# Every task visible on its own: builds a lab's program from variants of its student file and
+# compares the --headless figures byte for byte.
+#   stub       the student file as committed (every task a stub)
+#   solution   the reference solution
+#   only-tK    the solution's tK, every other task a stub (the engine fills in the rest)
+#   bug-tK     the solution with one deliberate bug in tK (solutions/NN-name/task_bugs.txt)
+# A task passes when only-tK differs from stub in at least one figure and bug-tK differs from
+# solution in at least one. The student file is restored at the end, whatever happens.
+#
+# Usage: tests/grading/task_figures.sh NN [OUT]     (NN: 05, 06, ...; OUT: /tmp/task_figures)
+# Instructors only (needs solutions/). Builds in build/student, one target, -j2.
 set -euo pipefail
-cd "$(dirname "$0")/../.."
+ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
+cd "$ROOT"
+[ $# -ge 1 ] || { echo "usage: tests/grading/task_figures.sh NN [OUT]" >&2; exit 2; }
+NN="$1"; OUT="${2:-/tmp/task_figures}/lab$NN"
+LAB="$(cd labs && ls -d "$NN"-* 2>/dev/null | head -1)"
+[ -n "$LAB" ] || { echo "task_figures: no lab $NN in labs/ (there are: $(cd labs && ls -d [0-9]* | tr '\n' ' '))" >&2; exit 2; }
+FILE="labs/$LAB/lab$NN.cpp"; SOL="solutions/$LAB/lab$NN.cpp"
+[ -f "$SOL" ] || { echo "task_figures: $SOL is missing (this needs the instructor kit)" >&2; exit 2; }
+git diff --quiet HEAD -- "$FILE" || { echo "task_figures: $FILE has uncommitted changes; commit or stash them first" >&2; exit 2; }
+PROG="lab$NN-${LAB#*-}"
+BUILD="$ROOT/build/student"
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-/work}" SDL_VIDEODRIVER=dummy
+STUB="$(mktemp)"
+git show "HEAD:$FILE" > "$STUB"
+trap 'git checkout -q HEAD -- "$FILE"; rm -f "$STUB"' EXIT
 
-lab="${1:-}"
-[[ "$lab" =~ ^[0-9][0-9]$ ]] || { echo "usage: $0 NN (a lab number, e.g. 04)" >&2; exit 2; }
-src="$(ls labs/"$lab"-*/lab"$lab".cpp 2>/dev/null | head -1)"
-sol="$(ls solutions/"$lab"-*/lab"$lab".cpp 2>/dev/null | head -1)"
-[ -n "$src" ] && [ -n "$sol" ] || { echo "$0: no labs/$lab-*/lab$lab.cpp or no solutions/ for it" >&2; exit 2; }
-git diff --quiet HEAD -- "$src" || { echo "$0: $src has changes not committed; commit or stash them first (this script overwrites it while it runs)" >&2; exit 2; }
-target="lab$(basename "$(dirname "$src")")"  # lab04-metaballs
-[ -d build/student ] || { echo "$0: no build/student; run ./labkit build first" >&2; exit 2; }
+# The deliberate bugs, beside the solution (the student kit has neither): one line per task,
+# "task @@ text in the solution @@ what it becomes"; lines starting with # are comments.
+BUGS=()
+[ -f "solutions/$LAB/task_bugs.txt" ] && mapfile -t BUGS < <(grep -v '^#' "solutions/$LAB/task_bugs.txt" | grep .)
 
-out="${TASK_FIGURES_OUT:-/tmp/task_figures}/lab$lab"
-rm -rf "$out" && mkdir -p "$out/src"
-export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}" CMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-ccache}"
-restore() {  # the student file as committed, and its program built from it again (not a variant's)
-  git checkout -q HEAD -- "$src"
-  cmake --build build/student --target "$target" -j2 >"$out/restore.build.log" 2>&1 \
-    || echo "$0: rebuilding $target from $src failed: $out/restore.build.log" >&2
-}
-trap restore EXIT
-trap 'exit 130' INT TERM
-
-# Write the variants into $out/src/<name>.cpp.
-python3 - "$lab" "$src" "$sol" "$out/src" <<'EOF'
-import re, sys
-lab, src, sol, dst = sys.argv[1:]
-# One deliberate bug per task: (text in the solution's body, its replacement).
-BUGS = {
-    "03": {"t1": ("g[i] = ahead - behind;", "g[i] = behind - ahead;"),          # the normal points inward
-           "t2": ("g[i] = f(p + e) - f0;", "g[i] = f(p + e) - f(p);"),          # 6 evaluations, not 4
-           "x1": ("d(k.x, k.x, k.x)", "d(k.x, k.x, k.y)")},                     # a wrong corner
-    "04": {"t1": ("b.r * b.r / max(", "b.r / max("),                            # r, not r^2
-           "t2": ("float(i) + 0.5f, float(j) + 0.5f", "float(i), float(j)"),     # a corner, not the centre
-           "t3": ("index |= 1 << k;", "index |= 1 << (3 - k);"),                # bits reversed
-           "t4": ("(iso - fa) / (fb - fa)", "(iso - fa) / (fb + fa)"),          # a sign
-           "t5": ("* 0.25f >= iso;", "* 0.25f < iso;")},                        # saddles the other way
-}
-
-def blocks(text):
-    """Top-level function definitions: (first, last) lines, from the first line of the
-    signature (at column 0) to the line that is exactly '}'."""
-    lines = text.split("\n")
-    out, start, body = [], None, False
-    for i, l in enumerate(lines):
-        code = l.split("//")[0].rstrip()
-        if start is None:
-            if code and not l[0].isspace() and not code.startswith(("#", "namespace", "}", "using")):
-                start = i
-        if start is not None and not body:
-            if code.endswith(";"): start = None       # a declaration, not a definition
-            elif code.endswith("{"): body = True
-        elif body and l == "}":
-            out.append((start, i)); start, body = None, False
-    return lines, out
-
-sl, sb = blocks(open(src).read())
-ol, ob = blocks(open(sol).read())
-assert len(sb) == len(ob), "the student file and the solution have different functions"
-task_of = []
-for (a, b) in sb:
-    m = re.search(r"TODO\(lab%s\.([tx][0-9]+)\)" % lab, "\n".join(sl[a:b + 1]))
-    task_of.append(m.group(1) if m else None)
-tasks = sorted({t for t in task_of if t}, key=lambda t: (t[0] == "x", int(t[1:])))
-
-def variant(only):
-    """The student file with the bodies of the tasks in `only` taken from the solution."""
-    out, last = [], 0
-    for k, (a, b) in enumerate(sb):
-        out += sl[last:a]
-        oa, obb = ob[k]
-        out += ol[oa:obb + 1] if task_of[k] in only else sl[a:b + 1]
-        last = b + 1
-    return "\n".join(out + sl[last:])
-
-open(f"{dst}/stub.cpp", "w").write("\n".join(sl))
-open(f"{dst}/full.cpp", "w").write(variant(set(tasks)))
-for t in tasks:
-    open(f"{dst}/only-{t}.cpp", "w").write(variant({t}))
-    if t not in BUGS.get(lab, {}): continue
-    old, new = BUGS[lab][t]
-    full = variant(set(tasks))
-    assert full.count(old) == 1, f"bug for {t}: '{old}' is not exactly once in the solution"
-    open(f"{dst}/bug-{t}.cpp", "w").write(full.replace(old, new))
+# A variant of the student file: $1 = stub | solution | only-tK | bug-tK.
+make_variant() {
+  python3 - "$STUB" "$SOL" "$NN" "$1" "${BUGS[@]+"${BUGS[@]}"}" <<'EOF'
+import difflib, re, sys
+stub_path, sol_path, nn, variant, *bugs = sys.argv[1:]
+stub, sol = open(stub_path).read().splitlines(True), open(sol_path).read().splitlines(True)
+if variant == "stub": out = stub
+elif variant == "solution": out = sol
+elif variant.startswith("only-"):
+    task = variant[5:]
+    out = []
+    for op, i1, i2, j1, j2 in difflib.SequenceMatcher(None, stub, sol, autojunk=False).get_opcodes():
+        ids = set(re.findall(r'lab%s\.([tx]\d+)' % nn, "".join(stub[i1:i2])))
+        out += sol[j1:j2] if op != "equal" and ids == {task} else stub[i1:i2]
+else:
+    task = variant[4:]
+    text = "".join(sol)
+    for b in bugs:
+        t, old, new = b.split(" @@ ", 2)
+        if t == task:
+            if text.count(old) != 1: sys.exit("task_figures: the bug for %s: %r is not once in %s" % (task, old, sol_path))
+            text = text.replace(old, new)
+            break
+    else: sys.exit("task_figures: no bug listed for %s" % task)
+    out = [text]
+sys.stdout.write("".join(out))
 EOF
+}
 
-cmake -S . -B build/student -DLABKIT_SOLUTIONS=OFF >/dev/null
-run() {  # build the variant as the student file, write its figures into $out/<name>
-  local name="$1"
-  cp "$out/src/$name.cpp" "$src"
-  if ! cmake --build build/student --target "$target" -j2 >"$out/$name.build.log" 2>&1; then
-    echo "variant $name does not build: $out/$name.build.log" >&2; exit 1
+TASKS="$(grep -oE "not_implemented\(\"lab$NN\.[tx][0-9]+\"\)" "$STUB" | sed -E 's/.*\.([tx][0-9]+).*/\1/' | sort -u)"
+[ -d "$BUILD" ] || cmake --preset student >/dev/null
+rm -rf "$OUT"; mkdir -p "$OUT"
+start=$(date +%s)
+run() {  # $1 = variant: build it and write its figures into $OUT/$1
+  make_variant "$1" > "$FILE"
+  if ! cmake --build "$BUILD" --target "$PROG" -j2 > "$OUT/$1.build.log" 2>&1; then
+    echo "task_figures: $1 does not build (see $OUT/$1.build.log)" >&2; exit 1
   fi
-  SDL_VIDEODRIVER=dummy "build/student/bin/$target" --headless --out "$out/$name" >"$out/$name.log" 2>&1 \
-    || { echo "variant $name: the program failed: $out/$name.log" >&2; exit 1; }
+  "$BUILD/bin/$PROG" --headless --out "$OUT/$1" > "$OUT/$1.run.log" 2>&1 || { echo "task_figures: $1 failed to run (see $OUT/$1.run.log)" >&2; exit 1; }
 }
-differ() {  # the figures of $1 that are not byte-identical to those of $2
-  local a="$1" b="$2" f list=""
-  for f in "$out/$a"/*.png; do
-    cmp -s "$f" "$out/$b/$(basename "$f")" || list+="$(basename "$f" .png) "
-  done
-  echo "${list% }"
+differ() {  # figures of $1 that differ from $2's
+  local n=0 f
+  for f in "$OUT/$1"/*.png; do cmp -s "$f" "$OUT/$2/$(basename "$f")" || { n=$((n + 1)); echo -n "$(basename "$f" .png) " >&2; }; done
+  echo "$n"
 }
-
-start=$SECONDS
-run stub
-run full
-failed=0
-printf '%-10s %-6s %s\n' variant result "figures that changed"
-for f in "$out"/src/only-*.cpp "$out"/src/bug-*.cpp; do
-  name="$(basename "$f" .cpp)"
-  run "$name"
-  against=stub; [[ "$name" == bug-* ]] && against=full
-  changed="$(differ "$name" "$against")"
-  if [ -n "$changed" ]; then result=ok; else result=FAIL; failed=1; changed="none (against $against)"; fi
-  printf '%-10s %-6s %s\n' "$name" "$result" "$changed"
+run stub; run solution
+echo "lab$NN: $(ls "$OUT/stub"/*.png | wc -l) figures per variant; figures that differ:"
+fail=0
+for t in $TASKS; do
+  run "only-$t"
+  printf '  only-%-4s vs stub: ' "$t"; a=$(differ "only-$t" stub 2>"$OUT/d"); echo "$a ($(cat "$OUT/d"))"
+  [ "$a" -gt 0 ] || fail=1
+  if printf '%s\n' "${BUGS[@]+"${BUGS[@]}"}" | grep -q "^$t @@ "; then
+    run "bug-$t"
+    printf '  bug-%-5s vs solution: ' "$t"; b=$(differ "bug-$t" solution 2>"$OUT/d"); echo "$b ($(cat "$OUT/d"))"
+    [ "$b" -gt 0 ] || fail=1
+  fi
 done
-echo "lab$lab: figures in $out/, $((SECONDS - start)) s"
-exit $failed
+rm -f "$OUT/d"
+echo "lab$NN: $( [ $fail = 0 ] && echo "every task changes a figure on its own, and so does its bug" || echo "SOME TASK IS INVISIBLE (0 above)") ($(( $(date +%s) - start )) s; figures in $OUT)"
+exit $fail
