@@ -54,6 +54,7 @@ add_library(labkit_kit STATIC
   src/kit/scene_file.cpp
   src/kit/scenes.cpp
   src/kit/trace.cpp
+  src/kit/trace_health.cpp
   src/kit/slice.cpp
   src/kit/exactness.cpp
   src/kit/figure.cpp
@@ -122,7 +123,8 @@ if(LABKIT_TESTS)
     tests/kit/prune_test.cpp
     tests/kit/glsl_test.cpp
     tests/kit/scene_grid_test.cpp
-    tests/kit/measure_test.cpp)
+    tests/kit/measure_test.cpp
+    tests/kit/bad_input_test.cpp)
   target_link_libraries(kit_tests PRIVATE labkit_kit labkit_grading Catch2::Catch2WithMain)
   target_compile_definitions(kit_tests PRIVATE LABKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   find_program(LABKIT_GLSLANG_VALIDATOR glslangValidator)  # glslang-tools: tests/kit/glsl_test.cpp

@@ -11,6 +11,11 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 namespace kit {
 
 namespace {
@@ -55,18 +60,45 @@ std::string dims_text(const std::vector<int>& n) {
     return s;
 }
 
-/// The file's header sizes (into n) and its values as doubles, after checking everything.
-std::vector<double> read_raw(const std::string& path, std::vector<int>& n) {
+/// A file mapped read-only for the time of a read (the page cache, without a copy).
+struct Mapped {
+    int fd = -1;
+    const unsigned char* bytes = nullptr;
+    size_t size = 0;
+    ~Mapped() {
+        if (bytes) munmap(const_cast<unsigned char*>(bytes), size);
+        if (fd >= 0) close(fd);
+    }
+};
+
+/// Asks for huge pages under a large buffer about to be written (fewer page faults: the
+/// faults, not the copy, are most of the time of reading a big grid). A hint only.
+void advise_huge_pages(void* p, size_t bytes) {
+#ifdef MADV_HUGEPAGE
+    const uintptr_t huge = 2u << 20, a = (reinterpret_cast<uintptr_t>(p) + huge - 1) & ~(huge - 1),
+                    e = (reinterpret_cast<uintptr_t>(p) + bytes) & ~(huge - 1);
+    if (e > a) madvise(reinterpret_cast<void*>(a), e - a, MADV_HUGEPAGE);
+#else
+    (void)p, (void)bytes;
+#endif
+}
+
+/// The file's header sizes (into n) and its values as T, after checking everything: the file
+/// is mapped, the header checked against its size, then the values converted in one pass.
+template <class T> std::vector<T> read_raw(const std::string& path, std::vector<int>& n) {
     const size_t vb = value_bytes("read", path);
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) throw file_error("read", path, "no such file");
-    const unsigned long long size = std::filesystem::file_size(path, ec);
-    std::ifstream in(path, std::ios::binary);
-    if (ec || !in) throw file_error("read", path, "the file cannot be opened");
-
+    Mapped m;
+    m.fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    struct stat st {};
+    if (m.fd < 0 || fstat(m.fd, &st) != 0)
+        throw file_error("read", path, std::string("the file cannot be opened: ") + std::strerror(errno));
+    const unsigned long long size = (unsigned long long)st.st_size;
     const size_t dims = n.size(), header = 4 * dims;
     unsigned char head[12] = {};
-    in.read(reinterpret_cast<char*>(head), std::streamsize(std::min<unsigned long long>(size, 12)));
+    const ssize_t got = pread(m.fd, head, size_t(std::min<unsigned long long>(size, 12)), 0);
+    if (got < 0) throw file_error("read", path, std::string("reading failed: ") + std::strerror(errno));
     if (size < header)
         throw file_error("read", path,
                          "file has " + std::to_string(size) + " bytes, too short for the " +
@@ -100,27 +132,29 @@ std::vector<double> read_raw(const std::string& path, std::vector<int>& n) {
                              dims_text(n) + " needs " +
                              (huge ? "more than 2^60" : std::to_string(need)) + hint);
     }
-    in.seekg(std::streamoff(header));
-    std::vector<double> values(count);
-    auto read_into = [&](void* dst) {
-        in.read(static_cast<char*>(dst), std::streamsize(count * vb));
-        if (!in) throw file_error("read", path, "reading the values failed");
+    void* map = mmap(nullptr, size_t(size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, m.fd, 0);
+    if (map == MAP_FAILED)
+        throw file_error("read", path, std::string("the file cannot be mapped: ") + std::strerror(errno));
+    m.bytes = static_cast<const unsigned char*>(map), m.size = size_t(size);
+    const unsigned char* p = m.bytes + header;
+    std::vector<T> values;
+    values.reserve(count);
+    advise_huge_pages(values.data(), count * sizeof(T));
+    // One pass from the page cache into the values: a copy or a conversion where the file's
+    // byte order is the machine's and the values are aligned, else value by value.
+    auto straight = [&](auto tag) {
+        using F = decltype(tag);
+        const F* f = reinterpret_cast<const F*>(p);
+        values.assign(f, f + count);
     };
-    if constexpr (std::endian::native == std::endian::little) {
-        // The file's byte order is the machine's: read the values straight in, one pass.
-        if (vb == 8) {
-            read_into(values.data());
-        } else {
-            std::vector<float> f(count);
-            read_into(f.data());
-            for (size_t i = 0; i < count; ++i) values[i] = double(f[i]);
-        }
+    const bool aligned = reinterpret_cast<uintptr_t>(p) % vb == 0;
+    if (std::endian::native == std::endian::little && aligned) {
+        if (vb == 8) straight(double{});
+        else straight(float{});
     } else {
-        std::vector<unsigned char> bytes(count * vb);
-        read_into(bytes.data());
-        const unsigned char* p = bytes.data();
+        values.resize(count);
         for (size_t i = 0; i < count; ++i, p += vb)
-            values[i] = vb == 4 ? double(from_le<float>(p)) : from_le<double>(p);
+            values[i] = T(vb == 4 ? double(from_le<float>(p)) : from_le<double>(p));
     }
     return values; // as they are: NaN and Inf included
 }
@@ -156,7 +190,7 @@ void write_raw(const std::string& path, const std::vector<int>& n, const std::ve
 Grid2 read_grid2(const std::string& path) {
     std::vector<int> n(2);
     Grid2 g;
-    g.values = read_raw(path, n);
+    g.values = read_raw<double>(path, n);
     g.nx = n[0];
     g.ny = n[1];
     return g;
@@ -168,12 +202,11 @@ void write_grid2(const std::string& path, const Grid2& g) {
 
 Grid3 read_grid3(const std::string& path) {
     std::vector<int> n(3);
-    const std::vector<double> values = read_raw(path, n);
     Grid3 g;
+    g.values = read_raw<float>(path, n);
     g.nx = n[0];
     g.ny = n[1];
     g.nz = n[2];
-    g.values.assign(values.begin(), values.end());
     return g;
 }
 

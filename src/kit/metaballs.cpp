@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <thread>
 
@@ -112,19 +113,24 @@ Grid2 sample_metaballs(const std::vector<Ball>& balls, int n, dvec2 lo, dvec2 hi
     return sample_field([&](dvec2 p) { return metaball_field(balls, p); }, n, lo, hi);
 }
 
+double bilinear_at(const Grid2& g, dvec2 lo, dvec2 hi, dvec2 p) {
+    dvec2 u = (p - lo) / (hi - lo) * dvec2(g.nx - 1, g.ny - 1);
+    u = glm::clamp(u, dvec2(0.0), dvec2(g.nx - 1, g.ny - 1));
+    int ix = std::min(int(u.x), g.nx - 2), iy = std::min(int(u.y), g.ny - 2);
+    double tx = u.x - ix, ty = u.y - iy;
+    double a = g.at(ix, iy) + (g.at(ix + 1, iy) - g.at(ix, iy)) * tx;
+    double b = g.at(ix, iy + 1) + (g.at(ix + 1, iy + 1) - g.at(ix, iy + 1)) * tx;
+    return a + (b - a) * ty;
+}
+
 std::function<double(dvec2)> bilinear_field(const Grid2& g, dvec2 lo, dvec2 hi) {
     if (g.nx < 2 || g.ny < 2)
         throw std::invalid_argument("a field grid needs at least 2 x 2 corners, got " +
                                     std::to_string(g.nx) + " x " + std::to_string(g.ny));
-    return [g, lo, hi](dvec2 p) {
-        dvec2 u = (p - lo) / (hi - lo) * dvec2(g.nx - 1, g.ny - 1);
-        u = glm::clamp(u, dvec2(0.0), dvec2(g.nx - 1, g.ny - 1));
-        int ix = std::min(int(u.x), g.nx - 2), iy = std::min(int(u.y), g.ny - 2);
-        double tx = u.x - ix, ty = u.y - iy;
-        double a = g.at(ix, iy) + (g.at(ix + 1, iy) - g.at(ix, iy)) * tx;
-        double b = g.at(ix, iy + 1) + (g.at(ix + 1, iy + 1) - g.at(ix, iy + 1)) * tx;
-        return a + (b - a) * ty;
-    };
+    // One copy of the grid, shared by the copies of the function (a std::function is copied
+    // freely: the values must not be).
+    auto grid = std::make_shared<const Grid2>(g);
+    return [grid, lo, hi](dvec2 p) { return bilinear_at(*grid, lo, hi, p); };
 }
 
 dvec2 project_to_iso(const std::vector<Ball>& balls, dvec2 p, double iso, double max_step,

@@ -44,7 +44,10 @@ Grid2 sample_metaballs(const std::vector<Ball>& balls, int n, dvec2 lo = dvec2(0
 /// Any field sampled the same way (n x n corners, rows in parallel).
 Grid2 sample_field(const std::function<double(dvec2)>& f, int n, dvec2 lo = dvec2(0.0),
                    dvec2 hi = dvec2(1.0));
-/// The bilinear interpolant of a grid whose corners span [lo, hi] (clamped outside).
+/// The bilinear interpolant of a grid whose corners span [lo, hi] (clamped outside): at one
+/// point, without copying the grid (a grid of at least 2 x 2 corners).
+double bilinear_at(const Grid2& g, dvec2 lo, dvec2 hi, dvec2 p);
+/// The same as a function; it holds one copy of the grid, shared by its copies.
 std::function<double(dvec2)> bilinear_field(const Grid2& g, dvec2 lo = dvec2(0.0),
                                             dvec2 hi = dvec2(1.0));
 

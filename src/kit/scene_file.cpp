@@ -2,7 +2,9 @@
 #include "kit/scene_file.hpp"
 
 #include <cerrno>
+#include <cfloat>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -18,12 +20,27 @@ SceneError::SceneError(const std::string& file, int l, int c, const std::string&
 
 namespace {
 
+std::string fmt_g(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+    return buf;
+}
+
 struct Token {
     std::string text;  // empty at the end of the file
     int line = 0, column = 0;
 };
 
-std::vector<Token> tokenize(const std::string& text) {
+/// The name of a control byte, for the message that rejects it ("NUL", "0x07").
+std::string control_name(unsigned char c) {
+    if (c == 0) return "NUL (0x00)";
+    if (c == 0x7f) return "DEL (0x7f)";
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "0x%02x", c);
+    return buf;
+}
+
+std::vector<Token> tokenize(const std::string& text, const std::string& file) {
     std::vector<Token> tokens;
     int line = 1, col = 1;
     size_t i = 0;
@@ -34,8 +51,23 @@ std::vector<Token> tokenize(const std::string& text) {
     };
     while (i < text.size()) {
         char c = text[i];
+        const auto u = static_cast<unsigned char>(c);
+        // A scene file is text: tab, newline and carriage return are the only control bytes
+        // (a NUL inside "0.\0" must not cut a number short), in comments too.
+        if ((u < 0x20 && c != '\t' && c != '\n' && c != '\r') || u == 0x7f)
+            throw SceneError(file, line, col,
+                             "a control byte " + control_name(u) +
+                                 " in the text (a scene file is plain text; was it saved as "
+                                 "binary or cut?)");
         if (c == '#') {
-            while (i < text.size() && text[i] != '\n') advance();
+            while (i < text.size() && text[i] != '\n') {
+                const auto b = static_cast<unsigned char>(text[i]);
+                if ((b < 0x20 && text[i] != '\t' && text[i] != '\r') || b == 0x7f)
+                    throw SceneError(file, line, col,
+                                     "a control byte " + control_name(b) + " in a comment (a scene "
+                                     "file is plain text; was it saved as binary or cut?)");
+                advance();
+            }
         } else if (std::isspace(static_cast<unsigned char>(c))) {
             advance();
         } else if (c == '{' || c == '}') {
@@ -44,7 +76,8 @@ std::vector<Token> tokenize(const std::string& text) {
         } else {
             Token t{"", line, col};
             while (i < text.size() && !std::isspace(static_cast<unsigned char>(text[i])) &&
-                   text[i] != '{' && text[i] != '}' && text[i] != '#') {
+                   text[i] != '{' && text[i] != '}' && text[i] != '#' &&
+                   static_cast<unsigned char>(text[i]) >= 0x20 && text[i] != 0x7f) {
                 t.text += text[i];
                 advance();
             }
@@ -58,9 +91,12 @@ std::vector<Token> tokenize(const std::string& text) {
 const char* kNodeList = "sphere, box, torus, cylinder, plane, union, intersection, subtraction, "
                         "smooth_union, translate, rotate, scale, repeat";
 
+bool has_shape(const Node& root);
+
 class Parser {
 public:
-    Parser(const std::string& text, std::string file) : tokens_(tokenize(text)), file_(std::move(file)) {}
+    Parser(const std::string& text, std::string file)
+        : tokens_(tokenize(text, file)), file_(std::move(file)) {}
 
     Scene parse() {
         Scene scene;
@@ -75,12 +111,21 @@ public:
                 next();
                 scene.light = number3("the light position");
             } else {
+                if (first_node_.line == 0) first_node_ = peek();
                 nodes.push_back(parse_node());
             }
         }
         scene.root = nodes.size() == 1 ? std::move(nodes[0]) : unite(std::move(nodes));
+        if (!allow_empty && !has_shape(scene.root))
+            fail(first_node_.line > 0 ? first_node_ : peek(),
+                 first_node_.line > 0
+                     ? "the scene draws nothing: no shape inside '" + first_node_.text +
+                           "' (expected a shape such as 'sphere 1' somewhere in the tree)"
+                     : "the scene is empty: no shape, only a camera, a light or comments "
+                       "(expected a shape such as 'sphere 1')");
         return scene;
     }
+    bool allow_empty = true;
 
 private:
     const Token& peek() const { return tokens_[pos_]; }
@@ -95,12 +140,22 @@ private:
 
     float number(const std::string& what) {
         const Token& t = next();
+        if (t.text.empty()) fail(t, "expected a number for " + what + ", found the end of the file");
         errno = 0;
         char* end = nullptr;
-        float v = t.text.empty() ? 0.0f : std::strtof(t.text.c_str(), &end);
-        if (t.text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+        const double d = std::strtod(t.text.c_str(), &end);
+        const bool whole = *end == '\0';
+        if (!whole || std::isnan(d) || (std::isinf(d) && errno != ERANGE))
             fail(t, "expected a number for " + what + ", found " + shown(t));
-        return v;
+        // Named for what they are: the engine computes in float (about 1.2e-38 .. 3.4e38).
+        if (std::isinf(d) || std::fabs(d) > double(FLT_MAX))
+            fail(t, "the number " + shown(t) + " for " + what +
+                        " overflows a float (the largest is about 3.4e38)");
+        if ((d != 0 && std::fabs(d) < double(FLT_MIN)) || (d == 0 && errno == ERANGE))
+            fail(t, "the number " + shown(t) + " for " + what +
+                        " underflows a float (the smallest normal one is about 1.2e-38; write 0 "
+                        "or scale the scene up)");
+        return float(d);
     }
     vec3 number3(const std::string& what) {
         float x = number(what + " (x)");
@@ -129,10 +184,19 @@ private:
                 cam.width = int(w), cam.height = int(h);
             } else break;
         }
-        vec3 view = cam.target - cam.eye;
-        if (length(view) == 0) fail(at, "the camera's eye and target are the same point");
-        if (!(length(cross(normalize(view), cam.up)) > 1e-6f))
-            fail(at, "the camera's up vector must be non-zero and not along the view direction");
+        // Checked in double, so that a huge or tiny camera gets its own message.
+        const dvec3 view = dvec3(cam.target) - dvec3(cam.eye);
+        const double far = std::max(length(dvec3(cam.eye)), length(dvec3(cam.target)));
+        if (!std::isfinite(length(cam.target - cam.eye)) || far > 1e18)
+            fail(at, "the camera's eye and target are too far out (distances up to " +
+                         fmt_g(far) + "; keep coordinates below about 1e18, float arithmetic "
+                         "overflows beyond)");
+        if (length(view) == 0 || length(cam.target - cam.eye) == 0)
+            fail(at, "the camera's eye and target are the same point (or closer than float "
+                     "precision)");
+        if (length(dvec3(cam.up)) == 0) fail(at, "the camera's up vector is zero");
+        if (!(length(cross(normalize(view), normalize(dvec3(cam.up)))) > 1e-6))
+            fail(at, "the camera's up vector is along the view direction (eye to target)");
     }
 
     // Builders check parameters; their message gets this node's position.
@@ -149,6 +213,12 @@ private:
         if (open.text != "{")
             fail(open, "expected '{' to open the children of '" + owner.text + "', found " +
                            shown(open));
+        // The parser recurses once per level, and so does everything that walks the tree
+        // (compiler, GLSL, intervals): the depth is capped here, for all of them.
+        if (++depth_ > kMaxSceneDepth)
+            fail(open, "the scene nests deeper than " + std::to_string(kMaxSceneDepth) +
+                           " levels here; flatten it (a union takes any number of children, a "
+                           "translate any number of shapes)");
         std::vector<Node> nodes;
         while (peek().text != "}") {
             if (at_end())
@@ -157,6 +227,7 @@ private:
             nodes.push_back(parse_node());
         }
         next();  // "}"
+        --depth_;
         return nodes;
     }
 
@@ -227,8 +298,22 @@ private:
     std::vector<Token> tokens_;
     std::string file_;
     size_t pos_ = 0;
+    int depth_ = 0;
     bool seen_camera_ = false;
+    Token first_node_;
 };
+
+/// Whether a tree holds a primitive (walked with a stack: no recursion).
+bool has_shape(const Node& root) {
+    std::vector<const Node*> todo{&root};
+    while (!todo.empty()) {
+        const Node* n = todo.back();
+        todo.pop_back();
+        if (n->kind <= NodeKind::plane) return true;
+        for (const Node& c : n->children) todo.push_back(&c);
+    }
+    return false;
+}
 
 void write_node(std::ostringstream& out, const Node& n, int depth) {
     std::string pad(2 * depth, ' ');
@@ -278,7 +363,9 @@ Scene load_scene(const std::string& path) {
     if (!in) throw SceneError(path, 0, 0, "cannot open the scene file");
     std::stringstream ss;
     ss << in.rdbuf();
-    Scene s = parse_scene(ss.str(), path);
+    Parser parser(ss.str(), path);
+    parser.allow_empty = false;  // a file that draws nothing is a mistake, not a blank canvas
+    Scene s = parser.parse();
     auto slash = path.find_last_of('/');
     s.name = path.substr(slash == std::string::npos ? 0 : slash + 1);
     return s;

@@ -18,9 +18,17 @@ public:
     int line, column;
 };
 
+/// The deepest nesting a scene file may have (levels of braces). Everything that walks a tree
+/// recursively (compiler, GLSL export, intervals, the writer) is safe at this depth.
+inline constexpr int kMaxSceneDepth = 256;
+
 /// Parses scene text; `file` names it in errors. Several top-level nodes are united.
 Scene parse_scene(const std::string& text, const std::string& file = "<scene>");
-/// Reads and parses a scene file (SceneError also when it cannot be read).
+/// Errors (SceneError, at file:line:col): unknown words, missing braces, nesting deeper than
+/// kMaxSceneDepth, control bytes (NUL ...), numbers that overflow or underflow a float, bad
+/// parameters, a degenerate camera. An empty scene parses (infinite distance everywhere).
+/// Reads and parses a scene file (SceneError also when it cannot be read, and when the file
+/// draws nothing: no shape in it).
 Scene load_scene(const std::string& path);
 /// The scene written back in the same format (parse_scene(to_text(s)) gives the same tree).
 std::string scene_to_text(const Scene& scene);

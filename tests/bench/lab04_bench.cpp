@@ -83,8 +83,8 @@ static int run(int argc, char** argv) {
                       t.median_s, c.segments.size(), e.max, em.max, contour_length(c));
         rows[n] = buf;
         engine_s[n] = t.median_s;
-        std::fprintf(stderr, "   read_grid2 %.3f s, one pass over the values %.3f s, contour %.4f s\n",
-                     read.median_s, pass.median_s, t.median_s);
+        std::fprintf(stderr, "   read_grid2 %.3f s, one pass over the values %.3f s (read / pass = %.2f), contour %.4f s\n",
+                     read.median_s, pass.median_s, read.median_s / pass.median_s, t.median_s);
     }
     std::vector<std::string> peer_rows;
     if (peer) {

@@ -154,6 +154,11 @@ static int run(int argc, char** argv) {
             in.seekg(0);
             in.read(bytes.data(), std::streamsize(bytes.size()));
         }, 3, 5, 1.0);
+        double sink = 0;  // one pass over the values in memory: what reading is measured against
+        Timing pass = time_runs([&] { double a = 0; for (float v : g.values) a += v; sink += a; }, 3, 10, 0.5);
+        std::fprintf(stderr, "size %d: read_grid3 %.4f s, the bytes into memory %.4f s, one pass over the values %.4f s "
+                             "(read_grid3 / pass = %.2f)%s\n", n, read.median_s, raw.median_s, pass.median_s,
+                     read.median_s / pass.median_s, sink == 12345.678 ? " " : "");
         McSettings s;
         s.iso = 1.0f, s.outside = Outside::below;  // index coordinates, as the peers' tools get
         for (int threads : {0, 1}) {

@@ -198,7 +198,7 @@ TEST_CASE("scene_file reports a missing number and what it was for", "[kit][scen
 }
 
 TEST_CASE("scene_file reports a number that is not one, such as 1.2.3", "[kit][scene_file]") {
-    for (const std::string bad : {"1.2.3", "1e", "abc", "nan", "inf", "1e99", "0x"}) {
+    for (const std::string bad : {"1.2.3", "1e", "abc", "nan", "inf", "0x"}) {  // 1e99: bad_input_test
         const Caught c = parse_error("# radius\nsphere " + bad + "\n");
         CAPTURE(bad, c.message);
         REQUIRE(c.thrown);

@@ -4,6 +4,8 @@
 #include "report.hpp"
 
 #include "kit/cli.hpp"
+#include "kit/trace_health.hpp"
+#include "kit/measure.hpp"
 #include "kit/figure.hpp"
 #include "kit/scene.hpp"
 #include "kit/scenes.hpp"
@@ -74,8 +76,10 @@ Canvas figure(const State& s) {
     plane.lo = vec2(-2.25f * aspect, -2.25f), plane.hi = vec2(2.25f * aspect, 2.25f);
     if (s.view == View::render) {
         TraceSettings ts;
-        ts.light = s.scene.light;
-        Image ref = render(reference, cam, ts).shaded;
+        ts.light = s.scene.light, ts.epsilon = scene_epsilon(cam);  // relative to the scene's size
+        TraceImages traced = render(reference, cam, ts);
+        const TraceHealth health = trace_health(traced, ts, cam);
+        Image ref = traced.shaded;
         Panel mine{"your lab01.cpp", {}, unfinished}, diff{"difference x4", {}, unfinished};
         if (unfinished.empty()) {
             mine.image = render(student, cam, ts).shaded;
@@ -84,7 +88,8 @@ Canvas figure(const State& s) {
             diff.scale = scale, diff.scale_title = "x4";
         }
         return draw_panels({mine, {"reference (engine)", ref}, diff}, size,
-                           "scene '" + s.scene.name + "': sphere traced, eps 1e-4, 255 steps");
+                           "scene '" + s.scene.name + "': sphere traced, eps " + fmt(ts.epsilon, "%.2g") + ", 255 steps" +
+                               (health.ok() ? "" : "; " + health.hint()));
     }
     if (s.view == View::slice) {
         float px = plane.pixel_size(size.x);
@@ -111,6 +116,10 @@ int headless(const LabOptions& o, State s) {
         figure(s).write_png(o.out + "/" + names[v] + ".png");
     }
     std::cout << "lab01: figures written to " << o.out << "/\n";
+    TraceSettings ts;  // the render view's frame, counted (the figure's caption shows the hint)
+    ts.epsilon = scene_epsilon(s.scene.camera), ts.shade = false;
+    const TraceHealth health = trace_health(render(Program(s.scene.root), s.scene.camera, ts), ts, s.scene.camera);
+    std::cout << "lab01: engine frame: " << health.summary() << "\n" << (health.ok() ? "" : "lab01: " + health.hint() + "\n");
     return 0;
 }
 

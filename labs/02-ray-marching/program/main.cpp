@@ -5,6 +5,7 @@
 #include "views.hpp"
 
 #include "kit/cli.hpp"
+#include "kit/trace_health.hpp"
 #include "kit/figure.hpp"
 #include "kit/window.hpp"
 
@@ -76,6 +77,8 @@ int headless(const LabOptions& o, State st) {
     ts.epsilon = st.s.epsilon, ts.t_max = st.s.t_max, ts.max_steps = st.s.max_steps, ts.light = st.field.light;
     TraceImages ref = st.field.program ? render_packets(*st.field.program, st.field.camera, ts)
                                        : render(st.field.sdf, st.field.camera, ts);
+    const TraceHealth health = trace_health(ref, ts, st.field.camera);  // say it when the picture is wrong
+    std::cout << "lab02: engine frame: " << health.summary() << "\n" << (health.ok() ? "" : "lab02: " + health.hint() + "\n");
     write_image(p + "depth.exr", ref.depth);
     write_image(p + "steps.exr", ref.steps);
     ColorScale depth_scale{0.0f, st.s.t_max, Colormap::viridis, false};

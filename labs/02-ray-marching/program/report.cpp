@@ -8,6 +8,8 @@
 #include "kit/intersect.hpp"
 #include "kit/measure.hpp"
 #include "kit/task.hpp"
+#include "kit/trace_health.hpp"
+#include "kit/scenes.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -252,6 +254,68 @@ std::string stiff_section(const LabOptions& o) {
     return md.str();
 }
 
+// --- does the picture say it is wrong? ----------------------------------------------------------
+
+// The engine's tracer on scenes where a plain epsilon or budget gives a wrong picture, with the
+// counts kit::trace_health prints (budget spent, hits coarser than 1% of their depth) against
+// the exact hits.
+std::string health_section() {
+    const int w = 320, h = 180;
+    kit::Scene classic = kit::builtin_scene("classic");
+    kit::Scene tiny = classic;  // the classic scene and camera scaled by 1e-4
+    tiny.root = kit::scale(1e-4f, classic.root);
+    tiny.camera.eye *= 1e-4f, tiny.camera.target *= 1e-4f, tiny.light *= 1e-4f;
+    kit::Scene graze;  // the floor y = 0 from 0.05 above it, the view 0.5 degrees down, fov 2
+    graze.root = kit::plane({0, 1, 0}, 0.0f);
+    graze.camera = kit::Camera{{0.0f, 0.05f, 0.0f}, {0.0f, 0.05f - 10.0f * std::tan(kit::radians(0.5f)), -10.0f}, {0, 1, 0}, 2.0f, w, h};
+    classic.camera.width = tiny.camera.width = w, classic.camera.height = tiny.camera.height = h;
+    struct Case {
+        std::string name;
+        const kit::Scene* scene;
+        float epsilon;
+        int budget;
+    };
+    const std::vector<Case> cases{{"classic", &classic, 1e-4f, 255},
+                                  {"tiny (classic x 1e-4)", &tiny, 1e-4f, 255},
+                                  {"tiny (classic x 1e-4)", &tiny, kit::scene_epsilon(tiny.camera), 255},
+                                  {"floor seen at 0.5 degrees", &graze, 1e-4f, 255},
+                                  {"floor seen at 0.5 degrees", &graze, 1e-4f, 4096}};
+    std::ostringstream md;
+    md << "## Does the picture say it is wrong?\n\nThe engine's tracer (" << w << "x" << h << ", t_max 20) on a scene "
+       << "smaller than epsilon and on a floor seen at a grazing angle, with the counts every tracing lab now prints "
+       << "(`kit::trace_health`): pixels that spent the budget, and hits where epsilon is at least 1% of the depth. "
+       << "\"true hits\" are the exact intersections (double); \"depth error\" the largest |t - t_true| / t_true.\n\n"
+       << "| scene | epsilon | budget | hits / true hits | budget spent | hits coarser than 1% | depth error | hint |\n"
+       << "|---|---|---|---|---|---|---|---|\n";
+    for (const Case& c : cases) {
+        kit::TraceSettings ts;
+        ts.epsilon = c.epsilon, ts.max_steps = c.budget, ts.t_max = 20.0f, ts.shade = false;
+        const kit::Program program(c.scene->root);
+        const kit::TraceImages frame = kit::render_packets(program, c.scene->camera, ts);
+        const kit::TraceHealth health = kit::trace_health(frame, ts, c.scene->camera);
+        long true_hits = 0;
+        double worst = 0;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const double t = kit::intersect_node(c.scene->root, kit::to_double(c.scene->camera.ray(x + 0.5f, y + 0.5f)));
+                if (t < ts.t_max) ++true_hits;
+                if (t < ts.t_max && frame.reason.at(x, y) == 0.0f)
+                    worst = std::max(worst, std::abs(double(frame.depth.at(x, y)) - t) / t);
+            }
+        std::cout << "lab02: " << c.name << ", epsilon " << fmt(c.epsilon, "%g") << ", budget " << c.budget << ": "
+                  << health.summary() << "\n";
+        if (!health.ok()) std::cout << "lab02:   " << health.hint() << "\n";
+        md << "| " << c.name << " | " << fmt(c.epsilon, "%.3g") << " | " << c.budget << " | " << health.hits << " / " << true_hits
+           << " | " << health.budget << " | " << health.coarse_hits << " | " << fmt(100 * worst, "%.3g") << "% | "
+           << (health.ok() ? "none" : health.hint().substr(6)) << " |\n";
+    }
+    md << "\nThe tiny scene with the absolute epsilon 1e-4 (the size of the scene) hits where it should miss and its "
+          "depths are off by a large share; `kit::scene_epsilon` (1e-5 of the scene's size below size 10) resolves it. "
+          "On the grazing floor each step shrinks the height by sin(0.5 deg), so rays need about "
+          "ln(h / epsilon) / sin(0.5 deg) steps: the budget of 255 is spent where the real hit is far.\n\n";
+    return md.str();
+}
+
 }  // namespace
 
 int run_report(const LabOptions& o) {
@@ -261,6 +325,7 @@ int run_report(const LabOptions& o) {
     std::string md = "# Lab 02 — ray marching: report\n\n" + sweep_section(o, sweep);
     kit::write_sweep(o.out + "/lab02_sweep", sweep);
     md += stiff_section(o);
+    md += health_section();
     md += "Data: [lab02_sweep.csv](lab02_sweep.csv), [lab02_sweep.md](lab02_sweep.md).\n";
     std::ofstream(o.out + "/lab02_report.md") << md;
     std::cout << "lab02: report written to " << o.out << "/lab02_report.md\n";

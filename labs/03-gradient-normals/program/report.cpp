@@ -7,6 +7,7 @@
 
 #include "views.hpp"
 
+#include "kit/trace_health.hpp"
 #include "kit/exactness.hpp"
 #include "kit/measure.hpp"
 #include "kit/scenes.hpp"
@@ -59,8 +60,11 @@ struct Sample {
 std::vector<Sample> scene_samples(const Program& prog, Camera cam, int w, int h) {
     cam.width = w, cam.height = h;
     TraceSettings ts;
-    ts.shade = false;
+    ts.shade = false, ts.epsilon = kit::scene_epsilon(cam);  // relative to the scene's size
     TraceImages t = render(prog, cam, ts);
+    const kit::TraceHealth health = kit::trace_health(t, ts, cam);  // say it when the picture is wrong
+    std::cout << "lab03: traced frame " << w << "x" << h << ": " << health.summary() << "\n"
+              << (health.ok() ? "" : "lab03: " + health.hint() + "\n");
     std::vector<Sample> out;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {

@@ -5,6 +5,7 @@
 // Sections: the traced scene and the images of one method · the step view · the EXR files
 #include "views.hpp"
 
+#include "kit/trace_health.hpp"
 #include "kit/measure.hpp"
 #include "kit/figure.hpp"
 #include "kit/slice.hpp"
@@ -55,7 +56,7 @@ struct Hits {
 
 Hits trace_hits(const Program& prog, const Camera& cam) {
     TraceSettings ts;
-    ts.shade = false;  // the normals are this lab's job
+    ts.shade = false, ts.epsilon = kit::scene_epsilon(cam);  // the normals are this lab's job
     TraceImages t = render(prog, cam, ts);
     Hits hs;
     hs.w = cam.width, hs.h = cam.height;

@@ -56,15 +56,22 @@ int headless(const LabOptions& o) {
     progress(3, 4, "drawing lab04_cases");
     draw_cases({1280, 430}).write_png(o.out + "/lab04_cases.png");
     progress(4, 4, "writing the contour (CSV, SVG)");
-    Setup fine = s;
-    fine.cells = 128;
-    Contour c = contour_grid(fine.corners(), {s.iso, s.lo, dvec2(fine.h()), ContourMethod::interpolated, 0});
+    // A loaded grid is contoured as given, at its own resolution, in its own index units
+    // (corner (ix, iy) at x = ix, y = iy); the metaballs at 128 x 128 cells over the domain.
+    const bool own = !s.file.values.empty();
+    const Grid2 fine = own ? Grid2() : [&] { Setup f = s; f.cells = 128; return f.corners(); }();
+    const Grid2& all = own ? s.file : fine;
+    const dvec2 lo = own ? dvec2(0.0) : s.lo, hi = own ? dvec2(all.nx - 1, all.ny - 1) : s.hi;
+    Contour c = contour_grid(all, {s.iso, lo, (hi - lo) / dvec2(all.nx - 1, all.ny - 1), ContourMethod::interpolated, 0});
     std::vector<Polyline> lines = join_segments(c);
     write_segments_csv(o.out + "/lab04_segments.csv", c);
     write_polylines_csv(o.out + "/lab04_polylines.csv", lines);
-    write_polylines_svg(o.out + "/lab04_contour.svg", lines, s.lo, s.hi);
-    std::cout << "lab04: figures and contour (" << c.segments.size() << " segments, " << lines.size()
-              << " polylines at 128 x 128 cells) written to " << o.out << "/\n";
+    write_polylines_svg(o.out + "/lab04_contour.svg", lines, lo, hi);
+    std::cout << "lab04: figures and contour (" << c.segments.size() << " segments, " << lines.size() << " polylines at "
+              << all.nx - 1 << " x " << all.ny - 1 << " cells" << (own ? ", the grid as given, in its index units" : "")
+              << ") written to " << o.out << "/\n";
+    if (c.skipped_cells > 0)
+        std::cout << "lab04: " << c.skipped_cells << " cells with a NaN or Inf corner were left out (the contour is open there)\n";
     return 0;
 }
 

@@ -18,15 +18,23 @@ using kit::fmt;
 const vec3 kInside(0.85f, 0.35f, 0.05f), kOutside(0.15f, 0.35f, 0.75f), kContour(0.6f, 0.0f, 0.1f);
 const vec3 kTrue(0.35f), kCurrent(1.0f, 0.75f, 0.0f), kGridLine(0.8f);
 
+/// " (the 1000 x 800 grid resampled)": says that a loaded grid is shown at the view's cells.
+std::string resampled(const Setup& s) {
+    if (s.file.values.empty()) return "";
+    return " (the " + std::to_string(s.file.nx) + " x " + std::to_string(s.file.ny) + " grid resampled; --headless writes "
+           "its full contour)";
+}
+
 }  // namespace
 
 double Setup::field(dvec2 p) const {
-    if (!file.values.empty()) return kit::bilinear_field(file, lo, hi)(p);
+    if (!file.values.empty()) return kit::bilinear_at(file, lo, hi, p);  // no copy per point
     return kit::metaball_field(balls, p);
 }
 
 kit::Grid2 Setup::corners() const {
-    if (!file.values.empty()) return kit::sample_field(kit::bilinear_field(file, lo, hi), cells + 1, lo, hi);
+    if (!file.values.empty())
+        return kit::sample_field([&](dvec2 p) { return kit::bilinear_at(file, lo, hi, p); }, cells + 1, lo, hi);
     return kit::sample_metaballs(balls, cells + 1, lo, hi);
 }
 
@@ -219,7 +227,7 @@ kit::Canvas draw_step_view(const StepView& v, ivec2 size) {
     }
     float side = m.scale * float(s.hi.x - s.lo.x);
     cv.text({30, 30}, "grid " + std::to_string(s.cells) + " x " + std::to_string(s.cells) + ", " +
-                          method_name(v.method) + ", field '" + s.source + "', iso " + fmt(s.iso),
+                          method_name(v.method) + ", field '" + s.source + "'" + resampled(s) + ", iso " + fmt(s.iso),
             kit::text_size::body, vec3(0.0f), kit::Canvas::Align::left, true);
     float x = 60 + side, y = 70;
     auto line = [&](const std::string& t, bool bold = false, vec3 col = vec3(0.0f)) {
@@ -306,7 +314,7 @@ kit::Canvas draw_methods(const Setup& s, ivec2 size) {
         draw_grid_panel(cv, s, m, g, run_contour(s, g, ms[i], true), s.cells <= 32, 3.0);
     }
     cv.text({15, float(size.y) - 25}, std::to_string(s.cells) + " x " + std::to_string(s.cells) +
-                                          " cells; red: your contour, grey: the true iso-line f = " + fmt(s.iso));
+                                          " cells" + resampled(s) + "; red: your contour, grey: the true iso-line f = " + fmt(s.iso));
     return cv;
 }
 

@@ -54,11 +54,22 @@ Field make_field(const std::string& input, int n) {
         f.name = std::filesystem::path(input).filename().string();
         const ivec3 g(f.grid.nx, f.grid.ny, f.grid.nz);
         f.settings.spacing = vec3(1.0f) / vec3(max(g - 1, ivec3(1)));
-        if (f.name.rfind("metaballs3d", 0) == 0) {  // the peers' files: iso 1 on [0, 1]^3
-            auto balls = kit::peers_balls3d();
+        // The peers' metaballs (iso 1 on [0, 1]^3) only when the values are theirs, whatever
+        // the file is called: checked at 1000 corners spread over the grid.
+        auto balls = kit::peers_balls3d();
+        const kit::Grid3& q = f.grid;
+        bool theirs = q.nx >= 2 && q.ny >= 2 && q.nz >= 2;
+        for (int k = 0; k < 1000 && theirs; ++k) {
+            const size_t i = size_t(k) * 7919 * 104729 % q.values.size();
+            const int ix = int(i % size_t(q.nx)), iy = int(i / size_t(q.nx) % size_t(q.ny)), iz = int(i / (size_t(q.nx) * q.ny));
+            const double want = kit::metaball_field(balls, dvec3(ix, iy, iz) / dvec3(g - 1)), got = q.values[i];
+            theirs = std::abs(got - want) <= 1e-5 * std::max(1.0, std::abs(want));
+        }
+        if (theirs) {
             f.settings.iso = 1.0f, f.settings.outside = kit::Outside::below;
             f.distance = [balls](dvec3 p) { return kit::metaball_distance(balls, p); };
         }  // any other grid: iso 0, inside below (an SDF), no truth known
+        f.name += theirs ? " (the peers' metaballs: iso 1, measured against them)" : " (a raw grid: iso 0, no true surface known)";
         return f;
     }
     kit::Scene scene;

@@ -7,6 +7,7 @@
 #include "lab06.hpp"
 #include "views.hpp"
 
+#include "kit/trace_health.hpp"
 #include "kit/measure.hpp"
 #include "kit/scenes.hpp"
 #include "kit/task.hpp"
@@ -238,6 +239,7 @@ std::string trace_section(const kit::LabOptions& o) {
     // The chosen scene (the one the figure shows), then the field and the classic scene for
     // comparison: many primitives against a handful.
     const kit::Scene chosen = kit::options_scene(o);
+    std::string notes;  // each frame's trace_health line
     std::vector<kit::Scene> scenes{chosen};
     for (const char* name : {"field", "classic"})
         if (chosen.name != name) scenes.push_back(kit::builtin_scene(name));
@@ -252,6 +254,9 @@ std::string trace_section(const kit::LabOptions& o) {
         kit::TraceImages off = kit::render_packets(program, s.camera, ts);
         ts.prune = true;
         kit::TraceImages on = kit::render_packets(program, s.camera, ts);
+        const kit::TraceHealth health = kit::trace_health(on, ts, s.camera);  // say it when the picture is wrong
+        std::cout << "lab06: '" << name << "' pruned frame: " << health.summary() << "\n" << (health.ok() ? "" : "lab06: " + health.hint() + "\n");
+        notes += "- '" + name + "': " + health.summary() + (health.ok() ? "" : ". " + health.hint()) + "\n";
         long differ = 0, reasons = 0;
         double worst = 0;  // largest |t_on - t_off| where both hit
         for (size_t i = 0; i < off.depth.pixels.size(); ++i) {
@@ -270,6 +275,7 @@ std::string trace_section(const kit::LabOptions& o) {
                << (prune ? std::to_string(differ) + " | " + fmt(worst) + " | " + std::to_string(reasons) : " | | ") << " |\n";
         }
     }
+    md << "\nThe pruned frames, counted (`kit::trace_health`):\n\n" << notes;
     md << "\nEvery evaluation of the pruned tracer computes the whole program's float, bit for bit. The image is "
           "not bit for bit the same: the tracer also crosses depth ranges a bound proves empty without a step, so a "
           "ray resumes where the unpruned one would have stepped. The hits are the same (a ray that spent its budget "
