@@ -34,7 +34,7 @@ while IFS= read -r d; do includes+=("-I$(dirname "$d")"); done < <(find "$ROOT/s
 
 echo "fuzz: building $OUT/scene_fuzz ($CXX, -fsanitize=fuzzer,address,undefined)"
 "$CXX" -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-  -DGLM_FORCE_SILENT_WARNINGS "${includes[@]}" -I"$ROOT/tests/fuzz" \
+  -DGLM_FORCE_CTOR_INIT -DGLM_FORCE_SILENT_WARNINGS "${includes[@]}" -I"$ROOT/tests/fuzz" \
   "$ROOT/tests/fuzz/scene_fuzz.cpp" "${sources[@]}" -o "$OUT/scene_fuzz"
 
 log="$OUT/fuzz.log"

@@ -43,8 +43,8 @@ Setup options_setup(const LabOptions& o) {
 
 int headless(const LabOptions& o) {
     std::filesystem::create_directories(o.out);
-    Setup s = options_setup(o);
-    StepView v{s, Method::interpolated, 0};
+    StepView v{options_setup(o), Method::interpolated, 0};
+    const Setup& s = v.setup;  // one copy of a loaded grid, however large
     kit::Grid2 g = s.corners();
     int total = s.cells * s.cells;  // a step in the middle that shows a saddle or a crossing
     for (int k = total / 2; k < total && v.step == 0; ++k)
@@ -59,7 +59,7 @@ int headless(const LabOptions& o) {
     // A loaded grid is contoured as given, at its own resolution, in its own index units
     // (corner (ix, iy) at x = ix, y = iy); the metaballs at 128 x 128 cells over the domain.
     const bool own = !s.file.values.empty();
-    const Grid2 fine = own ? Grid2() : [&] { Setup f = s; f.cells = 128; return f.corners(); }();
+    const Grid2 fine = own ? Grid2() : s.corners(128);
     const Grid2& all = own ? s.file : fine;
     const dvec2 lo = own ? dvec2(0.0) : s.lo, hi = own ? dvec2(all.nx - 1, all.ny - 1) : s.hi;
     Contour c = contour_grid(all, {s.iso, lo, (hi - lo) / dvec2(all.nx - 1, all.ny - 1), ContourMethod::interpolated, 0});

@@ -32,10 +32,11 @@ double Setup::field(dvec2 p) const {
     return kit::metaball_field(balls, p);
 }
 
-kit::Grid2 Setup::corners() const {
+kit::Grid2 Setup::corners(int n) const {
+    if (n <= 0) n = cells;
     if (!file.values.empty())
-        return kit::sample_field([&](dvec2 p) { return kit::bilinear_at(file, lo, hi, p); }, cells + 1, lo, hi);
-    return kit::sample_metaballs(balls, cells + 1, lo, hi);
+        return kit::sample_field([&](dvec2 p) { return kit::bilinear_at(file, lo, hi, p); }, n + 1, lo, hi);
+    return kit::sample_metaballs(balls, n + 1, lo, hi);
 }
 
 Setup make_setup(const std::string& balls, const std::string& file, double iso, int cells) {
@@ -156,9 +157,8 @@ kit::Image field_image(const Setup& s, int px) {
 }
 
 void draw_true_line(kit::Canvas& cv, const Setup& s, const PanelMap& m) {
-    Setup fine = s;
-    fine.cells = 256;
-    kit::Contour c = kit::contour_grid(fine.corners(), {s.iso, s.lo, dvec2(fine.h()), kit::ContourMethod::interpolated, 0});
+    const int fine = 256;  // sampled, not a copy of the Setup: a loaded grid can be large
+    kit::Contour c = kit::contour_grid(s.corners(fine), {s.iso, s.lo, dvec2((s.hi.x - s.lo.x) / fine), kit::ContourMethod::interpolated, 0});
     for (auto seg : c.segments) cv.line(m.to_px(c.points[seg[0]]), m.to_px(c.points[seg[1]]), kTrue, 1.2);
 }
 

@@ -28,7 +28,7 @@ struct Setup {
     dvec2 lo{0.0}, hi{1.0};
     double h() const { return (hi.x - lo.x) / cells; }
     double field(dvec2 p) const;     ///< the true field (bilinear for a loaded one)
-    kit::Grid2 corners() const;      ///< its values at the (cells + 1)^2 corners
+    kit::Grid2 corners(int n = 0) const;  ///< its values at the (cells + 1)^2 corners (or (n + 1)^2)
     vec2 corner(int ix, int iy) const { return vec2(lo + h() * dvec2(ix, iy)); }
 };
 /// A Setup of a built-in ball set, or of a raw .f32/.f64 grid or an image (`file`).

@@ -69,7 +69,7 @@ Field make_field(const std::string& input, int n) {
             f.settings.iso = 1.0f, f.settings.outside = kit::Outside::below;
             f.distance = [balls](dvec3 p) { return kit::metaball_distance(balls, p); };
         }  // any other grid: iso 0, inside below (an SDF), no truth known
-        f.name += theirs ? " (the peers' metaballs: iso 1, measured against them)" : " (a raw grid: iso 0, no true surface known)";
+        if (theirs) f.name += " (holds the peers' balls)";
         return f;
     }
     kit::Scene scene;
