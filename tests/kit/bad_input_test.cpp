@@ -3,6 +3,7 @@
 // through the same checks as tests/fuzz/scene_fuzz.cpp, and lying grid-file headers.
 #include "../fuzz/scene_fuzz_one.hpp"
 
+#include "kit/contour.hpp"
 #include "kit/grid.hpp"
 #include "kit/metaballs.hpp"
 #include "kit/scene_file.hpp"
@@ -266,4 +267,31 @@ TEST_CASE("bad input: a loaded field is sampled without a copy per point, odd si
     for (dvec2 p : {dvec2(0.0), dvec2(0.25, 0.5), dvec2(1.0), dvec2(-3.0, 7.0), dvec2(0.999, 0.001)})
         CHECK(bilinear_at(g, dvec2(0.0), dvec2(1.0), p) == f(p));
     CHECK(bilinear_at(g, dvec2(0.0), dvec2(1.0), dvec2(0.5, 1.0 / 6.0)) == Approx(10.0 + 1.0));
+}
+
+TEST_CASE("bad input: contours of odd, far, tiny grids and degenerate parameters", "[kit][bad_input][contour]") {
+    auto circle = [](int nx, int ny) {  // f = 1 on the circle of radius 0.3 about (0.5, 0.5)
+        Grid2 g{nx, ny, {}};
+        for (int y = 0; y < ny; ++y)
+            for (int x = 0; x < nx; ++x) {
+                dvec2 p(double(x) / (nx - 1), double(y) / (ny - 1));
+                g.values.push_back(0.09 / std::max(dot(p - 0.5, p - 0.5), 1e-12));
+            }
+        return g;
+    };
+    auto loops = [](const Contour& c) {
+        int closed = 0;
+        for (const Polyline& l : join_segments(c)) closed += l.closed;
+        return closed;
+    };
+    CHECK(loops(contour_grid(circle(3, 17), {1.0})) == 1);
+    CHECK(contour_grid(circle(1000, 2), {1.0}).segments.empty());
+    const Contour far = contour_grid(circle(17, 17), {1.0, dvec2(1e6), dvec2(1.0 / 16)});
+    CHECK(loops(far) == 1);
+    for (dvec2 p : far.points) CHECK(std::abs(length(p - dvec2(1e6 + 0.5)) - 0.3) < 0.02);
+    const Contour tiny = contour_grid(circle(17, 17), {1.0, dvec2(0.0), dvec2(1e-300)});
+    CHECK(loops(tiny) == 1);
+    for (dvec2 p : tiny.points) CHECK(std::isfinite(p.x / 1e-300));
+    CHECK_THROWS_WITH(contour_grid(circle(9, 9), {std::numeric_limits<double>::quiet_NaN()}), Catch::Contains("iso"));
+    CHECK_THROWS_WITH(contour_grid(circle(9, 9), {1.0, dvec2(0.0), dvec2(0.0)}), Catch::Contains("spacing"));
 }

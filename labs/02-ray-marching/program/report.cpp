@@ -11,6 +11,7 @@
 #include "kit/trace_health.hpp"
 #include "kit/scenes.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -259,6 +260,12 @@ std::string stiff_section(const LabOptions& o) {
 // The engine's tracer on scenes where a plain epsilon or budget gives a wrong picture, with the
 // counts kit::trace_health prints (budget spent, hits coarser than 1% of their depth) against
 // the exact hits.
+double median_of(std::vector<double> v) {
+    if (v.empty()) return 0;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+}
+
 std::string health_section() {
     const int w = 320, h = 180;
     kit::Scene classic = kit::builtin_scene("classic");
@@ -284,8 +291,8 @@ std::string health_section() {
     md << "## Does the picture say it is wrong?\n\nThe engine's tracer (" << w << "x" << h << ", t_max 20) on a scene "
        << "smaller than epsilon and on a floor seen at a grazing angle, with the counts every tracing lab now prints "
        << "(`kit::trace_health`): pixels that spent the budget, and hits where epsilon is at least 1% of the depth. "
-       << "\"true hits\" are the exact intersections (double); \"depth error\" the largest |t - t_true| / t_true.\n\n"
-       << "| scene | epsilon | budget | hits / true hits | budget spent | hits coarser than 1% | depth error | hint |\n"
+       << "\"true hits\" are the exact intersections (double); \"depth error\" the median / largest |t - t_true| / t_true where both hit (the largest is a silhouette pixel).\n\n"
+       << "| scene | epsilon | budget | hits / true hits | budget spent | hits coarser than 1% | depth error median / max | hint |\n"
        << "|---|---|---|---|---|---|---|---|\n";
     for (const Case& c : cases) {
         kit::TraceSettings ts;
@@ -294,19 +301,20 @@ std::string health_section() {
         const kit::TraceImages frame = kit::render_packets(program, c.scene->camera, ts);
         const kit::TraceHealth health = kit::trace_health(frame, ts, c.scene->camera);
         long true_hits = 0;
-        double worst = 0;
+        std::vector<double> errors;  // |t - t_true| / t_true where both hit
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) {
                 const double t = kit::intersect_node(c.scene->root, kit::to_double(c.scene->camera.ray(x + 0.5f, y + 0.5f)));
                 if (t < ts.t_max) ++true_hits;
                 if (t < ts.t_max && frame.reason.at(x, y) == 0.0f)
-                    worst = std::max(worst, std::abs(double(frame.depth.at(x, y)) - t) / t);
+                    errors.push_back(std::abs(double(frame.depth.at(x, y)) - t) / t);
             }
         std::cout << "lab02: " << c.name << ", epsilon " << fmt(c.epsilon, "%g") << ", budget " << c.budget << ": "
                   << health.summary() << "\n";
         if (!health.ok()) std::cout << "lab02:   " << health.hint() << "\n";
         md << "| " << c.name << " | " << fmt(c.epsilon, "%.3g") << " | " << c.budget << " | " << health.hits << " / " << true_hits
-           << " | " << health.budget << " | " << health.coarse_hits << " | " << fmt(100 * worst, "%.3g") << "% | "
+           << " | " << health.budget << " | " << health.coarse_hits << " | " << fmt(100 * median_of(errors), "%.2g") << "% / "
+           << fmt(100 * (errors.empty() ? 0.0 : *std::max_element(errors.begin(), errors.end())), "%.3g") << "% | "
            << (health.ok() ? "none" : health.hint().substr(6)) << " |\n";
     }
     md << "\nThe tiny scene with the absolute epsilon 1e-4 (the size of the scene) hits where it should miss and its "

@@ -57,7 +57,7 @@ struct Sample {
     dvec3 exact;  // the exact normal at p, in double
 };
 
-std::vector<Sample> scene_samples(const Program& prog, Camera cam, int w, int h) {
+std::vector<Sample> scene_samples(const Program& prog, Camera cam, int w, int h, kit::TraceHealth* counted = nullptr) {
     cam.width = w, cam.height = h;
     TraceSettings ts;
     ts.shade = false, ts.epsilon = kit::scene_epsilon(cam);  // relative to the scene's size
@@ -65,6 +65,7 @@ std::vector<Sample> scene_samples(const Program& prog, Camera cam, int w, int h)
     const kit::TraceHealth health = kit::trace_health(t, ts, cam);  // say it when the picture is wrong
     std::cout << "lab03: traced frame " << w << "x" << h << ": " << health.summary() << "\n"
               << (health.ok() ? "" : "lab03: " + health.hint() + "\n");
+    if (counted) *counted = health;
     std::vector<Sample> out;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
@@ -455,13 +456,15 @@ int run_report(const LabOptions& o) {
     Scene scene = builtin_scene("classic");
     Program prog(scene.root);
     progress(1, 4, "sampling points on the classic scene");
-    std::vector<Sample> samples = scene_samples(prog, scene.camera, o.quick ? 96 : 192, o.quick ? 54 : 108);
+    kit::TraceHealth health;
+    std::vector<Sample> samples = scene_samples(prog, scene.camera, o.quick ? 96 : 192, o.quick ? 54 : 108, &health);
     double scale = 0;
     for (const Sample& s : samples) scale += double(dot(s.p, s.p));
     scale = std::sqrt(scale / double(std::max<size_t>(samples.size(), 1)));
     std::vector<Curve> curves;
     progress(2, 4, "error against h, float and double");
-    std::string md = "# Lab 03 — gradient normals: report\n\n" + h_section(o.out, prog, samples, o.quick, curves, scale);
+    std::string md = "# Lab 03 — gradient normals: report\n\nThe points are the hits of the engine's tracer on the classic "
+                     "scene (" + health.summary() + (health.ok() ? "" : "; " + health.hint()) + ").\n\n" + h_section(o.out, prog, samples, o.quick, curves, scale);
     progress(3, 4, "error against run time");
     md += time_section(o.out, prog, samples, curves);
     progress(4, 4, "stiff cases");

@@ -129,10 +129,11 @@ std::string sweep_section(const kit::LabOptions& o, kit::Sweep& sweep) {
 }
 
 // A stiff grid: its contour by the engine, and how it came out.
-std::string contour_row(const char* name, const kit::Grid2& g, double iso, const char* expected) {
+std::string contour_row(const char* name, const kit::Grid2& g, double iso, const char* expected,
+                        kit::dvec2 origin = kit::dvec2(0.0), kit::dvec2 spacing = kit::dvec2(1.0)) {
     std::string result;
     try {
-        kit::Contour c = kit::contour_grid(g, {iso, kit::dvec2(0.0), kit::dvec2(1.0), kit::ContourMethod::interpolated, 0});
+        kit::Contour c = kit::contour_grid(g, {iso, origin, spacing, kit::ContourMethod::interpolated, 0});
         auto lines = kit::join_segments(c);
         int closed = 0, zero = 0;
         for (auto& l : lines) closed += l.closed;
@@ -176,6 +177,25 @@ std::string stiff_section() {
     md << contour_row("huge radius 1e3 (all inside)", kit::sample_metaballs({{{0.5, 0.5}, 1e3}}, 9), 1.0, "nothing");
     md << contour_row("radius 1e160: r^2 overflows to Inf", kit::sample_metaballs({{{0.5, 0.5}, 1e160}}, 9), 1.0, "every cell skipped, said so");
     md << contour_row("an empty grid (0 x 0)", kit::Grid2{}, 1.0, "error naming the size");
+    // Odd sizes, far, tiny, degenerate parameters: the circle of radius 0.3 (f = 1 on it) sampled
+    // on grids that are not square, placed far from the origin or made tiny.
+    auto circle = [](int nx, int ny) {
+        kit::Grid2 g;
+        g.nx = nx, g.ny = ny;
+        for (int y = 0; y < ny; ++y)
+            for (int x = 0; x < nx; ++x) {
+                kit::dvec2 p(double(x) / (nx - 1), double(y) / (ny - 1));
+                g.values.push_back(0.09 / std::max(dot(p - 0.5, p - 0.5), 1e-12));
+            }
+        return g;
+    };
+    md << contour_row("odd sizes: a 3 x 17 grid (not square, 2 cells wide)", circle(3, 17), 1.0, "one closed loop");
+    md << contour_row("odd sizes: a 1000 x 2 grid (one row of cells)", circle(1000, 2), 1.0, "nothing: the circle lies between the two rows of corners, none inside");
+    md << contour_row("far from the origin: corner (0, 0) at (1e6, 1e6), spacing 1/16", circle(17, 17), 1.0,
+                      "one closed loop (points in double: spacing 1/16 is far above double's 1e-10 at 1e6)", kit::dvec2(1e6), kit::dvec2(1.0 / 16));
+    md << contour_row("tiny: spacing 1e-300", circle(17, 17), 1.0, "one closed loop", kit::dvec2(0.0), kit::dvec2(1e-300));
+    md << contour_row("degenerate: iso NaN", circle(9, 9), std::numeric_limits<double>::quiet_NaN(), "error naming the iso");
+    md << contour_row("degenerate: spacing 0", circle(9, 9), 1.0, "error naming the spacing", kit::dvec2(0.0), kit::dvec2(0.0));
     std::string neg;
     try {
         kit::sample_metaballs({{{0.5, 0.5}, -0.1}}, 9);

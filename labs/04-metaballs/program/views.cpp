@@ -18,11 +18,11 @@ using kit::fmt;
 const vec3 kInside(0.85f, 0.35f, 0.05f), kOutside(0.15f, 0.35f, 0.75f), kContour(0.6f, 0.0f, 0.1f);
 const vec3 kTrue(0.35f), kCurrent(1.0f, 0.75f, 0.0f), kGridLine(0.8f);
 
-/// " (the 1000 x 800 grid resampled)": says that a loaded grid is shown at the view's cells.
+/// " (1000 x 800, resampled)": says that a loaded grid is shown at the view's cells (--headless
+/// writes its contour at full resolution).
 std::string resampled(const Setup& s) {
     if (s.file.values.empty()) return "";
-    return " (the " + std::to_string(s.file.nx) + " x " + std::to_string(s.file.ny) + " grid resampled; --headless writes "
-           "its full contour)";
+    return " (" + std::to_string(s.file.nx) + " x " + std::to_string(s.file.ny) + ", resampled)";
 }
 
 }  // namespace

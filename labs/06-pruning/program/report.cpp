@@ -250,7 +250,7 @@ std::string trace_section(const kit::LabOptions& o) {
         if (o.quick) s.camera.width /= 2, s.camera.height /= 2;  // --quick: a quarter of the pixels
         kit::Program program(s.root);
         kit::TraceSettings ts;
-        ts.light = s.light;
+        ts.light = s.light, ts.epsilon = kit::scene_epsilon(s.camera);  // relative to the scene's size
         kit::TraceImages off = kit::render_packets(program, s.camera, ts);
         ts.prune = true;
         kit::TraceImages on = kit::render_packets(program, s.camera, ts);
@@ -279,7 +279,7 @@ std::string trace_section(const kit::LabOptions& o) {
     md << "\nEvery evaluation of the pruned tracer computes the whole program's float, bit for bit. The image is "
           "not bit for bit the same: the tracer also crosses depth ranges a bound proves empty without a step, so a "
           "ray resumes where the unpruned one would have stepped. The hits are the same (a ray that spent its budget "
-          "may now finish) and the depths agree to the tracer's epsilon (1e-4); the columns above count both.\n";
+          "may now finish) and the depths agree to the tracer's epsilon (kit::scene_epsilon: 1e-4 for these scenes); the columns above count both.\n";
     md << "\nThe figure: scene '" << chosen.name << "' traced with pruning, its program length beside its step count.\n"
        << "\n![the engine's pruned tracer on '" << chosen.name << "': program length beside step count](lab06_trace.png)\n\n";
     lab06::trace_figure(chosen).write_png(o.out + "/lab06_trace.png");

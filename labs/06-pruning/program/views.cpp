@@ -4,6 +4,7 @@
 
 #include "lab06.hpp"
 
+#include "kit/trace_health.hpp"
 #include "kit/colormap.hpp"
 #include "kit/task.hpp"
 #include "kit/trace.hpp"
@@ -259,7 +260,7 @@ kit::Canvas level_figure(const Program& program, const Quadtree& engine, const Q
 kit::Canvas trace_figure(const kit::Scene& scene) {
     Program program(scene.root);
     kit::TraceSettings ts;
-    ts.light = scene.light, ts.prune = true;
+    ts.light = scene.light, ts.prune = true, ts.epsilon = kit::scene_epsilon(scene.camera);
     kit::TraceImages t = kit::render_packets(program, scene.camera, ts);
     float most = 1.0f;
     for (float s : t.steps.pixels) most = std::max(most, s);
