@@ -5,8 +5,12 @@
 #include "views.hpp"
 
 #include "kit/cli.hpp"
+#include "kit/trace_health.hpp"
+#include "kit/measure.hpp"
 #include "kit/figure.hpp"
+#include "kit/scene.hpp"
 #include "kit/scenes.hpp"
+#include "kit/trace.hpp"
 #include "kit/window.hpp"
 
 #include <algorithm>
@@ -64,6 +68,10 @@ int headless(const LabOptions& o, State s) {
         task_figure(sized(lab_scene(tasks[i]), o)).write_png(o.out + "/" + file + ".png");
     }
     std::cout << "lab01: figures written to " << o.out << "/\n";
+    TraceSettings ts;  // the render view's frame, counted (the figure's caption shows the hint)
+    ts.epsilon = scene_epsilon(s.scene.camera), ts.shade = false;
+    const TraceHealth health = trace_health(render(Program(s.scene.root), s.scene.camera, ts), ts, s.scene.camera);
+    std::cout << "lab01: engine frame: " << health.summary() << "\n" << (health.ok() ? "" : "lab01: " + health.hint() + "\n");
     return 0;
 }
 

@@ -9,6 +9,8 @@
 #include "kit/slice.hpp"
 #include "kit/task.hpp"
 #include "kit/trace.hpp"
+#include "kit/trace_health.hpp"
+#include "kit/measure.hpp"
 
 #include <algorithm>
 #include <array>
@@ -173,8 +175,10 @@ Canvas figure(const Scene& scene, View view, float slice_z) {
     SlicePlane plane = figure_plane(size, slice_z);
     if (view == View::render) {
         TraceSettings ts;
-        ts.light = scene.light;
-        Image ref = render(reference, cam, ts).shaded;
+        ts.light = scene.light, ts.epsilon = scene_epsilon(cam);  // relative to the scene's size
+        TraceImages traced = render(reference, cam, ts);
+        const TraceHealth health = trace_health(traced, ts, cam);
+        Image ref = traced.shaded;
         Panel mine{who, {}, unfinished}, diff{"difference x4", {}, unfinished, ColorScale{0, 1, Colormap::magma, false}, "x4"};
         if (unfinished.empty()) unfinished = unfinished_task([&] { mine.image = render(yours, cam, ts).shaded; });
         if (unfinished.empty()) {
@@ -182,7 +186,8 @@ Canvas figure(const Scene& scene, View view, float slice_z) {
         }
         mine.unfinished = diff.unfinished = unfinished;
         return draw_panels({mine, {"reference (engine)", ref}, diff}, size,
-                           "scene '" + scene.name + "': sphere traced, eps 1e-4, 255 steps" + mixed);
+                           "scene '" + scene.name + "': sphere traced, eps " + fmt(ts.epsilon, "%.2g") +
+                               ", 255 steps" + (health.ok() ? "" : "; " + health.hint()) + mixed);
     }
     if (view == View::slice) {
         float px = plane.pixel_size(size.x);

@@ -21,6 +21,13 @@ using kit::fmt;
 const vec3 kInside(0.85f, 0.35f, 0.05f), kOutside(0.15f, 0.35f, 0.75f), kContour(0.6f, 0.0f, 0.1f);
 const vec3 kTrue(0.35f), kCurrent(1.0f, 0.75f, 0.0f), kGridLine(0.8f);
 
+/// " (1000 x 800, resampled)": says that a loaded grid is shown at the view's cells (--headless
+/// writes its contour at full resolution).
+std::string resampled(const Setup& s) {
+    if (s.file.values.empty()) return "";
+    return " (" + std::to_string(s.file.nx) + " x " + std::to_string(s.file.ny) + ", resampled)";
+}
+
 }  // namespace
 
 // --- whose pieces: yours where done, the engine's where not -------------------------------
@@ -90,7 +97,7 @@ bool none_yours(Method m, const Parts& p) {
 }
 
 double Setup::field(dvec2 q, const Parts& p) const {
-    if (!file.values.empty()) return kit::bilinear_field(file, lo, hi)(q);
+    if (!file.values.empty()) return kit::bilinear_at(file, lo, hi, q);  // no copy per point
     if (!p.field.empty()) return kit::metaball_field(balls, q);
     thread_local std::vector<Ball> yours;  // your lab04::Ball, in float
     yours.resize(balls.size());
@@ -98,10 +105,12 @@ double Setup::field(dvec2 q, const Parts& p) const {
     return metaball(vec2(q), yours);
 }
 
-kit::Grid2 Setup::corners(const Parts& p) const {
-    if (!file.values.empty()) return kit::sample_field(kit::bilinear_field(file, lo, hi), cells + 1, lo, hi);
-    if (!p.field.empty()) return kit::sample_metaballs(balls, cells + 1, lo, hi);
-    return kit::sample_field([&](dvec2 q) { return field(q, p); }, cells + 1, lo, hi);
+kit::Grid2 Setup::corners(const Parts& p, int n) const {
+    if (n <= 0) n = cells;
+    if (!file.values.empty())
+        return kit::sample_field([&](dvec2 q) { return kit::bilinear_at(file, lo, hi, q); }, n + 1, lo, hi);
+    if (!p.field.empty()) return kit::sample_metaballs(balls, n + 1, lo, hi);
+    return kit::sample_field([&](dvec2 q) { return field(q, p); }, n + 1, lo, hi);
 }
 
 Setup make_setup(const std::string& balls, const std::string& file, double iso, int cells) {
@@ -239,9 +248,8 @@ kit::Image field_image(const Setup& s, const Parts& p, int px) {
 
 // The iso-line of a field (yours or the engine's), by the engine on a fine grid.
 void draw_iso_line(kit::Canvas& cv, const Setup& s, const Parts& p, const PanelMap& m, vec3 colour, double width) {
-    Setup fine = s;
-    fine.cells = 256;
-    kit::Contour c = kit::contour_grid(fine.corners(p), {s.iso, s.lo, dvec2(fine.h()), kit::ContourMethod::interpolated, 0});
+    const int fine = 256;  // sampled, not a copy of the Setup: a loaded grid can be large
+    kit::Contour c = kit::contour_grid(s.corners(p, fine), {s.iso, s.lo, dvec2((s.hi.x - s.lo.x) / fine), kit::ContourMethod::interpolated, 0});
     for (auto seg : c.segments) cv.line(m.to_px(c.points[seg[0]]), m.to_px(c.points[seg[1]]), colour, width);
 }
 
@@ -342,7 +350,7 @@ kit::Canvas draw_step_view(const StepView& v, ivec2 size) {
     }
     float side = m.scale * float(s.hi.x - s.lo.x);
     cv.text({30, 30}, "grid " + std::to_string(s.cells) + " x " + std::to_string(s.cells) + ", " +
-                          method_name(v.method) + ", field '" + s.source + "', iso " + fmt(s.iso),
+                          method_name(v.method) + ", field '" + s.source + "'" + resampled(s) + ", iso " + fmt(s.iso),
             kit::text_size::body, vec3(0.0f), kit::Canvas::Align::left, true);
     float x = 60 + side, y = 40;
     auto line = [&](const std::string& t, bool bold = false, vec3 col = vec3(0.0f)) {
@@ -448,7 +456,7 @@ kit::Canvas draw_methods(const Setup& s, ivec2 size) {
         }
     }
     cv.text({15, float(size.y) - 16}, std::to_string(s.cells) + " x " + std::to_string(s.cells) +
-                                          " cells; red: the contour, grey: the engine's true iso-line f = " + fmt(s.iso),
+                                          " cells" + resampled(s) + "; red: the contour, grey: the engine's true iso-line f = " + fmt(s.iso),
             kit::text_size::small, vec3(0.25f));
     return cv;
 }

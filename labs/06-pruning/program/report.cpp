@@ -7,6 +7,7 @@
 #include "lab06.hpp"
 #include "views.hpp"
 
+#include "kit/trace_health.hpp"
 #include "kit/measure.hpp"
 #include "kit/scenes.hpp"
 #include "kit/task.hpp"
@@ -238,6 +239,7 @@ std::string trace_section(const kit::LabOptions& o) {
     // The chosen scene (the one the figure shows), then the field and the classic scene for
     // comparison: many primitives against a handful.
     const kit::Scene chosen = kit::options_scene(o);
+    std::string notes;  // each frame's trace_health line
     std::vector<kit::Scene> scenes{chosen};
     for (const char* name : {"field", "classic"})
         if (chosen.name != name) scenes.push_back(kit::builtin_scene(name));
@@ -248,10 +250,13 @@ std::string trace_section(const kit::LabOptions& o) {
         if (o.quick) s.camera.width /= 2, s.camera.height /= 2;  // --quick: a quarter of the pixels
         kit::Program program(s.root);
         kit::TraceSettings ts;
-        ts.light = s.light;
+        ts.light = s.light, ts.epsilon = kit::scene_epsilon(s.camera);  // relative to the scene's size
         kit::TraceImages off = kit::render_packets(program, s.camera, ts);
         ts.prune = true;
         kit::TraceImages on = kit::render_packets(program, s.camera, ts);
+        const kit::TraceHealth health = kit::trace_health(on, ts, s.camera);  // say it when the picture is wrong
+        std::cout << "lab06: '" << name << "' pruned frame: " << health.summary() << "\n" << (health.ok() ? "" : "lab06: " + health.hint() + "\n");
+        notes += "- '" + name + "': " + health.summary() + (health.ok() ? "" : ". " + health.hint()) + "\n";
         long differ = 0, reasons = 0;
         double worst = 0;  // largest |t_on - t_off| where both hit
         for (size_t i = 0; i < off.depth.pixels.size(); ++i) {
@@ -270,10 +275,11 @@ std::string trace_section(const kit::LabOptions& o) {
                << (prune ? std::to_string(differ) + " | " + fmt(worst) + " | " + std::to_string(reasons) : " | | ") << " |\n";
         }
     }
+    md << "\nThe pruned frames, counted (`kit::trace_health`):\n\n" << notes;
     md << "\nEvery evaluation of the pruned tracer computes the whole program's float, bit for bit. The image is "
           "not bit for bit the same: the tracer also crosses depth ranges a bound proves empty without a step, so a "
           "ray resumes where the unpruned one would have stepped. The hits are the same (a ray that spent its budget "
-          "may now finish) and the depths agree to the tracer's epsilon (1e-4); the columns above count both.\n";
+          "may now finish) and the depths agree to the tracer's epsilon (kit::scene_epsilon: 1e-4 for these scenes); the columns above count both.\n";
     md << "\nThe figure: scene '" << chosen.name << "' traced with pruning, its program length beside its step count.\n"
        << "\n![the engine's pruned tracer on '" << chosen.name << "': program length beside step count](lab06_trace.png)\n\n";
     lab06::trace_figure(chosen).write_png(o.out + "/lab06_trace.png");
