@@ -52,6 +52,8 @@ add_library(labkit_kit STATIC
   src/kit/window.cpp
   src/kit/scene.cpp
   src/kit/scene_file.cpp
+  src/kit/vm_file.cpp
+  src/kit/render2d.cpp
   src/kit/scenes.cpp
   src/kit/trace.cpp
   src/kit/slice.cpp
@@ -74,6 +76,7 @@ target_include_directories(labkit_kit PUBLIC src)
 target_compile_definitions(labkit_kit PUBLIC GLM_FORCE_CTOR_INIT)
 target_compile_options(labkit_kit PRIVATE -Wall -Wextra)
 set_source_files_properties(src/kit/trace.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")  # the packet tracer: see trace.cpp
+set_source_files_properties(src/kit/render2d.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")  # the 2D renderer's SIMD leaves
 set_source_files_properties(src/kit/marching_cubes.cpp PROPERTIES COMPILE_OPTIONS "-O3")  # the mesher: see marching_cubes.cpp
 target_link_libraries(labkit_kit PUBLIC glm::glm PkgConfig::CAIRO PkgConfig::OIIO SDL2::SDL2
                                         Threads::Threads)
@@ -93,11 +96,12 @@ labkit_add_lab(02-ray-marching lab02 PROGRAM_SOURCES views.cpp report.cpp)
 labkit_add_lab(03-gradient-normals lab03 PROGRAM_SOURCES views.cpp report.cpp)
 labkit_add_lab(04-metaballs lab04 PROGRAM_SOURCES views.cpp report.cpp)
 labkit_add_lab(05-marching-cubes lab05 PROGRAM_SOURCES views.cpp report.cpp)
-labkit_add_lab(06-pruning lab06 PROGRAM_SOURCES views.cpp report.cpp)
+labkit_add_lab(06-pruning lab06 PROGRAM_SOURCES views.cpp report.cpp prospero.cpp)
 labkit_add_bench(lab02)
 labkit_add_bench(lab03)
 labkit_add_bench(lab04)
 labkit_add_bench(lab05)
+labkit_add_bench(prospero)
 
 # --- the kit's own tests ---------------------------------------------------------------------
 if(LABKIT_TESTS)
@@ -122,7 +126,8 @@ if(LABKIT_TESTS)
     tests/kit/prune_test.cpp
     tests/kit/glsl_test.cpp
     tests/kit/scene_grid_test.cpp
-    tests/kit/measure_test.cpp)
+    tests/kit/measure_test.cpp
+    tests/kit/expression_test.cpp)
   target_link_libraries(kit_tests PRIVATE labkit_kit labkit_grading Catch2::Catch2WithMain)
   target_compile_definitions(kit_tests PRIVATE LABKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   find_program(LABKIT_GLSLANG_VALIDATOR glslangValidator)  # glslang-tools: tests/kit/glsl_test.cpp

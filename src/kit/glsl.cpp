@@ -120,6 +120,35 @@ class SdfWriter {
             std::string inside = fold(n, "opUnion", q, depth);
             return value(depth, inside + " * " + glsl_float(n.s));
         }
+        case NodeKind::expression: {
+            // One statement per instruction, as Program runs them (GLSL's min and max are
+            // glm's: y < x ? y : x and x < y ? y : x).
+            const Expression& e = *n.expr;
+            comment(depth, "expression of " + std::to_string(e.code.size()) + " instructions of " + p);
+            std::vector<std::string> reg(e.code.size());
+            for (size_t k = 0; k < e.code.size(); ++k) {
+                const Expression::Instr& in = e.code[k];
+                const std::string a = Expression::arity(in.op) >= 1 ? reg[size_t(in.a)] : "";
+                const std::string b = Expression::arity(in.op) >= 2 ? reg[size_t(in.b)] : "";
+                std::string x;
+                switch (in.op) {
+                case Expression::Op::var_x: x = p + ".x"; break;
+                case Expression::Op::var_y: x = p + ".y"; break;
+                case Expression::Op::var_z: x = p + ".z"; break;
+                case Expression::Op::constant: x = glsl_float(in.c); break;
+                case Expression::Op::add: x = a + " + " + b; break;
+                case Expression::Op::sub: x = a + " - " + b; break;
+                case Expression::Op::mul: x = a + " * " + b; break;
+                case Expression::Op::neg: x = "-" + a; break;
+                case Expression::Op::square: x = a + " * " + a; break;
+                case Expression::Op::sqrt: x = "sqrt(" + a + ")"; break;
+                case Expression::Op::min: x = "min(" + a + ", " + b + ")"; break;
+                case Expression::Op::max: x = "max(" + a + ", " + b + ")"; break;
+                }
+                reg[k] = value(depth + 1, x);
+            }
+            return reg.back();
+        }
         case NodeKind::repeat:
             needs.op_repeat = true;
             comment(depth, "repeat with period " + short_vec(n.v) + ": the children see one cell");

@@ -3,6 +3,7 @@
 #include "kit/gradient.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -10,10 +11,7 @@ namespace kit {
 
 namespace {
 
-bool is_point_op(Program::Op op) {
-    using Op = Program::Op;
-    return op == Op::translate || op == Op::rotate || op == Op::scale_point || op == Op::repeat;
-}
+bool is_point_op(Program::Op op) { return Program::is_point_op(op); }
 
 // T: the number type of values (float, double, Dual<S>); P: of points; B: the plain number.
 // The result register is the destination of the last value instruction: the compiler emits a
@@ -62,6 +60,19 @@ template <class T, class P, class B> T run(const Program& program, const P& p) {
         case Op::scale_value: val[in.dst] = val[in.a] * s; break;
         case Op::repeat: pt[in.dst] = generic::opRepeat(pt[in.point], v); break;
         case Op::constant: val[in.dst] = T(s); break;
+        case Op::var_x: val[in.dst] = pt[in.point].x; break;
+        case Op::var_y: val[in.dst] = pt[in.point].y; break;
+        case Op::var_z: val[in.dst] = pt[in.point].z; break;
+        case Op::add: val[in.dst] = val[in.a] + val[in.b]; break;
+        case Op::sub: val[in.dst] = val[in.a] - val[in.b]; break;
+        case Op::mul: val[in.dst] = val[in.a] * val[in.b]; break;
+        case Op::neg: val[in.dst] = -val[in.a]; break;
+        case Op::square: val[in.dst] = val[in.a] * val[in.a]; break;
+        case Op::sqrt: {
+            using std::sqrt;
+            val[in.dst] = sqrt(val[in.a]);
+            break;
+        }
         }
     }
     return val[result];

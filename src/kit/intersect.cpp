@@ -92,7 +92,8 @@ bool intersect_supported(const Node& n) {
     switch (n.kind) {
     case NodeKind::intersection:
     case NodeKind::subtraction:
-    case NodeKind::repeat: return false;
+    case NodeKind::repeat:
+    case NodeKind::expression: return false;
     case NodeKind::smooth_union:
         if (n.s > 0 && n.children.size() > 1) return false;
         break;

@@ -151,8 +151,7 @@ Interval repeat_axis(Interval p, float c) {
     using Op = Program::Op;
     int values = 1, points = 1;
     for (const Program::Instr& in : code) {
-        const bool point_op = in.op == Op::translate || in.op == Op::rotate ||
-                              in.op == Op::scale_point || in.op == Op::repeat;
+        const bool point_op = Program::is_point_op(in.op);
         if (point_op) points = std::max(points, in.dst + 1);
         else values = std::max(values, in.dst + 1);
     }
@@ -200,6 +199,15 @@ Interval repeat_axis(Interval p, float c) {
             pt[in.dst] = {repeat_axis(p.x, in.v.x), repeat_axis(p.y, in.v.y), repeat_axis(p.z, in.v.z)};
             break;
         case Op::constant: val[in.dst] = {in.s, in.s, in.s != in.s}; break;
+        case Op::var_x: val[in.dst] = p.x; break;
+        case Op::var_y: val[in.dst] = p.y; break;
+        case Op::var_z: val[in.dst] = p.z; break;
+        case Op::add: val[in.dst] = val[in.a] + val[in.b]; break;
+        case Op::sub: val[in.dst] = val[in.a] - val[in.b]; break;
+        case Op::mul: val[in.dst] = val[in.a] * val[in.b]; break;
+        case Op::neg: val[in.dst] = -val[in.a]; break;
+        case Op::square: val[in.dst] = square(val[in.a]); break;
+        case Op::sqrt: val[in.dst] = sqrt(val[in.a]); break;  // maybe NaN below 0
         }
     }
 }

@@ -12,11 +12,9 @@ namespace kit {
 
 float Tape::eval(vec3 p) const {
     if (result < 0) return std::numeric_limits<float>::infinity();
-    using Op = Program::Op;
     int values = 1, points = 1;
     for (const Program::Instr& in : code) {
-        const bool point_op = in.op == Op::translate || in.op == Op::rotate ||
-                              in.op == Op::scale_point || in.op == Op::repeat;
+        const bool point_op = Program::is_point_op(in.op);
         (point_op ? points : values) = std::max(point_op ? points : values, in.dst + 1);
     }
     return Program::run(code, result, values, points, p);
@@ -44,10 +42,7 @@ Choice prune_max(Interval a, Interval b) {
 }
 
 namespace {
-bool is_point_op(Program::Op op) {
-    return op == Program::Op::translate || op == Program::Op::rotate ||
-           op == Program::Op::scale_point || op == Program::Op::repeat;
-}
+bool is_point_op(Program::Op op) { return Program::is_point_op(op); }
 }  // namespace
 
 namespace {
@@ -107,13 +102,13 @@ Tape prune_with(const Tape& tape, const IntervalBox& box, const PruneRules* rule
     cap[tape.result] = kInf;
     for (size_t k = tape.code.size(); k-- > 0;) {
         const Program::Instr& in = tape.code[k];
-        if (is_point_op(in.op) || in.op == Op::constant || in.op == Op::sphere || in.op == Op::box ||
-            in.op == Op::torus || in.op == Op::cylinder || in.op == Op::plane)
-            continue;
+        const int inputs = is_point_op(in.op) ? 0 : Program::value_inputs(in.op);
+        if (inputs == 0) continue;
         const float c = cap[in.dst];
         if (c == -kInf) continue;
-        if (in.op == Op::scale_value) {
+        if (in.op != Op::min && in.op != Op::smooth_min) {  // needed exactly
             cap[in.a] = kInf;
+            if (inputs == 2) cap[in.b] = kInf;
             continue;
         }
         const Interval a = range[in.a], b = range[in.b];
@@ -130,11 +125,9 @@ Tape prune_with(const Tape& tape, const IntervalBox& box, const PruneRules* rule
     code.clear();
     for (Program::Instr in : tape.code) {
         const Interval a = range[in.a], b = range[in.b];
-        if (!is_point_op(in.op) && in.op != Op::sphere && in.op != Op::box && in.op != Op::torus &&
-            in.op != Op::cylinder && in.op != Op::plane && in.op != Op::constant) {
-            in.a = alias[in.a];
-            if (in.op != Op::scale_value) in.b = alias[in.b];
-        }
+        const int inputs = is_point_op(in.op) ? 0 : Program::value_inputs(in.op);
+        if (inputs >= 1) in.a = alias[in.a];
+        if (inputs == 2) in.b = alias[in.b];
         Choice c = Choice::both;
         switch (in.op) {
         case Op::min:
@@ -183,14 +176,10 @@ Tape prune_with(const Tape& tape, const IntervalBox& box, const PruneRules* rule
             live_pt[in.point] = 1;
         } else {
             if (!live_val[in.dst]) continue;
-            switch (in.op) {
-            case Op::min: case Op::max: case Op::subtract: case Op::smooth_min:
-                live_val[in.a] = live_val[in.b] = 1;
-                break;
-            case Op::scale_value: live_val[in.a] = 1; break;
-            case Op::constant: break;
-            default: live_pt[in.point] = 1; break;  // primitives
-            }
+            const int inputs = Program::value_inputs(in.op);
+            if (inputs >= 1) live_val[in.a] = 1;
+            if (inputs == 2) live_val[in.b] = 1;
+            if (inputs == 0 && in.op != Op::constant) live_pt[in.point] = 1;  // primitives, var_*
         }
         keep[k] = 1;
     }
@@ -202,6 +191,140 @@ Tape prune_with(const Tape& tape, const IntervalBox& box, const PruneRules* rule
     return out;
 }
 }  // namespace
+
+// --- expression tapes over four boxes at once ------------------------------------------------
+// The operations of interval.cpp, four boxes per instruction in SSE vectors: lane for lane the
+// same floats (the same roundings outward, the same NaN rules, std::min / std::max's choice of
+// operand), so the renderer's decisions are those of the scalar pass (tests/kit/expression_test).
+namespace {
+typedef float F4 __attribute__((vector_size(16)));
+typedef int I4 __attribute__((vector_size(16)));
+struct R4 {
+    F4 lo, hi;
+    I4 nan;  ///< -1 where maybe NaN
+};
+constexpr float kInf4 = std::numeric_limits<float>::infinity();
+inline F4 splat4(float v) { return F4{v, v, v, v}; }
+inline F4 fabs4(F4 x) { return (F4)((I4)x & 0x7fffffff); }
+inline F4 down4(F4 x) {
+    const F4 r = x - (fabs4(x) * 0x1p-23f + 0x1p-149f);
+    return r == r ? r : x;
+}
+inline F4 up4(F4 x) {
+    const F4 r = x + (fabs4(x) * 0x1p-23f + 0x1p-149f);
+    return r == r ? r : x;
+}
+inline R4 unknown_where(R4 r, I4 bad) {
+    return {bad ? splat4(-kInf4) : r.lo, bad ? splat4(kInf4) : r.hi, bad ? I4{} - 1 : r.nan};
+}
+inline R4 outward4(F4 lo, F4 hi, I4 nan) {
+    const I4 bad = (lo != lo) | (hi != hi) | nan;
+    return unknown_where({down4(lo), up4(hi), I4{}}, bad);
+}
+inline I4 unusable4(const R4& a) { return a.nan | ~(a.lo <= a.hi); }
+inline F4 min4(F4 x, F4 y) { return y < x ? y : x; }  // std::min(x, y)
+inline F4 max4(F4 x, F4 y) { return x < y ? y : x; }  // std::max(x, y)
+inline R4 add4(const R4& a, const R4& b) {
+    const I4 nan = ((a.hi == kInf4) & (b.lo == -kInf4)) | ((a.lo == -kInf4) & (b.hi == kInf4));
+    R4 r = outward4(a.lo + b.lo, a.hi + b.hi, nan);
+    const I4 pos = ~r.nan & (a.lo >= 0.0f) & (b.lo >= 0.0f);
+    r.lo = pos ? max4(r.lo, splat4(0.0f)) : r.lo;
+    return unknown_where(r, unusable4(a) | unusable4(b));
+}
+inline R4 neg4(const R4& a) { return {-a.hi, -a.lo, a.nan}; }
+inline R4 mul4(const R4& a, const R4& b) {
+    const F4 p0 = a.lo * b.lo, p1 = a.lo * b.hi, p2 = a.hi * b.lo, p3 = a.hi * b.hi;
+    I4 nan = (p0 != p0) | (p1 != p1) | (p2 != p2) | (p3 != p3);
+    const I4 zero_a = (a.lo <= 0.0f) & (a.hi >= 0.0f), zero_b = (b.lo <= 0.0f) & (b.hi >= 0.0f);
+    const I4 inf_a = (fabs4(a.lo) == kInf4) | (fabs4(a.hi) == kInf4);
+    const I4 inf_b = (fabs4(b.lo) == kInf4) | (fabs4(b.hi) == kInf4);
+    nan |= (zero_a & inf_b) | (zero_b & inf_a);
+    // std::min({p0, p1, p2, p3}): the first of the smallest; std::max: the first of the largest
+    const F4 lo = min4(min4(min4(p0, p1), p2), p3);
+    F4 hi = p0;
+    hi = hi < p1 ? p1 : hi, hi = hi < p2 ? p2 : hi, hi = hi < p3 ? p3 : hi;
+    return unknown_where(outward4(lo, hi, nan), unusable4(a) | unusable4(b));
+}
+inline R4 square4(const R4& a) {
+    const I4 pos = a.lo >= 0.0f, neg = ~pos & (a.hi <= 0.0f);
+    const F4 mlo = pos ? a.lo : neg ? -a.hi : splat4(0.0f);
+    const F4 mhi = pos ? a.hi : neg ? -a.lo : max4(-a.lo, a.hi);
+    R4 r = outward4(mlo * mlo, mhi * mhi, I4{});
+    r.lo = max4(r.lo, splat4(0.0f));
+    return unknown_where(r, unusable4(a));
+}
+inline R4 sqrt4(const R4& a) {
+    F4 lo, hi;
+    for (int i = 0; i < 4; ++i) lo[i] = std::sqrt(a.lo[i]), hi[i] = std::sqrt(a.hi[i]);
+    R4 r = outward4(lo, hi, I4{});
+    r.lo = max4(r.lo, splat4(0.0f));
+    return unknown_where(r, unusable4(a) | (a.lo < 0.0f));
+}
+inline R4 rmin4(const R4& a, const R4& b) {
+    return unknown_where({min4(a.lo, b.lo), min4(a.hi, b.hi), I4{}}, unusable4(a) | unusable4(b));
+}
+inline R4 rmax4(const R4& a, const R4& b) {
+    return unknown_where({max4(a.lo, b.lo), max4(a.hi, b.hi), I4{}}, unusable4(a) | unusable4(b));
+}
+inline R4 range4(const Interval (&v)[4]) {
+    R4 r;
+    for (int i = 0; i < 4; ++i) r.lo[i] = v[i].lo, r.hi[i] = v[i].hi, r.nan[i] = v[i].maybe_nan ? -1 : 0;
+    return r;
+}
+inline Interval lane(const R4& r, int i) { return {r.lo[i], r.hi[i], r.nan[i] != 0}; }
+}  // namespace
+
+void prune_expr4(const ExprInstr* code, size_t n, const Interval (&x)[4], const Interval (&y)[4], Interval z,
+                 const PruneRules* rules, unsigned char* choice, Interval (&result)[4]) {
+    using Op = Program::Op;
+    thread_local std::vector<R4> ranges;
+    if (ranges.size() < n) ranges.resize(n);
+    R4* R = ranges.data();
+    const R4 X = range4(x), Y = range4(y);
+    const Interval zs[4] = {z, z, z, z};
+    const R4 Z = range4(zs);
+    const bool custom_min = rules && rules->min, custom_max = rules && rules->max;
+    for (size_t k = 0; k < n; ++k) {
+        const ExprInstr& in = code[k];
+        unsigned char c = 0;
+        switch (in.op) {
+        case Op::var_x: R[k] = X; break;
+        case Op::var_y: R[k] = Y; break;
+        case Op::var_z: R[k] = Z; break;
+        case Op::constant: {
+            const int nan = in.c != in.c ? -1 : 0;
+            R[k] = {splat4(in.c), splat4(in.c), I4{nan, nan, nan, nan}};
+            break;
+        }
+        case Op::add: R[k] = add4(R[in.a], R[in.b]); break;
+        case Op::sub: R[k] = add4(R[in.a], neg4(R[in.b])); break;
+        case Op::mul: R[k] = mul4(R[in.a], R[in.b]); break;
+        case Op::neg: R[k] = neg4(R[in.a]); break;
+        case Op::square: R[k] = square4(R[in.a]); break;
+        case Op::sqrt: R[k] = sqrt4(R[in.a]); break;
+        case Op::min:
+        case Op::max: {
+            const R4 A = R[in.a], B = R[in.b];
+            R4 r = in.op == Op::min ? rmin4(A, B) : rmax4(A, B);
+            for (int i = 0; i < 4; ++i) {
+                const Interval a = lane(A, i), b = lane(B, i);
+                const Choice ch = in.op == Op::min ? (custom_min ? rules->min(a, b) : prune_min(a, b))
+                                                   : (custom_max ? rules->max(a, b) : prune_max(a, b));
+                if (ch == Choice::both) continue;
+                const R4& w = ch == Choice::a ? A : B;
+                r.lo[i] = w.lo[i], r.hi[i] = w.hi[i], r.nan[i] = w.nan[i];
+                c |= (ch == Choice::a ? 1 : 2) << (2 * i);
+            }
+            R[k] = r;
+            break;
+        }
+        default: R[k] = unknown_where(R4{}, I4{} - 1); break;
+        }
+        choice[k] = c;
+    }
+    for (int i = 0; i < 4; ++i)
+        result[i] = n ? lane(R[n - 1], i) : Interval::point(std::numeric_limits<float>::infinity());
+}
 
 Tape prune(const Tape& tape, const IntervalBox& box, Interval* range) {
     return prune_with(tape, box, nullptr, range);

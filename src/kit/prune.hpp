@@ -49,4 +49,21 @@ Tape prune(const Tape& tape, const IntervalBox& box, Interval* range = nullptr);
 Tape prune(const Tape& tape, const IntervalBox& box, const PruneRules& rules,
            Interval* range = nullptr);
 
+/// An instruction of an expression tape (kit/render2d.hpp's ExprTape): instruction k writes
+/// value k from earlier values a and b (Program::value_inputs of them) or the constant c.
+struct ExprInstr {
+    Program::Op op;  ///< var_x, var_y, var_z, constant, arithmetic, min or max
+    int a, b;
+    float c;
+};
+
+/// Four boxes at once (the four quarters of a tile): the range of every value of an expression
+/// tape over each, with the min/max rules (`rules` or the engine's) deciding per box. A min or
+/// max decided in box i takes the range of the operand it returns there. `choice[k]` receives,
+/// per instruction, 2 bits per box (box i at bit 2i: Choice::both 0, a 1, b 2); `result[i]`
+/// the range of the tape's value (its last instruction) over box i. The same ranges, bit for
+/// bit, as the operations of kit/interval.hpp one box at a time.
+void prune_expr4(const ExprInstr* code, size_t n, const Interval (&x)[4], const Interval (&y)[4], Interval z,
+                 const PruneRules* rules, unsigned char* choice, Interval (&result)[4]);
+
 }  // namespace kit

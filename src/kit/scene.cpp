@@ -25,6 +25,7 @@ const char* node_keyword(NodeKind kind) {
     case NodeKind::rotate: return "rotate";
     case NodeKind::scale: return "scale";
     case NodeKind::repeat: return "repeat";
+    case NodeKind::expression: return "expression";
     }
     return "?";
 }
@@ -35,6 +36,7 @@ bool node_is_exact(NodeKind kind) {
     case NodeKind::subtraction:
     case NodeKind::smooth_union:
     case NodeKind::union_:  // exact outside only
+    case NodeKind::expression:  // any function: a distance only if its author made it one
         return false;
     default: return true;
     }
@@ -47,7 +49,7 @@ void require(bool ok, const std::string& what) {
 }
 bool finite(float x) { return std::isfinite(x); }
 bool finite(vec3 v) { return all_finite(v); }
-Node leaf(NodeKind kind, vec3 v, float s) { return Node{kind, v, s, mat3(1.0f), {}}; }
+Node leaf(NodeKind kind, vec3 v, float s) { return Node{kind, v, s, mat3(1.0f), {}, nullptr}; }
 Node parent(NodeKind kind, std::vector<Node> children) {
     Node n;
     n.kind = kind;
@@ -128,6 +130,77 @@ Node repeat(vec3 period, Node child) {
     return n;
 }
 
+// --- expressions -----------------------------------------------------------------------------
+const char* Expression::keyword(Op op) {
+    switch (op) {
+    case Op::var_x: return "var-x";
+    case Op::var_y: return "var-y";
+    case Op::var_z: return "var-z";
+    case Op::constant: return "const";
+    case Op::add: return "add";
+    case Op::sub: return "sub";
+    case Op::mul: return "mul";
+    case Op::neg: return "neg";
+    case Op::square: return "square";
+    case Op::sqrt: return "sqrt";
+    case Op::min: return "min";
+    case Op::max: return "max";
+    }
+    return "?";
+}
+
+int Expression::arity(Op op) {
+    switch (op) {
+    case Op::var_x: case Op::var_y: case Op::var_z: case Op::constant: return 0;
+    case Op::neg: case Op::square: case Op::sqrt: return 1;
+    default: return 2;
+    }
+}
+
+void Expression::check() const {
+    require(!code.empty(), "expression: it has no instructions (expected at least one)");
+    for (size_t k = 0; k < code.size(); ++k) {
+        const int n = arity(code[k].op);
+        const int args[2] = {code[k].a, code[k].b};
+        for (int i = 0; i < n; ++i)
+            require(args[i] >= 0 && size_t(args[i]) < k,
+                    "expression: instruction " + std::to_string(k) + " (" + keyword(code[k].op) +
+                        ") reads instruction " + std::to_string(args[i]) +
+                        ", which is not an earlier one");
+    }
+}
+
+float Expression::eval(vec3 p) const {
+    thread_local std::vector<float> v;
+    v.resize(code.size());
+    for (size_t k = 0; k < code.size(); ++k) {
+        const Instr& e = code[k];
+        switch (e.op) {  // the same float operations as Program::run
+        case Op::var_x: v[k] = p.x; break;
+        case Op::var_y: v[k] = p.y; break;
+        case Op::var_z: v[k] = p.z; break;
+        case Op::constant: v[k] = e.c; break;
+        case Op::add: v[k] = v[e.a] + v[e.b]; break;
+        case Op::sub: v[k] = v[e.a] - v[e.b]; break;
+        case Op::mul: v[k] = v[e.a] * v[e.b]; break;
+        case Op::neg: v[k] = -v[e.a]; break;
+        case Op::square: v[k] = v[e.a] * v[e.a]; break;
+        case Op::sqrt: v[k] = std::sqrt(v[e.a]); break;
+        case Op::min: v[k] = sdf::opUnion(v[e.a], v[e.b]); break;
+        case Op::max: v[k] = sdf::opIntersection(v[e.a], v[e.b]); break;
+        }
+    }
+    return code.empty() ? std::numeric_limits<float>::infinity() : v.back();
+}
+
+Node expression(Expression e) {
+    e.check();
+    Node n;
+    n.kind = NodeKind::expression;
+    n.expr = std::make_shared<const Expression>(std::move(e));
+    return n;
+}
+
 // --- compiler ------------------------------------------------------------------------------
 Program::Program(const Node& root) { result_ = compile(root, 0); }
 
@@ -172,6 +245,33 @@ int Program::compile(const Node& node, int point) {
         int inside = fold(Op::min, point_op(Op::scale_point));
         return emit(Op::scale_value, inside, 0, point);
     }
+    case NodeKind::expression: {
+        // One value register per instruction, in order: the last is the expression's value.
+        using E = Expression::Op;
+        const int base = values_;
+        for (const Expression::Instr& e : node.expr->code) {
+            Instr in{Op::constant, values_++, base + e.a, base + e.b, point, vec3(0.0f), e.c,
+                     mat3(1.0f)};
+            switch (e.op) {
+            case E::var_x: in.op = Op::var_x; break;
+            case E::var_y: in.op = Op::var_y; break;
+            case E::var_z: in.op = Op::var_z; break;
+            case E::constant: in.op = Op::constant; break;
+            case E::add: in.op = Op::add; break;
+            case E::sub: in.op = Op::sub; break;
+            case E::mul: in.op = Op::mul; break;
+            case E::neg: in.op = Op::neg; break;
+            case E::square: in.op = Op::square; break;
+            case E::sqrt: in.op = Op::sqrt; break;
+            case E::min: in.op = Op::min; break;
+            case E::max: in.op = Op::max; break;
+            }
+            if (Expression::arity(e.op) < 2) in.b = 0;
+            if (Expression::arity(e.op) < 1) in.a = 0;
+            code_.push_back(in);
+        }
+        return values_ - 1;
+    }
     }
     throw std::logic_error("Program: unknown node kind");
 }
@@ -208,6 +308,15 @@ float Program::run(const std::vector<Instr>& code, int result, int values, int p
         case Op::scale_value: val[in.dst] = val[in.a] * in.s; break;
         case Op::repeat: pt[in.dst] = opRepeat(pt[in.point], in.v); break;
         case Op::constant: val[in.dst] = in.s; break;
+        case Op::var_x: val[in.dst] = pt[in.point].x; break;
+        case Op::var_y: val[in.dst] = pt[in.point].y; break;
+        case Op::var_z: val[in.dst] = pt[in.point].z; break;
+        case Op::add: val[in.dst] = val[in.a] + val[in.b]; break;
+        case Op::sub: val[in.dst] = val[in.a] - val[in.b]; break;
+        case Op::mul: val[in.dst] = val[in.a] * val[in.b]; break;
+        case Op::neg: val[in.dst] = -val[in.a]; break;
+        case Op::square: val[in.dst] = val[in.a] * val[in.a]; break;
+        case Op::sqrt: val[in.dst] = std::sqrt(val[in.a]); break;
         }
     }
     return val[result];
@@ -237,6 +346,7 @@ float eval_tree(const Node& n, vec3 p, const SdfOps& ops) {
     case NodeKind::repeat: return fold(ops.op_union, ops.op_repeat(p, n.v));
     case NodeKind::scale:
         return ops.op_scale(p, n.s, [&](vec3 q) { return fold(ops.op_union, q); });
+    case NodeKind::expression: return n.expr->eval(p);  // arithmetic is no lab's task
     }
     throw std::logic_error("eval_tree: unknown node kind");
 }

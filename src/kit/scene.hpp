@@ -5,6 +5,7 @@
 #include "kit/camera.hpp"
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,30 @@ enum class NodeKind {
     union_, intersection, subtraction, smooth_union,
     // transforms of the point for the children (several children are united)
     translate, rotate, scale, repeat,
+    // a plain arithmetic expression of the point (a .vm file's; see Expression)
+    expression,
+};
+
+/// A function of the point written as arithmetic: one instruction per value, each reading
+/// only earlier ones (static single assignment, as in the .vm files of the Prospero challenge,
+/// kit/vm_file.hpp). The last instruction is the value of the whole.
+struct Expression {
+    enum class Op : unsigned char {
+        var_x, var_y, var_z, constant, add, sub, mul, neg, square, sqrt, min, max
+    };
+    struct Instr {
+        Op op;
+        int a = 0, b = 0;  ///< the instructions (indices into code) read; `arity` of them
+        float c = 0.0f;    ///< constant's value
+    };
+    std::vector<Instr> code;
+    std::vector<std::string> names;  ///< per instruction, its name in the source (may be empty)
+    static const char* keyword(Op op);  ///< the .vm opcode: "var-x", "square", ...
+    static int arity(Op op);            ///< instructions read: 0, 1 or 2
+    /// Throws std::invalid_argument when empty or when an instruction reads itself or a later one.
+    void check() const;
+    /// The value at p, instruction by instruction (the same floats as a compiled Program).
+    float eval(vec3 p) const;
 };
 
 /// The scene-file keyword of a kind ("smooth_union"), and whether its distance is exact.
@@ -27,12 +52,14 @@ bool node_is_exact(NodeKind kind);
 ///   sphere r=s | box half-extents=v | torus R=v.x r=v.y | cylinder r=v.x half-height=v.y
 ///   plane normal=v offset=s | smooth_union k=s | translate offset=v
 ///   rotate world_from_object=rotation (axis=v, degrees=s) | scale factor=s | repeat period=v
+///   expression expr (of the point its parent gives it; shared, never changed once built)
 struct Node {
     NodeKind kind = NodeKind::union_;
     vec3 v{0.0f};
     float s = 0.0f;
     mat3 rotation{1.0f};
     std::vector<Node> children;
+    std::shared_ptr<const Expression> expr;
 };
 
 // Builders; each checks its parameters and throws std::invalid_argument naming the bad one.
@@ -49,6 +76,7 @@ Node translate(vec3 offset, Node child);
 Node rotate(vec3 axis, float degrees, Node child);
 Node scale(float factor, Node child);
 Node repeat(vec3 period, Node child);
+Node expression(Expression e);  ///< checks it (Expression::check)
 
 struct Scene {
     std::string name;
@@ -65,11 +93,29 @@ public:
     float eval(vec3 p) const;
     float operator()(vec3 p) const { return eval(p); }
     int size() const { return int(code_.size()); }  ///< instructions, the cost of one evaluation
+    int result() const { return result_; }           ///< the value register of the distance
+    int values() const { return values_; }           ///< value registers
 
     enum class Op : unsigned char {
         sphere, box, torus, cylinder, plane, min, max, subtract, smooth_min,
-        translate, rotate, scale_point, scale_value, repeat, constant
+        translate, rotate, scale_point, scale_value, repeat, constant,
+        // arithmetic (expression nodes): var_* read point register `point`; add, sub, mul read
+        // a and b; neg, square (a * a), sqrt read a
+        var_x, var_y, var_z, add, sub, mul, neg, square, sqrt
     };
+    /// Point ops write a point register; every other op writes value register dst.
+    static bool is_point_op(Op op) {
+        return op == Op::translate || op == Op::rotate || op == Op::scale_point || op == Op::repeat;
+    }
+    /// The value registers an op reads: 2 (a, b), 1 (a) or 0 (it reads the point or nothing).
+    static int value_inputs(Op op) {
+        switch (op) {
+        case Op::min: case Op::max: case Op::subtract: case Op::smooth_min:
+        case Op::add: case Op::sub: case Op::mul: return 2;
+        case Op::scale_value: case Op::neg: case Op::square: case Op::sqrt: return 1;
+        default: return 0;
+        }
+    }
     struct Instr {
         Op op;
         int dst, a, b;  ///< value registers (dst, inputs) or point registers for point ops

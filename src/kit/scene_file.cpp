@@ -1,11 +1,14 @@
 // The text scene format: a tokenizer that keeps line and column, and a recursive-descent parser.
 #include "kit/scene_file.hpp"
 
+#include "kit/vm_file.hpp"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace kit {
@@ -56,7 +59,7 @@ std::vector<Token> tokenize(const std::string& text) {
 }
 
 const char* kNodeList = "sphere, box, torus, cylinder, plane, union, intersection, subtraction, "
-                        "smooth_union, translate, rotate, scale, repeat";
+                        "smooth_union, translate, rotate, scale, repeat, expression";
 
 class Parser {
 public:
@@ -218,10 +221,58 @@ private:
             n.children = children(t);
             return n;
         }
+        if (k == "expression") return parse_expression(t);
         if (k == "{" || k == "}") fail(t, std::string("expected a shape or an operation (") +
                                               kNodeList + "), found " + shown(t));
         if (k.empty()) fail(t, "expected a shape or an operation, found the end of the file");
         fail(t, std::string("unknown node '") + k + "'; expected one of " + kNodeList);
+    }
+
+    // expression { name opcode args...  ... }: the .vm instructions (kit/vm_file.hpp) in braces;
+    // names are local to the braces, and the last instruction is the value.
+    Node parse_expression(const Token& owner) {
+        const Token& open = next();
+        if (open.text != "{")
+            fail(open, "expected '{' to open the instructions of 'expression', found " + shown(open));
+        Expression e;
+        std::map<std::string, int> index;
+        while (peek().text != "}") {
+            if (at_end())
+                fail(peek(), "expected '}' to close 'expression' opened at line " +
+                                 std::to_string(open.line) + ", found the end of the file");
+            const Token name = next();
+            const Token op = next();
+            Expression::Instr in{};
+            bool known = false;
+            for (int o = 0; o <= int(Expression::Op::max); ++o)
+                if (op.text == Expression::keyword(Expression::Op(o))) in.op = Expression::Op(o), known = true;
+            if (!known)
+                fail(op, "unknown opcode " + shown(op) + " after '" + name.text +
+                             "'; expected one of var-x, var-y, var-z, const, add, sub, mul, neg, "
+                             "square, sqrt, min, max");
+            if (in.op == Expression::Op::constant) {
+                in.c = number("the value of 'const'");
+            } else {
+                const int n = Expression::arity(in.op);
+                int* args[2] = {&in.a, &in.b};
+                for (int i = 0; i < n; ++i) {
+                    const Token& arg = next();
+                    auto it = index.find(arg.text);
+                    if (it == index.end())
+                        fail(arg, "'" + op.text + "' takes " + std::to_string(n) + " argument" +
+                                      (n == 1 ? "" : "s") + ", the names of earlier instructions; " +
+                                      shown(arg) + " is not one");
+                    *args[i] = it->second;
+                }
+            }
+            if (!index.emplace(name.text, int(e.code.size())).second)
+                fail(name, "'" + name.text + "' is defined a second time (a name is given once)");
+            e.code.push_back(in);
+            e.names.push_back(name.text);
+        }
+        next();  // "}"
+        if (e.code.empty()) fail(owner, "an expression needs at least one instruction");
+        return expression(std::move(e));
     }
 
     std::vector<Token> tokens_;
@@ -254,7 +305,12 @@ void write_node(std::ostringstream& out, const Node& n, int depth) {
     default: break;
     }
     bool leaf = n.kind <= NodeKind::plane;
-    if (!leaf) {
+    if (n.kind == NodeKind::expression) {
+        out << " {\n";
+        std::istringstream lines(vm_to_text(*n.expr));
+        for (std::string l; std::getline(lines, l);) out << pad << "  " << l << "\n";
+        out << pad << "}";
+    } else if (!leaf) {
         out << " {\n";
         for (const Node& c : n.children) write_node(out, c, depth + 1);
         out << pad << "}";
@@ -270,6 +326,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
 }
 
 Scene load_scene(const std::string& path) {
+    if (is_vm_path(path)) return vm_scene(path);
     if (!std::filesystem::is_regular_file(path))
         throw SceneError(path, 0, 0, std::filesystem::exists(path)
                                          ? "is not a file (expected a scene file)"

@@ -161,7 +161,7 @@ Scene resolve_scene(const std::string& arg) {
     std::string list;
     for (const Entry& e : kScenes) list += std::string(list.empty() ? "" : ", ") + e.name;
     throw std::invalid_argument("--scene '" + arg + "' is neither a built-in scene (" + list +
-                                ") nor a scene file that exists");
+                                ") nor a scene file (a .scene or a .vm expression) that exists");
 }
 
 }  // namespace kit

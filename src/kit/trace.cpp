@@ -228,15 +228,20 @@ struct Compiled {
         return op == Program::Op::sphere || op == Program::Op::box || op == Program::Op::torus ||
                op == Program::Op::cylinder || op == Program::Op::plane;
     }
+    /// The value ops that read a point register (and so take a folded translation).
+    static bool reads_point(Program::Op op) {
+        return is_primitive(op) || op == Program::Op::var_x || op == Program::Op::var_y ||
+               op == Program::Op::var_z;
+    }
     /// A primitive read only by the min right after it computes that min itself: one pass over
     /// the packet fewer, the same operands in the same order.
     void fuse_min() {
         readers.assign(size_t(values), 0);
-        for (const Program::Instr& x : code)
-            if (x.op == Program::Op::min || x.op == Program::Op::max ||
-                x.op == Program::Op::subtract || x.op == Program::Op::smooth_min)
-                ++readers[x.a], ++readers[x.b];
-            else if (x.op == Program::Op::scale_value) ++readers[x.a];
+        for (const Program::Instr& x : code) {
+            const int inputs = is_point_op(x.op) ? 0 : Program::value_inputs(x.op);
+            if (inputs >= 1) ++readers[x.a];
+            if (inputs == 2) ++readers[x.b];
+        }
         fuse.clear();
         size_t n = 0;  // fused in place: instruction n is written after k >= n is read
         for (size_t k = 0; k < code.size(); ++k, ++n) {
@@ -283,7 +288,7 @@ struct Compiled {
                 continue;  // folded into its primitives below
             Program::Instr y = x;
             vec3 off(0.0f);
-            if (is_primitive(y.op) && y.point < int(producer.size()) && producer[y.point] >= 0) {
+            if (reads_point(y.op) && y.point < int(producer.size()) && producer[y.point] >= 0) {
                 const Program::Instr& t = in[producer[y.point]];
                 if (t.op == Program::Op::translate && readers[t.dst] == 0) off = t.v, y.point = t.point;
             }

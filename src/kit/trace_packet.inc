@@ -150,6 +150,18 @@ KIT_INLINE Packet vmax(Packet x, Packet y) { return (x < y) ? y : x; }
         case Op::constant:
             for (int i = 0; i < L; ++i) out[i] = s;
             break;
+        // Arithmetic (expression nodes); var_* read p - offset like the primitives.
+        case Op::var_x: for (int i = 0; i < L; ++i) out[i] = px[i] - fx; break;
+        case Op::var_y: for (int i = 0; i < L; ++i) out[i] = py[i] - fy; break;
+        case Op::var_z: for (int i = 0; i < L; ++i) out[i] = pz[i] - fz; break;
+        case Op::add: KIT_HALVES(vout(out + o, vin(a + o) + vin(b + o))); break;
+        case Op::sub: KIT_HALVES(vout(out + o, vin(a + o) - vin(b + o))); break;
+        case Op::mul: KIT_HALVES(vout(out + o, vin(a + o) * vin(b + o))); break;
+        case Op::neg: KIT_HALVES(vout(out + o, -vin(a + o))); break;
+        case Op::square: KIT_HALVES(vout(out + o, vin(a + o) * vin(a + o))); break;
+        case Op::sqrt:
+            for (int i = 0; i < L; ++i) out[i] = std::sqrt(a[i]);
+            break;
         }
         // A fused min (Compiled::fuse_min): glm's min with the operands in the program's order.
         if (c.fuse[k] == 1) KIT_HALVES(vout(out + o, vmin(vin(b + o), vin(out + o))));
