@@ -233,6 +233,37 @@ TEST_CASE("differential: random expressions, pruned and SIMD against the scalar 
     CHECK(pruned_shorter > kPrograms / 2);       // and pruning had work to do
 }
 
+TEST_CASE("differential: the four-box interval pass equals the scalar one, bit for bit",
+          "[kit][expression][differential]") {
+    std::mt19937 rng(99);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    auto bits = [](float v) {
+        std::uint32_t b;
+        std::memcpy(&b, &v, 4);
+        return b;
+    };
+    for (int i = 0; i < 1000; ++i) {
+        const ExprTape tape = ExprTape::of(random_expression(rng));
+        Interval x[4], y[4], got[4];
+        for (int q = 0; q < 4; ++q) {
+            const float cx = u(rng), cy = u(rng), h = std::ldexp(1.0f, -(i % 12)) * std::fabs(u(rng));
+            x[q] = {cx - h, cx + h, false}, y[q] = {cy - h, cy + h, false};
+        }
+        std::vector<unsigned char> choice(tape.code.size());
+        prune_expr4(tape.code.data(), tape.code.size(), x, y, Interval::point(0.0f), nullptr, choice.data(), got);
+        for (int q = 0; q < 4; ++q) {
+            Interval want;
+            prune_expr(tape, x[q], y[q], Interval::point(0.0f), nullptr, &want);
+            CAPTURE(i, q, want.lo, want.hi, want.maybe_nan, got[q].lo, got[q].hi, got[q].maybe_nan);
+            REQUIRE(want.maybe_nan == got[q].maybe_nan);
+            if (!want.maybe_nan) {
+                CHECK(bits(want.lo) == bits(got[q].lo));
+                CHECK(bits(want.hi) == bits(got[q].hi));
+            }
+        }
+    }
+}
+
 TEST_CASE("differential: the packet tracer on expression scenes and kit::prune on every built-in scene",
           "[kit][expression][differential]") {
     std::mt19937 rng(7);
