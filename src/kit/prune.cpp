@@ -306,6 +306,20 @@ void prune_expr4(const ExprInstr* code, size_t n, const Interval (&x)[4], const 
         case Op::max: {
             const R4 A = R[in.a], B = R[in.b];
             R4 r = in.op == Op::min ? rmin4(A, B) : rmax4(A, B);
+            if (!(in.op == Op::min ? custom_min : custom_max)) {
+                // prune_min / prune_max, four boxes at once: never on a range that may be NaN;
+                // min: a when b.lo >= a.hi, b when b.hi < a.lo; max: a when a.lo >= b.hi, b when
+                // a.hi < b.lo.
+                const I4 ok = ~(A.nan | B.nan);
+                const I4 pick_a = ok & (in.op == Op::min ? B.lo >= A.hi : A.lo >= B.hi);
+                const I4 pick_b = ok & ~pick_a & (in.op == Op::min ? B.hi < A.lo : A.hi < B.lo);
+                r.lo = pick_a ? A.lo : pick_b ? B.lo : r.lo;
+                r.hi = pick_a ? A.hi : pick_b ? B.hi : r.hi;
+                r.nan = pick_a ? A.nan : pick_b ? B.nan : r.nan;
+                for (int i = 0; i < 4; ++i) c |= (pick_a[i] ? 1 : pick_b[i] ? 2 : 0) << (2 * i);
+                R[k] = r;
+                break;
+            }
             for (int i = 0; i < 4; ++i) {
                 const Interval a = lane(A, i), b = lane(B, i);
                 const Choice ch = in.op == Op::min ? (custom_min ? rules->min(a, b) : prune_min(a, b))
