@@ -63,6 +63,8 @@ add_library(labkit_kit STATIC
   src/kit/window.cpp
   src/kit/scene.cpp
   src/kit/scene_file.cpp
+  src/kit/vm_file.cpp
+  src/kit/render2d.cpp
   src/kit/scenes.cpp
   src/kit/trace.cpp
   src/kit/trace_health.cpp
@@ -85,6 +87,7 @@ add_library(labkit_kit STATIC
 target_include_directories(labkit_kit PUBLIC src)
 target_compile_definitions(labkit_kit PUBLIC GLM_FORCE_CTOR_INIT)
 set_source_files_properties(src/kit/trace.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")  # the packet tracer: see trace.cpp
+set_source_files_properties(src/kit/render2d.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")  # the 2D renderer's SIMD leaves
 set_source_files_properties(src/kit/marching_cubes.cpp PROPERTIES COMPILE_OPTIONS "-O3")  # the mesher: see marching_cubes.cpp
 target_link_libraries(labkit_kit PUBLIC glm::glm PkgConfig::CAIRO PkgConfig::OIIO SDL2::SDL2
                                         Threads::Threads)
@@ -109,10 +112,10 @@ labkit_add_lab(02-ray-marching lab02 PROGRAM_SOURCES views.cpp report.cpp)
 labkit_add_lab(03-gradient-normals lab03 PROGRAM_SOURCES views.cpp report.cpp)
 labkit_add_lab(04-metaballs lab04 PROGRAM_SOURCES views.cpp report.cpp)
 labkit_add_lab(05-marching-cubes lab05 PROGRAM_SOURCES views.cpp report.cpp)
-labkit_add_lab(06-pruning lab06 PROGRAM_SOURCES views.cpp report.cpp)
+labkit_add_lab(06-pruning lab06 PROGRAM_SOURCES views.cpp report.cpp prospero.cpp)
 if(LABKIT_ENGINE_CHECKS)
-  foreach(lab lab02 lab03 lab04 lab05 lab06)
-    labkit_add_bench(${lab})
+  foreach(bench lab02 lab03 lab04 lab05 lab06 prospero)
+    labkit_add_bench(${bench})
   endforeach()
 endif()
 
@@ -140,7 +143,8 @@ if(LABKIT_TESTS AND LABKIT_ENGINE_CHECKS)
     tests/kit/glsl_test.cpp
     tests/kit/scene_grid_test.cpp
     tests/kit/measure_test.cpp
-    tests/kit/bad_input_test.cpp)
+    tests/kit/bad_input_test.cpp
+    tests/kit/expression_test.cpp)
   target_link_libraries(kit_tests PRIVATE labkit_kit labkit_grading Catch2::Catch2WithMain)
   target_compile_definitions(kit_tests PRIVATE LABKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   find_program(LABKIT_GLSLANG_VALIDATOR glslangValidator)  # glslang-tools: tests/kit/glsl_test.cpp
