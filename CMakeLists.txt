@@ -50,33 +50,23 @@ add_library(labkit_kit STATIC
   src/kit/canvas.cpp
   src/kit/plot.cpp
   src/kit/window.cpp
-  src/kit/scene.cpp
   src/kit/scene_file.cpp
   src/kit/scenes.cpp
-  src/kit/trace.cpp
   src/kit/slice.cpp
   src/kit/exactness.cpp
   src/kit/figure.cpp
   src/kit/measure.cpp
-  src/kit/gradient.cpp
-  src/kit/intersect.cpp
-  src/kit/metaballs.cpp
-  src/kit/contour.cpp
   src/kit/mc_tables.cpp
-  src/kit/marching_cubes.cpp
   src/kit/mesh.cpp
-  src/kit/interval.cpp
-  src/kit/prune.cpp
-  src/kit/glsl.cpp
   src/kit/scene_grid.cpp
   src/kit/cli.cpp)
 target_include_directories(labkit_kit PUBLIC src)
 target_compile_definitions(labkit_kit PUBLIC GLM_FORCE_CTOR_INIT)
 target_compile_options(labkit_kit PRIVATE -Wall -Wextra)
-set_source_files_properties(src/kit/trace.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")  # the packet tracer: see trace.cpp
-set_source_files_properties(src/kit/marching_cubes.cpp PROPERTIES COMPILE_OPTIONS "-O3")  # the mesher: see marching_cubes.cpp
 target_link_libraries(labkit_kit PUBLIC glm::glm PkgConfig::CAIRO PkgConfig::OIIO SDL2::SDL2
-                                        Threads::Threads)
+                                        Threads::Threads labkit_reference)
+# The part of the engine that answers the labs' tasks: from source, or prebuilt in a student kit.
+include(cmake/labkit_reference.cmake)
 
 # --- the labs --------------------------------------------------------------------------------
 include(cmake/labkit_add_lab.cmake)

@@ -2,7 +2,7 @@
 // and its 3 partials), through a compiled Program or any templated callable; finite differences.
 //
 // Sections: 1. Dual (a number and its gradient)  2. DualVec2 / DualVec3 (points of duals)
-//           3. generic:: the engine's SDF formulas for any number type  4. gradients of callables
+//           3. (the SDF formulas for any number type: the reference part's)  4. gradients of callables
 //           5. gradients and double evaluation of a Program  6. finite-difference normals, angles
 //
 // Why dual numbers: every SDF here is a composition of +, *, /, sqrt, min and max, so carrying
@@ -13,6 +13,7 @@
 // has gradient 0 under length(): the centre of a sphere has no direction, never a NaN.
 #pragma once
 
+#include "kit/function_ref.hpp"
 #include "kit/math.hpp"
 #include "kit/scene.hpp"
 
@@ -166,35 +167,9 @@ template <class S> struct base_number<DualVec3<S>> { using type = S; };
 template <class T> using base_number_t = typename base_number<std::decay_t<T>>::type;
 
 // ---------------------------------------------------------------------------------------------
-// 3. The engine's SDF formulas (kit/sdf.hpp) for any point type: vec3, dvec3, DualVec3
+// 3. The engine's SDF formulas for any number type (vec3, dvec3, DualVec3) are the reference
+//    part's (kit/reference/generic_sdf.hpp): a compiled Program's gradient() uses them.
 // ---------------------------------------------------------------------------------------------
-
-namespace generic {
-template <class P, class B> auto sdSphere(const P& p, B r) { return length(p) - r; }  // exact
-template <class P, class B> auto sdBox(const P& p, glm::vec<3, B> b) {  // exact
-    P q = abs(p) - b;
-    return length(max(q, B(0))) + min(max_component(q), B(0));
-}
-template <class P, class B> auto sdTorus(const P& p, glm::vec<2, B> t) {  // exact
-    auto q = make_vec2(length(xz(p)) - t.x, p.y);
-    return length(q) - t.y;
-}
-template <class P, class B> auto sdCylinder(const P& p, B r, B h) {  // exact
-    auto d = abs(make_vec2(length(xz(p)), p.y)) - glm::vec<2, B>(r, h);
-    return min(max(d.x, d.y), B(0)) + length(max(d, B(0)));
-}
-template <class P, class B> auto sdPlane(const P& p, glm::vec<3, B> n, B h) { return dot(p, n) + h; }
-/// The polynomial smooth min, written so that its derivative is exact at a == b too: with
-/// lo <= hi, h = max(k - (hi - lo), 0) / k has no kink inside the blend.
-template <class T, class B> T opSmoothUnion(const T& a, const T& b, B k) {  // bound
-    if (!(k > B(0))) return min(a, b);
-    const T& lo = b < a ? b : a;
-    const T& hi = b < a ? a : b;
-    T h = max(T(k) - (hi - lo), T(B(0))) / T(k);
-    return lo - h * h * T(k * B(0.25));
-}
-template <class P, class B> P opRepeat(const P& p, glm::vec<3, B> c) { return p - c * round(p / c); }
-}  // namespace generic
 
 // ---------------------------------------------------------------------------------------------
 // 4. Gradients of callables: f must accept a DualVec3 (a generic lambda `[](auto p) {...}`)
@@ -246,33 +221,12 @@ int fd_evaluations(FdMethod m);          ///< 6, 4, 4
 /// Throws std::invalid_argument naming h unless h is a finite number > 0.
 void check_step(double h, const char* who);
 
-/// The normal of f at p by finite differences with step h, or no direction. V is vec3 (f in
-/// float) or dvec3 (f in double). Never NaN; h <= 0 or non-finite throws std::invalid_argument.
-template <class Sdf, class V>
-std::optional<V> fd_normal(FdMethod m, const Sdf& f, V p, base_number_t<V> h) {
-    using S = base_number_t<V>;
-    check_step(double(h), "fd_normal");
-    V g(S(0));
-    if (m == FdMethod::central) {  // x, y, z in turn (the order the step view shows)
-        for (int i = 0; i < 3; ++i) {
-            V e(S(0));
-            e[i] = h;
-            S ahead = f(p + e), behind = f(p - e);
-            g[i] = ahead - behind;
-        }
-    } else if (m == FdMethod::forward) {
-        S f0 = f(p);
-        for (int i = 0; i < 3; ++i) {
-            V e(S(0));
-            e[i] = h;
-            g[i] = f(p + e) - f0;
-        }
-    } else {  // the four corners of a tetrahedron, k = (1, -1): no axis is treated first
-        const V corners[4] = {V(1, -1, -1), V(-1, -1, 1), V(-1, 1, -1), V(1, 1, 1)};
-        for (const V& k : corners) g += k * S(f(p + k * h));
-    }
-    return unit_or_none(g);
-}
+/// The normal of f at p by finite differences with step h, or no direction: in float (f of a
+/// vec3) or in double (f of a dvec3). Never NaN; h <= 0 or non-finite throws
+/// std::invalid_argument. (Lab 03's reference; a compiled scene takes the direct overload.)
+std::optional<vec3> fd_normal(FdMethod m, SdfRef f, vec3 p, float h);
+std::optional<vec3> fd_normal(FdMethod m, const Program& f, vec3 p, float h);
+std::optional<dvec3> fd_normal(FdMethod m, SdfRefD f, dvec3 p, double h);
 
 /// The float step that balances rounding and truncation at p for features of size `feature`
 /// (a radius of curvature): rounding error ~ eps s / h with s = max(1, |p|), truncation ~

@@ -1,6 +1,7 @@
-// The engine's own signed distance functions and operators (Inigo Quilez's names and formulas,
-// centred at the origin, y up). Each says whether it is an exact distance or only a bound.
-// The labs' reference: lab programs run these beside the student's versions.
+// The engine's own signed distance functions and operators (Inigo Quilez's names, centred at the
+// origin, y up). Each says whether it is an exact distance or only a bound. The labs' reference:
+// lab programs run these beside the student's versions. Defined in the reference part of the
+// engine (src/kit/reference/), which the student kit ships compiled.
 #pragma once
 
 #include "kit/math.hpp"
@@ -8,40 +9,23 @@
 namespace kit::sdf {
 
 // --- primitives ------------------------------------------------------------------------------
-inline float sdSphere(vec3 p, float r) { return length(p) - r; }  // exact
-
-inline float sdBox(vec3 p, vec3 b) {  // exact
-    vec3 q = abs(p) - b;
-    return length(max(q, 0.0f)) + min(max_component(q), 0.0f);
-}
-
-inline float sdTorus(vec3 p, vec2 t) {  // exact; t = (major radius R, tube radius r), axis y
-    vec2 q(length(xz(p)) - t.x, p.y);
-    return length(q) - t.y;
-}
-
-inline float sdCylinder(vec3 p, float r, float h) {  // exact; capped, axis y, half-height h
-    vec2 d = abs(vec2(length(xz(p)), p.y)) - vec2(r, h);
-    return min(max(d.x, d.y), 0.0f) + length(max(d, 0.0f));
-}
-
-inline float sdPlane(vec3 p, vec3 n, float h) { return dot(p, n) + h; }  // exact for unit n
+float sdSphere(vec3 p, float r);               ///< exact
+float sdBox(vec3 p, vec3 b);                   ///< exact; b = half-extents
+float sdTorus(vec3 p, vec2 t);                 ///< exact; t = (major radius R, tube radius r), axis y
+float sdCylinder(vec3 p, float r, float h);    ///< exact; capped, axis y, half-height h
+float sdPlane(vec3 p, vec3 n, float h);        ///< exact for unit n
 
 // --- CSG ---------------------------------------------------------------------------------------
-inline float opUnion(float a, float b) { return min(a, b); }          // exact outside, bound inside
-inline float opIntersection(float a, float b) { return max(a, b); }   // bound
-inline float opSubtraction(float a, float b) { return max(a, -b); }   // bound; a minus b
+float opUnion(float a, float b);         ///< exact outside, bound inside
+float opIntersection(float a, float b);  ///< bound
+float opSubtraction(float a, float b);   ///< bound; a minus b
 
-/// Polynomial smooth minimum (IQ's quadratic form), blend width k in distance units.
+/// Polynomial smooth minimum (IQ's quadratic form), blend width k in distance units; a bound.
 /// k <= 0 (or NaN) means no blend: plain min, never a division by zero.
-inline float opSmoothUnion(float a, float b, float k) {  // bound
-    if (!(k > 0.0f)) return min(a, b);
-    float h = max(k - std::abs(a - b), 0.0f) / k;
-    return min(a, b) - h * h * k * 0.25f;
-}
+float opSmoothUnion(float a, float b, float k);
 
 // --- transforms of the point (the distance is evaluated at the transformed point) --------------
 /// Repetition: the cell of p for a period c (per axis) in [-c/2, c/2]; c = 0 is an error.
-inline vec3 opRepeat(vec3 p, vec3 c) { return p - c * glm::round(p / c); }
+vec3 opRepeat(vec3 p, vec3 c);
 
 }  // namespace kit::sdf

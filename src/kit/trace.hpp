@@ -4,6 +4,7 @@
 #pragma once
 
 #include "kit/camera.hpp"
+#include "kit/function_ref.hpp"
 #include "kit/image.hpp"
 #include "kit/scene.hpp"
 
@@ -45,43 +46,17 @@ struct RayResult {
 
 /// Sphere tracing of one ray, with the loop of the classic GLSL tracer: evaluate d at t; hit if
 /// d < epsilon; else t += d; miss once t >= t_max; the budget is spent after max_steps.
-template <class Sdf> RayResult sphere_trace(const Sdf& sdf, const Ray& ray, const TraceSettings& s) {
-    RayResult r;
-    float t = 0.0f;
-    for (int i = 0; i < s.max_steps; ++i) {
-        float d = sdf(ray.at(t));
-        r.steps = i + 1;
-        if (std::isnan(d)) return {t, r.steps, StopReason::bad_value};
-        if (d < s.epsilon) return {t, r.steps, StopReason::hit};
-        t += d;
-        if (t >= s.t_max) return {t, r.steps, StopReason::miss};
-    }
-    return {t, r.steps, StopReason::budget};
-}
+/// (The engine's reference for Lab 02's lab02.t2; a compiled scene takes the direct overload.)
+RayResult sphere_trace(SdfRef sdf, const Ray& ray, const TraceSettings& s);
+RayResult sphere_trace(const Program& sdf, const Ray& ray, const TraceSettings& s);
 
 /// Fixed-step marching of one ray (the engine's reference for Lab 02's lab02.t1): samples
 /// t = i * dt, a hit at the first sample where d <= 0; same stop reasons and budget as above.
-template <class Sdf>
-RayResult fixed_step_trace(const Sdf& sdf, const Ray& ray, float dt, const TraceSettings& s) {
-    float t = 0.0f;
-    for (int i = 0; i < s.max_steps; ++i) {
-        float d = sdf(ray.at(t));
-        if (std::isnan(d)) return {t, i + 1, StopReason::bad_value};
-        if (d <= 0.0f) return {t, i + 1, StopReason::hit};
-        t = float(i + 1) * dt;
-        if (t >= s.t_max) return {t, i + 1, StopReason::miss};
-    }
-    return {t, s.max_steps, StopReason::budget};
-}
+RayResult fixed_step_trace(SdfRef sdf, const Ray& ray, float dt, const TraceSettings& s);
 
 /// Central-difference normal with step h (6 evaluations); (0, 0, 0) when there is no direction.
-template <class Sdf> vec3 normal_central(const Sdf& sdf, vec3 p, float h) {
-    vec3 g(sdf(p + vec3(h, 0, 0)) - sdf(p - vec3(h, 0, 0)),
-           sdf(p + vec3(0, h, 0)) - sdf(p - vec3(0, h, 0)),
-           sdf(p + vec3(0, 0, h)) - sdf(p - vec3(0, 0, h)));
-    float len = length(g);
-    return (len > 0 && std::isfinite(len)) ? g / len : vec3(0.0f);
-}
+vec3 normal_central(SdfRef sdf, vec3 p, float h);
+vec3 normal_central(const Program& sdf, vec3 p, float h);
 
 /// Ambient + diffuse + specular, as in the classic shader (light, eye, normal n).
 vec3 shade_phong(vec3 p, vec3 n, vec3 eye, vec3 light);
@@ -104,40 +79,9 @@ struct TraceImages {
 void parallel_tiles(int w, int h, int tile, int threads,
                     const std::function<void(int, int, int, int)>& work);
 
-/// Renders `sdf` seen by `camera`.
-template <class Sdf>
-TraceImages render(const Sdf& sdf, const Camera& camera, const TraceSettings& s) {
-    const int W = camera.width, H = camera.height;
-    TraceImages out;
-    out.depth = Image(W, H, 1);
-    if (s.diagnostics) out.steps = Image(W, H, 1), out.reason = Image(W, H, 1);
-    if (s.shade) out.shaded = Image(W, H, 3);
-    std::atomic<long> evaluations{0};
-    parallel_tiles(W, H, 16, s.threads, [&](int x0, int y0, int x1, int y1) {
-        long evals = 0;
-        for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) {
-                Ray ray = camera.ray(float(x) + 0.5f, float(y) + 0.5f);
-                RayResult r = sphere_trace(sdf, ray, s);
-                evals += r.steps;
-                bool hit = r.reason == StopReason::hit;
-                out.depth.at(x, y) = hit ? r.t : s.t_max;
-                if (s.diagnostics) {
-                    out.steps.at(x, y) = float(r.steps);
-                    out.reason.at(x, y) = float(int(r.reason));
-                }
-                if (s.shade && hit) {
-                    vec3 p = ray.at(r.t);
-                    vec3 n = normal_central(sdf, p, s.epsilon);
-                    evals += 6;
-                    out.shaded.set_rgb(x, y, shade_phong(p, n, camera.eye, s.light));
-                }
-            }
-        evaluations += evals;
-    });
-    out.evaluations = evaluations;
-    return out;
-}
+/// Renders `sdf` seen by `camera` (any callable: a student's function renders as the engine's).
+TraceImages render(SdfRef sdf, const Camera& camera, const TraceSettings& s);
+TraceImages render(const Program& sdf, const Camera& camera, const TraceSettings& s);
 
 /// The fast path for a compiled scene: the same images as render(program, camera, s), bit for
 /// bit, but rays are marched 48 at a time in structure-of-arrays form (packets of neighbouring

@@ -111,20 +111,27 @@ TEST_CASE("gradient at kinks takes the winning branch, with no direction at a sp
 }
 
 TEST_CASE("smooth union: exact derivative, also where both distances are equal", "[gradient]") {
-    const double k = 0.5;
-    for (double t : {-0.2, -1e-7, 0.0, 1e-7, 0.3}) {
-        Dual3d a(0.1 + t, {1, 0, 0}), b(0.1, {0, 1, 0});
-        Dual3d r = generic::opSmoothUnion(a, b, k);
+    // The blend of two planes, a = x + ha and b = y + hb: its gradient at the origin is
+    // (d blend / da, d blend / db, 0), so the derivative in the two arguments.
+    const float k = 0.5f;
+    auto blend_of = [&](float ha, float hb) {
+        return Program(smooth_unite(k, {plane({1, 0, 0}, ha), plane({0, 1, 0}, hb)}));
+    };
+    for (float t : {-0.2f, -1e-7f, 0.0f, 1e-7f, 0.3f}) {
+        const float ha = 0.1f + t, hb = 0.1f;
+        const Program blend = blend_of(ha, hb);
+        Dual3d r = gradient(blend, dvec3(0.0));
         // Central differences in the two arguments, in double.
-        auto f = [&](double x, double y) { return generic::opSmoothUnion(x, y, k); };
-        double e = 1e-6;
-        double dx = (f(a.v + e, b.v) - f(a.v - e, b.v)) / (2 * e), dy = (f(a.v, b.v + e) - f(a.v, b.v - e)) / (2 * e);
+        const double e = 1e-6;
+        auto f = [&](double dx, double dy) { return eval_double(blend, dvec3(dx, dy, 0)); };
+        double dx = (f(e, 0) - f(-e, 0)) / (2 * e), dy = (f(0, e) - f(0, -e)) / (2 * e);
         CAPTURE(t, r.d, dx, dy);
         CHECK_THAT(r.d.x, WithinAbs(dx, 1e-6));
         CHECK_THAT(r.d.y, WithinAbs(dy, 1e-6));
-        CHECK_THAT(r.v, WithinAbs(double(sdf::opSmoothUnion(float(a.v), float(b.v), float(k))), 1e-6));
+        CHECK(r.d.z == 0.0);
+        CHECK_THAT(r.v, WithinAbs(double(sdf::opSmoothUnion(ha, hb, k)), 1e-6));
     }
-    Dual3d tie = generic::opSmoothUnion(Dual3d(0.2, {1, 0, 0}), Dual3d(0.2, {0, 1, 0}), 0.5);
+    Dual3d tie = gradient(blend_of(0.2f, 0.2f), dvec3(0.0));
     CHECK(tie.d == dvec3(0.5, 0.5, 0));  // the average at a == b: C1, no kink
 }
 
@@ -140,9 +147,12 @@ TEST_CASE("gradient of a generic lambda: metaballs, a non-distance field", "[gra
     dvec3 want = 2.0 * 0.36 * d1 / std::pow(glm::dot(d1, d1), 2.0) + 2.0 * 0.25 * d2 / std::pow(glm::dot(d2, d2), 2.0);
     check_vec(g.d, want, 1e-4);
     CHECK_THAT(g.v, WithinAbs(meta(p), 1e-6));
-    // The generic formulas work in float, in double and with duals alike.
-    auto torus = [](auto q) { return generic::sdTorus(q, vec2(1.0f, 0.3f)); };
-    CHECK_THAT(gradient(torus, vec3(1.3f, 0.2f, 0.1f)).v, WithinAbs(sdf::sdTorus({1.3f, 0.2f, 0.1f}, {1.0f, 0.3f}), 1e-6));
+    // A compiled scene's formulas work in float, in double and with duals alike.
+    const Program ring(torus(1.0f, 0.3f));
+    const float at_ring = sdf::sdTorus({1.3f, 0.2f, 0.1f}, {1.0f, 0.3f});
+    CHECK_THAT(gradient(ring, vec3(1.3f, 0.2f, 0.1f)).v, WithinAbs(at_ring, 1e-6));
+    CHECK_THAT(gradient(ring, dvec3(vec3(1.3f, 0.2f, 0.1f))).v, WithinAbs(at_ring, 1e-6));
+    CHECK_THAT(eval_double(ring, dvec3(vec3(1.3f, 0.2f, 0.1f))), WithinAbs(at_ring, 1e-6));
 }
 
 TEST_CASE("fd_normal: unit vectors or no direction, and a checked step", "[gradient]") {

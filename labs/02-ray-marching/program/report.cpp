@@ -7,6 +7,7 @@
 #include "kit/figure.hpp"
 #include "kit/intersect.hpp"
 #include "kit/measure.hpp"
+#include "kit/sdf.hpp"
 #include "kit/task.hpp"
 
 #include <cmath>
@@ -220,7 +221,7 @@ std::string stiff_section(const LabOptions& o) {
         }
         rows.push_back({name, "sphere tracing", res, expected, ok});
     };
-    Sdf sphere = [](vec3 p) { return length(p) - 1.0f; };
+    Sdf sphere = [](vec3 p) { return kit::sdf::sdSphere(p, 1.0f); };
     MarchSettings tangent = s;
     tangent.epsilon = 1e-6f;
     ray_row("ray tangent to a sphere", sphere, {{1, 0, 5}, {0, 0, -1}}, tangent, "budget spent (d -> 0 slowly)", StopReason::budget);

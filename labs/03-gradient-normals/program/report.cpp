@@ -34,7 +34,7 @@ constexpr double kNoDirectionDeg = 90;  // "no direction" counts as a random dir
 const double kEpsF = std::numeric_limits<float>::epsilon(), kEpsD = std::numeric_limits<double>::epsilon();
 
 std::string unfinished_of(FdMethod m) {
-    return unfinished_task([&] { student_normal(m, [](vec3 p) { return length(p) - 1.0f; }, vec3(1, 0, 0), 1e-3f); });
+    return unfinished_task([&] { student_normal(m, [](vec3 p) { return kit::sdf::sdSphere(p, 1.0f); }, vec3(1, 0, 0), 1e-3f); });
 }
 
 double percentile(std::vector<double> v, double q) {
@@ -409,10 +409,8 @@ std::string stiff_section(const std::string& out) {
         auto d1 = q - vec3(-0.5f, 0, 0), d2 = q - vec3(0.6f, 0.2f, 0), d3 = q - vec3(0, -0.5f, 0.3f);
         return 1.0f - 0.36f / dot(d1, d1) - 0.25f / dot(d2, d2) - 0.16f / dot(d3, d3);
     };
-    auto blend = [](auto q) {
-        return generic::opSmoothUnion(generic::sdSphere(q - vec3(-0.5f, 0, 0), 0.6f),
-                                      generic::sdSphere(q - vec3(0.5f, 0.1f, 0), 0.5f), 0.8f);
-    };
+    const Program blend(kit::smooth_unite(0.8f, {kit::translate({-0.5f, 0, 0}, kit::sphere(0.6f)),
+                                                 kit::translate({0.5f, 0.1f, 0}, kit::sphere(0.5f))}));
     auto field_row = [&](const char* name, auto field) {
         Random rng(9);
         std::vector<double> err, mag;

@@ -1,6 +1,7 @@
-// The tracer's non-template parts: tiles over threads, stop-reason names, the shading model,
-// and the fast path for compiled scenes (render_packets: 48 rays at a time, structure of arrays).
-// Sections: names and shading, tiles, the packet tracer.
+// The tracer: tiles over threads, stop-reason names, the shading model, the scalar tracer of any
+// callable (sphere_trace, fixed_step_trace, normal_central, render: Lab 02's reference), and the
+// fast path for compiled scenes (render_packets: 48 rays at a time, structure of arrays).
+// Sections: names and shading, tiles, the scalar tracer, the packet tracer.
 #include "kit/trace.hpp"
 
 #include "kit/prune.hpp"
@@ -160,6 +161,96 @@ void parallel_tiles(int w, int h, int tile, int threads,
         for (auto& t : pool) t.join();
     }
     if (error) std::rethrow_exception(error);
+}
+
+// ---- the scalar tracer: any callable, one ray at a time ----------------------------------------
+namespace {
+
+template <class Sdf> RayResult sphere_trace_any(const Sdf& sdf, const Ray& ray, const TraceSettings& s) {
+    RayResult r;
+    float t = 0.0f;
+    for (int i = 0; i < s.max_steps; ++i) {
+        float d = sdf(ray.at(t));
+        r.steps = i + 1;
+        if (std::isnan(d)) return {t, r.steps, StopReason::bad_value};
+        if (d < s.epsilon) return {t, r.steps, StopReason::hit};
+        t += d;
+        if (t >= s.t_max) return {t, r.steps, StopReason::miss};
+    }
+    return {t, r.steps, StopReason::budget};
+}
+
+template <class Sdf> vec3 normal_central_any(const Sdf& sdf, vec3 p, float h) {
+    vec3 g(sdf(p + vec3(h, 0, 0)) - sdf(p - vec3(h, 0, 0)),
+           sdf(p + vec3(0, h, 0)) - sdf(p - vec3(0, h, 0)),
+           sdf(p + vec3(0, 0, h)) - sdf(p - vec3(0, 0, h)));
+    float len = length(g);
+    return (len > 0 && std::isfinite(len)) ? g / len : vec3(0.0f);
+}
+
+template <class Sdf>
+TraceImages render_any(const Sdf& sdf, const Camera& camera, const TraceSettings& s) {
+    const int W = camera.width, H = camera.height;
+    TraceImages out;
+    out.depth = Image(W, H, 1);
+    if (s.diagnostics) out.steps = Image(W, H, 1), out.reason = Image(W, H, 1);
+    if (s.shade) out.shaded = Image(W, H, 3);
+    std::atomic<long> evaluations{0};
+    parallel_tiles(W, H, 16, s.threads, [&](int x0, int y0, int x1, int y1) {
+        long evals = 0;
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) {
+                Ray ray = camera.ray(float(x) + 0.5f, float(y) + 0.5f);
+                RayResult r = sphere_trace_any(sdf, ray, s);
+                evals += r.steps;
+                bool hit = r.reason == StopReason::hit;
+                out.depth.at(x, y) = hit ? r.t : s.t_max;
+                if (s.diagnostics) {
+                    out.steps.at(x, y) = float(r.steps);
+                    out.reason.at(x, y) = float(int(r.reason));
+                }
+                if (s.shade && hit) {
+                    vec3 p = ray.at(r.t);
+                    vec3 n = normal_central_any(sdf, p, s.epsilon);
+                    evals += 6;
+                    out.shaded.set_rgb(x, y, shade_phong(p, n, camera.eye, s.light));
+                }
+            }
+        evaluations += evals;
+    });
+    out.evaluations = evaluations;
+    return out;
+}
+
+}  // namespace
+
+RayResult sphere_trace(SdfRef sdf, const Ray& ray, const TraceSettings& s) {
+    return sphere_trace_any(sdf, ray, s);
+}
+RayResult sphere_trace(const Program& sdf, const Ray& ray, const TraceSettings& s) {
+    return sphere_trace_any(sdf, ray, s);
+}
+
+RayResult fixed_step_trace(SdfRef sdf, const Ray& ray, float dt, const TraceSettings& s) {
+    float t = 0.0f;
+    for (int i = 0; i < s.max_steps; ++i) {
+        float d = sdf(ray.at(t));
+        if (std::isnan(d)) return {t, i + 1, StopReason::bad_value};
+        if (d <= 0.0f) return {t, i + 1, StopReason::hit};
+        t = float(i + 1) * dt;
+        if (t >= s.t_max) return {t, i + 1, StopReason::miss};
+    }
+    return {t, s.max_steps, StopReason::budget};
+}
+
+vec3 normal_central(SdfRef sdf, vec3 p, float h) { return normal_central_any(sdf, p, h); }
+vec3 normal_central(const Program& sdf, vec3 p, float h) { return normal_central_any(sdf, p, h); }
+
+TraceImages render(SdfRef sdf, const Camera& camera, const TraceSettings& s) {
+    return render_any(sdf, camera, s);
+}
+TraceImages render(const Program& sdf, const Camera& camera, const TraceSettings& s) {
+    return render_any(sdf, camera, s);
 }
 
 // ---- the packet tracer ----------------------------------------------------------------------
@@ -434,7 +525,7 @@ struct Hit {
 // loops use that target's registers; picked once at run time (kernels() below).
 #define KIT_ISA 0
 namespace generic {
-#include "kit/trace_packet.inc"
+#include "kit/reference/trace_packet.inc"
 }  // namespace generic
 #undef KIT_ISA
 #ifdef KIT_X86_DISPATCH
@@ -442,7 +533,7 @@ namespace generic {
 #pragma GCC target("avx2")
 #define KIT_ISA 256
 namespace avx2 {
-#include "kit/trace_packet.inc"
+#include "kit/reference/trace_packet.inc"
 }  // namespace avx2
 #undef KIT_ISA
 #pragma GCC pop_options
@@ -450,7 +541,7 @@ namespace avx2 {
 #pragma GCC target("avx512f")
 #define KIT_ISA 512
 namespace avx512 {
-#include "kit/trace_packet.inc"
+#include "kit/reference/trace_packet.inc"
 }  // namespace avx512
 #undef KIT_ISA
 #pragma GCC pop_options

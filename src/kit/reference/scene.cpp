@@ -2,6 +2,7 @@
 // node-by-node evaluator that lets a lab render any scene with the student's functions.
 #include "kit/scene.hpp"
 
+#include "kit/reference/sdf_impl.hpp"
 #include "kit/sdf.hpp"
 
 #include <cmath>
@@ -190,7 +191,7 @@ float Program::run(const std::vector<Instr>& code, int result, int values, int p
     if (values > kStack) val = (vh.resize(values), vh.data());
     if (points > kStack) pt = (ph.resize(points), ph.data());
     pt[0] = p;
-    using namespace sdf;
+    using namespace sdf_impl;  // inline: the interpreter's hot loop
     for (const Instr& in : code) {
         switch (in.op) {
         case Op::sphere: val[in.dst] = sdSphere(pt[in.point], in.s); break;
@@ -226,7 +227,7 @@ float eval_tree(const Node& n, vec3 p, const SdfOps& ops) {
     case NodeKind::box: return ops.box(p, n.v);
     case NodeKind::torus: return ops.torus(p, vec2(n.v.x, n.v.y));
     case NodeKind::cylinder: return ops.cylinder(p, n.v.x, n.v.y);
-    case NodeKind::plane: return sdf::sdPlane(p, n.v, n.s);
+    case NodeKind::plane: return sdf_impl::sdPlane(p, n.v, n.s);
     case NodeKind::union_: return fold(ops.op_union, p);
     case NodeKind::intersection: return fold(ops.op_intersection, p);
     case NodeKind::subtraction: return fold(ops.op_subtraction, p);

@@ -1,6 +1,9 @@
 // Gradients of compiled scenes: the Program's instructions interpreted once for any number type
-// (float, double, dual numbers), so value, double value and exact gradient share one code path.
+// (float, double, dual numbers), so value, double value and exact gradient share one code path;
+// finite-difference normals (Lab 03's reference).
 #include "kit/gradient.hpp"
+
+#include "kit/reference/generic_sdf.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -93,6 +96,40 @@ const char* fd_method_name(FdMethod m) {
 }
 
 int fd_evaluations(FdMethod m) { return m == FdMethod::central ? 6 : 4; }
+
+namespace {
+template <class Sdf, class V>
+std::optional<V> fd_normal_any(FdMethod m, const Sdf& f, V p, base_number_t<V> h) {
+    using S = base_number_t<V>;
+    check_step(double(h), "fd_normal");
+    V g(S(0));
+    if (m == FdMethod::central) {  // x, y, z in turn (the order the step view shows)
+        for (int i = 0; i < 3; ++i) {
+            V e(S(0));
+            e[i] = h;
+            S ahead = f(p + e), behind = f(p - e);
+            g[i] = ahead - behind;
+        }
+    } else if (m == FdMethod::forward) {
+        S f0 = f(p);
+        for (int i = 0; i < 3; ++i) {
+            V e(S(0));
+            e[i] = h;
+            g[i] = f(p + e) - f0;
+        }
+    } else {  // the four corners of a tetrahedron, k = (1, -1): no axis is treated first
+        const V corners[4] = {V(1, -1, -1), V(-1, -1, 1), V(-1, 1, -1), V(1, 1, 1)};
+        for (const V& k : corners) g += k * S(f(p + k * h));
+    }
+    return unit_or_none(g);
+}
+}  // namespace
+
+std::optional<vec3> fd_normal(FdMethod m, SdfRef f, vec3 p, float h) { return fd_normal_any(m, f, p, h); }
+std::optional<vec3> fd_normal(FdMethod m, const Program& f, vec3 p, float h) {
+    return fd_normal_any(m, f, p, h);
+}
+std::optional<dvec3> fd_normal(FdMethod m, SdfRefD f, dvec3 p, double h) { return fd_normal_any(m, f, p, h); }
 
 void check_step(double h, const char* who) {
     if (!(h > 0) || !std::isfinite(h))

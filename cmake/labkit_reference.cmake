@@ -1,0 +1,88 @@
+# The engine's reference part (src/kit/reference/): the code that answers the labs' graded tasks
+# (the SDFs and operators, the march loops, marching squares and cubes, interval arithmetic and
+# pruning, and what evaluates them, the exact intersections included: a march in double).
+# The public headers in src/kit/ only declare it.
+#   In the kit it is built from source: target labkit_reference (a static library).
+#   The student kit (./labkit export-student) ships it prebuilt instead, for one platform:
+#   src/kit/reference/lib/liblabkit_reference-<platform>.a, and labkit_reference is that file.
+# labkit_kit links labkit_reference and labkit_reference links labkit_kit back (static
+# libraries; CMake repeats them on the link line).
+
+set(LABKIT_REFERENCE_DIR "${PROJECT_SOURCE_DIR}/src/kit/reference")
+set(LABKIT_REFERENCE_SOURCES sdf.cpp scene.cpp trace.cpp gradient.cpp contour.cpp metaballs.cpp
+                             marching_cubes.cpp interval.cpp prune.cpp glsl.cpp intersect.cpp)
+list(TRANSFORM LABKIT_REFERENCE_SOURCES PREPEND "${LABKIT_REFERENCE_DIR}/")
+
+# The platform a prebuilt library is for: processor, C library and C++ compiler, as in
+# x86_64-linux-gnu-glibc2.36-gcc12 (a static C++ library links with the same triple, the same
+# glibc or newer, and the same compiler's C++ library).
+execute_process(COMMAND getconf GNU_LIBC_VERSION OUTPUT_VARIABLE _libc
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+string(REGEX REPLACE "^glibc " "glibc" _libc "${_libc}")
+if(NOT _libc)
+  set(_libc "unknown-libc")
+endif()
+string(REGEX MATCH "^[0-9]+" _cxx_major "${CMAKE_CXX_COMPILER_VERSION}")
+string(TOLOWER "${CMAKE_CXX_COMPILER_ID}" _cxx)
+if(_cxx STREQUAL "gnu")
+  set(_cxx "gcc")
+endif()
+string(TOLOWER "${CMAKE_SYSTEM_PROCESSOR}-${CMAKE_SYSTEM_NAME}" _system)
+set(LABKIT_PLATFORM "${_system}-${_libc}-${_cxx}${_cxx_major}")
+set(LABKIT_REFERENCE_LIBRARY_NAME "liblabkit_reference-${LABKIT_PLATFORM}.a")
+# For ./labkit export-student, which names the library it ships from this file.
+file(WRITE "${CMAKE_BINARY_DIR}/labkit_reference_library_name.txt" "${LABKIT_REFERENCE_LIBRARY_NAME}\n")
+
+set(_present "")
+set(_missing "")
+foreach(src IN LISTS LABKIT_REFERENCE_SOURCES)
+  if(EXISTS "${src}")
+    list(APPEND _present "${src}")
+  else()
+    list(APPEND _missing "${src}")
+  endif()
+endforeach()
+
+if(NOT _missing)
+  add_library(labkit_reference STATIC ${LABKIT_REFERENCE_SOURCES})
+  target_include_directories(labkit_reference PUBLIC "${PROJECT_SOURCE_DIR}/src")
+  target_compile_definitions(labkit_reference PUBLIC GLM_FORCE_CTOR_INIT)
+  target_compile_options(labkit_reference PRIVATE -Wall -Wextra)
+  # the packet tracer and the mesher: see trace.cpp and marching_cubes.cpp
+  set_source_files_properties("${LABKIT_REFERENCE_DIR}/trace.cpp" PROPERTIES
+                              COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")
+  set_source_files_properties("${LABKIT_REFERENCE_DIR}/marching_cubes.cpp" PROPERTIES
+                              COMPILE_OPTIONS "-O3")
+  target_link_libraries(labkit_reference PUBLIC glm::glm PkgConfig::CAIRO PkgConfig::OIIO
+                                                SDL2::SDL2 Threads::Threads)
+  message(STATUS "Implicit Lab: the engine's reference part built from source (src/kit/reference/)")
+elseif(_present)
+  list(JOIN _missing "\n  " _missing_list)
+  message(FATAL_ERROR "Implicit Lab: src/kit/reference/ holds only some of the reference part's "
+                      "sources; missing:\n  ${_missing_list}\nRestore them (git checkout "
+                      "src/kit/reference) or delete them all to use the prebuilt library.")
+else()
+  set(_lib "${LABKIT_REFERENCE_DIR}/lib/${LABKIT_REFERENCE_LIBRARY_NAME}")
+  if(NOT EXISTS "${_lib}")
+    file(GLOB _shipped RELATIVE "${LABKIT_REFERENCE_DIR}/lib" "${LABKIT_REFERENCE_DIR}/lib/liblabkit_reference-*.a")
+    if(_shipped)
+      list(JOIN _shipped ", " _shipped)
+    else()
+      set(_shipped "none")
+    endif()
+    message(FATAL_ERROR
+      "Implicit Lab: this kit ships the engine's reference part prebuilt, and not for this "
+      "platform.\n  this platform: ${LABKIT_PLATFORM} (processor, C library, C++ compiler)\n"
+      "  shipped in src/kit/reference/lib/: ${_shipped}\n"
+      "Configure with the compiler the library was built with, or ask for a student kit "
+      "exported on this platform (in the full kit: ./labkit export-student DIR).")
+  endif()
+  add_library(labkit_reference STATIC IMPORTED GLOBAL)
+  set_target_properties(labkit_reference PROPERTIES IMPORTED_LOCATION "${_lib}")
+  target_link_libraries(labkit_reference INTERFACE glm::glm PkgConfig::CAIRO PkgConfig::OIIO
+                                                   SDL2::SDL2 Threads::Threads)
+  message(STATUS "Implicit Lab: the engine's reference part prebuilt for ${LABKIT_PLATFORM} "
+                 "(src/kit/reference/lib/${LABKIT_REFERENCE_LIBRARY_NAME})")
+endif()
+# The reference part calls the rest of the engine (images, cameras, canvases, parallel tiles).
+set_property(TARGET labkit_reference APPEND PROPERTY INTERFACE_LINK_LIBRARIES "$<LINK_ONLY:labkit_kit>")
