@@ -16,6 +16,9 @@ step() { printf '\n== student kit: %s\n' "$*"; }
 "$KIT/labkit" export-student "$dir"
 cd "$dir"
 [ ! -e solutions ] || fail "the export has solutions/"
+# The engine's answers ship compiled: no reference source, none of the answers' lines.
+[ ! -f "$KIT/.ci/reference_absent.sh" ] || bash "$KIT/.ci/reference_absent.sh" "$dir" \
+  || fail "the export holds the engine's reference code in source"
 
 step "1. the README's commands, as written"
 # Every line of the README's ```sh blocks. A line that opens the window or runs until Ctrl-C
