@@ -86,6 +86,16 @@ void your_intervals(const std::vector<Program::Instr>& code, const IntervalBox& 
             break;
         }
         case Op::constant: v = s; break;
+        // expression nodes: plain arithmetic in your interval operations
+        case Op::var_x: v = p.x; break;
+        case Op::var_y: v = p.y; break;
+        case Op::var_z: v = p.z; break;
+        case Op::add: v = iadd(a, b); break;
+        case Op::sub: v = isub(a, b); break;
+        case Op::mul: v = imul(a, b); break;
+        case Op::neg: v = isub(k(0.0f), a); break;
+        case Op::square: v = imax(imul(a, a), k(0.0f)); break;  // a * a is never below 0
+        case Op::sqrt: v = isqrt(a); break;
         }
     }
 }
