@@ -38,15 +38,16 @@ TEST_CASE("lab01.t1 sdSphere is the distance to a sphere", "[lab01][t1][points=2
     CHECK_NEAR(sdSphere({0, 0, -0.25f}, 1.0f), -0.75, kTol);
     CHECK_NEAR(sdSphere({0, 0, 0}, 2.0f), -2.0, kTol);
     CHECK_NEAR(sdSphere({3, 4, 0}, 0.0f), 5.0, kTol);  // radius 0: a point
-    CHECK(std::isnan(sdSphere(vec3(NAN), 1.0f)));  // a NaN point has no distance: say so (NaN)
+    CHECK(std::isnan(sdSphere(vec3(NAN), 1.0f)));      // a NaN point has no distance: say so (NaN)
 }
 
-TEST_CASE("lab01.t1 sdBox is exact outside faces, edges and corners, and inside", "[lab01][t1][points=3]") {
+TEST_CASE("lab01.t1 sdBox is exact outside faces, edges and corners, and inside",
+          "[lab01][t1][points=3]") {
     vec3 b(1.0f, 0.5f, 2.0f);
-    CHECK_NEAR(sdBox({3, 0, 0}, b), 2.0, kTol);               // off a face
+    CHECK_NEAR(sdBox({3, 0, 0}, b), 2.0, kTol);                // off a face
     CHECK_NEAR(sdBox({2, 1.5f, 0}, b), std::sqrt(2.0), kTol);  // off an edge
     CHECK_NEAR(sdBox({2, 1.5f, 3}, b), std::sqrt(3.0), kTol);  // off a corner
-    CHECK_NEAR(sdBox({0.5f, 0, 0}, b), -0.5, kTol);          // inside: nearest face
+    CHECK_NEAR(sdBox({0.5f, 0, 0}, b), -0.5, kTol);            // inside: nearest face
     CHECK_NEAR(sdBox({0, 0, 0}, b), -0.5, kTol);
     CHECK_NEAR(sdBox({1, 0, 0}, b), 0.0, kTol);
     CHECK_NEAR(sdBox({0, 2, 0}, vec3(0.0f)), 2.0, kTol);  // zero size: a point
@@ -55,26 +56,29 @@ TEST_CASE("lab01.t1 sdBox is exact outside faces, edges and corners, and inside"
 TEST_CASE("lab01.t1 sdTorus is the distance to a ring around y", "[lab01][t1][points=2]") {
     vec2 t(1.0f, 0.25f);
     CHECK_NEAR(sdTorus({1.5f, 0, 0}, t), 0.25, kTol);
-    CHECK_NEAR(sdTorus({0, 0, -1}, t), -0.25, kTol);  // in the tube's core
-    CHECK_NEAR(sdTorus({0, 0, 0}, t), 0.75, kTol);    // the hole's centre
-    CHECK_NEAR(sdTorus({1, 1, 0}, t), 0.75, kTol);    // above the core
+    CHECK_NEAR(sdTorus({0, 0, -1}, t), -0.25, kTol);               // in the tube's core
+    CHECK_NEAR(sdTorus({0, 0, 0}, t), 0.75, kTol);                 // the hole's centre
+    CHECK_NEAR(sdTorus({1, 1, 0}, t), 0.75, kTol);                 // above the core
     CHECK_NEAR(sdTorus({0, 1, 0}, {1, 0}), std::sqrt(2.0), kTol);  // a circle
 }
 
 TEST_CASE("lab01.t1 sdCylinder is capped, along y", "[lab01][t1][points=2]") {
-    CHECK_NEAR(sdCylinder({0, 3, 0}, 0.5f, 1.0f), 2.0, kTol);   // above the cap
-    CHECK_NEAR(sdCylinder({2, 0, 0}, 0.5f, 1.0f), 1.5, kTol);   // beside the side
+    CHECK_NEAR(sdCylinder({0, 3, 0}, 0.5f, 1.0f), 2.0, kTol);  // above the cap
+    CHECK_NEAR(sdCylinder({2, 0, 0}, 0.5f, 1.0f), 1.5, kTol);  // beside the side
     CHECK_NEAR(sdCylinder({0, 0, 1.5f}, 0.5f, 1.0f), 1.0, kTol);
     CHECK_NEAR(sdCylinder({1.5f, 2, 0}, 0.5f, 1.0f), std::sqrt(2.0), kTol);  // rim
-    CHECK_NEAR(sdCylinder({0, 0.8f, 0}, 0.5f, 1.0f), -0.2, kTol);  // inside, near cap
+    CHECK_NEAR(sdCylinder({0, 0.8f, 0}, 0.5f, 1.0f), -0.2, kTol);            // inside, near cap
     CHECK_NEAR(sdCylinder({0, 0, 0}, 0.5f, 1.0f), -0.5, kTol);
 }
 
-TEST_CASE("lab01.t1 the primitives are exact distances (|grad f| = 1, never too far)", "[lab01][t1][points=1]") {
+TEST_CASE("lab01.t1 the primitives are exact distances (|grad f| = 1, never too far)",
+          "[lab01][t1][points=1]") {
     auto check = [](const char* name, Sdf f) {
         kit::Exactness e = kit::measure_exactness(f, kLo, kHi, 600, 40);
-        INFO(name << ": p99 | |grad f| - 1 | = " << e.grad_error_p99 << ", samples claiming more than "
-                  "the true distance: " << e.violations << " of " << e.samples);
+        INFO(name << ": p99 | |grad f| - 1 | = " << e.grad_error_p99
+                  << ", samples claiming more than "
+                     "the true distance: "
+                  << e.violations << " of " << e.samples);
         CHECK(e.grad_error_p99 < kGradTol);
         CHECK(e.violations == 0);
     };
@@ -88,7 +92,8 @@ TEST_CASE("lab01.t1 the primitives are exact distances (|grad f| = 1, never too 
 // lab01.t2 CSG
 // ---------------------------------------------------------------------------------------------
 
-TEST_CASE("lab01.t2 union, intersection and subtraction of two distances", "[lab01][t2][points=3]") {
+TEST_CASE("lab01.t2 union, intersection and subtraction of two distances",
+          "[lab01][t2][points=3]") {
     CHECK(opUnion(0.3f, -0.2f) == -0.2f);
     CHECK(opUnion(2.0f, 1.0f) == 1.0f);
     CHECK(opIntersection(0.3f, -0.2f) == 0.3f);
@@ -100,7 +105,8 @@ TEST_CASE("lab01.t2 union, intersection and subtraction of two distances", "[lab
     CHECK(opUnion(inf, 1.0f) == 1.0f);  // an empty shape changes nothing
 }
 
-TEST_CASE("lab01.t2 CSG keeps a bound: never more than the true distance", "[lab01][t2][points=3]") {
+TEST_CASE("lab01.t2 CSG keeps a bound: never more than the true distance",
+          "[lab01][t2][points=3]") {
     auto check = [](const char* name, Sdf f) {
         kit::Exactness e = kit::measure_exactness(f, kLo, kHi, 600, 40);
         INFO(name << ": samples claiming more than the true distance: " << e.violations << " of "
@@ -132,12 +138,16 @@ TEST_CASE("lab01.t3 opRigid undoes a translation and a rotation", "[lab01][t3][p
     CHECK_NEAR(o.z, 0.0, kTol);
     // A placed box stays an exact distance.
     kit::Exactness e = kit::measure_exactness(
-        [&](vec3 p) { return engine_box(opRigid(p, R, {0.2f, -0.3f, 0.1f})); }, kLo, kHi, 600, 40);
+        [&](vec3 p) {
+            return engine_box(opRigid(p, R, {0.2f, -0.3f, 0.1f}));
+        },
+        kLo, kHi, 600, 40);
     CHECK(e.grad_error_p99 < kGradTol);
     CHECK(e.violations == 0);
 }
 
-TEST_CASE("lab01.t3 a sphere placed 1e4 and 1e6 away is as exact as float allows", "[lab01][t3][points=1]") {
+TEST_CASE("lab01.t3 a sphere placed 1e4 and 1e6 away is as exact as float allows",
+          "[lab01][t3][points=1]") {
     // A point far away is rounded to the float lattice; opRigid's p - t is then exact, so the
     // distance is off by at most about the lattice spacing (one float ulp at D) — and no more.
     kit::Random rng(11);
@@ -154,20 +164,23 @@ TEST_CASE("lab01.t3 a sphere placed 1e4 and 1e6 away is as exact as float allows
     }
 }
 
-TEST_CASE("lab01.t3 opScale scales the distance back (exact), and refuses s <= 0", "[lab01][t3][points=3]") {
+TEST_CASE("lab01.t3 opScale scales the distance back (exact), and refuses s <= 0",
+          "[lab01][t3][points=3]") {
     Sdf sphere = engine_sphere;
     CHECK_NEAR(opScale({3, 0, 0}, 2.0f, sphere), 1.0, kTol);
     CHECK_NEAR(opScale({0, 0, 0}, 2.0f, sphere), -2.0, kTol);
     CHECK_NEAR(opScale({0, 0.5f, 0}, 0.25f, sphere), 0.25, kTol);
     kit::Exactness e = kit::measure_exactness(
-        [&](vec3 p) { return opScale(p, 1.7f, [](vec3 q) { return engine_box(q); }); }, kLo, kHi, 600, 40);
+        [&](vec3 p) { return opScale(p, 1.7f, [](vec3 q) { return engine_box(q); }); }, kLo, kHi,
+        600, 40);
     CHECK(e.grad_error_p99 < kGradTol);
     CHECK(e.violations == 0);
     CHECK_THROWS_AS(opScale({1, 0, 0}, 0.0f, sphere), std::invalid_argument);
     CHECK_THROWS_AS(opScale({1, 0, 0}, -1.0f, sphere), std::invalid_argument);
 }
 
-TEST_CASE("lab01.t3 opRepeat folds space into one cell, and refuses a zero period", "[lab01][t3][points=3]") {
+TEST_CASE("lab01.t3 opRepeat folds space into one cell, and refuses a zero period",
+          "[lab01][t3][points=3]") {
     vec3 c(1.0f, 2.0f, 0.5f);
     vec3 q = opRepeat({1.2f, 0.0f, 0.0f}, c);
     CHECK_NEAR(q.x, 0.2, 1e-6);
@@ -193,9 +206,9 @@ TEST_CASE("lab01.t3 opRepeat folds space into one cell, and refuses a zero perio
 // ---------------------------------------------------------------------------------------------
 
 TEST_CASE("lab01.t4 opSmoothUnion blends within k and is min outside it", "[lab01][t4][points=3]") {
-    CHECK(opSmoothUnion(0.2f, 1.0f, 0.5f) == 0.2f);                      // |a - b| >= k: plain min
+    CHECK(opSmoothUnion(0.2f, 1.0f, 0.5f) == 0.2f);          // |a - b| >= k: plain min
     CHECK_NEAR(opSmoothUnion(0.3f, 0.3f, 0.4f), 0.2, kTol);  // a = b: min - k/4
-    float mid = opSmoothUnion(0.3f, 0.4f, 0.4f);  // h = 0.75: min - 0.75^2 * 0.1
+    float mid = opSmoothUnion(0.3f, 0.4f, 0.4f);             // h = 0.75: min - 0.75^2 * 0.1
     CHECK_NEAR(mid, 0.24375, kTol);
     CHECK(opSmoothUnion(0.3f, 0.4f, 0.4f) == opSmoothUnion(0.4f, 0.3f, 0.4f));  // symmetric
     kit::Exactness e = kit::measure_exactness(
@@ -208,7 +221,8 @@ TEST_CASE("lab01.t4 opSmoothUnion blends within k and is min outside it", "[lab0
     CHECK(e.violations == 0);
 }
 
-TEST_CASE("lab01.t4 opSmoothUnion with k = 0 or k < 0 is a plain min, never NaN", "[lab01][t4][points=2]") {
+TEST_CASE("lab01.t4 opSmoothUnion with k = 0 or k < 0 is a plain min, never NaN",
+          "[lab01][t4][points=2]") {
     CHECK(opSmoothUnion(0.3f, 0.5f, 0.0f) == 0.3f);
     CHECK(opSmoothUnion(0.3f, 0.3f, 0.0f) == 0.3f);
     CHECK(opSmoothUnion(-0.3f, 0.5f, -2.0f) == -0.3f);

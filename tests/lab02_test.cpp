@@ -48,7 +48,8 @@ float inf_field(vec3) { return std::numeric_limits<float>::infinity(); }
 // lab02.t1 fixed steps
 // ---------------------------------------------------------------------------------------------
 
-TEST_CASE("lab02.t1 fixed_step_march hits a sphere head-on at the first sample inside", "[lab02][t1][points=3]") {
+TEST_CASE("lab02.t1 fixed_step_march hits a sphere head-on at the first sample inside",
+          "[lab02][t1][points=3]") {
     // dt = 0.125 is a power of two: the samples t = i dt are exact, the surface is at t = 4 =
     // 32 dt, where d = 0 exactly: 33 evaluations (i = 0..32), t = 4.
     RayResult r = fixed_step_march(unit_sphere, kHeadOn, fixed(0.125f));
@@ -58,7 +59,8 @@ TEST_CASE("lab02.t1 fixed_step_march hits a sphere head-on at the first sample i
     CHECK(r.steps == 33);
 }
 
-TEST_CASE("lab02.t1 fixed_step_march error is at most dt, on rays at many angles", "[lab02][t1][points=3]") {
+TEST_CASE("lab02.t1 fixed_step_march error is at most dt, on rays at many angles",
+          "[lab02][t1][points=3]") {
     // The first sample inside is at most one step past the surface: t - dt < t_true <= t.
     // Slack 1e-5: the float rounding of t = i dt and of the ray's points near t = 4.
     for (float dt : {0.1f, 0.05f, 0.01f})
@@ -74,7 +76,8 @@ TEST_CASE("lab02.t1 fixed_step_march error is at most dt, on rays at many angles
         }
 }
 
-TEST_CASE("lab02.t1 fixed_step_march misses past t_max with ceil(t_max / dt) evaluations", "[lab02][t1][points=2]") {
+TEST_CASE("lab02.t1 fixed_step_march misses past t_max with ceil(t_max / dt) evaluations",
+          "[lab02][t1][points=2]") {
     MarchSettings s = fixed(0.5f);
     s.t_max = 10.0f;  // samples t = 0, 0.5, ..., 9.5; the 20th step reaches t = 10 = t_max
     RayResult r = fixed_step_march(unit_sphere, kAway, s);
@@ -112,7 +115,8 @@ TEST_CASE("lab02.t1 fixed_step_march: starting inside, NaN, a bad dt", "[lab02][
     }
 }
 
-TEST_CASE("lab02.t1 fixed_step_march jumps over a feature thinner than dt", "[lab02][t1][points=1]") {
+TEST_CASE("lab02.t1 fixed_step_march jumps over a feature thinner than dt",
+          "[lab02][t1][points=1]") {
     // No sample lands inside the slab, so fixed steps cannot see it and hit the sphere behind.
     // (This is the method's failure, and the test checks you march with plain steps.)
     auto scene = [](vec3 p) { return std::min(thin_slab(p), unit_sphere(p)); };
@@ -126,7 +130,8 @@ TEST_CASE("lab02.t1 fixed_step_march jumps over a feature thinner than dt", "[la
 // lab02.t2 sphere tracing
 // ---------------------------------------------------------------------------------------------
 
-TEST_CASE("lab02.t2 sphere_trace hits a unit sphere head-on in 2 evaluations", "[lab02][t2][points=3]") {
+TEST_CASE("lab02.t2 sphere_trace hits a unit sphere head-on in 2 evaluations",
+          "[lab02][t2][points=3]") {
     // d(0) = 4: one step lands exactly on the surface, d = 0 < epsilon.
     RayResult r = sphere_trace(unit_sphere, kHeadOn, MarchSettings{});
     CAPTURE(r.t, r.steps, stop_reason_name(r.reason));
@@ -135,7 +140,8 @@ TEST_CASE("lab02.t2 sphere_trace hits a unit sphere head-on in 2 evaluations", "
     CHECK(r.steps == 2);
 }
 
-TEST_CASE("lab02.t2 sphere_trace halves the distance each step on a plane at 30 degrees", "[lab02][t2][points=2]") {
+TEST_CASE("lab02.t2 sphere_trace halves the distance each step on a plane at 30 degrees",
+          "[lab02][t2][points=2]") {
     // From height 1 at 30 degrees to the plane y = 0, t += d lowers the height by d sin 30 =
     // d / 2: d_k = 2^-k, and the first d below 1e-3 is 2^-10 (a margin of 2 %, far above
     // float rounding): 11 evaluations.
@@ -151,7 +157,8 @@ TEST_CASE("lab02.t2 sphere_trace halves the distance each step on a plane at 30 
     CHECK(2.0f - r.t < 2.0f * s.epsilon + 1e-6f);
 }
 
-TEST_CASE("lab02.t2 sphere_trace stops within epsilon / cos(angle) before the surface", "[lab02][t2][points=3]") {
+TEST_CASE("lab02.t2 sphere_trace stops within epsilon / cos(angle) before the surface",
+          "[lab02][t2][points=3]") {
     // Stopping at d < epsilon leaves the point at most epsilon from the surface; along a ray at
     // angle theta to the normal that is epsilon / cos(theta). Impact parameters up to 0.8 keep
     // cos(theta) >= 0.6. Slack 1e-6: float rounding of the ray's points near t = 4.
@@ -169,7 +176,8 @@ TEST_CASE("lab02.t2 sphere_trace stops within epsilon / cos(angle) before the su
         }
 }
 
-TEST_CASE("lab02.t2 sphere_trace misses: past t_max, and on a field that is +infinity", "[lab02][t2][points=2]") {
+TEST_CASE("lab02.t2 sphere_trace misses: past t_max, and on a field that is +infinity",
+          "[lab02][t2][points=2]") {
     MarchSettings s;
     s.t_max = 50.0f;
     RayResult away = sphere_trace(unit_sphere, kAway, s);
@@ -183,7 +191,8 @@ TEST_CASE("lab02.t2 sphere_trace misses: past t_max, and on a field that is +inf
     CHECK(empty.steps == 1);
 }
 
-TEST_CASE("lab02.t2 sphere_trace stops within the step budget (0, 1, and a grazing ray)", "[lab02][t2][points=2]") {
+TEST_CASE("lab02.t2 sphere_trace stops within the step budget (0, 1, and a grazing ray)",
+          "[lab02][t2][points=2]") {
     MarchSettings s;
     s.max_steps = 0;
     RayResult none = sphere_trace(unit_sphere, kHeadOn, s);
@@ -204,7 +213,8 @@ TEST_CASE("lab02.t2 sphere_trace stops within the step budget (0, 1, and a grazi
     CHECK(graze.reason == StopReason::budget);
 }
 
-TEST_CASE("lab02.t2 sphere_trace: starting inside, NaN, a bad Lipschitz factor", "[lab02][t2][points=2]") {
+TEST_CASE("lab02.t2 sphere_trace: starting inside, NaN, a bad Lipschitz factor",
+          "[lab02][t2][points=2]") {
     RayResult inside = sphere_trace(unit_sphere, {{0, 0, 0.5f}, {0, 0, -1}}, MarchSettings{});
     CHECK(inside.reason == StopReason::hit);
     CHECK(inside.t == 0.0f);
@@ -220,7 +230,8 @@ TEST_CASE("lab02.t2 sphere_trace: starting inside, NaN, a bad Lipschitz factor",
     }
 }
 
-TEST_CASE("lab02.t2 sphere_trace finds a feature thinner than any fixed step", "[lab02][t2][points=2]") {
+TEST_CASE("lab02.t2 sphere_trace finds a feature thinner than any fixed step",
+          "[lab02][t2][points=2]") {
     auto scene = [](vec3 p) { return std::min(thin_slab(p), unit_sphere(p)); };
     RayResult r = sphere_trace(scene, kHeadOn, MarchSettings{});
     CAPTURE(r.t, r.steps, stop_reason_name(r.reason));
@@ -228,7 +239,8 @@ TEST_CASE("lab02.t2 sphere_trace finds a feature thinner than any fixed step", "
     CHECK(std::abs(r.t - kSlabT) < 2e-4f);  // the slab's near face
 }
 
-TEST_CASE("lab02.t2 sphere_trace with a Lipschitz factor removes overshooting", "[lab02][t2][points=2]") {
+TEST_CASE("lab02.t2 sphere_trace with a Lipschitz factor removes overshooting",
+          "[lab02][t2][points=2]") {
     // A sphere squashed by 3 along z: f = sdSphere(p / (1, 1, 1/3)) overestimates the distance
     // along z by up to 3 (|grad f| <= 3). Plain steps jump through the thin shell of this ring;
     // steps of d / 3 do not.
@@ -247,14 +259,16 @@ TEST_CASE("lab02.t2 sphere_trace with a Lipschitz factor removes overshooting", 
     CHECK(t_true - r.t < 1e-3);
 }
 
-TEST_CASE("lab02.t2 sphere_trace far from the origin: a finite t or a clear stop", "[lab02][t2][points=1]") {
+TEST_CASE("lab02.t2 sphere_trace far from the origin: a finite t or a clear stop",
+          "[lab02][t2][points=1]") {
     // 1e6 units away the spacing of floats is 0.0625: the points of the ray cannot come closer
     // than that, so d < 1e-4 may never hold. Required: no hang, no NaN, a named reason; and a
     // hit, if reported, within a few float spacings of the truth.
     const float D = 1e6f;
     auto far = [D](vec3 p) { return kit::sdf::sdSphere(p - vec3(D, 0, 0), 1.0f); };
     Ray ray{{D + 0.3f, 0.2f, 5.0f}, normalize(vec3(-0.05f, 0.0f, -1.0f))};
-    double t_true = kit::intersect_sphere({dvec3(ray.origin) - dvec3(D, 0, 0), dvec3(ray.dir)}, 1.0);
+    double t_true =
+        kit::intersect_sphere({dvec3(ray.origin) - dvec3(D, 0, 0), dvec3(ray.dir)}, 1.0);
     MarchSettings s;
     RayResult r = sphere_trace(far, ray, s);
     CAPTURE(r.t, r.steps, t_true, stop_reason_name(r.reason));
@@ -268,7 +282,8 @@ TEST_CASE("lab02.t2 sphere_trace far from the origin: a finite t or a clear stop
 // lab02.x1 over-relaxation
 // ---------------------------------------------------------------------------------------------
 
-TEST_CASE("lab02.x1 sphere_trace_relaxed hits where sphere tracing does, in fewer steps on a plane", "[lab02][x1][points=2]") {
+TEST_CASE("lab02.x1 sphere_trace_relaxed hits where sphere tracing does, in fewer steps on a plane",
+          "[lab02][x1][points=2]") {
     auto floor = [](vec3 p) { return kit::sdf::sdPlane(p, {0, 1, 0}, 0.0f); };
     Ray ray{{0, 1, 0}, normalize(vec3(6.0f, -1.0f, 0.0f))};  // a shallow, grazing-ish ray
     double t_true = std::sqrt(37.0);
@@ -284,7 +299,8 @@ TEST_CASE("lab02.x1 sphere_trace_relaxed hits where sphere tracing does, in fewe
     CHECK(r.steps <= 35);
 }
 
-TEST_CASE("lab02.x1 sphere_trace_relaxed falls back instead of stepping through a thin feature", "[lab02][x1][points=2]") {
+TEST_CASE("lab02.x1 sphere_trace_relaxed falls back instead of stepping through a thin feature",
+          "[lab02][x1][points=2]") {
     auto scene = [](vec3 p) { return std::min(thin_slab(p), unit_sphere(p)); };
     MarchSettings s;
     s.omega = 1.9f;
@@ -302,7 +318,8 @@ TEST_CASE("lab02.x1 sphere_trace_relaxed falls back instead of stepping through 
 // lab02.x2 an epsilon that grows with distance
 // ---------------------------------------------------------------------------------------------
 
-TEST_CASE("lab02.x2 sphere_trace_footprint stops once d is below the pixel's footprint", "[lab02][x2][points=2]") {
+TEST_CASE("lab02.x2 sphere_trace_footprint stops once d is below the pixel's footprint",
+          "[lab02][x2][points=2]") {
     auto floor = [](vec3 p) { return kit::sdf::sdPlane(p, {0, 1, 0}, 0.0f); };
     Ray ray{{0, 1, 0}, normalize(vec3(20.0f, -1.0f, 0.0f))};  // meets the floor at t = 20.02
     MarchSettings s;

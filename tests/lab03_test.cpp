@@ -21,8 +21,8 @@ namespace {
 constexpr float kH = 1e-3f;  // the step of the accuracy tests
 // Tolerances in degrees, from the error model at h = 1e-3 on shapes of size ~1, |p| <= 3:
 // rounding ~ eps |p| / h = 1.2e-7 * 3 / 1e-3 = 3.6e-4 rad = 0.02 deg; central and tetrahedron
-// truncation ~ h^2 = 1e-6 rad, forward and tetrahedron ~ h / 2 = 5e-4 rad = 0.03 deg. A wrong formula (a sign,
-// a swapped axis, a missing term) is off by degrees.
+// truncation ~ h^2 = 1e-6 rad, forward and tetrahedron ~ h / 2 = 5e-4 rad = 0.03 deg. A wrong
+// formula (a sign, a swapped axis, a missing term) is off by degrees.
 constexpr double kCentralTolDeg = 0.05, kForwardTolDeg = 0.12;
 // Normalising in float leaves |n| within a few ulps of 1: 1e-6 is about 8 ulps.
 constexpr double kUnitTol = 1e-6;
@@ -60,7 +60,8 @@ double error_deg(const Normal& n, const kit::Node& shape, vec3 p) {
 std::vector<vec3> scene_points() {
     kit::Random rng(5);
     std::vector<vec3> ps;
-    for (int i = 0; i < 200; ++i) ps.push_back(rng.in_box(vec3(-3.5f, -1.5f, -1.5f), vec3(3.5f, 1.5f, 1.5f)));
+    for (int i = 0; i < 200; ++i)
+        ps.push_back(rng.in_box(vec3(-3.5f, -1.5f, -1.5f), vec3(3.5f, 1.5f, 1.5f)));
     return ps;
 }
 
@@ -78,7 +79,8 @@ auto far_sphere = [](vec3 p) { return kit::sdf::sdSphere(p - kFar, 1.0f); };
 // lab03.t1 central differences
 // ---------------------------------------------------------------------------------------------
 
-TEST_CASE("lab03.t1 normal_central of each primitive matches the exact normal", "[lab03][t1][points=3]") {
+TEST_CASE("lab03.t1 normal_central of each primitive matches the exact normal",
+          "[lab03][t1][points=3]") {
     for (const Probe& pr : primitives()) {
         kit::Program prog(pr.shape);
         Normal n = normal_central(prog, pr.p, kH);
@@ -98,11 +100,13 @@ TEST_CASE("lab03.t1 normal_central gives unit vectors", "[lab03][t1][points=1]")
     }
 }
 
-TEST_CASE("lab03.t1 normal_central has no axis bias: mirror and permutation symmetric", "[lab03][t1][points=2]") {
+TEST_CASE("lab03.t1 normal_central has no axis bias: mirror and permutation symmetric",
+          "[lab03][t1][points=2]") {
     // f(-p) = f(p) exactly for a sphere at the origin, so central differences must give
     // n(-p) = -n(p) exactly, and equal components on the diagonal.
     for (vec3 p : {vec3(0.6f, 0.0f, 0.8f), vec3(-0.2f, 0.9f, 0.3f), vec3(0.577f)}) {
-        Normal a = normal_central(sphere_at_origin, p, 1e-2f), b = normal_central(sphere_at_origin, -p, 1e-2f);
+        Normal a = normal_central(sphere_at_origin, p, 1e-2f),
+               b = normal_central(sphere_at_origin, -p, 1e-2f);
         REQUIRE(a);
         REQUIRE(b);
         CAPTURE(p, *a, *b);
@@ -122,7 +126,8 @@ TEST_CASE("lab03.t1 normal_central evaluates f exactly 6 times", "[lab03][t1][po
     CHECK(n.has_value());
 }
 
-TEST_CASE("lab03.t1 stiff: no direction at a sphere's centre, below float resolution, for NaN, and h <= 0 is an error",
+TEST_CASE("lab03.t1 stiff: no direction at a sphere's centre, below float resolution, for NaN, and "
+          "h <= 0 is an error",
           "[lab03][t1][points=3]") {
     // The centre: f(c + h e) = f(c - h e) on every axis, the gradient is 0.
     CHECK_FALSE(normal_central(sphere_at_origin, vec3(0.0f), kH).has_value());
@@ -136,7 +141,8 @@ TEST_CASE("lab03.t1 stiff: no direction at a sphere's centre, below float resolu
     CHECK_THROWS_AS(normal_central(sphere_at_origin, vec3(1, 0, 0), NAN), std::invalid_argument);
 }
 
-TEST_CASE("lab03.t1 stiff: box edges and corners, 1e4 from the origin, metaballs", "[lab03][t1][points=2]") {
+TEST_CASE("lab03.t1 stiff: box edges and corners, 1e4 from the origin, metaballs",
+          "[lab03][t1][points=2]") {
     auto cube = [](vec3 p) { return kit::sdf::sdBox(p, vec3(0.75f)); };
     // On an edge and on a corner the gradient jumps: the estimate is a unit vector between
     // the faces (here exactly the bisector), never NaN.
@@ -159,14 +165,16 @@ TEST_CASE("lab03.t1 stiff: box edges and corners, 1e4 from the origin, metaballs
     vec3 q(0.1f, 0.5f, 0.3f);
     Normal m = normal_central(metaballs, q, kH);
     REQUIRE(m);
-    CHECK(kit::angle_deg(dvec3(*m), dvec3(glm::normalize(kit::gradient(metaballs, q).d))) < kCentralTolDeg);
+    CHECK(kit::angle_deg(dvec3(*m), dvec3(glm::normalize(kit::gradient(metaballs, q).d))) <
+          kCentralTolDeg);
 }
 
 // ---------------------------------------------------------------------------------------------
 // lab03.t2 forward differences
 // ---------------------------------------------------------------------------------------------
 
-TEST_CASE("lab03.t2 normal_forward of each primitive matches the exact normal", "[lab03][t2][points=3]") {
+TEST_CASE("lab03.t2 normal_forward of each primitive matches the exact normal",
+          "[lab03][t2][points=3]") {
     for (const Probe& pr : primitives()) {
         kit::Program prog(pr.shape);
         Normal n = normal_forward(prog, pr.p, kH);
@@ -175,7 +183,8 @@ TEST_CASE("lab03.t2 normal_forward of each primitive matches the exact normal", 
     }
 }
 
-TEST_CASE("lab03.t2 normal_forward gives unit vectors with 4 evaluations", "[lab03][t2][points=2]") {
+TEST_CASE("lab03.t2 normal_forward gives unit vectors with 4 evaluations",
+          "[lab03][t2][points=2]") {
     kit::Program prog(kit::builtin_scene("classic").root);
     for (vec3 p : scene_points()) {
         int calls = 0;
@@ -187,12 +196,14 @@ TEST_CASE("lab03.t2 normal_forward gives unit vectors with 4 evaluations", "[lab
     }
 }
 
-TEST_CASE("lab03.t2 stiff: below float resolution, NaN, h <= 0, and at a sphere's centre a (biased) unit vector",
+TEST_CASE("lab03.t2 stiff: below float resolution, NaN, h <= 0, and at a sphere's centre a "
+          "(biased) unit vector",
           "[lab03][t2][points=2]") {
     CHECK_FALSE(normal_forward(sphere_at_origin, vec3(1, 0, 0), 1e-9f).has_value());
     CHECK_FALSE(normal_forward([](vec3) { return NAN; }, vec3(1, 0, 0), kH).has_value());
     CHECK_THROWS_AS(normal_forward(sphere_at_origin, vec3(1, 0, 0), 0.0f), std::invalid_argument);
-    CHECK_THROWS_AS(normal_forward(sphere_at_origin, vec3(1, 0, 0), INFINITY), std::invalid_argument);
+    CHECK_THROWS_AS(normal_forward(sphere_at_origin, vec3(1, 0, 0), INFINITY),
+                    std::invalid_argument);
     // At the centre every forward difference is +h: forward differences see the direction
     // (1, 1, 1), an artefact of stepping only towards +x, +y, +z (central ones see nothing).
     Normal c = normal_forward(sphere_at_origin, vec3(0.0f), kH);
@@ -204,7 +215,8 @@ TEST_CASE("lab03.t2 stiff: below float resolution, NaN, h <= 0, and at a sphere'
 // lab03.x1 the tetrahedron technique
 // ---------------------------------------------------------------------------------------------
 
-TEST_CASE("lab03.x1 normal_tetrahedron of each primitive matches the exact normal", "[lab03][x1][points=2]") {
+TEST_CASE("lab03.x1 normal_tetrahedron of each primitive matches the exact normal",
+          "[lab03][x1][points=2]") {
     for (const Probe& pr : primitives()) {
         kit::Program prog(pr.shape);
         Normal n = normal_tetrahedron(prog, pr.p, kH);
@@ -217,7 +229,8 @@ TEST_CASE("lab03.x1 normal_tetrahedron of each primitive matches the exact norma
     }
 }
 
-TEST_CASE("lab03.x1 normal_tetrahedron uses 4 evaluations and has no axis bias", "[lab03][x1][points=2]") {
+TEST_CASE("lab03.x1 normal_tetrahedron uses 4 evaluations and has no axis bias",
+          "[lab03][x1][points=2]") {
     int calls = 0;
     Normal n = normal_tetrahedron(Counting{sphere_at_origin, &calls}, vec3(0, 0, 1), kH);
     CHECK(calls == 4);
@@ -227,5 +240,6 @@ TEST_CASE("lab03.x1 normal_tetrahedron uses 4 evaluations and has no axis bias",
     CHECK_FALSE(normal_tetrahedron(sphere_at_origin, vec3(0.0f), kH).has_value());
     CHECK_FALSE(normal_tetrahedron(sphere_at_origin, vec3(1, 0, 0), 1e-9f).has_value());
     CHECK_FALSE(normal_tetrahedron([](vec3) { return NAN; }, vec3(1, 0, 0), kH).has_value());
-    CHECK_THROWS_AS(normal_tetrahedron(sphere_at_origin, vec3(1, 0, 0), 0.0f), std::invalid_argument);
+    CHECK_THROWS_AS(normal_tetrahedron(sphere_at_origin, vec3(1, 0, 0), 0.0f),
+                    std::invalid_argument);
 }

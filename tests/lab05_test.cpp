@@ -41,7 +41,8 @@ struct Steps {  // which per-cube functions to mesh a grid with
     std::function<std::vector<Triangle>(int, const std::array<vec3, 12>&)> triangles =
         [](int c, const std::array<vec3, 12>& at) {
             std::vector<Triangle> out;
-            for (auto e : kit::cube_triangle_edges(c, kit::Outside::above)) out.push_back({at[e[0]], at[e[1]], at[e[2]], e});
+            for (auto e : kit::cube_triangle_edges(c, kit::Outside::above))
+                out.push_back({at[e[0]], at[e[1]], at[e[2]], e});
             return out;
         };
     std::function<std::int64_t(ivec3, int, ivec3)> key = engine_edge_key;
@@ -64,14 +65,18 @@ kit::Mesh sphere_mesh(int n, float r, const Steps& s, vec3 centre = vec3(0.0f)) 
                 for (int e = 0; e < 12; ++e) {
                     if (!(kit::mc::edge_table[c] >> e & 1)) continue;
                     int a = kit::mc::edge_corners[e][0], b = kit::mc::edge_corners[e][1];
-                    at[e] = s.crossing(vec3(-1.0f) + h * vec3(ivec3(x, y, z) + kit::mc::corner_offset[a]),
-                                       vec3(-1.0f) + h * vec3(ivec3(x, y, z) + kit::mc::corner_offset[b]), v[a], v[b], 0.0f);
+                    at[e] = s.crossing(
+                        vec3(-1.0f) + h * vec3(ivec3(x, y, z) + kit::mc::corner_offset[a]),
+                        vec3(-1.0f) + h * vec3(ivec3(x, y, z) + kit::mc::corner_offset[b]), v[a],
+                        v[b], 0.0f);
                 }
                 for (const Triangle& t : s.triangles(c, at)) {
                     std::array<std::uint32_t, 3> tri;
                     const vec3 p[3] = {t.a, t.b, t.c};
                     for (int k = 0; k < 3; ++k) {
-                        auto [it, added] = index.emplace(s.key(ivec3(x, y, z), t.edges[k], ivec3(n)), std::uint32_t(m.positions.size()));
+                        auto [it, added] =
+                            index.emplace(s.key(ivec3(x, y, z), t.edges[k], ivec3(n)),
+                                          std::uint32_t(m.positions.size()));
                         if (added) m.positions.push_back(p[k]);
                         tri[k] = it->second;
                     }
@@ -83,7 +88,8 @@ kit::Mesh sphere_mesh(int n, float r, const Steps& s, vec3 centre = vec3(0.0f)) 
 
 double max_vertex_error(const kit::Mesh& m, float r, vec3 centre = vec3(0.0f)) {
     double e = 0;
-    for (vec3 p : m.positions) e = std::max(e, std::abs(glm::length(dvec3(p) - dvec3(centre)) - double(r)));
+    for (vec3 p : m.positions)
+        e = std::max(e, std::abs(glm::length(dvec3(p) - dvec3(centre)) - double(r)));
     return e;
 }
 
@@ -110,7 +116,8 @@ TEST_CASE("lab05.t1 cube_case: all above is 0, all below is 255", "[lab05][t1][p
     CHECK(lab05::cube_case(above, 100.0f) == 255);  // everything is below a high iso level
 }
 
-TEST_CASE("lab05.t1 cube_case: a value equal to iso, or NaN, is not below", "[lab05][t1][points=2]") {
+TEST_CASE("lab05.t1 cube_case: a value equal to iso, or NaN, is not below",
+          "[lab05][t1][points=2]") {
     Corners v{0.0f, -1.0f, 0.0f, 1.0f, 0.0f, 0.0f, -0.0f, 0.0f};
     CHECK(lab05::cube_case(v, 0.0f) == 0b00000010);  // only corner 1 is strictly below; -0 == 0
     const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -127,25 +134,30 @@ TEST_CASE("lab05.t1 cube_case: a value equal to iso, or NaN, is not below", "[la
 // Linear interpolation of O(1) values: a few float roundings, so 1e-6 is a few ulps of slack.
 constexpr double kTol = 1e-6;
 
-TEST_CASE("lab05.t2 edge_crossing interpolates linearly, in either direction", "[lab05][t2][points=3]") {
+TEST_CASE("lab05.t2 edge_crossing interpolates linearly, in either direction",
+          "[lab05][t2][points=3]") {
     vec3 a(0.0f), b(1.0f, 0.0f, 0.0f);
     vec3 p = lab05::edge_crossing(a, b, -1.0f, 3.0f, 0.0f);
     CAPTURE(p);
     CHECK_NEAR(p.x, 0.25, kTol);
     p = lab05::edge_crossing(a, b, 3.0f, -1.0f, 0.0f);
     CHECK_NEAR(p.x, 0.75, kTol);
-    p = lab05::edge_crossing({1, 2, 3}, {1, 2, 5}, 0.5f, 2.0f, 1.0f);  // iso 1 on a z edge of length 2
+    p = lab05::edge_crossing({1, 2, 3}, {1, 2, 5}, 0.5f, 2.0f,
+                             1.0f);  // iso 1 on a z edge of length 2
     CAPTURE(p);
     CHECK_NEAR(p.z, 3.0 + 2.0 / 3.0, kTol);
     CHECK(p.x == 1.0f);
     CHECK(p.y == 2.0f);
-    CHECK(lab05::edge_crossing(a, b, 0.0f, 1.0f, 0.0f) == a);  // iso exactly at a corner: that corner
+    CHECK(lab05::edge_crossing(a, b, 0.0f, 1.0f, 0.0f) ==
+          a);  // iso exactly at a corner: that corner
     CHECK(lab05::edge_crossing(a, b, -1.0f, 0.0f, 0.0f) == b);
 }
 
-TEST_CASE("lab05.t2 edge_crossing is guarded: equal values, NaN, inf, iso off the edge", "[lab05][t2][points=3]") {
+TEST_CASE("lab05.t2 edge_crossing is guarded: equal values, NaN, inf, iso off the edge",
+          "[lab05][t2][points=3]") {
     vec3 a(0.0f), b(0.0f, 2.0f, 0.0f), mid(0.0f, 1.0f, 0.0f);
-    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    const float nan = std::numeric_limits<float>::quiet_NaN(),
+                inf = std::numeric_limits<float>::infinity();
     CHECK(lab05::edge_crossing(a, b, 0.5f, 0.5f, 0.5f) == mid);  // equal values: no single crossing
     CHECK(lab05::edge_crossing(a, b, 0.2f, 0.2f, 0.5f) == mid);
     CHECK(lab05::edge_crossing(a, b, nan, 1.0f, 0.0f) == mid);
@@ -154,7 +166,8 @@ TEST_CASE("lab05.t2 edge_crossing is guarded: equal values, NaN, inf, iso off th
     CAPTURE(p);
     CHECK(kit::all_finite(p));
     CHECK(p == a);
-    p = lab05::edge_crossing(a, b, 1.0f, 2.0f, 0.0f);  // iso below both values: clamped onto the edge
+    p = lab05::edge_crossing(a, b, 1.0f, 2.0f,
+                             0.0f);  // iso below both values: clamped onto the edge
     CHECK(p == a);
     p = lab05::edge_crossing(a, b, 1.0f, 2.0f, 5.0f);
     CHECK(p == b);
@@ -188,15 +201,19 @@ TEST_CASE("lab05.t2 the sphere's error shrinks like h^2 with the grid", "[lab05]
 // lab05.t3 the triangles of a cube
 // ---------------------------------------------------------------------------------------------
 
-TEST_CASE("lab05.t3 cube_triangles: the table's triangles for all 256 cases", "[lab05][t3][points=4]") {
+TEST_CASE("lab05.t3 cube_triangles: the table's triangles for all 256 cases",
+          "[lab05][t3][points=4]") {
     std::array<vec3, 12> at;
-    for (int e = 0; e < 12; ++e) at[e] = 0.5f * (corner_position(kit::mc::edge_corners[e][0]) + corner_position(kit::mc::edge_corners[e][1]));
+    for (int e = 0; e < 12; ++e)
+        at[e] = 0.5f * (corner_position(kit::mc::edge_corners[e][0]) +
+                        corner_position(kit::mc::edge_corners[e][1]));
     for (int c = 0; c < 256; ++c) {
         CAPTURE(c);
         std::vector<Triangle> tris = lab05::cube_triangles(c, at);
         REQUIRE(int(tris.size()) == kit::mc::triangle_count(c));
         std::multiset<int> used, expected;
-        for (int i = 0; kit::mc::tri_table[c][i] >= 0; ++i) expected.insert(kit::mc::tri_table[c][i]);
+        for (int i = 0; kit::mc::tri_table[c][i] >= 0; ++i)
+            expected.insert(kit::mc::tri_table[c][i]);
         for (const Triangle& t : tris) {
             for (int k = 0; k < 3; ++k) {
                 REQUIRE(t.edges[k] >= 0);
@@ -216,13 +233,16 @@ TEST_CASE("lab05.t3 cube_triangles: the table's triangles for all 256 cases", "[
 
 TEST_CASE("lab05.t3 cube_triangles face the corners above iso", "[lab05][t3][points=3]") {
     std::array<vec3, 12> at;
-    for (int e = 0; e < 12; ++e) at[e] = 0.5f * (corner_position(kit::mc::edge_corners[e][0]) + corner_position(kit::mc::edge_corners[e][1]));
+    for (int e = 0; e < 12; ++e)
+        at[e] = 0.5f * (corner_position(kit::mc::edge_corners[e][0]) +
+                        corner_position(kit::mc::edge_corners[e][1]));
     for (int c = 1; c < 255; ++c) {
         for (const Triangle& t : lab05::cube_triangles(c, at)) {
             vec3 toward_above(0.0f);  // along each of its edges, from the below to the above corner
             for (int e : t.edges) {
                 int a = kit::mc::edge_corners[e][0], b = kit::mc::edge_corners[e][1];
-                toward_above += (c >> a & 1) ? corner_position(b) - corner_position(a) : corner_position(a) - corner_position(b);
+                toward_above += (c >> a & 1) ? corner_position(b) - corner_position(a)
+                                             : corner_position(a) - corner_position(b);
             }
             vec3 n = cross(t.b - t.a, t.c - t.a);
             CAPTURE(c, t.edges[0], t.edges[1], t.edges[2], n, toward_above);
@@ -237,22 +257,26 @@ TEST_CASE("lab05.t3 cube_triangles rejects a case outside 0..255", "[lab05][t3][
     CHECK_THROWS_AS(lab05::cube_triangles(-1, at), std::out_of_range);
 }
 
-TEST_CASE("lab05.t3 a sphere from your triangles is watertight, with outward normals", "[lab05][t3][points=4]") {
+TEST_CASE("lab05.t3 a sphere from your triangles is watertight, with outward normals",
+          "[lab05][t3][points=4]") {
     Steps s;
     s.triangles = lab05::cube_triangles;
     const vec3 centre(0.03f, -0.02f, 0.01f);  // off the grid's symmetry
     kit::Mesh m = sphere_mesh(24, 0.75f, s, centre);
     kit::MeshCheck check = kit::check_mesh(m);
-    INFO("V " << check.vertices << ", E " << check.edges << ", F " << check.triangles << ", boundary "
-              << check.boundary_edges << ", non-manifold " << check.nonmanifold_edges << ", misoriented "
-              << check.misoriented_edges << ", Euler " << check.euler);
+    INFO("V " << check.vertices << ", E " << check.edges << ", F " << check.triangles
+              << ", boundary " << check.boundary_edges << ", non-manifold "
+              << check.nonmanifold_edges << ", misoriented " << check.misoriented_edges
+              << ", Euler " << check.euler);
     CHECK(check.triangles > 0);
     CHECK(check.watertight());
     CHECK(check.euler == 2);
     CHECK(check.degenerate_triangles == 0);
     long inward = 0;
     for (size_t t = 0; t < m.triangles.size(); ++t) {
-        dvec3 c = (dvec3(m.positions[m.triangles[t][0]]) + dvec3(m.positions[m.triangles[t][1]]) + dvec3(m.positions[m.triangles[t][2]])) / 3.0;
+        dvec3 c = (dvec3(m.positions[m.triangles[t][0]]) + dvec3(m.positions[m.triangles[t][1]]) +
+                   dvec3(m.positions[m.triangles[t][2]])) /
+                  3.0;
         if (glm::dot(kit::triangle_area_vector(m, t), c - dvec3(centre)) <= 0) ++inward;
     }
     INFO("triangles facing inward: " << inward << " of " << m.triangles.size());
@@ -267,7 +291,8 @@ TEST_CASE("lab05.t3 a sphere from your triangles is watertight, with outward nor
 // lab05.x1 shared vertices
 // ---------------------------------------------------------------------------------------------
 
-TEST_CASE("lab05.x1 edge_key: the cubes around a grid edge agree, different edges differ", "[lab05][x1][points=3]") {
+TEST_CASE("lab05.x1 edge_key: the cubes around a grid edge agree, different edges differ",
+          "[lab05][x1][points=3]") {
     const ivec3 n(5, 4, 6);  // points per axis: 4 x 3 x 5 cubes
     std::map<std::int64_t, std::set<std::pair<std::array<int, 3>, int>>> by_key;
     std::map<std::int64_t, std::int64_t> engine_for;
@@ -275,7 +300,8 @@ TEST_CASE("lab05.x1 edge_key: the cubes around a grid edge agree, different edge
         for (int y = 0; y + 1 < n.y; ++y)
             for (int x = 0; x + 1 < n.x; ++x)
                 for (int e = 0; e < 12; ++e) {
-                    std::int64_t k = lab05::edge_key(ivec3(x, y, z), e, n), want = engine_edge_key(ivec3(x, y, z), e, n);
+                    std::int64_t k = lab05::edge_key(ivec3(x, y, z), e, n),
+                                 want = engine_edge_key(ivec3(x, y, z), e, n);
                     CAPTURE(x, y, z, e, k, want);
                     REQUIRE(k >= 0);
                     REQUIRE(k < 3 * std::int64_t(n.x) * n.y * n.z);
@@ -283,20 +309,23 @@ TEST_CASE("lab05.x1 edge_key: the cubes around a grid edge agree, different edge
                     REQUIRE(it->second == want);  // one key, one grid edge
                 }
     // Grid edges touched by some cube: x edges (nx-1) ny nz, likewise y and z.
-    const long edges = long(n.x - 1) * n.y * n.z + long(n.x) * (n.y - 1) * n.z + long(n.x) * n.y * (n.z - 1);
+    const long edges =
+        long(n.x - 1) * n.y * n.z + long(n.x) * (n.y - 1) * n.z + long(n.x) * n.y * (n.z - 1);
     std::set<std::int64_t> distinct_engine;
     for (auto& [k, w] : engine_for) distinct_engine.insert(w);
     CHECK(long(engine_for.size()) == edges);
     CHECK(distinct_engine.size() == engine_for.size());
 }
 
-TEST_CASE("lab05.x1 a sphere indexed by your edge keys has no duplicate vertices", "[lab05][x1][points=2]") {
+TEST_CASE("lab05.x1 a sphere indexed by your edge keys has no duplicate vertices",
+          "[lab05][x1][points=2]") {
     Steps s;
     s.key = lab05::edge_key;
     kit::Mesh m = sphere_mesh(20, 0.7f, s);
     kit::Mesh welded = kit::weld_vertices(m);  // merges equal positions: it must find none
     kit::MeshCheck check = kit::check_mesh(m);
-    INFO("vertices " << m.positions.size() << ", after merging equal positions " << welded.positions.size());
+    INFO("vertices " << m.positions.size() << ", after merging equal positions "
+                     << welded.positions.size());
     CHECK(m.positions.size() == welded.positions.size());
     CHECK(check.watertight());
     CHECK(check.euler == 2);

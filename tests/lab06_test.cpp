@@ -15,9 +15,9 @@
 #include <cstring>
 #include <limits>
 
+using kit::Choice;
 using kit::Interval;
 using kit::IntervalBox;
-using kit::Choice;
 using kit::vec2;
 using kit::vec3;
 
@@ -32,11 +32,11 @@ std::string show(Interval r) {
     return "[" + std::to_string(r.lo) + ", " + std::to_string(r.hi) + "]";
 }
 /// CHECK that `expr` is exactly [lo, hi], saying what it was when not.
-#define CHECK_RANGE(expr, lo, hi)                                                               \
-    do {                                                                                        \
-        const Interval got_ = (expr);                                                           \
-        INFO(#expr " = " << show(got_) << ", expected [" << (lo) << ", " << (hi) << "]");      \
-        CHECK(same(got_, lo, hi));                                                              \
+#define CHECK_RANGE(expr, lo, hi)                                                                  \
+    do {                                                                                           \
+        const Interval got_ = (expr);                                                              \
+        INFO(#expr " = " << show(got_) << ", expected [" << (lo) << ", " << (hi) << "]");          \
+        CHECK(same(got_, lo, hi));                                                                 \
     } while (0)
 const char* show(Choice c) { return c == Choice::a ? "a" : c == Choice::b ? "b" : "both"; }
 bool bits_equal(float x, float y) { return std::memcmp(&x, &y, sizeof x) == 0; }
@@ -59,7 +59,8 @@ IntervalBox random_box(kit::Random& rng, float scale) {
 /// Prunes the field scene over 40 random tiles with `rules` (the engine's pruning with a
 /// student's rule plugged in) and checks, at 30 points of each tile, that the pruned program
 /// gives the whole program's float bit for bit; sizes(yours, engine's, whole) checks the lengths.
-template <class Sizes> void check_field_tiles(const kit::PruneRules& rules, unsigned seed, Sizes sizes) {
+template <class Sizes>
+void check_field_tiles(const kit::PruneRules& rules, unsigned seed, Sizes sizes) {
     const kit::Program program(kit::builtin_scene("field").root);
     const kit::Tape full = kit::tape_of(program);
     kit::Random rng(seed);
@@ -71,7 +72,8 @@ template <class Sizes> void check_field_tiles(const kit::PruneRules& rules, unsi
         CAPTURE(tile, c.x, c.y, c.z, yours.size(), engine.size(), full.size());
         sizes(yours.size(), engine.size(), full.size());
         for (int k = 0; k < 30; ++k) {
-            const vec3 p = kit::clamp(rng.in_box(lo, hi), lo, hi);  // inside the box, rounding or not
+            const vec3 p =
+                kit::clamp(rng.in_box(lo, hi), lo, hi);  // inside the box, rounding or not
             const float mine = yours.eval(p), whole = program.eval(p);
             CAPTURE(p.x, p.y, p.z, mine, whole);
             CHECK(bits_equal(mine, whole));
@@ -88,7 +90,8 @@ template <class Sizes> void check_field_tiles(const kit::PruneRules& rules, unsi
 TEST_CASE("lab06.t1 iadd, isub, imul, idiv give the exact ranges", "[lab06][t1][points=3]") {
     CHECK_RANGE(lab06::iadd(iv(1, 2), iv(3, 5)), 4, 7);
     CHECK_RANGE(lab06::isub(iv(1, 2), iv(3, 5)), -4, -1);
-    CHECK_RANGE(lab06::isub(iv(-1, 1), iv(-1, 1)), -2, 2);  // x - x is 0, but x and y are independent
+    CHECK_RANGE(lab06::isub(iv(-1, 1), iv(-1, 1)), -2,
+                2);  // x - x is 0, but x and y are independent
     CHECK_RANGE(lab06::imul(iv(-2, 3), iv(-1, 4)), -8, 12);
     CHECK_RANGE(lab06::imul(iv(-3, -2), iv(-5, -1)), 2, 15);
     CHECK_RANGE(lab06::imul(iv(-1, 1), iv(-1, 1)), -1, 1);  // x * y, not x * x
@@ -97,7 +100,8 @@ TEST_CASE("lab06.t1 iadd, isub, imul, idiv give the exact ranges", "[lab06][t1][
     CHECK_RANGE(lab06::imul(iv(1, 2), iv(3, 5)), 3, 10);
 }
 
-TEST_CASE("lab06.t1 imin, imax, iabs, isqrt, ilength give the exact ranges", "[lab06][t1][points=3]") {
+TEST_CASE("lab06.t1 imin, imax, iabs, isqrt, ilength give the exact ranges",
+          "[lab06][t1][points=3]") {
     CHECK_RANGE(lab06::imin(iv(1, 5), iv(2, 3)), 1, 3);
     CHECK_RANGE(lab06::imax(iv(1, 5), iv(2, 3)), 2, 5);
     CHECK_RANGE(lab06::iabs(iv(-3, 2)), 0, 3);
@@ -113,13 +117,15 @@ TEST_CASE("lab06.t1 imin, imax, iabs, isqrt, ilength give the exact ranges", "[l
     CHECK_RANGE(l, 0, std::sqrt(2.0f));
 }
 
-TEST_CASE("lab06.t1 every result holds the float result at every point of the inputs", "[lab06][t1][points=3]") {
+TEST_CASE("lab06.t1 every result holds the float result at every point of the inputs",
+          "[lab06][t1][points=3]") {
     // Float rounding is monotone (x <= y gives round(x) <= round(y)), so the endpoints evaluated
     // the way the point is evaluated bound it exactly: no tolerance, not even an ulp.
     kit::Random rng(6);
     for (int trial = 0; trial < 300; ++trial) {
         Interval a = random_range(rng, 4), b = random_range(rng, 4), c = random_range(rng, 4);
-        if (trial % 3 == 0) b.lo = std::max(b.lo, 0.25f), b.hi = std::max(b.hi, b.lo);  // divisors clear of 0
+        if (trial % 3 == 0)
+            b.lo = std::max(b.lo, 0.25f), b.hi = std::max(b.hi, b.lo);  // divisors clear of 0
         Interval add = lab06::iadd(a, b), sub = lab06::isub(a, b), mul = lab06::imul(a, b),
                  div = lab06::idiv(a, b), mn = lab06::imin(a, b), mx = lab06::imax(a, b),
                  ab = lab06::iabs(a), sq = lab06::isqrt(lab06::iabs(a)), l2 = lab06::ilength(a, b),
@@ -141,20 +147,21 @@ TEST_CASE("lab06.t1 every result holds the float result at every point of the in
     }
 }
 
-TEST_CASE("lab06.t1 stiff cases: 0 under sqrt and division, infinities, NaN and empty ranges", "[lab06][t1][points=3]") {
+TEST_CASE("lab06.t1 stiff cases: 0 under sqrt and division, infinities, NaN and empty ranges",
+          "[lab06][t1][points=3]") {
     INFO("isqrt([-1, 4]) = " << show(lab06::isqrt(iv(-1, 4))));
-    CHECK(lab06::isqrt(iv(-1, 4)).maybe_nan);     // sqrt(-1) is NaN
-    CHECK(lab06::isqrt(iv(-4, -1)).maybe_nan);    // NaN everywhere: no range at all
+    CHECK(lab06::isqrt(iv(-1, 4)).maybe_nan);           // sqrt(-1) is NaN
+    CHECK(lab06::isqrt(iv(-4, -1)).maybe_nan);          // NaN everywhere: no range at all
     CHECK(lab06::idiv(iv(1, 2), iv(-1, 1)).maybe_nan);  // 1 / 0 = inf, 0 / 0 = NaN
     CHECK(lab06::idiv(iv(1, 2), iv(0, 1)).maybe_nan);
     CHECK(lab06::idiv(iv(0, 0), iv(0, 0)).maybe_nan);
-    CHECK(lab06::iadd(iv(0, kInf), iv(-kInf, 0)).maybe_nan);  // inf + -inf
-    CHECK(lab06::isub(iv(0, kInf), iv(0, kInf)).maybe_nan);   // inf - inf, through isub
+    CHECK(lab06::iadd(iv(0, kInf), iv(-kInf, 0)).maybe_nan);   // inf + -inf
+    CHECK(lab06::isub(iv(0, kInf), iv(0, kInf)).maybe_nan);    // inf - inf, through isub
     CHECK_RANGE(lab06::iadd(iv(0, kInf), iv(1, 2)), 1, kInf);  // an infinity alone is a number
-    CHECK(lab06::imul(iv(0, 0), iv(1, kInf)).maybe_nan);      // 0 * inf at a corner
-    CHECK(lab06::imul(iv(-1, 1), iv(1, kInf)).maybe_nan);     // 0 * inf inside a
-    CHECK(lab06::idiv(iv(1, kInf), iv(1, kInf)).maybe_nan);   // inf / inf
-    CHECK_RANGE(lab06::isqrt(iv(-0.0f, 4)), -0.0f, 2);        // -0 is not below 0: sqrt(-0) = -0
+    CHECK(lab06::imul(iv(0, 0), iv(1, kInf)).maybe_nan);       // 0 * inf at a corner
+    CHECK(lab06::imul(iv(-1, 1), iv(1, kInf)).maybe_nan);      // 0 * inf inside a
+    CHECK(lab06::idiv(iv(1, kInf), iv(1, kInf)).maybe_nan);    // inf / inf
+    CHECK_RANGE(lab06::isqrt(iv(-0.0f, 4)), -0.0f, 2);         // -0 is not below 0: sqrt(-0) = -0
     // A range that may be NaN says nothing: whatever it meets, the result may be NaN too.
     for (Interval x : {kUnknown, Interval{1, 2, true}, Interval{2, 1, false} /* empty: lo > hi */,
                        Interval{NAN, 1, false}}) {
@@ -177,10 +184,13 @@ TEST_CASE("lab06.t1 stiff cases: 0 under sqrt and division, infinities, NaN and 
 // ---------------------------------------------------------------------------------------------
 
 namespace {
-kit::Program::Instr primitive_instr(const kit::Node& shape) { return kit::Program(shape).code().at(0); }
+kit::Program::Instr primitive_instr(const kit::Node& shape) {
+    return kit::Program(shape).code().at(0);
+}
 }  // namespace
 
-TEST_CASE("lab06.t2 the bounds hold the engine's distance at every point of the box", "[lab06][t2][points=3]") {
+TEST_CASE("lab06.t2 the bounds hold the engine's distance at every point of the box",
+          "[lab06][t2][points=3]") {
     // The engine's operators round outward, so the float distance at any point lies inside:
     // containment is checked exactly.
     kit::Random rng(62);
@@ -189,7 +199,8 @@ TEST_CASE("lab06.t2 the bounds hold the engine's distance at every point of the 
         const float r = 0.8f;
         const vec3 b(0.6f, 0.3f, 0.9f);
         const vec2 t(1.0f, 0.25f);
-        Interval s = lab06::sphere_bound(box, r), bx = lab06::box_bound(box, b), to = lab06::torus_bound(box, t);
+        Interval s = lab06::sphere_bound(box, r), bx = lab06::box_bound(box, b),
+                 to = lab06::torus_bound(box, t);
         for (int k = 0; k < 20; ++k) {
             vec3 p(sample(rng, box.x), sample(rng, box.y), sample(rng, box.z));
             CAPTURE(trial, p.x, p.y, p.z, show(box.x), show(box.y), show(box.z));
@@ -206,14 +217,16 @@ TEST_CASE("lab06.t2 the bounds are as tight as the engine's", "[lab06][t2][point
     // (another order of the sums) an endpoint may move by a few ulps of O(1) values: 1e-5.
     // A looser bound still holds, but it prunes less: this is what pruning is worth.
     constexpr float kTol = 1e-5f;
-    const kit::Node shapes[] = {kit::sphere(0.8f), kit::box({0.6f, 0.3f, 0.9f}), kit::torus(1.0f, 0.25f)};
+    const kit::Node shapes[] = {kit::sphere(0.8f), kit::box({0.6f, 0.3f, 0.9f}),
+                                kit::torus(1.0f, 0.25f)};
     kit::Random rng(63);
     for (int trial = 0; trial < 200; ++trial) {
         IntervalBox box = random_box(rng, 2.5f);
         for (int k = 0; k < 3; ++k) {
-            Interval engine = kit::primitive_bound(primitive_instr(shapes[k]), box), yours =
-                k == 0 ? lab06::sphere_bound(box, 0.8f) : k == 1 ? lab06::box_bound(box, {0.6f, 0.3f, 0.9f})
-                       : lab06::torus_bound(box, {1.0f, 0.25f});
+            Interval engine = kit::primitive_bound(primitive_instr(shapes[k]), box),
+                     yours = k == 0   ? lab06::sphere_bound(box, 0.8f)
+                             : k == 1 ? lab06::box_bound(box, {0.6f, 0.3f, 0.9f})
+                                      : lab06::torus_bound(box, {1.0f, 0.25f});
             CAPTURE(trial, k, show(box.x), show(box.y), show(box.z), show(engine), show(yours));
             REQUIRE(!yours.maybe_nan);
             CHECK(yours.lo >= engine.lo - kTol);
@@ -235,7 +248,8 @@ TEST_CASE("lab06.t2 a box that may be NaN gives a bound that may be NaN", "[lab0
     CHECK(lab06::torus_bound(p, {1.0f, 0.2f}).maybe_nan);
 }
 
-TEST_CASE("lab06.t2 pruning the field scene with your bounds keeps every float", "[lab06][t2][points=2]") {
+TEST_CASE("lab06.t2 pruning the field scene with your bounds keeps every float",
+          "[lab06][t2][points=2]") {
     // The engine prunes with your primitive bounds (its own min/max rule): evaluating the pruned
     // program must give the same float as the whole program, bit for bit, at points of the tile.
     kit::PruneRules rules;
@@ -256,32 +270,41 @@ TEST_CASE("lab06.t2 pruning the field scene with your bounds keeps every float",
 // ---------------------------------------------------------------------------------------------
 
 TEST_CASE("lab06.t3 choose_min keeps the operand that always wins", "[lab06][t3][points=3]") {
-    struct Row { Interval a, b; Choice expected; };
+    struct Row {
+        Interval a, b;
+        Choice expected;
+    };
     const Row rows[] = {
-        {iv(0, 1), iv(2, 3), Choice::a},     // a always smaller
-        {iv(2, 3), iv(0, 1), Choice::b},     // b always smaller
-        {iv(0, 2), iv(1, 3), Choice::both},  // overlap: either may win
-        {iv(-1, 5), iv(1, 2), Choice::both}, // b inside a
+        {iv(0, 1), iv(2, 3), Choice::a},      // a always smaller
+        {iv(2, 3), iv(0, 1), Choice::b},      // b always smaller
+        {iv(0, 2), iv(1, 3), Choice::both},   // overlap: either may win
+        {iv(-1, 5), iv(1, 2), Choice::both},  // b inside a
         {iv(0.5f, 0.5f), iv(0.75f, 0.75f), Choice::a},
         {iv(kInf, kInf), iv(1, 2), Choice::b},  // an empty scene (+inf) never wins
         {iv(-kInf, 0), iv(1, kInf), Choice::a},
     };
     for (const Row& r : rows) {
         Choice got = lab06::choose_min(r.a, r.b);
-        INFO("choose_min(" << show(r.a) << ", " << show(r.b) << ") = " << show(got) << ", expected " << show(r.expected));
+        INFO("choose_min(" << show(r.a) << ", " << show(r.b) << ") = " << show(got) << ", expected "
+                           << show(r.expected));
         CHECK(got == r.expected);
     }
 }
 
 TEST_CASE("lab06.t3 choose_max keeps the operand that always wins", "[lab06][t3][points=2]") {
-    struct Row { Interval a, b; Choice expected; };
+    struct Row {
+        Interval a, b;
+        Choice expected;
+    };
     const Row rows[] = {
-        {iv(0, 1), iv(2, 3), Choice::b}, {iv(2, 3), iv(0, 1), Choice::a}, {iv(0, 2), iv(1, 3), Choice::both},
-        {iv(1, 2), iv(-1, 5), Choice::both}, {iv(-kInf, -kInf), iv(0, 1), Choice::b},
+        {iv(0, 1), iv(2, 3), Choice::b},         {iv(2, 3), iv(0, 1), Choice::a},
+        {iv(0, 2), iv(1, 3), Choice::both},      {iv(1, 2), iv(-1, 5), Choice::both},
+        {iv(-kInf, -kInf), iv(0, 1), Choice::b},
     };
     for (const Row& r : rows) {
         Choice got = lab06::choose_max(r.a, r.b);
-        INFO("choose_max(" << show(r.a) << ", " << show(r.b) << ") = " << show(got) << ", expected " << show(r.expected));
+        INFO("choose_max(" << show(r.a) << ", " << show(r.b) << ") = " << show(got) << ", expected "
+                           << show(r.expected));
         CHECK(got == r.expected);
     }
 }
@@ -304,7 +327,8 @@ TEST_CASE("lab06.t3 ties and NaN: never prune what could change a bit", "[lab06]
     CHECK(lab06::choose_max(iv(0, 1), kUnknown) == Choice::both);
 }
 
-TEST_CASE("lab06.t3 pruning the field scene with your rule keeps every float", "[lab06][t3][points=3]") {
+TEST_CASE("lab06.t3 pruning the field scene with your rule keeps every float",
+          "[lab06][t3][points=3]") {
     // The engine prunes with your min/max rule (its own primitive bounds) over tiles of the
     // field; the pruned program must give the whole program's float, bit for bit, and be as
     // short as the engine's (same rule, same decisions).

@@ -28,12 +28,12 @@ float opSubtraction(float a, float b);   // bound: a with b cut away
 // --- lab01.t3 transforms -------------------------------------------------------------------
 /// The object-space point of world point p, for a shape placed by world_from_object = (R, t):
 /// world = R * object + t, R a rotation.
-vec3 opRigid(vec3 p, mat3 R, vec3 t);              // exact (distances are kept)
+vec3 opRigid(vec3 p, mat3 R, vec3 t);  // exact (distances are kept)
 /// The shape `sdf` scaled by s > 0 about the origin; throws std::invalid_argument for s <= 0.
-float opScale(vec3 p, float s, const Sdf& sdf);    // exact
+float opScale(vec3 p, float s, const Sdf& sdf);  // exact
 /// The point in the repetition cell of period c (> 0 per axis, else std::invalid_argument),
 /// in [-c/2, c/2]: a shape evaluated there repeats every c.
-vec3 opRepeat(vec3 p, vec3 c);                     // exact while the shape fits in its cell
+vec3 opRepeat(vec3 p, vec3 c);  // exact while the shape fits in its cell
 
 // --- lab01.t4 smooth blending ----------------------------------------------------------------
 /// Polynomial smooth minimum of a and b with blend width k; k <= 0 means a plain min.

@@ -26,18 +26,20 @@ Interval imul(Interval a, Interval b);  // the four corner products; maybe NaN f
 Interval idiv(Interval a, Interval b);  // maybe NaN (unbounded) when b contains 0
 Interval imin(Interval a, Interval b);
 Interval imax(Interval a, Interval b);
-Interval iabs(Interval a);              // never below 0
-Interval isqrt(Interval a);             // maybe NaN when a reaches below 0 (all of it: NaN everywhere)
+Interval iabs(Interval a);   // never below 0
+Interval isqrt(Interval a);  // maybe NaN when a reaches below 0 (all of it: NaN everywhere)
 Interval ilength(Interval x, Interval y);              // sqrt(x*x + y*y), each square >= 0
 Interval ilength(Interval x, Interval y, Interval z);  // sqrt(x*x + y*y + z*z)
 
-// --- lab06.t2 the bound of a primitive over a box -------------------------------------------------
-// The range of the engine's distance (kit/sdf.hpp) at every point of the box p, written with the
-// ENGINE's interval operators (kit::operator+, kit::abs, kit::length, ... in kit/interval.hpp),
-// which round outward, so the float evaluation at any point of p lies inside.
+// --- lab06.t2 the bound of a primitive over a box
+// ------------------------------------------------- The range of the engine's distance
+// (kit/sdf.hpp) at every point of the box p, written with the ENGINE's interval operators
+// (kit::operator+, kit::abs, kit::length, ... in kit/interval.hpp), which round outward, so the
+// float evaluation at any point of p lies inside.
 Interval sphere_bound(const IntervalBox& p, float r);  // sdSphere: length(p) - r
 Interval box_bound(const IntervalBox& p, vec3 b);      // sdBox: length(max(q, 0)) + min(max(q), 0)
-Interval torus_bound(const IntervalBox& p, vec2 t);    // sdTorus: length(length(p.xz) - t.x, p.y) - t.y
+Interval torus_bound(const IntervalBox& p,
+                     vec2 t);  // sdTorus: length(length(p.xz) - t.x, p.y) - t.y
 
 // --- lab06.t3 the pruning rule for min and max --------------------------------------------------
 /// Which operand of min(a, b) can win over ranges a and b. glm's min is `b < a ? b : a`:

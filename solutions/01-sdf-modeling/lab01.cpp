@@ -18,9 +18,7 @@ namespace lab01 {
 // 1. Primitives (lab01.t1)
 // ---------------------------------------------------------------------------------------------
 
-float sdSphere(vec3 p, float r) {
-    return length(p) - r;
-}
+float sdSphere(vec3 p, float r) { return length(p) - r; }
 
 float sdBox(vec3 p, vec3 b) {
     vec3 q = abs(p) - b;  // per axis: how far outside each slab (negative inside)
@@ -41,17 +39,11 @@ float sdCylinder(vec3 p, float r, float h) {
 // 2. CSG (lab01.t2)
 // ---------------------------------------------------------------------------------------------
 
-float opUnion(float a, float b) {
-    return min(a, b);
-}
+float opUnion(float a, float b) { return min(a, b); }
 
-float opIntersection(float a, float b) {
-    return max(a, b);
-}
+float opIntersection(float a, float b) { return max(a, b); }
 
-float opSubtraction(float a, float b) {
-    return max(a, -b);
-}
+float opSubtraction(float a, float b) { return max(a, -b); }
 
 // ---------------------------------------------------------------------------------------------
 // 3. Transforms (lab01.t3): move the point, not the shape

@@ -83,7 +83,8 @@ RayResult sphere_trace_relaxed(const Sdf& sdf, const Ray& ray, const MarchSettin
 
 RayResult sphere_trace_footprint(const Sdf& sdf, const Ray& ray, const MarchSettings& s) {
     if (!(s.lipschitz > 0.0f) || !std::isfinite(s.lipschitz))
-        throw std::invalid_argument("sphere_trace_footprint: lipschitz must be a finite number > 0");
+        throw std::invalid_argument(
+            "sphere_trace_footprint: lipschitz must be a finite number > 0");
     float t = 0.0f;
     for (int i = 0; i < s.max_steps; ++i) {
         float d = sdf(ray.at(t));

@@ -75,9 +75,7 @@ vec2 edge_crossing(vec2 a, vec2 b, float fa, float fb, float iso) {
     return a + t * (b - a);
 }
 
-vec2 edge_midpoint(vec2 a, vec2 b) {
-    return 0.5f * (a + b);
-}
+vec2 edge_midpoint(vec2 a, vec2 b) { return 0.5f * (a + b); }
 
 // ---------------------------------------------------------------------------------------------
 // 5. The segments of each case (lab04.t5)
@@ -92,8 +90,9 @@ std::vector<EdgePair> cell_segments(const std::array<float, 4>& f, float iso) {
     if (c == 5 || c == 10) {  // saddle: does the centre join the two inside corners?
         bool joined = (f[0] + f[1] + f[2] + f[3]) * 0.25f >= iso;
         int k = c == 5 ? 0 : 1;  // the first inside corner; k + 2 is the other
-        if (joined) return {{k, (k + 1) & 3}, {(k + 2) & 3, (k + 3) & 3}};  // cut off the outside ones
-        return {{k, (k + 3) & 3}, {(k + 2) & 3, (k + 1) & 3}};              // cut off the inside ones
+        if (joined)
+            return {{k, (k + 1) & 3}, {(k + 2) & 3, (k + 3) & 3}};  // cut off the outside ones
+        return {{k, (k + 3) & 3}, {(k + 2) & 3, (k + 1) & 3}};      // cut off the inside ones
     }
     // One run of inside corners, first .. last: cut it off between the edge leaving the last
     // inside corner and the edge arriving at the first.

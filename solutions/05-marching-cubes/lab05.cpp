@@ -46,7 +46,8 @@ vec3 edge_crossing(vec3 pa, vec3 pb, float va, float vb, float iso) {
 
 std::vector<Triangle> cube_triangles(int cube_case, const std::array<vec3, 12>& crossing) {
     if (cube_case < 0 || cube_case > 255)
-        throw std::out_of_range("cube_triangles: case " + std::to_string(cube_case) + " is not in 0..255");
+        throw std::out_of_range("cube_triangles: case " + std::to_string(cube_case) +
+                                " is not in 0..255");
     const kit::mc::TriRow& row = kit::mc::tri_table[cube_case];
     std::vector<Triangle> out;
     for (int i = 0; row[i] >= 0; i += 3) {

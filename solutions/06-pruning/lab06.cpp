@@ -38,7 +38,8 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 
 Interval iadd(Interval a, Interval b) {
     if (unusable(a) || unusable(b)) return Interval::unknown();
-    if ((a.hi == kInf && b.lo == -kInf) || (a.lo == -kInf && b.hi == kInf)) return Interval::unknown();
+    if ((a.hi == kInf && b.lo == -kInf) || (a.lo == -kInf && b.hi == kInf))
+        return Interval::unknown();
     return {a.lo + b.lo, a.hi + b.hi, false};  // float + is monotone in each operand
 }
 

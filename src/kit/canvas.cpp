@@ -30,14 +30,12 @@ void set_font(cairo_t* cr, double size, bool bold) {
 }
 
 void make_parent_directory(const std::string& path) {
-    std::error_code ec; // a failure shows up as the write failing, with the path in the message
+    std::error_code ec;  // a failure shows up as the write failing, with the path in the message
     const auto parent = std::filesystem::path(path).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent, ec);
 }
 
-uint8_t to_byte(float v) {
-    return uint8_t(std::lround(clamp(v, 0.0f, 1.0f) * 255.0f));
-}
+uint8_t to_byte(float v) { return uint8_t(std::lround(clamp(v, 0.0f, 1.0f) * 255.0f)); }
 
 /// An ARGB32 surface holding the image, NaN pixels as no_value_colour (caller destroys it).
 cairo_surface_t* upload(const Image& img) {
@@ -74,7 +72,7 @@ std::string end_label(double v, bool exponent) {
     return tick_label(m, 0.01) + "e" + std::to_string(e);
 }
 
-} // namespace
+}  // namespace
 
 // ---- lifetime ----
 
@@ -126,15 +124,12 @@ void Canvas::clear(vec3 colour) {
     cairo_restore(cr_);
 }
 
-void Canvas::line(vec2 a, vec2 b, vec3 colour, double width) {
-    polyline({a, b}, colour, width);
-}
+void Canvas::line(vec2 a, vec2 b, vec3 colour, double width) { polyline({a, b}, colour, width); }
 
 void Canvas::polyline(const std::vector<vec2>& points, vec3 colour, double width, bool closed) {
     if (points.empty()) return;
     cairo_new_path(cr_);
-    for (vec2 p : points)
-        cairo_line_to(cr_, p.x, p.y);
+    for (vec2 p : points) cairo_line_to(cr_, p.x, p.y);
     if (closed) cairo_close_path(cr_);
     cairo_set_line_width(cr_, width);
     cairo_set_line_cap(cr_, CAIRO_LINE_CAP_ROUND);
@@ -182,7 +177,7 @@ void Canvas::arrow(vec2 from, vec2 to, vec3 colour, double width) {
     const float head = std::min(float(3.5 * width + 6), len);
     const float half = float(1.8 * width + 3) * head / float(3.5 * width + 6);
     const vec2 base = to - u * head;
-    line(from, base + u * 1.0f, colour, width); // overlap the head by a pixel: no seam
+    line(from, base + u * 1.0f, colour, width);  // overlap the head by a pixel: no seam
     cairo_new_path(cr_);
     cairo_move_to(cr_, to.x, to.y);
     cairo_line_to(cr_, base.x + n.x * half, base.y + n.y * half);
@@ -252,7 +247,7 @@ void Canvas::colorbar(vec2 corner, vec2 size, const ColorScale& scale, const std
                       int ticks, const std::string& no_value_label) {
     const double x = corner.x, top = corner.y, w = size.x, h = size.y, bottom = top + h;
     const vec3 ink{0.15f, 0.15f, 0.15f};
-    cairo_pattern_t* g = cairo_pattern_create_linear(0, bottom, 0, top); // t = 0 at the bottom
+    cairo_pattern_t* g = cairo_pattern_create_linear(0, bottom, 0, top);  // t = 0 at the bottom
     for (int i = 0; i < 64; ++i) {
         const float t = float(i) / 63.0f;
         const vec3 c = colormap(scale.map, t);
@@ -277,8 +272,7 @@ void Canvas::colorbar(vec2 corner, vec2 size, const ColorScale& scale, const std
         // The top end gets its value (scale.hi, which round ticks rarely hit) unless a
         // tick already sits there; a tick label too close to it loses its text, not its mark.
         bool top_labelled = false;
-        for (double v : tk.major)
-            top_labelled |= scale.to_unit(float(v)) * h > h - 1.5;
+        for (double v : tk.major) top_labelled |= scale.to_unit(float(v)) * h > h - 1.5;
         const double crowded = 1.1 * fs;  // label rows closer than this overlap
         for (size_t i = 0; i < tk.major.size(); ++i) {
             const double y = bottom - scale.to_unit(float(tk.major[i])) * h;
@@ -287,9 +281,9 @@ void Canvas::colorbar(vec2 corner, vec2 size, const ColorScale& scale, const std
                 text({x + w + 12, y + 0.36 * fs}, tk.labels[i], fs, ink);
         }
         if (!top_labelled) {
-            const bool exponent = std::any_of(tk.labels.begin(), tk.labels.end(), [](const std::string& l) {
-                return l.find('e') != std::string::npos;
-            });
+            const bool exponent =
+                std::any_of(tk.labels.begin(), tk.labels.end(),
+                            [](const std::string& l) { return l.find('e') != std::string::npos; });
             line({x + w, top}, {x + w + 8, top}, ink, 1.5);
             text({x + w + 12, top + 0.36 * fs}, end_label(scale.hi, exponent), fs, ink);
         }
@@ -312,7 +306,7 @@ void Canvas::not_implemented(vec2 corner, vec2 size, const std::string& task) {
     cairo_clip(cr_);
     fill_rect(corner, size, vec3(0.86f));
     const double gap = 36;
-    for (double d = -size.y; d < size.x; d += gap) // 45-degree stripes
+    for (double d = -size.y; d < size.x; d += gap)  // 45-degree stripes
         line({corner.x + d, corner.y + size.y}, {corner.x + d + size.y, corner.y}, vec3(0.74f),
              gap * 0.35);
 
@@ -322,7 +316,7 @@ void Canvas::not_implemented(vec2 corner, vec2 size, const std::string& task) {
     const double ts = 0.6 * hs;
     const double block = task.empty() ? hs : hs + 0.5 * hs + ts;
     const vec2 c = corner + size * 0.5f;
-    const double base = c.y - block / 2 + 0.75 * hs; // baseline of the headline
+    const double base = c.y - block / 2 + 0.75 * hs;  // baseline of the headline
     const double bw = std::max(text_width(head, hs, true), text_width(task, ts, true)) + hs;
     fill_rect({c.x - bw / 2, c.y - block / 2 - 0.4 * hs}, {bw, block + 0.8 * hs}, vec3(1.0f), 0.88);
     text({c.x, base}, head, hs, ink, Align::centre, true);
@@ -363,7 +357,7 @@ Image Canvas::to_image() const {
         const auto* row = reinterpret_cast<const uint32_t*>(data + size_t(y) * stride);
         for (int x = 0; x < width_; ++x) {
             const uint32_t p = row[x], a = p >> 24;
-            const auto un = [a](uint32_t v) { // un-premultiply
+            const auto un = [a](uint32_t v) {  // un-premultiply
                 return a == 0 ? 0.0f : float(std::min(255u, (v * 255 + a / 2) / a)) / 255.0f;
             };
             out.set_rgb(x, y, {un(p >> 16 & 255), un(p >> 8 & 255), un(p & 255)});
@@ -385,12 +379,12 @@ std::string tick_label(double v, double step) {
     const int ev = int(std::floor(std::log10(mag))),
               es = step > 0 ? int(std::floor(std::log10(step))) : ev - 5;
     int digits = std::clamp(ev - es + 1, 1, 15);
-    if (mag >= 1e-4 && mag < 1e6) digits = std::max(digits, ev + 1); // 100, not 1e+02
+    if (mag >= 1e-4 && mag < 1e6) digits = std::max(digits, ev + 1);  // 100, not 1e+02
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.*g", digits, v);
     std::string s = buf;
     const size_t e = s.find('e');
-    if (e != std::string::npos) { // 1e-05 -> 1e-5, 1.5e+06 -> 1.5e6
+    if (e != std::string::npos) {  // 1e-05 -> 1e-5, 1.5e+06 -> 1.5e6
         std::string exp = s.substr(e + 1);
         const bool neg = exp[0] == '-';
         exp.erase(0, exp.find_first_not_of("+-0"));
@@ -427,11 +421,10 @@ Ticks log_ticks(double lo, double hi, int count) {
     // 1e-6, as in linear_ticks: a colorbar's range arrives as floats (1e-2f is 0.0099999998 and
     // must still end on the 1e-2 tick).
     const double tol = 1e-6;
-    const int k0 = int(std::ceil(std::log10(lo) - tol)),
-              k1 = int(std::floor(std::log10(hi) + tol));
+    const int k0 = int(std::ceil(std::log10(lo) - tol)), k1 = int(std::floor(std::log10(hi) + tol));
     const int n = k1 - k0 + 1;
     Ticks t;
-    const bool plain = k0 >= -2 && k1 <= 3; // 0.01 .. 1000 read better than 1e-2 .. 1e3
+    const bool plain = k0 >= -2 && k1 <= 3;  // 0.01 .. 1000 read better than 1e-2 .. 1e3
     const auto label = [plain](int m, int k) {
         return plain ? tick_label(m * std::pow(10.0, k), std::pow(10.0, k))
                      : std::to_string(m) + "e" + std::to_string(k);
@@ -445,12 +438,11 @@ Ticks log_ticks(double lo, double hi, int count) {
                 if (v < lo * (1 - tol) || v > hi * (1 + tol)) continue;
                 if (m == 1 ? (k - k0) % stride == 0 : n == 2 && (m == 2 || m == 5))
                     t.major.push_back(v), t.labels.push_back(label(m, k));
-                else if (m == 1 || stride == 1)
-                    t.minor.push_back(v);
+                else if (m == 1 || stride == 1) t.minor.push_back(v);
             }
         return t;
     }
-    for (int k = k0 - 1; k <= k1; ++k) // within about one decade: 1, 2, 5 times a power of ten
+    for (int k = k0 - 1; k <= k1; ++k)  // within about one decade: 1, 2, 5 times a power of ten
         for (int m : {1, 2, 5}) {
             const double v = m * std::pow(10.0, k);
             if (v >= lo * (1 - tol) && v <= hi * (1 + tol))
@@ -460,4 +452,4 @@ Ticks log_ticks(double lo, double hi, int count) {
     return linear_ticks(lo, hi, count);
 }
 
-} // namespace kit
+}  // namespace kit

@@ -22,7 +22,7 @@ inline constexpr double small = 16, body = 22, title = 30;
 /// Coordinates are pixels, origin top-left, y down. Colours are sRGB in [0, 1].
 class Canvas {
 public:
-    Canvas(int width, int height);                           ///< image surface, painted white
+    Canvas(int width, int height);  ///< image surface, painted white
     /// Vector output, painted white; creates the file's directory, throws naming the file.
     static Canvas svg(const std::string& path, int width, int height);
     ~Canvas();
@@ -38,7 +38,8 @@ public:
 
     void clear(vec3 colour);
     void line(vec2 a, vec2 b, vec3 colour, double width = 2);
-    void polyline(const std::vector<vec2>& points, vec3 colour, double width = 2, bool closed = false);
+    void polyline(const std::vector<vec2>& points, vec3 colour, double width = 2,
+                  bool closed = false);
     void circle(vec2 centre, double radius, vec3 colour, double width = 2);  ///< outline
     void disc(vec2 centre, double radius, vec3 colour, double alpha = 1);    ///< filled
     void rect(vec2 corner, vec2 size, vec3 colour, double width = 2);

@@ -16,7 +16,8 @@ namespace kit {
 namespace {
 
 void print_help(const LabInfo& info) {
-    std::cout << info.title << "\n\n" << info.summary << "\n\n"
+    std::cout << info.title << "\n\n"
+              << info.summary << "\n\n"
               << "Usage: " << info.program << " [options]\n\n"
               << "Modes (default: the window, when a display exists)\n"
               << "  --headless           write the lab's figures and data into --out, no display\n"
@@ -75,8 +76,10 @@ LabOptions parse_lab_options(int argc, char** argv, const LabInfo& info) {
         if (a == "-h" || a == "--help") print_help(info), std::exit(0);
         else if (a == "--headless") o.mode = LabOptions::Mode::headless;
         else if (a == "--report") o.mode = LabOptions::Mode::report;
-        else if (a == "--record") o.mode = LabOptions::Mode::record, o.record_dir = value("a folder");
-        else if (a == "--script") o.script = value("a quoted list of keys, e.g. \"space space tab\"");
+        else if (a == "--record")
+            o.mode = LabOptions::Mode::record, o.record_dir = value("a folder");
+        else if (a == "--script")
+            o.script = value("a quoted list of keys, e.g. \"space space tab\"");
         else if (a == "--out") o.out = value("a folder");
         else if (a == "--scene") o.scene = value("a built-in scene name or a scene file");
         else if (a == "--quick") o.quick = true;

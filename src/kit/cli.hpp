@@ -21,23 +21,23 @@ struct LabOption {
 
 /// What a lab program says about itself in --help.
 struct LabInfo {
-    std::string program;      ///< "lab01-sdf-modeling"
-    std::string title;        ///< "Lab 01 — SDF modeling"
-    std::string summary;      ///< one paragraph: what the program shows
+    std::string program;  ///< "lab01-sdf-modeling"
+    std::string title;    ///< "Lab 01 — SDF modeling"
+    std::string summary;  ///< one paragraph: what the program shows
     std::string default_scene = "classic";
-    std::string default_out;  ///< "out/lab01"
-    std::vector<std::string> keys;  ///< lab-specific key help lines ("Tab  next view")
-    std::vector<LabOption> options; ///< the lab's own options, listed in --help
+    std::string default_out;         ///< "out/lab01"
+    std::vector<std::string> keys;   ///< lab-specific key help lines ("Tab  next view")
+    std::vector<LabOption> options;  ///< the lab's own options, listed in --help
 };
 
 struct LabOptions {
     enum class Mode { window, headless, report, record } mode = Mode::window;
-    std::string out;           ///< output folder (headless, report)
+    std::string out;  ///< output folder (headless, report)
     std::string record_dir, script;
-    std::string scene;         ///< name or file, as given
-    int width = 0, height = 0; ///< 0: the scene camera's own size
-    bool quick = false;        ///< --quick: smaller sweeps (for CI and smoke tests)
-    std::string export_glsl;   ///< --export-glsl FILE: write the scene as a shader and exit
+    std::string scene;          ///< name or file, as given
+    int width = 0, height = 0;  ///< 0: the scene camera's own size
+    bool quick = false;         ///< --quick: smaller sweeps (for CI and smoke tests)
+    std::string export_glsl;    ///< --export-glsl FILE: write the scene as a shader and exit
     std::map<std::string, std::string> lab_values;  ///< the lab's own options, as given
 
     /// The value given for a lab option (LabInfo::options), or `fallback`.

@@ -13,17 +13,14 @@ namespace {
 
 const float (*table(Colormap map))[3] {
     switch (map) {
-    case Colormap::viridis:
-        return viridis_data;
-    case Colormap::magma:
-        return magma_data;
-    case Colormap::turbo:
-        return turbo_data;
+    case Colormap::viridis: return viridis_data;
+    case Colormap::magma: return magma_data;
+    case Colormap::turbo: return turbo_data;
     }
     return viridis_data;
 }
 
-} // namespace
+}  // namespace
 
 vec3 colormap(Colormap map, float t) {
     if (std::isnan(t)) return no_value_colour;
@@ -44,12 +41,9 @@ Colormap colormap_from_name(const std::string& name) {
 
 const char* colormap_name(Colormap map) {
     switch (map) {
-    case Colormap::viridis:
-        return "viridis";
-    case Colormap::magma:
-        return "magma";
-    case Colormap::turbo:
-        return "turbo";
+    case Colormap::viridis: return "viridis";
+    case Colormap::magma: return "magma";
+    case Colormap::turbo: return "turbo";
     }
     return "viridis";
 }
@@ -61,7 +55,7 @@ float ColorScale::to_unit(float v) const {
         if (v <= 0.0f || lo <= 0.0f || hi <= 0.0f) return NAN;
         a = std::log10(a), b = std::log10(b), x = std::log10(x);
     }
-    if (b == a) return x < a ? 0.0f : x > b ? 1.0f : 0.5f; // empty range: below, at, above
+    if (b == a) return x < a ? 0.0f : x > b ? 1.0f : 0.5f;  // empty range: below, at, above
     return float(std::clamp((x - a) / (b - a), 0.0, 1.0));
 }
 
@@ -83,4 +77,4 @@ Image apply_colormap(const Image& data, const ColorScale& scale, const Image* ma
     return out;
 }
 
-} // namespace kit
+}  // namespace kit

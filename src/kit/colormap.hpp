@@ -26,7 +26,8 @@ struct ColorScale {
     float lo = 0.0f, hi = 1.0f;
     Colormap map = Colormap::viridis;
     bool log = false;
-    float to_unit(float v) const;  ///< where v falls in [0, 1], NaN for a NaN or non-positive log value
+    float
+    to_unit(float v) const;  ///< where v falls in [0, 1], NaN for a NaN or non-positive log value
 };
 
 /// Colours a 1-channel data image with a scale. Non-finite pixels (and any pixel where

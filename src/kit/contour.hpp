@@ -58,7 +58,7 @@ struct ContourOptions {
     dvec2 spacing{1.0};  ///< distance between corners along x and y (index units by default)
     /// interpolated (linear) or midpoint crossings; blocky is contour_blocky()'s job.
     ContourMethod method = ContourMethod::interpolated;
-    int threads = 0;     ///< 0: all cores
+    int threads = 0;  ///< 0: all cores
 };
 
 /// A contour: each crossing point once, segments as oriented pairs of point indices.
@@ -67,10 +67,10 @@ struct Contour {
     std::vector<std::array<int, 2>> segments;
     /// The identity of each point: an edge (>= 0) or a grid corner (< 0); equal keys, equal points.
     std::vector<std::int64_t> keys;
-    long cells = 0;            ///< cells in the grid
-    long crossed_cells = 0;    ///< cells that were not uniform (the only ones looked at closely)
-    long skipped_cells = 0;    ///< cells with a NaN or Inf corner, left out
-    long dropped_segments = 0; ///< zero-length or ridge segments removed by the policy
+    long cells = 0;             ///< cells in the grid
+    long crossed_cells = 0;     ///< cells that were not uniform (the only ones looked at closely)
+    long skipped_cells = 0;     ///< cells with a NaN or Inf corner, left out
+    long dropped_segments = 0;  ///< zero-length or ridge segments removed by the policy
 };
 
 /// The fast marching squares of a whole grid: rows classified 64 corners at a time, only the

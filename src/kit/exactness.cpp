@@ -70,7 +70,8 @@ Exactness measure_exactness(const std::function<float(vec3)>& f, vec3 lo, vec3 h
             ++e.non_finite;
             continue;
         }
-        vec3 g(f(p + vec3(h, 0, 0)) - f(p - vec3(h, 0, 0)), f(p + vec3(0, h, 0)) - f(p - vec3(0, h, 0)),
+        vec3 g(f(p + vec3(h, 0, 0)) - f(p - vec3(h, 0, 0)),
+               f(p + vec3(0, h, 0)) - f(p - vec3(0, h, 0)),
                f(p + vec3(0, 0, h)) - f(p - vec3(0, 0, h)));
         grad_errors.push_back(std::abs(double(length(g)) / (2.0 * h) - 1.0));
         if (surface.empty()) continue;

@@ -9,16 +9,18 @@
 namespace kit {
 
 struct Exactness {
-    double grad_error_max = 0;    ///< max over samples of | |grad f| - 1 |
-    double grad_error_p99 = 0;    ///< its 99th percentile (kinks of exact fields stay below)
-    double over_max = 0;          ///< max of |f| - d_true: > 0 where f claims too much
-    double under_max = 0;         ///< max of d_true - |f|: > 0 where f is only a bound
-    long violations = 0;          ///< samples with |f| > d_true + tolerance: not a bound there
+    double grad_error_max = 0;  ///< max over samples of | |grad f| - 1 |
+    double grad_error_p99 = 0;  ///< its 99th percentile (kinks of exact fields stay below)
+    double over_max = 0;        ///< max of |f| - d_true: > 0 where f claims too much
+    double under_max = 0;       ///< max of d_true - |f|: > 0 where f is only a bound
+    long violations = 0;        ///< samples with |f| > d_true + tolerance: not a bound there
     long samples = 0;
-    long non_finite = 0;          ///< samples where f was NaN or Inf
-    double tolerance = 0;         ///< of the brute-force distance (its grid spacing)
-    double ns_per_eval = 0;       ///< median time of one evaluation
-    bool exact() const { return grad_error_p99 < 0.01 && violations == 0 && under_max <= tolerance; }
+    long non_finite = 0;     ///< samples where f was NaN or Inf
+    double tolerance = 0;    ///< of the brute-force distance (its grid spacing)
+    double ns_per_eval = 0;  ///< median time of one evaluation
+    bool exact() const {
+        return grad_error_p99 < 0.01 && violations == 0 && under_max <= tolerance;
+    }
     bool bound() const { return violations == 0; }
 };
 

@@ -13,7 +13,10 @@ constexpr int kGap = 24, kTitle = 44, kCaption = 40, kBar = 110;
 /// The width a panel's colorbar takes: the bar and its ticks, or its no-value label if wider.
 int bar_width(const Canvas& measure, const Panel& p) {
     if (!p.scale) return 0;
-    const double label = p.no_value_label.empty() ? 0.0 : 16 + 22 + 10 + measure.text_width(p.no_value_label, text_size::small) + 8;
+    const double label =
+        p.no_value_label.empty()
+            ? 0.0
+            : 16 + 22 + 10 + measure.text_width(p.no_value_label, text_size::small) + 8;
     return std::max(kBar, int(std::ceil(label)));
 }
 
@@ -57,11 +60,11 @@ Canvas draw_panels(const std::vector<Panel>& panels, ivec2 size, const std::stri
         const Panel& p = panels[i];
         vec2 at = origins[i];
         float x = at.x;
-        c.text({x, kTitle - 12.0f}, p.title, text_size::body, vec3(0.1f), Canvas::Align::left, true);
+        c.text({x, kTitle - 12.0f}, p.title, text_size::body, vec3(0.1f), Canvas::Align::left,
+               true);
         if (!p.unfinished.empty() || p.image.empty())
             c.not_implemented(at, vec2(size), p.unfinished.empty() ? "no image" : p.unfinished);
-        else
-            c.image(p.image, at, vec2(size));
+        else c.image(p.image, at, vec2(size));
         if (p.scale)
             c.colorbar({x + float(size.x) + 16.0f, kTitle + 30.0f}, {22.0f, float(size.y) - 90.0f},
                        *p.scale, p.scale_title, 5, p.no_value_label);

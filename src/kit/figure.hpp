@@ -12,8 +12,8 @@ namespace kit {
 
 struct Panel {
     std::string title;
-    Image image;              ///< RGB (sRGB) pixels; ignored when `unfinished` is set
-    std::string unfinished;   ///< task ID: draw the not-implemented pattern instead
+    Image image;                      ///< RGB (sRGB) pixels; ignored when `unfinished` is set
+    std::string unfinished;           ///< task ID: draw the not-implemented pattern instead
     std::optional<ColorScale> scale;  ///< draws a colorbar right of the panel
     std::string scale_title, no_value_label;
 };
@@ -29,7 +29,8 @@ struct PanelPixel {
     int panel = 0;
     ivec2 pixel{0};
 };
-std::optional<PanelPixel> panel_pixel(const std::vector<Panel>& panels, ivec2 size, vec2 figure_point);
+std::optional<PanelPixel> panel_pixel(const std::vector<Panel>& panels, ivec2 size,
+                                      vec2 figure_point);
 
 /// Where a figure sits in the window: drawn at the top left, scaled to fit above the HUD bar.
 struct FigureFit {
@@ -41,6 +42,7 @@ struct FigureFit {
 FigureFit draw_fitted(Canvas& window, const Canvas& figure);
 
 /// |a - b| (largest channel difference) times `gain`, coloured with magma.
-Image difference_heatmap(const Image& a, const Image& b, float gain, ColorScale* scale_out = nullptr);
+Image difference_heatmap(const Image& a, const Image& b, float gain,
+                         ColorScale* scale_out = nullptr);
 
 }  // namespace kit

@@ -10,13 +10,13 @@
 namespace kit {
 
 enum class GlslTarget {
-    shadertoy, ///< mainImage(out vec4, in vec2) with iResolution: paste into shadertoy.com
-    desktop,   ///< #version 330 core, uniform vec2 resolution, uniform int mode, out vec4
+    shadertoy,  ///< mainImage(out vec4, in vec2) with iResolution: paste into shadertoy.com
+    desktop,    ///< #version 330 core, uniform vec2 resolution, uniform int mode, out vec4
 };
 
 struct GlslOptions {
     GlslTarget target = GlslTarget::shadertoy;
-    TraceSettings trace; ///< epsilon, t_max, max_steps (the light is the scene's)
+    TraceSettings trace;  ///< epsilon, t_max, max_steps (the light is the scene's)
 };
 
 /// The complete fragment shader of `scene`: the primitives and operators it uses (IQ names),
@@ -40,4 +40,4 @@ GlslTarget glsl_target_for_path(const std::string& path);
 /// std::runtime_error naming it and the reason.
 void write_glsl(const Scene& scene, const std::string& path);
 
-} // namespace kit
+}  // namespace kit

@@ -2,7 +2,8 @@
 // and its 3 partials), through a compiled Program or any templated callable; finite differences.
 //
 // Sections: 1. Dual (a number and its gradient)  2. DualVec2 / DualVec3 (points of duals)
-//           3. (the SDF formulas for any number type: the reference part's)  4. gradients of callables
+//           3. (the SDF formulas for any number type: the reference part's)  4. gradients of
+//           callables
 //           5. gradients and double evaluation of a Program  6. finite-difference normals, angles
 //
 // Why dual numbers: every SDF here is a composition of +, *, /, sqrt, min and max, so carrying
@@ -30,8 +31,8 @@ namespace kit {
 
 template <class S> struct Dual {
     using V = glm::vec<3, S>;
-    S v = S(0);   ///< value
-    V d{S(0)};    ///< gradient: (dv/dx, dv/dy, dv/dz)
+    S v = S(0);  ///< value
+    V d{S(0)};   ///< gradient: (dv/dx, dv/dy, dv/dz)
 
     Dual() = default;
     Dual(S value) : v(value) {}  // NOLINT: a constant converts implicitly (zero gradient)
@@ -40,7 +41,9 @@ template <class S> struct Dual {
     friend Dual operator+(const Dual& a, const Dual& b) { return {a.v + b.v, a.d + b.d}; }
     friend Dual operator-(const Dual& a, const Dual& b) { return {a.v - b.v, a.d - b.d}; }
     friend Dual operator-(const Dual& a) { return {-a.v, -a.d}; }
-    friend Dual operator*(const Dual& a, const Dual& b) { return {a.v * b.v, a.d * b.v + b.d * a.v}; }
+    friend Dual operator*(const Dual& a, const Dual& b) {
+        return {a.v * b.v, a.d * b.v + b.d * a.v};
+    }
     friend Dual operator/(const Dual& a, const Dual& b) {
         return {a.v / b.v, (a.d * b.v - b.d * a.v) / (b.v * b.v)};
     }
@@ -60,9 +63,7 @@ template <class S> struct Dual {
         return {r, r > S(0) ? a.d / (S(2) * r) : V(S(0))};
     }
     /// |a|, with the sign's gradient; at 0 the gradient is 0.
-    friend Dual abs(const Dual& a) {
-        return a.v > S(0) ? a : a.v < S(0) ? -a : Dual(S(0));
-    }
+    friend Dual abs(const Dual& a) { return a.v > S(0) ? a : a.v < S(0) ? -a : Dual(S(0)); }
     /// The winning branch (ties: the first, as glm::min and glm::max do).
     friend Dual min(const Dual& a, const Dual& b) { return b.v < a.v ? b : a; }
     friend Dual max(const Dual& a, const Dual& b) { return a.v < b.v ? b : a; }
@@ -91,8 +92,12 @@ template <class S> struct DualVec2 {
     using G = glm::vec<2, S>;
     D x, y;
 
-    friend DualVec2 operator+(const DualVec2& a, const DualVec2& b) { return {a.x + b.x, a.y + b.y}; }
-    friend DualVec2 operator-(const DualVec2& a, const DualVec2& b) { return {a.x - b.x, a.y - b.y}; }
+    friend DualVec2 operator+(const DualVec2& a, const DualVec2& b) {
+        return {a.x + b.x, a.y + b.y};
+    }
+    friend DualVec2 operator-(const DualVec2& a, const DualVec2& b) {
+        return {a.x - b.x, a.y - b.y};
+    }
     friend DualVec2 operator+(const DualVec2& a, G b) { return {a.x + b.x, a.y + b.y}; }
     friend DualVec2 operator-(const DualVec2& a, G b) { return {a.x - b.x, a.y - b.y}; }
     friend DualVec2 operator*(const DualVec2& a, S s) { return {a.x * s, a.y * s}; }
@@ -115,8 +120,12 @@ template <class S> struct DualVec3 {
     }
     G value() const { return {x.v, y.v, z.v}; }
 
-    friend DualVec3 operator+(const DualVec3& a, const DualVec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-    friend DualVec3 operator-(const DualVec3& a, const DualVec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+    friend DualVec3 operator+(const DualVec3& a, const DualVec3& b) {
+        return {a.x + b.x, a.y + b.y, a.z + b.z};
+    }
+    friend DualVec3 operator-(const DualVec3& a, const DualVec3& b) {
+        return {a.x - b.x, a.y - b.y, a.z - b.z};
+    }
     friend DualVec3 operator-(const DualVec3& a) { return {-a.x, -a.y, -a.z}; }
     friend DualVec3 operator+(const DualVec3& a, G b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
     friend DualVec3 operator-(const DualVec3& a, G b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
@@ -137,8 +146,12 @@ template <class S> struct DualVec3 {
     friend D dot(const DualVec3& a, G b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
     friend D length(const DualVec3& a) { return sqrt(dot(a, a)); }
     friend DualVec3 abs(const DualVec3& a) { return {abs(a.x), abs(a.y), abs(a.z)}; }
-    friend DualVec3 max(const DualVec3& a, S s) { return {max(a.x, D(s)), max(a.y, D(s)), max(a.z, D(s))}; }
-    friend DualVec3 min(const DualVec3& a, S s) { return {min(a.x, D(s)), min(a.y, D(s)), min(a.z, D(s))}; }
+    friend DualVec3 max(const DualVec3& a, S s) {
+        return {max(a.x, D(s)), max(a.y, D(s)), max(a.z, D(s))};
+    }
+    friend DualVec3 min(const DualVec3& a, S s) {
+        return {min(a.x, D(s)), min(a.y, D(s)), min(a.z, D(s))};
+    }
     friend D max_component(const DualVec3& a) { return max(a.x, max(a.y, a.z)); }
     /// Rounding is piecewise constant: its gradient is 0, so only the value is kept.
     friend G round(const DualVec3& a) { return glm::round(a.value()); }
@@ -161,7 +174,9 @@ inline double max_component(dvec3 v) { return glm::max(v.x, glm::max(v.y, v.z));
 /// The plain number type under a number or point type: float for vec3 and DualVec3<float>.
 template <class T> struct base_number { using type = T; };
 template <class S> struct base_number<Dual<S>> { using type = S; };
-template <int L, class S, glm::qualifier Q> struct base_number<glm::vec<L, S, Q>> { using type = S; };
+template <int L, class S, glm::qualifier Q> struct base_number<glm::vec<L, S, Q>> {
+    using type = S;
+};
 template <class S> struct base_number<DualVec2<S>> { using type = S; };
 template <class S> struct base_number<DualVec3<S>> { using type = S; };
 template <class T> using base_number_t = typename base_number<std::decay_t<T>>::type;
@@ -176,9 +191,7 @@ template <class T> using base_number_t = typename base_number<std::decay_t<T>>::
 // ---------------------------------------------------------------------------------------------
 
 /// The value and exact gradient of f at p (f called once, with a point of duals).
-template <class F> Dual3 gradient(const F& f, vec3 p) {
-    return Dual3(f(DualVec3<float>::seed(p)));
-}
+template <class F> Dual3 gradient(const F& f, vec3 p) { return Dual3(f(DualVec3<float>::seed(p))); }
 template <class F> Dual3d gradient(const F& f, dvec3 p) {
     return Dual3d(f(DualVec3<double>::seed(p)));
 }

@@ -37,8 +37,7 @@ template <class T> T from_le(const unsigned char* bytes) {
     unsigned char b[sizeof(T)];
     std::memcpy(b, bytes, sizeof(T));
     if constexpr (std::endian::native == std::endian::big)
-        for (size_t i = 0; i < sizeof(T) / 2; ++i)
-            std::swap(b[i], b[sizeof(T) - 1 - i]);
+        for (size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(b[i], b[sizeof(T) - 1 - i]);
     T v;
     std::memcpy(&v, b, sizeof(T));
     return v;
@@ -48,15 +47,13 @@ template <class T> void put_le(std::vector<unsigned char>& out, T v) {
     unsigned char b[sizeof(T)];
     std::memcpy(b, &v, sizeof(T));
     if constexpr (std::endian::native == std::endian::big)
-        for (size_t i = 0; i < sizeof(T) / 2; ++i)
-            std::swap(b[i], b[sizeof(T) - 1 - i]);
+        for (size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(b[i], b[sizeof(T) - 1 - i]);
     out.insert(out.end(), b, b + sizeof(T));
 }
 
 std::string dims_text(const std::vector<int>& n) {
     std::string s;
-    for (int v : n)
-        s += (s.empty() ? "" : "x") + std::to_string(v);
+    for (int v : n) s += (s.empty() ? "" : "x") + std::to_string(v);
     return s;
 }
 
@@ -93,19 +90,21 @@ template <class T> std::vector<T> read_raw(const std::string& path, std::vector<
     m.fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
     struct stat st {};
     if (m.fd < 0 || fstat(m.fd, &st) != 0)
-        throw file_error("read", path, std::string("the file cannot be opened: ") + std::strerror(errno));
+        throw file_error("read", path,
+                         std::string("the file cannot be opened: ") + std::strerror(errno));
     const unsigned long long size = (unsigned long long)st.st_size;
     const size_t dims = n.size(), header = 4 * dims;
     unsigned char head[12] = {};
     const ssize_t got = pread(m.fd, head, size_t(std::min<unsigned long long>(size, 12)), 0);
-    if (got < 0) throw file_error("read", path, std::string("reading failed: ") + std::strerror(errno));
+    if (got < 0)
+        throw file_error("read", path, std::string("reading failed: ") + std::strerror(errno));
     if (size < header)
         throw file_error("read", path,
                          "file has " + std::to_string(size) + " bytes, too short for the " +
                              std::to_string(header) + "-byte header");
     const char* axis[] = {"nx", "ny", "nz"};
     unsigned long long count = 1;
-    bool huge = false; // three int32 sizes can overflow 64 bits; such a file cannot exist anyway
+    bool huge = false;  // three int32 sizes can overflow 64 bits; such a file cannot exist anyway
     for (size_t i = 0; i < dims; ++i) {
         n[i] = from_le<std::int32_t>(head + 4 * i);
         if (n[i] <= 0)
@@ -117,7 +116,7 @@ template <class T> std::vector<T> read_raw(const std::string& path, std::vector<
     }
     const unsigned long long need = header + count * vb;
     if (huge || size != need) {
-        std::string hint; // a 3D file read as 2D, or the other way round: say what it looks like
+        std::string hint;  // a 3D file read as 2D, or the other way round: say what it looks like
         const long long nz = dims == 2 && size >= 12 ? from_le<std::int32_t>(head + 8) : 0;
         if (dims == 2 && !huge && nz > 0 && count <= size &&
             size - 12 == count * (unsigned long long)nz * vb)
@@ -134,7 +133,8 @@ template <class T> std::vector<T> read_raw(const std::string& path, std::vector<
     }
     void* map = mmap(nullptr, size_t(size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, m.fd, 0);
     if (map == MAP_FAILED)
-        throw file_error("read", path, std::string("the file cannot be mapped: ") + std::strerror(errno));
+        throw file_error("read", path,
+                         std::string("the file cannot be mapped: ") + std::strerror(errno));
     m.bytes = static_cast<const unsigned char*>(map), m.size = size_t(size);
     const unsigned char* p = m.bytes + header;
     std::vector<T> values;
@@ -156,7 +156,7 @@ template <class T> std::vector<T> read_raw(const std::string& path, std::vector<
         for (size_t i = 0; i < count; ++i, p += vb)
             values[i] = T(vb == 4 ? double(from_le<float>(p)) : from_le<double>(p));
     }
-    return values; // as they are: NaN and Inf included
+    return values;  // as they are: NaN and Inf included
 }
 
 template <class T>
@@ -174,10 +174,8 @@ void write_raw(const std::string& path, const std::vector<int>& n, const std::ve
                              " values, it has " + std::to_string(values.size()));
     std::vector<unsigned char> bytes;
     bytes.reserve(4 * n.size() + count * vb);
-    for (int v : n)
-        put_le<std::int32_t>(bytes, v);
-    for (T v : values)
-        vb == 4 ? put_le<float>(bytes, float(v)) : put_le<double>(bytes, double(v));
+    for (int v : n) put_le<std::int32_t>(bytes, v);
+    for (T v : values) vb == 4 ? put_le<float>(bytes, float(v)) : put_le<double>(bytes, double(v));
     std::ofstream out(path, std::ios::binary);
     if (!out) throw file_error("write", path, std::strerror(errno));
     out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
@@ -185,7 +183,7 @@ void write_raw(const std::string& path, const std::vector<int>& n, const std::ve
     if (!out) throw file_error("write", path, "writing failed (disk full?)");
 }
 
-} // namespace
+}  // namespace
 
 Grid2 read_grid2(const std::string& path) {
     std::vector<int> n(2);
@@ -229,4 +227,4 @@ Grid2 grid_from_image(const std::string& path) {
     return g;
 }
 
-} // namespace kit
+}  // namespace kit

@@ -33,7 +33,7 @@ std::string oiio_reason(const std::string& from_object) {
     return reason.empty() ? "unknown OpenImageIO error" : reason;
 }
 
-} // namespace
+}  // namespace
 
 Image::Image(int w, int h, int c, float fill) : width(w), height(h), channels(c) {
     if (w < 0 || h < 0 || c < 0)
@@ -76,7 +76,7 @@ void write_image(const std::string& path, const Image& img) {
     OIIO::ImageSpec spec(img.width, img.height, img.channels,
                          png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
     spec.attribute("Software", "labkit");
-    spec.attribute("oiio:UnassociatedAlpha", 1); // our alpha is straight, as PNG stores it
+    spec.attribute("oiio:UnassociatedAlpha", 1);  // our alpha is straight, as PNG stores it
     if (!png) spec.attribute("compression", "zip");
 
     bool ok = out->open(path, spec);
@@ -105,7 +105,7 @@ Image read_image(const std::string& path) {
     if (!std::filesystem::exists(path))
         throw std::runtime_error("cannot read '" + path + "': no such file");
     OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1); // keep PNG alpha straight, as written
+    config.attribute("oiio:UnassociatedAlpha", 1);  // keep PNG alpha straight, as written
     auto in = OIIO::ImageInput::open(path, &config);
     if (!in) throw std::runtime_error("cannot read '" + path + "': " + oiio_reason(""));
     const OIIO::ImageSpec& spec = in->spec();
@@ -119,7 +119,7 @@ Image read_image(const std::string& path) {
 ImageDiff compare_images(const Image& a, const Image& b, float tolerance) {
     ImageDiff d;
     d.same_size = a.width == b.width && a.height == b.height && a.channels == b.channels;
-    if (!d.same_size) { // make every figure say "different" so no check passes by accident
+    if (!d.same_size) {  // make every figure say "different" so no check passes by accident
         d.max_error = std::numeric_limits<double>::infinity();
         d.failing_pixels = std::max(long(a.width) * a.height, long(b.width) * b.height);
         return d;
@@ -133,7 +133,7 @@ ImageDiff compare_images(const Image& a, const Image& b, float tolerance) {
                 const float va = a.at(x, y, c), vb = b.at(x, y, c);
                 if (std::isnan(va) || std::isnan(vb)) {
                     one_nan = one_nan || std::isnan(va) != std::isnan(vb);
-                    continue; // two NaNs agree; NaN against a number is counted below
+                    continue;  // two NaNs agree; NaN against a number is counted below
                 }
                 const double e = va == vb ? 0.0 : std::abs(double(va) - double(vb));
                 sum += e;
@@ -160,16 +160,14 @@ Image difference_image(const Image& a, const Image& b, float scale) {
     for (int y = 0; y < a.height; ++y)
         for (int x = 0; x < a.width; ++x) {
             vec3 diff(0.0f);
-            float other = 0; // grey channels, alpha and beyond: shown in all three colours
+            float other = 0;  // grey channels, alpha and beyond: shown in all three colours
             bool one_nan = false;
             for (int c = 0; c < a.channels; ++c) {
                 const float va = a.at(x, y, c), vb = b.at(x, y, c);
                 one_nan = one_nan || std::isnan(va) != std::isnan(vb);
                 const float e = (std::isnan(va) || va == vb) ? 0.0f : std::abs(va - vb) * scale;
-                if (a.channels >= 3 && c < 3)
-                    diff[c] = e;
-                else
-                    other = std::max(other, e);
+                if (a.channels >= 3 && c < 3) diff[c] = e;
+                else other = std::max(other, e);
             }
             d.set_rgb(x, y, one_nan ? vec3(1.0f, 0.0f, 1.0f) : max(diff, vec3(other)));
         }
@@ -193,17 +191,15 @@ Image hstack(const std::vector<Image>& images, int gap, vec3 gap_colour) {
     }
     Image out(width, height, 3);
     for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x)
-            out.set_rgb(x, y, gap_colour);
+        for (int x = 0; x < width; ++x) out.set_rgb(x, y, gap_colour);
     int left = 0;
     for (const Image& img : images) {
         if (img.channels > 0)
             for (int y = 0; y < img.height; ++y)
-                for (int x = 0; x < img.width; ++x)
-                    out.set_rgb(left + x, y, img.rgb(x, y));
+                for (int x = 0; x < img.width; ++x) out.set_rgb(left + x, y, img.rgb(x, y));
         left += img.width + gap;
     }
     return out;
 }
 
-} // namespace kit
+}  // namespace kit

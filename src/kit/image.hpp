@@ -22,7 +22,7 @@ struct Image {
     float at(int x, int y, int c = 0) const {
         return pixels[(size_t(y) * width + x) * channels + c];
     }
-    vec3 rgb(int x, int y) const;            ///< channels 0..2 (a 1-channel image gives grey)
+    vec3 rgb(int x, int y) const;             ///< channels 0..2 (a 1-channel image gives grey)
     void set_rgb(int x, int y, vec3 colour);  ///< needs channels >= 3
     bool empty() const { return pixels.empty(); }
 };

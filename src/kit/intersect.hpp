@@ -22,10 +22,10 @@ inline constexpr double no_hit = std::numeric_limits<double>::infinity();
 
 // Each returns the smallest t >= 0 at which the ray is on or inside the solid (0 when the
 // origin is inside), or no_hit. t is a ray parameter: the point is origin + t * dir.
-double intersect_sphere(const RayD& ray, double r);             ///< centred at the origin
-double intersect_box(const RayD& ray, dvec3 half_extents);      ///< centred at the origin
+double intersect_sphere(const RayD& ray, double r);                    ///< centred at the origin
+double intersect_box(const RayD& ray, dvec3 half_extents);             ///< centred at the origin
 double intersect_plane(const RayD& ray, dvec3 normal, double offset);  ///< dot(p, n) + offset <= 0
-double intersect_torus(const RayD& ray, double R, double r);    ///< around y, as sdTorus
+double intersect_torus(const RayD& ray, double R, double r);           ///< around y, as sdTorus
 double intersect_cylinder(const RayD& ray, double r, double h);  ///< capped, axis y, half-height h
 
 /// The first hit of a scene tree: unions, translations, rotations and uniform scales of the

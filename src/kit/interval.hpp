@@ -1,5 +1,6 @@
 // Interval arithmetic over the compiled scene: the range of every value of a kit::Program over
-// an axis-aligned box of space, for pruning (kit/prune.hpp). NaN-safe: a range that may be NaN says so.
+// an axis-aligned box of space, for pruning (kit/prune.hpp). NaN-safe: a range that may be NaN says
+// so.
 #pragma once
 
 #include "kit/scene.hpp"
@@ -50,7 +51,8 @@ using PrimitiveBoundFn = std::function<Interval(const Program::Instr&, const Int
 
 /// The range of every value register of `code` (a Program's instructions, or a pruned subset
 /// of them, see kit/prune.hpp) over `box`, indexed by register; registers not written are unknown.
-std::vector<Interval> eval_intervals(const std::vector<Program::Instr>& code, const IntervalBox& box);
+std::vector<Interval> eval_intervals(const std::vector<Program::Instr>& code,
+                                     const IntervalBox& box);
 /// The same into `values` and `points` (resized as needed: reused, they allocate nothing), with
 /// `primitive` (when set) in place of primitive_bound.
 void eval_intervals(const std::vector<Program::Instr>& code, const IntervalBox& box,

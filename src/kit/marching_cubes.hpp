@@ -41,9 +41,9 @@ struct McSettings {
 };
 
 struct McStats {
-    long cubes = 0;           ///< cells of the grid
-    long nan_cubes = 0;       ///< cubes skipped for a NaN corner
-    long corner_vertices = 0; ///< crossings that landed on a corner (welded)
+    long cubes = 0;              ///< cells of the grid
+    long nan_cubes = 0;          ///< cubes skipped for a NaN corner
+    long corner_vertices = 0;    ///< crossings that landed on a corner (welded)
     long dropped_triangles = 0;  ///< collapsed by welding
 };
 
@@ -55,12 +55,14 @@ float crossing_t(float va, float vb, float iso);
 /// The crossing point pa + t (pb - pa); va == vb gives the midpoint.
 vec3 edge_crossing(vec3 pa, vec3 pb, float va, float vb, float iso);
 /// The triangles of a case as edge triples, wound so normals point to the outside.
-std::vector<std::array<int, 3>> cube_triangle_edges(int case_index, Outside outside = Outside::above);
+std::vector<std::array<int, 3>> cube_triangle_edges(int case_index,
+                                                    Outside outside = Outside::above);
 
 // --- the fast mesher ---------------------------------------------------------------------------
 /// Marching cubes over nx x ny x nz values (x fastest). Output is the same for any number of
 /// threads. Throws std::invalid_argument for a size below 2 or non-positive spacing.
-Mesh marching_cubes(const float* values, ivec3 size, const McSettings& settings, McStats* stats = nullptr);
+Mesh marching_cubes(const float* values, ivec3 size, const McSettings& settings,
+                    McStats* stats = nullptr);
 Mesh marching_cubes(const Grid3& grid, const McSettings& settings, McStats* stats = nullptr);
 
 // --- grids and fields --------------------------------------------------------------------------
@@ -100,12 +102,12 @@ MeshError mesh_error(const Mesh& mesh, const std::function<double(dvec3)>& dista
 struct CubeView {
     std::array<float, 8> values{};
     float iso = 0.0f;
-    int case_index = -1;                  ///< -1: unknown (the case task is unfinished)
-    std::array<vec3, 12> crossing{};      ///< in the unit cube, for edges of the case
+    int case_index = -1;                         ///< -1: unknown (the case task is unfinished)
+    std::array<vec3, 12> crossing{};             ///< in the unit cube, for edges of the case
     std::vector<std::array<vec3, 3>> triangles;  ///< in the unit cube
-    int step = 0;                         ///< 0..cube_view_steps(): corners, crossings, triangles
+    int step = 0;  ///< 0..cube_view_steps(): corners, crossings, triangles
     float yaw_deg = 35.0f, pitch_deg = 25.0f;
-    std::string unfinished;               ///< what cannot be shown yet ("lab05.t2 not implemented")
+    std::string unfinished;  ///< what cannot be shown yet ("lab05.t2 not implemented")
 };
 /// Steps of the view: 8 corners, one per crossing, one per triangle.
 int cube_view_steps(const CubeView& view);

@@ -36,11 +36,11 @@ using glm::mix;
 using glm::normalize;
 using glm::radians;
 using glm::reflect;
+using glm::round;
 using glm::sign;
 using glm::smoothstep;
 using glm::step;
 using glm::transpose;
-using glm::round;
 
 /// The two-component swizzles the SDF formulas use, without GLM_FORCE_SWIZZLE's traps.
 inline vec2 xy(vec3 p) { return {p.x, p.y}; }

@@ -30,7 +30,8 @@ int edge_of(int a, int b) {
 }
 
 vec3 edge_midpoint(int e) {
-    return 0.5f * (vec3(corner_offset[edge_corners[e][0]]) + vec3(corner_offset[edge_corners[e][1]]));
+    return 0.5f *
+           (vec3(corner_offset[edge_corners[e][0]]) + vec3(corner_offset[edge_corners[e][1]]));
 }
 
 bool on_face(int e, int f) {
@@ -93,7 +94,8 @@ TriRow derive_row(int c, bool separate_below) {
             vec3 p = edge_midpoint(loop[i]), q = edge_midpoint(loop[(i + 1) % loop.size()]);
             normal += cross(p, q);  // Newell's area vector
             int a = edge_corners[loop[i]][0], b = edge_corners[loop[i]][1];
-            toward_below += (vec3(corner_offset[a]) - vec3(corner_offset[b])) * (below(a) ? 1.0f : -1.0f);
+            toward_below +=
+                (vec3(corner_offset[a]) - vec3(corner_offset[b])) * (below(a) ? 1.0f : -1.0f);
         }
         if (dot(normal, toward_below) < 0) std::reverse(loop.begin(), loop.end());
         const int m = int(loop.size());
@@ -103,13 +105,16 @@ TriRow derive_row(int c, bool separate_below) {
             float worst = 10;
             for (int i = 1; i + 1 < m; ++i) {
                 int a = loop[s], b = loop[(s + i) % m], d = loop[(s + i + 1) % m];
-                worst = share_a_face(a, b, d) ? -1.0f
-                                              : std::min(worst, min_angle(edge_midpoint(a), edge_midpoint(b), edge_midpoint(d)));
+                worst = share_a_face(a, b, d)
+                            ? -1.0f
+                            : std::min(worst, min_angle(edge_midpoint(a), edge_midpoint(b),
+                                                        edge_midpoint(d)));
             }
             if (worst > best_angle) best_angle = worst, best = s;
         }
         for (int i = 1; i + 1 < m; ++i) {
-            if (out + 3 > 3 * max_triangles) throw std::logic_error("mc_tables: too many triangles");
+            if (out + 3 > 3 * max_triangles)
+                throw std::logic_error("mc_tables: too many triangles");
             row[out++] = std::int8_t(loop[best]);
             row[out++] = std::int8_t(loop[(best + i) % m]);
             row[out++] = std::int8_t(loop[(best + i + 1) % m]);
@@ -122,7 +127,8 @@ std::array<std::uint16_t, 256> make_edge_table() {
     std::array<std::uint16_t, 256> t{};
     for (int c = 0; c < 256; ++c)
         for (int e = 0; e < 12; ++e)
-            if ((c >> edge_corners[e][0] & 1) != (c >> edge_corners[e][1] & 1)) t[c] |= std::uint16_t(1u << e);
+            if ((c >> edge_corners[e][0] & 1) != (c >> edge_corners[e][1] & 1))
+                t[c] |= std::uint16_t(1u << e);
     return t;
 }
 

@@ -20,11 +20,21 @@ namespace kit::mc {
 //      0 -------- 1         |/ x     z up out of the bottom face
 //
 /// The offset of corner i from the cube's lowest corner (0 or 1 per axis).
-inline constexpr std::array<ivec3, 8> corner_offset{{
-    {0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}}};
+inline constexpr std::array<ivec3, 8> corner_offset{
+    {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}}};
 /// The two corners of edge e, the lower-coordinate corner first.
-inline constexpr std::array<std::array<int, 2>, 12> edge_corners{{
-    {0, 1}, {1, 2}, {3, 2}, {0, 3}, {4, 5}, {5, 6}, {7, 6}, {4, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}}};
+inline constexpr std::array<std::array<int, 2>, 12> edge_corners{{{0, 1},
+                                                                  {1, 2},
+                                                                  {3, 2},
+                                                                  {0, 3},
+                                                                  {4, 5},
+                                                                  {5, 6},
+                                                                  {7, 6},
+                                                                  {4, 7},
+                                                                  {0, 4},
+                                                                  {1, 5},
+                                                                  {2, 6},
+                                                                  {3, 7}}};
 /// The axis edge e runs along: 0 x, 1 y, 2 z.
 inline constexpr std::array<int, 12> edge_axis{0, 1, 0, 1, 0, 1, 0, 1, 2, 2, 2, 2};
 

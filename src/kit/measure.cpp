@@ -26,8 +26,7 @@ std::string csv_number(double v) {
 std::string csv_field(const std::string& s) {
     if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
     std::string q = "\"";
-    for (char c : s)
-        q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
     return q + "\"";
 }
 
@@ -44,8 +43,8 @@ std::string readable(double v) {
         return buf;
     }
     if (a >= 1e-3 && a < 1e5) {
-        const double unit = std::pow(10.0, std::floor(std::log10(a)) - 2); // of the 3rd digit
-        const double r = std::round(v / unit) * unit; // 1234.5 -> 1230, 9.996 -> 10
+        const double unit = std::pow(10.0, std::floor(std::log10(a)) - 2);  // of the 3rd digit
+        const double r = std::round(v / unit) * unit;  // 1234.5 -> 1230, 9.996 -> 10
         const int decimals = std::max(0, 2 - int(std::floor(std::log10(std::abs(r)))));
         std::snprintf(buf, sizeof buf, "%.*f", decimals, r);
         std::string s = buf;
@@ -55,7 +54,7 @@ std::string readable(double v) {
         }
         return s;
     }
-    std::snprintf(buf, sizeof buf, "%.2e", v); // "1.20e-07" -> "1.2e-7"
+    std::snprintf(buf, sizeof buf, "%.2e", v);  // "1.20e-07" -> "1.2e-7"
     std::string s = buf;
     const size_t e = s.find('e');
     std::string mantissa = s.substr(0, e);
@@ -78,7 +77,7 @@ std::string md_cell(const std::string& s) {
     return out;
 }
 
-} // namespace
+}  // namespace
 
 Timing time_runs(const std::function<void()>& run, int min_repeats, int max_repeats,
                  double budget_s) {
@@ -86,7 +85,7 @@ Timing time_runs(const std::function<void()>& run, int min_repeats, int max_repe
     if (max_repeats < min_repeats)
         throw std::invalid_argument("time_runs: max_repeats must be >= min_repeats");
     using clock = std::chrono::steady_clock;
-    run(); // warm-up: caches, page faults, lazy initialisation
+    run();  // warm-up: caches, page faults, lazy initialisation
     std::vector<double> times;
     double used = 0;
     while (int(times.size()) < min_repeats ||
@@ -146,7 +145,7 @@ void write_sweep(const std::string& stem, const Sweep& sweep) {
     plot.x_label = "median time (s)";
     plot.y_label =
         sweep.error_name + (sweep.error_unit.empty() ? "" : " (" + sweep.error_unit + ")");
-    for (const SweepRow& r : sweep.rows) { // one curve per method, in the order rows name them
+    for (const SweepRow& r : sweep.rows) {  // one curve per method, in the order rows name them
         auto s = std::find_if(plot.series.begin(), plot.series.end(),
                               [&](const Series& x) { return x.name == r.method; });
         if (s == plot.series.end()) {
@@ -165,4 +164,4 @@ std::string fmt(double v, const char* format) {
     return buf;
 }
 
-} // namespace kit
+}  // namespace kit

@@ -22,21 +22,21 @@ Timing time_runs(const std::function<void()>& run, int min_repeats = 3, int max_
 
 /// One row of a sweep: a method at one parameter value, its error and its cost.
 struct SweepRow {
-    std::string method;      ///< e.g. "sphere tracing"
-    std::string parameter;   ///< the parameter's name, e.g. "epsilon"
-    double value = 0;        ///< the parameter's value
-    double error = 0;        ///< the error measure (unit in Sweep::error_unit)
-    double error_mean = 0;   ///< a second error figure (mean), or NaN when not defined
+    std::string method;     ///< e.g. "sphere tracing"
+    std::string parameter;  ///< the parameter's name, e.g. "epsilon"
+    double value = 0;       ///< the parameter's value
+    double error = 0;       ///< the error measure (unit in Sweep::error_unit)
+    double error_mean = 0;  ///< a second error figure (mean), or NaN when not defined
     Timing time;
-    double work = 0;         ///< work done: SDF evaluations, steps, cells, segments, triangles
-    std::string note;        ///< free text for the table (e.g. "3 pixels misclassified")
+    double work = 0;   ///< work done: SDF evaluations, steps, cells, segments, triangles
+    std::string note;  ///< free text for the table (e.g. "3 pixels misclassified")
 };
 
 struct Sweep {
-    std::string title;        ///< "Sphere tracing vs fixed steps on the classic scene"
-    std::string error_name;   ///< "max |t - t_true|"
-    std::string error_unit;   ///< "scene units"
-    std::string work_name;    ///< "SDF evaluations"
+    std::string title;       ///< "Sphere tracing vs fixed steps on the classic scene"
+    std::string error_name;  ///< "max |t - t_true|"
+    std::string error_unit;  ///< "scene units"
+    std::string work_name;   ///< "SDF evaluations"
     std::vector<SweepRow> rows;
 };
 

@@ -53,7 +53,8 @@ MeshCheck check_mesh(const Mesh& m) {
         const auto& tri = m.triangles[t];
         dvec3 n = triangle_area_vector(m, t);
         double a2 = glm::length(n);
-        if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] || !(a2 > 0)) ++r.degenerate_triangles;
+        if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] || !(a2 > 0))
+            ++r.degenerate_triangles;
         if (std::isfinite(a2)) r.area += 0.5 * a2;
         for (int k = 0; k < 3; ++k) {
             std::uint32_t a = tri[k], b = tri[(k + 1) % 3];
@@ -88,7 +89,8 @@ Mesh weld_vertices(const Mesh& soup) {
         size_t operator()(const vec3& p) const {
             std::uint32_t b[3];
             std::memcpy(b, &p, sizeof b);
-            return (size_t(b[0]) * 73856093u) ^ (size_t(b[1]) * 19349663u) ^ (size_t(b[2]) * 83492791u);
+            return (size_t(b[0]) * 73856093u) ^ (size_t(b[1]) * 19349663u) ^
+                   (size_t(b[2]) * 83492791u);
         }
     };
     std::unordered_map<vec3, std::uint32_t, Hash> index;
@@ -105,7 +107,8 @@ Mesh weld_vertices(const Mesh& soup) {
                                          remap[soup.triangles[t][2]]};
         if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) continue;
         out.triangles.push_back(tri);
-        if (!soup.triangle_colours.empty()) out.triangle_colours.push_back(soup.triangle_colours[t]);
+        if (!soup.triangle_colours.empty())
+            out.triangle_colours.push_back(soup.triangle_colours[t]);
     }
     return out;
 }
@@ -124,12 +127,14 @@ void write_ply(const std::string& path, const Mesh& m, bool binary) {
     const bool colours = m.triangle_colours.size() == m.triangles.size() && !m.triangles.empty();
     out << "ply\nformat " << (binary ? "binary_little_endian" : "ascii") << " 1.0\n"
         << "comment Implicit Lab mesh\n"
-        << "element vertex " << m.positions.size() << "\nproperty float x\nproperty float y\nproperty float z\n"
+        << "element vertex " << m.positions.size()
+        << "\nproperty float x\nproperty float y\nproperty float z\n"
         << "element face " << m.triangles.size() << "\nproperty list uchar int vertex_indices\n";
     if (colours) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
     out << "end_header\n";
     if (binary) {  // x86 and ARM are little-endian, as the header says
-        out.write(reinterpret_cast<const char*>(m.positions.data()), std::streamsize(m.positions.size() * sizeof(vec3)));
+        out.write(reinterpret_cast<const char*>(m.positions.data()),
+                  std::streamsize(m.positions.size() * sizeof(vec3)));
         std::vector<char> face(1 + 12 + 3);
         face[0] = 3;
         for (size_t t = 0; t < m.triangles.size(); ++t) {
@@ -147,7 +152,8 @@ void write_ply(const std::string& path, const Mesh& m, bool binary) {
             out << buf;
         }
         for (size_t t = 0; t < m.triangles.size(); ++t) {
-            out << "3 " << m.triangles[t][0] << ' ' << m.triangles[t][1] << ' ' << m.triangles[t][2];
+            out << "3 " << m.triangles[t][0] << ' ' << m.triangles[t][1] << ' '
+                << m.triangles[t][2];
             if (colours)
                 for (int k = 0; k < 3; ++k) out << ' ' << int(byte_of(m.triangle_colours[t][k]));
             out << '\n';
@@ -158,17 +164,20 @@ void write_ply(const std::string& path, const Mesh& m, bool binary) {
 
 void write_obj(const std::string& path, const Mesh& m) {
     std::ofstream out = open_out(path, false);
-    out << "# Implicit Lab mesh: " << m.positions.size() << " vertices, " << m.triangles.size() << " triangles\n";
+    out << "# Implicit Lab mesh: " << m.positions.size() << " vertices, " << m.triangles.size()
+        << " triangles\n";
     char buf[96];
     for (vec3 p : m.positions) {
         std::snprintf(buf, sizeof buf, "v %.9g %.9g %.9g\n", p.x, p.y, p.z);
         out << buf;
     }
-    for (const auto& t : m.triangles) out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+    for (const auto& t : m.triangles)
+        out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
     if (!out) throw file_error(path, "writing failed (disk full?)");
 }
 
-Camera camera_for_bounds(std::array<vec3, 2> b, float yaw_deg, float pitch_deg, int width, int height) {
+Camera camera_for_bounds(std::array<vec3, 2> b, float yaw_deg, float pitch_deg, int width,
+                         int height) {
     vec3 centre = 0.5f * (b[0] + b[1]);
     float radius = std::max(0.5f * length(b[1] - b[0]), 1e-6f);
     float yaw = radians(yaw_deg), pitch = radians(pitch_deg);
@@ -176,7 +185,8 @@ Camera camera_for_bounds(std::array<vec3, 2> b, float yaw_deg, float pitch_deg, 
     Camera c;
     c.fov_y_deg = 30.0f;
     c.width = width, c.height = height;
-    float fit = radius / std::sin(radians(c.fov_y_deg) * 0.5f) * (width < height ? float(height) / float(width) : 1.0f);
+    float fit = radius / std::sin(radians(c.fov_y_deg) * 0.5f) *
+                (width < height ? float(height) / float(width) : 1.0f);
     c.eye = centre + dir * fit * 1.05f;
     c.target = centre;
     c.up = std::abs(dir.y) > 0.99f ? vec3(0, 0, -1) : vec3(0, 1, 0);
@@ -201,10 +211,16 @@ Image render_mesh(const Mesh& m, const Camera& cam, const MeshRender& s) {
         bool ok = true;
         for (int k = 0; k < 3; ++k) {
             size_t i = m.triangles[t][k];
-            if (i >= m.positions.size() || !all_finite(m.positions[i])) { ok = false; break; }
+            if (i >= m.positions.size() || !all_finite(m.positions[i])) {
+                ok = false;
+                break;
+            }
             q[k] = camera_from_world * (m.positions[i] - cam.eye);
             float d = -q[k].z;
-            if (d < near) { ok = false; break; }  // behind the camera: previews never clip
+            if (d < near) {
+                ok = false;
+                break;
+            }  // behind the camera: previews never clip
             sp[k] = vec3(0.5f * float(W) + zpx * q[k].x / d, 0.5f * float(H) - zpx * q[k].y / d, d);
         }
         if (!ok) continue;
@@ -214,12 +230,14 @@ Image render_mesh(const Mesh& m, const Camera& cam, const MeshRender& s) {
         n /= len;
         vec3 centre = (q[0] + q[1] + q[2]) / 3.0f;
         bool front = dot(n, -centre) > 0;
-        vec3 light = s.light_dir == vec3(0.0f) ? normalize(-centre) : normalize(camera_from_world * s.light_dir);
+        vec3 light = s.light_dir == vec3(0.0f) ? normalize(-centre)
+                                               : normalize(camera_from_world * s.light_dir);
         float lambert = std::abs(dot(n, light));
         vec3 base = front ? (colours ? m.triangle_colours[t] : s.colour) : s.back_colour;
         vec3 colour = linear_to_srgb(srgb_to_linear(base) * (0.18f + 0.82f * lambert));
         // Edge functions over the bounding box, pixel centres at +0.5.
-        float area = (sp[1].x - sp[0].x) * (sp[2].y - sp[0].y) - (sp[1].y - sp[0].y) * (sp[2].x - sp[0].x);
+        float area =
+            (sp[1].x - sp[0].x) * (sp[2].y - sp[0].y) - (sp[1].y - sp[0].y) * (sp[2].x - sp[0].x);
         if (area == 0 || !std::isfinite(area)) continue;
         int x0 = std::max(0, int(std::floor(std::min({sp[0].x, sp[1].x, sp[2].x}))));
         int x1 = std::min(W - 1, int(std::ceil(std::max({sp[0].x, sp[1].x, sp[2].x}))));
@@ -228,8 +246,10 @@ Image render_mesh(const Mesh& m, const Camera& cam, const MeshRender& s) {
         for (int y = y0; y <= y1; ++y)
             for (int x = x0; x <= x1; ++x) {
                 float px = float(x) + 0.5f, py = float(y) + 0.5f;
-                float w0 = ((sp[1].x - px) * (sp[2].y - py) - (sp[1].y - py) * (sp[2].x - px)) / area;
-                float w1 = ((sp[2].x - px) * (sp[0].y - py) - (sp[2].y - py) * (sp[0].x - px)) / area;
+                float w0 =
+                    ((sp[1].x - px) * (sp[2].y - py) - (sp[1].y - py) * (sp[2].x - px)) / area;
+                float w1 =
+                    ((sp[2].x - px) * (sp[0].y - py) - (sp[2].y - py) * (sp[0].x - px)) / area;
                 float w2 = 1.0f - w0 - w1;
                 if (w0 < 0 || w1 < 0 || w2 < 0) continue;
                 // Perspective-correct depth: interpolate 1/d.

@@ -23,18 +23,19 @@ struct Mesh {
 /// = misoriented_edges = 0, and euler = 2 (1 - genus) per connected piece.
 struct MeshCheck {
     long vertices = 0, triangles = 0, edges = 0;
-    long boundary_edges = 0;      ///< edges of exactly one triangle (holes, cracks)
-    long nonmanifold_edges = 0;   ///< edges of three or more triangles
-    long misoriented_edges = 0;   ///< two-triangle edges traversed the same way by both
+    long boundary_edges = 0;        ///< edges of exactly one triangle (holes, cracks)
+    long nonmanifold_edges = 0;     ///< edges of three or more triangles
+    long misoriented_edges = 0;     ///< two-triangle edges traversed the same way by both
     long degenerate_triangles = 0;  ///< zero area, or a repeated index
     long unreferenced_vertices = 0;
-    long bad_indices = 0;         ///< indices past the end of positions (then nothing else is checked)
+    long bad_indices = 0;  ///< indices past the end of positions (then nothing else is checked)
     long non_finite_vertices = 0;
-    long euler = 0;               ///< V - E + F, V counting referenced vertices
+    long euler = 0;  ///< V - E + F, V counting referenced vertices
     double area = 0;
     /// Every edge shared by exactly two triangles, traversed once each way.
     bool watertight() const {
-        return bad_indices == 0 && boundary_edges == 0 && nonmanifold_edges == 0 && misoriented_edges == 0;
+        return bad_indices == 0 && boundary_edges == 0 && nonmanifold_edges == 0 &&
+               misoriented_edges == 0;
     }
 };
 MeshCheck check_mesh(const Mesh& mesh);
@@ -58,12 +59,13 @@ struct MeshRender {
     vec3 colour{0.85f, 0.78f, 0.62f};  ///< when the mesh has no triangle_colours
     vec3 back_colour{0.85f, 0.25f, 0.25f};
     vec3 background{1.0f};
-    vec3 light_dir{0.0f};  ///< towards the light, world space; 0: from the camera
+    vec3 light_dir{0.0f};    ///< towards the light, world space; 0: from the camera
     bool wireframe = false;  ///< dark triangle edges (for small meshes)
 };
 /// A z-buffered software rasterizer: the mesh seen by `camera`, RGB, camera.width x height.
 Image render_mesh(const Mesh& mesh, const Camera& camera, const MeshRender& settings = {});
 /// A camera looking at the mesh's bounding box from direction `from` (yaw/pitch in degrees).
-Camera camera_for_bounds(std::array<vec3, 2> bounds, float yaw_deg, float pitch_deg, int width, int height);
+Camera camera_for_bounds(std::array<vec3, 2> bounds, float yaw_deg, float pitch_deg, int width,
+                         int height);
 
 }  // namespace kit

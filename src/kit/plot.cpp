@@ -17,37 +17,24 @@ const vec3 palette[] = {{0.000f, 0.447f, 0.698f}, {0.835f, 0.369f, 0.000f},
                         {0.000f, 0.620f, 0.451f}, {0.902f, 0.624f, 0.000f},
                         {0.800f, 0.475f, 0.655f}, {0.337f, 0.706f, 0.914f},
                         {0.000f, 0.000f, 0.000f}, {0.941f, 0.894f, 0.259f}};
-constexpr int marker_shapes = 7; // circle, square, triangle, diamond, down-triangle, plus, cross
+constexpr int marker_shapes = 7;  // circle, square, triangle, diamond, down-triangle, plus, cross
 const vec3 ink{0.15f, 0.15f, 0.15f};
 
-vec3 series_colour(size_t i) {
-    return palette[i % std::size(palette)];
-}
+vec3 series_colour(size_t i) { return palette[i % std::size(palette)]; }
 
 void marker(Canvas& c, vec2 p, int shape, vec3 colour, double r) {
     cairo_t* cr = c.cr();
     cairo_new_path(cr);
     const auto poly = [&](std::initializer_list<vec2> pts) {
-        for (vec2 q : pts)
-            cairo_line_to(cr, p.x + q.x * r, p.y + q.y * r);
+        for (vec2 q : pts) cairo_line_to(cr, p.x + q.x * r, p.y + q.y * r);
         cairo_close_path(cr);
     };
     switch (shape % marker_shapes) {
-    case 0:
-        cairo_arc(cr, p.x, p.y, r, 0, 2 * M_PI);
-        break;
-    case 1:
-        poly({{-0.85f, -0.85f}, {0.85f, -0.85f}, {0.85f, 0.85f}, {-0.85f, 0.85f}});
-        break;
-    case 2:
-        poly({{0, -1.2f}, {1.1f, 0.75f}, {-1.1f, 0.75f}});
-        break;
-    case 3:
-        poly({{0, -1.25f}, {1.0f, 0}, {0, 1.25f}, {-1.0f, 0}});
-        break;
-    case 4:
-        poly({{0, 1.2f}, {1.1f, -0.75f}, {-1.1f, -0.75f}});
-        break;
+    case 0: cairo_arc(cr, p.x, p.y, r, 0, 2 * M_PI); break;
+    case 1: poly({{-0.85f, -0.85f}, {0.85f, -0.85f}, {0.85f, 0.85f}, {-0.85f, 0.85f}}); break;
+    case 2: poly({{0, -1.2f}, {1.1f, 0.75f}, {-1.1f, 0.75f}}); break;
+    case 3: poly({{0, -1.25f}, {1.0f, 0}, {0, 1.25f}, {-1.0f, 0}}); break;
+    case 4: poly({{0, 1.2f}, {1.1f, -0.75f}, {-1.1f, -0.75f}}); break;
     case 5:
         c.line(p - vec2(r * 1.2, 0), p + vec2(r * 1.2, 0), colour, 0.5 * r);
         c.line(p - vec2(0, r * 1.2), p + vec2(0, r * 1.2), colour, 0.5 * r);
@@ -64,10 +51,10 @@ void marker(Canvas& c, vec2 p, int shape, vec3 colour, double r) {
 /// One axis: data value -> "axis space" (log10 on log axes), the visible range there, ticks.
 struct Axis {
     bool log = false;
-    double lo = 0, hi = 1; // in axis space
+    double lo = 0, hi = 1;  // in axis space
     bool valid(double v) const { return std::isfinite(v) && (!log || v > 0); }
     double to_axis(double v) const { return log ? std::log10(v) : v; }
-    double unit(double v) const { return (to_axis(v) - lo) / (hi - lo); } // 0..1 across the axes
+    double unit(double v) const { return (to_axis(v) - lo) / (hi - lo); }  // 0..1 across the axes
     Ticks ticks(int count) const {
         return log ? log_ticks(std::pow(10.0, lo), std::pow(10.0, hi), count)
                    : linear_ticks(lo, hi, count);
@@ -89,10 +76,8 @@ void set_range(Axis& ax, double a, double b) {
 std::vector<std::vector<dvec2>> runs(const Series& s, const Axis& x, const Axis& y) {
     std::vector<std::vector<dvec2>> out(1);
     for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
-        if (x.valid(s.x[i]) && y.valid(s.y[i]))
-            out.back().push_back({s.x[i], s.y[i]});
-        else if (!out.back().empty())
-            out.emplace_back();
+        if (x.valid(s.x[i]) && y.valid(s.y[i])) out.back().push_back({s.x[i], s.y[i]});
+        else if (!out.back().empty()) out.emplace_back();
     }
     if (out.back().empty()) out.pop_back();
     return out;
@@ -114,10 +99,10 @@ bool intersects(const Box& a, const Box& b) {
 /// The series' point labels, each in the first free spot around its marker: right, left, above,
 /// below, then the diagonals. First a spot clear of lines too, then one that only covers a line
 /// (drawn on a light backing); never over another label, a marker or the legend.
-template <class ToScreen>
-void draw_point_labels(Canvas& canvas, const PlotSpec& spec, const Box& axes,
-                       const std::optional<Box>& legend, const ToScreen& to_screen, const Axis& xa,
-                       const Axis& ya, double s) {
+template <class ToScreen> void draw_point_labels(Canvas& canvas, const PlotSpec& spec,
+                                                 const Box& axes, const std::optional<Box>& legend,
+                                                 const ToScreen& to_screen, const Axis& xa,
+                                                 const Axis& ya, double s) {
     const double fs = text_size::small * s, r = 4.8 * s, gap = 5 * s;
     const float height = float(fs), pad = float(2 * s);  // ascenders to descenders
     std::vector<Box> markers, taken;
@@ -137,7 +122,8 @@ void draw_point_labels(Canvas& canvas, const PlotSpec& spec, const Box& axes,
         return false;
     };
     const auto free_of = [&](const Box& b, const std::vector<Box>& boxes) {
-        return std::none_of(boxes.begin(), boxes.end(), [&](const Box& o) { return intersects(b, o); });
+        return std::none_of(boxes.begin(), boxes.end(),
+                            [&](const Box& o) { return intersects(b, o); });
     };
     const Box inside{axes.corner + vec2(pad), axes.size - vec2(2 * pad)};
     for (size_t i = 0; i < spec.series.size(); ++i) {
@@ -149,10 +135,11 @@ void draw_point_labels(Canvas& canvas, const PlotSpec& spec, const Box& axes,
             const float w = float(canvas.text_width(sr.labels[j], fs)), d = float(r + gap);
             const vec2 size(w + 2 * pad, height + 2 * pad);
             std::vector<Box> spots;  // the label's box (with its padding), in order of preference
-            for (vec2 c : {vec2(p.x + d, p.y - size.y / 2), vec2(p.x - d - size.x, p.y - size.y / 2),
-                           vec2(p.x - size.x / 2, p.y - d - size.y), vec2(p.x - size.x / 2, p.y + d),
-                           vec2(p.x + d, p.y - d - size.y), vec2(p.x + d, p.y + d),
-                           vec2(p.x - d - size.x, p.y - d - size.y), vec2(p.x - d - size.x, p.y + d)})
+            for (vec2 c :
+                 {vec2(p.x + d, p.y - size.y / 2), vec2(p.x - d - size.x, p.y - size.y / 2),
+                  vec2(p.x - size.x / 2, p.y - d - size.y), vec2(p.x - size.x / 2, p.y + d),
+                  vec2(p.x + d, p.y - d - size.y), vec2(p.x + d, p.y + d),
+                  vec2(p.x - d - size.x, p.y - d - size.y), vec2(p.x - d - size.x, p.y + d)})
                 spots.push_back({c, size});
             const auto fits = [&](const Box& b) {
                 return inside.contains(b.corner) && inside.contains(b.corner + b.size) &&
@@ -166,12 +153,13 @@ void draw_point_labels(Canvas& canvas, const PlotSpec& spec, const Box& axes,
             if (!spot) continue;
             taken.push_back(*spot);
             canvas.fill_rect(spot->corner, spot->size, vec3(1.0f), 0.8);
-            canvas.text(spot->corner + vec2(pad, pad + 0.76f * float(fs)), sr.labels[j], fs, colour);
+            canvas.text(spot->corner + vec2(pad, pad + 0.76f * float(fs)), sr.labels[j], fs,
+                        colour);
         }
     }
 }
 
-} // namespace
+}  // namespace
 
 void draw_plot(Canvas& canvas, vec2 corner, vec2 size, const PlotSpec& spec) {
     // Sizes scale with the plot (1 at the default 960x640) but text stays readable when small.
@@ -202,8 +190,7 @@ void draw_plot(Canvas& canvas, vec2 corner, vec2 size, const PlotSpec& spec) {
     const Ticks xt = has_data ? xa.ticks(std::max(2, int(size.x / 140))) : Ticks{};
     const Ticks yt = has_data ? ya.ticks(std::max(2, int(size.y / 110))) : Ticks{};
     double ylab_w = 0;
-    for (const auto& l : yt.labels)
-        ylab_w = std::max(ylab_w, canvas.text_width(l, tick_fs));
+    for (const auto& l : yt.labels) ylab_w = std::max(ylab_w, canvas.text_width(l, tick_fs));
     const double tick_len = 7 * s, gap = 6 * s;
     const double left =
         16 * s + (spec.y_label.empty() ? 0 : 1.4 * label_fs) + ylab_w + tick_len + gap;
@@ -212,7 +199,7 @@ void draw_plot(Canvas& canvas, vec2 corner, vec2 size, const PlotSpec& spec) {
     const double top = spec.title.empty() ? 20 * s : 2.0 * title_fs;
     double right = 28 * s;
 
-    std::vector<size_t> entries; // series shown in the legend
+    std::vector<size_t> entries;  // series shown in the legend
     double name_w = 0;
     for (size_t i = 0; i < spec.series.size(); ++i)
         if (!spec.series[i].name.empty()) {
@@ -255,7 +242,7 @@ void draw_plot(Canvas& canvas, vec2 corner, vec2 size, const PlotSpec& spec) {
               vec2(z.x - m - lsize.x, z.y - m - lsize.y), vec2(a.x + m, z.y - m - lsize.y)})
             if (!legend && !overlaps({c, lsize})) legend = Box{c, lsize};
         if (!legend && size.x - left - right - lsize.x - 16 * s > 0.45 * size.x) {
-            right += lsize.x + 16 * s; // outside, to the right of the axes
+            right += lsize.x + 16 * s;  // outside, to the right of the axes
             place_axes();
             legend = Box{vec2(axes.corner.x + axes.size.x + 16 * s, axes.corner.y), lsize};
         }
@@ -267,14 +254,10 @@ void draw_plot(Canvas& canvas, vec2 corner, vec2 size, const PlotSpec& spec) {
     const vec2 a = axes.corner, z = axes.corner + axes.size;
     const auto xpos = [&](double v) { return float(a.x + xa.unit(v) * axes.size.x); };
     const auto ypos = [&](double v) { return float(z.y - ya.unit(v) * axes.size.y); };
-    for (double v : xt.minor)
-        canvas.line({xpos(v), a.y}, {xpos(v), z.y}, vec3(0.95f), 1);
-    for (double v : yt.minor)
-        canvas.line({a.x, ypos(v)}, {z.x, ypos(v)}, vec3(0.95f), 1);
-    for (double v : xt.major)
-        canvas.line({xpos(v), a.y}, {xpos(v), z.y}, vec3(0.86f), 1);
-    for (double v : yt.major)
-        canvas.line({a.x, ypos(v)}, {z.x, ypos(v)}, vec3(0.86f), 1);
+    for (double v : xt.minor) canvas.line({xpos(v), a.y}, {xpos(v), z.y}, vec3(0.95f), 1);
+    for (double v : yt.minor) canvas.line({a.x, ypos(v)}, {z.x, ypos(v)}, vec3(0.95f), 1);
+    for (double v : xt.major) canvas.line({xpos(v), a.y}, {xpos(v), z.y}, vec3(0.86f), 1);
+    for (double v : yt.major) canvas.line({a.x, ypos(v)}, {z.x, ypos(v)}, vec3(0.86f), 1);
 
     cairo_t* cr = canvas.cr();
     cairo_save(cr);
@@ -283,13 +266,11 @@ void draw_plot(Canvas& canvas, vec2 corner, vec2 size, const PlotSpec& spec) {
     for (size_t i = 0; i < data.size(); ++i)
         for (const auto& run : data[i]) {
             std::vector<vec2> pts;
-            for (dvec2 p : run)
-                pts.push_back(to_screen(p));
+            for (dvec2 p : run) pts.push_back(to_screen(p));
             if (spec.series[i].line && pts.size() > 1)
                 canvas.polyline(pts, series_colour(i), 2.4 * s);
-            if (spec.series[i].markers || pts.size() == 1) // a lone point is always visible
-                for (vec2 p : pts)
-                    marker(canvas, p, int(i), series_colour(i), 4.8 * s);
+            if (spec.series[i].markers || pts.size() == 1)  // a lone point is always visible
+                for (vec2 p : pts) marker(canvas, p, int(i), series_colour(i), 4.8 * s);
         }
     cairo_restore(cr);
     canvas.rect(a, axes.size, ink, 1.5 * s);
@@ -355,4 +336,4 @@ void write_plot(const std::string& stem, const PlotSpec& spec, int width, int he
     svg.finish();
 }
 
-} // namespace kit
+}  // namespace kit

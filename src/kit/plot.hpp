@@ -11,7 +11,7 @@ namespace kit {
 
 /// One curve of a plot. Members default to {} so `Series{"name"}` is quiet under -Wextra.
 struct Series {
-    std::string name;           ///< legend entry
+    std::string name;              ///< legend entry
     std::vector<double> x{}, y{};  ///< non-finite or (on log axes) non-positive points are skipped
     bool markers = true;
     bool line = true;

@@ -39,8 +39,9 @@ struct PruneRules {
     std::function<Choice(Interval a, Interval b)> min, max;
     /// The interval pass itself, in place of eval_intervals (same arguments; it is given
     /// `primitive`, possibly empty). Lab 06 plugs in one made of the student's operators.
-    std::function<void(const std::vector<Program::Instr>& code, const IntervalBox& box, std::vector<Interval>& values,
-                       std::vector<IntervalBox>& points, const PrimitiveBoundFn* primitive)>
+    std::function<void(const std::vector<Program::Instr>& code, const IntervalBox& box,
+                       std::vector<Interval>& values, std::vector<IntervalBox>& points,
+                       const PrimitiveBoundFn* primitive)>
         intervals;
 };
 
@@ -68,7 +69,7 @@ struct ExprInstr {
 /// per instruction, 2 bits per box (box i at bit 2i: Choice::both 0, a 1, b 2); `result[i]`
 /// the range of the tape's value (its last instruction) over box i. The same ranges, bit for
 /// bit, as the operations of kit/interval.hpp one box at a time.
-void prune_expr4(const ExprInstr* code, size_t n, const Interval (&x)[4], const Interval (&y)[4], Interval z,
-                 const PruneRules* rules, unsigned char* choice, Interval (&result)[4]);
+void prune_expr4(const ExprInstr* code, size_t n, const Interval (&x)[4], const Interval (&y)[4],
+                 Interval z, const PruneRules* rules, unsigned char* choice, Interval (&result)[4]);
 
 }  // namespace kit

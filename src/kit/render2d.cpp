@@ -25,8 +25,18 @@ namespace {
 using Op = Program::Op;
 bool is_expr_op(Op op) {
     switch (op) {
-    case Op::var_x: case Op::var_y: case Op::var_z: case Op::constant: case Op::add: case Op::sub:
-    case Op::mul: case Op::neg: case Op::square: case Op::sqrt: case Op::min: case Op::max: return true;
+    case Op::var_x:
+    case Op::var_y:
+    case Op::var_z:
+    case Op::constant:
+    case Op::add:
+    case Op::sub:
+    case Op::mul:
+    case Op::neg:
+    case Op::square:
+    case Op::sqrt:
+    case Op::min:
+    case Op::max: return true;
     default: return false;
     }
 }
@@ -63,8 +73,8 @@ ExprTape ExprTape::of(const Program& program) {
     ExprTape t;
     std::vector<int> index(size_t(std::max(program.values(), 1)), -1);  // value register -> k
     for (const Program::Instr& in : program.code()) {
-        if (!is_expr_op(in.op) || ((in.op == Op::var_x || in.op == Op::var_y || in.op == Op::var_z) &&
-                                   in.point != 0))
+        if (!is_expr_op(in.op) ||
+            ((in.op == Op::var_x || in.op == Op::var_y || in.op == Op::var_z) && in.point != 0))
             throw std::invalid_argument(
                 "the 2D renderer draws expressions of x and y (a .vm file, an expression node, "
                 "and their unions and intersections); this scene has a primitive or a transform");
@@ -118,8 +128,8 @@ struct Workspace {
 /// The interval pass over a tile: the range of every value, min and max decided by the rule
 /// (a decided one aliases the operand it returns), arguments rewritten through the aliases.
 /// Returns the range of f over the tile.
-Interval interval_pass(const ExprTape& t, Interval x, Interval y, Interval z, const PruneRules* rules,
-                       Workspace& w) {
+Interval interval_pass(const ExprTape& t, Interval x, Interval y, Interval z,
+                       const PruneRules* rules, Workspace& w) {
     const size_t n = t.code.size();
     w.range.resize(n), w.alias.resize(n), w.code.resize(n);
     Interval* R = w.range.data();
@@ -186,8 +196,8 @@ void compact(const Workspace& w, size_t n, ExprTape& out, std::vector<int>& live
 
 }  // namespace
 
-ExprTape prune_expr(const ExprTape& tape, Interval x, Interval y, Interval z, const PruneRules* rules,
-                    Interval* range) {
+ExprTape prune_expr(const ExprTape& tape, Interval x, Interval y, Interval z,
+                    const PruneRules* rules, Interval* range) {
     Workspace w;
     const Interval r = interval_pass(tape, x, y, z, rules, w);
     if (range) *range = r;
@@ -198,8 +208,8 @@ ExprTape prune_expr(const ExprTape& tape, Interval x, Interval y, Interval z, co
 
 // --- leaves ------------------------------------------------------------------------------------
 namespace {
-constexpr int kLeaf = 16;               ///< a batch is kLeaf x kLeaf pixels
-constexpr int kBatch = kLeaf * kLeaf;   ///< one leaf is one batch of lanes
+constexpr int kLeaf = 16;              ///< a batch is kLeaf x kLeaf pixels
+constexpr int kBatch = kLeaf * kLeaf;  ///< one leaf is one batch of lanes
 typedef float Vec __attribute__((vector_size(64), aligned(4), may_alias));  // 16 lanes
 constexpr int kVec = 16;
 constexpr int kMaxDepth = 16;  ///< levels below a task's tile: 8 << 16 pixels, more than any image
@@ -225,7 +235,8 @@ void allocate(const ExprTape& t, Workspace& w) {
         if (ni >= 1) r.a = w.reg_of[size_t(in.a)];
         if (ni == 2) r.b = w.reg_of[size_t(in.b)];
         if (ni >= 1 && w.last_use[size_t(in.a)] == int(k)) w.free_regs.push_back(r.a);
-        if (ni == 2 && in.b != in.a && w.last_use[size_t(in.b)] == int(k)) w.free_regs.push_back(r.b);
+        if (ni == 2 && in.b != in.a && w.last_use[size_t(in.b)] == int(k))
+            w.free_regs.push_back(r.b);
         if (w.free_regs.empty()) r.d = regs++;
         else r.d = w.free_regs.back(), w.free_regs.pop_back();
         w.reg_of[k] = r.d;
@@ -245,14 +256,14 @@ void allocate(const ExprTape& t, Workspace& w) {
 /// The tape at kBatch points (xs, ys per lane): every instruction over all lanes, in registers
 /// of kBatch floats. Returns the result register.
 KIT_RENDER2D_CLONES
-void run_batch(const Workspace::RegInstr* code, size_t n, float* regs, const float* xs, const float* ys,
-               float z) {
-#define KIT_LANES(expr)                                                           \
-    for (int o = 0; o < kBatch; o += kVec) {                                      \
-        const Vec A = *reinterpret_cast<const Vec*>(a + o);                       \
-        const Vec B = *reinterpret_cast<const Vec*>(b + o);                       \
-        (void)A, (void)B;                                                         \
-        *reinterpret_cast<Vec*>(d + o) = (expr);                                  \
+void run_batch(const Workspace::RegInstr* code, size_t n, float* regs, const float* xs,
+               const float* ys, float z) {
+#define KIT_LANES(expr)                                                                            \
+    for (int o = 0; o < kBatch; o += kVec) {                                                       \
+        const Vec A = *reinterpret_cast<const Vec*>(a + o);                                        \
+        const Vec B = *reinterpret_cast<const Vec*>(b + o);                                        \
+        (void)A, (void)B;                                                                          \
+        *reinterpret_cast<Vec*>(d + o) = (expr);                                                   \
     }
     for (size_t k = 0; k < n; ++k) {
         const Workspace::RegInstr& in = code[k];
@@ -262,8 +273,12 @@ void run_batch(const Workspace::RegInstr* code, size_t n, float* regs, const flo
         switch (in.op) {
         case Op::var_x: std::memcpy(d, xs, sizeof(float) * kBatch); break;
         case Op::var_y: std::memcpy(d, ys, sizeof(float) * kBatch); break;
-        case Op::var_z: for (int i = 0; i < kBatch; ++i) d[i] = z; break;
-        case Op::constant: for (int i = 0; i < kBatch; ++i) d[i] = in.c; break;
+        case Op::var_z:
+            for (int i = 0; i < kBatch; ++i) d[i] = z;
+            break;
+        case Op::constant:
+            for (int i = 0; i < kBatch; ++i) d[i] = in.c;
+            break;
         case Op::add: KIT_LANES(A + B); break;
         case Op::sub: KIT_LANES(A - B); break;
         case Op::mul: KIT_LANES(A * B); break;
@@ -277,7 +292,9 @@ void run_batch(const Workspace::RegInstr* code, size_t n, float* regs, const flo
             std::memcpy(d, t, sizeof t);
             break;
         }
-        default: for (int i = 0; i < kBatch; ++i) d[i] = std::numeric_limits<float>::quiet_NaN(); break;
+        default:
+            for (int i = 0; i < kBatch; ++i) d[i] = std::numeric_limits<float>::quiet_NaN();
+            break;
         }
     }
 #undef KIT_LANES
@@ -292,7 +309,8 @@ struct Stats {
     long pixel_instructions = 0, interval_instructions = 0, tiles = 0, leaves = 0, filled = 0;
     long stack_peak = 0;
     void add(const Stats& s) {
-        pixel_instructions += s.pixel_instructions, interval_instructions += s.interval_instructions;
+        pixel_instructions += s.pixel_instructions,
+            interval_instructions += s.interval_instructions;
         tiles += s.tiles, leaves += s.leaves, filled += s.filled;
         stack_peak = std::max(stack_peak, s.stack_peak);
     }
@@ -306,17 +324,20 @@ struct Split {
 };
 
 class Renderer {
-  public:
+public:
     Renderer(const Render2DSettings& s, Render2D& out)
         : s_(s), out_(out), n_(s.size), leaf_(s.leaf), axis_(pixel_axis(s.size)) {}
 
     Interval xs(int x0, int x1) const { return {axis_[size_t(x0)], axis_[size_t(x1 - 1)], false}; }
-    Interval ys(int y0, int y1) const { return {-axis_[size_t(y1 - 1)], -axis_[size_t(y0)], false}; }
+    Interval ys(int y0, int y1) const {
+        return {-axis_[size_t(y1 - 1)], -axis_[size_t(y0)], false};
+    }
 
     void fill(int x0, int y0, int x1, int y1, bool inside, Stats& st) const {
         x1 = std::min(x1, n_), y1 = std::min(y1, n_);
         for (int y = y0; y < y1; ++y)
-            std::memset(out_.inside.data() + size_t(y) * size_t(n_) + size_t(x0), inside ? 1 : 0, size_t(x1 - x0));
+            std::memset(out_.inside.data() + size_t(y) * size_t(n_) + size_t(x0), inside ? 1 : 0,
+                        size_t(x1 - x0));
         st.filled += long(x1 - x0) * long(y1 - y0);
     }
 
@@ -372,7 +393,8 @@ class Renderer {
         }
         const size_t n = tape.code.size();
         sp.choice.resize(n);
-        prune_expr4(tape.code.data(), n, qx, qy, Interval::point(s_.z), s_.rules, sp.choice.data(), range);
+        prune_expr4(tape.code.data(), n, qx, qy, Interval::point(s_.z), s_.rules, sp.choice.data(),
+                    range);
         unsigned open = 0;
         for (int q = 0; q < 4; ++q) {
             if (!(exists >> q & 1)) continue;
@@ -443,8 +465,14 @@ class Renderer {
                 const int q = __builtin_ctz(m);
                 if (minmax) {
                     const unsigned c = choice[k] >> (2 * q) & 3u;
-                    if (c == 1) { index[4 * k + q] = index[4 * size_t(in.a) + q]; continue; }
-                    if (c == 2) { index[4 * k + q] = index[4 * size_t(in.b) + q]; continue; }
+                    if (c == 1) {
+                        index[4 * k + q] = index[4 * size_t(in.a) + q];
+                        continue;
+                    }
+                    if (c == 2) {
+                        index[4 * k + q] = index[4 * size_t(in.b) + q];
+                        continue;
+                    }
                 }
                 ExprInstr e = in;
                 if (ni >= 1) e.a = index[4 * size_t(in.a) + q];
@@ -456,7 +484,8 @@ class Renderer {
         for (int q = 0; q < 4; ++q) {
             if (!(open >> q & 1)) continue;
             const int r = index[4 * (n - 1) + q];
-            if (r != int(out[q]->size()) - 1) out[q]->push_back({Op::min, r, r, 0.0f});  // min(v, v) is v
+            if (r != int(out[q]->size()) - 1)
+                out[q]->push_back({Op::min, r, r, 0.0f});  // min(v, v) is v
         }
     }
 
@@ -473,7 +502,8 @@ class Renderer {
         st.stack_peak = std::max(st.stack_peak, held);
         const int h = size / 2;
         for (int q = 0; q < 4; ++q)
-            if (open >> q & 1) tile(sp.child[q], x0 + (q & 1) * h, y0 + (q >> 1) * h, h, depth + 1, w, splits, st);
+            if (open >> q & 1)
+                tile(sp.child[q], x0 + (q & 1) * h, y0 + (q >> 1) * h, h, depth + 1, w, splits, st);
     }
 
     void run(const ExprTape& tape) {
@@ -500,7 +530,8 @@ class Renderer {
         while (top < n_) top *= 2;
         // Breadth-first from the whole image until a level holds enough undecided tiles for
         // every thread (16 each): their tapes are kept; then depth-first per tile on all threads.
-        const int hw = threads > 0 ? threads : std::max(1, int(std::thread::hardware_concurrency()));
+        const int hw =
+            threads > 0 ? threads : std::max(1, int(std::thread::hardware_concurrency()));
         struct Item {
             int x0, y0, tape;
         };
@@ -517,7 +548,8 @@ class Renderer {
                 Stats st;
                 for (int i = i0; i < i1; ++i) {
                     const Item& it = items[size_t(i)];
-                    open[size_t(i)] = (unsigned char)split(tapes[size_t(it.tape)], it.x0, it.y0, size, sp, st);
+                    open[size_t(i)] =
+                        (unsigned char)split(tapes[size_t(it.tape)], it.x0, it.y0, size, sp, st);
                     for (int q = 0; q < 4; ++q)
                         if (open[size_t(i)] >> q & 1) next_tapes[4 * size_t(i) + q] = sp.child[q];
                 }
@@ -530,7 +562,8 @@ class Renderer {
             for (size_t i = 0; i < items.size(); ++i)
                 for (int q = 0; q < 4; ++q)
                     if (open[i] >> q & 1) {
-                        next.push_back({items[i].x0 + (q & 1) * h, items[i].y0 + (q >> 1) * h, int(4 * i) + q});
+                        next.push_back({items[i].x0 + (q & 1) * h, items[i].y0 + (q >> 1) * h,
+                                        int(4 * i) + q});
                         stored += long(next_tapes[4 * i + q].code.size());
                     }
             stored_peak = std::max(stored_peak, stored);
@@ -562,7 +595,7 @@ class Renderer {
         out_.inside_count = count;
     }
 
-  private:
+private:
     const Render2DSettings& s_;
     Render2D& out_;
     int n_, leaf_;
@@ -575,11 +608,14 @@ Render2D render2d(const ExprTape& tape, const Render2DSettings& s) {
     if (!(s.size >= 1 && s.size <= 16384))
         throw std::invalid_argument("render2d: the image size must be 1 to 16384 pixels, got " +
                                     std::to_string(s.size));
-    if (tape.code.empty()) throw std::invalid_argument("render2d: the expression has no instructions");
-    if (s.threads < 0) throw std::invalid_argument("render2d: the thread count must be >= 0 (0: all cores)");
+    if (tape.code.empty())
+        throw std::invalid_argument("render2d: the expression has no instructions");
+    if (s.threads < 0)
+        throw std::invalid_argument("render2d: the thread count must be >= 0 (0: all cores)");
     if (s.leaf < kLeaf || s.leaf > 4096 || (s.leaf & (s.leaf - 1)))
-        throw std::invalid_argument("render2d: the leaf size must be a power of 2 from 16 to 4096, got " +
-                                    std::to_string(s.leaf));
+        throw std::invalid_argument(
+            "render2d: the leaf size must be a power of 2 from 16 to 4096, got " +
+            std::to_string(s.leaf));
     Render2D out;
     out.size = s.size;
     out.inside.assign(size_t(s.size) * size_t(s.size), 0);
@@ -588,7 +624,8 @@ Render2D render2d(const ExprTape& tape, const Render2DSettings& s) {
     return out;
 }
 
-std::vector<Tile2D> quadtree2d(const ExprTape& tape, int n, int levels, const PruneRules* rules, float z) {
+std::vector<Tile2D> quadtree2d(const ExprTape& tape, int n, int levels, const PruneRules* rules,
+                               float z) {
     if (!(n >= 1 && n <= 16384))
         throw std::invalid_argument("quadtree2d: the image size must be 1 to 16384 pixels");
     const std::vector<float> axis = pixel_axis(n);

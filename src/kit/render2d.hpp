@@ -44,11 +44,11 @@ struct Tile2D {
 };
 
 struct Render2DSettings {
-    int size = 1024;       ///< N: the image is N x N pixels
-    int threads = 0;       ///< 0: all cores
-    bool prune = true;     ///< false: the whole program at every pixel (SIMD batches still)
-    bool field = false;    ///< also the value of f at every pixel (no tile is filled)
-    float z = 0.0f;        ///< the value of var-z
+    int size = 1024;     ///< N: the image is N x N pixels
+    int threads = 0;     ///< 0: all cores
+    bool prune = true;   ///< false: the whole program at every pixel (SIMD batches still)
+    bool field = false;  ///< also the value of f at every pixel (no tile is filled)
+    float z = 0.0f;      ///< the value of var-z
     /// Tiles of this many pixels (a power of 2, >= 16) get their last interval pass and are then
     /// evaluated in batches of 16 x 16 pixels: below it, an interval pass costs more than the
     /// instructions it leaves out (measured on Prospero).

@@ -13,11 +13,21 @@ namespace kit {
 
 enum class NodeKind {
     // primitives (leaves)
-    sphere, box, torus, cylinder, plane,
+    sphere,
+    box,
+    torus,
+    cylinder,
+    plane,
     // CSG and blends of the children
-    union_, intersection, subtraction, smooth_union,
+    union_,
+    intersection,
+    subtraction,
+    smooth_union,
     // transforms of the point for the children (several children are united)
-    translate, rotate, scale, repeat,
+    translate,
+    rotate,
+    scale,
+    repeat,
     // a plain arithmetic expression of the point (a .vm file's; see Expression)
     expression,
 };
@@ -27,7 +37,18 @@ enum class NodeKind {
 /// kit/vm_file.hpp). The last instruction is the value of the whole.
 struct Expression {
     enum class Op : unsigned char {
-        var_x, var_y, var_z, constant, add, sub, mul, neg, square, sqrt, min, max
+        var_x,
+        var_y,
+        var_z,
+        constant,
+        add,
+        sub,
+        mul,
+        neg,
+        square,
+        sqrt,
+        min,
+        max
     };
     struct Instr {
         Op op;
@@ -35,7 +56,7 @@ struct Expression {
         float c = 0.0f;    ///< constant's value
     };
     std::vector<Instr> code;
-    std::vector<std::string> names;  ///< per instruction, its name in the source (may be empty)
+    std::vector<std::string> names;     ///< per instruction, its name in the source (may be empty)
     static const char* keyword(Op op);  ///< the .vm opcode: "var-x", "square", ...
     static int arity(Op op);            ///< instructions read: 0, 1 or 2
     /// Throws std::invalid_argument when empty or when an instruction reads itself or a later one.
@@ -93,15 +114,36 @@ public:
     float eval(vec3 p) const;
     float operator()(vec3 p) const { return eval(p); }
     int size() const { return int(code_.size()); }  ///< instructions, the cost of one evaluation
-    int result() const { return result_; }           ///< the value register of the distance
-    int values() const { return values_; }           ///< value registers
+    int result() const { return result_; }          ///< the value register of the distance
+    int values() const { return values_; }          ///< value registers
 
     enum class Op : unsigned char {
-        sphere, box, torus, cylinder, plane, min, max, subtract, smooth_min,
-        translate, rotate, scale_point, scale_value, repeat, constant,
+        sphere,
+        box,
+        torus,
+        cylinder,
+        plane,
+        min,
+        max,
+        subtract,
+        smooth_min,
+        translate,
+        rotate,
+        scale_point,
+        scale_value,
+        repeat,
+        constant,
         // arithmetic (expression nodes): var_* read point register `point`; add, sub, mul read
         // a and b; neg, square (a * a), sqrt read a
-        var_x, var_y, var_z, add, sub, mul, neg, square, sqrt
+        var_x,
+        var_y,
+        var_z,
+        add,
+        sub,
+        mul,
+        neg,
+        square,
+        sqrt
     };
     /// Point ops write a point register; every other op writes value register dst.
     static bool is_point_op(Op op) {
@@ -110,9 +152,17 @@ public:
     /// The value registers an op reads: 2 (a, b), 1 (a) or 0 (it reads the point or nothing).
     static int value_inputs(Op op) {
         switch (op) {
-        case Op::min: case Op::max: case Op::subtract: case Op::smooth_min:
-        case Op::add: case Op::sub: case Op::mul: return 2;
-        case Op::scale_value: case Op::neg: case Op::square: case Op::sqrt: return 1;
+        case Op::min:
+        case Op::max:
+        case Op::subtract:
+        case Op::smooth_min:
+        case Op::add:
+        case Op::sub:
+        case Op::mul: return 2;
+        case Op::scale_value:
+        case Op::neg:
+        case Op::square:
+        case Op::sqrt: return 1;
         default: return 0;
         }
     }

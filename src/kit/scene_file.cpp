@@ -67,8 +67,9 @@ std::vector<Token> tokenize(const std::string& text, const std::string& file) {
                 const auto b = static_cast<unsigned char>(text[i]);
                 if ((b < 0x20 && text[i] != '\t' && text[i] != '\r') || b == 0x7f)
                     throw SceneError(file, line, col,
-                                     "a control byte " + control_name(b) + " in a comment (a scene "
-                                     "file is plain text; was it saved as binary or cut?)");
+                                     "a control byte " + control_name(b) +
+                                         " in a comment (a scene "
+                                         "file is plain text; was it saved as binary or cut?)");
                 advance();
             }
         } else if (std::isspace(static_cast<unsigned char>(c))) {
@@ -143,7 +144,8 @@ private:
 
     float number(const std::string& what) {
         const Token& t = next();
-        if (t.text.empty()) fail(t, "expected a number for " + what + ", found the end of the file");
+        if (t.text.empty())
+            fail(t, "expected a number for " + what + ", found the end of the file");
         errno = 0;
         char* end = nullptr;
         const double d = std::strtod(t.text.c_str(), &end);
@@ -181,8 +183,10 @@ private:
                     fail(t, "the field of view must be between 0 and 180 degrees");
             } else if (key == "size") {
                 const Token& t = next();
-                float w = number("the image width in pixels"), h = number("the image height in pixels");
-                if (!(w >= 1 && h >= 1 && w <= 8192 && h <= 8192 && w == std::floor(w) && h == std::floor(h)))
+                float w = number("the image width in pixels"),
+                      h = number("the image height in pixels");
+                if (!(w >= 1 && h >= 1 && w <= 8192 && h <= 8192 && w == std::floor(w) &&
+                      h == std::floor(h)))
                     fail(t, "the image size must be two whole numbers of pixels, 1 to 8192");
                 cam.width = int(w), cam.height = int(h);
             } else break;
@@ -191,8 +195,8 @@ private:
         const dvec3 view = dvec3(cam.target) - dvec3(cam.eye);
         const double far = std::max(length(dvec3(cam.eye)), length(dvec3(cam.target)));
         if (!std::isfinite(length(cam.target - cam.eye)) || far > 1e18)
-            fail(at, "the camera's eye and target are too far out (distances up to " +
-                         fmt_g(far) + "; keep coordinates below about 1e18, float arithmetic "
+            fail(at, "the camera's eye and target are too far out (distances up to " + fmt_g(far) +
+                         "; keep coordinates below about 1e18, float arithmetic "
                          "overflows beyond)");
         if (length(view) == 0 || length(cam.target - cam.eye) == 0)
             fail(at, "the camera's eye and target are the same point (or closer than float "
@@ -206,16 +210,14 @@ private:
     template <class F> Node checked(const Token& at, F&& build) {
         try {
             return build();
-        } catch (const std::invalid_argument& e) {
-            fail(at, e.what());
-        }
+        } catch (const std::invalid_argument& e) { fail(at, e.what()); }
     }
 
     std::vector<Node> children(const Token& owner) {
         const Token& open = next();
         if (open.text != "{")
-            fail(open, "expected '{' to open the children of '" + owner.text + "', found " +
-                           shown(open));
+            fail(open,
+                 "expected '{' to open the children of '" + owner.text + "', found " + shown(open));
         // The parser recurses once per level, and so does everything that walks the tree
         // (compiler, GLSL, intervals): the depth is capped here, for all of them.
         if (++depth_ > kMaxSceneDepth)
@@ -266,7 +268,8 @@ private:
             auto c = children(t);
             if (c.size() != 2)
                 fail(t, "subtraction takes exactly 2 children (the shape, then what is cut "
-                        "away), found " + std::to_string(c.size()));
+                        "away), found " +
+                            std::to_string(c.size()));
             return subtract(std::move(c[0]), std::move(c[1]));
         }
         if (k == "smooth_union") {
@@ -293,8 +296,9 @@ private:
             return n;
         }
         if (k == "expression") return parse_expression(t);
-        if (k == "{" || k == "}") fail(t, std::string("expected a shape or an operation (") +
-                                              kNodeList + "), found " + shown(t));
+        if (k == "{" || k == "}")
+            fail(t, std::string("expected a shape or an operation (") + kNodeList + "), found " +
+                        shown(t));
         if (k.empty()) fail(t, "expected a shape or an operation, found the end of the file");
         fail(t, std::string("unknown node '") + k + "'; expected one of " + kNodeList);
     }
@@ -304,7 +308,8 @@ private:
     Node parse_expression(const Token& owner) {
         const Token& open = next();
         if (open.text != "{")
-            fail(open, "expected '{' to open the instructions of 'expression', found " + shown(open));
+            fail(open,
+                 "expected '{' to open the instructions of 'expression', found " + shown(open));
         Expression e;
         std::map<std::string, int> index;
         while (peek().text != "}") {
@@ -316,7 +321,8 @@ private:
             Expression::Instr in{};
             bool known = false;
             for (int o = 0; o <= int(Expression::Op::max); ++o)
-                if (op.text == Expression::keyword(Expression::Op(o))) in.op = Expression::Op(o), known = true;
+                if (op.text == Expression::keyword(Expression::Op(o)))
+                    in.op = Expression::Op(o), known = true;
             if (!known)
                 fail(op, "unknown opcode " + shown(op) + " after '" + name.text +
                              "'; expected one of var-x, var-y, var-z, const, add, sub, mul, neg, "
@@ -331,8 +337,9 @@ private:
                     auto it = index.find(arg.text);
                     if (it == index.end())
                         fail(arg, "'" + op.text + "' takes " + std::to_string(n) + " argument" +
-                                      (n == 1 ? "" : "s") + ", the names of earlier instructions; " +
-                                      shown(arg) + " is not one");
+                                      (n == 1 ? "" : "s") +
+                                      ", the names of earlier instructions; " + shown(arg) +
+                                      " is not one");
                     *args[i] = it->second;
                 }
             }
@@ -413,9 +420,9 @@ Scene parse_scene(const std::string& text, const std::string& file) {
 Scene load_scene(const std::string& path) {
     if (is_vm_path(path)) return vm_scene(path);
     if (!std::filesystem::is_regular_file(path))
-        throw SceneError(path, 0, 0, std::filesystem::exists(path)
-                                         ? "is not a file (expected a scene file)"
-                                         : "no such scene file");
+        throw SceneError(path, 0, 0,
+                         std::filesystem::exists(path) ? "is not a file (expected a scene file)"
+                                                       : "no such scene file");
     std::ifstream in(path);
     if (!in) throw SceneError(path, 0, 0, "cannot open the scene file");
     std::stringstream ss;

@@ -10,9 +10,9 @@
 // marching squares read corner values only through cases and crossings of such cells.
 #include "kit/scene_grid.hpp"
 
-#include "kit/marching_cubes.hpp" // grid_spacing
+#include "kit/marching_cubes.hpp"  // grid_spacing
 #include "kit/prune.hpp"
-#include "kit/trace.hpp" // parallel_tiles
+#include "kit/trace.hpp"  // parallel_tiles
 
 #include <algorithm>
 #include <atomic>
@@ -47,7 +47,7 @@ void registers(const Tape& t, int& values, int& points) {
 }
 
 class Sampler {
-  public:
+public:
     Sampler(Grid3& g, const std::vector<float> (&axis)[3], const SceneGridSettings& s)
         : g_(g), axis_(axis), s_(s) {}
 
@@ -70,12 +70,9 @@ class Sampler {
         // then keeps each corner's side and its kind (finite, +inf, -inf).
         float fill;
         if (r.maybe_nan) return false;
-        if (r.lo > s_.iso && (r.hi < kInf || r.lo == kInf))
-            fill = r.lo;
-        else if (r.hi < s_.iso && (r.lo > -kInf || r.hi == -kInf))
-            fill = r.hi;
-        else
-            return false;
+        if (r.lo > s_.iso && (r.hi < kInf || r.lo == kInf)) fill = r.lo;
+        else if (r.hi < s_.iso && (r.lo > -kInf || r.hi == -kInf)) fill = r.hi;
+        else return false;
         for (int z = b.lo.z; z < b.hi.z; ++z)
             for (int y = b.lo.y; y < b.hi.y; ++y)
                 std::fill_n(&g_.values[index(b.lo.x, y, z)], b.hi.x - b.lo.x, fill);
@@ -108,8 +105,7 @@ class Sampler {
         Tape t;
         if (prune_block(b, parent, t, c)) return;
         if (!is_leaf(b)) {
-            for (const Block& child : split(b))
-                visit(child, t, c);
+            for (const Block& child : split(b)) visit(child, t, c);
             return;
         }
         evaluate(b, t, c);
@@ -129,7 +125,7 @@ class Sampler {
         c.nodes += long(t.size()) * (b.hi.x - b.lo.x) * (b.hi.y - b.lo.y) * (b.hi.z - b.lo.z);
     }
 
-  private:
+private:
     size_t index(int x, int y, int z) const {
         return (size_t(z) * g_.ny + size_t(y)) * g_.nx + size_t(x);
     }
@@ -138,7 +134,7 @@ class Sampler {
     const SceneGridSettings& s_;
 };
 
-} // namespace
+}  // namespace
 
 Grid3 sample_scene(const Program& program, vec3 lo, vec3 hi, ivec3 n, SceneGridStats* stats,
                    const SceneGridSettings& s) {
@@ -159,8 +155,7 @@ Grid3 sample_scene(const Program& program, vec3 lo, vec3 hi, ivec3 n, SceneGridS
     std::vector<float> axis[3];
     for (int a = 0; a < 3; ++a) {
         axis[a].resize(size_t(n[a]));
-        for (int i = 0; i < n[a]; ++i)
-            axis[a][size_t(i)] = float(double(lo[a]) + h[a] * double(i));
+        for (int i = 0; i < n[a]; ++i) axis[a][size_t(i)] = float(double(lo[a]) + h[a] * double(i));
     }
     SceneGridStats st;
     st.corners = long(g.values.size());
@@ -177,7 +172,7 @@ Grid3 sample_scene(const Program& program, vec3 lo, vec3 hi, ivec3 n, SceneGridS
     Counts top;
     if (!s.prune) {
         for (int z = 0; z < n.z; ++z)
-            jobs.push_back({{{0, 0, z}, {n.x, n.y, z + 1}}, {}}); // z-slabs, the whole tape
+            jobs.push_back({{{0, 0, z}, {n.x, n.y, z + 1}}, {}});  // z-slabs, the whole tape
     } else {
         std::vector<Job> open{{{ivec3(0), n}, full}};
         const int job_side = 4 * s.leaf;
@@ -191,8 +186,7 @@ Grid3 sample_scene(const Program& program, vec3 lo, vec3 hi, ivec3 n, SceneGridS
                 jobs.push_back({j.block, std::move(t)});
                 continue;
             }
-            for (const Block& child : sampler.split(j.block))
-                open.push_back({child, t});
+            for (const Block& child : sampler.split(j.block)) open.push_back({child, t});
         }
     }
     std::atomic<long> skipped{top.corners_skipped}, blocks{top.blocks},
@@ -201,10 +195,8 @@ Grid3 sample_scene(const Program& program, vec3 lo, vec3 hi, ivec3 n, SceneGridS
         for (int j = j0; j < j1; ++j) {
             Counts c;
             const Job& job = jobs[size_t(j)];
-            if (!s.prune)
-                sampler.evaluate(job.block, full, c);
-            else if (sampler.is_leaf(job.block))
-                sampler.evaluate(job.block, job.tape, c);
+            if (!s.prune) sampler.evaluate(job.block, full, c);
+            else if (sampler.is_leaf(job.block)) sampler.evaluate(job.block, job.tape, c);
             else
                 for (const Block& child : sampler.split(job.block))
                     sampler.visit(child, job.tape, c);
@@ -228,15 +220,9 @@ Grid2 sample_scene_slice(const Program& program, SliceAxis axis, float at, vec2 
     vec3 lo3, hi3;
     ivec3 n3;
     switch (axis) {
-    case SliceAxis::x:
-        lo3 = {at, lo.x, lo.y}, hi3 = {at, hi.x, hi.y}, n3 = {1, n.x, n.y};
-        break;
-    case SliceAxis::y:
-        lo3 = {lo.x, at, lo.y}, hi3 = {hi.x, at, hi.y}, n3 = {n.x, 1, n.y};
-        break;
-    case SliceAxis::z:
-        lo3 = {lo.x, lo.y, at}, hi3 = {hi.x, hi.y, at}, n3 = {n.x, n.y, 1};
-        break;
+    case SliceAxis::x: lo3 = {at, lo.x, lo.y}, hi3 = {at, hi.x, hi.y}, n3 = {1, n.x, n.y}; break;
+    case SliceAxis::y: lo3 = {lo.x, at, lo.y}, hi3 = {hi.x, at, hi.y}, n3 = {n.x, 1, n.y}; break;
+    case SliceAxis::z: lo3 = {lo.x, lo.y, at}, hi3 = {hi.x, hi.y, at}, n3 = {n.x, n.y, 1}; break;
     }
     const Grid3 g3 = sample_scene(program, lo3, hi3, n3, stats, settings);
     Grid2 g;
@@ -245,4 +231,4 @@ Grid2 sample_scene_slice(const Program& program, SliceAxis axis, float at, vec2 
     return g;
 }
 
-} // namespace kit
+}  // namespace kit

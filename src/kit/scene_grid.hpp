@@ -8,20 +8,20 @@
 namespace kit {
 
 struct SceneGridSettings {
-    float iso = 0.0f;  ///< the level the grid will be meshed or contoured at
-    bool prune = true; ///< false: every corner with the whole program (the reference)
-    int leaf = 4;      ///< corners per axis of the smallest block (4: fastest on "field")
-    int threads = 0;   ///< 0: all cores
+    float iso = 0.0f;   ///< the level the grid will be meshed or contoured at
+    bool prune = true;  ///< false: every corner with the whole program (the reference)
+    int leaf = 4;       ///< corners per axis of the smallest block (4: fastest on "field")
+    int threads = 0;    ///< 0: all cores
 };
 
 struct SceneGridStats {
-    long corners = 0;               ///< corners of the grid
-    long corners_skipped = 0;       ///< corners written from a bound, not evaluated
-    long blocks = 0;                ///< blocks pruned (every level of the octree)
-    long blocks_skipped = 0;        ///< of them, proven to stay on one side of iso
-    long node_evaluations = 0;      ///< instructions run at the corners evaluated
-    long full_node_evaluations = 0; ///< the whole program at every corner: corners * size
-    long interval_evaluations = 0;  ///< instructions run over blocks (the pruning's own cost)
+    long corners = 0;                ///< corners of the grid
+    long corners_skipped = 0;        ///< corners written from a bound, not evaluated
+    long blocks = 0;                 ///< blocks pruned (every level of the octree)
+    long blocks_skipped = 0;         ///< of them, proven to stay on one side of iso
+    long node_evaluations = 0;       ///< instructions run at the corners evaluated
+    long full_node_evaluations = 0;  ///< the whole program at every corner: corners * size
+    long interval_evaluations = 0;   ///< instructions run over blocks (the pruning's own cost)
 };
 
 /// The scene at the n.x x n.y x n.z corners from lo to hi (both included), on all cores.
@@ -41,4 +41,4 @@ Grid2 sample_scene_slice(const Program& program, SliceAxis axis, float at, vec2 
                          ivec2 n, SceneGridStats* stats = nullptr,
                          const SceneGridSettings& settings = {});
 
-} // namespace kit
+}  // namespace kit

@@ -26,8 +26,8 @@ Scene csg() {
     Scene s;
     s.name = "csg";
     Node carved = subtract(intersect({box(vec3(0.8f)), sphere(1.05f)}), cylinder(0.45f, 1.2f));
-    Node blob = smooth_unite(0.5f, {translate({-0.45f, 0, 0}, sphere(0.5f)),
-                                    translate({0.45f, 0.1f, 0}, sphere(0.4f))});
+    Node blob = smooth_unite(
+        0.5f, {translate({-0.45f, 0, 0}, sphere(0.5f)), translate({0.45f, 0.1f, 0}, sphere(0.4f))});
     Node ring = rotate({1, 0, 0}, 90.0f, scale(0.8f, torus(1.0f, 0.25f)));
     Node studs = intersect({repeat(vec3(0.5f), sphere(0.15f)), box({1.0f, 0.2f, 1.0f})});
     s.root = unite({translate({-2.3f, 0, 0}, carved), blob, translate({2.3f, 0, 0}, ring),
@@ -95,9 +95,10 @@ Scene field() {
         for (int j = 0; j < 12; ++j) {
             const vec3 at(float(i) - 5.5f, 0.0f, float(j) - 5.5f);
             const float r = 0.22f + 0.04f * float((i * 7 + j * 3) % 5);
-            Node shape = (i + j) % 2 == 0
-                             ? smooth_unite(0.15f, {sphere(r), translate({0, r, 0}, sphere(0.6f * r))})
-                             : intersect({box(vec3(r)), sphere(1.3f * r)});
+            Node shape =
+                (i + j) % 2 == 0
+                    ? smooth_unite(0.15f, {sphere(r), translate({0, r, 0}, sphere(0.6f * r))})
+                    : intersect({box(vec3(r)), sphere(1.3f * r)});
             shapes.push_back(translate(at + vec3(0, r, 0), shape));
         }
     Node floor = translate({0, -0.02f, 0}, box({7.0f, 0.02f, 7.0f}));
@@ -119,8 +120,10 @@ const Entry kScenes[] = {
     {"grazing", "a floor seen at a low angle and a sphere: grazing rays pile up steps", grazing},
     {"thin", "a plate, a ring and rods thinner than a fixed step of 0.05", thin},
     {"blend", "the classic shapes in a strong smooth union (k = 1.5): a bound, more steps", blend},
-    {"far1e4", "the classic scene and camera moved 1e4 units along x (float precision of t)", far1e4},
-    {"far1e6", "the classic scene and camera moved 1e6 units along x (float precision of t)", far1e6},
+    {"far1e4", "the classic scene and camera moved 1e4 units along x (float precision of t)",
+     far1e4},
+    {"far1e6", "the classic scene and camera moved 1e6 units along x (float precision of t)",
+     far1e6},
     {"field", "many primitives: 12 x 12 blended and intersected shapes on a floor (Lab 06)", field,
      true},
 };
@@ -151,7 +154,8 @@ Scene builtin_scene(const std::string& name) {
         if (name == e.name) return e.make();
     std::string list;
     for (const Entry& e : kScenes) list += std::string(list.empty() ? "" : ", ") + e.name;
-    throw std::invalid_argument("no built-in scene '" + name + "'; the built-in scenes are " + list);
+    throw std::invalid_argument("no built-in scene '" + name + "'; the built-in scenes are " +
+                                list);
 }
 
 Scene resolve_scene(const std::string& arg) {

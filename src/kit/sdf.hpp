@@ -9,11 +9,11 @@
 namespace kit::sdf {
 
 // --- primitives ------------------------------------------------------------------------------
-float sdSphere(vec3 p, float r);               ///< exact
-float sdBox(vec3 p, vec3 b);                   ///< exact; b = half-extents
-float sdTorus(vec3 p, vec2 t);                 ///< exact; t = (major radius R, tube radius r), axis y
-float sdCylinder(vec3 p, float r, float h);    ///< exact; capped, axis y, half-height h
-float sdPlane(vec3 p, vec3 n, float h);        ///< exact for unit n
+float sdSphere(vec3 p, float r);             ///< exact
+float sdBox(vec3 p, vec3 b);                 ///< exact; b = half-extents
+float sdTorus(vec3 p, vec2 t);               ///< exact; t = (major radius R, tube radius r), axis y
+float sdCylinder(vec3 p, float r, float h);  ///< exact; capped, axis y, half-height h
+float sdPlane(vec3 p, vec3 n, float h);      ///< exact for unit n
 
 // --- CSG ---------------------------------------------------------------------------------------
 float opUnion(float a, float b);         ///< exact outside, bound inside

@@ -16,7 +16,7 @@ Image colour_slice(const Image& values, float spacing, float pixel_size) {
                 continue;
             }
             vec3 c = d > 0 ? outside : inside;
-            c *= 1.0f - 0.35f * std::exp(-2.5f * std::abs(d));             // darker near the surface
+            c *= 1.0f - 0.35f * std::exp(-2.5f * std::abs(d));  // darker near the surface
             float band = std::abs(d / spacing - std::round(d / spacing));  // 0 on an iso-line
             float line_px = band * spacing / pixel_size;                   // pixels from the line
             c = mix(c * 0.55f, c, clamp(line_px - 0.5f, 0.0f, 1.0f));

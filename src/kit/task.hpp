@@ -9,7 +9,8 @@
 
 namespace kit {
 
-/// Thrown by a task stub. what() reads "lab01.t1 is not implemented yet (labs/01-.../lab01.cpp:42)".
+/// Thrown by a task stub. what() reads "lab01.t1 is not implemented yet
+/// (labs/01-.../lab01.cpp:42)".
 class NotImplemented : public std::logic_error {
 public:
     NotImplemented(std::string task, std::string file, unsigned line);
@@ -28,9 +29,7 @@ private:
 template <class F> std::string unfinished_task(F&& f) {
     try {
         f();
-    } catch (const NotImplemented& e) {
-        return e.task();
-    }
+    } catch (const NotImplemented& e) { return e.task(); }
     return {};
 }
 

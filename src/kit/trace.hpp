@@ -29,7 +29,7 @@ struct TraceSettings {
     /// traffic (the march itself stays in cache).
     bool diagnostics = true;
     vec3 light{4.0f, 8.0f, 6.0f};
-    int threads = 0;        ///< 0: all cores
+    int threads = 0;  ///< 0: all cores
     /// render_packets only: leave out what the scene does not need. Tiles and depth ranges of
     /// their rays march a program pruned to what can win there (kit/prune.hpp), and cross ranges
     /// that a bound proves empty without a step. The same hits, depths to about epsilon (a ray
@@ -39,8 +39,8 @@ struct TraceSettings {
 };
 
 struct RayResult {
-    float t = 0;            ///< distance along the ray at the stop
-    int steps = 0;          ///< SDF evaluations
+    float t = 0;    ///< distance along the ray at the stop
+    int steps = 0;  ///< SDF evaluations
     StopReason reason = StopReason::miss;
 };
 
@@ -62,10 +62,10 @@ vec3 normal_central(const Program& sdf, vec3 p, float h);
 vec3 shade_phong(vec3 p, vec3 n, vec3 eye, vec3 light);
 
 struct TraceImages {
-    Image depth;    ///< t at the hit; t_max where the ray did not hit (a far plane, never NaN)
-    Image steps;    ///< SDF evaluations per pixel (without the shading's); empty without diagnostics
-    Image reason;   ///< StopReason as a number; empty without diagnostics
-    Image shaded;   ///< RGB, black background (empty unless settings.shade)
+    Image depth;   ///< t at the hit; t_max where the ray did not hit (a far plane, never NaN)
+    Image steps;   ///< SDF evaluations per pixel (without the shading's); empty without diagnostics
+    Image reason;  ///< StopReason as a number; empty without diagnostics
+    Image shaded;  ///< RGB, black background (empty unless settings.shade)
     long evaluations = 0;  ///< all SDF evaluations, shading included
     /// render_packets only: instructions executed (program length per evaluation, summed), and
     /// per pixel the mean program length of its march's evaluations (the pruning heatmap; 0 for

@@ -10,7 +10,8 @@ namespace kit {
 namespace {
 std::string share(long n, long of) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.1f%% (%ld of %ld)", of > 0 ? 100.0 * double(n) / double(of) : 0.0, n, of);
+    std::snprintf(buf, sizeof buf, "%.1f%% (%ld of %ld)",
+                  of > 0 ? 100.0 * double(n) / double(of) : 0.0, n, of);
     return buf;
 }
 std::string g3(double v) {
@@ -53,8 +54,10 @@ TraceHealth trace_health(const TraceImages& frame, const TraceSettings& s, const
 }
 
 std::string TraceHealth::summary() const {
-    std::string s = "budget spent on " + share(budget, pixels) + " of the pixels; hits coarser than 1% of their depth: " +
-                    share(coarse_hits, hits) + " of the hits";
+    std::string s =
+        "budget spent on " + share(budget, pixels) +
+        " of the pixels; hits coarser than 1% of their depth: " + share(coarse_hits, hits) +
+        " of the hits";
     if (bad_value > 0) s += "; NaN distances on " + share(bad_value, pixels) + " of the pixels";
     s += "; epsilon " + g3(epsilon) + ", scene size " + g3(scene_size);
     if (tiny_scene) s += " (smaller than 100 epsilon)";
@@ -63,12 +66,15 @@ std::string TraceHealth::summary() const {
 
 std::string TraceHealth::hint() const {
     if (tiny_scene || coarse_hits > hits / 100)
-        return "hint: epsilon is a large share of this scene: scale epsilon with the scene (about 1e-5 of "
+        return "hint: epsilon is a large share of this scene: scale epsilon with the scene (about "
+               "1e-5 of "
                "its size) or use a footprint epsilon";
     if (budget > pixels / 100)
-        return "hint: rays graze the surface and creep: raise the step budget, over-relax, or use a "
+        return "hint: rays graze the surface and creep: raise the step budget, over-relax, or use "
+               "a "
                "footprint epsilon that grows with t";
-    if (bad_value > 0) return "hint: the field gives NaN somewhere along these rays: check the scene's parameters";
+    if (bad_value > 0)
+        return "hint: the field gives NaN somewhere along these rays: check the scene's parameters";
     return "";
 }
 

@@ -16,7 +16,8 @@ struct TraceHealth {
     long coarse_hits = 0;
     float epsilon = 0, scene_size = 0;
     bool tiny_scene = false;  ///< scene_size below 100 epsilon: epsilon cannot resolve the scene
-    /// "budget spent on 40.0% of the pixels (20480 of 51200); 0 hits coarser than 1% ..." (one line).
+    /// "budget spent on 40.0% of the pixels (20480 of 51200); 0 hits coarser than 1% ..." (one
+    /// line).
     std::string summary() const;
     /// What to do about it, one line ("" when nothing is wrong).
     std::string hint() const;
@@ -32,6 +33,7 @@ float scene_epsilon(const Camera& camera);
 
 /// Counts a frame (it needs the reason image: TraceSettings::diagnostics, the default) traced
 /// with `settings` by `camera`. Throws std::invalid_argument when the images are missing.
-TraceHealth trace_health(const TraceImages& frame, const TraceSettings& settings, const Camera& camera);
+TraceHealth trace_health(const TraceImages& frame, const TraceSettings& settings,
+                         const Camera& camera);
 
 }  // namespace kit

@@ -46,7 +46,8 @@ Expression parse_vm(const std::string& text, const std::string& file) {
             fail("unknown opcode '" + w[1] + "'; expected one of " + kOpcodes);
         const int want = instr.op == Expression::Op::constant ? 1 : Expression::arity(instr.op);
         if (int(w.size()) - 2 != want)
-            fail("'" + w[1] + "' takes " + std::to_string(want) + " argument" + (want == 1 ? "" : "s") +
+            fail("'" + w[1] + "' takes " + std::to_string(want) + " argument" +
+                 (want == 1 ? "" : "s") +
                  (instr.op == Expression::Op::constant ? " (a number)" : "") + ", found " +
                  std::to_string(w.size() - 2));
         if (instr.op == Expression::Op::constant) {
@@ -60,7 +61,8 @@ Expression parse_vm(const std::string& text, const std::string& file) {
             for (int i = 0; i < want; ++i) {
                 auto it = index.find(w[2 + i]);
                 if (it == index.end())
-                    fail("'" + w[2 + i] + "' is used before its definition (each argument names an "
+                    fail("'" + w[2 + i] +
+                         "' is used before its definition (each argument names an "
                          "earlier line)");
                 *args[i] = it->second;
             }
@@ -70,14 +72,16 @@ Expression parse_vm(const std::string& text, const std::string& file) {
         e.code.push_back(instr);
         e.names.push_back(w[0]);
     }
-    if (e.code.empty()) throw SceneError(file, 0, 0, "has no instructions (expected a .vm expression)");
+    if (e.code.empty())
+        throw SceneError(file, 0, 0, "has no instructions (expected a .vm expression)");
     return e;
 }
 
 Expression load_vm(const std::string& path) {
     if (!std::filesystem::is_regular_file(path))
-        throw SceneError(path, 0, 0, std::filesystem::exists(path) ? "is not a file (expected a .vm file)"
-                                                                    : "no such .vm file");
+        throw SceneError(path, 0, 0,
+                         std::filesystem::exists(path) ? "is not a file (expected a .vm file)"
+                                                       : "no such .vm file");
     std::ifstream in(path);
     if (!in) throw SceneError(path, 0, 0, "cannot open the .vm file");
     std::stringstream ss;

@@ -42,7 +42,7 @@ namespace {
 constexpr const char* expected_tokens =
     "space backspace p r tab + - h s f esc left right up down 1..9 tick wait:N click:X,Y "
     "drag:X,Y release:X,Y";
-constexpr long max_wait_frames = 100000; // wait:N beyond an hour of frames is a typo
+constexpr long max_wait_frames = 100000;  // wait:N beyond an hour of frames is a typo
 
 std::string script_error(size_t position, const std::string& token, const std::string& what) {
     return "--script: token " + std::to_string(position) + " '" + token + "' " + what;
@@ -115,7 +115,7 @@ std::optional<vec2> parse_point(const std::string& s) {
     return vec2(*x, *y);
 }
 
-} // namespace
+}  // namespace
 
 std::vector<ScriptEvent> parse_script(const std::string& script) {
     std::vector<ScriptEvent> events;
@@ -126,13 +126,12 @@ std::vector<ScriptEvent> parse_script(const std::string& script) {
             continue;
         }
         size_t end = i;
-        while (end < script.size() && !std::isspace(static_cast<unsigned char>(script[end])))
-            ++end;
+        while (end < script.size() && !std::isspace(static_cast<unsigned char>(script[end]))) ++end;
         const std::string token = script.substr(i, end - i);
         i = end;
         ++position;
 
-        std::string t = token; // keys are matched case-insensitively ("Space", "ESC")
+        std::string t = token;  // keys are matched case-insensitively ("Space", "ESC")
         std::transform(t.begin(), t.end(), t.begin(),
                        [](unsigned char c) { return char(std::tolower(c)); });
         if (auto e = simple_token(t)) {
@@ -180,8 +179,8 @@ namespace {
 
 const vec3 panel_colour{0.07f, 0.08f, 0.10f};
 const vec3 text_colour{1.0f};
-const vec3 key_colour{1.0f, 0.80f, 0.30f};     // amber: keys stand out from what they do
-const vec3 heading_colour{0.55f, 0.78f, 1.0f}; // light blue section headings
+const vec3 key_colour{1.0f, 0.80f, 0.30f};      // amber: keys stand out from what they do
+const vec3 heading_colour{0.55f, 0.78f, 1.0f};  // light blue section headings
 
 /// The bar at the bottom: `left` (the lab's line) and `right` ("H help"), shrunk to fit.
 void draw_hud_bar(Canvas& canvas, const std::string& left, const std::string& right) {
@@ -228,22 +227,19 @@ HelpRow split_help_line(const std::string& line) {
     return {line.substr(0, at), rest == std::string::npos ? "" : line.substr(rest)};
 }
 
-} // namespace
+}  // namespace
 
-void draw_hud(Canvas& canvas, const std::string& hud) {
-    draw_hud_bar(canvas, hud, "");
-}
+void draw_hud(Canvas& canvas, const std::string& hud) { draw_hud_bar(canvas, hud, ""); }
 
 void draw_help(Canvas& canvas, const std::string& title, const std::vector<std::string>& lines) {
     std::vector<HelpSection> sections{{"Every lab", shared_keys}};
     if (!lines.empty()) {
         HelpSection lab{"This lab", {}};
-        for (const auto& l : lines)
-            lab.rows.push_back(split_help_line(l));
+        for (const auto& l : lines) lab.rows.push_back(split_help_line(l));
         sections.push_back(lab);
     }
     const double W = canvas.width(), H = canvas.height();
-    const double avail_w = W * 0.94, avail_h = H * 0.86; // leave the HUD bar visible
+    const double avail_w = W * 0.94, avail_h = H * 0.86;  // leave the HUD bar visible
 
     // Lays out at text size s; the sizes scale with s, so one measure gives the fitting s.
     struct Layout {
@@ -263,7 +259,7 @@ void draw_help(Canvas& canvas, const std::string& title, const std::vector<std::
                     dw = std::max(dw, canvas.text_width(r.what, s));
                 }
             }
-            if (kw > 0) kw += s; // gap between key and what it does
+            if (kw > 0) kw += s;  // gap between key and what it does
             L.key_w.push_back(kw);
             L.col_w.push_back(std::max(kw + dw, note));
         }
@@ -299,7 +295,7 @@ void draw_help(Canvas& canvas, const std::string& title, const std::vector<std::
     double x = x0 + L.pad, y = y0 + L.pad + L.title_h;
     for (size_t i = 0; i < sections.size(); ++i) {
         const auto& sec = sections[i];
-        double cy = y + s; // baseline of the heading
+        double cy = y + s;  // baseline of the heading
         canvas.text(vec2(float(x), float(cy)), sec.heading, s, heading_colour, Canvas::Align::left,
                     true);
         for (const auto& r : sec.rows) {
@@ -310,10 +306,8 @@ void draw_help(Canvas& canvas, const std::string& title, const std::vector<std::
             canvas.text(vec2(float(x + (r.key.empty() ? 0 : L.key_w[i])), float(cy)), r.what, s,
                         text_colour);
         }
-        if (L.side_by_side)
-            x += L.col_w[i] + L.col_gap;
-        else
-            y += (sec.rows.size() + 1.5) * L.row;
+        if (L.side_by_side) x += L.col_w[i] + L.col_gap;
+        else y += (sec.rows.size() + 1.5) * L.row;
     }
 }
 
@@ -336,7 +330,7 @@ struct SdlVideo {
     SDL_Window* window = nullptr;
     SDL_Renderer* renderer = nullptr;
     SDL_Texture* texture = nullptr;
-    std::string driver; // "x11", "wayland", "dummy", ...
+    std::string driver;  // "x11", "wayland", "dummy", ...
     bool fullscreen = false;
 
     SdlVideo() = default;
@@ -387,14 +381,14 @@ struct SdlVideo {
 /// Opens SDL, a window, a renderer and a canvas-sized streaming texture. On failure returns
 /// nullptr (SDL already shut down again) and SDL's reason in `error`.
 std::unique_ptr<SdlVideo> open_video(const WindowOptions& o, std::string& error) {
-    auto video = std::make_unique<SdlVideo>(); // from here on, SDL_Quit runs on every path
+    auto video = std::make_unique<SdlVideo>();  // from here on, SDL_Quit runs on every path
     if (SDL_Init(SDL_INIT_VIDEO) != 0) {
         error = SDL_GetError();
         return nullptr;
     }
     if (const char* d = SDL_GetCurrentVideoDriver()) video->driver = d;
-    SDL_SetHint(SDL_HINT_RENDER_SCALE_QUALITY, "linear"); // smooth when scaled up
-    SDL_SetHint(SDL_HINT_MOUSE_FOCUS_CLICKTHROUGH, "1");  // first click reaches the lab
+    SDL_SetHint(SDL_HINT_RENDER_SCALE_QUALITY, "linear");  // smooth when scaled up
+    SDL_SetHint(SDL_HINT_MOUSE_FOCUS_CLICKTHROUGH, "1");   // first click reaches the lab
     video->window =
         SDL_CreateWindow(o.title.c_str(), SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, o.width,
                          o.height, SDL_WINDOW_RESIZABLE | SDL_WINDOW_ALLOW_HIGHDPI);
@@ -421,50 +415,34 @@ std::optional<ScriptEvent> event_from_key(const SDL_KeyboardEvent& k) {
     };
     // Held keys repeat for stepping and parameters, never for toggles.
     switch (sym) {
-    case SDLK_SPACE:
-        return key(Key::step);
-    case SDLK_BACKSPACE:
-        return key(Key::step_back);
-    case SDLK_LEFT:
-        return key(Key::left);
-    case SDLK_RIGHT:
-        return key(Key::right);
-    case SDLK_UP:
-        return key(Key::up);
-    case SDLK_DOWN:
-        return key(Key::down);
+    case SDLK_SPACE: return key(Key::step);
+    case SDLK_BACKSPACE: return key(Key::step_back);
+    case SDLK_LEFT: return key(Key::left);
+    case SDLK_RIGHT: return key(Key::right);
+    case SDLK_UP: return key(Key::up);
+    case SDLK_DOWN: return key(Key::down);
     case SDLK_PLUS:
     case SDLK_EQUALS:
-    case SDLK_KP_PLUS:
-        return key(Key::plus);
+    case SDLK_KP_PLUS: return key(Key::plus);
     case SDLK_MINUS:
-    case SDLK_KP_MINUS:
-        return key(Key::minus);
-    default:
-        break;
+    case SDLK_KP_MINUS: return key(Key::minus);
+    default: break;
     }
     if (repeat) return std::nullopt;
     if (sym >= SDLK_1 && sym <= SDLK_9) return key(Key::digit, int(sym - SDLK_0));
     if (sym >= SDLK_KP_1 && sym <= SDLK_KP_9) return key(Key::digit, int(sym - SDLK_KP_1) + 1);
     switch (sym) {
-    case SDLK_p:
-        return key(Key::play);
-    case SDLK_r:
-        return key(Key::reset);
-    case SDLK_TAB:
-        return key(Key::next_mode);
+    case SDLK_p: return key(Key::play);
+    case SDLK_r: return key(Key::reset);
+    case SDLK_TAB: return key(Key::next_mode);
     case SDLK_h:
-    case SDLK_F1:
-        return action_event(A::help);
+    case SDLK_F1: return action_event(A::help);
     case SDLK_s:
-    case SDLK_F12:
-        return action_event(A::screenshot);
+    case SDLK_F12: return action_event(A::screenshot);
     case SDLK_f:
-    case SDLK_F11:
-        return action_event(A::fullscreen);
+    case SDLK_F11: return action_event(A::fullscreen);
     case SDLK_ESCAPE:
-    case SDLK_q:
-        return action_event(A::quit);
+    case SDLK_q: return action_event(A::quit);
     case SDLK_LSHIFT:
     case SDLK_RSHIFT:
     case SDLK_LCTRL:
@@ -475,14 +453,12 @@ std::optional<ScriptEvent> event_from_key(const SDL_KeyboardEvent& k) {
     case SDLK_RGUI:
     case SDLK_CAPSLOCK:
     case SDLK_NUMLOCKCLEAR:
-    case SDLK_MODE:
-        return std::nullopt;
-    default:
-        return key(Key::other);
+    case SDLK_MODE: return std::nullopt;
+    default: return key(Key::other);
     }
 }
 
-} // namespace
+}  // namespace
 
 vec2 canvas_from_window(vec2 p, ivec2 window, ivec2 output, ivec2 canvas) {
     const vec2 in_output = p * vec2(output) / vec2(max(window, ivec2(1)));
@@ -500,7 +476,7 @@ using Clock = std::chrono::steady_clock;
 
 /// The state of one run, whichever way events arrive and frames leave.
 class Session {
-  public:
+public:
     Session(const WindowOptions& o, const Lab& lab, SdlVideo* video)
         : o_(o), lab_(lab), video_(video), canvas_(o.width, o.height) {}
 
@@ -519,18 +495,12 @@ class Session {
     void apply(const ScriptEvent& e) {
         using A = ScriptEvent::Action;
         switch (e.action) {
-        case A::help:
-            help_ = !help_;
-            break;
-        case A::screenshot:
-            screenshot_due_ = true;
-            break;
+        case A::help: help_ = !help_; break;
+        case A::screenshot: screenshot_due_ = true; break;
         case A::fullscreen:
             if (video_) video_->toggle_fullscreen();
             break;
-        case A::quit:
-            quit_ = true;
-            break;
+        case A::quit: quit_ = true; break;
         case A::input:
             if (e.input.kind == Input::Kind::key && e.input.key == Key::play) {
                 playing_ = !playing_;
@@ -593,7 +563,7 @@ class Session {
     double clock_s() const { return clock_s_; }
     void set_clock(double s) { clock_s_ = s; }
 
-  private:
+private:
     void send(const Input& in) {
         if (lab_.input) lab_.input(in);
     }
@@ -642,7 +612,7 @@ int run_script(Session& session, const std::vector<ScriptEvent>& events, SdlVide
     // On a screen nobody records, play the script at its own pace so it can be watched.
     const bool paced = video && !video->invisible();
     auto next = Clock::now();
-    session.draw_frame(); // frame 0: the state before the first event
+    session.draw_frame();  // frame 0: the state before the first event
     session.present();
     for (const auto& e : events) {
         if (video && pump_for_quit()) break;
@@ -678,16 +648,14 @@ int run_interactive(Session& session, SdlVideo& video, ivec2 canvas_size) {
         // expires, or (idle) a long while; any event wakes us earlier.
         double now = seconds();
         double wait_s = 1.0;
-        if (session.ticking())
-            wait_s = std::max(0.0, session.next_frame_at(last_frame) - now);
-        else if (session.status_until() > now)
-            wait_s = session.status_until() - now;
+        if (session.ticking()) wait_s = std::max(0.0, session.next_frame_at(last_frame) - now);
+        else if (session.status_until() > now) wait_s = session.status_until() - now;
         SDL_Event ev;
         bool got = SDL_WaitEventTimeout(&ev, std::max(1, int(std::ceil(wait_s * 1000)))) != 0;
 
         std::vector<ScriptEvent> events;
         bool present_again = false;
-        std::optional<ScriptEvent> pending_drag; // many motion events a frame: keep the last
+        std::optional<ScriptEvent> pending_drag;  // many motion events a frame: keep the last
         auto mouse_at = [&](int x, int y) {
             return canvas_from_window(vec2(float(x), float(y)), video.window_size(),
                                       video.output_size(), canvas_size);
@@ -704,9 +672,7 @@ int run_interactive(Session& session, SdlVideo& video, ivec2 canvas_size) {
         };
         while (got) {
             switch (ev.type) {
-            case SDL_QUIT:
-                events.push_back(action_event(ScriptEvent::Action::quit));
-                break;
+            case SDL_QUIT: events.push_back(action_event(ScriptEvent::Action::quit)); break;
             case SDL_KEYDOWN:
                 if (auto e = event_from_key(ev.key)) {
                     flush_drag();
@@ -741,8 +707,7 @@ int run_interactive(Session& session, SdlVideo& video, ivec2 canvas_size) {
                     ev.window.event == SDL_WINDOWEVENT_SIZE_CHANGED)
                     present_again = true;
                 break;
-            default:
-                break;
+            default: break;
             }
             got = SDL_PollEvent(&ev) != 0;
         }
@@ -783,7 +748,7 @@ int run_interactive(Session& session, SdlVideo& video, ivec2 canvas_size) {
     return session.frames();
 }
 
-} // namespace
+}  // namespace
 
 int run_window(const WindowOptions& options, const Lab& lab) {
     if (!lab.draw) throw std::invalid_argument("run_window: Lab::draw is empty");
@@ -792,7 +757,7 @@ int run_window(const WindowOptions& options, const Lab& lab) {
                                     "x" + std::to_string(options.height) + " is not positive");
     const bool scripted = !options.script.empty();
     std::vector<ScriptEvent> events;
-    if (scripted) events = parse_script(options.script); // bad scripts fail before any window
+    if (scripted) events = parse_script(options.script);  // bad scripts fail before any window
     if (!options.record_dir.empty()) {
         std::error_code ec;
         fs::create_directories(options.record_dir, ec);
@@ -813,7 +778,7 @@ int run_window(const WindowOptions& options, const Lab& lab) {
             "the SDL video driver '" + video->driver +
             "' shows no window, so nobody could press a key: give a --script, run with "
             "--headless, or set DISPLAY (and unset SDL_VIDEODRIVER).");
-    if (!video) // scripted with no SDL at all: the same loop, frames only
+    if (!video)  // scripted with no SDL at all: the same loop, frames only
         std::cerr << "note: no display (SDL: " << error << "); running the script without a "
                   << "window\n";
 
@@ -822,4 +787,4 @@ int run_window(const WindowOptions& options, const Lab& lab) {
     return run_interactive(session, *video, {options.width, options.height});
 }
 
-} // namespace kit
+}  // namespace kit

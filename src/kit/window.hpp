@@ -13,9 +13,20 @@ namespace kit {
 
 /// The keys every lab shares (DESIGN.md), plus arrows and digits for lab-specific use.
 enum class Key {
-    none, step,  /* Space */ step_back, /* Backspace */ play, /* P */ reset, /* R */
-    next_mode,   /* Tab */ plus, /* + or = */ minus, /* - */
-    left, right, up, down, digit,  /* 1..9, value in Input::digit */ other
+    none,
+    step,
+    /* Space */ step_back,
+    /* Backspace */ play,
+    /* P */ reset, /* R */
+    next_mode,
+    /* Tab */ plus,
+    /* + or = */ minus, /* - */
+    left,
+    right,
+    up,
+    down,
+    digit,
+    /* 1..9, value in Input::digit */ other
 };
 
 /// One input event, in canvas pixels. Help (H), screenshot (S), fullscreen (F) and quit
@@ -27,8 +38,8 @@ struct Input {
     Key key = Key::none;
     int digit = 0;
     bool shift = false;
-    vec2 mouse{0.0f};     ///< position of click / drag / release
-    double dt_s = 0;      ///< for tick: seconds since the last frame (P plays on ticks)
+    vec2 mouse{0.0f};  ///< position of click / drag / release
+    double dt_s = 0;   ///< for tick: seconds since the last frame (P plays on ticks)
 };
 
 struct WindowOptions {
@@ -42,7 +53,7 @@ struct WindowOptions {
     /// last event. Errors name the bad token and its position.
     std::string script;
     std::string screenshot_dir = ".";  ///< where S writes screenshot_NN.png
-    bool animate = false;  ///< send a Kind::tick every frame, also when not playing
+    bool animate = false;              ///< send a Kind::tick every frame, also when not playing
 };
 
 /// Play (P) sends this many Key::step inputs a second.

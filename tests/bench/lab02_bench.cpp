@@ -106,8 +106,9 @@ int main(int argc, char** argv) try {
         else if (a == "--out") o.out = value();
         else if (a == "--no-peer") o.peer = false;
         else if (a == "--help" || a == "-h") {
-            std::cerr << "usage: lab02_bench [--sizes 640x360,1280x720] [--threads 2] [--peers DIR] "
-                         "[--no-peer] [--out DIR]\n";
+            std::cerr
+                << "usage: lab02_bench [--sizes 640x360,1280x720] [--threads 2] [--peers DIR] "
+                   "[--no-peer] [--out DIR]\n";
             return 0;
         } else throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
     }
@@ -120,7 +121,8 @@ int main(int argc, char** argv) try {
     Program program(scene.root);
     std::vector<std::string> table;
     for (ivec2 size : o.sizes) {
-        Camera cam = camera_classic_convention({8, 5, 7}, {0, 0, 0}, {0, 1, 0}, 45.0f, size.x, size.y);
+        Camera cam =
+            camera_classic_convention({8, 5, 7}, {0, 0, 0}, {0, 1, 0}, 45.0f, size.x, size.y);
         TraceSettings ts;  // the shader's: epsilon 1e-4, t_max 100, 255 steps, shaded
         ts.light = scene.light;
         ts.threads = o.threads;
@@ -134,24 +136,25 @@ int main(int argc, char** argv) try {
         Timing t_scalar = time_runs([&] { render(program, cam, ts); }, 3, 10, 2.0);
         TraceSettings depth_only = ts;
         depth_only.shade = false;
-        Timing t_depth =
-            time_runs([&] { render_packets_into(program, cam, depth_only, depth_frame); }, 5, 40, 2.0);
+        Timing t_depth = time_runs(
+            [&] { render_packets_into(program, cam, depth_only, depth_frame); }, 5, 40, 2.0);
         // Leaving out what the image does not need (TraceSettings::prune): per tile only the shapes
         // that can win, and no steps through space a bound proves empty.
         TraceSettings pruned_settings = ts;
         pruned_settings.prune = true;
         TraceImages pruned;
-        Timing t_pruned =
-            time_runs([&] { render_packets_into(program, cam, pruned_settings, pruned); }, 5, 40, 2.0);
+        Timing t_pruned = time_runs(
+            [&] { render_packets_into(program, cam, pruned_settings, pruned); }, 5, 40, 2.0);
         // The image alone, as llvmpipe's timed frame writes its colour only: depth and shaded,
         // without the steps, reason and program-length images (TraceSettings::diagnostics).
         TraceSettings image_only = ts, pruned_image_only = pruned_settings;
         image_only.diagnostics = pruned_image_only.diagnostics = false;
         TraceImages fast_image, pruned_image;
-        Timing t_image =
-            time_runs([&] { render_packets_into(program, cam, image_only, fast_image); }, 5, 40, 2.0);
-        Timing t_pruned_image = time_runs(
-            [&] { render_packets_into(program, cam, pruned_image_only, pruned_image); }, 5, 40, 2.0);
+        Timing t_image = time_runs(
+            [&] { render_packets_into(program, cam, image_only, fast_image); }, 5, 40, 2.0);
+        Timing t_pruned_image =
+            time_runs([&] { render_packets_into(program, cam, pruned_image_only, pruned_image); },
+                      5, 40, 2.0);
         const bool image_only_same = fast_image.depth.pixels == fast.depth.pixels &&
                                      fast_image.shaded.pixels == fast.shaded.pixels &&
                                      pruned_image.depth.pixels == pruned.depth.pixels &&
@@ -163,19 +166,25 @@ int main(int argc, char** argv) try {
         double pruned_depth_vs_exact = 0;
         for (int y = 0; y < size.y; ++y)
             for (int x = 0; x < size.x; ++x) {
-                depth_vs_scalar = std::max(depth_vs_scalar, double(std::abs(fast.depth.at(x, y) - scalar.depth.at(x, y))));
-                shade_vs_scalar = std::max(shade_vs_scalar, double(max_component(abs(fast.shaded.rgb(x, y) - scalar.shaded.rgb(x, y)))));
+                depth_vs_scalar = std::max(
+                    depth_vs_scalar, double(std::abs(fast.depth.at(x, y) - scalar.depth.at(x, y))));
+                shade_vs_scalar = std::max(
+                    shade_vs_scalar,
+                    double(max_component(abs(fast.shaded.rgb(x, y) - scalar.shaded.rgb(x, y)))));
                 steps_sum += long(fast.steps.at(x, y));
                 bool hit = fast.reason.at(x, y) == float(int(StopReason::hit));
                 hits += hit;
                 double t_true = intersect_node(scene.root, to_double(cam.ray(x + 0.5f, y + 0.5f)));
                 bool true_hit = t_true < ts.t_max;
                 if (hit != true_hit) ++hit_mismatch_exact;
-                else if (hit) depth_vs_exact = std::max(depth_vs_exact, std::abs(double(fast.depth.at(x, y)) - t_true));
+                else if (hit)
+                    depth_vs_exact =
+                        std::max(depth_vs_exact, std::abs(double(fast.depth.at(x, y)) - t_true));
                 bool pruned_hit = pruned.reason.at(x, y) == float(int(StopReason::hit));
                 if (pruned_hit != true_hit) ++pruned_mismatch_exact;
                 else if (pruned_hit)
-                    pruned_depth_vs_exact = std::max(pruned_depth_vs_exact, std::abs(double(pruned.depth.at(x, y)) - t_true));
+                    pruned_depth_vs_exact = std::max(
+                        pruned_depth_vs_exact, std::abs(double(pruned.depth.at(x, y)) - t_true));
             }
         long steps_mismatch_glsl = -1, shade_levels_glsl = -1, pruned_levels_glsl = -1;
         long pruned_pixels_off_glsl = -1;  // pixels more than 1 level (of 255) from llvmpipe's
@@ -183,8 +192,10 @@ int main(int argc, char** argv) try {
         std::string shaded_png = o.out + "/trace_sphere_" + name + ".png";
         if (o.peer && std::filesystem::exists(steps_png)) {
             Image glsl_steps = read_image(steps_png), glsl_shaded = read_image(shaded_png);
-            steps_mismatch_glsl = 0, shade_levels_glsl = 0, pruned_levels_glsl = 0, pruned_pixels_off_glsl = 0;
-            auto levels_off = [&](const Image& img, int x, int y) {  // of 255, as an 8-bit PNG stores it
+            steps_mismatch_glsl = 0, shade_levels_glsl = 0, pruned_levels_glsl = 0,
+            pruned_pixels_off_glsl = 0;
+            auto levels_off = [&](const Image& img, int x,
+                                  int y) {  // of 255, as an 8-bit PNG stores it
                 vec3 a = glsl_shaded.rgb(x, y), b = img.rgb(x, y);
                 return std::lround(255.0 * max_component(abs(a - glm::round(b * 255.0f) / 255.0f)));
             };
@@ -206,71 +217,83 @@ int main(int argc, char** argv) try {
         double ratio_image = peer.median / t_image.median_s;
         double ratio_pruned_image = peer.median / t_pruned_image.median_s;
         char line[3072];
-        std::snprintf(line, sizeof line,
-                      "{\"tool\": \"implicit-lab.kit.render_packets\", \"task\": \"trace_sphere\", "
-                      "\"size\": \"%s\", \"seconds_median\": %.6g, \"seconds_min\": %.6g, \"repeats\": %d, "
-                      "\"threads\": %d, \"sdf_evals_per_s\": %.6g, \"evaluations\": %ld, "
-                      "\"steps_mean\": %.6g, \"hit_fraction\": %.6g, "
-                      "\"seconds_median_no_shading\": %.6g, \"seconds_median_scalar_engine\": %.6g, "
-                      "\"ratio_vs_llvmpipe\": %.4g, \"ratio_vs_llvmpipe_min\": %.4g, "
-                      "\"ratio_vs_llvmpipe_no_shading\": %.4g, "
-                      "\"depth_max_diff_vs_scalar\": %.6g, \"shaded_max_diff_vs_scalar\": %.6g, "
-                      "\"depth_err_max_vs_exact\": %.6g, \"hit_mismatch_vs_exact\": %ld, "
-                      "\"steps_mismatch_pixels_vs_llvmpipe\": %ld, \"shaded_max_levels_vs_llvmpipe\": %ld, "
-                      "\"seconds_median_pruned\": %.6g, \"ratio_vs_llvmpipe_pruned\": %.4g, "
-                      "\"evaluations_pruned\": %ld, \"depth_err_max_vs_exact_pruned\": %.6g, "
-                      "\"hit_mismatch_vs_exact_pruned\": %ld, "
-                      "\"seconds_median_image_only\": %.6g, \"ratio_vs_llvmpipe_image_only\": %.4g, "
-                      "\"seconds_median_pruned_image_only\": %.6g, "
-                      "\"ratio_vs_llvmpipe_pruned_image_only\": %.4g, \"image_only_same_floats\": %s, "
-                      "\"shaded_max_levels_vs_llvmpipe_pruned\": %ld, "
-                      "\"shaded_pixels_over_1_level_vs_llvmpipe_pruned\": %ld}\n",
-                      name.c_str(), t_fast.median_s, t_fast.min_s, t_fast.repeats, o.threads, evals_per_s,
-                      fast.evaluations, double(steps_sum) / (size.x * size.y), double(hits) / (size.x * size.y),
-                      t_depth.median_s, t_scalar.median_s, fmt_or_nan(ratio), fmt_or_nan(ratio_min),
-                      fmt_or_nan(ratio_depth), depth_vs_scalar, shade_vs_scalar, depth_vs_exact,
-                      hit_mismatch_exact, steps_mismatch_glsl, shade_levels_glsl, t_pruned.median_s,
-                      fmt_or_nan(ratio_pruned), pruned.evaluations, pruned_depth_vs_exact, pruned_mismatch_exact,
-                      t_image.median_s, fmt_or_nan(ratio_image), t_pruned_image.median_s,
-                      fmt_or_nan(ratio_pruned_image), image_only_same ? "true" : "false",
-                      pruned_levels_glsl, pruned_pixels_off_glsl);
+        std::snprintf(
+            line, sizeof line,
+            "{\"tool\": \"implicit-lab.kit.render_packets\", \"task\": \"trace_sphere\", "
+            "\"size\": \"%s\", \"seconds_median\": %.6g, \"seconds_min\": %.6g, \"repeats\": %d, "
+            "\"threads\": %d, \"sdf_evals_per_s\": %.6g, \"evaluations\": %ld, "
+            "\"steps_mean\": %.6g, \"hit_fraction\": %.6g, "
+            "\"seconds_median_no_shading\": %.6g, \"seconds_median_scalar_engine\": %.6g, "
+            "\"ratio_vs_llvmpipe\": %.4g, \"ratio_vs_llvmpipe_min\": %.4g, "
+            "\"ratio_vs_llvmpipe_no_shading\": %.4g, "
+            "\"depth_max_diff_vs_scalar\": %.6g, \"shaded_max_diff_vs_scalar\": %.6g, "
+            "\"depth_err_max_vs_exact\": %.6g, \"hit_mismatch_vs_exact\": %ld, "
+            "\"steps_mismatch_pixels_vs_llvmpipe\": %ld, \"shaded_max_levels_vs_llvmpipe\": %ld, "
+            "\"seconds_median_pruned\": %.6g, \"ratio_vs_llvmpipe_pruned\": %.4g, "
+            "\"evaluations_pruned\": %ld, \"depth_err_max_vs_exact_pruned\": %.6g, "
+            "\"hit_mismatch_vs_exact_pruned\": %ld, "
+            "\"seconds_median_image_only\": %.6g, \"ratio_vs_llvmpipe_image_only\": %.4g, "
+            "\"seconds_median_pruned_image_only\": %.6g, "
+            "\"ratio_vs_llvmpipe_pruned_image_only\": %.4g, \"image_only_same_floats\": %s, "
+            "\"shaded_max_levels_vs_llvmpipe_pruned\": %ld, "
+            "\"shaded_pixels_over_1_level_vs_llvmpipe_pruned\": %ld}\n",
+            name.c_str(), t_fast.median_s, t_fast.min_s, t_fast.repeats, o.threads, evals_per_s,
+            fast.evaluations, double(steps_sum) / (size.x * size.y),
+            double(hits) / (size.x * size.y), t_depth.median_s, t_scalar.median_s,
+            fmt_or_nan(ratio), fmt_or_nan(ratio_min), fmt_or_nan(ratio_depth), depth_vs_scalar,
+            shade_vs_scalar, depth_vs_exact, hit_mismatch_exact, steps_mismatch_glsl,
+            shade_levels_glsl, t_pruned.median_s, fmt_or_nan(ratio_pruned), pruned.evaluations,
+            pruned_depth_vs_exact, pruned_mismatch_exact, t_image.median_s, fmt_or_nan(ratio_image),
+            t_pruned_image.median_s, fmt_or_nan(ratio_pruned_image),
+            image_only_same ? "true" : "false", pruned_levels_glsl, pruned_pixels_off_glsl);
         std::cout << line << std::flush;
         // The table: each time with its ratio to llvmpipe's, when llvmpipe ran.
         const bool have_peer = std::isfinite(peer.median);
         auto timed = [&](double seconds) {
             char t[64];
-            if (have_peer) std::snprintf(t, sizeof t, "%7.2f ms (x%.2f)", seconds * 1e3, peer.median / seconds);
+            if (have_peer)
+                std::snprintf(t, sizeof t, "%7.2f ms (x%.2f)", seconds * 1e3,
+                              peer.median / seconds);
             else std::snprintf(t, sizeof t, "%7.2f ms", seconds * 1e3);
             return std::string(t);
         };
         char head[128], packets[512], pruned_row[512];
-        if (have_peer) std::snprintf(head, sizeof head, "%-9s  llvmpipe %7.2f ms  (its timed frame writes the colour image only)", name.c_str(), peer.median * 1e3);
+        if (have_peer)
+            std::snprintf(head, sizeof head,
+                          "%-9s  llvmpipe %7.2f ms  (its timed frame writes the colour image only)",
+                          name.c_str(), peer.median * 1e3);
         else std::snprintf(head, sizeof head, "%-9s  llvmpipe not run", name.c_str());
-        std::snprintf(packets, sizeof packets,
-                      "           packets: no shading %s, scalar %.2f ms, %.0f M evals/s, depth diff vs "
-                      "scalar %g, vs exact %.3g",
-                      timed(t_depth.median_s).c_str(), t_scalar.median_s * 1e3, evals_per_s / 1e6,
-                      depth_vs_scalar, depth_vs_exact);
-        std::snprintf(pruned_row, sizeof pruned_row,
-                      "           pruned: %.2f evaluations/px (unpruned %.2f), vs exact: depth %.3g, hits "
-                      "differ %ld px (unpruned %ld)",
-                      double(pruned.evaluations) / (size.x * size.y),
-                      double(fast.evaluations) / (size.x * size.y), pruned_depth_vs_exact,
-                      pruned_mismatch_exact, hit_mismatch_exact);
-        std::string row = std::string(head) + "\n           kit, all images     packets " + timed(t_fast.median_s) +
-                          "   pruned " + timed(t_pruned.median_s) + "\n           kit, depth + shaded packets " +
-                          timed(t_image.median_s) + "   pruned " + timed(t_pruned_image.median_s) +
-                          "   (the same floats: " + (image_only_same ? "yes" : "NO") + ")\n" + packets;
+        std::snprintf(
+            packets, sizeof packets,
+            "           packets: no shading %s, scalar %.2f ms, %.0f M evals/s, depth diff vs "
+            "scalar %g, vs exact %.3g",
+            timed(t_depth.median_s).c_str(), t_scalar.median_s * 1e3, evals_per_s / 1e6,
+            depth_vs_scalar, depth_vs_exact);
+        std::snprintf(
+            pruned_row, sizeof pruned_row,
+            "           pruned: %.2f evaluations/px (unpruned %.2f), vs exact: depth %.3g, hits "
+            "differ %ld px (unpruned %ld)",
+            double(pruned.evaluations) / (size.x * size.y),
+            double(fast.evaluations) / (size.x * size.y), pruned_depth_vs_exact,
+            pruned_mismatch_exact, hit_mismatch_exact);
+        std::string row = std::string(head) + "\n           kit, all images     packets " +
+                          timed(t_fast.median_s) + "   pruned " + timed(t_pruned.median_s) +
+                          "\n           kit, depth + shaded packets " + timed(t_image.median_s) +
+                          "   pruned " + timed(t_pruned_image.median_s) +
+                          "   (the same floats: " + (image_only_same ? "yes" : "NO") + ")\n" +
+                          packets;
         if (steps_mismatch_glsl >= 0)
             row += ", steps differing from llvmpipe " + std::to_string(steps_mismatch_glsl) +
-                   " px, shaded within " + std::to_string(shade_levels_glsl) + " level of llvmpipe's";
+                   " px, shaded within " + std::to_string(shade_levels_glsl) +
+                   " level of llvmpipe's";
         row += std::string("\n") + pruned_row;
         if (pruned_levels_glsl >= 0)
             row += "; shaded against llvmpipe's: at most " + std::to_string(pruned_levels_glsl) +
                    " levels off, " + std::to_string(pruned_pixels_off_glsl) + " px more than 1";
         table.push_back(row);
     }
-    std::cerr << "\nlab02_bench: classic scene, " << o.threads << " threads, frame times are medians\n";
+    std::cerr << "\nlab02_bench: classic scene, " << o.threads
+              << " threads, frame times are medians\n";
     for (const std::string& r : table) std::cerr << r << "\n";
     return 0;
 } catch (const std::exception& e) {

@@ -61,15 +61,20 @@ int main(int argc, char** argv) {
         std::function<std::optional<vec3>(vec3)> normal;
     };
     std::vector<Method> methods = {
-        {"central", 6, 3.16e-3f, [&](vec3 p) { return fd_normal(FdMethod::central, prog, p, 3.16e-3f); }},
-        {"forward", 4, 3.16e-4f, [&](vec3 p) { return fd_normal(FdMethod::forward, prog, p, 3.16e-4f); }},
-        {"tetrahedron", 4, 3.16e-4f, [&](vec3 p) { return fd_normal(FdMethod::tetrahedron, prog, p, 3.16e-4f); }},
+        {"central", 6, 3.16e-3f,
+         [&](vec3 p) { return fd_normal(FdMethod::central, prog, p, 3.16e-3f); }},
+        {"forward", 4, 3.16e-4f,
+         [&](vec3 p) { return fd_normal(FdMethod::forward, prog, p, 3.16e-4f); }},
+        {"tetrahedron", 4, 3.16e-4f,
+         [&](vec3 p) { return fd_normal(FdMethod::tetrahedron, prog, p, 3.16e-4f); }},
         {"dual numbers (exact)", 1, 0.0f, [&](vec3 p) { return exact_normal(prog, p); }},
     };
     char size[32];
     std::snprintf(size, sizeof size, "%dx%d", w, h);
-    std::fprintf(stderr, "lab03_bench: %zu hit pixels of the classic scene at %s, %d threads\n", hits.size(), size, threads);
-    std::fprintf(stderr, "%-22s %12s %14s %16s %14s\n", "method", "ms / frame", "ns / normal", "SDF evals / s", "median err deg");
+    std::fprintf(stderr, "lab03_bench: %zu hit pixels of the classic scene at %s, %d threads\n",
+                 hits.size(), size, threads);
+    std::fprintf(stderr, "%-22s %12s %14s %16s %14s\n", "method", "ms / frame", "ns / normal",
+                 "SDF evals / s", "median err deg");
     for (const Method& m : methods) {
         std::vector<float> err(hits.size());
         auto frame = [&] {
@@ -86,13 +91,15 @@ int main(int argc, char** argv) {
         std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
         double med = sorted.empty() ? 0 : sorted[sorted.size() / 2];
         double evals_per_s = double(hits.size()) * m.evals / tm.median_s;
-        std::printf("{\"tool\": \"implicit-lab kit::%s\", \"task\": \"normals\", \"size\": \"%s\", "
-                    "\"seconds_median\": %.6g, \"seconds_min\": %.6g, \"repeats\": %d, \"normals\": %zu, "
-                    "\"evals_per_normal\": %d, \"h\": %.3g, \"sdf_evals_per_s\": %.6g, \"err_median_deg\": %.3g}\n",
-                    m.name.c_str(), size, tm.median_s, tm.min_s, tm.repeats, hits.size(), m.evals, double(m.step),
-                    evals_per_s, med);
-        std::fprintf(stderr, "%-22s %12.3f %14.1f %16.3g %14.3g\n", m.name.c_str(), tm.median_s * 1e3,
-                     tm.median_s * 1e9 / double(hits.size()), evals_per_s, med);
+        std::printf(
+            "{\"tool\": \"implicit-lab kit::%s\", \"task\": \"normals\", \"size\": \"%s\", "
+            "\"seconds_median\": %.6g, \"seconds_min\": %.6g, \"repeats\": %d, \"normals\": %zu, "
+            "\"evals_per_normal\": %d, \"h\": %.3g, \"sdf_evals_per_s\": %.6g, \"err_median_deg\": "
+            "%.3g}\n",
+            m.name.c_str(), size, tm.median_s, tm.min_s, tm.repeats, hits.size(), m.evals,
+            double(m.step), evals_per_s, med);
+        std::fprintf(stderr, "%-22s %12.3f %14.1f %16.3g %14.3g\n", m.name.c_str(),
+                     tm.median_s * 1e3, tm.median_s * 1e9 / double(hits.size()), evals_per_s, med);
     }
     std::fflush(stdout);
     return 0;

@@ -28,7 +28,8 @@ namespace {
 double max_difference(const Image& a, const Image& b) {
     if (a.pixels.size() != b.pixels.size()) return INFINITY;
     double d = 0;
-    for (size_t i = 0; i < a.pixels.size(); ++i) d = std::max(d, double(std::abs(a.pixels[i] - b.pixels[i])));
+    for (size_t i = 0; i < a.pixels.size(); ++i)
+        d = std::max(d, double(std::abs(a.pixels[i] - b.pixels[i])));
     return d;
 }
 
@@ -53,7 +54,8 @@ Difference compare(const TraceImages& a, const TraceImages& b) {
 
 int main(int argc, char** argv) try {
     // A scene name or file: the classic scene, and the many-primitive scenes (built in and a file).
-    std::vector<std::string> scenes{"classic", "field", std::string(LABKIT_SOURCE_DIR) + "/labs/06-pruning/forest.scene"};
+    std::vector<std::string> scenes{
+        "classic", "field", std::string(LABKIT_SOURCE_DIR) + "/labs/06-pruning/forest.scene"};
     int threads = 2, W = 640, H = 360;
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
@@ -70,7 +72,8 @@ int main(int argc, char** argv) try {
             if (std::sscanf(value().c_str(), "%dx%d", &W, &H) != 2 || W <= 0 || H <= 0)
                 throw std::invalid_argument("--size: expected WxH, e.g. 640x360");
         } else if (a == "--help" || a == "-h") {
-            std::cerr << "usage: lab06_bench [--scenes classic,field] [--threads 2] [--size 640x360]\n";
+            std::cerr
+                << "usage: lab06_bench [--scenes classic,field] [--threads 2] [--size 640x360]\n";
             return 0;
         } else throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
     }
@@ -92,23 +95,27 @@ int main(int argc, char** argv) try {
             TraceImages& out = img[prune];
             t[prune] = time_runs([&] { render_packets_into(program, cam, ts, out); }, 3, 15, 3.0);
             const double nodes_px = double(out.node_evaluations) / (double(W) * H);
-            std::printf("{\"tool\": \"implicit-lab.kit.render_packets%s\", \"task\": \"trace_sphere_%s\", "
-                        "\"size\": \"%s\", \"seconds_median\": %.6g, \"seconds_min\": %.6g, \"repeats\": %d, "
-                        "\"threads\": %d, \"program_length\": %d, \"sdf_evaluations\": %ld, "
-                        "\"node_evaluations_per_pixel\": %.6g}\n",
-                        prune ? "+prune" : "", scene.name.c_str(), size.c_str(), t[prune].median_s, t[prune].min_s,
-                        t[prune].repeats, threads, program.size(), out.evaluations, nodes_px);
+            std::printf(
+                "{\"tool\": \"implicit-lab.kit.render_packets%s\", \"task\": \"trace_sphere_%s\", "
+                "\"size\": \"%s\", \"seconds_median\": %.6g, \"seconds_min\": %.6g, \"repeats\": "
+                "%d, "
+                "\"threads\": %d, \"program_length\": %d, \"sdf_evaluations\": %ld, "
+                "\"node_evaluations_per_pixel\": %.6g}\n",
+                prune ? "+prune" : "", scene.name.c_str(), size.c_str(), t[prune].median_s,
+                t[prune].min_s, t[prune].repeats, threads, program.size(), out.evaluations,
+                nodes_px);
             std::fflush(stdout);
         }
         const Difference diff = compare(img[0], img[1]);
         const double n0 = double(img[0].node_evaluations) / (double(W) * H);
         const double n1 = double(img[1].node_evaluations) / (double(W) * H);
         char row[512];
-        std::snprintf(row, sizeof row,
-                      "%-13s %4d instr  off %8.2f ms %8.1f nodes/px  on %8.2f ms %7.1f nodes/px  "
-                      "nodes x%.1f fewer, time x%.2f  | reasons differ %ld px, depth %.2g, shaded %.2g",
-                      scene.name.c_str(), program.size(), t[0].median_s * 1e3, n0, t[1].median_s * 1e3, n1,
-                      n0 / n1, t[0].median_s / t[1].median_s, diff.reasons, diff.depth, diff.shaded);
+        std::snprintf(
+            row, sizeof row,
+            "%-13s %4d instr  off %8.2f ms %8.1f nodes/px  on %8.2f ms %7.1f nodes/px  "
+            "nodes x%.1f fewer, time x%.2f  | reasons differ %ld px, depth %.2g, shaded %.2g",
+            scene.name.c_str(), program.size(), t[0].median_s * 1e3, n0, t[1].median_s * 1e3, n1,
+            n0 / n1, t[0].median_s / t[1].median_s, diff.reasons, diff.depth, diff.shaded);
         table.push_back(row);
     }
     std::cerr << "\nlab06_bench: render_packets at " << size << ", " << threads

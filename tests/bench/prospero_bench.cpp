@@ -7,8 +7,8 @@
 //
 // stdout: one JSON line per measurement (the peers' fields: tool, task "prospero", size,
 // seconds_median, seconds_min, repeats, inside; the peers' own lines are passed through);
-// stderr: a table (QUICK=1: 512 only). The pixels are the peers' (x = linspace(-1, 1, N), y up, inside where f < 0),
-// and each image is compared with the peers' PNGs pixel by pixel.
+// stderr: a table (QUICK=1: 512 only). The pixels are the peers' (x = linspace(-1, 1, N), y up,
+// inside where f < 0), and each image is compared with the peers' PNGs pixel by pixel.
 #include "kit/gradient.hpp"
 #include "kit/image.hpp"
 #include "kit/measure.hpp"
@@ -38,7 +38,8 @@ std::vector<int> parse_sizes(const std::string& text, const char* option) {
         char* end = nullptr;
         const long n = std::strtol(tok.c_str(), &end, 10);
         if (tok.empty() || *end || n < 1 || n > 16384)
-            throw std::invalid_argument(std::string(option) + ": expected sizes 1 to 16384 separated by commas, found '" +
+            throw std::invalid_argument(std::string(option) +
+                                        ": expected sizes 1 to 16384 separated by commas, found '" +
                                         tok + "'");
         sizes.push_back(int(n));
     }
@@ -66,13 +67,14 @@ struct PeerRun {
 
 /// Runs prospero.py with `tools` at `sizes`, passes its JSON lines through to stdout and keeps
 /// the time and count per (tool, size).
-void run_peer(const std::string& dir, const std::string& vm, const std::string& tools, const std::vector<int>& sizes,
-              const std::string& out, std::map<std::pair<std::string, int>, PeerRun>& runs) {
+void run_peer(const std::string& dir, const std::string& vm, const std::string& tools,
+              const std::vector<int>& sizes, const std::string& out,
+              std::map<std::pair<std::string, int>, PeerRun>& runs) {
     if (sizes.empty()) return;
     std::string list;
     for (int n : sizes) list += (list.empty() ? "" : ",") + std::to_string(n);
-    const std::string cmd = "/usr/bin/python3 '" + dir + "/prospero.py' --vm '" + vm + "' --sizes " + list +
-                            " --tools " + tools + " --out '" + out + "'";
+    const std::string cmd = "/usr/bin/python3 '" + dir + "/prospero.py' --vm '" + vm +
+                            "' --sizes " + list + " --tools " + tools + " --out '" + out + "'";
     std::cerr << "prospero_bench: running the peer: " << cmd << "\n";
     FILE* p = popen(cmd.c_str(), "r");
     if (!p) throw std::runtime_error("cannot run the peer: " + cmd);
@@ -91,7 +93,8 @@ void run_peer(const std::string& dir, const std::string& vm, const std::string& 
     const int status = pclose(p);
     if (status != 0)
         std::cerr << "prospero_bench: the peer (" << tools << ") exited with status " << status
-                  << " (see its messages above; python3-numpy, python3-moderngl, libegl-mesa0 installed?)\n";
+                  << " (see its messages above; python3-numpy, python3-moderngl, libegl-mesa0 "
+                     "installed?)\n";
 }
 
 /// Pixels whose inside/outside differs from a peer's PNG (-1 when it cannot be read), and the
@@ -108,7 +111,9 @@ long differing(const Render2D& r, const std::string& png, const Program& program
             const bool peer = img.at(x, y, 0) > 0.5f;
             if (peer != bool(r.inside[size_t(y) * size_t(r.size) + size_t(x)])) {
                 ++d;
-                f_max = std::max(f_max, std::abs(eval_double(program, dvec3(axis[size_t(x)], -axis[size_t(y)], 0.0))));
+                f_max = std::max(
+                    f_max,
+                    std::abs(eval_double(program, dvec3(axis[size_t(x)], -axis[size_t(y)], 0.0))));
             }
         }
     return d;
@@ -127,7 +132,8 @@ int main(int argc, char** argv) try {
     std::vector<int> sizes{512, 1024, 2048, 4096}, numpy_sizes{512, 1024};
     int threads = int(std::max(1u, std::thread::hardware_concurrency()));
     bool peer = true;
-    if (std::getenv("QUICK") && std::string(std::getenv("QUICK")) == "1") sizes = numpy_sizes = {512};
+    if (std::getenv("QUICK") && std::string(std::getenv("QUICK")) == "1")
+        sizes = numpy_sizes = {512};
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto value = [&]() -> std::string {
@@ -141,18 +147,23 @@ int main(int argc, char** argv) try {
             char* end = nullptr;
             threads = int(std::strtol(v.c_str(), &end, 10));
             if (v.empty() || *end || threads < 1 || threads > 256)
-                throw std::invalid_argument("--threads: expected a whole number 1 to 256, found '" + v + "'");
+                throw std::invalid_argument("--threads: expected a whole number 1 to 256, found '" +
+                                            v + "'");
         } else if (a == "--vm") vm = value();
         else if (a == "--peers") peers = value();
         else if (a == "--out") out = value();
         else if (a == "--no-peer") peer = false;
         else if (a == "--help" || a == "-h") {
-            std::cerr << "usage: prospero_bench [--sizes 512,1024,2048,4096] [--threads N] [--vm FILE]\n"
-                         "                      [--peers DIR] [--no-peer] [--numpy-sizes 512,1024] [--out DIR]\n"
-                         "  the kit's 2D renderer on a .vm expression, pruned and unpruned, 1 thread and N\n"
-                         "  (default: all cores), beside ../shared/peers/prospero.py (numpy at --numpy-sizes,\n"
-                         "  GLSL on llvmpipe at every size) run in the same invocation; PNGs in --out\n"
-                         "  (default $PEERS_OUT, else /tmp/peers-out)\n";
+            std::cerr
+                << "usage: prospero_bench [--sizes 512,1024,2048,4096] [--threads N] [--vm FILE]\n"
+                   "                      [--peers DIR] [--no-peer] [--numpy-sizes 512,1024] "
+                   "[--out DIR]\n"
+                   "  the kit's 2D renderer on a .vm expression, pruned and unpruned, 1 thread and "
+                   "N\n"
+                   "  (default: all cores), beside ../shared/peers/prospero.py (numpy at "
+                   "--numpy-sizes,\n"
+                   "  GLSL on llvmpipe at every size) run in the same invocation; PNGs in --out\n"
+                   "  (default $PEERS_OUT, else /tmp/peers-out)\n";
             return 0;
         } else throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
     }
@@ -203,15 +214,17 @@ int main(int argc, char** argv) try {
                                        modes[m].prune ? 25 : 3, budget);
             row.t[m] = t.median_s;
             const double px = double(n) * n;
-            std::printf("{\"tool\": \"implicit-lab.kit.render2d%s\", \"task\": \"prospero\", \"size\": %d, "
-                        "\"seconds_median\": %.6g, \"seconds_min\": %.6g, \"repeats\": %d, \"inside\": %ld, "
-                        "\"threads\": %d, \"program_length\": %d, \"instructions_per_pixel\": %.6g, "
-                        "\"interval_instructions_per_pixel\": %.6g, \"tiles\": %ld, \"leaves\": %ld, "
-                        "\"filled_pixels\": %ld, \"peak_tape_instructions\": %ld}\n",
-                        modes[m].prune ? "+prune" : "", n, t.median_s, t.min_s, t.repeats, r.inside_count,
-                        modes[m].threads, tape.size(), double(r.pixel_instructions) / px,
-                        double(r.interval_instructions) / px, r.tiles, r.leaves, r.filled_pixels,
-                        r.peak_tape_instructions);
+            std::printf(
+                "{\"tool\": \"implicit-lab.kit.render2d%s\", \"task\": \"prospero\", \"size\": %d, "
+                "\"seconds_median\": %.6g, \"seconds_min\": %.6g, \"repeats\": %d, \"inside\": "
+                "%ld, "
+                "\"threads\": %d, \"program_length\": %d, \"instructions_per_pixel\": %.6g, "
+                "\"interval_instructions_per_pixel\": %.6g, \"tiles\": %ld, \"leaves\": %ld, "
+                "\"filled_pixels\": %ld, \"peak_tape_instructions\": %ld}\n",
+                modes[m].prune ? "+prune" : "", n, t.median_s, t.min_s, t.repeats, r.inside_count,
+                modes[m].threads, tape.size(), double(r.pixel_instructions) / px,
+                double(r.interval_instructions) / px, r.tiles, r.leaves, r.filled_pixels,
+                r.peak_tape_instructions);
             std::fflush(stdout);
             if (m == 0) {
                 row.per_px_pruned = double(r.pixel_instructions) / px;
@@ -221,11 +234,13 @@ int main(int argc, char** argv) try {
             } else if (m == 2) {
                 row.per_px_full = double(r.pixel_instructions) / px;
                 if (r.inside != keep.inside)
-                    throw std::runtime_error("the pruned and unpruned images differ at " + std::to_string(n) +
+                    throw std::runtime_error("the pruned and unpruned images differ at " +
+                                             std::to_string(n) +
                                              ": pruning changed a pixel (a bug)");
             }
         }
-        if (n == 1024 || n == sizes.front()) write_image(out + "/prospero_kit_" + std::to_string(n) + ".png", keep.inside_image());
+        if (n == 1024 || n == sizes.front())
+            write_image(out + "/prospero_kit_" + std::to_string(n) + ".png", keep.inside_image());
         auto peer_png = [&](const std::string& tool) {
             auto it = runs.find({tool, n});
             return it == runs.end() ? std::string() : it->second.png;
@@ -244,32 +259,42 @@ int main(int argc, char** argv) try {
         return it == runs.end() ? -1L : it->second.inside;
     };
     auto ms = [](double s) { return std::isnan(s) ? std::string("-") : fmt(s * 1e3, "%.2f"); };
+    std::fprintf(
+        stderr,
+        "\nprospero_bench: %d instructions; times in ms (medians); kit = kit::render2d, %d threads "
+        "and 1; x llvmpipe = llvmpipe time / kit pruned time\n",
+        tape.size(), threads);
     std::fprintf(stderr,
-                 "\nprospero_bench: %d instructions; times in ms (medians); kit = kit::render2d, %d threads "
-                 "and 1; x llvmpipe = llvmpipe time / kit pruned time\n",
-                 tape.size(), threads);
-    std::fprintf(stderr, "%6s %9s %9s | %9s %9s %9s %9s | %7s %7s %6s | %9s %9s | %8s %8s %8s | %s\n", "N", "numpy",
-                 "llvmpipe", "prune N", "prune 1", "full N", "full 1", "instr/px", "ival/px", "peak",
-                 "x llvmpipe", "4096/1024", "inside", "numpy", "llvmpipe", "pixels differ (numpy, llvmpipe)");
+                 "%6s %9s %9s | %9s %9s %9s %9s | %7s %7s %6s | %9s %9s | %8s %8s %8s | %s\n", "N",
+                 "numpy", "llvmpipe", "prune N", "prune 1", "full N", "full 1", "instr/px",
+                 "ival/px", "peak", "x llvmpipe", "4096/1024", "inside", "numpy", "llvmpipe",
+                 "pixels differ (numpy, llvmpipe)");
     double t1024 = NAN;
     for (const Row& r : rows)
         if (r.n == 1024) t1024 = r.t[0];
     for (const Row& r : rows) {
         const double gl = peer_s("glsl_llvmpipe", r.n);
         const std::string ratio = std::isnan(gl) ? "-" : "x" + fmt(gl / r.t[0], "%.1f");
-        const std::string growth = r.n == 4096 && !std::isnan(t1024) ? "x" + fmt(r.t[0] / t1024, "%.2f") : "";
+        const std::string growth =
+            r.n == 4096 && !std::isnan(t1024) ? "x" + fmt(r.t[0] / t1024, "%.2f") : "";
         auto diff = [](long d, double f) {
-            return d < 0 ? std::string("-") : std::to_string(d) + (d ? " (|f| <= " + fmt(f, "%.2g") + ")" : "");
+            return d < 0 ? std::string("-")
+                         : std::to_string(d) + (d ? " (|f| <= " + fmt(f, "%.2g") + ")" : "");
         };
-        std::fprintf(stderr, "%6d %9s %9s | %9s %9s %9s %9s | %7.1f %7.1f %6ld | %9s %9s | %8ld %8ld %8ld | %s, %s\n",
-                     r.n, ms(peer_s("numpy", r.n)).c_str(), ms(gl).c_str(), ms(r.t[0]).c_str(), ms(r.t[1]).c_str(),
-                     ms(r.t[2]).c_str(), ms(r.t[3]).c_str(), r.per_px_pruned, r.interval_per_px, r.peak,
-                     ratio.c_str(), growth.c_str(), r.inside, peer_in("numpy", r.n), peer_in("glsl_llvmpipe", r.n),
+        std::fprintf(stderr,
+                     "%6d %9s %9s | %9s %9s %9s %9s | %7.1f %7.1f %6ld | %9s %9s | %8ld %8ld %8ld "
+                     "| %s, %s\n",
+                     r.n, ms(peer_s("numpy", r.n)).c_str(), ms(gl).c_str(), ms(r.t[0]).c_str(),
+                     ms(r.t[1]).c_str(), ms(r.t[2]).c_str(), ms(r.t[3]).c_str(), r.per_px_pruned,
+                     r.interval_per_px, r.peak, ratio.c_str(), growth.c_str(), r.inside,
+                     peer_in("numpy", r.n), peer_in("glsl_llvmpipe", r.n),
                      diff(r.diff_numpy, r.f_numpy).c_str(), diff(r.diff_gl, r.f_gl).c_str());
     }
     std::fprintf(stderr,
-                 "instr/px: instructions evaluated per pixel (pruned; unpruned: %d); ival/px: instructions of "
-                 "the interval passes per pixel; peak: the most instructions of shortened programs held at once\n",
+                 "instr/px: instructions evaluated per pixel (pruned; unpruned: %d); ival/px: "
+                 "instructions of "
+                 "the interval passes per pixel; peak: the most instructions of shortened programs "
+                 "held at once\n",
                  tape.size());
     return 0;
 } catch (const std::exception& e) {

@@ -7,7 +7,8 @@
 #include <cstdlib>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    const std::string problem = kit::fuzz_one_scene(std::string(reinterpret_cast<const char*>(data), size));
+    const std::string problem =
+        kit::fuzz_one_scene(std::string(reinterpret_cast<const char*>(data), size));
     if (!problem.empty()) {
         std::fprintf(stderr, "scene_fuzz: %s\n", problem.c_str());
         std::abort();

@@ -34,9 +34,12 @@ inline std::string fuzz_one_scene(const std::string& text) {
     const std::string once = scene_to_text(s);
     try {
         const std::string twice = scene_to_text(parse_scene(once, "written.scene"));
-        if (twice != once) return "scene_to_text does not read back to the same text:\n" + once + "\n---\n" + twice;
+        if (twice != once)
+            return "scene_to_text does not read back to the same text:\n" + once + "\n---\n" +
+                   twice;
     } catch (const SceneError& e) {
-        return std::string("scene_to_text wrote a scene that does not parse: ") + e.what() + "\n" + once;
+        return std::string("scene_to_text wrote a scene that does not parse: ") + e.what() + "\n" +
+               once;
     }
     return "";
 }

@@ -3,8 +3,9 @@
 // and never Catch's "1.16f is within 1e-06 of 2.0", which reads like a pass.
 //
 //   CHECK_NEAR(expr, expected, tolerance)        |got - expected| <= tolerance
-//   CHECK_NEAR_REL(expr, expected, relative)     |got - expected| <= relative * max(|got|, |expected|)
-//   REQUIRE_NEAR, REQUIRE_NEAR_REL               the same, and the test stops at the first failure
+//   CHECK_NEAR_REL(expr, expected, relative)     |got - expected| <= relative * max(|got|,
+//   |expected|) REQUIRE_NEAR, REQUIRE_NEAR_REL               the same, and the test stops at the
+//   first failure
 // NaN is never near anything. An exception thrown by expr (a task not implemented yet) ends the
 // test with that exception, as any check would.
 #pragma once
@@ -41,15 +42,14 @@ std::string message(const char* expr, E expected, G got, T tol, bool relative) {
 
 }  // namespace kit_check
 
-#define KIT_NEAR_(fail, expr, expected, tol, relative)                                          \
-    do {                                                                                         \
-        const auto kit_got_ = (expr);                                                            \
-        const auto kit_expected_ = (expected);                                                   \
-        const auto kit_tol_ = (tol);                                                             \
-        if (kit_check::near(double(kit_got_), double(kit_expected_), double(kit_tol_), relative)) \
-            SUCCEED(#expr);                                                                      \
-        else                                                                                     \
-            fail(kit_check::message(#expr, kit_expected_, kit_got_, kit_tol_, relative));        \
+#define KIT_NEAR_(fail, expr, expected, tol, relative)                                             \
+    do {                                                                                           \
+        const auto kit_got_ = (expr);                                                              \
+        const auto kit_expected_ = (expected);                                                     \
+        const auto kit_tol_ = (tol);                                                               \
+        if (kit_check::near(double(kit_got_), double(kit_expected_), double(kit_tol_), relative))  \
+            SUCCEED(#expr);                                                                        \
+        else fail(kit_check::message(#expr, kit_expected_, kit_got_, kit_tol_, relative));         \
     } while (false)
 
 #define CHECK_NEAR(expr, expected, tol) KIT_NEAR_(FAIL_CHECK, expr, expected, tol, false)

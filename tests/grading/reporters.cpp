@@ -36,11 +36,11 @@ namespace {
 // --- 1. Tags of a graded test ---------------------------------------------------------------
 
 struct Grading {
-    std::string lab;        // "lab01" from [lab01]
-    std::string task;       // "lab01.t1" from [lab01][t1] (or [x1] for an optional task)
-    double points = 0;      // from [points=N]
+    std::string lab;    // "lab01" from [lab01]
+    std::string task;   // "lab01.t1" from [lab01][t1] (or [x1] for an optional task)
+    double points = 0;  // from [points=N]
     bool has_points = false;
-    bool hidden = false;    // [hidden]: Gradescope shows it after the due date
+    bool hidden = false;  // [hidden]: Gradescope shows it after the due date
     bool graded() const { return has_points || !task.empty(); }
 };
 
@@ -111,14 +111,16 @@ std::string json_string(const std::string& s) {
             continue;
         }
         // A multi-byte sequence: copy it if it is well formed, else write U+FFFD.
-        int n = (c >= 0xc2 && c <= 0xdf) ? 1 : (c >= 0xe0 && c <= 0xef) ? 2
-              : (c >= 0xf0 && c <= 0xf4) ? 3 : -1;
+        int n = (c >= 0xc2 && c <= 0xdf)   ? 1
+                : (c >= 0xe0 && c <= 0xef) ? 2
+                : (c >= 0xf0 && c <= 0xf4) ? 3
+                                           : -1;
         bool ok = n > 0 && end - p > n;
         for (int i = 1; ok && i <= n; ++i) ok = (p[i] & 0xc0) == 0x80;
-        if (ok && c == 0xe0) ok = p[1] >= 0xa0;                  // overlong
-        if (ok && c == 0xed) ok = p[1] < 0xa0;                   // surrogates
-        if (ok && c == 0xf0) ok = p[1] >= 0x90;                  // overlong
-        if (ok && c == 0xf4) ok = p[1] < 0x90;                   // > U+10FFFF
+        if (ok && c == 0xe0) ok = p[1] >= 0xa0;  // overlong
+        if (ok && c == 0xed) ok = p[1] < 0xa0;   // surrogates
+        if (ok && c == 0xf0) ok = p[1] >= 0x90;  // overlong
+        if (ok && c == 0xf4) ok = p[1] < 0x90;   // > U+10FFFF
         if (ok) {
             out.append(reinterpret_cast<const char*>(p), n + 1);
             p += n + 1;
@@ -179,10 +181,10 @@ std::string one_line(const std::string& text) {
 // --- 3. FailureCollector --------------------------------------------------------------------
 
 struct Failure {
-    std::string text;      // what a student reads: location, check, expansion, messages
-    std::string message;   // the exception's what() or FAIL() message ("" for a false check)
+    std::string text;     // what a student reads: location, check, expansion, messages
+    std::string message;  // the exception's what() or FAIL() message ("" for a false check)
     bool exception = false;
-    bool crash = false;    // a signal (SIGSEGV, SIGTERM from a timeout, ...)
+    bool crash = false;  // a signal (SIGSEGV, SIGTERM from a timeout, ...)
 };
 
 /// Collects the failed assertions of the current test case, in words a student can act on.
@@ -242,8 +244,7 @@ template <class Derived> struct FailureCollector : Catch::StreamingReporterBase<
             else if (f.message.find("SIGFPE") != std::string::npos)
                 text << "the test program crashed: SIGFPE, an arithmetic error (an integer "
                         "division by zero)";
-            else
-                text << "the test program crashed: " << f.message;
+            else text << "the test program crashed: " << f.message;
             break;
         case Catch::ResultWas::ExplicitFailure:
             f.message = r.getMessage();
@@ -454,8 +455,9 @@ struct SkeletonCheckReporter : FailureCollector<SkeletonCheckReporter> {
         Grading g = grading_of(info);
         bool passed = stats.totals.assertions.failed == 0 && stats.totals.testCases.failed == 0;
         if (!g.graded()) {
-            stream << "  --  " << info.name << "  (no [points=N] or task tag: not graded, not "
-                                               "checked)\n";
+            stream << "  --  " << info.name
+                   << "  (no [points=N] or task tag: not graded, not "
+                      "checked)\n";
         } else if (g.task.empty()) {
             bad(info, "no task in its tags: a graded test needs [labNN][tK] (or [xK])");
         } else if (passed) {
@@ -467,8 +469,7 @@ struct SkeletonCheckReporter : FailureCollector<SkeletonCheckReporter> {
                 if (f.exception && task == g.task) continue;
                 if (f.exception && !task.empty())
                     reason = "failed with " + task + "'s error, not its own";
-                else if (f.crash)
-                    reason = "crashed on the skeleton: " + f.message;
+                else if (f.crash) reason = "crashed on the skeleton: " + f.message;
                 else
                     reason = "failed with something other than " + g.task +
                              "'s not-implemented error: " + one_line(f.text);
@@ -489,8 +490,8 @@ struct SkeletonCheckReporter : FailureCollector<SkeletonCheckReporter> {
     void testRunEnded(const Catch::TestRunStats& stats) override {
         for (const Catch::TestCase& tc : not_reached())
             if (grading_of(tc.getTestCaseInfo()).graded())
-                bad(tc.getTestCaseInfo(), "not run: the test program crashed in \"" +
-                                              crashed_in_ + "\" first");
+                bad(tc.getTestCaseInfo(),
+                    "not run: the test program crashed in \"" + crashed_in_ + "\" first");
         stream << "skeleton check: " << ok_ << " ok, " << bad_ << " bad\n";
         if (ok_ + bad_ == 0) stream << "skeleton check: no graded tests found\n";
         stream.flush();

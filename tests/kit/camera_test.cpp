@@ -24,14 +24,11 @@ vec3 glsl_ray_dir(vec2 frag, vec3 eye, vec3 target, vec3 up, float W, float H) {
 }
 
 /// Angle between two unit vectors in degrees (acos of a clamped dot product).
-float angle_deg(vec3 a, vec3 b) {
-    return glm::degrees(std::acos(clamp(dot(a, b), -1.0f, 1.0f)));
-}
+float angle_deg(vec3 a, vec3 b) { return glm::degrees(std::acos(clamp(dot(a, b), -1.0f, 1.0f))); }
 
 }  // namespace
 
-TEST_CASE("camera world_from_camera is a rotation with -z looking at the target",
-          "[kit][camera]") {
+TEST_CASE("camera world_from_camera is a rotation with -z looking at the target", "[kit][camera]") {
     Camera cam;
     cam.eye = {8, 5, 7};
     const mat3 R = cam.world_from_camera();
@@ -113,8 +110,8 @@ TEST_CASE("camera classic convention matches the GLSL tutorial shader's rays", "
     const int W = 640, H = 360;
     const Camera cam = camera_classic_convention(eye, target, up, 45.0f, W, H);
     // The real vertical field of view is 2 atan(0.5 tan(22.5 deg)) = 23.40 deg.
-    const double want_fov = 2.0 * std::atan(0.5 * std::tan(22.5 * 3.14159265358979 / 180.0)) *
-                            180.0 / 3.14159265358979;
+    const double want_fov =
+        2.0 * std::atan(0.5 * std::tan(22.5 * 3.14159265358979 / 180.0)) * 180.0 / 3.14159265358979;
     CHECK_THAT(cam.fov_y_deg, WithinAbs(want_fov, 1e-4));
     CHECK_THAT(cam.fov_y_deg, WithinAbs(23.40, 0.01));
     CHECK(cam.width == W);

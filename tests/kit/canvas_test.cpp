@@ -30,12 +30,11 @@ void check_colour(vec3 got, vec3 want, float tol = 1.5f / 255.0f) {
 long count_pixels(const Image& img, vec2 lo, vec2 hi, bool (*pred)(vec3)) {
     long n = 0;
     for (int y = int(lo.y); y < int(hi.y); ++y)
-        for (int x = int(lo.x); x < int(hi.x); ++x)
-            n += pred(img.rgb(x, y));
+        for (int x = int(lo.x); x < int(hi.x); ++x) n += pred(img.rgb(x, y));
     return n;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("canvas starts white and fill_rect colours exactly its pixels", "[kit][canvas]") {
     Canvas c(64, 48);
@@ -66,10 +65,10 @@ TEST_CASE("canvas disc, line and arrow put ink where they are drawn", "[kit][can
     c.arrow({50, 50}, {90, 50}, vec3(0.0f), 3);
     const Image img = c.to_image();
     check_colour(img.rgb(25, 25), {0.0f, 0.0f, 1.0f});
-    check_colour(img.rgb(25, 40), vec3(1.0f)); // outside the disc
+    check_colour(img.rgb(25, 40), vec3(1.0f));  // outside the disc
     check_colour(img.rgb(70, 80), {0.0f, 1.0f, 0.0f});
-    check_colour(img.rgb(60, 50), vec3(0.0f)); // shaft
-    check_colour(img.rgb(86, 50), vec3(0.0f)); // head
+    check_colour(img.rgb(60, 50), vec3(0.0f));  // shaft
+    check_colour(img.rgb(86, 50), vec3(0.0f));  // head
 }
 
 TEST_CASE("canvas image() scales with nearest-neighbour and shows NaN as no_value_colour",
@@ -91,7 +90,7 @@ TEST_CASE("canvas image() scales with nearest-neighbour and shows NaN as no_valu
 
     Image grey(1, 1, 1, 0.25f);
     c.image(grey, {0, 0}, {4, 4});
-    check_colour(c.to_image().rgb(1, 1), vec3(64.0f / 255.0f)); // 0.25 * 255 = 63.75 -> 64
+    check_colour(c.to_image().rgb(1, 1), vec3(64.0f / 255.0f));  // 0.25 * 255 = 63.75 -> 64
 }
 
 TEST_CASE("canvas text draws dark ink near its baseline and text_width grows", "[kit][canvas]") {
@@ -120,9 +119,9 @@ TEST_CASE("canvas colorbar shows the map top to bottom and the no-value swatch",
         check_colour(img.rgb(52, y), colormap(Colormap::viridis, (240 - y - 0.5f) / 200),
                      4.0f / 255.0f);
     }
-    check_colour(img.rgb(52, 266), no_value_colour); // swatch below the bar
+    check_colour(img.rgb(52, 266), no_value_colour);  // swatch below the bar
     auto dark = [](vec3 v) { return v.x < 0.5f && v.y < 0.5f; };
-    CHECK(count_pixels(img, {70, 30}, {200, 250}, dark) > 100); // tick labels on the right
+    CHECK(count_pixels(img, {70, 30}, {200, 250}, dark) > 100);  // tick labels on the right
 }
 
 TEST_CASE("canvas colorbar labels its top value, clear of the next tick label", "[kit][canvas]") {
@@ -221,7 +220,7 @@ TEST_CASE("canvas linear_ticks are round and tick_label removes rounding noise",
     CHECK(tick_label(1e-5, 1e-5) == "1e-5");
     CHECK(tick_label(1.5e6, 5e5) == "1.5e6");
     CHECK(tick_label(-2.5, 0.5) == "-2.5");
-    CHECK(linear_ticks(3, 3, 5).major.size() == 1); // empty range: one tick, no hang
+    CHECK(linear_ticks(3, 3, 5).major.size() == 1);  // empty range: one tick, no hang
     CHECK(linear_ticks(0, INFINITY, 5).major.empty());
 }
 
@@ -234,10 +233,11 @@ TEST_CASE("canvas log_ticks put labelled ticks at decades and minors at 2..9", "
     const Ticks plain = log_ticks(0.01, 100, 5);
     CHECK(plain.labels.front() == "0.01");
     CHECK(plain.labels.back() == "100");
-    CHECK(log_ticks(1e-300, 1e300, 5).major.size() <= 9); // wide range: every n-th decade
-    CHECK(log_ticks(3, 8, 5).major.size() >= 2);          // under a decade: still ticks
+    CHECK(log_ticks(1e-300, 1e300, 5).major.size() <= 9);  // wide range: every n-th decade
+    CHECK(log_ticks(3, 8, 5).major.size() >= 2);           // under a decade: still ticks
     CHECK(log_ticks(0, 1, 5).major.empty());
-    const Ticks floats = log_ticks(1e-7f, 1e-2f, 5);  // a colorbar's float range keeps its end decades
+    const Ticks floats =
+        log_ticks(1e-7f, 1e-2f, 5);  // a colorbar's float range keeps its end decades
     CHECK(floats.labels.front() == "1e-7");
     CHECK(floats.labels.back() == "1e-2");
 }

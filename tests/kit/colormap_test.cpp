@@ -26,13 +26,13 @@ void check_colour(vec3 got, vec3 want, float tol) {
     CHECK(std::abs(got.z - want.z) <= tol);
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("colormap viridis endpoints match the published table", "[kit][colormap]") {
     check_colour(colormap(Colormap::viridis, 0.0f), {0.267004f, 0.004874f, 0.329415f}, 1e-6f);
     check_colour(colormap(Colormap::viridis, 1.0f), {0.993248f, 0.906157f, 0.143936f}, 1e-6f);
     check_colour(colormap(Colormap::viridis, 128.0f / 255.0f), {0.127568f, 0.566949f, 0.550556f},
-                 1e-5f); // 128/255 * 255 is not exactly 128 in float: allow a hair of mixing
+                 1e-5f);  // 128/255 * 255 is not exactly 128 in float: allow a hair of mixing
 }
 
 TEST_CASE("colormap magma and turbo endpoints match the published tables", "[kit][colormap]") {

@@ -31,7 +31,8 @@ bool balanced(const Contour& c) {
 }
 }  // namespace
 
-TEST_CASE("metaballs: the peers' field, finite at a centre, bad balls rejected", "[kit][metaballs]") {
+TEST_CASE("metaballs: the peers' field, finite at a centre, bad balls rejected",
+          "[kit][metaballs]") {
     std::vector<Ball> peers = peers_balls();
     REQUIRE(peers.size() == 8);
     CHECK(metaball_field(peers, peers[3].c) > 1e9);
@@ -65,7 +66,8 @@ TEST_CASE("contour: the table joins crossed edges, inside on the left", "[kit][c
     CHECK(ms_edge_crossing({0, 0}, {0.3, 0}, 0.2, 1.0, 1.0) == dvec2(0.3, 0));
 }
 
-TEST_CASE("contour: one closed loop on a circle, neighbours share bit-identical points", "[kit][contour]") {
+TEST_CASE("contour: one closed loop on a circle, neighbours share bit-identical points",
+          "[kit][contour]") {
     Grid2 g = sample_metaballs({{{0.5, 0.5}, 0.3}}, 65);
     Contour c = contour_grid(g, {1.0, dvec2(0.0), dvec2(1.0 / 64), ContourMethod::interpolated, 1});
     REQUIRE(c.segments.size() > 50);
@@ -78,14 +80,16 @@ TEST_CASE("contour: one closed loop on a circle, neighbours share bit-identical 
     CHECK(lines[0].closed);
     CHECK(std::abs(contour_length(c) - 2 * M_PI * 0.3) < 1e-3);
     // Any thread count gives the same points and segments.
-    Contour c2 = contour_grid(g, {1.0, dvec2(0.0), dvec2(1.0 / 64), ContourMethod::interpolated, 2});
+    Contour c2 =
+        contour_grid(g, {1.0, dvec2(0.0), dvec2(1.0 / 64), ContourMethod::interpolated, 2});
     CHECK(c2.points == c.points);
     CHECK(c2.segments == c.segments);
 }
 
 TEST_CASE("contour: the peers' field gives two closed curves of length 2.69624", "[kit][contour]") {
     Grid2 g = sample_metaballs(peers_balls(), 513);
-    Contour c = contour_grid(g, {1.0, dvec2(0.0), dvec2(1.0 / 512), ContourMethod::interpolated, 0});
+    Contour c =
+        contour_grid(g, {1.0, dvec2(0.0), dvec2(1.0 / 512), ContourMethod::interpolated, 0});
     auto lines = join_segments(c);
     REQUIRE(lines.size() == 2);
     CHECK(lines[0].closed);
@@ -96,9 +100,11 @@ TEST_CASE("contour: the peers' field gives two closed curves of length 2.69624",
     CHECK(e.max < 5e-5);
 }
 
-TEST_CASE("contour: corners exactly at iso give no zero-length or duplicate segments", "[kit][contour]") {
+TEST_CASE("contour: corners exactly at iso give no zero-length or duplicate segments",
+          "[kit][contour]") {
     // A diamond through 16 corners exactly at iso.
-    Grid2 d = grid(17, [](int x, int y) { return 1.0 + 0.25 * (4 - std::abs(x - 8) - std::abs(y - 8)); });
+    Grid2 d =
+        grid(17, [](int x, int y) { return 1.0 + 0.25 * (4 - std::abs(x - 8) - std::abs(y - 8)); });
     Contour c = contour_grid(d);
     std::set<std::pair<int, int>> seen;
     for (auto s : c.segments) {
@@ -112,14 +118,17 @@ TEST_CASE("contour: corners exactly at iso give no zero-length or duplicate segm
     // A zero-width ridge exactly at iso: nothing.
     CHECK(contour_grid(grid(9, [](int, int y) { return y == 4 ? 1.0 : 0.5; })).segments.empty());
     // A single corner at iso: nothing.
-    CHECK(contour_grid(grid(5, [](int x, int y) { return x == 2 && y == 2 ? 1.0 : 0.0; })).segments.empty());
+    CHECK(contour_grid(grid(5, [](int x, int y) {
+              return x == 2 && y == 2 ? 1.0 : 0.0;
+          })).segments.empty());
     // A half-plane whose edge runs along a row exactly at iso: one straight open line.
     Contour half = contour_grid(grid(6, [](int, int y) { return y >= 2 ? 1.0 + (y - 2) : 0.0; }));
     CHECK(half.segments.size() == 5);
     CHECK(join_segments(half).size() == 1);
 }
 
-TEST_CASE("contour: NaN and Inf corners are skipped and counted, bad grids are errors", "[kit][contour]") {
+TEST_CASE("contour: NaN and Inf corners are skipped and counted, bad grids are errors",
+          "[kit][contour]") {
     Grid2 g = sample_metaballs({{{0.5, 0.5}, 0.3}}, 17);
     g.at(13, 8) = std::numeric_limits<double>::quiet_NaN();
     Contour c = contour_grid(g);

@@ -54,7 +54,8 @@ Expression random_expression(std::mt19937& rng) {
         for (int k = 0; k < n; ++k) {
             const int size = int(b.e.code.size());
             std::uniform_int_distribution<int> arg(0, size - 1);
-            const E ops[] = {E::constant, E::add, E::sub, E::mul, E::neg, E::square, E::sqrt, E::min, E::max};
+            const E ops[] = {E::constant, E::add,  E::sub, E::mul, E::neg,
+                             E::square,   E::sqrt, E::min, E::max};
             const E op = ops[pick(rng) % 9];
             if (op == E::constant) b.add(op, 0, 0, 8.0f * u(rng));
             else b.add(op, arg(rng), arg(rng));
@@ -70,7 +71,8 @@ Expression random_expression(std::mt19937& rng) {
             const int dx = b.add(E::sub, x, b.add(E::constant, 0, 0, u(rng)));
             const int dy = b.add(E::sub, y, b.add(E::constant, 0, 0, u(rng)));
             const int r2 = b.add(E::add, b.add(E::square, dx), b.add(E::square, dy));
-            v = b.add(E::sub, b.add(E::sqrt, r2), b.add(E::constant, 0, 0, 0.05f + 0.3f * std::fabs(u(rng))));
+            v = b.add(E::sub, b.add(E::sqrt, r2),
+                      b.add(E::constant, 0, 0, 0.05f + 0.3f * std::fabs(u(rng))));
         } else if (kind == 2) {  // a half-plane
             const int ax = b.add(E::mul, x, b.add(E::constant, 0, 0, u(rng)));
             const int by = b.add(E::mul, y, b.add(E::constant, 0, 0, u(rng)));
@@ -92,7 +94,8 @@ Expression random_expression(std::mt19937& rng) {
     } else {  // a balanced tree
         while (shapes.size() > 1) {
             std::vector<int> next;
-            for (size_t i = 0; i + 1 < shapes.size(); i += 2) next.push_back(b.add(other(), shapes[i], shapes[i + 1]));
+            for (size_t i = 0; i + 1 < shapes.size(); i += 2)
+                next.push_back(b.add(other(), shapes[i], shapes[i + 1]));
             if (shapes.size() % 2) next.push_back(shapes.back());
             shapes = next;
         }
@@ -105,8 +108,9 @@ std::string vm_path() { return std::string(LABKIT_SOURCE_DIR) + "/labs/06-prunin
 }  // namespace
 
 TEST_CASE("vm files: read, written back, and errors that name the line", "[kit][expression]") {
-    const Expression e = parse_vm("# a circle\n_0 var-x\n_1 var-y\n_2 square _0\n_3 square _1\n_4 add _2 _3\n"
-                                  "_5 sqrt _4\n_6 const 0.5\n_7 sub _5 _6\n");
+    const Expression e =
+        parse_vm("# a circle\n_0 var-x\n_1 var-y\n_2 square _0\n_3 square _1\n_4 add _2 _3\n"
+                 "_5 sqrt _4\n_6 const 0.5\n_7 sub _5 _6\n");
     REQUIRE(e.code.size() == 8);
     const Program p(expression(e));
     CHECK(p.eval({0.3f, 0.4f, 7.0f}) == std::sqrt(0.3f * 0.3f + 0.4f * 0.4f) - 0.5f);
@@ -119,23 +123,28 @@ TEST_CASE("vm files: read, written back, and errors that name the line", "[kit][
     auto error_of = [](const std::string& text) {
         try {
             parse_vm(text, "bad.vm");
-        } catch (const SceneError& err) {
-            return std::string(err.what());
-        }
+        } catch (const SceneError& err) { return std::string(err.what()); }
         return std::string("no error");
     };
-    CHECK_THAT(error_of("_0 var-x\n_1 cube _0\n"), Catch::Contains("bad.vm:2:") && Catch::Contains("unknown opcode 'cube'"));
-    CHECK_THAT(error_of("_0 var-x\n\n_1 add _0 _2\n"), Catch::Contains("bad.vm:3:") && Catch::Contains("before its definition"));
-    CHECK_THAT(error_of("_0 var-x\n_1 add _0\n"), Catch::Contains("bad.vm:2:") && Catch::Contains("takes 2 arguments, found 1"));
-    CHECK_THAT(error_of("_0 const\n"), Catch::Contains("bad.vm:1:") && Catch::Contains("takes 1 argument"));
-    CHECK_THAT(error_of("_0 const x1\n"), Catch::Contains("bad.vm:1:") && Catch::Contains("finite number"));
-    CHECK_THAT(error_of("_0 var-x\n_0 var-y\n"), Catch::Contains("bad.vm:2:") && Catch::Contains("second time"));
+    CHECK_THAT(error_of("_0 var-x\n_1 cube _0\n"),
+               Catch::Contains("bad.vm:2:") && Catch::Contains("unknown opcode 'cube'"));
+    CHECK_THAT(error_of("_0 var-x\n\n_1 add _0 _2\n"),
+               Catch::Contains("bad.vm:3:") && Catch::Contains("before its definition"));
+    CHECK_THAT(error_of("_0 var-x\n_1 add _0\n"),
+               Catch::Contains("bad.vm:2:") && Catch::Contains("takes 2 arguments, found 1"));
+    CHECK_THAT(error_of("_0 const\n"),
+               Catch::Contains("bad.vm:1:") && Catch::Contains("takes 1 argument"));
+    CHECK_THAT(error_of("_0 const x1\n"),
+               Catch::Contains("bad.vm:1:") && Catch::Contains("finite number"));
+    CHECK_THAT(error_of("_0 var-x\n_0 var-y\n"),
+               Catch::Contains("bad.vm:2:") && Catch::Contains("second time"));
     CHECK_THAT(error_of("# nothing\n"), Catch::Contains("no instructions"));
 }
 
 TEST_CASE("the scene format's expression node, and --scene FILE.vm", "[kit][expression]") {
-    const Scene s = parse_scene("intersection {\n  expression {\n    a var-x\n    b const 0.25\n    c sub a b\n  }\n"
-                                "  box 1 1 1\n}\n");
+    const Scene s = parse_scene(
+        "intersection {\n  expression {\n    a var-x\n    b const 0.25\n    c sub a b\n  }\n"
+        "  box 1 1 1\n}\n");
     const Program p(s.root);
     CHECK(p.eval({1.0f, 0.0f, 0.0f}) == 0.75f);
     const Scene again = parse_scene(scene_to_text(s));
@@ -143,13 +152,13 @@ TEST_CASE("the scene format's expression node, and --scene FILE.vm", "[kit][expr
     auto error_of = [](const std::string& text) {
         try {
             parse_scene(text, "bad.scene");
-        } catch (const SceneError& err) {
-            return std::string(err.what());
-        }
+        } catch (const SceneError& err) { return std::string(err.what()); }
         return std::string("no error");
     };
-    CHECK_THAT(error_of("expression {\n a var-x\n b add a z\n}\n"), Catch::Contains("bad.scene:3:") && Catch::Contains("'z' is not one"));
-    CHECK_THAT(error_of("expression {\n a var-w\n}\n"), Catch::Contains("bad.scene:2:") && Catch::Contains("unknown opcode"));
+    CHECK_THAT(error_of("expression {\n a var-x\n b add a z\n}\n"),
+               Catch::Contains("bad.scene:3:") && Catch::Contains("'z' is not one"));
+    CHECK_THAT(error_of("expression {\n a var-w\n}\n"),
+               Catch::Contains("bad.scene:2:") && Catch::Contains("unknown opcode"));
     // The GLSL export writes one statement per instruction.
     const std::string glsl = export_glsl(s);
     CHECK_THAT(glsl, Catch::Contains(".x;"));
@@ -162,7 +171,8 @@ TEST_CASE("expression gradients by dual numbers, intervals that contain every va
           "[kit][expression]") {
     Builder b;
     const int x = b.add(E::var_x), y = b.add(E::var_y);
-    b.add(E::sub, b.add(E::sqrt, b.add(E::add, b.add(E::square, x), b.add(E::mul, y, y))), b.add(E::constant, 0, 0, 1.0f));
+    b.add(E::sub, b.add(E::sqrt, b.add(E::add, b.add(E::square, x), b.add(E::mul, y, y))),
+          b.add(E::constant, 0, 0, 1.0f));
     const Program p(expression(b.e));
     const Dual3 g = gradient(p, vec3(0.6f, 0.8f, 3.0f));
     CHECK(g.d.x == Approx(0.6f));
@@ -200,8 +210,10 @@ TEST_CASE("differential: random expressions, pruned and SIMD against the scalar 
                 const float want = program.eval({axis[size_t(px)], -axis[size_t(py)], 0.0f});
                 any_nan |= want != want;
                 if (!same(pruned.field[at], want) || !same(full.field[at], want) ||
-                    filled.inside[at] != (want < 0.0f) || !same(tape.eval(axis[size_t(px)], -axis[size_t(py)]), want)) {
-                    CAPTURE(i, px, py, want, pruned.field[at], full.field[at], int(filled.inside[at]));
+                    filled.inside[at] != (want < 0.0f) ||
+                    !same(tape.eval(axis[size_t(px)], -axis[size_t(py)]), want)) {
+                    CAPTURE(i, px, py, want, pruned.field[at], full.field[at],
+                            int(filled.inside[at]));
                     CAPTURE(vm_to_text(e));
                     FAIL("a fast path differs from the reference");
                 }
@@ -211,17 +223,22 @@ TEST_CASE("differential: random expressions, pruned and SIMD against the scalar 
         // Tapes pruned over random boxes: the same floats inside the box (2D and kit::prune).
         const Tape whole = tape_of(program);
         for (int k = 0; k < 3; ++k) {
-            const float cx = u(rng), cy = u(rng), hx = 0.02f + 0.5f * std::fabs(u(rng)), hy = 0.02f + 0.5f * std::fabs(u(rng));
+            const float cx = u(rng), cy = u(rng), hx = 0.02f + 0.5f * std::fabs(u(rng)),
+                        hy = 0.02f + 0.5f * std::fabs(u(rng));
             Interval range;
-            const ExprTape t = prune_expr(tape, {cx - hx, cx + hx, false}, {cy - hy, cy + hy, false},
-                                          Interval::point(0.0f), nullptr, &range);
-            const Tape kt = prune(whole, IntervalBox::of({cx - hx, cy - hy, 0.0f}, {cx + hx, cy + hy, 0.0f}));
+            const ExprTape t =
+                prune_expr(tape, {cx - hx, cx + hx, false}, {cy - hy, cy + hy, false},
+                           Interval::point(0.0f), nullptr, &range);
+            const Tape kt =
+                prune(whole, IntervalBox::of({cx - hx, cy - hy, 0.0f}, {cx + hx, cy + hy, 0.0f}));
             pruned_shorter += t.size() < tape.size();
             for (int j = 0; j < 8; ++j) {
                 const vec3 p(cx + hx * u(rng), cy + hy * u(rng), 0.0f);
                 const float want = program.eval(p);
-                if (!same(t.eval(p.x, p.y), want) || !same(kt.eval(p), want) || !range.contains(want)) {
-                    CAPTURE(i, p.x, p.y, want, t.eval(p.x, p.y), kt.eval(p), range.lo, range.hi, range.maybe_nan);
+                if (!same(t.eval(p.x, p.y), want) || !same(kt.eval(p), want) ||
+                    !range.contains(want)) {
+                    CAPTURE(i, p.x, p.y, want, t.eval(p.x, p.y), kt.eval(p), range.lo, range.hi,
+                            range.maybe_nan);
                     CAPTURE(vm_to_text(e));
                     FAIL("a pruned tape differs from the whole program in its box");
                 }
@@ -229,8 +246,8 @@ TEST_CASE("differential: random expressions, pruned and SIMD against the scalar 
         }
     }
     CAPTURE(nan_programs, pruned_shorter, checked);
-    CHECK(nan_programs > kPrograms / 20);        // NaN-producing programs are among them
-    CHECK(pruned_shorter > kPrograms / 2);       // and pruning had work to do
+    CHECK(nan_programs > kPrograms / 20);   // NaN-producing programs are among them
+    CHECK(pruned_shorter > kPrograms / 2);  // and pruning had work to do
 }
 
 TEST_CASE("differential: the four-box interval pass equals the scalar one, bit for bit",
@@ -246,11 +263,13 @@ TEST_CASE("differential: the four-box interval pass equals the scalar one, bit f
         const ExprTape tape = ExprTape::of(random_expression(rng));
         Interval x[4], y[4], got[4];
         for (int q = 0; q < 4; ++q) {
-            const float cx = u(rng), cy = u(rng), h = std::ldexp(1.0f, -(i % 12)) * std::fabs(u(rng));
+            const float cx = u(rng), cy = u(rng),
+                        h = std::ldexp(1.0f, -(i % 12)) * std::fabs(u(rng));
             x[q] = {cx - h, cx + h, false}, y[q] = {cy - h, cy + h, false};
         }
         std::vector<unsigned char> choice(tape.code.size());
-        prune_expr4(tape.code.data(), tape.code.size(), x, y, Interval::point(0.0f), nullptr, choice.data(), got);
+        prune_expr4(tape.code.data(), tape.code.size(), x, y, Interval::point(0.0f), nullptr,
+                    choice.data(), got);
         for (int q = 0; q < 4; ++q) {
             Interval want;
             prune_expr(tape, x[q], y[q], Interval::point(0.0f), nullptr, &want);
@@ -264,8 +283,9 @@ TEST_CASE("differential: the four-box interval pass equals the scalar one, bit f
     }
 }
 
-TEST_CASE("differential: the packet tracer on expression scenes and kit::prune on every built-in scene",
-          "[kit][expression][differential]") {
+TEST_CASE(
+    "differential: the packet tracer on expression scenes and kit::prune on every built-in scene",
+    "[kit][expression][differential]") {
     std::mt19937 rng(7);
     for (int i = 0; i < 40; ++i) {
         Scene scene;
@@ -296,7 +316,8 @@ TEST_CASE("differential: the packet tracer on expression scenes and kit::prune o
     }
 }
 
-TEST_CASE("the Prospero expression: pruned equals unpruned equals the reference", "[kit][expression]") {
+TEST_CASE("the Prospero expression: pruned equals unpruned equals the reference",
+          "[kit][expression]") {
     const Expression e = load_vm(vm_path());
     REQUIRE(e.code.size() == 7866);
     const Program program(expression(e));

@@ -90,9 +90,7 @@ std::string standalone(const Scene& scene, GlslTarget target) {
     return target == GlslTarget::shadertoy ? shadertoy_standalone(code) : code;
 }
 
-const char* target_name(GlslTarget t) {
-    return t == GlslTarget::desktop ? "desktop" : "shadertoy";
-}
+const char* target_name(GlslTarget t) { return t == GlslTarget::desktop ? "desktop" : "shadertoy"; }
 
 /// Every node kind once, as a scene file (the scene_file test's text), with a camera.
 const std::string kAllKinds =
@@ -100,8 +98,7 @@ const std::string kAllKinds =
 
 void collect_kinds(const Node& n, std::vector<bool>& used) {
     used[size_t(n.kind)] = true;
-    for (const Node& c : n.children)
-        collect_kinds(c, used);
+    for (const Node& c : n.children) collect_kinds(c, used);
 }
 
 bool has(const std::string& text, const std::string& what) {
@@ -119,21 +116,13 @@ void check_functions_match(const Scene& scene) {
     std::function<void(const Node&)> walk = [&](const Node& n) {
         if (n.children.size() >= 2) {
             switch (n.kind) {
-            case NodeKind::intersection:
-                inter_needed = true;
-                break;
-            case NodeKind::subtraction:
-                sub_needed = true;
-                break;
-            case NodeKind::smooth_union:
-                smooth_needed = true;
-                break;
-            default:
-                union_needed = true;
+            case NodeKind::intersection: inter_needed = true; break;
+            case NodeKind::subtraction: sub_needed = true; break;
+            case NodeKind::smooth_union: smooth_needed = true; break;
+            default: union_needed = true;
             }
         }
-        for (const Node& c : n.children)
-            walk(c);
+        for (const Node& c : n.children) walk(c);
     };
     walk(scene.root);
     const std::string text = export_glsl(scene);
@@ -150,7 +139,7 @@ void check_functions_match(const Scene& scene) {
     CHECK(has(text, "float opSmoothUnion(") == smooth_needed);
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("glsl glslangValidator is installed (glslang-tools)", "[kit][glsl]") {
     CAPTURE(kValidator);
@@ -176,7 +165,7 @@ TEST_CASE("glsl the targets have their entry points and uniforms", "[kit][glsl]"
     const std::string toy = export_glsl(scene, o);
     CHECK(has(toy, "void mainImage(out vec4 fragColor, in vec2 fragCoord)"));
     CHECK(has(toy, "iResolution.xy"));
-    CHECK_FALSE(has(toy, "#version")); // Shadertoy adds its own
+    CHECK_FALSE(has(toy, "#version"));  // Shadertoy adds its own
     CHECK_FALSE(has(toy, "void main()"));
     o.target = GlslTarget::desktop;
     const std::string desk = export_glsl(scene, o);
@@ -219,15 +208,14 @@ TEST_CASE("glsl float literals read back as the same float and have a decimal po
         const float back = std::strtof(s.c_str(), nullptr);
         std::uint32_t a, b;
         std::memcpy(&a, &x, 4), std::memcpy(&b, &back, 4);
-        REQUIRE(a == b); // bit for bit, so -0 stays -0
+        REQUIRE(a == b);  // bit for bit, so -0 stays -0
     };
-    for (float x : picks)
-        check_one(x);
+    for (float x : picks) check_one(x);
     // And a sweep of bit patterns across all exponents (finite ones only).
     std::uint32_t bits = 12345u;
     int checked = 0;
     for (int i = 0; i < 20000; ++i) {
-        bits = bits * 1664525u + 1013904223u; // an LCG: deterministic, no clock
+        bits = bits * 1664525u + 1013904223u;  // an LCG: deterministic, no clock
         float x;
         std::memcpy(&x, &bits, 4);
         if (!std::isfinite(x)) continue;
@@ -245,11 +233,11 @@ TEST_CASE("glsl float literals read back as the same float and have a decimal po
         CAPTURE(x, glsl_float(x));
         CHECK(has(text, glsl_float(x)));
     }
-    CHECK(has(text, "sdSphere(p1, 0.35)")); // 0.35f is 0.3499999940395..., shortest "0.35"
+    CHECK(has(text, "sdSphere(p1, 0.35)"));  // 0.35f is 0.3499999940395..., shortest "0.35"
     CHECK(glsl_float(1e-4f) == "0.0001");
     CHECK(glsl_float(1e-7f) == "1.0e-07");
     CHECK(glsl_float(2.0f) == "2.0");
-    CHECK(glsl_float(16777217.0f) == "16777216.0"); // 2^24 + 1 is not a float
+    CHECK(glsl_float(16777217.0f) == "16777216.0");  // 2^24 + 1 is not a float
     CHECK(has(text, "vec3(0.75, 1.0e+10, 3.0)"));
 }
 
@@ -281,7 +269,7 @@ TEST_CASE("glsl an empty scene and empty operations export and compile", "[kit][
             INFO(log);
             CHECK(log.empty());
         }
-    CHECK_FALSE(has(export_glsl(empty), "float sd")); // no primitive functions at all
+    CHECK_FALSE(has(export_glsl(empty), "float sd"));  // no primitive functions at all
 }
 
 TEST_CASE("glsl write_glsl picks the target from the file name and names bad paths",
@@ -298,9 +286,7 @@ TEST_CASE("glsl write_glsl picks the target from the file name and names bad pat
     auto message = [&](const std::string& path) {
         try {
             write_glsl(scene, path);
-        } catch (const std::runtime_error& e) {
-            return std::string(e.what());
-        }
+        } catch (const std::runtime_error& e) { return std::string(e.what()); }
         return std::string("(no error)");
     };
     const std::string missing = (temp_dir() / "no_such_folder" / "x.glsl").string();
@@ -356,11 +342,11 @@ namespace {
 /// A headless OpenGL 3.3 core context on Mesa (EGL, surfaceless platform), as the peers'
 /// glsl_trace.py gets through moderngl, with the same llvmpipe settings.
 class Gpu {
-  public:
+public:
 #define X(type, name) type name = nullptr;
     LABKIT_GL_FUNCTIONS(X)
 #undef X
-    std::string error; ///< why there is no context ("" when there is one)
+    std::string error;  ///< why there is no context ("" when there is one)
     std::string renderer;
 
     Gpu() {
@@ -387,7 +373,7 @@ class Gpu {
                                    EGL_OPENGL_BIT, EGL_NONE};
         EGLConfig cfg = nullptr;
         EGLint n = 0;
-        if (!eglChooseConfig(dpy_, cfg_attr, &cfg, 1, &n) || n < 1) cfg = nullptr; // no-config
+        if (!eglChooseConfig(dpy_, cfg_attr, &cfg, 1, &n) || n < 1) cfg = nullptr;  // no-config
         const EGLint ctx_attr[] = {EGL_CONTEXT_MAJOR_VERSION,
                                    3,
                                    EGL_CONTEXT_MINOR_VERSION,
@@ -475,7 +461,7 @@ class Gpu {
             std::vector<vec4> up(rows.size());
             ReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, up.data());
             Finish();
-            for (int y = 0; y < h; ++y) // GL's row 0 is the bottom one
+            for (int y = 0; y < h; ++y)  // GL's row 0 is the bottom one
                 std::memcpy(&rows[size_t(y) * w], &up[size_t(h - 1 - y) * w], sizeof(vec4) * w);
         }
         BindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -484,7 +470,7 @@ class Gpu {
         return rows;
     }
 
-  private:
+private:
     EGLDisplay dpy_ = EGL_NO_DISPLAY;
     EGLContext ctx_ = EGL_NO_CONTEXT;
 };
@@ -553,7 +539,7 @@ Comparison compare_with_kit(Gpu& gpu, Scene scene, int w, int h, bool toy) {
     return c;
 }
 
-} // namespace
+}  // namespace
 
 // Tolerances. The GPU runs the same float32 formulas, but llvmpipe's sqrt, division, tan and
 // normalize may differ from the CPU's by an ulp and its compiler may reassociate, so a pixel on a
@@ -564,12 +550,11 @@ Comparison compare_with_kit(Gpu& gpu, Scene scene, int w, int h, bool toy) {
 // point near 1e4 or 1e6, where floats are 1e-3 and 0.125 apart: the rounding of t decides, so
 // far1e4 gets a depth bound of 1e-2 and far1e6 only the flip bound, at 2 % (measured 0.5 %).
 TEST_CASE("glsl the exported shader renders the kit's image on Mesa llvmpipe", "[kit][glsl][gpu]") {
-    static Gpu gpu; // one context for the whole run
+    static Gpu gpu;  // one context for the whole run
     INFO("the test renders the exported shader headless on Mesa; " << gpu.error);
     REQUIRE(gpu.error.empty());
     std::vector<Scene> scenes;
-    for (const std::string& name : builtin_scene_names())
-        scenes.push_back(builtin_scene(name));
+    for (const std::string& name : builtin_scene_names()) scenes.push_back(builtin_scene(name));
     scenes.push_back(parse_scene(kAllKinds, "all.scene"));
     scenes.back().name = "all-kinds";
     for (const Scene& scene : scenes) {
@@ -585,7 +570,7 @@ TEST_CASE("glsl the exported shader renders the kit's image on Mesa llvmpipe", "
                              << c.colour_off << " (max " << c.colour_max << "), depth max diff "
                              << c.depth_max << ", step counts differ on " << c.step_mismatch
                              << ", Shadertoy vs desktop max diff " << c.toy_max);
-            CHECK(c.both_hit > c.pixels / 20); // the scene is in view: not a black image on both
+            CHECK(c.both_hit > c.pixels / 20);  // the scene is in view: not a black image on both
             if (scene.name == "far1e6") {
                 CHECK(c.reason_mismatch <= c.pixels / 50);
                 continue;

@@ -144,7 +144,8 @@ TEST_CASE("gradient of a generic lambda: metaballs, a non-distance field", "[gra
     vec3 p(0.1f, 0.5f, 0.3f);
     Dual3 g = gradient(meta, p);
     dvec3 d1 = dvec3(p) - dvec3(-0.5, 0, 0), d2 = dvec3(p) - dvec3(0.6, 0.2, 0);
-    dvec3 want = 2.0 * 0.36 * d1 / std::pow(glm::dot(d1, d1), 2.0) + 2.0 * 0.25 * d2 / std::pow(glm::dot(d2, d2), 2.0);
+    dvec3 want = 2.0 * 0.36 * d1 / std::pow(glm::dot(d1, d1), 2.0) +
+                 2.0 * 0.25 * d2 / std::pow(glm::dot(d2, d2), 2.0);
     check_vec(g.d, want, 1e-4);
     CHECK_THAT(g.v, WithinAbs(meta(p), 1e-6));
     // A compiled scene's formulas work in float, in double and with duals alike.
@@ -168,12 +169,15 @@ TEST_CASE("fd_normal: unit vectors or no direction, and a checked step", "[gradi
         CHECK(angle_deg(*nd, dvec3(p)) < 1e-4);
         CHECK_THROWS_AS(fd_normal(m, s, p, 0.0f), std::invalid_argument);
         CHECK_THROWS_AS(fd_normal(m, s, p, NAN), std::invalid_argument);
-        CHECK_FALSE(fd_normal(m, [](vec3) { return NAN; }, p, 1e-3f).has_value());
+        CHECK_FALSE(fd_normal(
+                        m, [](vec3) { return NAN; }, p, 1e-3f)
+                        .has_value());
     }
     CHECK_FALSE(fd_normal(FdMethod::central, s, vec3(0.0f), 1e-3f).has_value());
     // (eps |p|)^(1/3) = (1.19e-7 * 1e3)^(1/3) = 0.0492; (eps |p| r)^(1/2) with r = 0.5.
     CHECK(step_for_point(FdMethod::central, vec3(1e3f, 0, 0)) == Approx(0.04921f).epsilon(1e-3));
-    CHECK(step_for_point(FdMethod::forward, vec3(1e3f, 0, 0), 0.5f) == Approx(0.007722f).epsilon(1e-3));
+    CHECK(step_for_point(FdMethod::forward, vec3(1e3f, 0, 0), 0.5f) ==
+          Approx(0.007722f).epsilon(1e-3));
     CHECK_THROWS_AS(step_for_point(FdMethod::central, vec3(0.0f), 0.0f), std::invalid_argument);
     CHECK_THAT(angle_deg({1, 0, 0}, {1, 1e-9, 0}), WithinAbs(glm::degrees(1e-9), 1e-15));
 }

@@ -31,11 +31,10 @@ void write_bytes(const std::string& path, std::vector<std::int32_t> header,
 kit::Grid2 ramp2(int nx, int ny) {
     kit::Grid2 g{nx, ny, {}};
     for (int iy = 0; iy < ny; ++iy)
-        for (int ix = 0; ix < nx; ++ix)
-            g.values.push_back(ix + 0.1 * iy - 2.0 / 3.0);
+        for (int ix = 0; ix < nx; ++ix) g.values.push_back(ix + 0.1 * iy - 2.0 / 3.0);
     return g;
 }
-} // namespace
+}  // namespace
 
 TEST_CASE("grid f64 round trip is exact, NaN and Inf included", "[kit][grid]") {
     kit::Grid2 g = ramp2(5, 3);
@@ -50,12 +49,10 @@ TEST_CASE("grid f64 round trip is exact, NaN and Inf included", "[kit][grid]") {
     REQUIRE(back.values.size() == 15);
     for (size_t i = 0; i < g.values.size(); ++i) {
         CAPTURE(i);
-        if (std::isnan(g.values[i]))
-            CHECK(std::isnan(back.values[i]));
-        else
-            CHECK(back.values[i] == g.values[i]);
+        if (std::isnan(g.values[i])) CHECK(std::isnan(back.values[i]));
+        else CHECK(back.values[i] == g.values[i]);
     }
-    CHECK(back.at(2, 1) == 2 + 0.1 - 2.0 / 3.0); // x fastest: value(ix, iy) = values[iy*nx + ix]
+    CHECK(back.at(2, 1) == 2 + 0.1 - 2.0 / 3.0);  // x fastest: value(ix, iy) = values[iy*nx + ix]
 }
 
 TEST_CASE("grid f32 round trip rounds to float", "[kit][grid]") {
@@ -71,8 +68,7 @@ TEST_CASE("grid f32 round trip rounds to float", "[kit][grid]") {
 
 TEST_CASE("grid 3D round trip in f32 and f64", "[kit][grid]") {
     kit::Grid3 g{3, 4, 2, {}};
-    for (int i = 0; i < 3 * 4 * 2; ++i)
-        g.values.push_back(i * 0.25f - 1.0f);
+    for (int i = 0; i < 3 * 4 * 2; ++i) g.values.push_back(i * 0.25f - 1.0f);
     for (const char* name : {"cube.f32", "cube.f64"}) {
         CAPTURE(name);
         const std::string path = out_path(name);

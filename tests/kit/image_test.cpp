@@ -27,7 +27,7 @@ Image gradient(int channels) {
                 img.at(x, y, c) = c == 0 ? x / 3.0f : c == 1 ? y / 2.0f : c == 2 ? 0.25f : 0.5f;
     return img;
 }
-} // namespace
+}  // namespace
 
 TEST_CASE("image PNG round trip keeps 8-bit values", "[kit][image]") {
     for (int channels : {1, 3, 4}) {
@@ -43,9 +43,9 @@ TEST_CASE("image PNG round trip keeps 8-bit values", "[kit][image]") {
         const kit::ImageDiff d = kit::compare_images(img, back, 0.5f / 255.0f + 1e-6f);
         CHECK(d.failing_pixels == 0);
         CHECK(d.max_error <= 0.5 / 255.0 + 1e-6);
-        CHECK(back.at(3, 0, 0) == 1.0f); // row 0 is the top row, x grows to the right
+        CHECK(back.at(3, 0, 0) == 1.0f);  // row 0 is the top row, x grows to the right
         if (channels >= 3) CHECK(back.at(0, 2, 1) == 1.0f);
-        if (channels == 4) CHECK(back.at(1, 1, 3) == Approx(128 / 255.0f)); // straight alpha
+        if (channels == 4) CHECK(back.at(1, 1, 3) == Approx(128 / 255.0f));  // straight alpha
     }
 }
 
@@ -74,7 +74,7 @@ TEST_CASE("image EXR round trip is exact for floats, negative and huge values in
     REQUIRE(back.width == img.width);
     REQUIRE(back.height == img.height);
     REQUIRE(back.channels == img.channels);
-    CHECK(back.pixels == img.pixels); // float EXR with zip is lossless
+    CHECK(back.pixels == img.pixels);  // float EXR with zip is lossless
 }
 
 TEST_CASE("image EXR keeps one-channel data images", "[kit][image]") {
@@ -103,7 +103,7 @@ TEST_CASE("image compare_images finds the changed pixel", "[kit][image]") {
     const Image a = gradient(3);
     Image b = a;
     b.at(2, 1, 1) += 0.25f;
-    b.at(0, 0, 0) += 0.001f; // under the tolerance
+    b.at(0, 0, 0) += 0.001f;  // under the tolerance
     const kit::ImageDiff d = kit::compare_images(a, b, 0.01f);
     CHECK(d.same_size);
     CHECK(d.failing_pixels == 1);
@@ -128,12 +128,12 @@ TEST_CASE("image NaN is counted and compared", "[kit][image]") {
     Image a(3, 2, 2, 0.0f);
     a.at(1, 0, 1) = nan;
     a.at(2, 1, 0) = std::numeric_limits<float>::infinity();
-    a.at(2, 1, 1) = nan; // same pixel: counted once
+    a.at(2, 1, 1) = nan;  // same pixel: counted once
     CHECK(kit::count_non_finite(a) == 2);
     CHECK(kit::count_non_finite(Image(3, 2, 2)) == 0);
 
     Image b = a;
-    CHECK(kit::compare_images(a, b, 0.0f).failing_pixels == 0); // NaN against NaN agrees
+    CHECK(kit::compare_images(a, b, 0.0f).failing_pixels == 0);  // NaN against NaN agrees
     b.at(0, 1, 0) = nan;
     const kit::ImageDiff d = kit::compare_images(a, b, 0.0f);
     CHECK(d.nan_pixels == 1);
@@ -150,9 +150,9 @@ TEST_CASE("image hstack places images side by side with a gap", "[kit][image]") 
     CHECK(s.height == 3);
     CHECK(s.channels == 3);
     CHECK(s.rgb(1, 2) == kit::vec3(0.25f));
-    CHECK(s.rgb(3, 0) == kit::vec3(1.0f, 0.0f, 0.0f)); // gap
-    CHECK(s.rgb(7, 0) == kit::vec3(0.75f));            // top-aligned
-    CHECK(s.rgb(7, 2) == kit::vec3(1.0f, 0.0f, 0.0f)); // below the short image
+    CHECK(s.rgb(3, 0) == kit::vec3(1.0f, 0.0f, 0.0f));  // gap
+    CHECK(s.rgb(7, 0) == kit::vec3(0.75f));             // top-aligned
+    CHECK(s.rgb(7, 2) == kit::vec3(1.0f, 0.0f, 0.0f));  // below the short image
     CHECK(kit::hstack({}).empty());
     kit::write_image(out_path("hstack.png"), kit::hstack({gradient(3), gradient(1)}));
 }
@@ -161,11 +161,9 @@ TEST_CASE("image orientation: the PNG's top row is row 0", "[kit][image]") {
     // A 64x32 picture to look at: a red bar along the top, a blue square bottom-right.
     Image img(64, 32, 3, 1.0f);
     for (int x = 0; x < 64; ++x)
-        for (int y = 0; y < 4; ++y)
-            img.set_rgb(x, y, {1.0f, 0.0f, 0.0f});
+        for (int y = 0; y < 4; ++y) img.set_rgb(x, y, {1.0f, 0.0f, 0.0f});
     for (int x = 48; x < 64; ++x)
-        for (int y = 16; y < 32; ++y)
-            img.set_rgb(x, y, {0.0f, 0.0f, 1.0f});
+        for (int y = 16; y < 32; ++y) img.set_rgb(x, y, {0.0f, 0.0f, 1.0f});
     const std::string path = out_path("orientation.png");
     kit::write_image(path, img);
     const Image back = kit::read_image(path);

@@ -13,7 +13,7 @@ using namespace kit;
 namespace {
 // The closed forms are a few double operations on O(1) values: 1e-12 is many ulps of slack.
 constexpr double kTol = 1e-12;
-}
+}  // namespace
 
 TEST_CASE("intersect: sphere, box, plane, cylinder closed forms", "[kit][intersect]") {
     RayD head_on{{0, 0, 5}, {0, 0, -1}};
@@ -21,9 +21,9 @@ TEST_CASE("intersect: sphere, box, plane, cylinder closed forms", "[kit][interse
     CHECK(std::abs(intersect_box(head_on, {0.5, 0.5, 0.75}) - 4.25) < kTol);
     CHECK(std::abs(intersect_plane(head_on, {0, 0, 1}, -1.0) - 4.0) < kTol);  // z <= 1
     CHECK(std::abs(intersect_cylinder({{0, 0, 5}, {0, 0, -1}}, 0.5, 1.0) - 4.5) < kTol);
-    CHECK(intersect_sphere({{0, 0, 5}, {0, 0, 1}}, 1.0) == no_hit);      // pointing away
-    CHECK(intersect_sphere({{0, 2, 5}, {0, 0, -1}}, 1.0) == no_hit);     // passing by
-    CHECK(intersect_sphere({{0, 0, 0.5}, {0, 0, -1}}, 1.0) == 0.0);      // starting inside
+    CHECK(intersect_sphere({{0, 0, 5}, {0, 0, 1}}, 1.0) == no_hit);   // pointing away
+    CHECK(intersect_sphere({{0, 2, 5}, {0, 0, -1}}, 1.0) == no_hit);  // passing by
+    CHECK(intersect_sphere({{0, 0, 0.5}, {0, 0, -1}}, 1.0) == 0.0);   // starting inside
     CHECK(std::abs(intersect_sphere({{0, 0, 5}, {0, 0, -2}}, 1.0) - 2.0) < kTol);  // |dir| = 2
 }
 

@@ -41,10 +41,11 @@ TEST_CASE("interval operations contain the float results at sampled points", "[k
     }
 }
 
-TEST_CASE("interval stiff cases: zero divisors, sqrt below zero, infinities, NaN", "[kit][interval]") {
+TEST_CASE("interval stiff cases: zero divisors, sqrt below zero, infinities, NaN",
+          "[kit][interval]") {
     const Interval around0{-1.0f, 1.0f};
     CHECK((Interval{1.0f, 2.0f} / around0).maybe_nan);  // may divide by 0
-    CHECK(sqrt(Interval{-1.0f, 4.0f}).maybe_nan);        // sqrt of a negative is NaN
+    CHECK(sqrt(Interval{-1.0f, 4.0f}).maybe_nan);       // sqrt of a negative is NaN
     CHECK(!sqrt(Interval{0.0f, 4.0f}).maybe_nan);
     CHECK((Interval{-kInf, 0.0f} + Interval{0.0f, kInf}).maybe_nan);  // -inf + inf
     CHECK((Interval{0.0f, 1.0f} * Interval{1.0f, kInf}).maybe_nan);   // 0 * inf
@@ -81,8 +82,8 @@ TEST_CASE("interval repeat many cells away: the rounding of c * round(p / c) sta
     // p - c round(p / c) computed in float can exceed c / 2 by about an ulp of |p| (the product
     // c * k is rounded), far more than an ulp of c / 2: the bound of a range spanning several
     // cells must allow for it, or a plane beside it is pruned wrongly (a reviewer's repro).
-    const Program program(unite({repeat(vec3(1.3f, 1e9f, 1e9f), plane({1, 0, 0}, 0)),
-                                 plane({0, 1, 0}, 0.6500004f)}));
+    const Program program(
+        unite({repeat(vec3(1.3f, 1e9f, 1e9f), plane({1, 0, 0}, 0)), plane({0, 1, 0}, 0.6500004f)}));
     const IntervalBox box = IntervalBox::of(vec3(-20.0f, 0.0f, 0.0f), vec3(20.0f, 0.0f, 0.0f));
     const Interval r = eval_interval(program, box);
     long outside = 0;

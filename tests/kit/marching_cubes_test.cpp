@@ -25,7 +25,10 @@ int below_pieces(int c) {
         while (top) {
             int a = stack[--top];
             for (int e = 0; e < 12; ++e) {
-                int u = mc::edge_corners[e][0], v = mc::edge_corners[e][1], b = u == a ? v : v == a ? u : -1;
+                int u = mc::edge_corners[e][0], v = mc::edge_corners[e][1],
+                    b = u == a   ? v
+                        : v == a ? u
+                                 : -1;
                 if (b >= 0 && (c >> b & 1) && !(seen >> b & 1)) seen |= 1 << b, stack[top++] = b;
             }
         }
@@ -35,19 +38,22 @@ int below_pieces(int c) {
 
 Grid3 sphere_grid(int n, float r, vec3 centre, McSettings& s) {
     s.origin = vec3(-1.0f), s.spacing = grid_spacing(vec3(-1.0f), vec3(1.0f), ivec3(n));
-    return sample_grid([=](vec3 p) { return length(p - centre) - r; }, vec3(-1.0f), vec3(1.0f), ivec3(n));
+    return sample_grid([=](vec3 p) { return length(p - centre) - r; }, vec3(-1.0f), vec3(1.0f),
+                       ivec3(n));
 }
 
 }  // namespace
 
-TEST_CASE("kit mc tables: the edge table is Bourke's, rows use exactly the crossing edges", "[kit][mc]") {
-    const std::uint16_t bourke_start[16] = {0x0, 0x109, 0x203, 0x30a, 0x406, 0x50f, 0x605, 0x70c,
+TEST_CASE("kit mc tables: the edge table is Bourke's, rows use exactly the crossing edges",
+          "[kit][mc]") {
+    const std::uint16_t bourke_start[16] = {0x0,   0x109, 0x203, 0x30a, 0x406, 0x50f, 0x605, 0x70c,
                                             0x80c, 0x905, 0xa0f, 0xb06, 0xc0a, 0xd03, 0xe09, 0xf00};
     for (int c = 0; c < 16; ++c) CHECK(mc::edge_table[c] == bourke_start[c]);
     CHECK(mc::edge_table[255] == 0);
     CHECK(mc::edge_table[254] == 0x109);
     // Bourke's first rows, up to where a triangle starts (the kit derives its rows).
-    CHECK(std::set<int>{mc::tri_table[1][0], mc::tri_table[1][1], mc::tri_table[1][2]} == std::set<int>{0, 8, 3});
+    CHECK(std::set<int>{mc::tri_table[1][0], mc::tri_table[1][1], mc::tri_table[1][2]} ==
+          std::set<int>{0, 8, 3});
     for (int c = 0; c < 256; ++c) {
         CAPTURE(c);
         std::set<int> used;
@@ -61,7 +67,9 @@ TEST_CASE("kit mc tables: the edge table is Bourke's, rows use exactly the cross
     CHECK(mc::derive_tri_table() == mc::tri_table);
 }
 
-TEST_CASE("kit mc tables: every case, alone in a grid, meshes to closed spheres (Euler 2 per piece)", "[kit][mc]") {
+TEST_CASE(
+    "kit mc tables: every case, alone in a grid, meshes to closed spheres (Euler 2 per piece)",
+    "[kit][mc]") {
     // The cube's 8 corners in the middle of a 4^3 grid whose other points are above iso: the
     // true surface is closed, one sphere around each 6-connected piece of below corners.
     for (int c = 0; c < 256; ++c) {
@@ -70,7 +78,8 @@ TEST_CASE("kit mc tables: every case, alone in a grid, meshes to closed spheres 
         g.values.assign(64, 1.0f);
         for (int i = 0; i < 8; ++i) {
             ivec3 q = ivec3(1) + mc::corner_offset[i];
-            g.values[(q.z * 4 + q.y) * 4 + q.x] = (c >> i & 1) ? -0.5f - 0.05f * i : 0.3f + 0.07f * i;
+            g.values[(q.z * 4 + q.y) * 4 + q.x] =
+                (c >> i & 1) ? -0.5f - 0.05f * i : 0.3f + 0.07f * i;
         }
         McSettings s;
         Mesh m = marching_cubes(g, s);
@@ -83,7 +92,8 @@ TEST_CASE("kit mc tables: every case, alone in a grid, meshes to closed spheres 
     }
 }
 
-TEST_CASE("kit mc tables: the 1987 complement-symmetric table cracks on ambiguous faces", "[kit][mc]") {
+TEST_CASE("kit mc tables: the 1987 complement-symmetric table cracks on ambiguous faces",
+          "[kit][mc]") {
     auto lc = mc::complement_symmetric_tri_table();
     // Same edges per case, but some face of some pair of cases is cut differently.
     int differs = 0;
@@ -91,7 +101,8 @@ TEST_CASE("kit mc tables: the 1987 complement-symmetric table cracks on ambiguou
     CHECK(differs > 0);
 }
 
-TEST_CASE("kit marching_cubes: a sphere is watertight, outward, Euler 2, error ~ h^2", "[kit][mc]") {
+TEST_CASE("kit marching_cubes: a sphere is watertight, outward, Euler 2, error ~ h^2",
+          "[kit][mc]") {
     double last = 0;
     for (int n : {16, 32, 64}) {
         McSettings s;
@@ -107,14 +118,16 @@ TEST_CASE("kit marching_cubes: a sphere is watertight, outward, Euler 2, error ~
         for (vec3 p : m.positions) err = std::max(err, std::abs(double(length(p - centre)) - 0.7));
         long inward = 0;
         for (size_t t = 0; t < m.triangles.size(); ++t)
-            inward += glm::dot(triangle_area_vector(m, t), dvec3(m.positions[m.triangles[t][0]] - centre)) <= 0;
+            inward += glm::dot(triangle_area_vector(m, t),
+                               dvec3(m.positions[m.triangles[t][0]] - centre)) <= 0;
         CHECK(inward == 0);
         if (last > 0) CHECK(err < last / 3);  // second order: x4 per halving, 3 asked
         last = err;
     }
 }
 
-TEST_CASE("kit marching_cubes: the peers' metaballs give four closed surfaces (Euler 8)", "[kit][mc]") {
+TEST_CASE("kit marching_cubes: the peers' metaballs give four closed surfaces (Euler 8)",
+          "[kit][mc]") {
     auto balls = peers_balls3d();
     REQUIRE(balls.size() == 8);
     Grid3 g = sample_metaballs3d(balls, 48);
@@ -148,7 +161,8 @@ TEST_CASE("kit marching_cubes: the same mesh for any number of threads", "[kit][
     }
 }
 
-TEST_CASE("kit marching_cubes: corners exactly at iso give no holes and no degenerate triangles", "[kit][mc]") {
+TEST_CASE("kit marching_cubes: corners exactly at iso give no holes and no degenerate triangles",
+          "[kit][mc]") {
     Grid3 g = sample_grid([](vec3 p) { return dot(p, p) - 25.0f; }, vec3(-7), vec3(7), ivec3(15));
     int zeros = 0;
     for (float v : g.values) zeros += v == 0.0f;
@@ -158,7 +172,8 @@ TEST_CASE("kit marching_cubes: corners exactly at iso give no holes and no degen
     McStats st;
     Mesh m = marching_cubes(g, s, &st);
     MeshCheck c = check_mesh(m);
-    INFO("zero corners " << zeros << ", welded crossings " << st.corner_vertices << ", dropped " << st.dropped_triangles);
+    INFO("zero corners " << zeros << ", welded crossings " << st.corner_vertices << ", dropped "
+                         << st.dropped_triangles);
     CHECK(c.watertight());
     CHECK(c.euler == 2);
     CHECK(c.degenerate_triangles == 0);
@@ -192,7 +207,8 @@ TEST_CASE("kit marching_cubes: empty, uniform, NaN and far-away grids", "[kit][m
     Grid3 g = sphere_grid(24, 0.7f, vec3(0), s);
     int nans = 0;
     for (size_t i = 0; i < g.values.size(); i += 501)
-        if (std::abs(g.values[i]) < 0.15f) g.values[i] = std::numeric_limits<float>::quiet_NaN(), ++nans;
+        if (std::abs(g.values[i]) < 0.15f)
+            g.values[i] = std::numeric_limits<float>::quiet_NaN(), ++nans;
     REQUIRE(nans > 0);
     McStats st;
     Mesh m = marching_cubes(g, s, &st);
@@ -208,7 +224,8 @@ TEST_CASE("kit marching_cubes: empty, uniform, NaN and far-away grids", "[kit][m
     // Far from the origin: still closed.
     McSettings far;
     far.origin = vec3(1e4f - 1.0f), far.spacing = vec3(2.0f / 23);
-    Grid3 fg = sample_grid([](vec3 p) { return float(glm::length(dvec3(p) - dvec3(1e4)) - 0.7); }, vec3(1e4f - 1.0f), vec3(1e4f + 1.0f), ivec3(24));
+    Grid3 fg = sample_grid([](vec3 p) { return float(glm::length(dvec3(p) - dvec3(1e4)) - 0.7); },
+                           vec3(1e4f - 1.0f), vec3(1e4f + 1.0f), ivec3(24));
     MeshCheck fc = check_mesh(marching_cubes(fg, far));
     CHECK(fc.watertight());
     CHECK(fc.euler == 2);
@@ -218,7 +235,8 @@ TEST_CASE("kit marching_cubes: empty, uniform, NaN and far-away grids", "[kit][m
 TEST_CASE("kit marching_cubes: per-cube steps follow the policy", "[kit][mc]") {
     CHECK(cube_case({0, -1, 0, 0, 0, 0, 0, 0}, 0.0f) == 2);
     CHECK(crossing_t(-1.0f, 3.0f, 0.0f) == 0.25f);
-    CHECK(crossing_t(-std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(), 0.0f) == 0.5f);
+    CHECK(crossing_t(-std::numeric_limits<float>::infinity(),
+                     std::numeric_limits<float>::infinity(), 0.0f) == 0.5f);
     CHECK(edge_crossing(vec3(0), vec3(2), 1.0f, 1.0f, 1.0f) == vec3(1));
     CHECK_THROWS_AS(cube_triangle_edges(256), std::out_of_range);
     CHECK(cube_triangle_edges(1, Outside::below)[0] == std::array<int, 3>{8, 3, 0});

@@ -15,8 +15,10 @@ namespace {
 Mesh cube() {
     Mesh m;
     for (int i = 0; i < 8; ++i) m.positions.push_back(vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
-    const std::uint32_t q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-    for (auto& f : q) m.triangles.push_back({f[0], f[1], f[2]}), m.triangles.push_back({f[0], f[2], f[3]});
+    const std::uint32_t q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                   {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    for (auto& f : q)
+        m.triangles.push_back({f[0], f[1], f[2]}), m.triangles.push_back({f[0], f[2], f[3]});
     return m;
 }
 }  // namespace
@@ -32,12 +34,15 @@ TEST_CASE("kit mesh: a closed cube is watertight with Euler 2, outward, area 6",
     CHECK_THAT(c.area, Catch::Matchers::WithinAbs(6.0, 1e-12));
     for (size_t t = 0; t < m.triangles.size(); ++t) {  // outward: normal away from the centre
         const auto& tri = m.triangles[t];
-        dvec3 centre = (dvec3(m.positions[tri[0]]) + dvec3(m.positions[tri[1]]) + dvec3(m.positions[tri[2]])) / 3.0;
+        dvec3 centre =
+            (dvec3(m.positions[tri[0]]) + dvec3(m.positions[tri[1]]) + dvec3(m.positions[tri[2]])) /
+            3.0;
         CHECK(glm::dot(triangle_area_vector(m, t), centre - dvec3(0.5)) > 0);
     }
 }
 
-TEST_CASE("kit mesh: holes, flipped triangles, non-manifold edges and degenerates are counted", "[kit][mesh]") {
+TEST_CASE("kit mesh: holes, flipped triangles, non-manifold edges and degenerates are counted",
+          "[kit][mesh]") {
     Mesh open = cube();
     open.triangles.pop_back();
     MeshCheck c = check_mesh(open);
@@ -77,7 +82,8 @@ TEST_CASE("kit mesh: weld_vertices merges a soup back into the cube", "[kit][mes
     CHECK(check_mesh(w).watertight());
 }
 
-TEST_CASE("kit mesh: PLY (binary and ASCII) and OBJ files have the counts in their headers", "[kit][mesh]") {
+TEST_CASE("kit mesh: PLY (binary and ASCII) and OBJ files have the counts in their headers",
+          "[kit][mesh]") {
     const std::string dir = (std::filesystem::temp_directory_path() / "kit_mesh_test").string();
     Mesh m = cube();
     m.triangle_colours.assign(m.triangles.size(), vec3(1, 0, 0));
@@ -97,13 +103,15 @@ TEST_CASE("kit mesh: PLY (binary and ASCII) and OBJ files have the counts in the
     CHECK(ascii.find("\n3 0 2 3 255 0 0\n") != std::string::npos);
     std::ifstream c(dir + "/c.obj");
     int v = 0, f = 0;
-    for (std::string line; std::getline(c, line);) v += line.rfind("v ", 0) == 0, f += line.rfind("f ", 0) == 0;
+    for (std::string line; std::getline(c, line);)
+        v += line.rfind("v ", 0) == 0, f += line.rfind("f ", 0) == 0;
     CHECK(v == 8);
     CHECK(f == 12);
     CHECK_THROWS_AS(write_ply("/proc/no/such/dir/x.ply", m), std::exception);
 }
 
-TEST_CASE("kit mesh: the rasterizer draws the front of a cube, back faces in their colour", "[kit][mesh]") {
+TEST_CASE("kit mesh: the rasterizer draws the front of a cube, back faces in their colour",
+          "[kit][mesh]") {
     Mesh m = cube();
     Camera cam = camera_for_bounds(mesh_bounds(m), 30.0f, 20.0f, 64, 48);
     MeshRender s;

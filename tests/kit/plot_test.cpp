@@ -37,15 +37,14 @@ long count_colour(const Image& img, vec3 colour) {
     return n;
 }
 
-const vec3 first_series_colour{0.000f, 0.447f, 0.698f}; // Okabe-Ito blue
+const vec3 first_series_colour{0.000f, 0.447f, 0.698f};  // Okabe-Ito blue
 
-} // namespace
+}  // namespace
 
 TEST_CASE("plot log-log plot of y = x^2 writes a PNG and an SVG", "[kit][plot]") {
     PlotSpec spec{.title = "y = x^2", .x_label = "x", .y_label = "y"};
     Series s{.name = "x^2"};
-    for (int i = 1; i <= 50; ++i)
-        s.x.push_back(0.1 * i), s.y.push_back(0.01 * i * i);
+    for (int i = 1; i <= 50; ++i) s.x.push_back(0.1 * i), s.y.push_back(0.01 * i * i);
     spec.series = {s};
     const fs::path stem = test_dir() / "plot_square";
     fs::remove(stem.string() + ".png"), fs::remove(stem.string() + ".svg");
@@ -86,7 +85,7 @@ TEST_CASE("plot a log-log power law is drawn as a straight line", "[kit][plot]")
     };
     const dvec2 a = centroid(150, 200), b = centroid(300, 350), e = centroid(450, 500);
     CAPTURE(a.x, a.y, b.x, b.y, e.x, e.y);
-    CHECK(a.y > b.y); // y grows upwards
+    CHECK(a.y > b.y);  // y grows upwards
     CHECK(b.y > e.y);
     const double predicted = a.y + (e.y - a.y) * (b.x - a.x) / (e.x - a.x);
     CHECK(std::abs(b.y - predicted) < 3.0);
@@ -108,7 +107,7 @@ TEST_CASE("plot empty, NaN-only, single-point and flat series do not throw", "[k
         CHECK(fs::exists(stem + ".png"));
         CHECK(fs::exists(stem + ".svg"));
     }
-    Canvas tiny(30, 20); // a rectangle too small for the margins still draws
+    Canvas tiny(30, 20);  // a rectangle too small for the margins still draws
     CHECK_NOTHROW(draw_plot(tiny, {0, 0}, {30, 20}, specs[3]));
 }
 
@@ -120,7 +119,7 @@ TEST_CASE("plot draws each series in its own colour and skips invalid points", "
     draw_plot(c, {0, 0}, {400, 300}, spec);
     const Image img = c.to_image();
     CHECK(count_colour(img, first_series_colour) > 100);
-    CHECK(count_colour(img, {0.835f, 0.369f, 0.000f}) > 100); // Okabe-Ito vermillion
+    CHECK(count_colour(img, {0.835f, 0.369f, 0.000f}) > 100);  // Okabe-Ito vermillion
 
     // Mismatched lengths use the shorter one; huge ranges and a 1e300 span must not hang.
     spec.series = {Series{"odd", {1, 2, 3}, {1, 2}},

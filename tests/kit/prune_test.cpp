@@ -27,20 +27,23 @@ TEST_CASE("prune rules for min and max, and never on a bound that may be NaN", "
     CHECK(prune_min(Interval{0.0f, 1.0f}, Interval{1.0f, 2.0f}) == Choice::a);
 }
 
-TEST_CASE("prune with another interval pass: the engine's own gives the same tape, one that knows nothing prunes nothing",
+TEST_CASE("prune with another interval pass: the engine's own gives the same tape, one that knows "
+          "nothing prunes nothing",
           "[kit][prune]") {
     const Program program(builtin_scene("field").root);
     const Tape full = tape_of(program);
     const IntervalBox box = IntervalBox::of(vec3(-1.0f, 0.0f, -1.0f), vec3(0.0f, 0.5f, 0.0f));
     PruneRules same, nothing;
     int calls = 0;
-    same.intervals = [&](const std::vector<Program::Instr>& code, const IntervalBox& b, std::vector<Interval>& values,
-                         std::vector<IntervalBox>& points, const PrimitiveBoundFn* primitive) {
+    same.intervals = [&](const std::vector<Program::Instr>& code, const IntervalBox& b,
+                         std::vector<Interval>& values, std::vector<IntervalBox>& points,
+                         const PrimitiveBoundFn* primitive) {
         ++calls;
         eval_intervals(code, b, values, points, primitive);
     };
-    nothing.intervals = [](const std::vector<Program::Instr>& code, const IntervalBox& b, std::vector<Interval>& values,
-                           std::vector<IntervalBox>& points, const PrimitiveBoundFn*) {
+    nothing.intervals = [](const std::vector<Program::Instr>& code, const IntervalBox& b,
+                           std::vector<Interval>& values, std::vector<IntervalBox>& points,
+                           const PrimitiveBoundFn*) {
         eval_intervals(code, b, values, points);
         std::fill(values.begin(), values.end(), Interval::unknown());
     };
@@ -86,7 +89,8 @@ TEST_CASE("prune the pruned tracer: the same hits, depths to epsilon, fewer eval
     // change of stop reason (a silhouette ray far from the origin) is rare: at most 0.1%.
     // The many-primitive scenes: the built-in field, and a file of 289 primitives (Lab 06's).
     const std::string forest = std::string(LABKIT_SOURCE_DIR) + "/labs/06-pruning/forest.scene";
-    for (const std::string& name : {"classic", "csg", "grazing", "thin", "blend", "field", "far1e4", forest.c_str()}) {
+    for (const std::string& name :
+         {"classic", "csg", "grazing", "thin", "blend", "field", "far1e4", forest.c_str()}) {
         const Scene scene = resolve_scene(name);
         const Program program(scene.root);
         Camera cam = scene.camera;
@@ -104,7 +108,8 @@ TEST_CASE("prune the pruned tracer: the same hits, depths to epsilon, fewer eval
                 differ += a.reason.pixels[i] != float(int(StopReason::budget));
             else if (a.reason.pixels[i] == float(int(StopReason::hit))) {
                 ++hits;
-                depth = std::max(depth, std::abs(a.depth.pixels[i] - b.depth.pixels[i]) / a.depth.pixels[i]);
+                depth = std::max(depth, std::abs(a.depth.pixels[i] - b.depth.pixels[i]) /
+                                            a.depth.pixels[i]);
             }
             CHECK(std::isfinite(b.depth.pixels[i]));
         }
@@ -137,11 +142,13 @@ TEST_CASE("prune the pruned tracer stops on NaN and spends no budget in empty sp
 
 TEST_CASE("prune a repeat many cells away is not pruned on a bound its rounding escapes",
           "[kit][prune]") {
-    const Program program(unite({repeat(vec3(1.3f, 1e9f, 1e9f), plane({1, 0, 0}, 0)),
-                                 plane({0, 1, 0}, 0.6500004f)}));
-    const Tape pruned = prune(tape_of(program), IntervalBox::of(vec3(-20.0f, 0.0f, 0.0f), vec3(20.0f, 0.0f, 0.0f)));
+    const Program program(
+        unite({repeat(vec3(1.3f, 1e9f, 1e9f), plane({1, 0, 0}, 0)), plane({0, 1, 0}, 0.6500004f)}));
+    const Tape pruned =
+        prune(tape_of(program), IntervalBox::of(vec3(-20.0f, 0.0f, 0.0f), vec3(20.0f, 0.0f, 0.0f)));
     for (int i = 0; i <= 400001; ++i) {
-        const vec3 p(i == 400001 ? -14.9499989f : -20.0f + 40.0f * float(i) / 400000.0f, 0.0f, 0.0f);
+        const vec3 p(i == 400001 ? -14.9499989f : -20.0f + 40.0f * float(i) / 400000.0f, 0.0f,
+                     0.0f);
         if (pruned.eval(p) != program.eval(p)) {
             CAPTURE(p.x, pruned.eval(p), program.eval(p), pruned.size(), program.size());
             FAIL("the pruned program differs from the whole program");

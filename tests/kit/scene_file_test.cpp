@@ -79,25 +79,24 @@ TEST_CASE("scene_file parses every node keyword into the builders' tree", "[kit]
     const Scene s = parse_scene(text, "all.scene");
     REQUIRE(s.root.kind == NodeKind::union_);
     REQUIRE(s.root.children.size() == 12);
-    const NodeKind kinds[] = {NodeKind::sphere, NodeKind::box, NodeKind::torus,
-                              NodeKind::cylinder, NodeKind::plane, NodeKind::intersection,
+    const NodeKind kinds[] = {NodeKind::sphere,      NodeKind::box,          NodeKind::torus,
+                              NodeKind::cylinder,    NodeKind::plane,        NodeKind::intersection,
                               NodeKind::subtraction, NodeKind::smooth_union, NodeKind::translate,
-                              NodeKind::rotate, NodeKind::scale, NodeKind::repeat};
+                              NodeKind::rotate,      NodeKind::scale,        NodeKind::repeat};
     for (size_t i = 0; i < 12; ++i) {
         CAPTURE(i, node_keyword(kinds[i]));
         CHECK(s.root.children[i].kind == kinds[i]);
     }
-    CHECK(s.root.children[10].children.size() == 2);       // scale unites its two children
-    CHECK(s.root.children[7].s == 0.4f);                   // smooth union k
+    CHECK(s.root.children[10].children.size() == 2);  // scale unites its two children
+    CHECK(s.root.children[7].s == 0.4f);              // smooth union k
 
-    const Node want = unite({
-        sphere(1.5f), box({0.5f, 1, 0.25f}), torus(1, 0.3f), cylinder(0.5f, 1.5f),
-        plane({0, 1, 0}, 2), intersect({box(vec3(1)), sphere(1.2f)}),
-        subtract(box(vec3(1)), sphere(1.2f)),
-        smooth_unite(0.4f, {sphere(1), translate({1, 0, 0}, sphere(0.5f))}),
-        translate({1, -2, 3}, torus(1, 0.2f)), rotate({0, 0, 1}, 30, box({0.2f, 1, 0.3f})),
-        scale(2, unite({sphere(0.5f), cylinder(0.1f, 2)})),
-        repeat({2, 3, 4}, sphere(0.25f))});
+    const Node want = unite(
+        {sphere(1.5f), box({0.5f, 1, 0.25f}), torus(1, 0.3f), cylinder(0.5f, 1.5f),
+         plane({0, 1, 0}, 2), intersect({box(vec3(1)), sphere(1.2f)}),
+         subtract(box(vec3(1)), sphere(1.2f)),
+         smooth_unite(0.4f, {sphere(1), translate({1, 0, 0}, sphere(0.5f))}),
+         translate({1, -2, 3}, torus(1, 0.2f)), rotate({0, 0, 1}, 30, box({0.2f, 1, 0.3f})),
+         scale(2, unite({sphere(0.5f), cylinder(0.1f, 2)})), repeat({2, 3, 4}, sphere(0.25f))});
     // The same builder calls with the same float parameters: the same bits.
     check_same_field(s.root, want, 0.0f, "parsed vs built");
 }
@@ -198,7 +197,8 @@ TEST_CASE("scene_file reports a missing number and what it was for", "[kit][scen
 }
 
 TEST_CASE("scene_file reports a number that is not one, such as 1.2.3", "[kit][scene_file]") {
-    for (const std::string bad : {"1.2.3", "1e", "abc", "nan", "inf", "0x"}) {  // 1e99: bad_input_test
+    for (const std::string bad :
+         {"1.2.3", "1e", "abc", "nan", "inf", "0x"}) {  // 1e99: bad_input_test
         const Caught c = parse_error("# radius\nsphere " + bad + "\n");
         CAPTURE(bad, c.message);
         REQUIRE(c.thrown);
@@ -208,8 +208,7 @@ TEST_CASE("scene_file reports a number that is not one, such as 1.2.3", "[kit][s
     }
 }
 
-TEST_CASE("scene_file reports a missing closing brace with the opening line",
-          "[kit][scene_file]") {
+TEST_CASE("scene_file reports a missing closing brace with the opening line", "[kit][scene_file]") {
     const Caught c = parse_error("union {\n  sphere 1\n  translate 1 0 0 { box 1 1 1 }\n");
     CAPTURE(c.message);
     REQUIRE(c.thrown);
@@ -223,8 +222,8 @@ TEST_CASE("scene_file reports an extra closing brace", "[kit][scene_file]") {
     CAPTURE(c.message);
     REQUIRE(c.thrown);
     CHECK_THAT(c.message, Catch::StartsWith("bad.scene:2:1: "));
-    CHECK_THAT(c.message, Catch::Contains("expected a shape or an operation") &&
-                              Catch::Contains("found '}'"));
+    CHECK_THAT(c.message,
+               Catch::Contains("expected a shape or an operation") && Catch::Contains("found '}'"));
 }
 
 TEST_CASE("scene_file reports a missing opening brace", "[kit][scene_file]") {
@@ -273,8 +272,8 @@ TEST_CASE("scene_file reports bad camera lines", "[kit][scene_file]") {
     CHECK_THAT(twice.message, Catch::StartsWith("bad.scene:2:1: ") && Catch::Contains("second"));
     const Caught fov = parse_error("camera fov 180\nsphere 1");
     CAPTURE(fov.message);
-    CHECK_THAT(fov.message, Catch::StartsWith("bad.scene:1:8: ") &&
-                                Catch::Contains("between 0 and 180"));
+    CHECK_THAT(fov.message,
+               Catch::StartsWith("bad.scene:1:8: ") && Catch::Contains("between 0 and 180"));
     const Caught same = parse_error("camera eye 0 0 0 target 0 0 0\nsphere 1");
     CAPTURE(same.message);
     CHECK_THAT(same.message, Catch::Contains("same point"));
@@ -322,8 +321,8 @@ TEST_CASE("scene_file load_scene reads a file and names errors after its path",
     const Scene s = load_scene(good);
     CHECK(s.name == "scene_file_test_good.scene");
     CHECK(s.camera.eye == vec3(0, 1, 6));
-    CHECK_THROWS_WITH(load_scene(bad), Catch::StartsWith(bad + ":3:1: ") &&
-                                           Catch::Contains("the end of the file"));
+    CHECK_THROWS_WITH(load_scene(bad),
+                      Catch::StartsWith(bad + ":3:1: ") && Catch::Contains("the end of the file"));
 }
 
 // --- round trip --------------------------------------------------------------------------------
@@ -334,16 +333,15 @@ TEST_CASE("scene_file scene_to_text round trip gives the same field and camera",
     for (const std::string& name : builtin_scene_names()) scenes.push_back(builtin_scene(name));
     Scene all;
     all.name = "every kind";
-    all.root = unite({
-        sphere(1.25f), box({0.3f, 0.7f, 0.1f}), torus(0.9f, 0.15f), cylinder(0.4f, 0.8f),
-        plane({0.3f, 1, -0.2f}, 1.7f), intersect({box(vec3(1)), sphere(1.2f)}),
-        subtract(box(vec3(1)), sphere(1.2f)),
-        smooth_unite(0.35f, {sphere(1), translate({1.1f, 0, 0}, sphere(0.5f))}),
-        translate({1.0f / 3.0f, -2, 3}, torus(1, 0.2f)),
-        rotate({1, 2, 3}, 73.0f, box({0.2f, 1, 0.3f})),
-        rotate({0, 1, 0}, -120.0f, translate({1, 0, 0}, sphere(0.3f))),
-        scale(0.7f, unite({sphere(0.5f), cylinder(0.1f, 2)})),
-        repeat({2, 3, 4}, sphere(0.25f)), unite({})});
+    all.root = unite({sphere(1.25f), box({0.3f, 0.7f, 0.1f}), torus(0.9f, 0.15f),
+                      cylinder(0.4f, 0.8f), plane({0.3f, 1, -0.2f}, 1.7f),
+                      intersect({box(vec3(1)), sphere(1.2f)}), subtract(box(vec3(1)), sphere(1.2f)),
+                      smooth_unite(0.35f, {sphere(1), translate({1.1f, 0, 0}, sphere(0.5f))}),
+                      translate({1.0f / 3.0f, -2, 3}, torus(1, 0.2f)),
+                      rotate({1, 2, 3}, 73.0f, box({0.2f, 1, 0.3f})),
+                      rotate({0, 1, 0}, -120.0f, translate({1, 0, 0}, sphere(0.3f))),
+                      scale(0.7f, unite({sphere(0.5f), cylinder(0.1f, 2)})),
+                      repeat({2, 3, 4}, sphere(0.25f)), unite({})});
     all.camera = Camera{{1.5f, -2, 9}, {0.1f, 0.2f, 0.3f}, {0, 1, 0}, 33.3f, 640, 360};
     all.light = {-1, 7.25f, 2};
     scenes.push_back(all);

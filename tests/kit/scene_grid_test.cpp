@@ -83,7 +83,8 @@ void check_same_mesh(const Mesh& a, const Mesh& b) {
     REQUIRE(b.positions.size() == a.positions.size());
     REQUIRE(b.triangles.size() == a.triangles.size());
     if (!a.positions.empty())  // memcmp of an empty vector's null data is undefined
-        CHECK(std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * sizeof(vec3)) == 0);
+        CHECK(std::memcmp(a.positions.data(), b.positions.data(),
+                          a.positions.size() * sizeof(vec3)) == 0);
     CHECK(a.triangles == b.triangles);
 }
 
@@ -104,7 +105,7 @@ SceneGridStats check_case(const Case& c, SceneGridSettings s = {}) {
     const Grid3 pruned = sample_scene(c.program, c.lo, c.hi, c.n, &st, s);
     const long differing = check_grid(full, pruned, c.iso);
     CHECK(st.corners == long(full.values.size()));
-    CHECK(differing <= st.corners_skipped); // only skipped corners may differ
+    CHECK(differing <= st.corners_skipped);  // only skipped corners may differ
     CHECK(st.full_node_evaluations == st.corners * c.program.size());
     CHECK(st.node_evaluations <= st.full_node_evaluations);
     INFO("skipped " << st.corners_skipped << " of " << st.corners << " corners, "
@@ -139,7 +140,7 @@ std::pair<vec3, vec3> box_of(const std::string& name) {
     return {shift + vec3(-6.0f), shift + vec3(6.0f)};
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("scene_grid every built-in scene meshes as fully sampled, bit for bit",
           "[kit][scene_grid]") {
@@ -186,7 +187,7 @@ TEST_CASE("scene_grid scene files with rotate, scale, repeat, subtraction and sm
     for (const char* text : texts) {
         const Case c{text, Program(parse_scene(text).root), vec3(-5.0f), vec3(5.0f), ivec3(37)};
         check_case(c);
-        check_case(c, SceneGridSettings{0.0f, true, 2, 0}); // the deepest octree, 2^3 leaves
+        check_case(c, SceneGridSettings{0.0f, true, 2, 0});  // the deepest octree, 2^3 leaves
     }
 }
 
@@ -207,8 +208,7 @@ TEST_CASE("scene_grid sizes: n = 2, one corner thick, odd and uneven, other iso 
     CHECK(st.node_evaluations == 0);
     // The empty scene: +inf everywhere, kept as +inf.
     const Grid3 empty = sample_scene(Program(unite({})), vec3(-1.0f), vec3(1.0f), ivec3(5));
-    for (float v : empty.values)
-        CHECK(v == std::numeric_limits<float>::infinity());
+    for (float v : empty.values) CHECK(v == std::numeric_limits<float>::infinity());
     CHECK_THROWS_WITH(sample_scene(classic, vec3(0.0f), vec3(1.0f), ivec3(0, 4, 4)),
                       Catch::Contains("size"));
     CHECK_THROWS_WITH(
@@ -227,9 +227,8 @@ TEST_CASE("scene_grid NaN-producing scenes are never skipped where NaN may be",
                  vec3(4.0f), ivec3(45)};
     const Grid3 full = sample_full(c.program, c.lo, c.hi, c.n);
     long nan = 0, finite = 0;
-    for (float v : full.values)
-        nan += std::isnan(v), finite += std::isfinite(v);
-    REQUIRE(nan > 0); // the scene does make NaN, and a surface
+    for (float v : full.values) nan += std::isnan(v), finite += std::isfinite(v);
+    REQUIRE(nan > 0);  // the scene does make NaN, and a surface
     REQUIRE(finite > 0);
     check_case(c);
     // NaN everywhere (the smooth union of two empty unions, inf - inf), and beside a sphere.
@@ -252,8 +251,7 @@ TEST_CASE("scene_grid NaN-producing scenes are never skipped where NaN may be",
 const char* const kOverflowedRepeat =
     "union { scale 1.2e-38 { repeat 1 1 1 { translate 10 0 0 { sphere 0.1 } } } sphere 1 }";
 
-TEST_CASE("scene_grid a repeat of an overflowed point: same mesh",
-          "[kit][scene_grid]") {
+TEST_CASE("scene_grid a repeat of an overflowed point: same mesh", "[kit][scene_grid]") {
     const Program program(parse_scene(kOverflowedRepeat).root);
     const ivec3 n(25);
     const Grid3 full = sample_full(program, vec3(-6.0f), vec3(6.0f), n);
@@ -289,7 +287,7 @@ TEST_CASE("scene_grid a slice of a scene contours as fully sampled, bit for bit"
         const Program program(builtin_scene(name).root);
         for (SliceAxis axis : {SliceAxis::x, SliceAxis::y, SliceAxis::z}) {
             const float at =
-                axis == SliceAxis::y ? 0.2f : 0.5f; // through a row of the field's shapes
+                axis == SliceAxis::y ? 0.2f : 0.5f;  // through a row of the field's shapes
             const vec2 lo(-6.5f, -6.5f), hi(6.5f, 6.0f);
             const ivec2 n(161, 151);
             CAPTURE(name, int(axis));
@@ -311,7 +309,7 @@ TEST_CASE("scene_grid a slice of a scene contours as fully sampled, bit for bit"
             const Contour a = contour_grid(full, o), b = contour_grid(pruned, o);
             CAPTURE(a.segments.size(), st.corners_skipped, st.corners);
             CHECK(!a.segments.empty());
-            CHECK(a.points == b.points); // exact: dvec2 ==, the crossings are the same doubles
+            CHECK(a.points == b.points);  // exact: dvec2 ==, the crossings are the same doubles
             CHECK(a.segments == b.segments);
             CHECK(a.keys == b.keys);
             CHECK(a.crossed_cells == b.crossed_cells);

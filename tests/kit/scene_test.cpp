@@ -68,11 +68,15 @@ Node random_tree(Random& rng, int depth) {
     case 4: return plane(v(-1.0f, 1.0f) + vec3(0, 0.01f, 0), u(-1.0f, 1.0f));
     case 5: return unite(kids(1 + int(rng.next() * 3)));
     case 6: return intersect(kids(1 + int(rng.next() * 3)));
-    case 7: { auto c = kids(2); return subtract(std::move(c[0]), std::move(c[1])); }
+    case 7: {
+        auto c = kids(2);
+        return subtract(std::move(c[0]), std::move(c[1]));
+    }
     case 8: return smooth_unite(u(0.0f, 0.8f), kids(2 + int(rng.next() * 2)));
     case 9: return translate(v(-2.0f, 2.0f), random_tree(rng, depth - 1));
-    case 10: return rotate(v(-1.0f, 1.0f) + vec3(0.01f, 0, 0), u(-180.0f, 180.0f),
-                           random_tree(rng, depth - 1));
+    case 10:
+        return rotate(v(-1.0f, 1.0f) + vec3(0.01f, 0, 0), u(-180.0f, 180.0f),
+                      random_tree(rng, depth - 1));
     case 11: return scale(u(0.3f, 3.0f), random_tree(rng, depth - 1));
     default: return repeat(v(0.5f, 3.0f), random_tree(rng, depth - 1));
     }
@@ -104,23 +108,41 @@ TEST_CASE("scene builders reject bad parameters with std::invalid_argument namin
         {"sphere(-1)", "radius", [] { sphere(-1.0f); }},
         {"sphere(NaN)", "radius", [] { sphere(kNaN); }},
         {"sphere(inf)", "radius", [] { sphere(kInf); }},
-        {"box(1, -1, 1)", "half-extents", [] { box({1.0f, -1.0f, 1.0f}); }},
+        {"box(1, -1, 1)", "half-extents",
+         [] {
+             box({1.0f, -1.0f, 1.0f});
+         }},
         {"box(NaN)", "half-extents", [] { box(vec3(kNaN)); }},
         {"torus(1, -0.1)", "radi", [] { torus(1.0f, -0.1f); }},
         {"torus(-1, 0.1)", "radi", [] { torus(-1.0f, 0.1f); }},
         {"cylinder(-1, 1)", "radius", [] { cylinder(-1.0f, 1.0f); }},
         {"cylinder(1, -1)", "half-height", [] { cylinder(1.0f, -1.0f); }},
         {"plane(0, 0, 0)", "normal", [] { plane(vec3(0.0f), 1.0f); }},
-        {"plane(inf normal)", "normal", [] { plane({kInf, 1.0f, 0.0f}, 1.0f); }},
+        {"plane(inf normal)", "normal",
+         [] {
+             plane({kInf, 1.0f, 0.0f}, 1.0f);
+         }},
         {"smooth_unite(NaN)", "k", [] { smooth_unite(kNaN, {sphere(1.0f)}); }},
-        {"translate(inf)", "offset", [] { translate({kInf, 0, 0}, sphere(1.0f)); }},
+        {"translate(inf)", "offset",
+         [] {
+             translate({kInf, 0, 0}, sphere(1.0f));
+         }},
         {"rotate(axis 0)", "axis", [] { rotate(vec3(0.0f), 30.0f, sphere(1.0f)); }},
-        {"rotate(angle NaN)", "angle", [] { rotate({0, 1, 0}, kNaN, sphere(1.0f)); }},
+        {"rotate(angle NaN)", "angle",
+         [] {
+             rotate({0, 1, 0}, kNaN, sphere(1.0f));
+         }},
         {"scale(0)", "factor", [] { scale(0.0f, sphere(1.0f)); }},
         {"scale(-2)", "factor", [] { scale(-2.0f, sphere(1.0f)); }},
         {"scale(inf)", "factor", [] { scale(kInf, sphere(1.0f)); }},
-        {"repeat(1, 0, 1)", "period", [] { repeat({1.0f, 0.0f, 1.0f}, sphere(0.2f)); }},
-        {"repeat(-1, 1, 1)", "period", [] { repeat({-1.0f, 1.0f, 1.0f}, sphere(0.2f)); }},
+        {"repeat(1, 0, 1)", "period",
+         [] {
+             repeat({1.0f, 0.0f, 1.0f}, sphere(0.2f));
+         }},
+        {"repeat(-1, 1, 1)", "period",
+         [] {
+             repeat({-1.0f, 1.0f, 1.0f}, sphere(0.2f));
+         }},
     };
     for (const Bad& b : cases) {
         CAPTURE(b.call);
@@ -129,14 +151,13 @@ TEST_CASE("scene builders reject bad parameters with std::invalid_argument namin
     }
 }
 
-TEST_CASE("scene plane builder names the offset when the offset is not finite",
-          "[kit][scene]") {
+TEST_CASE("scene plane builder names the offset when the offset is not finite", "[kit][scene]") {
     CHECK_THROWS_AS(plane({0, 1, 0}, kNaN), std::invalid_argument);
     CHECK_THROWS_WITH(plane({0, 1, 0}, kNaN), Catch::Contains("offset"));
 }
 
 TEST_CASE("scene builders accept the edge values they document", "[kit][scene]") {
-    CHECK_NOTHROW(sphere(0.0f));                         // a point
+    CHECK_NOTHROW(sphere(0.0f));  // a point
     CHECK_NOTHROW(box(vec3(0.0f)));
     CHECK_NOTHROW(smooth_unite(0.0f, {sphere(1.0f)}));  // k <= 0: a plain union
     CHECK_NOTHROW(smooth_unite(-1.0f, {sphere(1.0f)}));
@@ -149,8 +170,8 @@ TEST_CASE("scene node_keyword and node_is_exact describe each kind", "[kit][scen
     CHECK(std::string(node_keyword(NodeKind::smooth_union)) == "smooth_union");
     CHECK(std::string(node_keyword(NodeKind::union_)) == "union");
     CHECK(std::string(node_keyword(NodeKind::repeat)) == "repeat");
-    for (NodeKind k : {NodeKind::sphere, NodeKind::box, NodeKind::torus, NodeKind::cylinder,
-                       NodeKind::plane}) {
+    for (NodeKind k :
+         {NodeKind::sphere, NodeKind::box, NodeKind::torus, NodeKind::cylinder, NodeKind::plane}) {
         CAPTURE(node_keyword(k));
         CHECK(node_is_exact(k));
     }
@@ -219,8 +240,10 @@ TEST_CASE("scene Program agrees with eval_tree for every node kind", "[kit][scen
         {"scale with 2 children", with_children(scale(2.5f, s), {s, translate({1, 0, 0}, s)})},
         {"repeat", repeat({1.0f, 2.0f, 1.5f}, sphere(0.3f))},
         {"nested transforms",
-         translate({1, 0, 0}, rotate({0, 1, 0}, 45.0f, scale(1.5f, translate({0.5f, 0, 0},
-                                                   rotate({1, 0, 0}, -30.0f, box(vec3(0.4f)))))))},
+         translate({1, 0, 0},
+                   rotate({0, 1, 0}, 45.0f,
+                          scale(1.5f, translate({0.5f, 0, 0},
+                                                rotate({1, 0, 0}, -30.0f, box(vec3(0.4f)))))))},
         {"repeat of scaled rotation",
          repeat(vec3(2.0f), scale(0.5f, rotate({0, 0, 1}, 30.0f, torus(1.0f, 0.2f))))},
         {"smooth union of transformed CSG",
@@ -289,30 +312,29 @@ TEST_CASE("scenes the classic scene matches the peer benchmark's scene and camer
     const Scene s = builtin_scene("classic");
     const Program f(s.root);
     // 1e-5: float32 roundings of values ~1.
-    CHECK_THAT(f.eval({-2, 0, 0}), WithinAbs(-1.0, 1e-5));   // sphere centre
-    CHECK_THAT(f.eval({0, 0, 0}), WithinAbs(-0.75, 1e-5));   // box centre
-    CHECK_THAT(f.eval({3.2f, 0, 0}), WithinAbs(-0.35, 1e-5)); // torus core
-    CHECK_THAT(f.eval({0, 3, 0}), WithinAbs(2.25, 1e-5));    // above the box
+    CHECK_THAT(f.eval({-2, 0, 0}), WithinAbs(-1.0, 1e-5));     // sphere centre
+    CHECK_THAT(f.eval({0, 0, 0}), WithinAbs(-0.75, 1e-5));     // box centre
+    CHECK_THAT(f.eval({3.2f, 0, 0}), WithinAbs(-0.35, 1e-5));  // torus core
+    CHECK_THAT(f.eval({0, 3, 0}), WithinAbs(2.25, 1e-5));      // above the box
     CHECK(s.camera.eye == vec3(8, 5, 7));
     CHECK(s.camera.target == vec3(0, 0, 0));
     CHECK(s.camera.up == vec3(0, 1, 0));
     CHECK(s.camera.width == 640);
     CHECK(s.camera.height == 360);
     // Effective vertical fov of the shader's H-not-H/2 convention: 2 atan(0.5 tan 22.5 deg).
-    const double want = 2.0 * std::atan(0.5 * std::tan(22.5 * 3.14159265358979 / 180.0)) * 180.0 /
-                        3.14159265358979;
+    const double want =
+        2.0 * std::atan(0.5 * std::tan(22.5 * 3.14159265358979 / 180.0)) * 180.0 / 3.14159265358979;
     CAPTURE(s.camera.fov_y_deg, want);
     CHECK_THAT(s.camera.fov_y_deg, WithinAbs(want, 1e-4));  // float32 of ~23.4
     CHECK_THAT(s.camera.fov_y_deg, WithinAbs(23.4, 0.01));
     CHECK(s.light == vec3(4, 8, 6));
 }
 
-TEST_CASE("scenes builtin_scene and resolve_scene errors list the built-in names",
-          "[kit][scene]") {
+TEST_CASE("scenes builtin_scene and resolve_scene errors list the built-in names", "[kit][scene]") {
     CHECK_THROWS_AS(builtin_scene("no-such-scene"), std::invalid_argument);
-    CHECK_THROWS_WITH(builtin_scene("no-such-scene"),
-                      Catch::Contains("no-such-scene") && Catch::Contains("classic") &&
-                          Catch::Contains("csg"));
+    CHECK_THROWS_WITH(builtin_scene("no-such-scene"), Catch::Contains("no-such-scene") &&
+                                                          Catch::Contains("classic") &&
+                                                          Catch::Contains("csg"));
     const std::string missing = temp_path("scene_test_does_not_exist.scene");
     fs::remove(missing);
     CHECK_THROWS_AS(resolve_scene(missing), std::invalid_argument);

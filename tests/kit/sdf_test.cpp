@@ -40,10 +40,19 @@ struct NamedSdf {
 std::vector<NamedSdf> exact_primitives() {
     return {
         {"sdSphere r=1", [](vec3 p) { return sdSphere(p, 1.0f); }},
-        {"sdBox (0.5, 1, 0.75)", [](vec3 p) { return sdBox(p, {0.5f, 1.0f, 0.75f}); }},
-        {"sdTorus (1, 0.3)", [](vec3 p) { return sdTorus(p, {1.0f, 0.3f}); }},
+        {"sdBox (0.5, 1, 0.75)",
+         [](vec3 p) {
+             return sdBox(p, {0.5f, 1.0f, 0.75f});
+         }},
+        {"sdTorus (1, 0.3)",
+         [](vec3 p) {
+             return sdTorus(p, {1.0f, 0.3f});
+         }},
         {"sdCylinder r=0.6 h=1", [](vec3 p) { return sdCylinder(p, 0.6f, 1.0f); }},
-        {"sdPlane n=(0,1,0) h=0.5", [](vec3 p) { return sdPlane(p, {0, 1, 0}, 0.5f); }},
+        {"sdPlane n=(0,1,0) h=0.5",
+         [](vec3 p) {
+             return sdPlane(p, {0, 1, 0}, 0.5f);
+         }},
     };
 }
 
@@ -77,8 +86,8 @@ TEST_CASE("sdf sdTorus gives analytic values on the core, the axis and outside",
     CHECK_THAT(sdTorus({0, 0, 0}, t), WithinAbs(1.5, 1e-6));    // centre: R - r
     CHECK_THAT(sdTorus({0, 0, -2}, t), WithinAbs(-0.5, 1e-6));  // core, on the z axis
     CHECK_THAT(sdTorus({0, 1, 0}, t), WithinAbs(std::sqrt(5.0) - 0.5, 1e-6));
-    CHECK_THAT(sdTorus({0, 0, 4}, t), WithinAbs(1.5, 1e-6));    // outside the ring
-    CHECK_THAT(sdTorus({2, 2, 0}, t), WithinAbs(1.5, 1e-6));    // above the core (axis is y)
+    CHECK_THAT(sdTorus({0, 0, 4}, t), WithinAbs(1.5, 1e-6));  // outside the ring
+    CHECK_THAT(sdTorus({2, 2, 0}, t), WithinAbs(1.5, 1e-6));  // above the core (axis is y)
 }
 
 TEST_CASE("sdf sdCylinder gives analytic values at the side, the cap, the rim and inside",
@@ -265,10 +274,10 @@ TEST_CASE("slice gradient_error_slice is ~0 for a sphere and ~1 for twice a sphe
           "[kit][sdf][slice]") {
     SlicePlane plane;
     const int w = 32, h = 18;  // pixel centres never hit the origin (the sphere's kink)
-    const Image exact = gradient_error_slice([](vec3 p) { return sdSphere(p, 1.0f); }, plane, w,
-                                             h, 1e-3f);
-    const Image twice = gradient_error_slice([](vec3 p) { return 2.0f * sdSphere(p, 1.0f); },
-                                             plane, w, h, 1e-3f);
+    const Image exact =
+        gradient_error_slice([](vec3 p) { return sdSphere(p, 1.0f); }, plane, w, h, 1e-3f);
+    const Image twice =
+        gradient_error_slice([](vec3 p) { return 2.0f * sdSphere(p, 1.0f); }, plane, w, h, 1e-3f);
     float exact_max = 0, twice_min = 1e9f;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
@@ -284,9 +293,9 @@ TEST_CASE("slice gradient_error_slice is ~0 for a sphere and ~1 for twice a sphe
 TEST_CASE("slice colour_slice: surface white, outside warm, inside cool, NaN no-value grey",
           "[kit][sdf][slice]") {
     Image values(4, 1, 1);
-    values.at(0, 0) = 0.0f;   // on the surface
-    values.at(1, 0) = 1.27f;  // outside, between iso-lines (spacing 0.5)
-    values.at(2, 0) = -0.77f; // inside, between iso-lines
+    values.at(0, 0) = 0.0f;    // on the surface
+    values.at(1, 0) = 1.27f;   // outside, between iso-lines (spacing 0.5)
+    values.at(2, 0) = -0.77f;  // inside, between iso-lines
     values.at(3, 0) = kNaN;
     const Image c = colour_slice(values, 0.5f, 0.01f);
     REQUIRE(c.channels == 3);
@@ -370,9 +379,9 @@ TEST_CASE("exactness finds that half a sphere is a bound but not exact", "[kit][
 
 TEST_CASE("exactness counts non-finite samples instead of using them", "[kit][sdf][exactness]") {
     // NaN in the half x > 0: roughly half the samples are non-finite, the rest are a sphere.
-    const Exactness e = measure_exactness(
-        [](vec3 p) { return p.x > 0.0f ? kNaN : sdSphere(p, 1.0f); }, vec3(-2.0f), vec3(2.0f),
-        500, 32);
+    const Exactness e =
+        measure_exactness([](vec3 p) { return p.x > 0.0f ? kNaN : sdSphere(p, 1.0f); }, vec3(-2.0f),
+                          vec3(2.0f), 500, 32);
     CAPTURE(e.non_finite, e.samples);
     CHECK(e.samples == 500);
     CHECK(e.non_finite > 150);
@@ -390,7 +399,8 @@ TEST_CASE("exactness is deterministic", "[kit][sdf][exactness]") {
     CHECK(a.violations == b.violations);
 }
 
-TEST_CASE("exactness finds that an intersection is a bound but not exact", "[kit][sdf][exactness]") {
+TEST_CASE("exactness finds that an intersection is a bound but not exact",
+          "[kit][sdf][exactness]") {
     // A thin wedge, max of two planes 20 degrees apart, edge on the z axis, opening towards -x:
     // |grad| = 1 almost everywhere, but beyond the edge (x > 0) max(planes) = x cos 80 deg while
     // the true distance is ~x, so f under-estimates by up to ~1.6 in the box: only under_max

@@ -124,8 +124,7 @@ TEST_CASE("trace sphere_trace counts one evaluation per step", "[kit][trace]") {
     }
 }
 
-TEST_CASE("trace sphere_trace reports NaN as bad_value and treats +inf as a miss",
-          "[kit][trace]") {
+TEST_CASE("trace sphere_trace reports NaN as bad_value and treats +inf as a miss", "[kit][trace]") {
     const Ray ray{{0, 0, 5}, {0, 0, -1}};
     const TraceSettings s;
     SECTION("NaN everywhere") {
@@ -262,14 +261,12 @@ TEST_CASE("trace render without shading makes no shaded image and no normal eval
     CHECK(img.evaluations == steps);
 }
 
-TEST_CASE("trace render of a NaN field marks bad values and keeps depth finite",
-          "[kit][trace]") {
+TEST_CASE("trace render of a NaN field marks bad values and keeps depth finite", "[kit][trace]") {
     Camera cam;
     cam.width = 20;
     cam.height = 10;
-    const TraceImages img =
-        render([](vec3 p) { return p.x > 0 ? kNaN : sdf::sdSphere(p, 1.0f); }, cam,
-               settings_with_threads(2));
+    const TraceImages img = render([](vec3 p) { return p.x > 0 ? kNaN : sdf::sdSphere(p, 1.0f); },
+                                   cam, settings_with_threads(2));
     long bad = 0;
     for (float r : img.reason.pixels) bad += r == float(int(StopReason::bad_value));
     CAPTURE(bad);
@@ -333,7 +330,8 @@ TEST_CASE("trace parallel_tiles called from inside a tile and from two threads a
     // The pool runs one call at a time; a call from inside a tile or beside another call runs on
     // threads of its own. Either way every pixel is visited exactly once.
     std::atomic<int> inner_wrong{0};
-    parallel_tiles(4, 4, 2, 2, [&](int, int, int, int) { inner_wrong += pixels_not_visited_once(40, 24, 2); });
+    parallel_tiles(4, 4, 2, 2,
+                   [&](int, int, int, int) { inner_wrong += pixels_not_visited_once(40, 24, 2); });
     CHECK(inner_wrong == 0);
     std::atomic<int> wrong{0};
     std::vector<std::thread> callers;
@@ -360,8 +358,7 @@ Image solid(int w, int h, vec3 c) {
 long count_colour(const Image& img, int x0, int y0, int x1, int y1, vec3 c) {
     long n = 0;
     for (int y = y0; y < y1; ++y)
-        for (int x = x0; x < x1; ++x)
-            n += max_component(abs(img.rgb(x, y) - c)) <= 2.0f / 255.0f;
+        for (int x = x0; x < x1; ++x) n += max_component(abs(img.rgb(x, y) - c)) <= 2.0f / 255.0f;
     return n;
 }
 
@@ -408,8 +405,7 @@ TEST_CASE("figure an unfinished panel draws the not-implemented pattern", "[kit]
     const int x_done = 24, x_todo = 24 + 224, x_empty = 24 + 2 * 224, y0 = 44;
     const long area = 200L * 120L;
     // The finished panel shows its image.
-    CHECK(count_colour(img, x_done + 4, y0 + 4, x_done + 196, y0 + 116, {1, 0, 0}) ==
-          192L * 112L);
+    CHECK(count_colour(img, x_done + 4, y0 + 4, x_done + 196, y0 + 116, {1, 0, 0}) == 192L * 112L);
     // The unfinished one ignores its image: grey stripes (0.86 and 0.74) and dark text.
     for (int x0 : {x_todo, x_empty}) {
         CAPTURE(x0);
@@ -428,8 +424,7 @@ TEST_CASE("figure an unfinished panel draws the not-implemented pattern", "[kit]
     // The two patterns differ: one names the task, the other says "no image".
     long differ = 0;
     for (int y = y0; y < y0 + 120; ++y)
-        for (int x = 0; x < 200; ++x)
-            differ += img.rgb(x_todo + x, y) != img.rgb(x_empty + x, y);
+        for (int x = 0; x < 200; ++x) differ += img.rgb(x_todo + x, y) != img.rgb(x_empty + x, y);
     CHECK(differ > 50);
 }
 
@@ -476,7 +471,8 @@ TEST_CASE("trace render_packets gives the same images as render, bit for bit", "
     }
 }
 
-TEST_CASE("trace without diagnostics writes depth and shaded only, the same floats", "[kit][trace]") {
+TEST_CASE("trace without diagnostics writes depth and shaded only, the same floats",
+          "[kit][trace]") {
     const Scene scene = builtin_scene("classic");
     const Program sdf(scene.root);
     const Camera cam = small_classic_camera(scene);

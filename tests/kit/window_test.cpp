@@ -19,21 +19,11 @@ namespace {
 std::string describe(const Input& in) {
     std::ostringstream os;
     switch (in.kind) {
-    case Input::Kind::key:
-        os << "key " << int(in.key);
-        break;
-    case Input::Kind::click:
-        os << "click " << in.mouse;
-        break;
-    case Input::Kind::drag:
-        os << "drag " << in.mouse;
-        break;
-    case Input::Kind::release:
-        os << "release " << in.mouse;
-        break;
-    case Input::Kind::tick:
-        os << "tick " << in.dt_s;
-        break;
+    case Input::Kind::key: os << "key " << int(in.key); break;
+    case Input::Kind::click: os << "click " << in.mouse; break;
+    case Input::Kind::drag: os << "drag " << in.mouse; break;
+    case Input::Kind::release: os << "release " << in.mouse; break;
+    case Input::Kind::tick: os << "tick " << in.dt_s; break;
     }
     if (in.key == Key::digit) os << " digit " << in.digit;
     return os.str();
@@ -79,7 +69,7 @@ kit::WindowOptions small_options(const fs::path& record, const std::string& scri
     return o;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("window script parses every shared key", "[kit][window]") {
     using A = ScriptEvent::Action;
@@ -114,8 +104,7 @@ TEST_CASE("window script parses mouse events, wait:N, case and whitespace", "[ki
     CHECK(events[1].input.kind == Input::Kind::drag);
     CHECK(events[1].input.mouse == kit::vec2(30.5f, -4.0f));
     CHECK(events[2].input.kind == Input::Kind::release);
-    for (int i = 3; i < 6; ++i)
-        CHECK(events[i].input.kind == Input::Kind::tick);
+    for (int i = 3; i < 6; ++i) CHECK(events[i].input.kind == Input::Kind::tick);
     CHECK(events[6].input.key == Key::step);
     CHECK(kit::parse_script("").empty());
     CHECK(kit::parse_script(" \n ").empty());
@@ -185,7 +174,7 @@ TEST_CASE("window scripted run delivers the scripted inputs in order and records
         CHECK(got.mouse == want.mouse);
         if (want.kind == Input::Kind::tick) CHECK(got.dt_s == Approx(kit::script_frame_s));
     }
-    CHECK(SDL_WasInit(0) == 0); // SDL is shut down after the run
+    CHECK(SDL_WasInit(0) == 0);  // SDL is shut down after the run
 }
 
 TEST_CASE("window H toggles the help overlay and S writes a screenshot", "[kit][window]") {
@@ -194,7 +183,7 @@ TEST_CASE("window H toggles the help overlay and S writes a screenshot", "[kit][
     RecordingLab rec;
     const int frames = kit::run_window(small_options(dir, "h h s s f"), rec.lab());
     CHECK(frames == 6);
-    CHECK(rec.inputs.empty()); // h, s and f belong to the window
+    CHECK(rec.inputs.empty());  // h, s and f belong to the window
 
     const kit::Image before = kit::read_image((dir / "frame_0000.png").string());
     const kit::Image help = kit::read_image((dir / "frame_0001.png").string());
@@ -276,7 +265,7 @@ TEST_CASE("window HUD and help draw on any canvas", "[kit][window]") {
 }
 
 TEST_CASE("window scripted run works when SDL has no video driver at all", "[kit][window]") {
-    setenv("SDL_VIDEODRIVER", "no_such_driver", 1); // SDL_Init(SDL_INIT_VIDEO) fails
+    setenv("SDL_VIDEODRIVER", "no_such_driver", 1);  // SDL_Init(SDL_INIT_VIDEO) fails
     const fs::path dir = scratch("no_sdl");
     RecordingLab rec;
     const int frames = kit::run_window(small_options(dir, "space h s space"), rec.lab());

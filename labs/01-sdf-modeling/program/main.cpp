@@ -24,13 +24,15 @@ using namespace lab01;
 namespace {
 
 const LabInfo kInfo{
-    "lab01-sdf-modeling", "Lab 01 — SDF modeling",
+    "lab01-sdf-modeling",
+    "Lab 01 — SDF modeling",
     "Renders a scene with your functions from labs/01-sdf-modeling/lab01.cpp beside the\n"
     "engine's reference, with their difference; a slice of the field with iso-lines; and\n"
     "| |grad f| - 1 |, which is 0 where the field is an exact distance. A function you have\n"
     "not done yet is filled in from the engine, and the figure says so. The lab's scenes, one\n"
     "per task: t1-primitives, t2-csg, t3-transforms, t4-smooth (--scene, or Space).",
-    "csg", "out/lab01",
+    "csg",
+    "out/lab01",
     {"Tab  render / slice / |grad f| - 1", "+/-  move the slice plane (z)",
      "Space, Backspace  next / previous built-in scene", "drag  orbit the camera"}};
 
@@ -70,8 +72,10 @@ int headless(const LabOptions& o, State s) {
     std::cout << "lab01: figures written to " << o.out << "/\n";
     TraceSettings ts;  // the render view's frame, counted (the figure's caption shows the hint)
     ts.epsilon = scene_epsilon(s.scene.camera), ts.shade = false;
-    const TraceHealth health = trace_health(render(Program(s.scene.root), s.scene.camera, ts), ts, s.scene.camera);
-    std::cout << "lab01: engine frame: " << health.summary() << "\n" << (health.ok() ? "" : "lab01: " + health.hint() + "\n");
+    const TraceHealth health =
+        trace_health(render(Program(s.scene.root), s.scene.camera, ts), ts, s.scene.camera);
+    std::cout << "lab01: engine frame: " << health.summary() << "\n"
+              << (health.ok() ? "" : "lab01: " + health.hint() + "\n");
     return 0;
 }
 

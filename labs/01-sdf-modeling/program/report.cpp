@@ -32,34 +32,64 @@ struct Case {
 
 // The shapes of the exactness table, each built from your functions.
 std::vector<Case> cases() {
-    const mat3 R = mat3(glm::cos(0.5f), glm::sin(0.5f), 0, -glm::sin(0.5f), glm::cos(0.5f), 0, 0, 0, 1);
+    const mat3 R =
+        mat3(glm::cos(0.5f), glm::sin(0.5f), 0, -glm::sin(0.5f), glm::cos(0.5f), 0, 0, 0, 1);
     auto sphere_at = [](vec3 c, float r) { return [=](vec3 p) { return sdSphere(p - c, r); }; };
     return {
         {"sdSphere", "exact", [](vec3 p) { return sdSphere(p, 1.0f); }},
-        {"sdBox", "exact", [](vec3 p) { return sdBox(p, {0.8f, 0.5f, 0.6f}); }},
-        {"sdTorus", "exact", [](vec3 p) { return sdTorus(p, {1.0f, 0.3f}); }},
+        {"sdBox", "exact",
+         [](vec3 p) {
+             return sdBox(p, {0.8f, 0.5f, 0.6f});
+         }},
+        {"sdTorus", "exact",
+         [](vec3 p) {
+             return sdTorus(p, {1.0f, 0.3f});
+         }},
         {"sdCylinder", "exact", [](vec3 p) { return sdCylinder(p, 0.5f, 0.8f); }},
-        {"opUnion", "exact outside", [](vec3 p) { return opUnion(sdSphere(p - vec3(0.5f, 0, 0), 0.8f), sdBox(p + vec3(0.5f, 0, 0), vec3(0.6f))); }},
-        {"opIntersection", "bound", [](vec3 p) { return opIntersection(sdSphere(p - vec3(0.5f, 0, 0), 1.0f), sdSphere(p + vec3(0.5f, 0, 0), 1.0f)); }},
-        {"opSubtraction", "bound", [](vec3 p) { return opSubtraction(sdBox(p, vec3(0.8f)), sdSphere(p, 1.0f)); }},
-        {"opRigid", "exact", [R](vec3 p) { return sdBox(opRigid(p, R, {0.3f, -0.2f, 0.1f}), {0.9f, 0.4f, 0.5f}); }},
-        {"opScale", "exact", [](vec3 p) { return opScale(p, 1.7f, [](vec3 q) { return sdBox(q, vec3(0.5f)); }); }},
+        {"opUnion", "exact outside",
+         [](vec3 p) {
+             return opUnion(sdSphere(p - vec3(0.5f, 0, 0), 0.8f),
+                            sdBox(p + vec3(0.5f, 0, 0), vec3(0.6f)));
+         }},
+        {"opIntersection", "bound",
+         [](vec3 p) {
+             return opIntersection(sdSphere(p - vec3(0.5f, 0, 0), 1.0f),
+                                   sdSphere(p + vec3(0.5f, 0, 0), 1.0f));
+         }},
+        {"opSubtraction", "bound",
+         [](vec3 p) { return opSubtraction(sdBox(p, vec3(0.8f)), sdSphere(p, 1.0f)); }},
+        {"opRigid", "exact",
+         [R](vec3 p) {
+             return sdBox(opRigid(p, R, {0.3f, -0.2f, 0.1f}), {0.9f, 0.4f, 0.5f});
+         }},
+        {"opScale", "exact",
+         [](vec3 p) { return opScale(p, 1.7f, [](vec3 q) { return sdBox(q, vec3(0.5f)); }); }},
         {"opRepeat", "exact", [](vec3 p) { return sdSphere(opRepeat(p, vec3(1.0f)), 0.3f); }},
-        {"opSmoothUnion k=0.5", "bound", [=](vec3 p) { return opSmoothUnion(sphere_at({-0.5f, 0, 0}, 0.6f)(p), sphere_at({0.5f, 0, 0}, 0.6f)(p), 0.5f); }},
-        {"non-uniform scale, naive", "not a bound", [](vec3 p) { return sdSphere(p / vec3(1.8f, 0.6f, 1.0f), 1.0f); }},
-        {"non-uniform scale x min(s)", "bound", [](vec3 p) { return sdSphere(p / vec3(1.8f, 0.6f, 1.0f), 1.0f) * 0.6f; }},
+        {"opSmoothUnion k=0.5", "bound",
+         [=](vec3 p) {
+             return opSmoothUnion(sphere_at({-0.5f, 0, 0}, 0.6f)(p),
+                                  sphere_at({0.5f, 0, 0}, 0.6f)(p), 0.5f);
+         }},
+        {"non-uniform scale, naive", "not a bound",
+         [](vec3 p) { return sdSphere(p / vec3(1.8f, 0.6f, 1.0f), 1.0f); }},
+        {"non-uniform scale x min(s)", "bound",
+         [](vec3 p) { return sdSphere(p / vec3(1.8f, 0.6f, 1.0f), 1.0f) * 0.6f; }},
     };
 }
 
 std::string exactness_section(const std::string& out, bool quick, kit::Sweep& sweep) {
     std::ostringstream md;
     std::ofstream csv(out + "/lab01_exactness.csv");
-    csv << "case,claim,grad_error_p99,grad_error_max,under_max,over_max,violations,samples,tolerance,ns_per_eval,verdict\n";
+    csv << "case,claim,grad_error_p99,grad_error_max,under_max,over_max,violations,samples,"
+           "tolerance,ns_per_eval,verdict\n";
     md << "## Exactness of each primitive and operator\n\n"
-       << "Sampled in the box [-2, 2]^3 (" << (quick ? 500 : 2000) << " points). `| |grad f| - 1 |` "
+       << "Sampled in the box [-2, 2]^3 (" << (quick ? 500 : 2000)
+       << " points). `| |grad f| - 1 |` "
           "is 0 for an exact distance. Against a brute-force distance d_true to the zero set: an "
-          "exact field has |f| = d_true; a bound has |f| <= d_true (it may say less, never more).\n\n"
-       << "| case | claimed | p99 \\| \\|grad f\\| - 1 \\| | max (d_true - \\|f\\|) | max (\\|f\\| - d_true) | not-a-bound samples | ns / eval | measured |\n"
+          "exact field has |f| = d_true; a bound has |f| <= d_true (it may say less, never "
+          "more).\n\n"
+       << "| case | claimed | p99 \\| \\|grad f\\| - 1 \\| | max (d_true - \\|f\\|) | max (\\|f\\| "
+          "- d_true) | not-a-bound samples | ns / eval | measured |\n"
        << "|---|---|---|---|---|---|---|---|\n";
     std::vector<Case> list = cases();
     double tolerance = 0;
@@ -72,18 +102,21 @@ std::string exactness_section(const std::string& out, bool quick, kit::Sweep& sw
                << " is not implemented yet | | | | | |\n";
             continue;
         }
-        kit::Exactness e = kit::measure_exactness(c.f, vec3(-2), vec3(2), quick ? 500 : 2000, quick ? 64 : 96, true);
+        kit::Exactness e = kit::measure_exactness(c.f, vec3(-2), vec3(2), quick ? 500 : 2000,
+                                                  quick ? 64 : 96, true);
         tolerance = e.tolerance;
         std::string verdict = e.exact() ? "exact" : e.bound() ? "bound" : "not a bound";
         md << "| " << c.name << " | " << c.claim << " | " << fmt(e.grad_error_p99) << " | "
-           << fmt(e.under_max) << " | " << fmt(e.over_max) << " | " << e.violations << " / " << e.samples << " | "
-           << fmt(e.ns_per_eval, "%.1f") << " | " << verdict << " |\n";
-        csv << '"' << c.name << "\"," << c.claim << ',' << e.grad_error_p99 << ',' << e.grad_error_max
-            << ',' << e.under_max << ',' << e.over_max << ',' << e.violations << ',' << e.samples << ',' << e.tolerance
-            << ',' << e.ns_per_eval << ',' << verdict << "\n";
+           << fmt(e.under_max) << " | " << fmt(e.over_max) << " | " << e.violations << " / "
+           << e.samples << " | " << fmt(e.ns_per_eval, "%.1f") << " | " << verdict << " |\n";
+        csv << '"' << c.name << "\"," << c.claim << ',' << e.grad_error_p99 << ','
+            << e.grad_error_max << ',' << e.under_max << ',' << e.over_max << ',' << e.violations
+            << ',' << e.samples << ',' << e.tolerance << ',' << e.ns_per_eval << ',' << verdict
+            << "\n";
         kit::SweepRow row;
         row.method = c.name, row.parameter = "case", row.value = double(i);
-        row.error = std::max(e.under_max, e.over_max), row.error_mean = std::numeric_limits<double>::quiet_NaN();
+        row.error = std::max(e.under_max, e.over_max),
+        row.error_mean = std::numeric_limits<double>::quiet_NaN();
         row.time.median_s = row.time.min_s = e.ns_per_eval * 1e-9, row.time.repeats = 3;
         row.work = 1, row.note = verdict;
         sweep.rows.push_back(row);
@@ -111,7 +144,8 @@ void precision_figure(const std::string& path) {
         if (panel.unfinished.empty()) panel.image = kit::render(scene, cam, {}).shaded;
         panels.push_back(panel);
     }
-    kit::draw_panels(panels, {400, 300}, "one scene, three places: floats are 1/1024 apart at 1e4, 1/16 at 1e6")
+    kit::draw_panels(panels, {400, 300},
+                     "one scene, three places: floats are 1/1024 apart at 1e4, 1/16 at 1e6")
         .write_png(path);
 }
 
@@ -124,8 +158,12 @@ std::string precision_section(const std::string& out) {
           "its centre; each point is stored as a float (as a ray's position is), and the error is "
           "against the exact distance of the true point.\n\n"
        << "| D | float spacing at D | max error of f |\n|---|---|---|\n";
-    std::string unfinished = kit::unfinished_task([] { opRigid(vec3(0), mat3(1), vec3(0)); sdSphere(vec3(0), 1); });
-    if (!unfinished.empty()) return md.str() + "| | " + unfinished + " is not implemented yet | |\n\n";
+    std::string unfinished = kit::unfinished_task([] {
+        opRigid(vec3(0), mat3(1), vec3(0));
+        sdSphere(vec3(0), 1);
+    });
+    if (!unfinished.empty())
+        return md.str() + "| | " + unfinished + " is not implemented yet | |\n\n";
     std::ofstream csv(out + "/lab01_precision.csv");
     csv << "distance,float_spacing,max_error\n";
     kit::Random rng(7);
@@ -136,7 +174,8 @@ std::string precision_section(const std::string& out) {
             glm::dvec3 p_true = glm::dvec3(D, 0, 0) + glm::dvec3(rng.in_box(vec3(-2), vec3(2)));
             vec3 p(p_true);  // the nearest float point: far away, floats are far apart
             double exact = glm::length(p_true - glm::dvec3(D, 0, 0)) - 1.0;
-            worst = std::max(worst, std::abs(double(sdSphere(opRigid(p, mat3(1.0f), c), 1.0f)) - exact));
+            worst = std::max(worst,
+                             std::abs(double(sdSphere(opRigid(p, mat3(1.0f), c), 1.0f)) - exact));
         }
         double spacing = std::nextafter(float(D), INFINITY) - float(D);
         md << "| " << fmt(D, "%g") << " | " << fmt(spacing) << " | " << fmt(worst) << " |\n";
@@ -152,7 +191,8 @@ std::string precision_section(const std::string& out) {
 // Each stiff input must give a finite, correct answer or a clear error, never a NaN or a crash.
 std::string stiff_section() {
     std::ostringstream md;
-    md << "## Stiff and extreme cases\n\n| case | your result | expected | ok |\n|---|---|---|---|\n";
+    md << "## Stiff and extreme cases\n\n| case | your result | expected | ok "
+          "|\n|---|---|---|---|\n";
     auto row = [&](const char* name, auto&& run, const char* expected, auto&& ok) {
         std::string result;
         bool good = false;
@@ -166,19 +206,56 @@ std::string stiff_section() {
             result = std::string("error: ") + e.what();
             good = std::string(expected).rfind("error", 0) == 0;
         }
-        md << "| " << name << " | " << result << " | " << expected << " | " << (good ? "yes" : "**no**") << " |\n";
+        md << "| " << name << " | " << result << " | " << expected << " | "
+           << (good ? "yes" : "**no**") << " |\n";
     };
     auto any = [](float) { return true; };
-    row("opSmoothUnion(0.3, 0.5, k = 0)", [] { return opSmoothUnion(0.3f, 0.5f, 0.0f); }, "0.3 (plain min)", [](float v) { return v == 0.3f; });
-    row("opSmoothUnion(0.3, 0.5, k = -1)", [] { return opSmoothUnion(0.3f, 0.5f, -1.0f); }, "0.3 (plain min)", [](float v) { return v == 0.3f; });
-    row("opSmoothUnion(0.3, 0.3, k = 1e-30)", [] { return opSmoothUnion(0.3f, 0.3f, 1e-30f); }, "about 0.3, finite", [](float v) { return std::isfinite(v); });
-    row("opScale(p, s = 0, sphere)", [] { return opScale(vec3(1), 0.0f, [](vec3 q) { return sdSphere(q, 1.0f); }); }, "error naming s", any);
-    row("opRepeat(p, c = (1, 0, 1))", [] { return opRepeat(vec3(1), {1, 0, 1}).x; }, "error naming c", any);
-    row("sdSphere((3, 4, 0), r = 0)", [] { return sdSphere({3, 4, 0}, 0.0f); }, "5 (distance to a point)", [](float v) { return v == 5.0f; });
-    row("sdBox((0, 2, 0), b = 0)", [] { return sdBox({0, 2, 0}, vec3(0)); }, "2", [](float v) { return v == 2.0f; });
-    row("sdTorus((0, 1, 0), t = (1, 0))", [] { return sdTorus({0, 1, 0}, {1, 0}); }, "1.41421 (to the circle)", [](float v) { return std::abs(v - 1.41421356f) < 1e-5f; });
-    row("sdCylinder((0, 3, 0), r = 0, h = 0)", [] { return sdCylinder({0, 3, 0}, 0, 0); }, "3", [](float v) { return v == 3.0f; });
-    row("sdSphere(NaN, 1)", [] { return sdSphere(vec3(NAN), 1.0f); }, "NaN: the tracer stops with 'bad value'", [](float v) { return std::isnan(v); });
+    row(
+        "opSmoothUnion(0.3, 0.5, k = 0)", [] { return opSmoothUnion(0.3f, 0.5f, 0.0f); },
+        "0.3 (plain min)", [](float v) { return v == 0.3f; });
+    row(
+        "opSmoothUnion(0.3, 0.5, k = -1)", [] { return opSmoothUnion(0.3f, 0.5f, -1.0f); },
+        "0.3 (plain min)", [](float v) { return v == 0.3f; });
+    row(
+        "opSmoothUnion(0.3, 0.3, k = 1e-30)", [] { return opSmoothUnion(0.3f, 0.3f, 1e-30f); },
+        "about 0.3, finite", [](float v) { return std::isfinite(v); });
+    row(
+        "opScale(p, s = 0, sphere)",
+        [] { return opScale(vec3(1), 0.0f, [](vec3 q) { return sdSphere(q, 1.0f); }); },
+        "error naming s", any);
+    row(
+        "opRepeat(p, c = (1, 0, 1))",
+        [] {
+            return opRepeat(vec3(1), {1, 0, 1}).x;
+        },
+        "error naming c", any);
+    row(
+        "sdSphere((3, 4, 0), r = 0)",
+        [] {
+            return sdSphere({3, 4, 0}, 0.0f);
+        },
+        "5 (distance to a point)", [](float v) { return v == 5.0f; });
+    row(
+        "sdBox((0, 2, 0), b = 0)",
+        [] {
+            return sdBox({0, 2, 0}, vec3(0));
+        },
+        "2", [](float v) { return v == 2.0f; });
+    row(
+        "sdTorus((0, 1, 0), t = (1, 0))",
+        [] {
+            return sdTorus({0, 1, 0}, {1, 0});
+        },
+        "1.41421 (to the circle)", [](float v) { return std::abs(v - 1.41421356f) < 1e-5f; });
+    row(
+        "sdCylinder((0, 3, 0), r = 0, h = 0)",
+        [] {
+            return sdCylinder({0, 3, 0}, 0, 0);
+        },
+        "3", [](float v) { return v == 3.0f; });
+    row(
+        "sdSphere(NaN, 1)", [] { return sdSphere(vec3(NAN), 1.0f); },
+        "NaN: the tracer stops with 'bad value'", [](float v) { return std::isnan(v); });
     md << "\nA NaN distance is not hidden: the engine's tracer stops that ray with the reason "
           "\"bad value\", and figures colour it as \"no value\".\n\n";
     return md.str();
@@ -188,10 +265,14 @@ std::string stiff_section() {
 
 int run_report(const kit::LabOptions& o) {
     std::filesystem::create_directories(o.out);
-    kit::Sweep sweep{"Lab 01: distance error against cost per evaluation", "max | |f| - d_true |",
-                     "scene units", "evaluations", {}};
-    std::string md = "# Lab 01 — SDF modeling: report\n\n" + exactness_section(o.out, o.quick, sweep) +
-                     precision_section(o.out) + stiff_section();
+    kit::Sweep sweep{"Lab 01: distance error against cost per evaluation",
+                     "max | |f| - d_true |",
+                     "scene units",
+                     "evaluations",
+                     {}};
+    std::string md = "# Lab 01 — SDF modeling: report\n\n" +
+                     exactness_section(o.out, o.quick, sweep) + precision_section(o.out) +
+                     stiff_section();
     kit::write_sweep(o.out + "/lab01_sweep", sweep);
     md += "## Error against run time\n\nOne point per case: how far |f| is from the true "
           "distance (exact fields sit at the brute-force resolution) against the time of one "

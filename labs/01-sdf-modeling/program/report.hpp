@@ -7,4 +7,4 @@
 namespace lab01 {
 /// Writes lab01_report.md, its CSV files and the plot into o.out.
 int run_report(const kit::LabOptions& o);
-}
+}  // namespace lab01

@@ -1,5 +1,6 @@
 // Lab 01 — the program's pictures (views.cpp): the student's functions mixed with the engine's
-// where a task is not done, the lab's scene for each task, and the render, slice and gradient figures.
+// where a task is not done, the lab's scene for each task, and the render, slice and gradient
+// figures.
 #pragma once
 
 #include "kit/canvas.hpp"

@@ -7,4 +7,4 @@
 namespace lab02 {
 /// Writes lab02_report.md, its CSV files, the plot and the stiff-case figures into o.out.
 int run_report(const kit::LabOptions& o);
-}
+}  // namespace lab02

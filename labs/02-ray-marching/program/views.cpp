@@ -28,7 +28,8 @@ std::string fmt(const char* f, double v) {
 // Three metaballs: f = 1 - sum r^2 / |p - c|^2, negative inside. Not a distance: its gradient
 // near the surface is about 2 / r, so plain sphere tracing overshoots.
 float metaballs(vec3 p) {
-    const vec4 balls[] = {{-0.9f, 0.0f, 0.0f, 0.8f}, {0.7f, 0.3f, 0.0f, 0.7f}, {0.1f, -0.4f, 0.8f, 0.6f}};
+    const vec4 balls[] = {
+        {-0.9f, 0.0f, 0.0f, 0.8f}, {0.7f, 0.3f, 0.0f, 0.7f}, {0.1f, -0.4f, 0.8f, 0.6f}};
     float sum = 0.0f;
     for (vec4 b : balls) {
         vec3 q = p - vec3(b);
@@ -42,7 +43,8 @@ std::vector<std::string> lab_field_names() { return {"stretched", "metaballs"}; 
 
 Field make_field(const std::string& name, int w, int h) {
     Field f;
-    if (name == "stretched") {  // the classic scene squashed to 0.6 in y, naively: |grad f| <= 1/0.6
+    if (name ==
+        "stretched") {  // the classic scene squashed to 0.6 in y, naively: |grad f| <= 1/0.6
         kit::Scene s = kit::builtin_scene("classic");
         f.name = name, f.root = s.root, f.camera = s.camera, f.light = s.light;
         f.squash = vec3(1.0f, 0.6f, 1.0f), f.lipschitz = 1.0f / 0.6f;
@@ -79,17 +81,18 @@ Frame trace_frame(const Field& f, const Marcher& march, int threads) {
     out.reason = kit::Image(cam.width, cam.height, 1);
     std::atomic<long> evals{0};
     out.unfinished = kit::unfinished_task([&] {
-        kit::parallel_tiles(cam.width, cam.height, 16, threads, [&](int x0, int y0, int x1, int y1) {
-            long n = 0;
-            for (int y = y0; y < y1; ++y)
-                for (int x = x0; x < x1; ++x) {
-                    RayResult r = march(f.sdf, cam.ray(float(x) + 0.5f, float(y) + 0.5f));
-                    out.t.at(x, y) = r.t, out.steps.at(x, y) = float(r.steps);
-                    out.reason.at(x, y) = float(int(r.reason));
-                    n += r.steps;
-                }
-            evals += n;
-        });
+        kit::parallel_tiles(
+            cam.width, cam.height, 16, threads, [&](int x0, int y0, int x1, int y1) {
+                long n = 0;
+                for (int y = y0; y < y1; ++y)
+                    for (int x = x0; x < x1; ++x) {
+                        RayResult r = march(f.sdf, cam.ray(float(x) + 0.5f, float(y) + 0.5f));
+                        out.t.at(x, y) = r.t, out.steps.at(x, y) = float(r.steps);
+                        out.reason.at(x, y) = float(int(r.reason));
+                        n += r.steps;
+                    }
+                evals += n;
+            });
     });
     out.evaluations = evals;
     return out;
@@ -99,11 +102,14 @@ Marcher engine_marcher(bool sphere, const MarchSettings& s) {
     kit::TraceSettings ts;
     ts.epsilon = s.epsilon, ts.t_max = s.t_max, ts.max_steps = s.max_steps;
     if (sphere) return [ts](const Sdf& sdf, const Ray& r) { return kit::sphere_trace(sdf, r, ts); };
-    return [ts, dt = s.dt](const Sdf& sdf, const Ray& r) { return kit::fixed_step_trace(sdf, r, dt, ts); };
+    return [ts, dt = s.dt](const Sdf& sdf, const Ray& r) {
+        return kit::fixed_step_trace(sdf, r, dt, ts);
+    };
 }
 
 void trace_both(const Field& f, const MarchSettings& s, Frame* fixed, Frame* sphere) {
-    *fixed = trace_frame(f, [s](const Sdf& sdf, const Ray& r) { return fixed_step_march(sdf, r, s); });
+    *fixed =
+        trace_frame(f, [s](const Sdf& sdf, const Ray& r) { return fixed_step_march(sdf, r, s); });
     *sphere = trace_frame(f, [s](const Sdf& sdf, const Ray& r) { return sphere_trace(sdf, r, s); });
     if (!fixed->unfinished.empty() && sphere->unfinished.empty())
         *fixed = trace_frame(f, engine_marcher(false, s)), fixed->engine = true;
@@ -126,7 +132,8 @@ vec3 reason_colour(StopReason r) {
 kit::Image reason_image(const kit::Image& reason) {
     kit::Image img(reason.width, reason.height, 3);
     for (int y = 0; y < reason.height; ++y)
-        for (int x = 0; x < reason.width; ++x) img.set_rgb(x, y, reason_colour(StopReason(int(reason.at(x, y)))));
+        for (int x = 0; x < reason.width; ++x)
+            img.set_rgb(x, y, reason_colour(StopReason(int(reason.at(x, y)))));
     return img;
 }
 
@@ -137,7 +144,8 @@ kit::Image steps_image(const Frame& f, float max_steps) {
     return kit::apply_colormap(f.steps, {1.0f, max_steps, kit::Colormap::magma, true}, &mask);
 }
 
-std::vector<Sample> record_march(const Field& f, const RayView& v, RayResult* result, bool* engine_used) {
+std::vector<Sample> record_march(const Field& f, const RayView& v, RayResult* result,
+                                 bool* engine_used) {
     std::vector<Sample> samples;
     auto rec = [&](vec3 p) {
         float d = f.sdf(p);
@@ -146,7 +154,8 @@ std::vector<Sample> record_march(const Field& f, const RayView& v, RayResult* re
     };
     RayResult r;
     std::string missing = kit::unfinished_task([&] {
-        r = v.sphere ? sphere_trace(rec, v.ray, v.settings) : fixed_step_march(rec, v.ray, v.settings);
+        r = v.sphere ? sphere_trace(rec, v.ray, v.settings)
+                     : fixed_step_march(rec, v.ray, v.settings);
     });
     *engine_used = !missing.empty();
     if (*engine_used) {  // the engine's marcher, so the view still runs
@@ -168,12 +177,15 @@ kit::SlicePlane draw_ray_view(kit::Canvas& c, const Field& f, const RayView& v) 
     plane.axis_v = normalize(up - dot(up, v.ray.dir) * v.ray.dir);
     const ivec2 size(kSliceSize);
     const vec2 at = kSliceAt;
-    float u_hi = result.reason == StopReason::hit ? std::clamp(result.t * 1.3f, 3.0f, 40.0f) : 16.0f;
+    float u_hi =
+        result.reason == StopReason::hit ? std::clamp(result.t * 1.3f, 3.0f, 40.0f) : 16.0f;
     float half_v = 0.5f * (u_hi + 0.5f) * float(size.y) / float(size.x);
     plane.lo = vec2(-0.5f, -half_v), plane.hi = vec2(u_hi, half_v);
     float px = plane.pixel_size(size.x);
     c.clear(vec3(1.0f));
-    c.image(kit::colour_slice(kit::sample_slice(f.sdf, plane, size.x / 2, size.y / 2), 0.5f, 2 * px), at, vec2(size));
+    c.image(
+        kit::colour_slice(kit::sample_slice(f.sdf, plane, size.x / 2, size.y / 2), 0.5f, 2 * px),
+        at, vec2(size));
     auto to_px = [&](float t, float off) {
         return at + vec2((t - plane.lo.x) / px, (plane.hi.y - off) / px);
     };
@@ -186,7 +198,8 @@ kit::SlicePlane draw_ray_view(kit::Canvas& c, const Field& f, const RayView& v) 
         vec2 p = to_px(samples[i].t, 0);
         bool current = i == shown - 1;
         if (v.sphere && std::isfinite(samples[i].d))
-            c.circle(p, std::abs(samples[i].d) / px, current ? vec3(0.0f, 0.45f, 0.95f) : vec3(0.2f, 0.3f, 0.5f),
+            c.circle(p, std::abs(samples[i].d) / px,
+                     current ? vec3(0.0f, 0.45f, 0.95f) : vec3(0.2f, 0.3f, 0.5f),
                      current ? 3.0 : 1.2);
         c.disc(p, current ? 6.0 : 4.0, current ? vec3(0.9f, 0.1f, 0.1f) : vec3(0.1f));
     }
@@ -196,17 +209,26 @@ kit::SlicePlane draw_ray_view(kit::Canvas& c, const Field& f, const RayView& v) 
            kit::text_size::title * 0.8, vec3(0.1f), kit::Canvas::Align::left, true);
     // The HUD: step, t, d, the parameter; the stop once the last step is shown.
     std::string hud = "step " + std::to_string(shown) + " / " + std::to_string(samples.size());
-    if (shown > 0) hud += "   t = " + fmt("%.5g", samples[shown - 1].t + 0.0f) + "   d = " + fmt("%.3g", samples[shown - 1].d);
-    hud += v.sphere ? "   epsilon = " + fmt("%.0e", v.settings.epsilon) : "   dt = " + fmt("%.3g", v.settings.dt);
-    if (shown == int(samples.size())) hud += std::string("   stop: ") + kit::stop_reason_name(result.reason);
+    if (shown > 0)
+        hud += "   t = " + fmt("%.5g", samples[shown - 1].t + 0.0f) +
+               "   d = " + fmt("%.3g", samples[shown - 1].d);
+    hud += v.sphere ? "   epsilon = " + fmt("%.0e", v.settings.epsilon)
+                    : "   dt = " + fmt("%.3g", v.settings.dt);
+    if (shown == int(samples.size()))
+        hud += std::string("   stop: ") + kit::stop_reason_name(result.reason);
     c.label({30, float(at.y + size.y - 16)}, hud, kit::text_size::body);
     double tt = t_true(f, v.ray);
-    if (std::isfinite(tt)) c.text({860, 420}, "t_true = " + fmt("%.6g", tt) + " (exact, double)", kit::text_size::small);
+    if (std::isfinite(tt))
+        c.text({860, 420}, "t_true = " + fmt("%.6g", tt) + " (exact, double)",
+               kit::text_size::small);
     c.text({860, 448}, "white: the surface f = 0; lines every 0.5", kit::text_size::small);
-    c.text({860, 472}, v.sphere ? "circles: nothing is closer than d" : "dots: the samples, dt apart", kit::text_size::small);
+    c.text({860, 472},
+           v.sphere ? "circles: nothing is closer than d" : "dots: the samples, dt apart",
+           kit::text_size::small);
     // d against the step number.
     kit::PlotSpec plot;
-    plot.title = "|d| at each step", plot.x_label = "step", plot.y_label = "|d|", plot.log_x = false;
+    plot.title = "|d| at each step", plot.x_label = "step", plot.y_label = "|d|",
+    plot.log_x = false;
     kit::Series all{"all steps"}, now{"shown"};
     for (size_t i = 0; i < samples.size(); ++i) {
         all.x.push_back(double(i + 1)), all.y.push_back(std::abs(samples[i].d));

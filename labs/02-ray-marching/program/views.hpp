@@ -37,8 +37,8 @@ double t_true(const Field& f, const Ray& ray);
 struct Frame {
     kit::Image t, steps, reason;  ///< 1 channel each; reason = int(StopReason)
     long evaluations = 0;
-    std::string unfinished;       ///< the task ID when the marcher is not implemented yet
-    bool engine = false;          ///< the engine's marcher stood in for an unfinished task
+    std::string unfinished;  ///< the task ID when the marcher is not implemented yet
+    bool engine = false;     ///< the engine's marcher stood in for an unfinished task
 };
 using Marcher = std::function<RayResult(const Sdf&, const Ray&)>;
 Frame trace_frame(const Field& f, const Marcher& march, int threads = 0);
@@ -69,7 +69,8 @@ struct Sample {
 };
 /// The samples the student's marcher evaluates along the ray (the engine's when it is not
 /// implemented: `engine_used` says so), and its result.
-std::vector<Sample> record_march(const Field& f, const RayView& v, RayResult* result, bool* engine_used);
+std::vector<Sample> record_march(const Field& f, const RayView& v, RayResult* result,
+                                 bool* engine_used);
 /// Where draw_ray_view puts the slice on its 1280 x 720 canvas.
 inline const vec2 kSliceAt{20.0f, 64.0f}, kSliceSize{820.0f, 560.0f};
 /// Draws the slice, the samples up to v.step, the safe circles, the HUD text, and a plot of

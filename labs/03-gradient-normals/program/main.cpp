@@ -20,15 +20,18 @@ using lab03::View;
 namespace {
 
 const LabInfo kInfo{
-    "lab03-gradient-normals", "Lab 03 — gradient normals",
+    "lab03-gradient-normals",
+    "Lab 03 — gradient normals",
     "Normals by finite differences from your labs/03-gradient-normals/lab03.cpp (central,\n"
     "forward, tetrahedron) on a scene the engine traces: normal maps, shaded renders and the\n"
     "angular error against the exact normal (automatic differentiation), and a 2D step-by-step\n"
     "view of one normal: the samples p +- h e_i, their values, the gradient beside the exact one.",
-    "classic", "out/lab03",
+    "classic",
+    "out/lab03",
     {"Tab  normal map / shaded / angular error / step by step", "+/-  h x10 / h /10 (decades)",
      "Space, Backspace  step view: next / previous evaluation; else next / previous scene",
-     "1 2 3  step view: central, forward, tetrahedron", "Left/Right  step view: another surface point"}};
+     "1 2 3  step view: central, forward, tetrahedron",
+     "Left/Right  step view: another surface point"}};
 
 int headless(const LabOptions& o, FigureState s) {
     std::filesystem::create_directories(o.out);
@@ -38,9 +41,12 @@ int headless(const LabOptions& o, FigureState s) {
         int h_exponent, point;
         FdMethod method = FdMethod::central;
     };
-    const Fig figs[] = {{"lab03_normals", View::normals, -3, 0}, {"lab03_shaded", View::shaded, -3, 0},
-                        {"lab03_error", View::error, -3, 0},     {"lab03_error_h1e-1", View::error, -1, 0},
-                        {"lab03_steps", View::steps, -1, 0},     {"lab03_steps_edge", View::steps, -1, 2},
+    const Fig figs[] = {{"lab03_normals", View::normals, -3, 0},
+                        {"lab03_shaded", View::shaded, -3, 0},
+                        {"lab03_error", View::error, -3, 0},
+                        {"lab03_error_h1e-1", View::error, -1, 0},
+                        {"lab03_steps", View::steps, -1, 0},
+                        {"lab03_steps_edge", View::steps, -1, 2},
                         {"lab03_steps_tiny", View::steps, -7, 0},
                         {"lab03_steps_forward", View::steps, -1, 0, FdMethod::forward},
                         {"lab03_steps_tetrahedron", View::steps, -1, 0, FdMethod::tetrahedron}};
@@ -79,7 +85,8 @@ int program(const LabOptions& o) {
         else if (steps && in.key == Key::digit && in.digit >= 1 && in.digit <= 3)
             s.method = lab03::kMethods[in.digit - 1], s.step = 0;
         else if (steps && (in.key == Key::left || in.key == Key::right))
-            s.point_index = std::max(0, s.point_index + (in.key == Key::right ? 1 : -1)), s.step = 0;
+            s.point_index = std::max(0, s.point_index + (in.key == Key::right ? 1 : -1)),
+            s.step = 0;
         else if (!steps && (in.key == Key::step || in.key == Key::step_back)) {
             int n = int(scenes.size());
             scene_index = (scene_index + (in.key == Key::step ? 1 : n - 1)) % n;
@@ -91,10 +98,11 @@ int program(const LabOptions& o) {
     lab.draw = [&](Canvas& canvas) {  // the figure, scaled to fit above the HUD line
         if (!frame) frame = lab03::draw_figure(s);
         draw_fitted(canvas, *frame);
-        std::string hud = std::string("view: ") + lab03::view_name(s.view) + "   scene: " + s.scene.name +
-                          "   h = 1e" + std::to_string(s.h_exponent);
+        std::string hud = std::string("view: ") + lab03::view_name(s.view) +
+                          "   scene: " + s.scene.name + "   h = 1e" + std::to_string(s.h_exponent);
         if (s.view == View::steps)
-            hud += std::string("   method: ") + fd_method_name(s.method) + "   step " + std::to_string(s.step);
+            hud += std::string("   method: ") + fd_method_name(s.method) + "   step " +
+                   std::to_string(s.step);
         return hud;
     };
     run_window(window_options(kInfo, o), lab);

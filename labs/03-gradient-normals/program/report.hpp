@@ -7,4 +7,4 @@
 namespace lab03 {
 /// Writes lab03_report.md, its CSV files and the plots into o.out.
 int run_report(const kit::LabOptions& o);
-}
+}  // namespace lab03

@@ -49,7 +49,7 @@ std::string h_text(float h) { return "h = 1e" + std::to_string(int(std::lround(s
 
 struct Hits {
     int w = 0, h = 0;
-    std::vector<vec3> p;                    // hit point per pixel
+    std::vector<vec3> p;  // hit point per pixel
     std::vector<char> hit;
     std::vector<std::optional<vec3>> exact;  // exact normal (dual numbers)
 };
@@ -83,8 +83,7 @@ struct MethodImages {
 const ColorScale kErrorScale{1e-4f, 10.0f, Colormap::magma, true};
 
 // The images of one normal source: `estimate` gives the normal at a hit point (or none).
-template <class F>
-MethodImages images_of(const Hits& hs, const Scene& scene, const F& estimate) {
+template <class F> MethodImages images_of(const Hits& hs, const Scene& scene, const F& estimate) {
     MethodImages m;
     m.normals = Image(hs.w, hs.h, 3), m.shaded = Image(hs.w, hs.h, 3);
     m.data = Image(hs.w, hs.h, 5);
@@ -96,7 +95,8 @@ MethodImages images_of(const Hits& hs, const Scene& scene, const F& estimate) {
                 if (!hs.hit[i]) continue;
                 Normal n = estimate(hs.p[i]);
                 if (!n) {
-                    m.normals.set_rgb(x, y, no_value_colour), m.shaded.set_rgb(x, y, no_value_colour);
+                    m.normals.set_rgb(x, y, no_value_colour),
+                        m.shaded.set_rgb(x, y, no_value_colour);
                     m.data.at(x, y, 4) = 2;
                     continue;
                 }
@@ -117,9 +117,11 @@ MethodImages images_of(const Hits& hs, const Scene& scene, const F& estimate) {
     return m;
 }
 
-MethodImages student_images(const Hits& hs, const Scene& scene, const Program& prog, FdMethod m, float h) {
+MethodImages student_images(const Hits& hs, const Scene& scene, const Program& prog, FdMethod m,
+                            float h) {
     Sdf f = prog;
-    std::string unfinished = unfinished_task([&] { student_normal(m, f, vec3(0.1f, 0.2f, 0.3f), h); });
+    std::string unfinished =
+        unfinished_task([&] { student_normal(m, f, vec3(0.1f, 0.2f, 0.3f), h); });
     if (!unfinished.empty()) return MethodImages{unfinished, {}, {}, {}, {}};
     return images_of(hs, scene, [&](vec3 p) { return student_normal(m, f, p, h); });
 }
@@ -155,19 +157,24 @@ Canvas image_figure(const FigureState& s) {
         for (size_t i = 0; i < 3; ++i)
             panels.push_back({title(kMethods[i]), mine[i].error, mine[i].unfinished, kErrorScale,
                               "degrees", "none"});
-        MethodImages ref = images_of(hs, s.scene, [&](vec3 p) { return fd_normal(FdMethod::central, prog, p, h); });
-        panels.push_back({"engine central (reference)", ref.error, "", kErrorScale, "degrees", "none"});
+        MethodImages ref = images_of(
+            hs, s.scene, [&](vec3 p) { return fd_normal(FdMethod::central, prog, p, h); });
+        panels.push_back(
+            {"engine central (reference)", ref.error, "", kErrorScale, "degrees", "none"});
     } else {
         MethodImages exact = images_of(hs, s.scene, [&](vec3 p) { return exact_normal(prog, p); });
         bool map = s.view == View::normals;
         panels.push_back({"exact (dual numbers)", map ? exact.normals : exact.shaded});
         for (size_t i = 0; i < 3; ++i)
-            panels.push_back({title(kMethods[i]), map ? mine[i].normals : mine[i].shaded, mine[i].unfinished});
+            panels.push_back(
+                {title(kMethods[i]), map ? mine[i].normals : mine[i].shaded, mine[i].unfinished});
     }
-    std::string caption = s.view == View::error
-        ? "angle between the estimate and the exact normal; grey: no direction; edges and seams are where the gradient jumps"
-        : s.view == View::normals ? "RGB = n / 2 + 1/2 (x red, y green, z blue); grey: no direction"
-                                  : "ambient + diffuse + specular (kit::shade_phong); grey: no direction";
+    std::string caption =
+        s.view == View::error ? "angle between the estimate and the exact normal; grey: no "
+                                "direction; edges and seams are where the gradient jumps"
+        : s.view == View::normals
+            ? "RGB = n / 2 + 1/2 (x red, y green, z blue); grey: no direction"
+            : "ambient + diffuse + specular (kit::shade_phong); grey: no direction";
     Canvas top = draw_panels({panels[0], panels[1]}, size);
     Canvas bottom = draw_panels({panels[2], panels[3]}, size, caption);
     return stack(top, bottom,
@@ -196,16 +203,16 @@ template <class F> Run record(const Program& prog, const F& method) {
     };
     try {
         r.n = method(f);
-    } catch (const NotImplemented& e) {
-        r.unfinished = e.task();
-    }
+    } catch (const NotImplemented& e) { r.unfinished = e.task(); }
     return r;
 }
 
-void draw_run(Canvas& c, vec2 at, vec2 size, const std::string& title, const Run& r, const Program& prog,
-              vec3 p, float h, int step, const std::optional<vec3>& exact) {
-    std::string count = r.unfinished.empty() ? ": " + std::to_string(r.evals.size()) + " evaluations of f" : "";
-    c.text({at.x, at.y - 12}, title + count, text_size::body, vec3(0.1f), Canvas::Align::left, true);
+void draw_run(Canvas& c, vec2 at, vec2 size, const std::string& title, const Run& r,
+              const Program& prog, vec3 p, float h, int step, const std::optional<vec3>& exact) {
+    std::string count =
+        r.unfinished.empty() ? ": " + std::to_string(r.evals.size()) + " evaluations of f" : "";
+    c.text({at.x, at.y - 12}, title + count, text_size::body, vec3(0.1f), Canvas::Align::left,
+           true);
     if (!r.unfinished.empty()) {
         c.not_implemented(at, size, r.unfinished);
         return;
@@ -233,37 +240,47 @@ void draw_run(Canvas& c, vec2 at, vec2 size, const std::string& title, const Run
         dvec3 d = dvec3(e.q) - dvec3(p);
         vec2 q = to_px(e.q);
         std::string tag = "#" + std::to_string(i + 1);
-        if (std::abs(d.z) > 0) tag += d.z > 0 ? " +z" : " -z";  // out of the slice: drawn at its x, y
+        if (std::abs(d.z) > 0)
+            tag += d.z > 0 ? " +z" : " -z";  // out of the slice: drawn at its x, y
         // Labels point away from p; samples off the slice at p itself go up-left and down-left.
         vec2 out = q - centre;
         bool at_p = glm::length(out) < 4;
         float tw = float(c.text_width(tag, text_size::small));
         vec2 off = at_p ? vec2(-tw - 22, d.z < 0 ? 40.0f : -22.0f)
-                        : normalize(out) * 18.0f + vec2(out.x < -1 ? -tw - 6 : out.x > 1 ? 6.0f : -tw / 2,
-                                                        out.y < -1 ? -4.0f : out.y > 1 ? 18.0f : 6.0f);
+                        : normalize(out) * 18.0f + vec2(out.x < -1  ? -tw - 6
+                                                        : out.x > 1 ? 6.0f
+                                                                    : -tw / 2,
+                                                        out.y < -1  ? -4.0f
+                                                        : out.y > 1 ? 18.0f
+                                                                    : 6.0f);
         c.disc(q, 8, vec3(0.85f, 0.1f, 0.1f));
         c.label(q + off, tag, text_size::small);
         dvec3 step_h = d / double(h);
         if (i < 8)
             c.text({at.x, ty + 22.0f * float(i)},
-                   tag + "  f(p + h (" + fmt(step_h.x, "%.0f") + ", " + fmt(step_h.y, "%.0f") + ", " +
-                       fmt(step_h.z, "%.0f") + ")) = " + fmt(e.v, "%.9g"),
+                   tag + "  f(p + h (" + fmt(step_h.x, "%.0f") + ", " + fmt(step_h.y, "%.0f") +
+                       ", " + fmt(step_h.z, "%.0f") + ")) = " + fmt(e.v, "%.9g"),
                    text_size::small, vec3(0.1f));
     }
     ty += 22.0f * float(std::min(shown, 8)) + 6;
     if (step <= int(r.evals.size())) {
-        c.text({at.x, ty}, "Space: next evaluation (" + std::to_string(shown) + " of " +
-                               std::to_string(r.evals.size()) + ")", text_size::small, vec3(0.4f));
+        c.text({at.x, ty},
+               "Space: next evaluation (" + std::to_string(shown) + " of " +
+                   std::to_string(r.evals.size()) + ")",
+               text_size::small, vec3(0.4f));
         return;
     }
     float len = 0.8f * half;
     if (exact) c.arrow(centre, to_px(p + *exact * len), vec3(0.1f, 0.7f, 0.2f), 4);
     if (r.n) c.arrow(centre, to_px(p + *r.n * len), vec3(0.9f, 0.1f, 0.1f), 3);
-    std::string result = r.n ? "n = " + fmt_vec(*r.n, "%.6f") : std::string("no direction (zero or non-finite gradient)");
+    std::string result = r.n ? "n = " + fmt_vec(*r.n, "%.6f")
+                             : std::string("no direction (zero or non-finite gradient)");
     c.text({at.x, ty}, result, text_size::small, vec3(0.8f, 0.1f, 0.1f), Canvas::Align::left, true);
     std::string err = "exact n = " + (exact ? fmt_vec(*exact, "%.6f") : std::string("none"));
-    if (exact && r.n) err += "   error " + fmt(angle_deg(dvec3(*r.n), dvec3(*exact)), "%.3g") + " deg";
-    c.text({at.x, ty + 22}, err, text_size::small, vec3(0.1f, 0.5f, 0.15f), Canvas::Align::left, true);
+    if (exact && r.n)
+        err += "   error " + fmt(angle_deg(dvec3(*r.n), dvec3(*exact)), "%.3g") + " deg";
+    c.text({at.x, ty + 22}, err, text_size::small, vec3(0.1f, 0.5f, 0.15f), Canvas::Align::left,
+           true);
 }
 
 Canvas step_figure(const FigureState& s) {
@@ -276,14 +293,16 @@ Canvas step_figure(const FigureState& s) {
     std::optional<vec3> exact = exact_normal(prog, p);
     Canvas c(1280, 820);
     c.clear(vec3(1.0f));
-    c.text({24, 36}, std::string(fd_method_name(s.method)) + " differences (" + task_of(s.method) + ") at p = " +
-                         fmt_vec(p, "%.4g") + ", " + h_text(h),
+    c.text({24, 36},
+           std::string(fd_method_name(s.method)) + " differences (" + task_of(s.method) +
+               ") at p = " + fmt_vec(p, "%.4g") + ", " + h_text(h),
            text_size::title, vec3(0.1f), Canvas::Align::left, true);
     vec2 size(600, 400);
     draw_run(c, {24, 90}, size, std::string("your lab03.cpp"), mine, prog, p, h, s.step, exact);
     draw_run(c, {656, 90}, size, "engine (kit::fd_normal)", ref, prog, p, h, s.step, exact);
-    c.text({24, 806}, "slice z = p.z, 4 h around p; iso-lines every h, white: f = 0. Green: exact normal, "
-                      "red: the estimate. +/- h by decades, 1/2/3 method, arrows: point",
+    c.text({24, 806},
+           "slice z = p.z, 4 h around p; iso-lines every h, white: f = 0. Green: exact normal, "
+           "red: the estimate. +/- h by decades, 1/2/3 method, arrows: point",
            text_size::small, vec3(0.3f));
     return c;
 }
@@ -293,8 +312,8 @@ Canvas step_figure(const FigureState& s) {
 std::vector<vec3> step_points(const Scene& scene) {
     Program prog(scene.root);
     // Candidates on the slice z = 0, pulled onto the surface by Newton steps along the gradient.
-    std::vector<vec3> seeds = {{-2.0f + 0.866f, 0.5f, 0}, {0.75f, 0.6f, 0}, {0.75f, 0.75f, 0},
-                               {3.2f + 0.175f, 0.303f, 0}, {0.5f, 1.0f, 0}, {-1.0f, -1.0f, 0}};
+    std::vector<vec3> seeds = {{-2.0f + 0.866f, 0.5f, 0},  {0.75f, 0.6f, 0}, {0.75f, 0.75f, 0},
+                               {3.2f + 0.175f, 0.303f, 0}, {0.5f, 1.0f, 0},  {-1.0f, -1.0f, 0}};
     std::vector<vec3> out;
     for (vec3 q : seeds) {
         for (int i = 0; i < 8; ++i) {
@@ -328,7 +347,8 @@ void write_exr_files(const FigureState& s, const std::string& out) {
     auto error_only = [](const Image& d) {
         Image e(d.width, d.height, 2);
         for (int y = 0; y < d.height; ++y)
-            for (int x = 0; x < d.width; ++x) e.at(x, y, 0) = d.at(x, y, 3), e.at(x, y, 1) = d.at(x, y, 4);
+            for (int x = 0; x < d.width; ++x)
+                e.at(x, y, 0) = d.at(x, y, 3), e.at(x, y, 1) = d.at(x, y, 4);
         return e;
     };
     MethodImages exact = images_of(hs, s.scene, [&](vec3 p) { return exact_normal(prog, p); });

@@ -14,7 +14,8 @@
 namespace lab03 {
 
 using kit::FdMethod;
-inline constexpr FdMethod kMethods[] = {FdMethod::central, FdMethod::forward, FdMethod::tetrahedron};
+inline constexpr FdMethod kMethods[] = {FdMethod::central, FdMethod::forward,
+                                        FdMethod::tetrahedron};
 
 /// The task ID of a method ("lab03.t1") and the student's function for it.
 const char* task_of(FdMethod m);
@@ -29,10 +30,10 @@ const char* view_name(View v);
 struct FigureState {
     kit::Scene scene;
     View view = View::normals;
-    int h_exponent = -3;        ///< h = 10^h_exponent, changed by +/- over decades
+    int h_exponent = -3;  ///< h = 10^h_exponent, changed by +/- over decades
     FdMethod method = FdMethod::central;
-    int point_index = 0;        ///< which preset point the step view looks at
-    int step = 0;               ///< how many evaluations of the step view are shown
+    int point_index = 0;  ///< which preset point the step view looks at
+    int step = 0;         ///< how many evaluations of the step view are shown
     float h() const;
 };
 

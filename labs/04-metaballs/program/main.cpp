@@ -19,11 +19,13 @@ using namespace lab04;
 namespace {
 
 const LabInfo kInfo{
-    "lab04-metaballs", "Lab 04 — 2D metaballs and marching squares",
+    "lab04-metaballs",
+    "Lab 04 — 2D metaballs and marching squares",
     "Steps marching squares through a grid one cell at a time with your functions from\n"
     "labs/04-metaballs/lab04.cpp (the engine's where a task is unfinished): corners, case index,\n"
     "table entry, crossings, segments.",
-    "classic", "out/lab04",
+    "classic",
+    "out/lab04",
     {"Space, Backspace  next / previous cell", "Right, Left  next / previous crossed cell",
      "Tab  blocky / midpoint / interpolated", "+/-  grid resolution", "drag  move a ball",
      "Up  animate the balls"},
@@ -48,7 +50,9 @@ int headless(const LabOptions& o) {
     kit::Grid2 g = s.corners(engine_parts());
     int total = s.cells * s.cells;  // a step in the middle that shows a saddle or a crossing
     for (int k = total / 2; k < total && v.step == 0; ++k)
-        if (!run_cell(s, g, k % s.cells, k / s.cells, Method::interpolated, engine_parts()).edges.empty()) v.step = k + 1;
+        if (!run_cell(s, g, k % s.cells, k / s.cells, Method::interpolated, engine_parts())
+                 .edges.empty())
+            v.step = k + 1;
     progress(1, 5, "drawing lab04_field");
     draw_field(s, {1280, 480}).write_png(o.out + "/lab04_field.png");
     progress(2, 5, "drawing lab04_step");
@@ -64,16 +68,19 @@ int headless(const LabOptions& o) {
     const Grid2 fine = own ? Grid2() : s.corners(engine_parts(), 128);
     const Grid2& all = own ? s.file : fine;
     const dvec2 lo = own ? dvec2(0.0) : s.lo, hi = own ? dvec2(all.nx - 1, all.ny - 1) : s.hi;
-    Contour c = contour_grid(all, {s.iso, lo, (hi - lo) / dvec2(all.nx - 1, all.ny - 1), ContourMethod::interpolated, 0});
+    Contour c = contour_grid(all, {s.iso, lo, (hi - lo) / dvec2(all.nx - 1, all.ny - 1),
+                                   ContourMethod::interpolated, 0});
     std::vector<Polyline> lines = join_segments(c);
     write_segments_csv(o.out + "/lab04_segments.csv", c);
     write_polylines_csv(o.out + "/lab04_polylines.csv", lines);
     write_polylines_svg(o.out + "/lab04_contour.svg", lines, lo, hi);
-    std::cout << "lab04: figures and contour (" << c.segments.size() << " segments, " << lines.size() << " polylines at "
-              << all.nx - 1 << " x " << all.ny - 1 << " cells" << (own ? ", the grid as given, in its index units" : "")
-              << ") written to " << o.out << "/\n";
+    std::cout << "lab04: figures and contour (" << c.segments.size() << " segments, "
+              << lines.size() << " polylines at " << all.nx - 1 << " x " << all.ny - 1 << " cells"
+              << (own ? ", the grid as given, in its index units" : "") << ") written to " << o.out
+              << "/\n";
     if (c.skipped_cells > 0)
-        std::cout << "lab04: " << c.skipped_cells << " cells with a NaN or Inf corner were left out (the contour is open there)\n";
+        std::cout << "lab04: " << c.skipped_cells
+                  << " cells with a NaN or Inf corner were left out (the contour is open there)\n";
     return 0;
 }
 
@@ -91,7 +98,9 @@ int program(const LabOptions& o) {
     auto crossed = [&](int step) {  // does cell `step - 1` hold a segment?
         int n = v.setup.cells;
         Parts e = engine_parts();
-        return !run_cell(v.setup, v.setup.corners(e), (step - 1) % n, (step - 1) / n, Method::interpolated, e).edges.empty();
+        return !run_cell(v.setup, v.setup.corners(e), (step - 1) % n, (step - 1) / n,
+                         Method::interpolated, e)
+                    .edges.empty();
     };
     Lab lab;
     lab.input = [&](const Input& in) {
@@ -99,8 +108,12 @@ int program(const LabOptions& o) {
         if (in.kind == Input::Kind::key) {
             if (in.key == Key::step) v.step = std::min(v.step + 1, total);
             else if (in.key == Key::step_back) v.step = std::max(v.step - 1, 0);
-            else if (in.key == Key::right) do ++v.step; while (v.step < total && !crossed(v.step));
-            else if (in.key == Key::left) do --v.step; while (v.step > 0 && !crossed(v.step));
+            else if (in.key == Key::right) do
+                    ++v.step;
+                while (v.step < total && !crossed(v.step));
+            else if (in.key == Key::left) do
+                    --v.step;
+                while (v.step > 0 && !crossed(v.step));
             else if (in.key == Key::reset) v.step = 0, v.setup.balls = start, animate = false;
             else if (in.key == Key::next_mode) v.method = Method((int(v.method) + 1) % 3);
             else if (in.key == Key::up) animate = !animate;
@@ -125,8 +138,9 @@ int program(const LabOptions& o) {
         } else if (in.kind == Input::Kind::tick && animate) {
             time_s += in.dt_s;
             for (size_t i = 0; i < start.size(); ++i)  // each ball on its own small circle
-                v.setup.balls[i].c = start[i].c + 0.06 * dvec2(std::cos(time_s * (0.7 + 0.3 * i) + i),
-                                                               std::sin(time_s * (0.5 + 0.2 * i) + 2 * i));
+                v.setup.balls[i].c =
+                    start[i].c + 0.06 * dvec2(std::cos(time_s * (0.7 + 0.3 * i) + i),
+                                              std::sin(time_s * (0.5 + 0.2 * i) + 2 * i));
         } else return;
         frame.reset();
     };
@@ -134,8 +148,9 @@ int program(const LabOptions& o) {
         size = ivec2(canvas.width(), canvas.height() - 40);
         if (!frame) frame = draw_step_view(v, size);
         canvas.image(frame->to_image(), {0, 0}, vec2(frame->width(), frame->height()));
-        return std::string("method: ") + method_name(v.method) + "   step " + std::to_string(v.step) + " / " +
-               std::to_string(v.setup.cells * v.setup.cells) + "   cells " + std::to_string(v.setup.cells) + "   " +
+        return std::string("method: ") + method_name(v.method) + "   step " +
+               std::to_string(v.step) + " / " + std::to_string(v.setup.cells * v.setup.cells) +
+               "   cells " + std::to_string(v.setup.cells) + "   " +
                (v.setup.balls.empty() ? "field " + v.setup.source : "drag a ball");
     };
     WindowOptions w = window_options(kInfo, o);

@@ -47,7 +47,9 @@ struct Setup {
     /// The field: your metaball (lab04.t1) when p.field is "", else the engine's (bilinear for
     /// a loaded one, which lab04.t1 does not compute).
     double field(dvec2 q, const Parts& p) const;
-    kit::Grid2 corners(const Parts& p, int n = 0) const;  ///< its values at the (cells + 1)^2 corners (or (n + 1)^2)
+    kit::Grid2
+    corners(const Parts& p,
+            int n = 0) const;  ///< its values at the (cells + 1)^2 corners (or (n + 1)^2)
     vec2 corner(int ix, int iy) const { return vec2(lo + h() * dvec2(ix, iy)); }
 };
 /// A Setup of a built-in ball set, or of a raw .f32/.f64 grid or an image (`file`).

@@ -7,4 +7,4 @@
 namespace lab05 {
 /// Writes lab05_report.md, its CSV files and plots into o.out.
 int run_report(const kit::LabOptions& o);
-}
+}  // namespace lab05

@@ -31,14 +31,16 @@ std::array<vec3, 2> scene_bounds(const kit::Program& sdf) {
                 vec3 p = vec3(lo) + h * vec3(x, y, z);
                 if (std::abs(sdf(p)) <= h) a = min(a, p), b = max(b, p);
             }
-    if (a.x > b.x) throw std::invalid_argument("--scene: the scene has no surface inside [-6, 6]^3");
+    if (a.x > b.x)
+        throw std::invalid_argument("--scene: the scene has no surface inside [-6, 6]^3");
     return {a - vec3(0.1f), b + vec3(0.1f)};
 }
 
 }  // namespace
 
 Field make_field(const std::string& input, int n) {
-    if (n < 2 || n > 512) throw std::invalid_argument("grid size " + std::to_string(n) + " is not in 2..512");
+    if (n < 2 || n > 512)
+        throw std::invalid_argument("grid size " + std::to_string(n) + " is not in 2..512");
     Field f;
     if (input == "metaballs") {
         auto balls = kit::peers_balls3d();
@@ -61,8 +63,10 @@ Field make_field(const std::string& input, int n) {
         bool theirs = q.nx >= 2 && q.ny >= 2 && q.nz >= 2;
         for (int k = 0; k < 1000 && theirs; ++k) {
             const size_t i = size_t(k) * 7919 * 104729 % q.values.size();
-            const int ix = int(i % size_t(q.nx)), iy = int(i / size_t(q.nx) % size_t(q.ny)), iz = int(i / (size_t(q.nx) * q.ny));
-            const double want = kit::metaball_field(balls, dvec3(ix, iy, iz) / dvec3(g - 1)), got = q.values[i];
+            const int ix = int(i % size_t(q.nx)), iy = int(i / size_t(q.nx) % size_t(q.ny)),
+                      iz = int(i / (size_t(q.nx) * q.ny));
+            const double want = kit::metaball_field(balls, dvec3(ix, iy, iz) / dvec3(g - 1)),
+                         got = q.values[i];
             theirs = std::abs(got - want) <= 1e-5 * std::max(1.0, std::abs(want));
         }
         if (theirs) {
@@ -76,12 +80,14 @@ Field make_field(const std::string& input, int n) {
     try {
         scene = kit::resolve_scene(input);
     } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(std::string(e.what()) + "; lab05 also takes 'metaballs' or a raw .f32/.f64 grid");
+        throw std::invalid_argument(std::string(e.what()) +
+                                    "; lab05 also takes 'metaballs' or a raw .f32/.f64 grid");
     }
     kit::Program sdf(scene.root);
     auto [lo, hi] = scene_bounds(sdf);
     f.name = "scene '" + scene.name + "'";
-    f.grid = kit::sample_scene(sdf, lo, hi, ivec3(n));  // pruned: blocks far from the surface hold a bound, same mesh
+    f.grid = kit::sample_scene(
+        sdf, lo, hi, ivec3(n));  // pruned: blocks far from the surface hold a bound, same mesh
     f.settings.origin = lo, f.settings.spacing = kit::grid_spacing(lo, hi, ivec3(n));
     f.distance = [sdf](dvec3 p) { return double(std::abs(sdf(vec3(p)))); };
     return f;
@@ -92,7 +98,8 @@ namespace {
 // The engine's triangles of a case, in the form of lab05.t3.
 std::vector<Triangle> engine_triangles(int c, const std::array<vec3, 12>& at) {
     std::vector<Triangle> out;
-    for (auto e : kit::cube_triangle_edges(c, kit::Outside::above)) out.push_back({at[e[0]], at[e[1]], at[e[2]], e});
+    for (auto e : kit::cube_triangle_edges(c, kit::Outside::above))
+        out.push_back({at[e[0]], at[e[1]], at[e[2]], e});
     return out;
 }
 
@@ -101,9 +108,7 @@ std::vector<Triangle> engine_triangles(int c, const std::array<vec3, 12>& at) {
 template <class F> bool done(F&& f) {
     try {
         return kit::unfinished_task(f).empty();
-    } catch (const std::exception&) {
-        return true;
-    }
+    } catch (const std::exception&) { return true; }
 }
 
 // The loop every marching cubes has, with the per-cube steps given as functions. Each edge's
@@ -126,8 +131,10 @@ template <class Emit> void march(const Field& f, const Steps& steps, Emit&& emit
                 if (nan) continue;  // the engine's policy: no triangles where data is missing
                 const int c = steps.cube_case(v, f.settings.iso);
                 if (c < 0 || c > 255)
-                    throw std::runtime_error("lab05.t1: cube_case gave " + std::to_string(c) + " for the cube at (" + std::to_string(x) + ", " +
-                                             std::to_string(y) + ", " + std::to_string(z) + "); a case is in 0..255");
+                    throw std::runtime_error("lab05.t1: cube_case gave " + std::to_string(c) +
+                                             " for the cube at (" + std::to_string(x) + ", " +
+                                             std::to_string(y) + ", " + std::to_string(z) +
+                                             "); a case is in 0..255");
                 if (c == 0 || c == 255) continue;
                 std::array<vec3, 12> at{};
                 for (int e = 0; e < 12; ++e) {
@@ -144,14 +151,16 @@ template <class Emit> void march(const Field& f, const Steps& steps, Emit&& emit
 void add_soup(kit::Mesh& m, const Triangle& t, bool flip) {
     auto i = std::uint32_t(m.positions.size());
     m.positions.insert(m.positions.end(), {t.a, t.b, t.c});
-    m.triangles.push_back(flip ? std::array<std::uint32_t, 3>{i, i + 2, i + 1} : std::array<std::uint32_t, 3>{i, i + 1, i + 2});
+    m.triangles.push_back(flip ? std::array<std::uint32_t, 3>{i, i + 2, i + 1}
+                               : std::array<std::uint32_t, 3>{i, i + 1, i + 2});
 }
 
 }  // namespace
 
 Steps your_steps() {
     const bool keys = done([] { edge_key(ivec3(0), 0, ivec3(2)); });
-    return {cube_case, edge_crossing, cube_triangles, keys ? edge_key : nullptr, false, true, "", ""};
+    return {cube_case, edge_crossing, cube_triangles, keys ? edge_key : nullptr, false, true, "",
+            ""};
 }
 
 Steps mixed_steps() {
@@ -185,7 +194,8 @@ kit::Mesh march_mesh(const Field& f, const Steps& steps, bool* soup) {
         std::array<std::uint32_t, 3> tri;
         const vec3 p[3] = {t.a, t.b, t.c};
         for (int k = 0; k < 3; ++k) {
-            auto [it, added] = index.emplace(steps.edge_key(cell, t.edges[k], points), std::uint32_t(m.positions.size()));
+            auto [it, added] = index.emplace(steps.edge_key(cell, t.edges[k], points),
+                                             std::uint32_t(m.positions.size()));
             if (added) m.positions.push_back(p[k]);
             tri[k] = it->second;
         }
@@ -199,16 +209,19 @@ kit::Mesh march_mesh(const Field& f, const Steps& steps, bool* soup) {
 
 kit::Mesh engine_soup(const Field& f) {
     kit::Mesh m;
-    const Steps engine{kit::cube_case, kit::edge_crossing, engine_triangles, nullptr, false, false, "", ""};
+    const Steps engine{
+        kit::cube_case, kit::edge_crossing, engine_triangles, nullptr, false, false, "", ""};
     const bool flip = f.settings.outside == kit::Outside::below;
     march(f, engine, [&](ivec3, const Triangle& t) { add_soup(m, t, flip); });
     return m;
 }
 
-kit::CubeView cube_view(int case_index, int step, float yaw_deg, float pitch_deg, const Steps& steps) {
+kit::CubeView cube_view(int case_index, int step, float yaw_deg, float pitch_deg,
+                        const Steps& steps) {
     namespace mc = kit::mc;
     kit::CubeView v;
-    for (int i = 0; i < 8; ++i) v.values[i] = (case_index >> i & 1) ? -0.25f - 0.09f * i : 0.15f + 0.08f * ((i * 5) % 8);
+    for (int i = 0; i < 8; ++i)
+        v.values[i] = (case_index >> i & 1) ? -0.25f - 0.09f * i : 0.15f + 0.08f * ((i * 5) % 8);
     v.step = step, v.yaw_deg = yaw_deg, v.pitch_deg = pitch_deg;
     v.unfinished = kit::unfinished_task([&] {
         const int c = steps.cube_case(v.values, 0.0f);
@@ -221,11 +234,15 @@ kit::CubeView cube_view(int case_index, int step, float yaw_deg, float pitch_deg
         for (int e = 0; e < 12; ++e)
             if (mc::edge_table[c] >> e & 1) {
                 int a = mc::edge_corners[e][0], b = mc::edge_corners[e][1];
-                at[e] = v.crossing[e] = steps.edge_crossing(vec3(mc::corner_offset[a]), vec3(mc::corner_offset[b]), v.values[a], v.values[b], 0.0f);
+                at[e] = v.crossing[e] =
+                    steps.edge_crossing(vec3(mc::corner_offset[a]), vec3(mc::corner_offset[b]),
+                                        v.values[a], v.values[b], 0.0f);
             }
-        for (const Triangle& t : steps.cube_triangles(c, at)) v.triangles.push_back({t.a, t.b, t.c});
+        for (const Triangle& t : steps.cube_triangles(c, at))
+            v.triangles.push_back({t.a, t.b, t.c});
     });
-    if (!v.unfinished.empty() && v.unfinished.find(' ') == std::string::npos) v.unfinished += " not implemented";
+    if (!v.unfinished.empty() && v.unfinished.find(' ') == std::string::npos)
+        v.unfinished += " not implemented";
     return v;
 }
 
@@ -239,8 +256,9 @@ Meshes make_meshes(const std::string& input, int n) {
 
 std::string checks(const char* who, const kit::Mesh& m, bool soup) {
     kit::MeshCheck c = kit::check_mesh(m);
-    return std::string(who) + ": V " + std::to_string(c.vertices) + "  F " + std::to_string(c.triangles) + "  Euler " +
-           std::to_string(c.euler) + "  open edges " + std::to_string(c.boundary_edges) + (soup ? " (a soup: lab05.x1 indexes it)" : "");
+    return std::string(who) + ": V " + std::to_string(c.vertices) + "  F " +
+           std::to_string(c.triangles) + "  Euler " + std::to_string(c.euler) + "  open edges " +
+           std::to_string(c.boundary_edges) + (soup ? " (a soup: lab05.x1 indexes it)" : "");
 }
 
 }  // namespace lab05

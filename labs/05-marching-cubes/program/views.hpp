@@ -30,10 +30,10 @@ struct Steps {
     kit::vec3 (*edge_crossing)(kit::vec3, kit::vec3, float, float, float);
     std::vector<Triangle> (*cube_triangles)(int, const std::array<kit::vec3, 12>&);
     std::int64_t (*edge_key)(kit::ivec3, int, kit::ivec3);  ///< nullptr: no keys (see weld)
-    bool weld = false;     ///< no keys: the engine welds the soup (else it stays a soup)
+    bool weld = false;  ///< no keys: the engine welds the soup (else it stays a soup)
     bool any_yours = false;
-    std::string label;     ///< "t1 case index: yours   t2 crossings: engine   ..."
-    std::string brief;     ///< "yours: t1 t3, engine: t2 x1"; empty when all (or none) are yours
+    std::string label;  ///< "t1 case index: yours   t2 crossings: engine   ..."
+    std::string brief;  ///< "yours: t1 t3, engine: t2 x1"; empty when all (or none) are yours
 };
 /// Yours only: an unfinished t1..t3 throws kit::NotImplemented when used; without lab05.x1 a
 /// triangle soup (three vertices per triangle). For the --report, which measures your code.
@@ -52,7 +52,8 @@ kit::Mesh engine_soup(const Field& f);
 
 /// The cube of a case (corner values chosen so crossings are not midpoints), run through
 /// `steps` for the step-by-step view; what is unfinished is named in `unfinished`.
-kit::CubeView cube_view(int case_index, int step, float yaw_deg, float pitch_deg, const Steps& steps);
+kit::CubeView cube_view(int case_index, int step, float yaw_deg, float pitch_deg,
+                        const Steps& steps);
 
 /// The field and both meshes (the engine's and yours), made once per input and grid size.
 struct Meshes {

@@ -22,7 +22,8 @@ using namespace kit;
 namespace {
 
 const LabInfo kInfo{
-    "lab06-pruning", "Lab 06 — leaving out what a scene does not need",
+    "lab06-pruning",
+    "Lab 06 — leaving out what a scene does not need",
     "Slices the scene (default: the 289-primitive field, from above, just over the floor) and\n"
     "refines it as a quadtree of tiles: each tile runs the program pruned over its box with your\n"
     "rules (labs/06-pruning/lab06.cpp) beside the engine's, coloured by program length; every\n"
@@ -30,7 +31,8 @@ const LabInfo kInfo{
     "engine's pruned tracer, its program-length heatmap beside its step counts. With a .vm\n"
     "expression (--scene labs/06-pruning/prospero.vm, the Prospero challenge), the 2D renderer's\n"
     "quadtree over the text instead of the slice, one level per Space.",
-    "field", "out/lab06",
+    "field",
+    "out/lab06",
     {"Space, Backspace  refine one level / go back", "Tab  slice tiles / 3D tracer",
      "+/-  move the slice plane up / down (0.05)", "R  reset"}};
 
@@ -45,7 +47,8 @@ struct Slice {
     lab06::Quadtree engine, yours;
     Slice(const Scene& scene, const SlicePlane& plane)
         : program(scene.root), reference(lab06::reference_slice(program, plane, kSamples)),
-          engine(program, plane, kSamples, nullptr), yours(program, plane, kSamples, &student.rules) {}
+          engine(program, plane, kSamples, nullptr),
+          yours(program, plane, kSamples, &student.rules) {}
     void reach(int depth) {  // builds the levels up to depth
         while (int(engine.levels.size()) <= depth) engine.refine();
         if (!student.unfinished.empty()) return;
@@ -63,7 +66,7 @@ struct State {
     Scene scene;
     bool trace = false;
     int depth = 0;
-    SlicePlane plane;  // +/- moves it up and down
+    SlicePlane plane;       // +/- moves it up and down
     bool prospero = false;  // a .vm expression: the Prospero view instead of the slice
 };
 
@@ -82,7 +85,8 @@ int headless_prospero(const LabOptions& o, const State& s) {
     }
     write_image(o.out + "/lab06_prospero_text.png", view.reference.inside_image());
     write_image(o.out + "/lab06_prospero_field.png", view.reference.field_image());
-    progress(view.kLevels + 2, view.kLevels + 2, "drawing lab06_trace (the engine's pruned tracer)");
+    progress(view.kLevels + 2, view.kLevels + 2,
+             "drawing lab06_trace (the engine's pruned tracer)");
     lab06::trace_figure(s.scene).write_png(o.out + "/lab06_trace.png");
     std::cout << "lab06: figures written to " << o.out << "/\n";
     return 0;
@@ -94,7 +98,8 @@ int headless(const LabOptions& o, const State& s) {
     Slice slice(s.scene, s.plane);
     for (int d = 0; d <= kMaxDepth; ++d) {
         progress(d + 1, kMaxDepth + 2, "drawing lab06_level_" + std::to_string(d));
-        slice.figure(d, s.scene.name).write_png(o.out + "/lab06_level_" + std::to_string(d) + ".png");
+        slice.figure(d, s.scene.name)
+            .write_png(o.out + "/lab06_level_" + std::to_string(d) + ".png");
     }
     progress(kMaxDepth + 2, kMaxDepth + 2, "drawing lab06_trace (the engine's pruned tracer)");
     lab06::trace_figure(s.scene).write_png(o.out + "/lab06_trace.png");
@@ -107,10 +112,10 @@ int program(const LabOptions& o) {
     if (o.mode == LabOptions::Mode::headless) return headless(o, s);
     if (o.mode == LabOptions::Mode::report) return lab06::run_report(o);
 
-    std::unique_ptr<Slice> slice;  // rebuilt when the plane moves
+    std::unique_ptr<Slice> slice;               // rebuilt when the plane moves
     std::unique_ptr<lab06::ProsperoView> view;  // a .vm scene's, built once
     const int deepest = s.prospero ? lab06::ProsperoView::kLevels : kMaxDepth;
-    std::optional<Canvas> frame;   // redrawn only when the state changes
+    std::optional<Canvas> frame;  // redrawn only when the state changes
     std::string view_summary;
     Lab lab;
     lab.input = [&](const Input& in) {
@@ -130,15 +135,18 @@ int program(const LabOptions& o) {
             if (!view) view = std::make_unique<lab06::ProsperoView>(load_vm(o.scene), s.scene.name);
             if (!frame) frame = view->figure(s.depth, &view_summary);
             draw_fitted(canvas, *frame);
-            return "Prospero: level " + std::to_string(s.depth) + "/" + std::to_string(deepest) + "   " + view_summary;
+            return "Prospero: level " + std::to_string(s.depth) + "/" + std::to_string(deepest) +
+                   "   " + view_summary;
         }
         if (!slice && !s.trace) slice = std::make_unique<Slice>(s.scene, s.plane);
-        if (!frame) frame = s.trace ? lab06::trace_figure(s.scene) : slice->figure(s.depth, s.scene.name);
+        if (!frame)
+            frame = s.trace ? lab06::trace_figure(s.scene) : slice->figure(s.depth, s.scene.name);
         draw_fitted(canvas, *frame);
         if (s.trace) return "3D: the engine's tracer with pruning   scene: " + s.scene.name;
         const int tiles = 1 << (2 * s.depth);
         return "level " + std::to_string(s.depth) + "/" + std::to_string(kMaxDepth) + "   tiles " +
-               std::to_string(tiles) + "   engine " + slice->summary + "   y = " + std::to_string(s.plane.origin.y).substr(0, 4);
+               std::to_string(tiles) + "   engine " + slice->summary +
+               "   y = " + std::to_string(s.plane.origin.y).substr(0, 4);
     };
     run_window(window_options(kInfo, o), lab);
     return 0;

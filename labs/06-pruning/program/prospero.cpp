@@ -44,8 +44,8 @@ struct LevelCount {
 
 /// Program length per tile on `scale`; tiles decided inside dark grey, outside light grey;
 /// tile edges drawn; `wrong` pixels red.
-kit::Image tiles_image(const std::vector<kit::Tile2D>& tiles, int level, int n, const kit::ColorScale& scale,
-                       const kit::Image* wrong, LevelCount& count) {
+kit::Image tiles_image(const std::vector<kit::Tile2D>& tiles, int level, int n,
+                       const kit::ColorScale& scale, const kit::Image* wrong, LevelCount& count) {
     kit::Image length(n, n, 1, 1.0f);
     std::vector<char> state(size_t(n) * n, 0);
     double pixels = 0, sum = 0;
@@ -102,21 +102,26 @@ kit::Canvas ProsperoView::figure(int level, std::string* summary) const {
     kit::Panel field{name + ": f < 0 blue", text};
     kit::Panel eng{"", tiles_image(engine, level, n, scale, nullptr, e), "", scale, "length"};
     eng.title = "engine: mean " + num(e.mean_length) + ", max " + std::to_string(e.max_length);
-    kit::Panel mine{"yours" + student.note, {},
-                    student.unfinished.empty() ? "" : student.unfinished + ": this panel prunes with your rule"};
-    std::string caption = "level " + std::to_string(level) + " (tiles of " + std::to_string(n >> level) +
-                          " px): " + std::to_string(e.undecided) + " undecided, " + std::to_string(e.inside) +
-                          " inside, " + std::to_string(e.outside) + " outside (grey: no program needed).  Whole program " +
-                          std::to_string(tape.size());
+    kit::Panel mine{"yours" + student.note,
+                    {},
+                    student.unfinished.empty()
+                        ? ""
+                        : student.unfinished + ": this panel prunes with your rule"};
+    std::string caption =
+        "level " + std::to_string(level) + " (tiles of " + std::to_string(n >> level) +
+        " px): " + std::to_string(e.undecided) + " undecided, " + std::to_string(e.inside) +
+        " inside, " + std::to_string(e.outside) +
+        " outside (grey: no program needed).  Whole program " + std::to_string(tape.size());
     if (student.unfinished.empty()) {
         mine.image = tiles_image(yours, level, n, scale, &wrong, y);
-        mine.title = "yours: mean " + num(y.mean_length) + ", max " + std::to_string(y.max_length) + student.note;
+        mine.title = "yours: mean " + num(y.mean_length) + ", max " + std::to_string(y.max_length) +
+                     student.note;
         caption += yours_wrong ? ".  WRONG PRUNES (red): " + std::to_string(yours_wrong) + " pixels"
                                : ".  Your rule: 0 wrong pixels";
     }
     if (summary)
-        *summary = "undecided tiles " + std::to_string(e.undecided) + ", mean length " + num(e.mean_length) + " of " +
-                   std::to_string(tape.size());
+        *summary = "undecided tiles " + std::to_string(e.undecided) + ", mean length " +
+                   num(e.mean_length) + " of " + std::to_string(tape.size());
     return kit::draw_panels({field, mine, eng}, {440, 440}, caption);
 }
 

@@ -1,5 +1,6 @@
 // Lab 06 — the --report: node evaluations and run time of the slice with and without pruning
-// against the quadtree depth, and the stiff cases (zero under sqrt and division, NaN, loose bounds).
+// against the quadtree depth, and the stiff cases (zero under sqrt and division, NaN, loose
+// bounds).
 #pragma once
 
 #include "kit/cli.hpp"

@@ -28,20 +28,20 @@ namespace {
 template <class F> bool done(F&& f) {
     try {
         return kit::unfinished_task(f).empty();
-    } catch (const std::exception&) {
-        return true;
-    }
+    } catch (const std::exception&) { return true; }
 }
 
 // The interval pass of the pruning made of your lab06.t1 operators: the engine's eval_intervals
 // (kit/interval.cpp) instruction for instruction, primitives from `primitive` (your t2 or the
 // engine's), repetition from the engine (it needs round(), which t1 has no operator for).
-void your_intervals(const std::vector<Program::Instr>& code, const IntervalBox& box, std::vector<Interval>& val,
-                    std::vector<IntervalBox>& pt, const kit::PrimitiveBoundFn* primitive) {
+void your_intervals(const std::vector<Program::Instr>& code, const IntervalBox& box,
+                    std::vector<Interval>& val, std::vector<IntervalBox>& pt,
+                    const kit::PrimitiveBoundFn* primitive) {
     using Op = Program::Op;
     int values = 1, points = 1;
     for (const Program::Instr& in : code) {
-        const bool point_op = in.op == Op::translate || in.op == Op::rotate || in.op == Op::scale_point || in.op == Op::repeat;
+        const bool point_op = in.op == Op::translate || in.op == Op::rotate ||
+                              in.op == Op::scale_point || in.op == Op::repeat;
         (point_op ? points : values) = std::max(point_op ? points : values, in.dst + 1);
     }
     const Interval u = Interval::unknown();
@@ -54,7 +54,11 @@ void your_intervals(const std::vector<Program::Instr>& code, const IntervalBox& 
         const Interval a = val[size_t(in.a)], b = val[size_t(in.b)], s = k(in.s);
         Interval& v = val[size_t(in.dst)];
         switch (in.op) {
-        case Op::sphere: case Op::box: case Op::torus: case Op::cylinder: case Op::plane:
+        case Op::sphere:
+        case Op::box:
+        case Op::torus:
+        case Op::cylinder:
+        case Op::plane:
             v = primitive && *primitive ? (*primitive)(in, p) : kit::primitive_bound(in, p);
             break;
         case Op::min: v = imin(a, b); break;
@@ -67,14 +71,21 @@ void your_intervals(const std::vector<Program::Instr>& code, const IntervalBox& 
                 v = isub(imin(a, b), imul(imul(imul(h, h), s), k(0.25f)));
             }
             break;
-        case Op::translate: pt[size_t(in.dst)] = {isub(p.x, k(in.v.x)), isub(p.y, k(in.v.y)), isub(p.z, k(in.v.z))}; break;
+        case Op::translate:
+            pt[size_t(in.dst)] = {isub(p.x, k(in.v.x)), isub(p.y, k(in.v.y)), isub(p.z, k(in.v.z))};
+            break;
         case Op::rotate: {
             const kit::mat3 m = glm::transpose(in.m);  // Program::run's transpose(m) * p
-            auto row = [&](int r) { return iadd(iadd(imul(k(m[0][r]), p.x), imul(k(m[1][r]), p.y)), imul(k(m[2][r]), p.z)); };
+            auto row = [&](int r) {
+                return iadd(iadd(imul(k(m[0][r]), p.x), imul(k(m[1][r]), p.y)),
+                            imul(k(m[2][r]), p.z));
+            };
             pt[size_t(in.dst)] = {row(0), row(1), row(2)};
             break;
         }
-        case Op::scale_point: pt[size_t(in.dst)] = {idiv(p.x, s), idiv(p.y, s), idiv(p.z, s)}; break;
+        case Op::scale_point:
+            pt[size_t(in.dst)] = {idiv(p.x, s), idiv(p.y, s), idiv(p.z, s)};
+            break;
         case Op::scale_value: v = imul(a, s); break;
         case Op::repeat: {
             Program::Instr one = in;
@@ -107,8 +118,13 @@ StudentRules student_rules() {
     const Interval x = Interval::point(1), y = Interval::point(2);
     const IntervalBox unit = IntervalBox::of(vec3(0.0f), vec3(1.0f));
     const bool yours[3] = {
-        done([&] { iadd(x, y), isub(x, y), imul(x, y), idiv(x, y), imin(x, y), imax(x, y), iabs(x), isqrt(x), ilength(x, y), ilength(x, y, x); }),
-        done([&] { sphere_bound(unit, 1), box_bound(unit, vec3(1)), torus_bound(unit, {1, 0.5f}); }),
+        done([&] {
+            iadd(x, y), isub(x, y), imul(x, y), idiv(x, y), imin(x, y), imax(x, y), iabs(x),
+                isqrt(x), ilength(x, y), ilength(x, y, x);
+        }),
+        done([&] {
+            sphere_bound(unit, 1), box_bound(unit, vec3(1)), torus_bound(unit, {1, 0.5f});
+        }),
         done([&] { choose_min(x, y), choose_max(x, y); })};
     if (!yours[0] && !yours[1] && !yours[2]) {
         s.unfinished = "lab06.t1, t2, t3";
@@ -126,15 +142,21 @@ StudentRules student_rules() {
     if (yours[2]) s.rules.min = choose_min, s.rules.max = choose_max;
     std::string mine, engine;
     for (int t = 0; t < 3; ++t) (yours[t] ? mine : engine) += " t" + std::to_string(t + 1);
-    if (!engine.empty()) s.note = " (engine:" + engine + ")", s.who = mine.substr(1) + " yours," + engine + " the engine's";
+    if (!engine.empty())
+        s.note = " (engine:" + engine + ")",
+        s.who = mine.substr(1) + " yours," + engine + " the engine's";
     return s;
 }
 
 kit::PruneRules midpoint_rules() {
     kit::PruneRules r;
     auto mid = [](Interval a) { return 0.5f * (a.lo + a.hi); };
-    r.min = [mid](Interval a, Interval b) { return a.maybe_nan || b.maybe_nan ? Choice::both : mid(b) < mid(a) ? Choice::b : Choice::a; };
-    r.max = [mid](Interval a, Interval b) { return a.maybe_nan || b.maybe_nan ? Choice::both : mid(a) < mid(b) ? Choice::b : Choice::a; };
+    r.min = [mid](Interval a, Interval b) {
+        return a.maybe_nan || b.maybe_nan ? Choice::both : mid(b) < mid(a) ? Choice::b : Choice::a;
+    };
+    r.max = [mid](Interval a, Interval b) {
+        return a.maybe_nan || b.maybe_nan ? Choice::both : mid(a) < mid(b) ? Choice::b : Choice::a;
+    };
     return r;
 }
 
@@ -151,11 +173,13 @@ namespace {
 /// plane y = `height` where the scene may come within `near` of the plane: the interval bound
 /// over a cell drops it with everything inside, the other cells are split down to `depth`
 /// levels, each pruning its parent's tape (so the small cells are cheap).
-void footprint(const kit::Tape& tape, float height, vec2 c, float half, int depth, float near, vec2& lo, vec2& hi) {
+void footprint(const kit::Tape& tape, float height, vec2 c, float half, int depth, float near,
+               vec2& lo, vec2& hi) {
     if (c.x - half >= lo.x && c.x + half <= hi.x && c.y - half >= lo.y && c.y + half <= hi.y)
         return;  // inside what is already found: cannot widen it
     kit::Interval range;
-    const IntervalBox box = IntervalBox::of(vec3(c.x - half, height, c.y - half), vec3(c.x + half, height, c.y + half));
+    const IntervalBox box =
+        IntervalBox::of(vec3(c.x - half, height, c.y - half), vec3(c.x + half, height, c.y + half));
     const kit::Tape shorter = kit::prune(tape, box, &range);
     if (shorter.result < 0 || (!range.maybe_nan && range.lo > near)) return;  // nothing near here
     if (depth == 0) {
@@ -184,7 +208,9 @@ kit::SlicePlane default_slice(const kit::Scene& scene) {
 
 // --- the quadtree --------------------------------------------------------------------------------
 
-int Quadtree::max_depth(int n) { return std::max(0, int(std::floor(std::log2(double(std::max(n, 1)))))); }
+int Quadtree::max_depth(int n) {
+    return std::max(0, int(std::floor(std::log2(double(std::max(n, 1))))));
+}
 
 namespace {
 /// The box of the sample points of pixels [x0, x1) x [y0, y1): every coordinate of a sample is
@@ -200,7 +226,8 @@ IntervalBox sample_box(const kit::SlicePlane& plane, int n, int x0, int y0, int 
 }
 }  // namespace
 
-Quadtree::Quadtree(const Program& program, const kit::SlicePlane& plane_, int n_, const kit::PruneRules* rules_)
+Quadtree::Quadtree(const Program& program, const kit::SlicePlane& plane_, int n_,
+                   const kit::PruneRules* rules_)
     : full(kit::tape_of(program)), plane(plane_), n(n_), rules(rules_) {
     for (const Program::Instr& in : full.code) {
         bool point_op = in.op == Program::Op::translate || in.op == Program::Op::rotate ||
@@ -229,7 +256,11 @@ void Quadtree::refine() {
         for (int j = j0; j < j1; ++j)
             for (int i = i0; i < i1; ++i) {
                 Tile& t = level.tiles[size_t(j) * k + i];
-                t = {int(long(n) * i / k), int(long(n) * j / k), int(long(n) * (i + 1) / k), int(long(n) * (j + 1) / k), {}};
+                t = {int(long(n) * i / k),
+                     int(long(n) * j / k),
+                     int(long(n) * (i + 1) / k),
+                     int(long(n) * (j + 1) / k),
+                     {}};
                 const Tile& up = parent.tiles[size_t(j / 2) * (k / 2) + i / 2];
                 if (t.x1 <= t.x0 || t.y1 <= t.y0) continue;
                 IntervalBox box = sample_box(plane, n, t.x0, t.y0, t.x1, t.y1);
@@ -265,7 +296,8 @@ SliceRun run_level(const Quadtree& tree, int depth, const Image& reference) {
                     for (int x = t.x0; x < t.x1; ++x) {
                         vec3 p = tree.plane.pixel_point(x, y, n, n);
                         float d = t.tape.result < 0 ? INFINITY
-                                                    : Program::run(t.tape.code, t.tape.result, tree.values, tree.points, p);
+                                                    : Program::run(t.tape.code, t.tape.result,
+                                                                   tree.values, tree.points, p);
                         float ref = reference.at(x, y);
                         bool differs = std::memcmp(&d, &ref, sizeof d) != 0;
                         r.values.at(x, y) = d;
@@ -305,7 +337,8 @@ std::string one_decimal(double v) {
 }
 }  // namespace
 
-Image length_image(const Quadtree& tree, int depth, const SliceRun& run, const kit::ColorScale& scale) {
+Image length_image(const Quadtree& tree, int depth, const SliceRun& run,
+                   const kit::ColorScale& scale) {
     Image img = kit::apply_colormap(run.length, scale);
     draw_edges(img, tree.levels.at(size_t(depth)));
     for (int y = 0; y < img.height; ++y)
@@ -325,23 +358,34 @@ kit::Canvas level_figure(const Program& program, const Quadtree& engine, const Q
     char y[32];
     std::snprintf(y, sizeof y, "%.3g", engine.plane.origin.y);
     kit::Panel slice{scene_name + ", slice y = " + y, field};
-    kit::Panel mine{"yours", {}, student.unfinished.empty() ? "" : student.unfinished + ": any one fills this panel"};
+    kit::Panel mine{"yours",
+                    {},
+                    student.unfinished.empty() ? ""
+                                               : student.unfinished + ": any one fills this panel"};
     std::string caption = "level " + std::to_string(depth) + ": " + std::to_string(tiles) +
-                          (tiles == 1 ? " tile" : " tiles") + ".  Node evaluations per sample: whole program " + std::to_string(program.size());
+                          (tiles == 1 ? " tile" : " tiles") +
+                          ".  Node evaluations per sample: whole program " +
+                          std::to_string(program.size());
     std::string verdict;
     if (yours && student.unfinished.empty()) {
         SliceRun y = run_level(*yours, depth, reference);
-        mine.title = std::string(student.who.empty() ? "yours" : "yours + engine") + ": mean " + one_decimal(y.mean_length) +
-                     ", max " + std::to_string(y.max_length);
+        mine.title = std::string(student.who.empty() ? "yours" : "yours + engine") + ": mean " +
+                     one_decimal(y.mean_length) + ", max " + std::to_string(y.max_length);
         mine.image = length_image(*yours, depth, y, scale);
-        caption += ", yours " + one_decimal(y.mean_length) + (student.who.empty() ? "" : " (" + student.who + ")");
-        verdict = y.wrong_pixels ? ".  WRONG PRUNES (red): " + std::to_string(y.wrong_pixels) + " samples" : ".  Yours: 0 wrong samples";
+        caption += ", yours " + one_decimal(y.mean_length) +
+                   (student.who.empty() ? "" : " (" + student.who + ")");
+        verdict = y.wrong_pixels
+                      ? ".  WRONG PRUNES (red): " + std::to_string(y.wrong_pixels) + " samples"
+                      : ".  Yours: 0 wrong samples";
     }
-    caption += ", engine " + one_decimal(e.mean_length) + verdict + (e.wrong_pixels ? ".  ENGINE WRONG: " + std::to_string(e.wrong_pixels) : "");
+    caption += ", engine " + one_decimal(e.mean_length) + verdict +
+               (e.wrong_pixels ? ".  ENGINE WRONG: " + std::to_string(e.wrong_pixels) : "");
     if (summary)
-        *summary = "nodes/sample " + one_decimal(e.mean_length) + " (max " + std::to_string(e.max_length) + ") of " +
-                   std::to_string(program.size()) + ": " + one_decimal(program.size() / std::max(e.mean_length, 1e-9)) + "x fewer";
-    kit::Panel eng{"engine: mean " + one_decimal(e.mean_length) + ", max " + std::to_string(e.max_length),
+        *summary = "nodes/sample " + one_decimal(e.mean_length) + " (max " +
+                   std::to_string(e.max_length) + ") of " + std::to_string(program.size()) + ": " +
+                   one_decimal(program.size() / std::max(e.mean_length, 1e-9)) + "x fewer";
+    kit::Panel eng{"engine: mean " + one_decimal(e.mean_length) + ", max " +
+                       std::to_string(e.max_length),
                    length_image(engine, depth, e, scale), "", scale, "length"};
     return kit::draw_panels({slice, mine, eng}, {440, 440}, caption);
 }
@@ -355,14 +399,17 @@ kit::Canvas trace_figure(const kit::Scene& scene) {
     for (float s : t.steps.pixels) most = std::max(most, s);
     kit::ColorScale steps{0.0f, most, kit::Colormap::magma, false};
     kit::Panel shaded{"engine tracer, pruned per tile", t.shaded};
-    kit::Panel length{"program length", kit::apply_colormap(t.program_length, length_scale(program.size())), "",
+    kit::Panel length{"program length",
+                      kit::apply_colormap(t.program_length, length_scale(program.size())), "",
                       length_scale(program.size()), "nodes"};
     kit::Panel step{"steps", kit::apply_colormap(t.steps, steps), "", steps, "steps"};
     double unpruned = double(t.evaluations) * program.size();
-    std::string caption = "scene '" + scene.name + "': " + one_decimal(double(t.node_evaluations) / 1e6) +
-                          " M node evaluations with pruning, " + one_decimal(unpruned / 1e6) +
-                          " M without (" + one_decimal(unpruned / std::max(1.0, double(t.node_evaluations))) + "x fewer)";
-    return kit::draw_panels({shaded, length, step}, {scene.camera.width, scene.camera.height}, caption);
+    std::string caption =
+        "scene '" + scene.name + "': " + one_decimal(double(t.node_evaluations) / 1e6) +
+        " M node evaluations with pruning, " + one_decimal(unpruned / 1e6) + " M without (" +
+        one_decimal(unpruned / std::max(1.0, double(t.node_evaluations))) + "x fewer)";
+    return kit::draw_panels({shaded, length, step}, {scene.camera.width, scene.camera.height},
+                            caption);
 }
 
 }  // namespace lab06

@@ -51,7 +51,8 @@ struct Quadtree {
     std::vector<Level> levels;               ///< levels[0] is the whole slice
     int values = 1, points = 1;              ///< registers the program uses (for Program::run)
     static int max_depth(int n);             ///< tiles of at least one pixel
-    Quadtree(const kit::Program& program, const kit::SlicePlane& plane, int n, const kit::PruneRules* rules);
+    Quadtree(const kit::Program& program, const kit::SlicePlane& plane, int n,
+             const kit::PruneRules* rules);
     void refine();  ///< adds the next level, each tile pruned from its parent's program
 };
 
@@ -69,7 +70,8 @@ kit::Image reference_slice(const kit::Program& program, const kit::SlicePlane& p
 
 /// The program length coloured on `scale`, tile edges drawn (tiles of 6 pixels or more), and
 /// every wrong pixel red.
-kit::Image length_image(const Quadtree& tree, int depth, const SliceRun& run, const kit::ColorScale& scale);
+kit::Image length_image(const Quadtree& tree, int depth, const SliceRun& run,
+                        const kit::ColorScale& scale);
 /// The scale every level shares: log, from 1 to the whole program's length.
 kit::ColorScale length_scale(int full_length);
 

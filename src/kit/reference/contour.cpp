@@ -40,8 +40,12 @@ std::vector<EdgePair> ms_case_edges(int c, bool centre_inside) {
     if (c == 0 || c == 15) return {};
     // Saddles: either the inside corners are joined through the centre (cut off the outside
     // corners k: from edge k-1 to edge k) or not (cut off each inside corner k: k to k-1).
-    if (c == 5) return centre_inside ? std::vector<EdgePair>{{0, 1}, {2, 3}} : std::vector<EdgePair>{{0, 3}, {2, 1}};
-    if (c == 10) return centre_inside ? std::vector<EdgePair>{{3, 0}, {1, 2}} : std::vector<EdgePair>{{1, 0}, {3, 2}};
+    if (c == 5)
+        return centre_inside ? std::vector<EdgePair>{{0, 1}, {2, 3}}
+                             : std::vector<EdgePair>{{0, 3}, {2, 1}};
+    if (c == 10)
+        return centre_inside ? std::vector<EdgePair>{{3, 0}, {1, 2}}
+                             : std::vector<EdgePair>{{1, 0}, {3, 2}};
     // One run of consecutive inside corners first..last: the segment runs from the edge leaving
     // the last inside corner to the edge arriving at the first, so the inside is on its left.
     auto in = [&](int k) { return (c >> (k & 3)) & 1; };
@@ -63,9 +67,9 @@ dvec2 ms_edge_crossing(dvec2 a, dvec2 b, double fa, double fb, double iso) {
 
 const char* contour_method_name(ContourMethod m) {
     switch (m) {
-        case ContourMethod::blocky: return "blocky";
-        case ContourMethod::midpoint: return "midpoint";
-        case ContourMethod::interpolated: return "interpolated";
+    case ContourMethod::blocky: return "blocky";
+    case ContourMethod::midpoint: return "midpoint";
+    case ContourMethod::interpolated: return "interpolated";
     }
     return "?";
 }
@@ -150,17 +154,18 @@ struct Pass {
     // segment reversed, and both are dropped.
     bool ridge(int ix, int iy, int e) const {
         switch (e) {
-            case 0: return iy > 0 && outside(ix, iy - 1) && outside(ix + 1, iy - 1);
-            case 1: return ix + 2 < nx && outside(ix + 2, iy) && outside(ix + 2, iy + 1);
-            case 2: return iy + 2 < ny && outside(ix, iy + 2) && outside(ix + 1, iy + 2);
-            default: return ix > 0 && outside(ix - 1, iy) && outside(ix - 1, iy + 1);
+        case 0: return iy > 0 && outside(ix, iy - 1) && outside(ix + 1, iy - 1);
+        case 1: return ix + 2 < nx && outside(ix + 2, iy) && outside(ix + 2, iy + 1);
+        case 2: return iy + 2 < ny && outside(ix, iy + 2) && outside(ix + 1, iy + 2);
+        default: return ix > 0 && outside(ix - 1, iy) && outside(ix - 1, iy + 1);
         }
     }
 
     void cell(Part& part, int ix, int iy) const {
         double f[4] = {at(ix, iy), at(ix + 1, iy), at(ix + 1, iy + 1), at(ix, iy + 1)};
         ++part.crossed;
-        if (!(std::isfinite(f[0]) && std::isfinite(f[1]) && std::isfinite(f[2]) && std::isfinite(f[3]))) {
+        if (!(std::isfinite(f[0]) && std::isfinite(f[1]) && std::isfinite(f[2]) &&
+              std::isfinite(f[3]))) {
             ++part.skipped;
             return;
         }
@@ -223,8 +228,8 @@ struct Pass {
             classify(iy + 1, in1, bad1);
             for (int w = 0; w < words; ++w) {
                 std::uint64_t a = in0[w], b = in1[w];
-                std::uint64_t d = (a ^ b) | (a ^ shifted(in0, w)) | (b ^ shifted(in1, w)) | bad0[w] |
-                                  bad1[w] | shifted(bad0, w) | shifted(bad1, w);
+                std::uint64_t d = (a ^ b) | (a ^ shifted(in0, w)) | (b ^ shifted(in1, w)) |
+                                  bad0[w] | bad1[w] | shifted(bad0, w) | shifted(bad1, w);
                 int valid = std::min(64, nx - 1 - 64 * w);  // cells ix <= nx - 2
                 if (valid <= 0) break;
                 if (valid < 64) d &= (std::uint64_t(1) << valid) - 1;
@@ -244,22 +249,34 @@ struct Pass {
 Contour contour_grid(const Grid2& g, const ContourOptions& o) {
     if (g.nx < 2 || g.ny < 2)
         throw std::invalid_argument("contour_grid: the grid is " + std::to_string(g.nx) + " x " +
-                                    std::to_string(g.ny) + " corners; marching squares needs at least 2 x 2");
+                                    std::to_string(g.ny) +
+                                    " corners; marching squares needs at least 2 x 2");
     if (g.values.size() != size_t(g.nx) * size_t(g.ny))
-        throw std::invalid_argument("contour_grid: the grid has " + std::to_string(g.values.size()) +
-                                    " values, expected nx * ny = " + std::to_string(size_t(g.nx) * g.ny));
-    if (!std::isfinite(o.iso)) throw std::invalid_argument("contour_grid: the iso level must be finite");
-    if (!(o.spacing.x > 0 && o.spacing.y > 0) || !std::isfinite(o.spacing.x) || !std::isfinite(o.spacing.y))
+        throw std::invalid_argument(
+            "contour_grid: the grid has " + std::to_string(g.values.size()) +
+            " values, expected nx * ny = " + std::to_string(size_t(g.nx) * g.ny));
+    if (!std::isfinite(o.iso))
+        throw std::invalid_argument("contour_grid: the iso level must be finite");
+    if (!(o.spacing.x > 0 && o.spacing.y > 0) || !std::isfinite(o.spacing.x) ||
+        !std::isfinite(o.spacing.y))
         throw std::invalid_argument("contour_grid: the spacing must be finite and > 0");
     if (o.method == ContourMethod::blocky)
-        throw std::invalid_argument("contour_grid: the blocky method needs cell-centre values (contour_blocky)");
-    Pass pass{g.values.data(), g.nx, g.ny, o.iso, o.origin, o.spacing, o.method == ContourMethod::midpoint};
+        throw std::invalid_argument(
+            "contour_grid: the blocky method needs cell-centre values (contour_blocky)");
+    Pass pass{g.values.data(),
+              g.nx,
+              g.ny,
+              o.iso,
+              o.origin,
+              o.spacing,
+              o.method == ContourMethod::midpoint};
     int cell_rows = g.ny - 1;
     int threads = o.threads > 0 ? o.threads : int(std::thread::hardware_concurrency());
     threads = std::max(1, std::min(threads, cell_rows / 8));
     std::vector<Part> parts(threads);
     auto run = [&](int t) {
-        pass.rows(parts[t], int(long(cell_rows) * t / threads), int(long(cell_rows) * (t + 1) / threads));
+        pass.rows(parts[t], int(long(cell_rows) * t / threads),
+                  int(long(cell_rows) * (t + 1) / threads));
     };
     if (threads == 1) run(0);
     else {
@@ -289,9 +306,9 @@ Contour contour_grid(const Grid2& g, const ContourOptions& o) {
 Contour contour_blocky(const std::vector<std::uint8_t>& inside, int cx, int cy, dvec2 origin,
                        dvec2 spacing) {
     if (cx < 1 || cy < 1 || inside.size() != size_t(cx) * size_t(cy))
-        throw std::invalid_argument("contour_blocky: expected cells_x * cells_y = " +
-                                    std::to_string(long(cx) * cy) + " >= 1 flags, got " +
-                                    std::to_string(inside.size()));
+        throw std::invalid_argument(
+            "contour_blocky: expected cells_x * cells_y = " + std::to_string(long(cx) * cy) +
+            " >= 1 flags, got " + std::to_string(inside.size()));
     Contour c;
     c.cells = long(cx) * cy;
     std::unordered_map<Key, int> index;
@@ -324,7 +341,7 @@ Contour contour_blocky(const std::vector<std::uint8_t>& inside, int cx, int cy, 
 
 std::vector<Polyline> join_segments(const Contour& c) {
     std::unordered_map<Key, std::vector<int>> outs;  // segments leaving a point, in order
-    std::unordered_map<Key, int> balance;             // leaving - arriving
+    std::unordered_map<Key, int> balance;            // leaving - arriving
     for (size_t i = 0; i < c.segments.size(); ++i) {
         Key a = c.keys[c.segments[i][0]], b = c.keys[c.segments[i][1]];
         outs[a].push_back(int(i));

@@ -24,14 +24,14 @@ std::string glsl_float(float x) {
     for (int digits = 1; digits <= 9; ++digits) {
         std::snprintf(buf, sizeof buf, "%.*g", digits, double(x));
         const bool exponent = std::strchr(buf, 'e') != nullptr;
-        const bool plain_reads = std::abs(x) >= 1e-4f && std::abs(x) < 1e9f; // "100", not "1e+02"
+        const bool plain_reads = std::abs(x) >= 1e-4f && std::abs(x) < 1e9f;  // "100", not "1e+02"
         if (std::strtof(buf, nullptr) == x && !(exponent && plain_reads)) break;
     }
     std::string s = buf;
     if (s.find('.') != std::string::npos) return s;
     size_t e = s.find('e');
-    if (e == std::string::npos) return s + ".0"; // "1" -> "1.0"
-    return s.insert(e, ".0");                    // "1e+10" -> "1.0e+10"
+    if (e == std::string::npos) return s + ".0";  // "1" -> "1.0"
+    return s.insert(e, ".0");                     // "1e+10" -> "1.0e+10"
 }
 
 namespace {
@@ -59,7 +59,7 @@ struct Needs {
 
 // Writes the body of sceneSDF: point registers p0 (the argument), p1, ... and distances d0, d1, ...
 class SdfWriter {
-  public:
+public:
     std::ostringstream out;
     Needs needs;
 
@@ -124,7 +124,8 @@ class SdfWriter {
             // One statement per instruction, as Program runs them (GLSL's min and max are
             // glm's: y < x ? y : x and x < y ? y : x).
             const Expression& e = *n.expr;
-            comment(depth, "expression of " + std::to_string(e.code.size()) + " instructions of " + p);
+            comment(depth,
+                    "expression of " + std::to_string(e.code.size()) + " instructions of " + p);
             std::vector<std::string> reg(e.code.size());
             for (size_t k = 0; k < e.code.size(); ++k) {
                 const Expression::Instr& in = e.code[k];
@@ -158,7 +159,7 @@ class SdfWriter {
         throw std::logic_error("export_glsl: unknown node kind");
     }
 
-  private:
+private:
     int next_p_ = 1, next_d_ = 0;
 
     void line(int depth, const std::string& text) {
@@ -338,7 +339,7 @@ void mainImage(out vec4 fragColor, in vec2 fragCoord) {
 }
 )";
 
-} // namespace
+}  // namespace
 
 std::string export_glsl(const Scene& scene, const GlslOptions& options) {
     const TraceSettings& s = options.trace;
@@ -430,4 +431,4 @@ void write_glsl(const Scene& scene, const std::string& path) {
                                  "': " + std::strerror(errno));
 }
 
-} // namespace kit
+}  // namespace kit

@@ -91,7 +91,9 @@ Dual3d gradient(const Program& program, dvec3 p) {
     return run<Dual3d, DualVec3<double>, double>(program, DualVec3<double>::seed(p));
 }
 
-double eval_double(const Program& program, dvec3 p) { return run<double, dvec3, double>(program, p); }
+double eval_double(const Program& program, dvec3 p) {
+    return run<double, dvec3, double>(program, p);
+}
 
 std::optional<vec3> exact_normal(const Program& program, vec3 p) {
     return unit_or_none(gradient(program, p).d);
@@ -136,15 +138,20 @@ std::optional<V> fd_normal_any(FdMethod m, const Sdf& f, V p, base_number_t<V> h
 }
 }  // namespace
 
-std::optional<vec3> fd_normal(FdMethod m, SdfRef f, vec3 p, float h) { return fd_normal_any(m, f, p, h); }
+std::optional<vec3> fd_normal(FdMethod m, SdfRef f, vec3 p, float h) {
+    return fd_normal_any(m, f, p, h);
+}
 std::optional<vec3> fd_normal(FdMethod m, const Program& f, vec3 p, float h) {
     return fd_normal_any(m, f, p, h);
 }
-std::optional<dvec3> fd_normal(FdMethod m, SdfRefD f, dvec3 p, double h) { return fd_normal_any(m, f, p, h); }
+std::optional<dvec3> fd_normal(FdMethod m, SdfRefD f, dvec3 p, double h) {
+    return fd_normal_any(m, f, p, h);
+}
 
 void check_step(double h, const char* who) {
     if (!(h > 0) || !std::isfinite(h))
-        throw std::invalid_argument(std::string(who) + ": the step h must be a finite number > 0 (got " +
+        throw std::invalid_argument(std::string(who) +
+                                    ": the step h must be a finite number > 0 (got " +
                                     std::to_string(h) + ")");
 }
 

@@ -109,7 +109,8 @@ Interval times(float k, Interval a) { return Interval::point(k) * a; }
 /// The cell coordinate p - c * round(p / c) of one axis (opRepeat).
 Interval repeat_axis(Interval p, float c) {
     if (unusable(p)) return Interval::unknown();
-    if (std::isinf(p.lo) || std::isinf(p.hi)) return Interval::unknown();  // inf - c * round(inf / c) is NaN
+    if (std::isinf(p.lo) || std::isinf(p.hi))
+        return Interval::unknown();  // inf - c * round(inf / c) is NaN
     const float k_lo = std::round(p.lo / c), k_hi = std::round(p.hi / c);
     if (k_lo == k_hi) return p - Interval::point(c * k_lo);  // one cell: a shift
     // Several cells: the whole cell, widened by the rounding of c * k (about an ulp of |p|, far
@@ -145,9 +146,10 @@ Interval repeat_axis(Interval p, float c) {
     }
 }
 
-[[gnu::flatten]] void eval_intervals(const std::vector<Program::Instr>& code, const IntervalBox& box,
-                                     std::vector<Interval>& val, std::vector<IntervalBox>& pt,
-                    const PrimitiveBoundFn* primitive) {
+[[gnu::flatten]] void eval_intervals(const std::vector<Program::Instr>& code,
+                                     const IntervalBox& box, std::vector<Interval>& val,
+                                     std::vector<IntervalBox>& pt,
+                                     const PrimitiveBoundFn* primitive) {
     using Op = Program::Op;
     int values = 1, points = 1;
     for (const Program::Instr& in : code) {
@@ -163,7 +165,11 @@ Interval repeat_axis(Interval p, float c) {
         const IntervalBox& p = pt[in.point];
         const Interval s = Interval::point(in.s);
         switch (in.op) {
-        case Op::sphere: case Op::box: case Op::torus: case Op::cylinder: case Op::plane:
+        case Op::sphere:
+        case Op::box:
+        case Op::torus:
+        case Op::cylinder:
+        case Op::plane:
             val[in.dst] = primitive && *primitive ? (*primitive)(in, p) : primitive_bound(in, p);
             break;
         case Op::min: val[in.dst] = min(val[in.a], val[in.b]); break;
@@ -196,7 +202,8 @@ Interval repeat_axis(Interval p, float c) {
         case Op::scale_point: pt[in.dst] = {p.x / s, p.y / s, p.z / s}; break;
         case Op::scale_value: val[in.dst] = val[in.a] * s; break;
         case Op::repeat:
-            pt[in.dst] = {repeat_axis(p.x, in.v.x), repeat_axis(p.y, in.v.y), repeat_axis(p.z, in.v.z)};
+            pt[in.dst] = {repeat_axis(p.x, in.v.x), repeat_axis(p.y, in.v.y),
+                          repeat_axis(p.z, in.v.z)};
             break;
         case Op::constant: val[in.dst] = {in.s, in.s, in.s != in.s}; break;
         case Op::var_x: val[in.dst] = p.x; break;
@@ -212,7 +219,8 @@ Interval repeat_axis(Interval p, float c) {
     }
 }
 
-std::vector<Interval> eval_intervals(const std::vector<Program::Instr>& code, const IntervalBox& box) {
+std::vector<Interval> eval_intervals(const std::vector<Program::Instr>& code,
+                                     const IntervalBox& box) {
     std::vector<Interval> val;
     std::vector<IntervalBox> pt;
     eval_intervals(code, box, val, pt);

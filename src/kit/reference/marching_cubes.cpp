@@ -52,12 +52,15 @@ vec3 edge_crossing(vec3 pa, vec3 pb, float va, float vb, float iso) {
 }
 
 std::vector<std::array<int, 3>> cube_triangle_edges(int c, Outside outside) {
-    if (c < 0 || c > 255) throw std::out_of_range("cube_triangle_edges: case " + std::to_string(c) + " is not in 0..255");
+    if (c < 0 || c > 255)
+        throw std::out_of_range("cube_triangle_edges: case " + std::to_string(c) +
+                                " is not in 0..255");
     std::vector<std::array<int, 3>> out;
     const mc::TriRow& row = mc::tri_table[size_t(c)];
     for (int i = 0; row[size_t(i)] >= 0; i += 3) {
         // The table's normals point to the corners below iso; outside above means reversing.
-        if (outside == Outside::below) out.push_back({row[size_t(i)], row[size_t(i + 1)], row[size_t(i + 2)]});
+        if (outside == Outside::below)
+            out.push_back({row[size_t(i)], row[size_t(i + 1)], row[size_t(i + 2)]});
         else out.push_back({row[size_t(i)], row[size_t(i + 2)], row[size_t(i + 1)]});
     }
     return out;
@@ -147,12 +150,16 @@ struct Mesher {
             for (; ix + 16 <= nx; ix += 16) {
                 __m128 x0 = _mm_loadu_ps(src + ix), x1 = _mm_loadu_ps(src + ix + 4);
                 __m128 x2 = _mm_loadu_ps(src + ix + 8), x3 = _mm_loadu_ps(src + ix + 12);
-                __m128i b = _mm_packs_epi16(
-                    _mm_packs_epi32(_mm_castps_si128(_mm_cmplt_ps(x0, viso)), _mm_castps_si128(_mm_cmplt_ps(x1, viso))),
-                    _mm_packs_epi32(_mm_castps_si128(_mm_cmplt_ps(x2, viso)), _mm_castps_si128(_mm_cmplt_ps(x3, viso))));
-                __m128i n = _mm_packs_epi16(
-                    _mm_packs_epi32(_mm_castps_si128(_mm_cmpunord_ps(x0, x0)), _mm_castps_si128(_mm_cmpunord_ps(x1, x1))),
-                    _mm_packs_epi32(_mm_castps_si128(_mm_cmpunord_ps(x2, x2)), _mm_castps_si128(_mm_cmpunord_ps(x3, x3))));
+                __m128i b =
+                    _mm_packs_epi16(_mm_packs_epi32(_mm_castps_si128(_mm_cmplt_ps(x0, viso)),
+                                                    _mm_castps_si128(_mm_cmplt_ps(x1, viso))),
+                                    _mm_packs_epi32(_mm_castps_si128(_mm_cmplt_ps(x2, viso)),
+                                                    _mm_castps_si128(_mm_cmplt_ps(x3, viso))));
+                __m128i n =
+                    _mm_packs_epi16(_mm_packs_epi32(_mm_castps_si128(_mm_cmpunord_ps(x0, x0)),
+                                                    _mm_castps_si128(_mm_cmpunord_ps(x1, x1))),
+                                    _mm_packs_epi32(_mm_castps_si128(_mm_cmpunord_ps(x2, x2)),
+                                                    _mm_castps_si128(_mm_cmpunord_ps(x3, x3))));
                 __m128i k = _mm_or_si128(_mm_and_si128(b, one), _mm_and_si128(n, two));
                 _mm_storeu_si128(reinterpret_cast<__m128i*>(c + ix), k);
                 vor = _mm_or_si128(vor, k), vand = _mm_and_si128(vand, k);
@@ -199,11 +206,15 @@ struct Mesher {
     }
 
     // The points [lo, hi] of a set of rows outside which every row is constant and all agree.
-    struct Span { int lo, hi; };
-    template <size_t K> Span span(const std::array<const Layer*, K>& layers, const std::array<int, K>& rows) const {
+    struct Span {
+        int lo, hi;
+    };
+    template <size_t K>
+    Span span(const std::array<const Layer*, K>& layers, const std::array<int, K>& rows) const {
         int lo = nx, hi = -1;
         bool same_first = true, same_last = true;
-        const std::uint8_t f0 = layers[0]->cls[size_t(rows[0]) * nx], l0 = layers[0]->cls[size_t(rows[0]) * nx + nx - 1];
+        const std::uint8_t f0 = layers[0]->cls[size_t(rows[0]) * nx],
+                           l0 = layers[0]->cls[size_t(rows[0]) * nx + nx - 1];
         for (size_t k = 0; k < K; ++k) {
             const Layer& L = *layers[k];
             lo = std::min(lo, L.xl[size_t(rows[k])]), hi = std::max(hi, L.xr[size_t(rows[k])]);
@@ -213,7 +224,9 @@ struct Mesher {
         return {same_first ? lo : 0, same_last ? hi : nx - 1};
     }
 
-    static bool crosses(std::uint8_t a, std::uint8_t b) { return ((a ^ b) & kBelow) && !((a | b) & kNan); }
+    static bool crosses(std::uint8_t a, std::uint8_t b) {
+        return ((a ^ b) & kBelow) && !((a | b) & kNan);
+    }
 
     void edges_xy(Slab& sl, Layer& L, int z) const {
         const float* layer = v + size_t(z) * ny * nx;
@@ -223,15 +236,20 @@ struct Mesher {
             const float* f = layer + size_t(iy) * nx;
             const int end = std::min(L.xr[size_t(iy)], nx - 2);
             for (int ix = std::max(L.xl[size_t(iy)] - 1, 0); ix <= end; ++ix)
-                if (crosses(c[ix], c[ix + 1])) L.xe[size_t(iy) * nx + ix] = std::int32_t(vertex(sl, ix, iy, z, 0, f[ix], f[ix + 1]));
+                if (crosses(c[ix], c[ix + 1]))
+                    L.xe[size_t(iy) * nx + ix] =
+                        std::int32_t(vertex(sl, ix, iy, z, 0, f[ix], f[ix + 1]));
         }
         for (int iy = 0; iy + 1 < ny; ++iy) {
-            if (L.row[size_t(iy)] != kRowMixed && L.row[size_t(iy)] == L.row[size_t(iy + 1)]) continue;
+            if (L.row[size_t(iy)] != kRowMixed && L.row[size_t(iy)] == L.row[size_t(iy + 1)])
+                continue;
             const std::uint8_t* c = L.cls.data() + size_t(iy) * nx;
             const float* f = layer + size_t(iy) * nx;
             const Span sp = span<2>({&L, &L}, {iy, iy + 1});
             for (int ix = sp.lo; ix <= sp.hi; ++ix)
-                if (crosses(c[ix], c[ix + nx])) L.ye[size_t(iy) * nx + ix] = std::int32_t(vertex(sl, ix, iy, z, 1, f[ix], f[ix + nx]));
+                if (crosses(c[ix], c[ix + nx]))
+                    L.ye[size_t(iy) * nx + ix] =
+                        std::int32_t(vertex(sl, ix, iy, z, 1, f[ix], f[ix + nx]));
         }
     }
 
@@ -243,7 +261,8 @@ struct Mesher {
             const Span sp = span<2>({&A, &B}, {iy, iy});
             for (int ix = sp.lo; ix <= sp.hi; ++ix) {
                 size_t i = size_t(iy) * nx + ix;
-                if (crosses(A.cls[i], B.cls[i])) ze[i] = std::int32_t(vertex(sl, ix, iy, z, 2, fa[i], fb[i]));
+                if (crosses(A.cls[i], B.cls[i]))
+                    ze[i] = std::int32_t(vertex(sl, ix, iy, z, 2, fa[i], fb[i]));
             }
         }
     }
@@ -255,16 +274,21 @@ struct Mesher {
         const std::int32_t* base[12] = {A.xe.data(), A.ye.data(), A.xe.data(), A.ye.data(),
                                         B.xe.data(), B.ye.data(), B.xe.data(), B.ye.data(),
                                         ze.data(),   ze.data(),   ze.data(),   ze.data()};
-        const size_t off[12] = {0, 1, size_t(nx), 0, 0, 1, size_t(nx), 0, 0, 1, size_t(nx) + 1, size_t(nx)};
+        const size_t off[12] = {0, 1, size_t(nx),     0,         0, 1, size_t(nx), 0,
+                                0, 1, size_t(nx) + 1, size_t(nx)};
         for (int iy = 0; iy + 1 < ny; ++iy) {
             std::uint8_t r = A.row[size_t(iy)];
-            if (r != kRowMixed && A.row[size_t(iy + 1)] == r && B.row[size_t(iy)] == r && B.row[size_t(iy + 1)] == r) continue;
+            if (r != kRowMixed && A.row[size_t(iy + 1)] == r && B.row[size_t(iy)] == r &&
+                B.row[size_t(iy + 1)] == r)
+                continue;
             const size_t row0 = size_t(iy) * nx, row1 = row0 + nx;
             const Span sp = span<4>({&A, &A, &B, &B}, {iy, iy + 1, iy, iy + 1});
             const int c0 = std::max(sp.lo - 1, 0), c1 = std::min(sp.hi, nx - 2);  // cubes [c0, c1]
             for (int ix = c0; ix <= c1 + 1; ++ix) {
-                std::uint8_t a0 = A.cls[row0 + ix], a1 = A.cls[row1 + ix], b0 = B.cls[row0 + ix], b1 = B.cls[row1 + ix];
-                col[size_t(ix)] = std::uint8_t((a0 & 1) | (a1 & 1) << 1 | (b0 & 1) << 2 | (b1 & 1) << 3);
+                std::uint8_t a0 = A.cls[row0 + ix], a1 = A.cls[row1 + ix], b0 = B.cls[row0 + ix],
+                             b1 = B.cls[row1 + ix];
+                col[size_t(ix)] =
+                    std::uint8_t((a0 & 1) | (a1 & 1) << 1 | (b0 & 1) << 2 | (b1 & 1) << 3);
                 if (nan) nanc[size_t(ix)] = std::uint8_t((a0 | a1 | b0 | b1) & kNan);
             }
             for (int ix = c0; ix <= c1; ++ix) {
@@ -277,10 +301,14 @@ struct Mesher {
                 const mc::TriRow& row = mc::tri_table[size_t(c)];
                 const size_t at = row0 + ix;
                 for (int k = 0; row[size_t(k)] >= 0; k += 3) {
-                    std::uint32_t i0 = std::uint32_t(base[row[size_t(k)]][at + off[row[size_t(k)]]]);
-                    std::uint32_t i1 = std::uint32_t(base[row[size_t(k + 1)]][at + off[row[size_t(k + 1)]]]);
-                    std::uint32_t i2 = std::uint32_t(base[row[size_t(k + 2)]][at + off[row[size_t(k + 2)]]]);
-                    sl.tris.push_back(flip ? std::array<std::uint32_t, 3>{i0, i2, i1} : std::array<std::uint32_t, 3>{i0, i1, i2});
+                    std::uint32_t i0 =
+                        std::uint32_t(base[row[size_t(k)]][at + off[row[size_t(k)]]]);
+                    std::uint32_t i1 =
+                        std::uint32_t(base[row[size_t(k + 1)]][at + off[row[size_t(k + 1)]]]);
+                    std::uint32_t i2 =
+                        std::uint32_t(base[row[size_t(k + 2)]][at + off[row[size_t(k + 2)]]]);
+                    sl.tris.push_back(flip ? std::array<std::uint32_t, 3>{i0, i2, i1}
+                                           : std::array<std::uint32_t, 3>{i0, i1, i2});
                 }
             }
         }
@@ -289,7 +317,8 @@ struct Mesher {
     void run(Slab& sl, Work& w) const {
         const size_t n = size_t(nx) * ny;
         for (Layer* L : {&w.a, &w.b})
-            L->cls.ensure(n), L->row.ensure(size_t(ny)), L->xl.ensure(size_t(ny)), L->xr.ensure(size_t(ny)), L->xe.ensure(n), L->ye.ensure(n);
+            L->cls.ensure(n), L->row.ensure(size_t(ny)), L->xl.ensure(size_t(ny)),
+                L->xr.ensure(size_t(ny)), L->xe.ensure(n), L->ye.ensure(n);
         w.ze.ensure(n), w.col.ensure(size_t(nx)), w.nanc.ensure(size_t(nx));
         Layer* pa = &w.a;
         Layer* pb = &w.b;
@@ -319,14 +348,16 @@ Pool& pool() {
     static Pool p;
     return p;
 }
-template <class T> std::vector<std::unique_ptr<T>> take(std::vector<std::unique_ptr<T>>& from, size_t n) {
+template <class T>
+std::vector<std::unique_ptr<T>> take(std::vector<std::unique_ptr<T>>& from, size_t n) {
     std::vector<std::unique_ptr<T>> out;
     std::lock_guard<std::mutex> g(pool().lock);
     while (out.size() < n && !from.empty()) out.push_back(std::move(from.back())), from.pop_back();
     while (out.size() < n) out.push_back(std::make_unique<T>());
     return out;
 }
-template <class T> void give_back(std::vector<std::unique_ptr<T>>& to, std::vector<std::unique_ptr<T>>& items, size_t keep) {
+template <class T> void give_back(std::vector<std::unique_ptr<T>>& to,
+                                  std::vector<std::unique_ptr<T>>& items, size_t keep) {
     std::lock_guard<std::mutex> g(pool().lock);
     for (auto& it : items)
         if (to.size() < keep) to.push_back(std::move(it));
@@ -363,17 +394,22 @@ template <class F> void run_parallel(int threads, int jobs, const F& job) {
 
 Mesh marching_cubes(const float* values, ivec3 n, const McSettings& s, McStats* stats) {
     if (n.x < 2 || n.y < 2 || n.z < 2)
-        throw std::invalid_argument("marching_cubes: the grid is " + std::to_string(n.x) + " x " + std::to_string(n.y) +
-                                    " x " + std::to_string(n.z) + "; it needs at least 2 points per axis");
-    if (!(s.spacing.x > 0 && s.spacing.y > 0 && s.spacing.z > 0) || !all_finite(s.spacing) || !all_finite(s.origin))
-        throw std::invalid_argument("marching_cubes: spacing must be positive and finite, origin finite");
+        throw std::invalid_argument("marching_cubes: the grid is " + std::to_string(n.x) + " x " +
+                                    std::to_string(n.y) + " x " + std::to_string(n.z) +
+                                    "; it needs at least 2 points per axis");
+    if (!(s.spacing.x > 0 && s.spacing.y > 0 && s.spacing.z > 0) || !all_finite(s.spacing) ||
+        !all_finite(s.origin))
+        throw std::invalid_argument(
+            "marching_cubes: spacing must be positive and finite, origin finite");
     if (double(n.x) * n.y * n.z > double(std::numeric_limits<std::uint32_t>::max()) / 4)
         throw std::invalid_argument("marching_cubes: grid too large for 32-bit vertex indices");
     Mesher m{values, n.x, n.y, n.z, s, dvec3(s.origin), dvec3(s.spacing)};
     // Small grids are not worth a thread start (about as long as meshing 64^3 points).
-    const int threads = s.threads == 0 && double(n.x) * n.y * n.z < 5e5 ? 1 : thread_count(s.threads);
+    const int threads =
+        s.threads == 0 && double(n.x) * n.y * n.z < 5e5 ? 1 : thread_count(s.threads);
     const int layers = n.z - 1;
-    const int count = std::max(1, std::min(layers, threads == 1 ? 1 : std::max(threads * 6, layers / 16)));
+    const int count =
+        std::max(1, std::min(layers, threads == 1 ? 1 : std::max(threads * 6, layers / 16)));
     std::vector<std::unique_ptr<Slab>> slab_ptrs = take(pool().slabs, size_t(count));
     std::vector<Slab*> slabs;
     for (int i = 0; i < count; ++i) {
@@ -386,7 +422,8 @@ Mesh marching_cubes(const float* values, ivec3 n, const McSettings& s, McStats* 
         slabs.push_back(&sl);
     }
     std::vector<std::unique_ptr<Work>> work = take(pool().work, size_t(std::min(threads, count)));
-    run_parallel(threads, count, [&](int i, int worker) { m.run((*slabs[size_t(i)]), *work[size_t(worker)]); });
+    run_parallel(threads, count,
+                 [&](int i, int worker) { m.run((*slabs[size_t(i)]), *work[size_t(worker)]); });
     give_back(pool().work, work, 64);
 
     std::vector<std::uint32_t> voff(static_cast<size_t>(count) + 1, 0);
@@ -433,9 +470,11 @@ Mesh marching_cubes(const float* values, ivec3 n, const McSettings& s, McStats* 
         for (size_t i = 0; i < corners.size();) {
             size_t j = i;
             std::uint32_t keep = corners[i].second;
-            for (; j < corners.size() && corners[j].first == corners[i].first; ++j) keep = std::min(keep, corners[j].second);
+            for (; j < corners.size() && corners[j].first == corners[i].first; ++j)
+                keep = std::min(keep, corners[j].second);
             std::uint64_t id = corners[i].first;
-            dvec3 g(double(id % std::uint64_t(n.x)), double(id / std::uint64_t(n.x) % std::uint64_t(n.y)),
+            dvec3 g(double(id % std::uint64_t(n.x)),
+                    double(id / std::uint64_t(n.x) % std::uint64_t(n.y)),
                     double(id / (std::uint64_t(n.x) * std::uint64_t(n.y))));
             mesh.positions[keep] = vec3(m.origin + m.spacing * g);
             for (size_t k = i; k < j; ++k) to[corners[k].second] = keep;
@@ -462,9 +501,10 @@ Mesh marching_cubes(const float* values, ivec3 n, const McSettings& s, McStats* 
 }
 
 Mesh marching_cubes(const Grid3& g, const McSettings& s, McStats* stats) {
-    if (g.values.size() != size_t(std::max(g.nx, 0)) * size_t(std::max(g.ny, 0)) * size_t(std::max(g.nz, 0)))
-        throw std::invalid_argument("marching_cubes: the grid has " + std::to_string(g.values.size()) +
-                                    " values, not nx * ny * nz");
+    if (g.values.size() !=
+        size_t(std::max(g.nx, 0)) * size_t(std::max(g.ny, 0)) * size_t(std::max(g.nz, 0)))
+        throw std::invalid_argument("marching_cubes: the grid has " +
+                                    std::to_string(g.values.size()) + " values, not nx * ny * nz");
     return marching_cubes(g.values.data(), {g.nx, g.ny, g.nz}, s, stats);
 }
 
@@ -475,7 +515,8 @@ Mesh marching_cubes(const Grid3& g, const McSettings& s, McStats* stats) {
 vec3 grid_spacing(vec3 lo, vec3 hi, ivec3 n) { return (hi - lo) / vec3(max(n - 1, ivec3(1))); }
 
 Grid3 sample_grid(const std::function<float(vec3)>& f, vec3 lo, vec3 hi, ivec3 n) {
-    if (n.x < 1 || n.y < 1 || n.z < 1) throw std::invalid_argument("sample_grid: the size must be positive per axis");
+    if (n.x < 1 || n.y < 1 || n.z < 1)
+        throw std::invalid_argument("sample_grid: the size must be positive per axis");
     Grid3 g;
     g.nx = n.x, g.ny = n.y, g.nz = n.z;
     g.values.resize(size_t(n.x) * n.y * n.z);
@@ -576,12 +617,15 @@ MeshError mesh_error(const Mesh& mesh, const std::function<double(dvec3)>& dista
             dv[i] = distance(dvec3(mesh.positions[i]));
         for (size_t t = nt * size_t(j) / size_t(jobs); t < nt * size_t(j + 1) / size_t(jobs); ++t) {
             const auto& tri = mesh.triangles[t];
-            dvec3 c = (dvec3(mesh.positions[tri[0]]) + dvec3(mesh.positions[tri[1]]) + dvec3(mesh.positions[tri[2]])) / 3.0;
+            dvec3 c = (dvec3(mesh.positions[tri[0]]) + dvec3(mesh.positions[tri[1]]) +
+                       dvec3(mesh.positions[tri[2]])) /
+                      3.0;
             dc[t] = distance(c);
         }
     });
     e.triangle.resize(nt);
-    for (size_t i = 0; i < nv; ++i) e.vertex_max = std::max(e.vertex_max, dv[i]), e.vertex_mean += dv[i];
+    for (size_t i = 0; i < nv; ++i)
+        e.vertex_max = std::max(e.vertex_max, dv[i]), e.vertex_mean += dv[i];
     for (size_t t = 0; t < nt; ++t) {
         e.centroid_max = std::max(e.centroid_max, dc[t]), e.centroid_mean += dc[t];
         const auto& tri = mesh.triangles[t];
@@ -598,29 +642,40 @@ MeshError mesh_error(const Mesh& mesh, const std::function<double(dvec3)>& dista
 
 int cube_view_steps(const CubeView& v) {
     if (v.case_index < 0) return 8;
-    return 8 + std::popcount(unsigned(mc::edge_table[size_t(v.case_index)])) + int(v.triangles.size());
+    return 8 + std::popcount(unsigned(mc::edge_table[size_t(v.case_index)])) +
+           int(v.triangles.size());
 }
 
 void draw_cube_view(Canvas& cv, vec2 corner, vec2 size, const CubeView& v) {
     cairo_t* cr = cv.cr();
     const float yaw = radians(v.yaw_deg), pitch = radians(v.pitch_deg);
     const mat3 ry(std::cos(yaw), 0, -std::sin(yaw), 0, 1, 0, std::sin(yaw), 0, std::cos(yaw));
-    const mat3 rx(1, 0, 0, 0, std::cos(pitch), std::sin(pitch), 0, -std::sin(pitch), std::cos(pitch));
+    const mat3 rx(1, 0, 0, 0, std::cos(pitch), std::sin(pitch), 0, -std::sin(pitch),
+                  std::cos(pitch));
     const float scale = 0.54f * std::min(size.x, size.y - 140.0f);
     const vec2 centre = corner + vec2(0.5f * size.x, 60.0f + 0.5f * (size.y - 140.0f));
     // Cube coordinates (x right, y depth, z up) into view space (x right, y up, z toward us).
-    auto view = [&](vec3 p) { vec3 q = p - vec3(0.5f); return rx * (ry * vec3(q.x, q.z, -q.y)); };
-    auto screen = [&](vec3 p) { vec3 q = view(p); float k = 1.0f / (1.0f - 0.25f * q.z);
-                                 return centre + scale * k * vec2(q.x, -q.y); };
+    auto view = [&](vec3 p) {
+        vec3 q = p - vec3(0.5f);
+        return rx * (ry * vec3(q.x, q.z, -q.y));
+    };
+    auto screen = [&](vec3 p) {
+        vec3 q = view(p);
+        float k = 1.0f / (1.0f - 0.25f * q.z);
+        return centre + scale * k * vec2(q.x, -q.y);
+    };
     const int corners_shown = std::min(v.step, 8);
-    const int ncross = v.case_index < 0 ? 0 : std::popcount(unsigned(mc::edge_table[size_t(v.case_index)]));
+    const int ncross =
+        v.case_index < 0 ? 0 : std::popcount(unsigned(mc::edge_table[size_t(v.case_index)]));
     const int cross_shown = std::clamp(v.step - 8, 0, ncross);
     const int tris_shown = std::clamp(v.step - 8 - ncross, 0, int(v.triangles.size()));
     // Edges of the cube.
     for (int e = 0; e < 12; ++e) {
-        vec3 a(mc::corner_offset[size_t(mc::edge_corners[size_t(e)][0])]), b(mc::corner_offset[size_t(mc::edge_corners[size_t(e)][1])]);
+        vec3 a(mc::corner_offset[size_t(mc::edge_corners[size_t(e)][0])]),
+            b(mc::corner_offset[size_t(mc::edge_corners[size_t(e)][1])]);
         float depth = view(0.5f * (a + b)).z;
-        cv.line(screen(a), screen(b), depth < -0.1f ? vec3(0.7f) : vec3(0.35f), depth < -0.1f ? 1.5 : 2.5);
+        cv.line(screen(a), screen(b), depth < -0.1f ? vec3(0.7f) : vec3(0.35f),
+                depth < -0.1f ? 1.5 : 2.5);
     }
     // Triangles, back to front.
     std::vector<std::pair<float, int>> order;
@@ -636,7 +691,8 @@ void draw_cube_view(Canvas& cv, vec2 corner, vec2 size, const CubeView& v) {
         float shade = 0.55f + 0.45f * std::abs(n.z) / std::max(length(n), 1e-9f);
         vec3 c = (front ? vec3(0.95f, 0.62f, 0.2f) : vec3(0.35f, 0.55f, 0.85f)) * shade;
         vec2 a = screen(tri[0]), b = screen(tri[1]), d = screen(tri[2]);
-        cairo_move_to(cr, a.x, a.y), cairo_line_to(cr, b.x, b.y), cairo_line_to(cr, d.x, d.y), cairo_close_path(cr);
+        cairo_move_to(cr, a.x, a.y), cairo_line_to(cr, b.x, b.y), cairo_line_to(cr, d.x, d.y),
+            cairo_close_path(cr);
         cairo_set_source_rgba(cr, c.x, c.y, c.z, 0.82);
         cairo_fill_preserve(cr);
         cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
@@ -673,14 +729,21 @@ void draw_cube_view(Canvas& cv, vec2 corner, vec2 size, const CubeView& v) {
         }
     }
     std::string binary;
-    for (int i = 7; i >= 0; --i) binary += v.case_index < 0 ? '?' : i < corners_shown ? char('0' + (bits >> i & 1)) : '.';
-    std::string line = "case " + binary + " = " + (corners_shown == 8 && v.case_index >= 0 ? std::to_string(bits) : std::string("?"));
+    for (int i = 7; i >= 0; --i)
+        binary += v.case_index < 0 ? '?' : i < corners_shown ? char('0' + (bits >> i & 1)) : '.';
+    std::string line =
+        "case " + binary + " = " +
+        (corners_shown == 8 && v.case_index >= 0 ? std::to_string(bits) : std::string("?"));
     if (!v.unfinished.empty()) line += "   (" + v.unfinished + ")";
     else if (v.case_index >= 0)
-        line += "   crossings " + std::to_string(cross_shown) + "/" + std::to_string(ncross) + "   triangles " +
-                std::to_string(tris_shown) + "/" + std::to_string(v.triangles.size());
-    cv.text(corner + vec2(16, size.y - 34), line, text_size::body, vec3(0.1f), Canvas::Align::left, true);
-    cv.text(corner + vec2(16, size.y - 8), "filled corner: below iso (bit set) \u00b7 red: crossings \u00b7 orange: front faces, blue: back",
+        line += "   crossings " + std::to_string(cross_shown) + "/" + std::to_string(ncross) +
+                "   triangles " + std::to_string(tris_shown) + "/" +
+                std::to_string(v.triangles.size());
+    cv.text(corner + vec2(16, size.y - 34), line, text_size::body, vec3(0.1f), Canvas::Align::left,
+            true);
+    cv.text(corner + vec2(16, size.y - 8),
+            "filled corner: below iso (bit set) \u00b7 red: crossings \u00b7 orange: front faces, "
+            "blue: back",
             text_size::small, vec3(0.3f));
 }
 

@@ -18,7 +18,8 @@ void parallel_rows(int n, const std::function<void(int, int)>& block) {
     if (threads <= 1) return block(0, n);
     std::vector<std::thread> pool;
     for (int t = 0; t < threads; ++t)
-        pool.emplace_back([&, t] { block(int(long(n) * t / threads), int(long(n) * (t + 1) / threads)); });
+        pool.emplace_back(
+            [&, t] { block(int(long(n) * t / threads), int(long(n) * (t + 1) / threads)); });
     for (auto& th : pool) th.join();
 }
 
@@ -69,7 +70,9 @@ std::vector<Ball> peers_balls() {
             {{0.7849845564495088, 0.4709620166825368}, 0.07319153339231729}};
 }
 
-std::vector<std::string> builtin_ball_set_names() { return {"trio", "peers", "pair", "single", "tiny"}; }
+std::vector<std::string> builtin_ball_set_names() {
+    return {"trio", "peers", "pair", "single", "tiny"};
+}
 
 std::string builtin_ball_set_description(const std::string& name) {
     if (name == "trio") return "three balls: two merge through a neck, one stands apart";
@@ -86,15 +89,17 @@ std::vector<Ball> builtin_ball_set(const std::string& name) {
     if (name == "pair") return {{{0.27, 0.5}, 0.15}, {{0.73, 0.5}, 0.15}};
     if (name == "single") return {{{0.5, 0.5}, 0.25}};
     if (name == "tiny")
-        return {{{0.4, 0.45}, 0.2}, {{0.8, 0.8}, 0.02}, {{0.83, 0.2}, 0.015}, {{0.15, 0.85}, 0.025}};
+        return {
+            {{0.4, 0.45}, 0.2}, {{0.8, 0.8}, 0.02}, {{0.83, 0.2}, 0.015}, {{0.15, 0.85}, 0.025}};
     std::string list;
     for (const auto& n : builtin_ball_set_names()) list += (list.empty() ? "" : ", ") + n;
     throw std::invalid_argument("unknown ball set '" + name + "' (built-in sets: " + list + ")");
 }
 
 Grid2 sample_field(const std::function<double(dvec2)>& f, int n, dvec2 lo, dvec2 hi) {
-    if (n < 2) throw std::invalid_argument("grid size n = " + std::to_string(n) +
-                                           ": needs at least 2 corners per axis");
+    if (n < 2)
+        throw std::invalid_argument("grid size n = " + std::to_string(n) +
+                                    ": needs at least 2 corners per axis");
     Grid2 g;
     g.nx = g.ny = n;
     g.values.resize(size_t(n) * n);

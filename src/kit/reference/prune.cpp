@@ -29,8 +29,8 @@ Tape tape_of(const Program& program) {
 
 Choice prune_min(Interval a, Interval b) {
     if (a.maybe_nan || b.maybe_nan) return Choice::both;  // never prune on a bound that may be NaN
-    if (b.lo >= a.hi) return Choice::a;                  // b < a never: glm's min returns a
-    if (b.hi < a.lo) return Choice::b;                   // b < a always
+    if (b.lo >= a.hi) return Choice::a;                   // b < a never: glm's min returns a
+    if (b.hi < a.lo) return Choice::b;                    // b < a always
     return Choice::both;
 }
 
@@ -57,14 +57,18 @@ struct Workspace {
     std::vector<char> live_val, live_pt, keep;
 };
 
-Tape prune_with(const Tape& tape, const IntervalBox& box, const PruneRules* rules, Interval* out_range) {
+Tape prune_with(const Tape& tape, const IntervalBox& box, const PruneRules* rules,
+                Interval* out_range) {
     using Op = Program::Op;
     if (tape.result < 0) {
-        if (out_range) *out_range = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(), false};
+        if (out_range)
+            *out_range = {std::numeric_limits<float>::infinity(),
+                          std::numeric_limits<float>::infinity(), false};
         return tape;
     }
     thread_local Workspace w;
-    if (rules && rules->intervals) rules->intervals(tape.code, box, w.range, w.points, &rules->primitive);
+    if (rules && rules->intervals)
+        rules->intervals(tape.code, box, w.range, w.points, &rules->primitive);
     else eval_intervals(tape.code, box, w.range, w.points, rules ? &rules->primitive : nullptr);
     const std::vector<Interval>& range = w.range;
     if (out_range) *out_range = range[tape.result];
@@ -85,8 +89,11 @@ Tape prune_with(const Tape& tape, const IntervalBox& box, const PruneRules* rule
     // x and the new alike (smooth_min grows with x). So min(c + 1.25 k, y.hi + k), rounded up.
     const auto operand_cap = [&](const Program::Instr& in, float c, Interval x, Interval y) {
         if (x.maybe_nan || y.maybe_nan) return kInf;
-        const auto up = [](float v) { return std::isfinite(v) ? v + (std::fabs(v) * 0x1p-20f + 0x1p-126f) : v; };
-        if (in.op == Op::min || (in.op == Op::smooth_min && !(in.s > 0.0f))) return std::min(c, y.hi);
+        const auto up = [](float v) {
+            return std::isfinite(v) ? v + (std::fabs(v) * 0x1p-20f + 0x1p-126f) : v;
+        };
+        if (in.op == Op::min || (in.op == Op::smooth_min && !(in.s > 0.0f)))
+            return std::min(c, y.hi);
         if (in.op == Op::smooth_min) return std::min(up(c + 1.25f * in.s), up(y.hi + in.s));
         return kInf;  // max, subtract: their inputs are needed exactly
     };
@@ -131,9 +138,7 @@ Tape prune_with(const Tape& tape, const IntervalBox& box, const PruneRules* rule
         if (inputs == 2) in.b = alias[in.b];
         Choice c = Choice::both;
         switch (in.op) {
-        case Op::min:
-            c = choose_min(a, b);
-            break;
+        case Op::min: c = choose_min(a, b); break;
         case Op::max: c = choose_max(a, b); break;
         case Op::smooth_min:
             // h = max(k - |a - b|, 0) / k is exactly 0 when |a - b| >= k: then it is min(a, b).
@@ -154,7 +159,8 @@ Tape prune_with(const Tape& tape, const IntervalBox& box, const PruneRules* rule
         }
         // An operand of a min or smooth min whose range lies above its cap: the value is the
         // other operand wherever it matters.
-        if (c == Choice::both && (in.op == Op::min || in.op == Op::smooth_min) && cap[in.dst] != -kInf) {
+        if (c == Choice::both && (in.op == Op::min || in.op == Op::smooth_min) &&
+            cap[in.dst] != -kInf) {
             if (a.lo > operand_cap(in, cap[in.dst], a, b)) c = Choice::b;
             else if (b.lo > operand_cap(in, cap[in.dst], b, a)) c = Choice::a;
         }
@@ -269,14 +275,16 @@ inline R4 rmax4(const R4& a, const R4& b) {
 }
 inline R4 range4(const Interval (&v)[4]) {
     R4 r;
-    for (int i = 0; i < 4; ++i) r.lo[i] = v[i].lo, r.hi[i] = v[i].hi, r.nan[i] = v[i].maybe_nan ? -1 : 0;
+    for (int i = 0; i < 4; ++i)
+        r.lo[i] = v[i].lo, r.hi[i] = v[i].hi, r.nan[i] = v[i].maybe_nan ? -1 : 0;
     return r;
 }
 inline Interval lane(const R4& r, int i) { return {r.lo[i], r.hi[i], r.nan[i] != 0}; }
 }  // namespace
 
-void prune_expr4(const ExprInstr* code, size_t n, const Interval (&x)[4], const Interval (&y)[4], Interval z,
-                 const PruneRules* rules, unsigned char* choice, Interval (&result)[4]) {
+void prune_expr4(const ExprInstr* code, size_t n, const Interval (&x)[4], const Interval (&y)[4],
+                 Interval z, const PruneRules* rules, unsigned char* choice,
+                 Interval (&result)[4]) {
     using Op = Program::Op;
     thread_local std::vector<R4> ranges;
     if (ranges.size() < n) ranges.resize(n);
@@ -323,8 +331,9 @@ void prune_expr4(const ExprInstr* code, size_t n, const Interval (&x)[4], const 
             }
             for (int i = 0; i < 4; ++i) {
                 const Interval a = lane(A, i), b = lane(B, i);
-                const Choice ch = in.op == Op::min ? (custom_min ? rules->min(a, b) : prune_min(a, b))
-                                                   : (custom_max ? rules->max(a, b) : prune_max(a, b));
+                const Choice ch = in.op == Op::min
+                                      ? (custom_min ? rules->min(a, b) : prune_min(a, b))
+                                      : (custom_max ? rules->max(a, b) : prune_max(a, b));
                 if (ch == Choice::both) continue;
                 const R4& w = ch == Choice::a ? A : B;
                 r.lo[i] = w.lo[i], r.hi[i] = w.hi[i], r.nan[i] = w.nan[i];

@@ -36,7 +36,7 @@ bool node_is_exact(NodeKind kind) {
     case NodeKind::intersection:
     case NodeKind::subtraction:
     case NodeKind::smooth_union:
-    case NodeKind::union_:  // exact outside only
+    case NodeKind::union_:      // exact outside only
     case NodeKind::expression:  // any function: a distance only if its author made it one
         return false;
     default: return true;
@@ -152,8 +152,13 @@ const char* Expression::keyword(Op op) {
 
 int Expression::arity(Op op) {
     switch (op) {
-    case Op::var_x: case Op::var_y: case Op::var_z: case Op::constant: return 0;
-    case Op::neg: case Op::square: case Op::sqrt: return 1;
+    case Op::var_x:
+    case Op::var_y:
+    case Op::var_z:
+    case Op::constant: return 0;
+    case Op::neg:
+    case Op::square:
+    case Op::sqrt: return 1;
     default: return 2;
     }
 }
@@ -219,8 +224,14 @@ int Program::compile(const Node& node, int point) {
     // Folds the children's values with a binary op; no children means "no surface".
     auto fold = [&](Op op, int pt) {
         if (node.children.empty()) {
-            Instr in{Op::constant, values_++, 0, 0, 0, vec3(0.0f),
-                     std::numeric_limits<float>::infinity(), mat3(1.0f)};
+            Instr in{Op::constant,
+                     values_++,
+                     0,
+                     0,
+                     0,
+                     vec3(0.0f),
+                     std::numeric_limits<float>::infinity(),
+                     mat3(1.0f)};
             code_.push_back(in);
             return in.dst;
         }
@@ -251,8 +262,8 @@ int Program::compile(const Node& node, int point) {
         using E = Expression::Op;
         const int base = values_;
         for (const Expression::Instr& e : node.expr->code) {
-            Instr in{Op::constant, values_++, base + e.a, base + e.b, point, vec3(0.0f), e.c,
-                     mat3(1.0f)};
+            Instr in{Op::constant, values_++,  base + e.a, base + e.b,
+                     point,        vec3(0.0f), e.c,        mat3(1.0f)};
             switch (e.op) {
             case E::var_x: in.op = Op::var_x; break;
             case E::var_y: in.op = Op::var_y; break;
@@ -328,7 +339,8 @@ float eval_tree(const Node& n, vec3 p, const SdfOps& ops) {
     auto fold = [&](const std::function<float(float, float)>& op, vec3 q) {
         if (n.children.empty()) return std::numeric_limits<float>::infinity();
         float acc = eval_tree(n.children[0], q, ops);
-        for (size_t i = 1; i < n.children.size(); ++i) acc = op(acc, eval_tree(n.children[i], q, ops));
+        for (size_t i = 1; i < n.children.size(); ++i)
+            acc = op(acc, eval_tree(n.children[i], q, ops));
         return acc;
     };
     switch (n.kind) {
@@ -354,12 +366,17 @@ float eval_tree(const Node& n, vec3 p, const SdfOps& ops) {
 
 const SdfOps& engine_ops() {
     using namespace sdf;
-    static const SdfOps ops{
-        sdSphere, sdBox, sdTorus, sdCylinder, opUnion, opIntersection, opSubtraction,
-        opSmoothUnion,
-        [](vec3 p, mat3 R, vec3 t) { return glm::transpose(R) * (p - t); },
-        [](vec3 p, float s, const SdfFn& f) { return f(p / s) * s; },
-        opRepeat};
+    static const SdfOps ops{sdSphere,
+                            sdBox,
+                            sdTorus,
+                            sdCylinder,
+                            opUnion,
+                            opIntersection,
+                            opSubtraction,
+                            opSmoothUnion,
+                            [](vec3 p, mat3 R, vec3 t) { return glm::transpose(R) * (p - t); },
+                            [](vec3 p, float s, const SdfFn& f) { return f(p / s) * s; },
+                            opRepeat};
     return ops;
 }
 

@@ -30,9 +30,9 @@ inline float sdCylinder(vec3 p, float r, float h) {  // exact; capped, axis y, h
 inline float sdPlane(vec3 p, vec3 n, float h) { return dot(p, n) + h; }  // exact for unit n
 
 // --- CSG ---------------------------------------------------------------------------------------
-inline float opUnion(float a, float b) { return min(a, b); }          // exact outside, bound inside
-inline float opIntersection(float a, float b) { return max(a, b); }   // bound
-inline float opSubtraction(float a, float b) { return max(a, -b); }   // bound; a minus b
+inline float opUnion(float a, float b) { return min(a, b); }         // exact outside, bound inside
+inline float opIntersection(float a, float b) { return max(a, b); }  // bound
+inline float opSubtraction(float a, float b) { return max(a, -b); }  // bound; a minus b
 
 /// Polynomial smooth minimum (IQ's quadratic form), blend width k in distance units.
 /// k <= 0 (or NaN) means no blend: plain min, never a division by zero.

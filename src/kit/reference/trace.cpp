@@ -166,7 +166,8 @@ void parallel_tiles(int w, int h, int tile, int threads,
 // ---- the scalar tracer: any callable, one ray at a time ----------------------------------------
 namespace {
 
-template <class Sdf> RayResult sphere_trace_any(const Sdf& sdf, const Ray& ray, const TraceSettings& s) {
+template <class Sdf>
+RayResult sphere_trace_any(const Sdf& sdf, const Ray& ray, const TraceSettings& s) {
     RayResult r;
     float t = 0.0f;
     for (int i = 0; i < s.max_steps; ++i) {
@@ -278,9 +279,10 @@ TraceImages render(const Program& sdf, const Camera& camera, const TraceSettings
 // parent's program to its box (kit/prune.hpp), so the program shrinks as cells do; a cell whose
 // range is at least epsilon holds no stop, and its rays cross it without evaluating anything.
 // A cell's rays are its pixels still marching below its far end: nothing is copied from cell to
-// cell, and a leaf marches them with its program to its far end. Where pruning keeps the floats (inside a cell the pruned program computes exactly the full
-// program's), skipping moves where a ray resumes: the hits are the same and their depths agree
-// to the tracer's epsilon, not bit for bit.
+// cell, and a leaf marches them with its program to its far end. Where pruning keeps the floats
+// (inside a cell the pruned program computes exactly the full program's), skipping moves where a
+// ray resumes: the hits are the same and their depths agree to the tracer's epsilon, not bit for
+// bit.
 //
 // Threads (parallel_tiles) are kept from frame to frame, and every frame writes its images
 // once, a work unit's rows at a time: a pruned frame is a few milliseconds, and writing the
@@ -289,7 +291,8 @@ TraceImages render(const Program& sdf, const Camera& camera, const TraceSettings
 
 namespace {
 
-constexpr int kLanes = 48;  ///< rays marched together: packets of kPacket, independent chains in flight
+constexpr int kLanes =
+    48;  ///< rays marched together: packets of kPacket, independent chains in flight
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define KIT_X86_DISPATCH 1
@@ -352,7 +355,9 @@ struct Compiled {
         code.resize(n), offset.resize(n);
     }
     Compiled() = default;
-    explicit Compiled(const Program& p) { compile(p.code(), p.code().empty() ? -1 : p.code().back().dst); }
+    explicit Compiled(const Program& p) {
+        compile(p.code(), p.code().empty() ? -1 : p.code().back().dst);
+    }
     void compile(const Tape& t) { compile(t.code, t.result); }
     /// `in` in Program's form (the compiler emits the root's value last, Program::compile; a
     /// pruned tape names it). Compiling again reuses the buffers: a pruned march compiles a
@@ -374,14 +379,15 @@ struct Compiled {
         for (const Program::Instr& x : in)
             if (is_point_op(x.op) && x.point < int(readers.size())) ++readers[x.point];
         for (const Program::Instr& x : in) {
-            if (is_point_op(x.op) && x.op == Program::Op::translate && x.dst < int(producer.size()) &&
-                readers[x.dst] == 0)
+            if (is_point_op(x.op) && x.op == Program::Op::translate &&
+                x.dst < int(producer.size()) && readers[x.dst] == 0)
                 continue;  // folded into its primitives below
             Program::Instr y = x;
             vec3 off(0.0f);
             if (reads_point(y.op) && y.point < int(producer.size()) && producer[y.point] >= 0) {
                 const Program::Instr& t = in[producer[y.point]];
-                if (t.op == Program::Op::translate && readers[t.dst] == 0) off = t.v, y.point = t.point;
+                if (t.op == Program::Op::translate && readers[t.dst] == 0)
+                    off = t.v, y.point = t.point;
             }
             if (y.op == Program::Op::rotate) y.m = glm::transpose(y.m);  // object_from_world
             if (is_point_op(y.op)) points = std::max(points, y.dst + 1);
@@ -512,10 +518,11 @@ struct UnitRays {
                 for (int j = 0; j < w; ++j) {
                     const float k = float(si[j]);
                     st[j] = k, reason[j] = float(ci[j] < 0 ? miss : ci[j]);  // (none is left)
-                    length[j] = float(ni[j]) / (k > 0.0f ? k : 1.0f);       // 0 / 1 without a step
+                    length[j] = float(ni[j]) / (k > 0.0f ? k : 1.0f);        // 0 / 1 without a step
                 }
             }
-            if (!rgb.empty()) std::copy_n(rgb.data() + 3 * i0, 3 * size_t(w), &out.shaded.at(x0, y0 + r));
+            if (!rgb.empty())
+                std::copy_n(rgb.data() + 3 * i0, 3 * size_t(w), &out.shaded.at(x0, y0 + r));
         }
     }
 };
@@ -603,7 +610,6 @@ const Kernels& kernels() {
     return k;
 }
 
-
 /// A thread's buffers for marching tiles, kept from tile to tile: allocating them per tile cost
 /// more than the march of a pruned tile.
 struct Buffers {
@@ -658,7 +664,8 @@ struct UnitMarch {
 
     /// Takes every ray of the cell that is still marching (its pixels, at t0 <= t < t1) to t1 or
     /// to its stop.
-    void visit(const Tape& parent, int x0, int y0, int x1, int y1, float t0, float t1, int level = 0) {
+    void visit(const Tape& parent, int x0, int y0, int x1, int y1, float t0, float t1,
+               int level = 0) {
         if (!rays.any_marching(x0, y0, x1, y1, t1)) return;
         Interval range;
         const Tape tape = prune(parent, tile_box(gen, x0, y0, x1, y1, t0, t1, s.epsilon), &range);
@@ -692,7 +699,8 @@ struct UnitMarch {
     /// Whether a program is one primitive (and its transforms): splitting its cell gains nothing.
     static bool single_primitive(const Tape& tape) {
         int primitives = 0;
-        for (const Program::Instr& in : tape.code) primitives += Compiled::is_primitive(in.op) ? 1 : 0;
+        for (const Program::Instr& in : tape.code)
+            primitives += Compiled::is_primitive(in.op) ? 1 : 0;
         return primitives <= 1;
     }
 
@@ -721,7 +729,8 @@ void render_packets_into(const Program& program, const Camera& camera, const Tra
                          TraceImages& out) {
     const int W = camera.width, H = camera.height;
     auto fit = [&](Image& img, int channels) {
-        if (img.width != W || img.height != H || img.channels != channels) img = Image(W, H, channels);
+        if (img.width != W || img.height != H || img.channels != channels)
+            img = Image(W, H, channels);
     };
     fit(out.depth, 1);
     if (s.shade) fit(out.shaded, 3);
@@ -735,7 +744,8 @@ void render_packets_into(const Program& program, const Camera& camera, const Tra
     const bool pruned = s.prune && s.max_steps > 0;
     // Work units: 64 x 64 tiles (pruned, a cell tree each, split down to 16 x 16), or 32 x 32
     // when that leaves fewer than 8 units a thread.
-    const int threads = s.threads > 0 ? s.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    const int threads =
+        s.threads > 0 ? s.threads : int(std::max(1u, std::thread::hardware_concurrency()));
     const int tile = ((W + 63) / 64) * ((H + 63) / 64) >= 8 * threads ? 64 : 32;
     const Compiled c(program);
     parallel_tiles(W, H, tile, s.threads, [&](int x0, int y0, int x1, int y1) {

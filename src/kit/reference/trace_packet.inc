@@ -42,9 +42,9 @@ KIT_INLINE unsigned lanes_set(IPacket m) {
 }
 
 /// `stmt` once per packet of the kLanes lanes, with o the first lane of the packet.
-#define KIT_HALVES(...)                                           \
-    do {                                                          \
-        for (int o = 0; o < kLanes; o += kPacket) __VA_ARGS__;    \
+#define KIT_HALVES(...)                                                                            \
+    do {                                                                                           \
+        for (int o = 0; o < kLanes; o += kPacket) __VA_ARGS__;                                     \
     } while (0)
 
 KIT_INLINE Packet vmin(Packet x, Packet y) { return (y < x) ? y : x; }
@@ -83,9 +83,11 @@ KIT_INLINE Packet vmax(Packet x, Packet y) { return (x < y) ? y : x; }
             break;
         case Op::box:
             for (int i = 0; i < L; ++i) {
-                float qx = gabs(px[i] - fx) - vx, qy = gabs(py[i] - fy) - vy, qz = gabs(pz[i] - fz) - vz;
+                float qx = gabs(px[i] - fx) - vx, qy = gabs(py[i] - fy) - vy,
+                      qz = gabs(pz[i] - fz) - vz;
                 float mx = gmax(qx, 0.0f), my = gmax(qy, 0.0f), mz = gmax(qz, 0.0f);
-                out[i] = std::sqrt(mx * mx + my * my + mz * mz) + gmin(gmax(qx, gmax(qy, qz)), 0.0f);
+                out[i] =
+                    std::sqrt(mx * mx + my * my + mz * mz) + gmin(gmax(qx, gmax(qy, qz)), 0.0f);
             }
             break;
         case Op::torus:
@@ -151,9 +153,15 @@ KIT_INLINE Packet vmax(Packet x, Packet y) { return (x < y) ? y : x; }
             for (int i = 0; i < L; ++i) out[i] = s;
             break;
         // Arithmetic (expression nodes); var_* read p - offset like the primitives.
-        case Op::var_x: for (int i = 0; i < L; ++i) out[i] = px[i] - fx; break;
-        case Op::var_y: for (int i = 0; i < L; ++i) out[i] = py[i] - fy; break;
-        case Op::var_z: for (int i = 0; i < L; ++i) out[i] = pz[i] - fz; break;
+        case Op::var_x:
+            for (int i = 0; i < L; ++i) out[i] = px[i] - fx;
+            break;
+        case Op::var_y:
+            for (int i = 0; i < L; ++i) out[i] = py[i] - fy;
+            break;
+        case Op::var_z:
+            for (int i = 0; i < L; ++i) out[i] = pz[i] - fz;
+            break;
         case Op::add: KIT_HALVES(vout(out + o, vin(a + o) + vin(b + o))); break;
         case Op::sub: KIT_HALVES(vout(out + o, vin(a + o) - vin(b + o))); break;
         case Op::mul: KIT_HALVES(vout(out + o, vin(a + o) * vin(b + o))); break;
@@ -201,8 +209,8 @@ KIT_INLINE void ray_dirs(const RayGen& g, const int* px, const int* py, float* d
 /// branch-free over the lanes, and for a short program loading and storing rays a packet at a
 /// time costs less than the lanes a slow ray keeps idle. For a long one it does not, and a lane
 /// whose ray stopped takes the cell's next ray at once (kRefillLength).
-long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, UnitRays& u,
-                int x0, int y0, int x1, int y1, float t1, std::vector<float>& scratch,
+long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, UnitRays& u, int x0,
+                int y0, int x1, int y1, float t1, std::vector<float>& scratch,
                 std::vector<Hit>& hits, long& nodes) {
     constexpr int L = kLanes, P = kLanes / kPacket;
     float* val = scratch.data();
@@ -219,7 +227,7 @@ long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, Un
     for (int i = 0; i < kPacket; ++i) lane_x[i] = i;
     alignas(64) float t[L], dx[L], dy[L], dz[L];
     alignas(64) int steps[L], first_steps[L], lane_nodes[L], code[L];  // (nodes as loaded)
-    alignas(64) int lx[L], ly[L];  // each lane's pixel
+    alignas(64) int lx[L], ly[L];                                      // each lane's pixel
     int sec_x[P], sec_y[P];
     IPacket act[P];  // -1 in the lanes still marching in this cell
     // Packet j takes the next section with a ray to march; false when there is none.
@@ -307,7 +315,8 @@ long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, Un
             if (!marching) continue;
             const int o = j * kPacket, live = __builtin_popcount(marching);
             evals += live, nodes += long(live) * size;
-            // The scalar loop's tests, in the lanes still marching; and t >= t1: on to the next cell.
+            // The scalar loop's tests, in the lanes still marching; and t >= t1: on to the next
+            // cell.
             const Packet T = vin(t + o), D = vin(d + o), TN = T + D;
             const IPacket nan = D != D, hit = D < eps;
             const IPacket st = iin(steps + o) - A;  // + 1 where marching
@@ -324,8 +333,9 @@ long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, Un
                 if (s.shade)
                     for (unsigned m = lanes_set(stop & (r == 0)); m; m &= m - 1) {
                         const int l = __builtin_ctz(m);
-                        hits.push_back({lx[o + l], ly[o + l],
-                                        Ray{eye, vec3(dx[o + l], dy[o + l], dz[o + l])}.at(t[o + l])});
+                        hits.push_back(
+                            {lx[o + l], ly[o + l],
+                             Ray{eye, vec3(dx[o + l], dy[o + l], dz[o + l])}.at(t[o + l])});
                     }
             }
             if (refill_lanes) {
@@ -367,8 +377,10 @@ long shade_hits(const Compiled& c, const Camera& camera, const TraceSettings& s,
             const int axis = k / 2;
             // p + vec3(h, 0, 0) and p - vec3(h, 0, 0), component by component, as glm does
             const float e = k % 2 == 0 ? h : -h, zero = k % 2 == 0 ? 0.0f : -0.0f;
-            const float ex = axis == 0 ? e : zero, ey = axis == 1 ? e : zero, ez = axis == 2 ? e : zero;
-            for (int i = 0; i < L; ++i) pt[i] = hx[i] + ex, pt[L + i] = hy[i] + ey, pt[2 * L + i] = hz[i] + ez;
+            const float ex = axis == 0 ? e : zero, ey = axis == 1 ? e : zero,
+                        ez = axis == 2 ? e : zero;
+            for (int i = 0; i < L; ++i)
+                pt[i] = hx[i] + ex, pt[L + i] = hy[i] + ey, pt[2 * L + i] = hz[i] + ez;
             const float* d = eval_packet(c, val, pt);
             for (int i = 0; i < L; ++i) f[k][i] = d[i];
         }
@@ -376,7 +388,8 @@ long shade_hits(const Compiled& c, const Camera& camera, const TraceSettings& s,
             const float gx = f[0][i] - f[1][i], gy = f[2][i] - f[3][i], gz = f[4][i] - f[5][i];
             const float len = std::sqrt((gx * gx + gy * gy) + gz * gz);
             const bool ok = len > 0.0f && len <= std::numeric_limits<float>::max();  // > 0, finite
-            const float nx = ok ? gx / len : 0.0f, ny = ok ? gy / len : 0.0f, nz = ok ? gz / len : 0.0f;
+            const float nx = ok ? gx / len : 0.0f, ny = ok ? gy / len : 0.0f,
+                        nz = ok ? gz / len : 0.0f;
             const float lx = light.x - hx[i], ly = light.y - hy[i], lz = light.z - hz[i];
             const float il = 1.0f / std::sqrt((lx * lx + ly * ly) + lz * lz);
             const float Lx = lx * il, Ly = ly * il, Lz = lz * il;
@@ -385,7 +398,8 @@ long shade_hits(const Compiled& c, const Camera& camera, const TraceSettings& s,
             const float Vx = vx * iv, Vy = vy * iv, Vz = vz * iv;
             const float Ix = -Lx, Iy = -Ly, Iz = -Lz;  // reflect(-L, n) = I - n * dot(n, I) * 2
             const float ni = (nx * Ix + ny * Iy) + nz * Iz;
-            const float Rx = Ix - nx * ni * 2.0f, Ry = Iy - ny * ni * 2.0f, Rz = Iz - nz * ni * 2.0f;
+            const float Rx = Ix - nx * ni * 2.0f, Ry = Iy - ny * ni * 2.0f,
+                        Rz = Iz - nz * ni * 2.0f;
             const float ndl = (nx * Lx + ny * Ly) + nz * Lz, rdv = (Rx * Vx + Ry * Vy) + Rz * Vz;
             const float r2 = rdv * rdv, r4 = r2 * r2, r8 = r4 * r4, spec = 0.6f * (r8 * r8);
             float cr = 0.15f, cg = 0.15f, cb = 0.15f;
