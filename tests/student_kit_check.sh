@@ -42,7 +42,7 @@ done
 
 step "2. a compile error: the build says so and the stale program does not run"
 cp labs/01-sdf-modeling/lab01.cpp /tmp/lab01.cpp.orig
-sed -i '0,/not_implemented("lab01.t1");/s//return length(p) - r +;/' labs/01-sdf-modeling/lab01.cpp
+sed -i '0,/not_implemented("lab01.t1");/s//return p.x +;/' labs/01-sdf-modeling/lab01.cpp
 set +e
 ./labkit build > build-error.log 2>&1; rc=$?
 set -e

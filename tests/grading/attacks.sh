@@ -33,7 +33,9 @@ make_case() {
         for my $pair (@ARGV) {
             my ($fn, $body) = split /=/, $pair, 2;
             $body = "    not_implemented(\"$1\");" if $body =~ /^stub:(.*)$/;
-            $s =~ s/^([^\n]*\b\Q$fn\E\([^\n]*\)\s*\{\n).*?^\}/$1$body\n}/ms or die "no function $fn\n";
+            # the definition, its body on the lines below or on its own line (a one-liner)
+            $s =~ s/^([^\n]*\b\Q$fn\E\([^\n]*\)\s*\{)(?:\n.*?^\}|[^\n]*\}$)/$1\n$body\n}/ms
+                or die "no function $fn\n";
         }
         $s =~ s/^(namespace lab01 \{)/#include "kit\/task.hpp"\n$ENV{PROLOGUE}\n$1/m;
         print $s;' "$@" < "$sol" > "$cases/$name/lab01.cpp"
