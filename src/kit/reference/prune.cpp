@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace kit {
@@ -325,7 +326,11 @@ void prune_expr4(const ExprInstr* code, size_t n, const Interval (&x)[4], const 
                 r.lo = pick_a ? A.lo : pick_b ? B.lo : r.lo;
                 r.hi = pick_a ? A.hi : pick_b ? B.hi : r.hi;
                 r.nan = pick_a ? A.nan : pick_b ? B.nan : r.nan;
-                for (int i = 0; i < 4; ++i) c |= (pick_a[i] ? 1 : pick_b[i] ? 2 : 0) << (2 * i);
+                // The lanes through arrays: GCC 12's UBSan misreads a subscript of a comparison
+                // mask (a false "index out of bounds for type int[4]").
+                int pa[4], pb[4];
+                std::memcpy(pa, &pick_a, sizeof pa), std::memcpy(pb, &pick_b, sizeof pb);
+                for (int i = 0; i < 4; ++i) c |= (pa[i] ? 1 : pb[i] ? 2 : 0) << (2 * i);
                 R[k] = r;
                 break;
             }
