@@ -82,64 +82,6 @@ std::string location(const Catch::SourceLineInfo& where) {
     return short_path(where.file) + ":" + std::to_string(where.line);
 }
 
-/// A JSON string literal. Invalid UTF-8 becomes U+FFFD, so the file always parses.
-std::string json_string(const std::string& s) {
-    std::string out = "\"";
-    const auto* p = reinterpret_cast<const unsigned char*>(s.data());
-    const auto* end = p + s.size();
-    while (p < end) {
-        unsigned char c = *p;
-        if (c < 0x80) {
-            switch (c) {
-            case '"': out += "\\\""; break;
-            case '\\': out += "\\\\"; break;
-            case '\n': out += "\\n"; break;
-            case '\r': out += "\\r"; break;
-            case '\t': out += "\\t"; break;
-            case '\b': out += "\\b"; break;
-            case '\f': out += "\\f"; break;
-            default:
-                if (c < 0x20 || c == 0x7f) {
-                    char buf[8];
-                    std::snprintf(buf, sizeof buf, "\\u%04x", c);
-                    out += buf;
-                } else {
-                    out += static_cast<char>(c);
-                }
-            }
-            ++p;
-            continue;
-        }
-        // A multi-byte sequence: copy it if it is well formed, else write U+FFFD.
-        int n = (c >= 0xc2 && c <= 0xdf)   ? 1
-                : (c >= 0xe0 && c <= 0xef) ? 2
-                : (c >= 0xf0 && c <= 0xf4) ? 3
-                                           : -1;
-        bool ok = n > 0 && end - p > n;
-        for (int i = 1; ok && i <= n; ++i) ok = (p[i] & 0xc0) == 0x80;
-        if (ok && c == 0xe0) ok = p[1] >= 0xa0;  // overlong
-        if (ok && c == 0xed) ok = p[1] < 0xa0;   // surrogates
-        if (ok && c == 0xf0) ok = p[1] >= 0x90;  // overlong
-        if (ok && c == 0xf4) ok = p[1] < 0x90;   // > U+10FFFF
-        if (ok) {
-            out.append(reinterpret_cast<const char*>(p), n + 1);
-            p += n + 1;
-        } else {
-            out += "\xef\xbf\xbd";
-            ++p;
-        }
-    }
-    return out + "\"";
-}
-
-/// A score or points value: 2, 1.5, 0.25 (no exponent, no trailing zeros).
-std::string number(double x) {
-    std::ostringstream s;
-    s.precision(6);
-    s << x;
-    return s.str();
-}
-
 /// A duration in seconds, to the millisecond: "0.012".
 std::string seconds_text(double s) {
     char buf[32];
