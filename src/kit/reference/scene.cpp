@@ -5,6 +5,7 @@
 #include "kit/reference/sdf_impl.hpp"
 #include "kit/sdf.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -57,6 +58,20 @@ Node parent(NodeKind kind, std::vector<Node> children) {
     n.children = std::move(children);
     return n;
 }
+// v / |v|, but a v already of unit length to float rounding is kept as it is: normalizing it
+// again can move it an ulp, and a scene written out and read back must give the same floats.
+// A v whose squared length overflows or underflows a float (1e38, 1e-30) is scaled first, and
+// components below float's normal range become 0 (the scene text refuses them).
+vec3 unit_length(vec3 v) {
+    float d = dot(v, v);
+    if (std::abs(d - 1.0f) <= 4.0f * std::numeric_limits<float>::epsilon()) return v;
+    if (!std::isfinite(d) || d < 1e-30f)
+        v /= std::max(std::abs(v.x), std::max(std::abs(v.y), std::abs(v.z)));
+    v = normalize(v);
+    for (int k = 0; k < 3; ++k)  // a component below float's normal range is written as 0
+        if (std::abs(v[k]) < std::numeric_limits<float>::min()) v[k] = 0.0f;
+    return v;
+}
 }  // namespace
 
 Node sphere(float r) {
@@ -81,7 +96,7 @@ Node cylinder(float r, float h) {
 Node plane(vec3 n, float offset) {
     require(finite(n) && length(n) > 0, "plane: the normal must be a finite, non-zero vector");
     require(finite(offset), "plane: the offset must be a finite number");
-    return leaf(NodeKind::plane, normalize(n), offset);
+    return leaf(NodeKind::plane, unit_length(n), offset);
 }
 Node unite(std::vector<Node> c) { return parent(NodeKind::union_, std::move(c)); }
 Node intersect(std::vector<Node> c) { return parent(NodeKind::intersection, std::move(c)); }
@@ -107,7 +122,7 @@ Node rotate(vec3 axis, float degrees, Node child) {
     require(finite(axis) && finite(degrees) && length(axis) > 0,
             "rotate: the axis must be a finite, non-zero vector and the angle finite");
     Node n = parent(NodeKind::rotate, {std::move(child)});
-    vec3 a = normalize(axis);
+    vec3 a = unit_length(axis);
     float c = std::cos(radians(degrees)), s = std::sin(radians(degrees));
     // Rodrigues: R = c I + s [a]x + (1 - c) a a^T, columns written out.
     mat3 K(0, a.z, -a.y, -a.z, 0, a.x, a.y, -a.x, 0);
