@@ -61,6 +61,7 @@ add_library(labkit_kit STATIC
   src/kit/canvas.cpp
   src/kit/plot.cpp
   src/kit/window.cpp
+  src/kit/background.cpp
   src/kit/scene_file.cpp
   src/kit/vm_file.cpp
   src/kit/render2d.cpp

@@ -18,13 +18,14 @@ namespace kit {
 namespace {
 
 const char* const font_family = "DejaVu Sans";
+const char* const mono_family = "DejaVu Sans Mono";
 
 void set_colour(cairo_t* cr, vec3 c, double alpha = 1) {
     cairo_set_source_rgba(cr, c.x, c.y, c.z, alpha);
 }
 
-void set_font(cairo_t* cr, double size, bool bold) {
-    cairo_select_font_face(cr, font_family, CAIRO_FONT_SLANT_NORMAL,
+void set_font(cairo_t* cr, double size, bool bold, const char* family = font_family) {
+    cairo_select_font_face(cr, family, CAIRO_FONT_SLANT_NORMAL,
                            bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(cr, size);
 }
@@ -210,6 +211,28 @@ double Canvas::text(vec2 at, const std::string& s, double size, vec3 colour, Ali
     cairo_new_path(cr_);
     cairo_restore(cr_);
     return w;
+}
+
+double Canvas::code_width(const std::string& s, double size, bool bold) const {
+    cairo_save(cr_);
+    set_font(cr_, size, bold, mono_family);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr_, s.c_str(), &e);
+    cairo_restore(cr_);
+    return e.x_advance;
+}
+
+double Canvas::code(vec2 at, const std::string& s, double size, vec3 colour, bool bold) {
+    cairo_save(cr_);
+    set_font(cr_, size, bold, mono_family);
+    set_colour(cr_, colour);
+    cairo_move_to(cr_, at.x, at.y);
+    cairo_show_text(cr_, s.c_str());
+    cairo_text_extents_t e;
+    cairo_text_extents(cr_, s.c_str(), &e);
+    cairo_new_path(cr_);
+    cairo_restore(cr_);
+    return e.x_advance;
 }
 
 void Canvas::label(vec2 at, const std::string& s, double size) {

@@ -15,7 +15,7 @@ namespace kit {
 
 /// Sizes of text, in pixels at a 1280x720 frame: readable from the back of a lecture hall.
 namespace text_size {
-inline constexpr double small = 16, body = 22, title = 30;
+inline constexpr double small = 18, body = 22, title = 30;
 }
 
 /// A drawing surface: an ARGB32 image surface (for PNG and the window) or an SVG surface.
@@ -50,6 +50,10 @@ public:
     double text(vec2 at, const std::string& s, double size = text_size::body,
                 vec3 colour = vec3(0.0f), Align align = Align::left, bool bold = false);
     double text_width(const std::string& s, double size = text_size::body, bool bold = false) const;
+    /// Text in a monospaced font (pseudo-code, values that line up); as text().
+    double code(vec2 at, const std::string& s, double size = text_size::body,
+                vec3 colour = vec3(0.0f), bool bold = false);
+    double code_width(const std::string& s, double size = text_size::body, bool bold = false) const;
     /// Text on a translucent dark box, for HUDs and labels over images.
     void label(vec2 at, const std::string& s, double size = text_size::body);
     /// Draws an RGB(A) float image (sRGB values) with its top-left at `at`, scaled to `size`

@@ -24,8 +24,13 @@ void print_help(const LabInfo& info) {
               << "  --report             measure error against run time and the stiff cases;\n"
               << "                       writes CSV, Markdown and plots into --out\n"
               << "  --record DIR         run the window on a --script, one PNG per frame in DIR\n"
-              << "  --script \"...\"       scripted keys: space backspace p r tab + - h s esc,\n"
-              << "                       left right up down 1..9 tick wait:N click:X,Y drag:X,Y\n\n"
+              << "  --script \"...\"       scripted keys: space backspace home end g 0..9 enter p\n"
+              << "                       [ ] r tab + - y d c h s esc left right up down, tick\n"
+              << "                       wait:N click:X,Y drag:X,Y release:X,Y move:X,Y\n"
+              << "                       wheel:X,Y,N (each frame waits for its final picture)\n"
+              << "  --latency            with --script: print each key's time to its first and\n"
+              << "                       final picture, and their medians\n"
+              << "  --window WxH         window size (default 1280x720)\n\n"
               << "Options\n"
               << "  --out DIR            output folder (default " << info.default_out << ")\n"
               << "  --scene NAME|FILE    a built-in scene or a scene file (default "
@@ -84,7 +89,17 @@ LabOptions parse_lab_options(int argc, char** argv, const LabInfo& info) {
         else if (a == "--scene") o.scene = value("a built-in scene name or a scene file");
         else if (a == "--quick") o.quick = true;
         else if (a == "--export-glsl") o.export_glsl = value("a file to write the shader to");
-        else if (a == "--size") {
+        else if (a == "--latency") o.latency = true;
+        else if (a == "--window") {
+            std::string v = value("a window size WxH, e.g. 1920x1080");
+            int w = 0, h = 0;
+            char x = 0, extra = 0;
+            if (std::sscanf(v.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' ||
+                w < 320 || h < 180 || w > 7680 || h > 4320)
+                usage_error(info, "--window expects WxH from 320x180 to 7680x4320, e.g. "
+                                  "1920x1080; got '" + v + "'");
+            o.window_width = w, o.window_height = h;
+        } else if (a == "--size") {
             std::string v = value("a size WxH, e.g. 640x360");
             int w = 0, h = 0;
             char x = 0, extra = 0;
@@ -142,7 +157,8 @@ WindowOptions window_options(const LabInfo& info, const LabOptions& o) {
     WindowOptions w;
     w.title = info.title;
     w.help = info.keys;
-    w.record_dir = o.record_dir, w.script = o.script;
+    w.record_dir = o.record_dir, w.script = o.script, w.latency = o.latency;
+    if (o.window_width > 0) w.width = o.window_width, w.height = o.window_height;
     w.screenshot_dir = o.out;  // S writes out/labNN/screenshot_NN.png, beside the figures
     return w;
 }

@@ -46,7 +46,29 @@ FigureFit draw_fitted(Canvas& window, const Canvas& figure) {
     float k = std::min(float(window.width()) / float(figure.width()),
                        float(window.height() - kHudBar) / float(figure.height()));
     window.image(figure.to_image(), {0, 0}, k * vec2(figure.width(), figure.height()));
-    return {k};
+    return {vec2(0.0f), k};
+}
+
+FigureFit draw_fitted(Canvas& window, const Canvas& figure, const Stage& stage) {
+    const vec2 size(float(figure.width()), float(figure.height()));
+    const Box b = fit_box(size, stage.at, stage.size);
+    window.image(figure.to_image(), b.at, b.size);
+    return {b.at, b.size.x / size.x};
+}
+
+Box fit_box(vec2 content, vec2 at, vec2 size) {
+    if (!(content.x > 0 && content.y > 0)) return {at, vec2(0.0f)};
+    const float k = std::min(size.x / content.x, size.y / content.y);
+    const vec2 s = content * k;
+    return {at + 0.5f * (size - s), s};
+}
+
+void draw_waiting(Canvas& canvas, vec2 at, vec2 size, const std::string& what,
+                  const Theme& theme) {
+    canvas.fill_rect(at, size, theme.high_contrast ? vec3(0.15f) : vec3(0.86f), 1.0);
+    canvas.rect(at, size, theme.muted(), 1.5);
+    canvas.text(at + 0.5f * size + vec2(0.0f, float(theme.body() * 0.35)), what, theme.body(),
+                theme.high_contrast ? vec3(1.0f) : vec3(0.25f), Canvas::Align::centre);
 }
 
 Canvas draw_panels(const std::vector<Panel>& panels, ivec2 size, const std::string& caption) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "kit/canvas.hpp"
+#include "kit/window.hpp"
 
 #include <optional>
 #include <string>
@@ -32,14 +33,32 @@ struct PanelPixel {
 std::optional<PanelPixel> panel_pixel(const std::vector<Panel>& panels, ivec2 size,
                                       vec2 figure_point);
 
-/// Where a figure sits in the window: drawn at the top left, scaled to fit above the HUD bar.
+/// Where a figure sits in the window: its top-left corner and its scale.
 struct FigureFit {
+    vec2 at{0.0f};
     float scale = 1.0f;
     /// The figure point under a window point (mouse positions are window pixels).
-    vec2 to_figure(vec2 window) const { return window / scale; }
+    vec2 to_figure(vec2 window) const { return (window - at) / scale; }
+    vec2 to_window(vec2 figure) const { return at + figure * scale; }
 };
-/// Draws `figure` into the window's canvas as large as fits above the HUD bar.
+/// Draws `figure` into the window's canvas as large as fits above the HUD bar, top left.
 FigureFit draw_fitted(Canvas& window, const Canvas& figure);
+/// Draws `figure` as large as fits in the stage, centred.
+FigureFit draw_fitted(Canvas& window, const Canvas& figure, const Stage& stage);
+
+/// A rectangle of the canvas.
+struct Box {
+    vec2 at{0.0f}, size{0.0f};
+    bool contains(vec2 p) const {
+        return p.x >= at.x && p.y >= at.y && p.x < at.x + size.x && p.y < at.y + size.y;
+    }
+};
+/// The largest box with the aspect of `content` inside (at, size), centred.
+Box fit_box(vec2 content, vec2 at, vec2 size);
+
+/// A picture still being computed: a grey box with what is being done, in place of it.
+void draw_waiting(Canvas& canvas, vec2 at, vec2 size, const std::string& what,
+                  const Theme& theme);
 
 /// |a - b| (largest channel difference) times `gain`, coloured with magma.
 Image difference_heatmap(const Image& a, const Image& b, float gain,

@@ -3,7 +3,7 @@
 //
 // Sections:
 //   1. Script parsing          parse_script
-//   2. HUD and help overlay    draw_hud, draw_help
+//   2. The chrome              HUD, help overlay, timeline, code panel, inspector, banner
 //   3. SDL                     SdlVideo (RAII), letterboxing, key and mouse translation
 //   4. The loop                Session (state of one run), run_window
 //
@@ -12,6 +12,8 @@
 // code (draw_frame), and scripted events go through the same apply() as keys do. SDL only
 // shows the Cairo surface and turns keys and the mouse into ScriptEvents.
 #include "kit/window.hpp"
+
+#include "kit/background.hpp"
 
 #include <SDL.h>
 #include <cairo.h>
@@ -40,8 +42,8 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* expected_tokens =
-    "space backspace p r tab + - h s f esc left right up down 1..9 tick wait:N click:X,Y "
-    "drag:X,Y release:X,Y";
+    "space backspace home end enter g p [ ] r tab + - h s f c y d esc left right up down 0..9 "
+    "tick wait:N click:X,Y drag:X,Y release:X,Y move:X,Y wheel:X,Y,N";
 constexpr long max_wait_frames = 100000;  // wait:N beyond an hour of frames is a typo
 
 std::string script_error(size_t position, const std::string& token, const std::string& what) {
@@ -56,9 +58,10 @@ ScriptEvent key_event(Key key, int digit = 0) {
     return e;
 }
 
-ScriptEvent action_event(ScriptEvent::Action action) {
+ScriptEvent action_event(ScriptEvent::Action action, int digit = 0) {
     ScriptEvent e;
     e.action = action;
+    e.digit = digit;
     return e;
 }
 
@@ -76,12 +79,24 @@ ScriptEvent mouse_event(Input::Kind kind, vec2 at) {
     return e;
 }
 
+ScriptEvent hover_event(vec2 at) {
+    ScriptEvent e = action_event(ScriptEvent::Action::hover);
+    e.input.mouse = at;
+    return e;
+}
+
 /// The events of the tokens without arguments (space, h, 3, ...), or nullopt.
 std::optional<ScriptEvent> simple_token(const std::string& t) {
     using A = ScriptEvent::Action;
-    if (t == "space") return key_event(Key::step);
-    if (t == "backspace") return key_event(Key::step_back);
-    if (t == "p") return key_event(Key::play);
+    static const std::pair<const char*, A> actions[] = {
+        {"space", A::step},   {"backspace", A::step_back}, {"home", A::home},
+        {"end", A::end},      {"enter", A::enter},         {"g", A::go_to},
+        {"p", A::play},       {"[", A::slower},            {"]", A::faster},
+        {"h", A::help},       {"s", A::screenshot},        {"f", A::fullscreen},
+        {"c", A::theme},      {"y", A::flip},              {"d", A::difference},
+        {"esc", A::quit}};
+    for (const auto& [name, action] : actions)
+        if (t == name) return action_event(action);
     if (t == "r") return key_event(Key::reset);
     if (t == "tab") return key_event(Key::next_mode);
     if (t == "+") return key_event(Key::plus);
@@ -90,29 +105,27 @@ std::optional<ScriptEvent> simple_token(const std::string& t) {
     if (t == "right") return key_event(Key::right);
     if (t == "up") return key_event(Key::up);
     if (t == "down") return key_event(Key::down);
-    if (t.size() == 1 && t[0] >= '1' && t[0] <= '9') return key_event(Key::digit, t[0] - '0');
-    if (t == "h") return action_event(A::help);
-    if (t == "s") return action_event(A::screenshot);
-    if (t == "f") return action_event(A::fullscreen);
-    if (t == "esc") return action_event(A::quit);
+    if (t.size() == 1 && t[0] >= '0' && t[0] <= '9') return action_event(A::digit, t[0] - '0');
     if (t == "tick") return tick_event(script_frame_s);
     return std::nullopt;
 }
 
-/// Parses "X,Y" (two finite numbers, canvas pixels).
-std::optional<vec2> parse_point(const std::string& s) {
-    auto comma = s.find(',');
-    if (comma == std::string::npos) return std::nullopt;
-    auto number = [](const std::string& n) -> std::optional<float> {
-        if (n.empty()) return std::nullopt;
+/// Parses "X,Y" or "X,Y,N": exactly `count` finite numbers between commas.
+std::optional<std::vector<float>> parse_numbers(const std::string& s, size_t count) {
+    std::vector<float> out;
+    size_t at = 0;
+    for (;;) {
+        const size_t comma = s.find(',', at);
+        const std::string n = s.substr(at, comma == std::string::npos ? s.npos : comma - at);
         char* end = nullptr;
-        double v = std::strtod(n.c_str(), &end);
-        if (end != n.c_str() + n.size() || !std::isfinite(v)) return std::nullopt;
-        return float(v);
-    };
-    auto x = number(s.substr(0, comma)), y = number(s.substr(comma + 1));
-    if (!x || !y) return std::nullopt;
-    return vec2(*x, *y);
+        const double v = n.empty() ? NAN : std::strtod(n.c_str(), &end);
+        if (n.empty() || end != n.c_str() + n.size() || !std::isfinite(v)) return std::nullopt;
+        out.push_back(float(v));
+        if (comma == std::string::npos) break;
+        at = comma + 1;
+    }
+    if (out.size() != count) return std::nullopt;
+    return out;
 }
 
 }  // namespace
@@ -153,16 +166,32 @@ std::vector<ScriptEvent> parse_script(const std::string& script) {
             continue;
         }
         if (colon != std::string::npos &&
-            (name == "click" || name == "drag" || name == "release")) {
-            auto at = parse_point(arg);
+            (name == "click" || name == "drag" || name == "release" || name == "move")) {
+            auto at = parse_numbers(arg, 2);
             if (!at)
                 throw std::invalid_argument(
                     script_error(position, token,
                                  "needs a position in canvas pixels, as in " + name + ":320,180"));
+            const vec2 p((*at)[0], (*at)[1]);
+            if (name == "move") {
+                events.push_back(hover_event(p));
+                continue;
+            }
             auto kind = name == "click"  ? Input::Kind::click
                         : name == "drag" ? Input::Kind::drag
                                          : Input::Kind::release;
-            events.push_back(mouse_event(kind, *at));
+            events.push_back(mouse_event(kind, p));
+            continue;
+        }
+        if (colon != std::string::npos && name == "wheel") {
+            auto v = parse_numbers(arg, 3);
+            if (!v || ((*v)[2] != 1 && (*v)[2] != -1))
+                throw std::invalid_argument(script_error(
+                    position, token,
+                    "needs a position and +1 (zoom in) or -1 (out), as in wheel:320,180,1"));
+            ScriptEvent e = mouse_event(Input::Kind::wheel, vec2((*v)[0], (*v)[1]));
+            e.input.wheel = int((*v)[2]);
+            events.push_back(e);
             continue;
         }
         throw std::invalid_argument(script_error(
@@ -172,8 +201,17 @@ std::vector<ScriptEvent> parse_script(const std::string& script) {
 }
 
 // ============================================================================================
-// 2. HUD and help overlay
+// 2. The chrome: HUD, help overlay, timeline, code panel, inspector, banner
 // ============================================================================================
+
+const char* compare_name(Compare c) {
+    switch (c) {
+    case Compare::yours: return "yours";
+    case Compare::reference: return "reference";
+    case Compare::difference: return "difference";
+    }
+    return "?";
+}
 
 namespace {
 
@@ -181,21 +219,68 @@ const vec3 panel_colour{0.07f, 0.08f, 0.10f};
 const vec3 text_colour{1.0f};
 const vec3 key_colour{1.0f, 0.80f, 0.30f};      // amber: keys stand out from what they do
 const vec3 heading_colour{0.55f, 0.78f, 1.0f};  // light blue section headings
+const vec3 lit_colour{1.0f, 0.80f, 0.30f};      // the current line of the pseudo-code
+const vec3 warning_colour{0.75f, 0.10f, 0.08f};
 
-/// The bar at the bottom: `left` (the lab's line) and `right` ("H help"), shrunk to fit.
-void draw_hud_bar(Canvas& canvas, const std::string& left, const std::string& right) {
+/// The theme of a canvas of this size: scale 1 at 1280x720, growing with the window.
+Theme theme_for(ivec2 canvas, bool high_contrast) {
+    Theme t;
+    t.scale = std::max(1.0, std::min(canvas.x / 1280.0, canvas.y / 720.0));
+    t.high_contrast = high_contrast;
+    return t;
+}
+
+double bar_height(const Theme& t) { return std::round(t.body() * 1.7); }
+double timeline_height(const Theme& t) { return std::round(t.body() * 2.2); }
+double code_size(const Theme& t) { return std::max(18.0 * t.scale, t.body() * 0.86); }
+
+/// Words of `text` in lines no wider than `width` at `size`.
+std::vector<std::string> wrap(const Canvas& c, const std::string& text, double size,
+                              double width) {
+    std::vector<std::string> lines;
+    std::string line, word;
+    auto flush_word = [&] {
+        if (word.empty()) return;
+        const std::string candidate = line.empty() ? word : line + " " + word;
+        if (!line.empty() && c.text_width(candidate, size) > width) {
+            lines.push_back(line);
+            line = word;
+        } else {
+            line = candidate;
+        }
+        word.clear();
+    };
+    for (char ch : text) {
+        if (ch == ' ') flush_word();
+        else if (ch == '\n') flush_word(), lines.push_back(line), line.clear();
+        else word += ch;
+    }
+    flush_word();
+    if (!line.empty()) lines.push_back(line);
+    return lines;
+}
+
+/// The bar at the bottom: `left` (the lab's line) and `right`, shrunk to fit.
+void draw_hud_bar(Canvas& canvas, const Theme& t, const std::string& left,
+                  const std::string& right) {
     const double w = canvas.width(), h = canvas.height();
-    double size = text_size::body;
-    const double margin = 14, gap = 40;
+    double size = t.body();
+    const double margin = 14 * t.scale, gap = 40 * t.scale;
     auto needed = [&](double s) {
         return 2 * margin + canvas.text_width(left, s) +
                (right.empty() ? 0 : gap + canvas.text_width(right, s, true));
     };
-    if (double n = needed(size); n > w) size = std::max(10.0, size * w / n);
-    const double bar_h = std::round(size * 1.7);
-    canvas.fill_rect(vec2(0.0f, float(h - bar_h)), vec2(float(w), float(bar_h)), panel_colour, 0.8);
+    if (double n = needed(size); n > w) size = std::max(t.small(), size * w / n);
+    const double bar_h = bar_height(t);
+    canvas.fill_rect(vec2(0.0f, float(h - bar_h)), vec2(float(w), float(bar_h)), panel_colour,
+                     t.high_contrast ? 1.0 : 0.92);
     const float baseline = float(h - bar_h * 0.5 + size * 0.36);
+    cairo_save(canvas.cr());  // a HUD line too long even at the smallest size is cut, not shrunk
+    const double right_w = right.empty() ? 0 : canvas.text_width(right, size, true) + gap;
+    cairo_rectangle(canvas.cr(), 0, h - bar_h, std::max(0.0, w - margin - right_w), bar_h);
+    cairo_clip(canvas.cr());
     if (!left.empty()) canvas.text(vec2(float(margin), baseline), left, size, text_colour);
+    cairo_restore(canvas.cr());
     if (!right.empty())
         canvas.text(vec2(float(w - margin), baseline), right, size, key_colour,
                     Canvas::Align::right, true);
@@ -209,11 +294,19 @@ struct HelpSection {
     std::vector<HelpRow> rows;
 };
 
+const std::vector<HelpRow> timeline_keys = {
+    {"Space / Backspace", "next / previous step"},
+    {"Home / End", "first / last step"},
+    {"G, a number, Enter", "go to that step"},
+    {"click / drag the bar", "scrub"},
+    {"P", "play / pause"},
+    {"[ / ]", "slower / faster"},
+};
 const std::vector<HelpRow> shared_keys = {
-    {"Space", "step"},  {"Backspace", "step back"}, {"P", "play / pause"},
-    {"R", "reset"},     {"Tab", "next mode"},       {"+ / -", "main parameter"},
-    {"H", "this help"}, {"S", "screenshot"},        {"F", "fullscreen"},
-    {"Esc", "quit"},
+    {"Y", "yours <-> reference"}, {"D", "difference"},      {"R", "reset"},
+    {"Tab", "next mode"},         {"+ / -", "main parameter"}, {"mouse", "inspect values"},
+    {"C", "high contrast"},       {"S", "screenshot"},      {"F", "fullscreen"},
+    {"H", "this help"},           {"Esc", "quit"},
 };
 
 /// "Space  one march step" -> {"Space", "one march step"}: the key ends at the first run of
@@ -227,19 +320,17 @@ HelpRow split_help_line(const std::string& line) {
     return {line.substr(0, at), rest == std::string::npos ? "" : line.substr(rest)};
 }
 
-}  // namespace
-
-void draw_hud(Canvas& canvas, const std::string& hud) { draw_hud_bar(canvas, hud, ""); }
-
-void draw_help(Canvas& canvas, const std::string& title, const std::vector<std::string>& lines) {
-    std::vector<HelpSection> sections{{"Every lab", shared_keys}};
+void draw_help_with(Canvas& canvas, const Theme& theme, const std::string& title,
+                    const std::vector<std::string>& lines) {
+    std::vector<HelpSection> sections{{"Timeline (every stepper)", timeline_keys},
+                                      {"Every lab", shared_keys}};
     if (!lines.empty()) {
         HelpSection lab{"This lab", {}};
         for (const auto& l : lines) lab.rows.push_back(split_help_line(l));
         sections.push_back(lab);
     }
     const double W = canvas.width(), H = canvas.height();
-    const double avail_w = W * 0.94, avail_h = H * 0.86;  // leave the HUD bar visible
+    const double avail_w = W * 0.96, avail_h = H - bar_height(theme) - H * 0.03;
 
     // Lays out at text size s; the sizes scale with s, so one measure gives the fitting s.
     struct Layout {
@@ -248,7 +339,7 @@ void draw_help(Canvas& canvas, const std::string& title, const std::vector<std::
         bool side_by_side;
     };
     auto layout = [&](double s) {
-        Layout L{s, s * 1.1, s * 1.5, s * 2.2, s * 2.4, 0, 0, {}, {}, true};
+        Layout L{s, s * 1.0, s * 1.45, s * 1.8, s * 2.3, 0, 0, {}, {}, true};
         for (const auto& sec : sections) {
             double kw = 0, dw = canvas.text_width(sec.heading, s, true), note = 0;
             for (const auto& r : sec.rows) {
@@ -263,9 +354,8 @@ void draw_help(Canvas& canvas, const std::string& title, const std::vector<std::
             L.key_w.push_back(kw);
             L.col_w.push_back(std::max(kw + dw, note));
         }
-        const double title_w =
-            canvas.text_width(title, text_size::title * s / text_size::body, true) + s * 2 +
-            canvas.text_width("H close", s, true);
+        const double title_w = canvas.text_width(title, s * 28 / 22, true) + s * 2 +
+                               canvas.text_width("H close", s, true);
         auto rows_h = [&](const HelpSection& sec) { return (sec.rows.size() + 1) * L.row; };
         double side_w = 0, side_h = 0, stack_w = 0, stack_h = 0;
         for (size_t i = 0; i < sections.size(); ++i) {
@@ -279,14 +369,22 @@ void draw_help(Canvas& canvas, const std::string& title, const std::vector<std::
         L.h = 2 * L.pad + L.title_h + (L.side_by_side ? side_h : stack_h);
         return L;
     };
-    Layout L = layout(text_size::body);
-    const double fit = std::min({1.0, avail_w / L.w, avail_h / L.h});
-    if (fit < 1.0) L = layout(std::max(9.0, text_size::body * fit * 0.98));
+    // The largest size that fits, never below the theme's small size (then it may clip).
+    double s = theme.body();
+    Layout L = layout(s);
+    for (int i = 0; i < 8 && (L.w > avail_w || L.h > avail_h) && s > theme.small(); ++i) {
+        s = std::max(theme.small(), s * std::min(avail_w / L.w, avail_h / L.h) * 0.98);
+        L = layout(s);
+    }
+    if (!L.side_by_side && L.h > avail_h) {  // three columns do not fit: two, stacked right
+        L = layout(s);
+    }
 
-    const double x0 = std::round((W - L.w) / 2), y0 = std::round((avail_h - L.h) / 2 + H * 0.02);
-    canvas.fill_rect(vec2(float(x0), float(y0)), vec2(float(L.w), float(L.h)), panel_colour, 0.9);
+    const double x0 = std::max(0.0, std::round((W - L.w) / 2)),
+                 y0 = std::max(0.0, std::round((avail_h - L.h) / 2));
+    canvas.fill_rect(vec2(float(x0), float(y0)), vec2(float(L.w), float(L.h)), panel_colour, 0.94);
     canvas.rect(vec2(float(x0), float(y0)), vec2(float(L.w), float(L.h)), heading_colour, 1.5);
-    const double s = L.s, title_s = text_size::title * s / text_size::body;
+    const double title_s = s * 28 / 22;
     canvas.text(vec2(float(x0 + L.pad), float(y0 + L.pad + title_s)), title, title_s, text_colour,
                 Canvas::Align::left, true);
     canvas.text(vec2(float(x0 + L.w - L.pad), float(y0 + L.pad + title_s)), "H close", s,
@@ -311,6 +409,197 @@ void draw_help(Canvas& canvas, const std::string& title, const std::vector<std::
     }
 }
 
+/// Where the window puts things this frame.
+struct Layout {
+    Stage stage;
+    vec2 code_at{0.0f}, code_size{0.0f};          // the pseudo-code panel (size 0: none)
+    vec2 timeline_at{0.0f}, timeline_size{0.0f};  // the timeline (size 0: none)
+    double track_x0 = 0, track_x1 = 0;            // the scrub bar within the timeline
+};
+
+Layout layout_frame(const Canvas& canvas, const Theme& theme, const Steps& steps) {
+    Layout L;
+    const double W = canvas.width(), H = canvas.height();
+    const double bottom = bar_height(theme);
+    const bool timeline = steps.count > 0 || !steps.pending.empty();
+    const double th = timeline ? timeline_height(theme) : 0;
+    double code_w = 0;
+    if (!steps.code.empty()) {
+        const double cs = code_size(theme);
+        double widest = canvas.text_width(steps.code_title, theme.body(), true);
+        for (const auto& line : steps.code)
+            widest = std::max(widest, canvas.code_width("  " + line, cs));
+        code_w = std::clamp(widest + 2.2 * theme.body(), 0.24 * W, 0.44 * W);
+    }
+    L.stage.theme = theme;
+    L.stage.at = vec2(0.0f);
+    L.stage.size = vec2(float(W - code_w), float(std::max(1.0, H - bottom - th)));
+    if (code_w > 0) {
+        L.code_at = vec2(float(W - code_w), 0.0f);
+        L.code_size = vec2(float(code_w), float(H - bottom - th));
+    }
+    if (timeline) {
+        L.timeline_at = vec2(0.0f, float(H - bottom - th));
+        L.timeline_size = vec2(float(W), float(th));
+    }
+    return L;
+}
+
+std::string step_text(const Steps& s) {
+    return "step " + std::to_string(s.at) + " / " + std::to_string(s.count);
+}
+
+/// The timeline: "step 12 / 449", the scrub bar with its knob, and the play state.
+void draw_timeline(Canvas& c, Layout& L, const Theme& t, const Steps& s, bool playing,
+                   double speed, const std::string& typing) {
+    const vec2 at = L.timeline_at, size = L.timeline_size;
+    c.fill_rect(at, size, t.high_contrast ? vec3(0.0f) : vec3(0.16f, 0.18f, 0.22f), 1.0);
+    const double body = t.body(), mid = at.y + size.y * 0.5, base = mid + body * 0.36;
+    const double margin = 14 * t.scale;
+    std::string left = !typing.empty() ? "go to step: " + typing + "_  (Enter)"
+                       : !s.pending.empty() ? s.pending
+                                            : step_text(s);
+    const double left_w =
+        std::max(c.text_width(left, body, true), c.text_width("step 8888 / 8888", body, true));
+    c.text(vec2(float(at.x + margin), float(base)), left, body,
+           typing.empty() ? text_colour : key_colour, Canvas::Align::left, true);
+    char rate[48];
+    std::snprintf(rate, sizeof rate, "%s %g/s", playing ? "playing" : "P play", speed);
+    const double right_w = c.text_width("playing 256/s", body, true);
+    c.text(vec2(float(at.x + size.x - margin), float(base)), rate, body,
+           playing ? key_colour : text_colour, Canvas::Align::right, true);
+    L.track_x0 = at.x + margin * 2 + left_w;
+    L.track_x1 = at.x + size.x - margin * 2 - right_w;
+    if (L.track_x1 <= L.track_x0 + 10) return;
+    const float h = float(std::max(6.0, body * 0.3));
+    c.fill_rect(vec2(float(L.track_x0), float(mid - h / 2)),
+                vec2(float(L.track_x1 - L.track_x0), h), vec3(0.45f), 1.0);
+    if (s.count > 0) {
+        const double x = L.track_x0 + (L.track_x1 - L.track_x0) * double(s.at) / s.count;
+        c.fill_rect(vec2(float(L.track_x0), float(mid - h / 2)),
+                    vec2(float(x - L.track_x0), h), key_colour, 1.0);
+        c.disc(vec2(float(x), float(mid)), body * 0.5, vec3(1.0f));
+        c.circle(vec2(float(x), float(mid)), body * 0.5, vec3(0.1f), 2 * t.scale);
+    }
+}
+
+/// The pseudo-code panel: the algorithm with the current line lit, the values of its
+/// variables at this step, and what the step did.
+void draw_code_panel(Canvas& c, const Layout& L, const Theme& t, const Steps& s) {
+    const vec2 at = L.code_at, size = L.code_size;
+    const vec3 bg = t.high_contrast ? vec3(0.0f) : vec3(0.11f, 0.12f, 0.15f);
+    c.fill_rect(at, size, bg, 1.0);
+    const double pad = t.body() * 0.8, cs = code_size(t), row = cs * 1.45;
+    double y = at.y + pad + t.body();
+    cairo_save(c.cr());
+    cairo_rectangle(c.cr(), at.x, at.y, size.x, size.y);
+    cairo_clip(c.cr());
+    c.text(vec2(float(at.x + pad), float(y)), s.code_title, t.body(), heading_colour,
+           Canvas::Align::left, true);
+    y += row * 0.9;
+    for (size_t i = 0; i < s.code.size(); ++i) {
+        y += row;
+        const bool lit = int(i) == s.line;
+        if (lit)
+            c.fill_rect(vec2(float(at.x + pad * 0.4), float(y - cs * 1.05)),
+                        vec2(float(size.x - pad * 0.8), float(row)), lit_colour, 1.0);
+        c.code(vec2(float(at.x + pad), float(y)), (lit ? "> " : "  ") + s.code[i], cs,
+               lit ? vec3(0.05f) : vec3(0.92f), lit);
+    }
+    y += row * 1.2;
+    if (!s.values.empty()) {
+        for (const auto& [name, value] : s.values) {
+            y += row;
+            c.code(vec2(float(at.x + pad), float(y)), name + " = " + value, cs, key_colour);
+        }
+        y += row * 0.6;
+    }
+    if (!s.description.empty()) {
+        for (const auto& line : wrap(c, s.description, t.small(), size.x - 2 * pad)) {
+            y += t.small() * 1.4;
+            c.text(vec2(float(at.x + pad), float(y)), line, t.small(), text_colour);
+        }
+    }
+    cairo_restore(c.cr());
+}
+
+/// The inspector: a ring at the marker and the values in a box beside the cursor.
+void draw_inspection(Canvas& c, const Theme& t, vec2 cursor, const Inspection& in,
+                     const Stage& stage) {
+    const double r = 9 * t.scale;
+    c.circle(in.marker, r + 2 * t.scale, vec3(0.0f), 4 * t.scale);
+    c.circle(in.marker, r, vec3(1.0f), 2 * t.scale);
+    if (in.lines.empty()) return;
+    const double s = t.small(), row = s * 1.35, pad = s * 0.5;
+    double w = 0;
+    for (const auto& l : in.lines) w = std::max(w, c.code_width(l, s));
+    w += 2 * pad;
+    const double h = row * in.lines.size() + pad;
+    double x = cursor.x + 22 * t.scale, y = cursor.y + 22 * t.scale;
+    if (x + w > stage.at.x + stage.size.x) x = cursor.x - 22 * t.scale - w;
+    if (y + h > stage.at.y + stage.size.y) y = cursor.y - 22 * t.scale - h;
+    x = std::max(double(stage.at.x), x), y = std::max(double(stage.at.y), y);
+    c.fill_rect(vec2(float(x), float(y)), vec2(float(w), float(h)), panel_colour, 0.9);
+    for (size_t i = 0; i < in.lines.size(); ++i)
+        c.code(vec2(float(x + pad), float(y + row * (i + 1) - s * 0.2)), in.lines[i], s,
+               text_colour);
+}
+
+/// A banner across the top of the stage: the student's code has not returned, or failed.
+void draw_banner(Canvas& c, const Theme& t, const Stage& stage, const std::string& text) {
+    const double s = t.body(), pad = s * 0.5;
+    const auto lines = wrap(c, text, s, stage.size.x - 4 * pad);
+    const double h = lines.size() * s * 1.4 + 2 * pad;
+    c.fill_rect(stage.at, vec2(stage.size.x, float(h)), warning_colour, 0.95);
+    double y = stage.at.y + pad;
+    for (const auto& l : lines) {
+        y += s * 1.4;
+        c.text(vec2(float(stage.at.x + 2 * pad), float(y - s * 0.3)), l, s, vec3(1.0f),
+               Canvas::Align::left, true);
+    }
+}
+
+std::string seconds_text(double s) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, s < 10 ? "%.1f s" : "%.0f s", s);
+    return buf;
+}
+
+/// The HUD's words for the running jobs ("rendering the heatmaps 45%, pass 2 of 3") and the
+/// banner's, when the student's code has run long or was asked to stop and has not.
+void describe_jobs(std::string& hud, std::string& banner) {
+    for (const JobStatus& j : job_statuses()) {
+        if (!j.error.empty()) {
+            banner = j.error;
+            continue;
+        }
+        const bool student = !j.info.task.empty();
+        if (student && (j.cancelled ? j.seconds > 1.0 : j.seconds > 3.0)) {
+            banner = "your code (" + j.info.task + ") has not returned for " +
+                     seconds_text(j.seconds) + ": " + j.info.what +
+                     (j.cancelled ? ". Look for a loop that never ends; Esc quits."
+                                  : ". It is still running; keys work meanwhile.");
+        }
+        if (j.seconds < 0.15 && !j.cancelled) continue;  // quick work needs no words
+        std::string line = j.info.what;
+        if (j.fraction > 0) line += " " + std::to_string(int(j.fraction * 100)) + "%";
+        if (j.passes > 1)
+            line += " (pass " + std::to_string(j.pass + 1) + " of " + std::to_string(j.passes) +
+                    ")";
+        hud += (hud.empty() ? "" : "   |   ") + line;
+    }
+}
+
+}  // namespace
+
+void draw_hud(Canvas& canvas, const std::string& hud) {
+    draw_hud_bar(canvas, theme_for({canvas.width(), canvas.height()}, false), hud, "");
+}
+
+void draw_help(Canvas& canvas, const std::string& title, const std::vector<std::string>& lines) {
+    draw_help_with(canvas, theme_for({canvas.width(), canvas.height()}, false), title, lines);
+}
+
 // ============================================================================================
 // 3. SDL
 // ============================================================================================
@@ -330,6 +619,7 @@ struct SdlVideo {
     SDL_Window* window = nullptr;
     SDL_Renderer* renderer = nullptr;
     SDL_Texture* texture = nullptr;
+    ivec2 texture_size{0};
     std::string driver;  // "x11", "wayland", "dummy", ...
     bool fullscreen = false;
 
@@ -362,6 +652,7 @@ struct SdlVideo {
     void present(const Canvas& canvas) {
         cairo_surface_t* s = canvas.surface();
         cairo_surface_flush(s);
+        if (!fit_texture({canvas.width(), canvas.height()})) return;
         SDL_UpdateTexture(texture, nullptr, cairo_image_surface_get_data(s),
                           cairo_image_surface_get_stride(s));
         SDL_SetRenderDrawColor(renderer, 0, 0, 0, 255);
@@ -369,6 +660,16 @@ struct SdlVideo {
         const SDL_Rect dest = letterbox(output_size(), {canvas.width(), canvas.height()});
         SDL_RenderCopy(renderer, texture, nullptr, &dest);
         SDL_RenderPresent(renderer);
+    }
+
+    /// A streaming texture of the canvas's size (recreated when the window was resized).
+    bool fit_texture(ivec2 size) {
+        if (texture && texture_size == size) return true;
+        if (texture) SDL_DestroyTexture(texture);
+        texture = SDL_CreateTexture(renderer, SDL_PIXELFORMAT_ARGB8888,
+                                    SDL_TEXTUREACCESS_STREAMING, size.x, size.y);
+        texture_size = size;
+        return texture != nullptr;
     }
 
     void toggle_fullscreen() {
@@ -393,9 +694,7 @@ std::unique_ptr<SdlVideo> open_video(const WindowOptions& o, std::string& error)
         SDL_CreateWindow(o.title.c_str(), SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, o.width,
                          o.height, SDL_WINDOW_RESIZABLE | SDL_WINDOW_ALLOW_HIGHDPI);
     if (video->window) video->renderer = SDL_CreateRenderer(video->window, -1, 0);
-    if (video->renderer)
-        video->texture = SDL_CreateTexture(video->renderer, SDL_PIXELFORMAT_ARGB8888,
-                                           SDL_TEXTUREACCESS_STREAMING, o.width, o.height);
+    if (video->renderer) video->fit_texture({o.width, o.height});
     if (!video->texture) {
         error = SDL_GetError();
         return nullptr;
@@ -415,8 +714,8 @@ std::optional<ScriptEvent> event_from_key(const SDL_KeyboardEvent& k) {
     };
     // Held keys repeat for stepping and parameters, never for toggles.
     switch (sym) {
-    case SDLK_SPACE: return key(Key::step);
-    case SDLK_BACKSPACE: return key(Key::step_back);
+    case SDLK_SPACE: return action_event(A::step);
+    case SDLK_BACKSPACE: return action_event(A::step_back);
     case SDLK_LEFT: return key(Key::left);
     case SDLK_RIGHT: return key(Key::right);
     case SDLK_UP: return key(Key::up);
@@ -429,10 +728,21 @@ std::optional<ScriptEvent> event_from_key(const SDL_KeyboardEvent& k) {
     default: break;
     }
     if (repeat) return std::nullopt;
-    if (sym >= SDLK_1 && sym <= SDLK_9) return key(Key::digit, int(sym - SDLK_0));
-    if (sym >= SDLK_KP_1 && sym <= SDLK_KP_9) return key(Key::digit, int(sym - SDLK_KP_1) + 1);
+    if (sym >= SDLK_0 && sym <= SDLK_9) return action_event(A::digit, int(sym - SDLK_0));
+    if (sym >= SDLK_KP_1 && sym <= SDLK_KP_9) return action_event(A::digit, int(sym - SDLK_KP_1) + 1);
+    if (sym == SDLK_KP_0) return action_event(A::digit, 0);
     switch (sym) {
-    case SDLK_p: return key(Key::play);
+    case SDLK_HOME: return action_event(A::home);
+    case SDLK_END: return action_event(A::end);
+    case SDLK_RETURN:
+    case SDLK_KP_ENTER: return action_event(A::enter);
+    case SDLK_g: return action_event(A::go_to);
+    case SDLK_p: return action_event(A::play);
+    case SDLK_LEFTBRACKET: return action_event(A::slower);
+    case SDLK_RIGHTBRACKET: return action_event(A::faster);
+    case SDLK_c: return action_event(A::theme);
+    case SDLK_y: return action_event(A::flip);
+    case SDLK_d: return action_event(A::difference);
     case SDLK_r: return key(Key::reset);
     case SDLK_TAB: return key(Key::next_mode);
     case SDLK_h:
@@ -474,6 +784,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+std::string pending_notice;  // notify(): shown by the next frame (window thread only)
+
+constexpr double min_speed = 0.5, max_speed = 512;
+constexpr double status_s = 2.5;  // how long a status line stays
+
 /// The state of one run, whichever way events arrive and frames leave.
 class Session {
 public:
@@ -482,77 +797,186 @@ public:
 
     int frames() const { return frames_; }
     bool quit() const { return quit_; }
-    bool ticking() const { return playing_ || o_.animate; }
+    bool animating() const { return lab_.animating && lab_.animating(); }
+    bool ticking() const { return playing_ || animating(); }
     double status_until() const { return status_until_; }
-    /// When the next ticking frame is due: 60 a second when animating; when only playing,
-    /// the moment the next step falls due (the picture changes only then, so why draw more).
+    ivec2 canvas_size() const { return {canvas_.width(), canvas_.height()}; }
+    bool wants_hover() const { return bool(lab_.inspect); }
+
+    /// When the next ticking frame is due: 60 a second when animating; when only playing, the
+    /// moment the next step falls due (the picture changes only then), at most 60 a second.
     double next_frame_at(double last_frame_s) const {
-        if (o_.animate) return last_frame_s + 1.0 / 60;
-        return last_frame_s + std::max(0.0, 1.0 - play_due_s_) / play_steps_per_s;
+        if (animating()) return last_frame_s + 1.0 / 60;
+        return last_frame_s + std::max(1.0 / 60, std::max(0.0, 1.0 - play_due_) / speed_);
+    }
+
+    void resize(ivec2 size) {
+        if (size == canvas_size() || size.x < 1 || size.y < 1) return;
+        canvas_ = Canvas(size.x, size.y);
     }
 
     /// Acts on one event: the window's own keys here, everything else to the lab.
     void apply(const ScriptEvent& e) {
         using A = ScriptEvent::Action;
+        const Steps s = steps();
+        const bool stepper = s.count > 0;
         switch (e.action) {
         case A::help: help_ = !help_; break;
         case A::screenshot: screenshot_due_ = true; break;
         case A::fullscreen:
-            if (video_) video_->toggle_fullscreen();
+            if (video_ && !video_->invisible()) {
+                video_->toggle_fullscreen();
+                say(video_->fullscreen ? "fullscreen (F to leave)" : "windowed");
+            } else {
+                say("fullscreen needs a display");
+            }
             break;
         case A::quit: quit_ = true; break;
-        case A::input:
-            if (e.input.kind == Input::Kind::key && e.input.key == Key::play) {
-                playing_ = !playing_;
-                play_due_s_ = 0;
-            }
-            send(e.input);
+        case A::theme:
+            high_contrast_ = !high_contrast_;
+            say(high_contrast_ ? "high contrast (C to leave)" : "normal contrast");
             break;
+        case A::flip:
+            compare_ = compare_ == Compare::reference ? Compare::yours : Compare::reference;
+            say(compare_ == Compare::yours ? "showing yours (Y: the reference)"
+                                           : "showing the reference (Y: yours)");
+            break;
+        case A::difference:
+            compare_ = compare_ == Compare::difference ? Compare::yours : Compare::difference;
+            say(compare_ == Compare::difference ? "showing |yours - reference| (D: yours)"
+                                                : "showing yours");
+            break;
+        case A::step:
+        case A::step_back:
+            if (!typing_.empty() && e.action == A::step_back) {
+                typing_.pop_back();
+                if (typing_.empty()) typing_ = " ";  // still typing, nothing typed
+                break;
+            }
+            if (stepper) seek(s.at + (e.action == A::step ? 1 : -1));
+            else if (!s.pending.empty()) say(s.pending);
+            else send_key(e.action == A::step ? Key::step : Key::step_back);
+            break;
+        case A::home:
+        case A::end:
+            if (stepper) seek(e.action == A::home ? 0 : s.count);
+            else say("this view has no steps");
+            break;
+        case A::go_to:
+            if (!stepper) say("this view has no steps");
+            else typing_ = typing_.empty() ? " " : "";  // " ": typing, nothing typed yet
+            break;
+        case A::digit:
+            if (!typing_.empty()) {
+                if (typing_ == " ") typing_.clear();
+                if (typing_.size() < 7) typing_ += char('0' + e.digit);
+            } else if (e.digit > 0) {
+                send_key(Key::digit, e.digit);
+            }
+            break;
+        case A::enter:
+            if (!typing_.empty() && typing_ != " " && stepper) {
+                const long n = std::stol(typing_);
+                typing_.clear();
+                if (n > s.count) say("there are " + std::to_string(s.count) + " steps");
+                seek(int(std::min<long>(n, s.count)), n <= s.count);
+            } else {
+                typing_.clear();
+            }
+            break;
+        case A::play:
+            if (!stepper) {
+                playing_ = false;
+                say("this view has no steps to play");
+                break;
+            }
+            playing_ = !playing_;
+            play_due_ = 0;
+            if (playing_ && s.at >= s.count) seek(0, false), say("playing from the start");
+            break;
+        case A::slower:
+        case A::faster: {
+            const double before = speed_;
+            speed_ = std::clamp(speed_ * (e.action == A::faster ? 2.0 : 0.5), min_speed, max_speed);
+            char buf[64];
+            std::snprintf(buf, sizeof buf, "%s %g steps/s", speed_ == before ? "play speed stays at" : "play speed", speed_);
+            say(buf);
+            break;
+        }
+        case A::hover:
+            hover_ = e.input.mouse;
+            has_hover_ = true;
+            break;
+        case A::input: input(e.input); break;
         }
     }
 
-    /// Lets dt_s pass: a tick (when playing, animating or `forced` by a scripted tick), then
-    /// the steps play has due. Counting in whole frames avoids 3 * (1/24) < 1/8 in floats.
+    /// Lets dt_s pass: a tick (when animating, or `forced` by a scripted tick), then the steps
+    /// play has due, all in one seek. Play stops at the last step, saying so.
     void advance(double dt_s, bool forced_tick) {
         clock_s_ += dt_s;
-        if (ticking() || forced_tick) {
+        if (animating() || forced_tick) {
             Input tick;
             tick.kind = Input::Kind::tick;
             tick.dt_s = dt_s;
             send(tick);
         }
         if (!playing_) return;
-        play_due_s_ += dt_s * play_steps_per_s;
-        while (play_due_s_ >= 1.0 - 1e-9) {
-            play_due_s_ -= 1.0;
-            Input step;
-            step.kind = Input::Kind::key;
-            step.key = Key::step;
-            send(step);
+        play_due_ += dt_s * speed_;
+        const int n = int(std::floor(play_due_ + 1e-9));
+        if (n <= 0) return;
+        play_due_ -= n;
+        const Steps s = steps();
+        if (s.count <= 0) return;
+        if (s.at + n >= s.count) {
+            seek(s.count, false);
+            playing_ = false;
+            say("end of the timeline: Home goes back to the start");
+        } else {
+            seek(s.at + n, false);
         }
     }
 
-    /// Draws the frame (lab, HUD, help), writes it when recording or asked for a screenshot.
-    void draw_frame() {
-        canvas_.clear(vec3(1.0f));
-        std::string hud = lab_.draw(canvas_);
-        if (playing_) hud += hud.empty() ? "playing" : "   |   playing";
+    /// Draws the frame (lab, chrome, help) and writes it when recording or asked for a
+    /// screenshot.
+    void draw_frame(bool record = true) {
+        if (!pending_notice.empty()) say(pending_notice), pending_notice.clear();
+        const Theme theme = theme_for(canvas_size(), high_contrast_);
+        canvas_.clear(theme.background());
+        const Steps s = steps();
+        layout_ = layout_frame(canvas_, theme, s);
+        layout_.stage.compare = compare_;
+        const Stage& stage = layout_.stage;
+        cairo_save(canvas_.cr());  // the lab draws on its stage only
+        cairo_rectangle(canvas_.cr(), stage.at.x, stage.at.y, stage.size.x, stage.size.y);
+        cairo_clip(canvas_.cr());
+        std::string hud = lab_.draw(canvas_, stage);
+        std::string banner;
+        describe_jobs(hud, banner);
+        if (!banner.empty()) draw_banner(canvas_, theme, stage, banner);
+        if (has_hover_ && lab_.inspect && stage.contains(hover_))
+            if (auto in = lab_.inspect(hover_)) draw_inspection(canvas_, theme, hover_, *in, stage);
+        cairo_restore(canvas_.cr());
+        if (layout_.code_size.x > 0) draw_code_panel(canvas_, layout_, theme, s);
+        if (layout_.timeline_size.x > 0)
+            draw_timeline(canvas_, layout_, theme, s, playing_, speed_,
+                          typing_ == " " ? std::string("") + " " : typing_);
         if (!status_.empty() && clock_s_ < status_until_)
             hud += (hud.empty() ? "" : "   |   ") + status_;
-        draw_hud_bar(canvas_, hud, "H help");
-        if (help_) draw_help(canvas_, o_.title, o_.help);
-        if (!o_.record_dir.empty()) {
+        draw_hud_bar(canvas_, theme, hud,
+                     std::string(compare_name(compare_)) + " (Y/D)   H help");
+        if (help_) draw_help_with(canvas_, theme, o_.title, help_lines(s));
+        if (record && !o_.record_dir.empty()) {
             char name[32];
             std::snprintf(name, sizeof name, "frame_%04d.png", frames_);
             canvas_.write_png((fs::path(o_.record_dir) / name).string());
         }
-        ++frames_;
-        if (screenshot_due_) {
+        if (record) ++frames_;
+        if (screenshot_due_ && record) {
             screenshot_due_ = false;
             const std::string path = write_screenshot();
             std::cout << "wrote " << path << std::endl;
-            status_ = "saved " + fs::path(path).filename().string();
-            status_until_ = clock_s_ + 2.0;
+            say("saved " + path);
         }
     }
 
@@ -564,6 +988,69 @@ public:
     void set_clock(double s) { clock_s_ = s; }
 
 private:
+    Steps steps() const { return lab_.steps ? lab_.steps() : Steps{}; }
+
+    void say(const std::string& what) {
+        status_ = what;
+        status_until_ = clock_s_ + status_s;
+    }
+
+    /// Goes to step n, clamped to the timeline; says so when a key asked for more.
+    void seek(int n, bool announce = true) {
+        const Steps s = steps();
+        if (s.count <= 0 || !lab_.seek) return;
+        const int to = std::clamp(n, 0, s.count);
+        if (announce && to != n)
+            say(to == 0 ? "at the first step" : "at the last step (" + std::to_string(s.count) + ")");
+        if (to != s.at) lab_.seek(to);
+    }
+
+    std::vector<std::string> help_lines(const Steps& s) const {
+        std::vector<std::string> lines = o_.help;
+        if (!s.unit.empty()) lines.push_back("one step here  " + s.unit);
+        return lines;
+    }
+
+    bool on_timeline(vec2 p) const {
+        const vec2 a = layout_.timeline_at, z = layout_.timeline_size;
+        return z.x > 0 && p.x >= a.x && p.y >= a.y && p.x < a.x + z.x && p.y < a.y + z.y;
+    }
+
+    void scrub_to(vec2 p) {
+        const Steps s = steps();
+        if (s.count <= 0 || layout_.track_x1 <= layout_.track_x0) return;
+        const double f = (p.x - layout_.track_x0) / (layout_.track_x1 - layout_.track_x0);
+        seek(int(std::lround(std::clamp(f, 0.0, 1.0) * s.count)), false);
+    }
+
+    void input(const Input& in) {
+        if (in.kind == Input::Kind::click && on_timeline(in.mouse)) {
+            scrubbing_ = true;
+            scrub_to(in.mouse);
+            return;
+        }
+        if (scrubbing_ && (in.kind == Input::Kind::drag || in.kind == Input::Kind::release)) {
+            scrub_to(in.mouse);
+            if (in.kind == Input::Kind::release) scrubbing_ = false;
+            return;
+        }
+        if (in.kind == Input::Kind::click || in.kind == Input::Kind::drag ||
+            in.kind == Input::Kind::release || in.kind == Input::Kind::wheel) {
+            hover_ = in.mouse;
+            has_hover_ = true;
+        }
+        if (in.kind == Input::Kind::key) typing_.clear();
+        send(in);
+    }
+
+    void send_key(Key k, int digit = 0) {
+        Input in;
+        in.kind = Input::Kind::key;
+        in.key = k;
+        in.digit = digit;
+        send(in);
+    }
+
     void send(const Input& in) {
         if (lab_.input) lab_.input(in);
     }
@@ -588,9 +1075,14 @@ private:
     const Lab& lab_;
     SdlVideo* video_;
     Canvas canvas_;
+    Layout layout_;
     int frames_ = 0;
     bool help_ = false, playing_ = false, quit_ = false, screenshot_due_ = false;
-    double clock_s_ = 0, play_due_s_ = 0;
+    bool high_contrast_ = false, scrubbing_ = false, has_hover_ = false;
+    Compare compare_ = Compare::yours;
+    vec2 hover_{0.0f};
+    std::string typing_;  // the step number being typed after G (" ": none typed yet)
+    double clock_s_ = 0, play_due_ = 0, speed_ = play_steps_per_s;
     std::string status_;
     double status_until_ = -1;
 };
@@ -608,20 +1100,106 @@ bool pump_for_quit() {
     return quit;
 }
 
-int run_script(Session& session, const std::vector<ScriptEvent>& events, SdlVideo* video) {
+/// A scripted event's name, for the latency table.
+std::string event_name(const ScriptEvent& e) {
+    using A = ScriptEvent::Action;
+    switch (e.action) {
+    case A::input:
+        switch (e.input.kind) {
+        case Input::Kind::key: return "key " + std::to_string(int(e.input.key));
+        case Input::Kind::click: return "click";
+        case Input::Kind::drag: return "drag";
+        case Input::Kind::release: return "release";
+        case Input::Kind::wheel: return "wheel";
+        case Input::Kind::tick: return "tick";
+        }
+        break;
+    case A::digit: return std::to_string(e.digit);
+    case A::step: return "space";
+    case A::step_back: return "backspace";
+    case A::hover: return "move";
+    default: break;
+    }
+    static const char* names[] = {"input", "h", "s", "f", "esc", "c", "y", "d", "space",
+                                  "backspace", "home", "end", "g", "digit", "enter", "p", "[",
+                                  "]", "move"};
+    return names[int(e.action)];
+}
+
+struct Latency {
+    std::string event;
+    double answered_ms, first_ms, final_ms;
+    bool work;  // the event started background work
+};
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+void print_latency(const std::vector<Latency>& rows) {
+    std::printf("latency: %-10s %12s %14s %14s\n", "event", "answered ms", "first pic. ms",
+                "final pic. ms");
+    std::vector<double> answered, first, final_;
+    for (const auto& r : rows) {
+        std::printf("latency: %-10s %12.1f %14.1f %14.1f%s\n", r.event.c_str(), r.answered_ms,
+                    r.first_ms, r.final_ms, r.work ? "" : "   (no background work)");
+        answered.push_back(r.answered_ms);
+        first.push_back(r.first_ms), final_.push_back(r.final_ms);
+    }
+    if (rows.empty()) return;
+    auto max = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+    std::printf("latency summary (%zu events): answered median %.1f ms, max %.1f ms; first picture "
+                "median %.1f ms, max %.1f ms; final picture median %.1f ms, max %.1f ms\n",
+                rows.size(), median(answered), max(answered), median(first), max(first),
+                median(final_), max(final_));
+}
+
+/// The longest a scripted frame waits for its background work (a student's endless loop must
+/// not hang a recorded run forever).
+constexpr double script_work_timeout_s = 120;
+
+int run_script(Session& session, const std::vector<ScriptEvent>& events, SdlVideo* video,
+               bool latency) {
     // On a screen nobody records, play the script at its own pace so it can be watched.
     const bool paced = video && !video->invisible();
     auto next = Clock::now();
-    session.draw_frame();  // frame 0: the state before the first event
+    using ms = std::chrono::duration<double, std::milli>;
+    std::vector<Latency> rows;
+    auto settle = [&] {
+        if (!wait_for_jobs(script_work_timeout_s))
+            std::cerr << "note: background work still running after " << script_work_timeout_s
+                      << " s; recording the frame as it is\n";
+    };
+    session.draw_frame(false);  // frame 0: the state before the first event, once settled
+    settle();
+    session.draw_frame();
     session.present();
     for (const auto& e : events) {
         if (video && pump_for_quit()) break;
         // A tick frame's input is the tick that advance() sends, so the lab gets one, not two.
         const bool tick_frame =
             e.action == ScriptEvent::Action::input && e.input.kind == Input::Kind::tick;
+        const auto t0 = Clock::now();
+        const long published = results_published();
         if (!tick_frame) session.apply(e);
         if (session.quit()) break;
         session.advance(script_frame_s, tick_frame);
+        if (latency && !tick_frame) {
+            session.draw_frame(false);  // the frame the key gets at once
+            const auto answered = Clock::now();
+            const bool work = !jobs_idle();
+            wait_for_result(published, script_work_timeout_s);
+            const auto first = Clock::now();
+            settle();
+            const auto final_ = Clock::now();
+            rows.push_back({event_name(e), ms(answered - t0).count(),
+                            ms((work ? first : answered) - t0).count(),
+                            ms((work ? final_ : answered) - t0).count(), work});
+        } else {
+            settle();
+        }
         session.draw_frame();
         session.present();
         if (paced) {
@@ -629,92 +1207,116 @@ int run_script(Session& session, const std::vector<ScriptEvent>& events, SdlVide
             std::this_thread::sleep_until(next);
         }
     }
+    if (latency) print_latency(rows);
     return session.frames();
 }
 
-/// The interactive loop: waits for events when idle; frames at the play rate while playing,
-/// at about 60 a second while animating.
-int run_interactive(Session& session, SdlVideo& video, ivec2 canvas_size) {
+/// The interactive loop: sleeps until an event, a result of background work, the next play
+/// step or the end of a status line; draws only when something changed.
+int run_interactive(Session& session, SdlVideo& video) {
     using namespace std::chrono;
     const auto start = Clock::now();
     auto seconds = [&] { return duration<double>(Clock::now() - start).count(); };
+    const Uint32 wake_event = SDL_RegisterEvents(1);
+    if (wake_event != Uint32(-1))
+        set_job_wake([wake_event] {
+            SDL_Event e{};
+            e.type = wake_event;
+            SDL_PushEvent(&e);  // thread-safe: wakes SDL_WaitEventTimeout below
+        });
+    session.resize(video.output_size());
     bool dragging = false;
-    double last_frame = seconds(), cleared_status_until = session.status_until();
+    double last_frame = seconds(), cleared_status_until = session.status_until(),
+           last_progress = 0;
 
     session.draw_frame();
     session.present();
     while (!session.quit()) {
-        // How long to sleep: until the next frame when ticking, until the status line
-        // expires, or (idle) a long while; any event wakes us earlier.
         double now = seconds();
-        double wait_s = 1.0;
+        const bool working = !jobs_idle();
+        double wait_s = 5.0;  // idle: nothing to draw until an event arrives
         if (session.ticking()) wait_s = std::max(0.0, session.next_frame_at(last_frame) - now);
-        else if (session.status_until() > now) wait_s = session.status_until() - now;
+        if (working) wait_s = std::min(wait_s, std::max(0.0, last_progress + 0.2 - now));
+        if (session.status_until() > now)
+            wait_s = std::min(wait_s, session.status_until() - now);
         SDL_Event ev;
         bool got = SDL_WaitEventTimeout(&ev, std::max(1, int(std::ceil(wait_s * 1000)))) != 0;
 
         std::vector<ScriptEvent> events;
-        bool present_again = false;
-        std::optional<ScriptEvent> pending_drag;  // many motion events a frame: keep the last
+        bool redraw = false, present_again = false;
+        std::optional<ScriptEvent> pending_motion;  // many motion events a frame: keep the last
+        const ivec2 canvas = session.canvas_size();
         auto mouse_at = [&](int x, int y) {
             return canvas_from_window(vec2(float(x), float(y)), video.window_size(),
-                                      video.output_size(), canvas_size);
-        };
-        auto inside = [&](vec2 p) {
-            return p.x >= 0 && p.y >= 0 && p.x < canvas_size.x && p.y < canvas_size.y;
+                                      video.output_size(), canvas);
         };
         auto clamp_to_canvas = [&](vec2 p) {
-            return clamp(p, vec2(0.0f), vec2(canvas_size) - vec2(1.0f));
+            return clamp(p, vec2(0.0f), vec2(canvas) - vec2(1.0f));
         };
-        auto flush_drag = [&] {
-            if (pending_drag) events.push_back(*pending_drag);
-            pending_drag.reset();
+        auto flush_motion = [&] {
+            if (pending_motion) events.push_back(*pending_motion);
+            pending_motion.reset();
         };
         while (got) {
+            if (ev.type == wake_event) redraw = true;
             switch (ev.type) {
             case SDL_QUIT: events.push_back(action_event(ScriptEvent::Action::quit)); break;
             case SDL_KEYDOWN:
                 if (auto e = event_from_key(ev.key)) {
-                    flush_drag();
+                    flush_motion();
                     events.push_back(*e);
                 }
                 break;
             case SDL_MOUSEBUTTONDOWN:
                 if (ev.button.button == SDL_BUTTON_LEFT) {
-                    vec2 p = mouse_at(ev.button.x, ev.button.y);
-                    if (inside(p)) {
-                        flush_drag();
-                        events.push_back(mouse_event(Input::Kind::click, p));
-                        dragging = true;
-                    }
+                    flush_motion();
+                    events.push_back(mouse_event(Input::Kind::click,
+                                                 clamp_to_canvas(mouse_at(ev.button.x, ev.button.y))));
+                    dragging = true;
                 }
                 break;
-            case SDL_MOUSEMOTION:
+            case SDL_MOUSEMOTION: {
+                const vec2 p = clamp_to_canvas(mouse_at(ev.motion.x, ev.motion.y));
                 if (dragging && (ev.motion.state & SDL_BUTTON_LMASK))
-                    pending_drag = mouse_event(Input::Kind::drag,
-                                               clamp_to_canvas(mouse_at(ev.motion.x, ev.motion.y)));
+                    pending_motion = mouse_event(Input::Kind::drag, p);
+                else if (session.wants_hover())
+                    pending_motion = hover_event(p);
                 break;
+            }
             case SDL_MOUSEBUTTONUP:
                 if (ev.button.button == SDL_BUTTON_LEFT && dragging) {
-                    flush_drag();
+                    flush_motion();
                     events.push_back(mouse_event(
                         Input::Kind::release, clamp_to_canvas(mouse_at(ev.button.x, ev.button.y))));
                     dragging = false;
                 }
                 break;
+            case SDL_MOUSEWHEEL:
+                if (ev.wheel.y != 0) {
+                    int x = 0, y = 0;
+                    SDL_GetMouseState(&x, &y);
+                    ScriptEvent e = mouse_event(Input::Kind::wheel, clamp_to_canvas(mouse_at(x, y)));
+                    e.input.wheel = (ev.wheel.y > 0) != (ev.wheel.direction == SDL_MOUSEWHEEL_FLIPPED) ? 1 : -1;
+                    flush_motion();
+                    events.push_back(e);
+                }
+                break;
             case SDL_WINDOWEVENT:
-                if (ev.window.event == SDL_WINDOWEVENT_EXPOSED ||
-                    ev.window.event == SDL_WINDOWEVENT_SIZE_CHANGED)
+                if (ev.window.event == SDL_WINDOWEVENT_SIZE_CHANGED) {
+                    session.resize(video.output_size());  // the layout fills the new size
+                    redraw = true;
+                } else if (ev.window.event == SDL_WINDOWEVENT_EXPOSED) {
                     present_again = true;
+                }
                 break;
             default: break;
             }
             got = SDL_PollEvent(&ev) != 0;
         }
-        flush_drag();
+        flush_motion();
 
         now = seconds();
-        bool redraw = !events.empty();
+        if (!events.empty()) redraw = true;
         const bool was_ticking = session.ticking();
         for (const auto& e : events) {
             session.apply(e);
@@ -723,8 +1325,7 @@ int run_interactive(Session& session, SdlVideo& video, ivec2 canvas_size) {
         const bool frame_due = session.ticking() && now >= session.next_frame_at(last_frame) - 1e-4;
         if (frame_due || redraw) {
             // Time passes for ticks and play only on ticking frames, from the frame where
-            // ticking began; dt is capped so a stalled window (dragged, suspended) does not
-            // release a burst of steps.
+            // ticking began; dt is capped so a stalled window does not release a burst.
             const double dt = was_ticking ? std::min(now - last_frame, 0.25) : 0.0;
             if (session.ticking()) session.advance(dt, false);
             session.set_clock(now);
@@ -733,6 +1334,8 @@ int run_interactive(Session& session, SdlVideo& video, ivec2 canvas_size) {
         } else {
             session.set_clock(now);
         }
+        if (working && now >= last_progress + 0.2) redraw = true, last_progress = now;
+        if (!working && !jobs_idle()) last_progress = now;
         // The status line ("saved screenshot_00.png") disappears by itself.
         if (session.status_until() != cleared_status_until && now >= session.status_until()) {
             cleared_status_until = session.status_until();
@@ -748,7 +1351,27 @@ int run_interactive(Session& session, SdlVideo& video, ivec2 canvas_size) {
     return session.frames();
 }
 
+/// After the loop: stop the background work. Work that does not return within 0.4 s (the
+/// student's code in an endless loop) is left behind: the process ends here, so quitting
+/// never waits for it.
+void finish_jobs(std::unique_ptr<SdlVideo>& video) {
+    set_job_wake(nullptr);
+    cancel_all_jobs();
+    if (wait_for_jobs(0.4)) return;
+    std::string who;
+    for (const JobStatus& j : job_statuses())
+        if (!j.info.task.empty()) who = " (" + j.info.task + ")";
+    std::cerr << "note: your code" << who
+              << " was still running when the window closed; quit without waiting for it\n";
+    video.reset();
+    std::cout.flush();
+    std::fflush(nullptr);
+    std::_Exit(0);
+}
+
 }  // namespace
+
+void notify(const std::string& message) { pending_notice = message; }
 
 int run_window(const WindowOptions& options, const Lab& lab) {
     if (!lab.draw) throw std::invalid_argument("run_window: Lab::draw is empty");
@@ -782,9 +1405,14 @@ int run_window(const WindowOptions& options, const Lab& lab) {
         std::cerr << "note: no display (SDL: " << error << "); running the script without a "
                   << "window\n";
 
-    Session session(options, lab, video.get());
-    if (scripted) return run_script(session, events, video.get());
-    return run_interactive(session, *video, {options.width, options.height});
+    int frames = 0;
+    {
+        Session session(options, lab, video.get());
+        frames = scripted ? run_script(session, events, video.get(), options.latency)
+                          : run_interactive(session, *video);
+    }
+    finish_jobs(video);
+    return frames;
 }
 
 }  // namespace kit

@@ -46,7 +46,7 @@ struct RecordingLab {
                     inputs.push_back(in);
                     if (in.kind == Input::Kind::key && in.key == Key::step) ++steps;
                 },
-                [this](kit::Canvas& c) {
+                [this](kit::Canvas& c, const kit::Stage&) {
                     c.disc(kit::vec2(100.0f + 20.0f * steps, 100.0f), 30,
                            kit::vec3(0.2f, 0.4f, 0.9f));
                     return "step " + std::to_string(steps);
@@ -73,27 +73,30 @@ kit::WindowOptions small_options(const fs::path& record, const std::string& scri
 
 TEST_CASE("window script parses every shared key", "[kit][window]") {
     using A = ScriptEvent::Action;
-    auto events =
-        kit::parse_script("space backspace p r tab + - left right up down 1 9 h s f esc tick");
-    REQUIRE(events.size() == 18);
-    const Key keys[] = {Key::step,      Key::step_back, Key::play,  Key::reset,
-                        Key::next_mode, Key::plus,      Key::minus, Key::left,
-                        Key::right,     Key::up,        Key::down};
-    for (int i = 0; i < 11; ++i) {
+    auto events = kit::parse_script(
+        "space backspace home end enter g p [ ] h s f c y d esc 0 7 r tab + - left right up down "
+        "tick");
+    REQUIRE(events.size() == 27);
+    const A actions[] = {A::step,   A::step_back, A::home,       A::end,        A::enter,
+                         A::go_to,  A::play,      A::slower,     A::faster,     A::help,
+                         A::screenshot, A::fullscreen, A::theme, A::flip,       A::difference,
+                         A::quit};
+    for (int i = 0; i < 16; ++i) {
         CAPTURE(i);
-        CHECK(events[i].action == A::input);
-        CHECK(events[i].input.kind == Input::Kind::key);
-        CHECK(events[i].input.key == keys[i]);
+        CHECK(events[i].action == actions[i]);
     }
-    CHECK(events[11].input.key == Key::digit);
-    CHECK(events[11].input.digit == 1);
-    CHECK(events[12].input.digit == 9);
-    CHECK(events[13].action == A::help);
-    CHECK(events[14].action == A::screenshot);
-    CHECK(events[15].action == A::fullscreen);
-    CHECK(events[16].action == A::quit);
-    CHECK(events[17].input.kind == Input::Kind::tick);
-    CHECK(events[17].input.dt_s == Approx(kit::script_frame_s));
+    CHECK(events[16].action == A::digit);
+    CHECK(events[16].digit == 0);
+    CHECK(events[17].digit == 7);
+    const Key keys[] = {Key::reset, Key::next_mode, Key::plus, Key::minus,
+                        Key::left,  Key::right,     Key::up,   Key::down};
+    for (int i = 0; i < 8; ++i) {
+        CAPTURE(i);
+        CHECK(events[18 + i].action == A::input);
+        CHECK(events[18 + i].input.kind == Input::Kind::key);
+        CHECK(events[18 + i].input.key == keys[i]);
+    }
+    CHECK(events[26].input.kind == Input::Kind::tick);
 }
 
 TEST_CASE("window script parses mouse events, wait:N, case and whitespace", "[kit][window]") {
@@ -105,7 +108,13 @@ TEST_CASE("window script parses mouse events, wait:N, case and whitespace", "[ki
     CHECK(events[1].input.mouse == kit::vec2(30.5f, -4.0f));
     CHECK(events[2].input.kind == Input::Kind::release);
     for (int i = 3; i < 6; ++i) CHECK(events[i].input.kind == Input::Kind::tick);
-    CHECK(events[6].input.key == Key::step);
+    CHECK(events[6].action == ScriptEvent::Action::step);
+    auto more = kit::parse_script("move:5,6 wheel:7,8,-1");
+    REQUIRE(more.size() == 2);
+    CHECK(more[0].action == ScriptEvent::Action::hover);
+    CHECK(more[0].input.mouse == kit::vec2(5.0f, 6.0f));
+    CHECK(more[1].input.kind == Input::Kind::wheel);
+    CHECK(more[1].input.wheel == -1);
     CHECK(kit::parse_script("").empty());
     CHECK(kit::parse_script(" \n ").empty());
 }
@@ -117,7 +126,9 @@ TEST_CASE("window script errors name the token and its position", "[kit][window]
                           Contains("expected one of space backspace") &&
                           Contains("click:X,Y drag:X,Y release:X,Y"));
     CHECK_THROWS_AS(kit::parse_script("spcae"), std::invalid_argument);
-    CHECK_THROWS_WITH(kit::parse_script("0"), Contains("token 1 '0'"));
+    CHECK_THROWS_WITH(kit::parse_script("x"), Contains("token 1 'x'"));
+    CHECK_THROWS_WITH(kit::parse_script("wheel:1,2,3"), Contains("token 1 'wheel:1,2,3'"));
+    CHECK_THROWS_WITH(kit::parse_script("move:1"), Contains("token 1 'move:1'"));
     CHECK_THROWS_WITH(kit::parse_script("space wait:x"), Contains("token 2 'wait:x'"));
     CHECK_THROWS_WITH(kit::parse_script("wait:0"), Contains("token 1 'wait:0'"));
     CHECK_THROWS_WITH(kit::parse_script("wait:"), Contains("token 1 'wait:'"));
@@ -152,7 +163,17 @@ TEST_CASE("window scripted run delivers the scripted inputs in order and records
     RecordingLab rec;
     const std::string script = "space backspace r tab + - left right up down 3 click:40,50 "
                                "drag:60,70 release:80,90 tick wait:2";
-    const auto expected = kit::parse_script(script);
+    auto expected = kit::parse_script(script);
+    // In a view without steps, Space, Backspace and the digits reach the lab as keys.
+    for (auto& e : expected) {
+        using A = ScriptEvent::Action;
+        if (e.action == A::step || e.action == A::step_back || e.action == A::digit) {
+            const Key k = e.action == A::step        ? Key::step
+                          : e.action == A::step_back ? Key::step_back
+                                                     : Key::digit;
+            e.input.kind = Input::Kind::key, e.input.key = k, e.input.digit = e.digit;
+        }
+    }
     const int frames = kit::run_window(small_options(dir, script), rec.lab());
 
     CHECK(frames == int(expected.size()) + 1);
@@ -210,18 +231,6 @@ TEST_CASE("window Esc ends a scripted run early", "[kit][window]") {
     CHECK(fs::exists(dir / "frame_0001.png"));
     CHECK_FALSE(fs::exists(dir / "frame_0002.png"));
     CHECK(SDL_WasInit(0) == 0);
-}
-
-TEST_CASE("window P plays: steps at play_steps_per_s on scripted frames", "[kit][window]") {
-    DummyDriver dummy;
-    RecordingLab rec;
-    kit::WindowOptions o = small_options(scratch("play"), "p wait:24 p wait:24");
-    o.record_dir.clear();
-    kit::run_window(o, rec.lab());
-    // 24 frames of 1/24 s at 8 steps a second: 8 steps (plus the frame of p itself: 1/24 s,
-    // a third of a step, which the next frames complete; paused frames add none).
-    CHECK(rec.steps == 8);
-    CHECK(rec.inputs.front().key == Key::play);
 }
 
 TEST_CASE("window record dir is created and a throwing lab leaves SDL shut down", "[kit][window]") {

@@ -116,7 +116,7 @@ int program(const LabOptions& o) {
             change();
         }
     };
-    lab.draw = [&](Canvas& canvas) {  // the figure, scaled to fit above the HUD line
+    lab.draw = [&](Canvas& canvas, const Stage&) {  // the figure, scaled to fit above the HUD line
         if (!frame) frame = figure(s);
         draw_fitted(canvas, *frame);
         return std::string("view: ") + kViewNames[int(s.view)] + "   scene: " + s.scene.name +

@@ -196,7 +196,7 @@ int program(const LabOptions& o) {
             v.step = 1;
         }
     };
-    lab.draw = [&](Canvas& canvas) {
+    lab.draw = [&](Canvas& canvas, const Stage&) {
         canvas.clear(vec3(1.0f));
         if (st.heatmaps) {
             if (!heat) heat = heatmap_figure(st);

@@ -95,7 +95,7 @@ int program(const LabOptions& o) {
         else return;
         frame.reset();
     };
-    lab.draw = [&](Canvas& canvas) {  // the figure, scaled to fit above the HUD line
+    lab.draw = [&](Canvas& canvas, const Stage&) {  // the figure, scaled to fit above the HUD line
         if (!frame) frame = lab03::draw_figure(s);
         draw_fitted(canvas, *frame);
         std::string hud = std::string("view: ") + lab03::view_name(s.view) +

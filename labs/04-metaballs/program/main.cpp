@@ -144,7 +144,7 @@ int program(const LabOptions& o) {
         } else return;
         frame.reset();
     };
-    lab.draw = [&](Canvas& canvas) {
+    lab.draw = [&](Canvas& canvas, const Stage&) {
         size = ivec2(canvas.width(), canvas.height() - 40);
         if (!frame) frame = draw_step_view(v, size);
         canvas.image(frame->to_image(), {0, 0}, vec2(frame->width(), frame->height()));
@@ -154,7 +154,7 @@ int program(const LabOptions& o) {
                (v.setup.balls.empty() ? "field " + v.setup.source : "drag a ball");
     };
     WindowOptions w = window_options(kInfo, o);
-    w.animate = true;
+    lab.animating = [&] { return animate; };
     run_window(w, lab);
     return 0;
 }

@@ -151,7 +151,7 @@ int program(const LabOptions& o) {
         } else return;
         frame.reset();
     };
-    lab.draw = [&](Canvas& canvas) {  // the figure, scaled to fit above the HUD line
+    lab.draw = [&](Canvas& canvas, const Stage&) {  // the figure, scaled to fit above the HUD line
         if (!meshes && s.view != View::cube) meshes = lab05::make_meshes(o.scene, kSizes[s.size]);
         if (!frame) frame = s.view == View::cube ? figure(s, lab05::Meshes{}) : figure(s, *meshes);
         draw_fitted(canvas, *frame);

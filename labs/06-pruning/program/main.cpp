@@ -130,7 +130,7 @@ int program(const LabOptions& o) {
         else return;
         frame.reset();
     };
-    lab.draw = [&](Canvas& canvas) {  // the figure, scaled to fit above the HUD line
+    lab.draw = [&](Canvas& canvas, const Stage&) {  // the figure, scaled to fit above the HUD line
         if (s.prospero && !s.trace) {
             if (!view) view = std::make_unique<lab06::ProsperoView>(load_vm(o.scene), s.scene.name);
             if (!frame) frame = view->figure(s.depth, &view_summary);

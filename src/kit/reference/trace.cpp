@@ -4,6 +4,7 @@
 // Sections: names and shading, tiles, the scalar tracer, the packet tracer.
 #include "kit/trace.hpp"
 
+#include "kit/background.hpp"
 #include "kit/prune.hpp"
 
 // GCC contracts a * b + c into an FMA in C++ whenever the target has one (-ffp-contract=off is
@@ -140,17 +141,26 @@ void parallel_tiles(int w, int h, int tile, int threads,
     std::atomic<bool> failed{false};
     std::exception_ptr error;
     std::mutex error_mutex;
+    // A job's render (kit/background.hpp) stops at the next tile once cancelled, and counts
+    // its tiles for the HUD; the pool threads work for the caller's job meanwhile.
+    JobContext* const job = current_job();
+    if (job) job->tiles_total += count;
     const std::function<void()> worker = [&] {
+        JobContext* const before = current_job();
+        set_current_job(job);
         for (int i; !failed && (i = next++) < count;) {
             int x0 = (i % tiles_x) * tile, y0 = (i / tiles_x) * tile;
             try {
+                cancel_point();
                 work(x0, y0, std::min(x0 + tile, w), std::min(y0 + tile, h));
+                if (job) ++job->tiles_done;
             } catch (...) {
                 std::lock_guard<std::mutex> lock(error_mutex);
                 if (!error) error = std::current_exception();
                 failed = true;
             }
         }
+        set_current_job(before);
     };
     if (n == 1) {
         worker();
