@@ -332,14 +332,24 @@ void draw_help_with(Canvas& canvas, const Theme& theme, const std::string& title
     const double W = canvas.width(), H = canvas.height();
     const double avail_w = W * 0.96, avail_h = H - bar_height(theme) - H * 0.03;
 
-    // Lays out at text size s; the sizes scale with s, so one measure gives the fitting s.
+    // The sections go into columns, each column's sections stacked: all side by side, the
+    // first two stacked beside the rest, or all stacked, whichever fits at the largest size.
+    const size_t n = sections.size();
+    std::vector<std::vector<std::vector<size_t>>> arrangements;
+    {
+        std::vector<std::vector<size_t>> side, pair, stack(1);
+        for (size_t i = 0; i < n; ++i) side.push_back({i}), stack[0].push_back(i);
+        arrangements.push_back(side);
+        if (n == 3) arrangements.push_back({{0, 1}, {2}});
+        arrangements.push_back(stack);
+    }
     struct Layout {
-        double s, pad, row, col_gap, title_h, w, h;
-        std::vector<double> key_w, col_w;
-        bool side_by_side;
+        double s = 0, pad = 0, row = 0, col_gap = 0, title_h = 0, w = 0, h = 0;
+        std::vector<double> key_w, col_w;  // per section
+        std::vector<std::vector<size_t>> columns;
     };
-    auto layout = [&](double s) {
-        Layout L{s, s * 1.0, s * 1.45, s * 1.8, s * 2.3, 0, 0, {}, {}, true};
+    auto layout = [&](double s, const std::vector<std::vector<size_t>>& columns) {
+        Layout L{s, s * 1.0, s * 1.45, s * 1.8, s * 2.3, 0, 0, {}, {}, columns};
         for (const auto& sec : sections) {
             double kw = 0, dw = canvas.text_width(sec.heading, s, true), note = 0;
             for (const auto& r : sec.rows) {
@@ -356,29 +366,44 @@ void draw_help_with(Canvas& canvas, const Theme& theme, const std::string& title
         }
         const double title_w = canvas.text_width(title, s * 28 / 22, true) + s * 2 +
                                canvas.text_width("H close", s, true);
-        auto rows_h = [&](const HelpSection& sec) { return (sec.rows.size() + 1) * L.row; };
-        double side_w = 0, side_h = 0, stack_w = 0, stack_h = 0;
-        for (size_t i = 0; i < sections.size(); ++i) {
-            side_w += L.col_w[i] + (i ? L.col_gap : 0);
-            side_h = std::max(side_h, rows_h(sections[i]));
-            stack_w = std::max(stack_w, L.col_w[i]);
-            stack_h += rows_h(sections[i]) + (i ? L.row * 0.5 : 0);
+        double total_w = 0, total_h = 0;
+        for (size_t c = 0; c < columns.size(); ++c) {
+            double cw = 0, ch = 0;
+            for (size_t k = 0; k < columns[c].size(); ++k) {
+                const size_t i = columns[c][k];
+                cw = std::max(cw, L.col_w[i]);
+                ch += (sections[i].rows.size() + 1) * L.row + (k ? L.row * 0.5 : 0);
+            }
+            total_w += cw + (c ? L.col_gap : 0);
+            total_h = std::max(total_h, ch);
         }
-        L.side_by_side = 2 * L.pad + std::max(side_w, title_w) <= avail_w;
-        L.w = 2 * L.pad + std::max(L.side_by_side ? side_w : stack_w, title_w);
-        L.h = 2 * L.pad + L.title_h + (L.side_by_side ? side_h : stack_h);
+        L.w = 2 * L.pad + std::max(total_w, title_w);
+        L.h = 2 * L.pad + L.title_h + total_h;
         return L;
     };
-    // The largest size that fits, never below the theme's small size (then it may clip).
-    double s = theme.body();
-    Layout L = layout(s);
-    for (int i = 0; i < 8 && (L.w > avail_w || L.h > avail_h) && s > theme.small(); ++i) {
-        s = std::max(theme.small(), s * std::min(avail_w / L.w, avail_h / L.h) * 0.98);
-        L = layout(s);
+    auto fits = [&](const Layout& L) { return L.w <= avail_w && L.h <= avail_h; };
+    // The largest size that fits, in any arrangement, never below the theme's small size.
+    Layout L;
+    bool found = false;
+    for (double s = theme.body(); !found && s >= theme.small() - 1e-9;
+         s = s > theme.small() ? std::max(theme.small(), s * 0.93) : 0) {
+        for (const auto& arrangement : arrangements) {
+            L = layout(s, arrangement);
+            if (fits(L)) {
+                found = true;
+                break;
+            }
+        }
     }
-    if (!L.side_by_side && L.h > avail_h) {  // three columns do not fit: two, stacked right
-        L = layout(s);
+    if (!found) {  // nothing fits at the smallest size: the arrangement that overflows least
+        double best = 1e300;
+        for (const auto& arrangement : arrangements) {
+            Layout c = layout(theme.small(), arrangement);
+            const double over = std::max(c.w / avail_w, c.h / avail_h);
+            if (over < best) best = over, L = c;
+        }
     }
+    const double s = L.s;
 
     const double x0 = std::max(0.0, std::round((W - L.w) / 2)),
                  y0 = std::max(0.0, std::round((avail_h - L.h) / 2));
@@ -390,22 +415,26 @@ void draw_help_with(Canvas& canvas, const Theme& theme, const std::string& title
     canvas.text(vec2(float(x0 + L.w - L.pad), float(y0 + L.pad + title_s)), "H close", s,
                 key_colour, Canvas::Align::right, true);
 
-    double x = x0 + L.pad, y = y0 + L.pad + L.title_h;
-    for (size_t i = 0; i < sections.size(); ++i) {
-        const auto& sec = sections[i];
-        double cy = y + s;  // baseline of the heading
-        canvas.text(vec2(float(x), float(cy)), sec.heading, s, heading_colour, Canvas::Align::left,
-                    true);
-        for (const auto& r : sec.rows) {
-            cy += L.row;
-            if (!r.key.empty())
-                canvas.text(vec2(float(x), float(cy)), r.key, s, key_colour, Canvas::Align::left,
-                            true);
-            canvas.text(vec2(float(x + (r.key.empty() ? 0 : L.key_w[i])), float(cy)), r.what, s,
-                        text_colour);
+    double x = x0 + L.pad;
+    for (const auto& column : L.columns) {
+        double y = y0 + L.pad + L.title_h, cw = 0;
+        for (size_t i : column) {
+            const auto& sec = sections[i];
+            cw = std::max(cw, L.col_w[i]);
+            double cy = y + s;  // baseline of the heading
+            canvas.text(vec2(float(x), float(cy)), sec.heading, s, heading_colour,
+                        Canvas::Align::left, true);
+            for (const auto& r : sec.rows) {
+                cy += L.row;
+                if (!r.key.empty())
+                    canvas.text(vec2(float(x), float(cy)), r.key, s, key_colour,
+                                Canvas::Align::left, true);
+                canvas.text(vec2(float(x + (r.key.empty() ? 0 : L.key_w[i])), float(cy)), r.what,
+                            s, text_colour);
+            }
+            y += (sec.rows.size() + 1.5) * L.row;
         }
-        if (L.side_by_side) x += L.col_w[i] + L.col_gap;
-        else y += (sec.rows.size() + 1.5) * L.row;
+        x += cw + L.col_gap;
     }
 }
 
