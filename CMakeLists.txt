@@ -120,6 +120,7 @@ if(LABKIT_TESTS AND LABKIT_ENGINE_CHECKS)
     tests/kit/canvas_test.cpp
     tests/kit/plot_test.cpp
     tests/kit/window_test.cpp
+    tests/kit/background_test.cpp
     tests/kit/sdf_test.cpp
     tests/kit/scene_test.cpp
     tests/kit/scene_file_test.cpp

@@ -115,13 +115,11 @@ void detail::Worker::State::loop(const std::shared_ptr<State>& self) {
             set_current_job(context.get());
             try {
                 value = work(p);
-            } catch (const Cancelled&) {
-                cancelled = true;
-            } catch (const NotImplemented& e) {
+            } catch (const Cancelled&) { cancelled = true; } catch (const NotImplemented& e) {
                 failure = std::string(e.what()) + " (the lab should have caught this)";
-            } catch (const std::exception& e) {
-                failure = e.what();
-            } catch (...) { failure = "an unknown exception"; }
+            } catch (const std::exception& e) { failure = e.what(); } catch (...) {
+                failure = "an unknown exception";
+            }
             set_current_job(nullptr);
             lock.lock();
             if (context->cancelled) cancelled = true;
@@ -204,8 +202,8 @@ void detail::Worker::want(const std::string& key, JobInfo info, int passes, Work
     bool started = false;
     {
         std::lock_guard<std::mutex> lock(state_->mutex);
-        if (key == state_->wanted && (state_->pending || state_->running || state_->result ||
-                                      !state_->error.empty()))
+        if (key == state_->wanted &&
+            (state_->pending || state_->running || state_->result || !state_->error.empty()))
             return;
         state_->wanted = key;
         if (state_->context) state_->context->cancelled = true;

@@ -47,9 +47,9 @@ struct JobInfo {
 /// One job as the HUD shows it.
 struct JobStatus {
     JobInfo info;
-    double seconds = 0;   ///< since the job started
+    double seconds = 0;  ///< since the job started
     int pass = 0, passes = 1;
-    double fraction = 0;  ///< of the current pass, from parallel_tiles' tiles (0 if untiled)
+    double fraction = 0;     ///< of the current pass, from parallel_tiles' tiles (0 if untiled)
     bool cancelled = false;  ///< asked to stop but not yet returned: the student's code is stuck
     std::string error;       ///< set when the last job failed (its exception's message)
 };

@@ -97,7 +97,8 @@ LabOptions parse_lab_options(int argc, char** argv, const LabInfo& info) {
             if (std::sscanf(v.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' ||
                 w < 320 || h < 180 || w > 7680 || h > 4320)
                 usage_error(info, "--window expects WxH from 320x180 to 7680x4320, e.g. "
-                                  "1920x1080; got '" + v + "'");
+                                  "1920x1080; got '" +
+                                      v + "'");
             o.window_width = w, o.window_height = h;
         } else if (a == "--size") {
             std::string v = value("a size WxH, e.g. 640x360");

@@ -34,12 +34,12 @@ struct LabOptions {
     enum class Mode { window, headless, report, record } mode = Mode::window;
     std::string out;  ///< output folder (headless, report)
     std::string record_dir, script;
-    std::string scene;          ///< name or file, as given
-    int width = 0, height = 0;  ///< 0: the scene camera's own size
+    std::string scene;                        ///< name or file, as given
+    int width = 0, height = 0;                ///< 0: the scene camera's own size
     int window_width = 0, window_height = 0;  ///< --window WxH (0: 1280x720)
     bool latency = false;                     ///< --latency (with --script)
-    bool quick = false;         ///< --quick: smaller sweeps (for CI and smoke tests)
-    std::string export_glsl;    ///< --export-glsl FILE: write the scene as a shader and exit
+    bool quick = false;                       ///< --quick: smaller sweeps (for CI and smoke tests)
+    std::string export_glsl;  ///< --export-glsl FILE: write the scene as a shader and exit
     std::map<std::string, std::string> lab_values;  ///< the lab's own options, as given
 
     /// The value given for a lab option (LabInfo::options), or `fallback`.

@@ -63,8 +63,7 @@ Box fit_box(vec2 content, vec2 at, vec2 size) {
     return {at + 0.5f * (size - s), s};
 }
 
-void draw_waiting(Canvas& canvas, vec2 at, vec2 size, const std::string& what,
-                  const Theme& theme) {
+void draw_waiting(Canvas& canvas, vec2 at, vec2 size, const std::string& what, const Theme& theme) {
     canvas.fill_rect(at, size, theme.high_contrast ? vec3(0.15f) : vec3(0.86f), 1.0);
     canvas.rect(at, size, theme.muted(), 1.5);
     canvas.text(at + 0.5f * size + vec2(0.0f, float(theme.body() * 0.35)), what, theme.body(),

@@ -57,8 +57,7 @@ struct Box {
 Box fit_box(vec2 content, vec2 at, vec2 size);
 
 /// A picture still being computed: a grey box with what is being done, in place of it.
-void draw_waiting(Canvas& canvas, vec2 at, vec2 size, const std::string& what,
-                  const Theme& theme);
+void draw_waiting(Canvas& canvas, vec2 at, vec2 size, const std::string& what, const Theme& theme);
 
 /// |a - b| (largest channel difference) times `gain`, coloured with magma.
 Image difference_heatmap(const Image& a, const Image& b, float gain,

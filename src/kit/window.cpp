@@ -89,12 +89,14 @@ ScriptEvent hover_event(vec2 at) {
 std::optional<ScriptEvent> simple_token(const std::string& t) {
     using A = ScriptEvent::Action;
     static const std::pair<const char*, A> actions[] = {
-        {"space", A::step},   {"backspace", A::step_back}, {"home", A::home},
-        {"end", A::end},      {"enter", A::enter},         {"g", A::go_to},
-        {"p", A::play},       {"[", A::slower},            {"]", A::faster},
-        {"h", A::help},       {"s", A::screenshot},        {"f", A::fullscreen},
-        {"c", A::theme},      {"y", A::flip},              {"d", A::difference},
-        {"esc", A::quit}};
+        {"space", A::step},   {"backspace", A::step_back},
+        {"home", A::home},    {"end", A::end},
+        {"enter", A::enter},  {"g", A::go_to},
+        {"p", A::play},       {"[", A::slower},
+        {"]", A::faster},     {"h", A::help},
+        {"s", A::screenshot}, {"f", A::fullscreen},
+        {"c", A::theme},      {"y", A::flip},
+        {"d", A::difference}, {"esc", A::quit}};
     for (const auto& [name, action] : actions)
         if (t == name) return action_event(action);
     if (t == "r") return key_event(Key::reset);
@@ -235,8 +237,7 @@ double timeline_height(const Theme& t) { return std::round(t.body() * 2.2); }
 double code_size(const Theme& t) { return std::max(18.0 * t.scale, t.body() * 0.86); }
 
 /// Words of `text` in lines no wider than `width` at `size`.
-std::vector<std::string> wrap(const Canvas& c, const std::string& text, double size,
-                              double width) {
+std::vector<std::string> wrap(const Canvas& c, const std::string& text, double size, double width) {
     std::vector<std::string> lines;
     std::string line, word;
     auto flush_word = [&] {
@@ -303,10 +304,17 @@ const std::vector<HelpRow> timeline_keys = {
     {"[ / ]", "slower / faster"},
 };
 const std::vector<HelpRow> shared_keys = {
-    {"Y", "yours <-> reference"}, {"D", "difference"},      {"R", "reset"},
-    {"Tab", "next mode"},         {"+ / -", "main parameter"}, {"mouse", "inspect values"},
-    {"C", "high contrast"},       {"S", "screenshot"},      {"F", "fullscreen"},
-    {"H", "this help"},           {"Esc", "quit"},
+    {"Y", "yours <-> reference"},
+    {"D", "difference"},
+    {"R", "reset"},
+    {"Tab", "next mode"},
+    {"+ / -", "main parameter"},
+    {"mouse", "inspect values"},
+    {"C", "high contrast"},
+    {"S", "screenshot"},
+    {"F", "fullscreen"},
+    {"H", "this help"},
+    {"Esc", "quit"},
 };
 
 /// "Space  one march step" -> {"Space", "one march step"}: the key ends at the first run of
@@ -429,8 +437,8 @@ void draw_help_with(Canvas& canvas, const Theme& theme, const std::string& title
                 if (!r.key.empty())
                     canvas.text(vec2(float(x), float(cy)), r.key, s, key_colour,
                                 Canvas::Align::left, true);
-                canvas.text(vec2(float(x + (r.key.empty() ? 0 : L.key_w[i])), float(cy)), r.what,
-                            s, text_colour);
+                canvas.text(vec2(float(x + (r.key.empty() ? 0 : L.key_w[i])), float(cy)), r.what, s,
+                            text_colour);
             }
             y += (sec.rows.size() + 1.5) * L.row;
         }
@@ -479,13 +487,13 @@ std::string step_text(const Steps& s) {
 }
 
 /// The timeline: "step 12 / 449", the scrub bar with its knob, and the play state.
-void draw_timeline(Canvas& c, Layout& L, const Theme& t, const Steps& s, bool playing,
-                   double speed, const std::string& typing) {
+void draw_timeline(Canvas& c, Layout& L, const Theme& t, const Steps& s, bool playing, double speed,
+                   const std::string& typing) {
     const vec2 at = L.timeline_at, size = L.timeline_size;
     c.fill_rect(at, size, t.high_contrast ? vec3(0.0f) : vec3(0.16f, 0.18f, 0.22f), 1.0);
     const double body = t.body(), mid = at.y + size.y * 0.5, base = mid + body * 0.36;
     const double margin = 14 * t.scale;
-    std::string left = !typing.empty() ? "go to step: " + typing + "_  (Enter)"
+    std::string left = !typing.empty()      ? "go to step: " + typing + "_  (Enter)"
                        : !s.pending.empty() ? s.pending
                                             : step_text(s);
     const double left_w =
@@ -505,8 +513,8 @@ void draw_timeline(Canvas& c, Layout& L, const Theme& t, const Steps& s, bool pl
                 vec2(float(L.track_x1 - L.track_x0), h), vec3(0.45f), 1.0);
     if (s.count > 0) {
         const double x = L.track_x0 + (L.track_x1 - L.track_x0) * double(s.at) / s.count;
-        c.fill_rect(vec2(float(L.track_x0), float(mid - h / 2)),
-                    vec2(float(x - L.track_x0), h), key_colour, 1.0);
+        c.fill_rect(vec2(float(L.track_x0), float(mid - h / 2)), vec2(float(x - L.track_x0), h),
+                    key_colour, 1.0);
         c.disc(vec2(float(x), float(mid)), body * 0.5, vec3(1.0f));
         c.circle(vec2(float(x), float(mid)), body * 0.5, vec3(0.1f), 2 * t.scale);
     }
@@ -613,8 +621,8 @@ void describe_jobs(std::string& hud, std::string& banner) {
         std::string line = j.info.what;
         if (j.fraction > 0) line += " " + std::to_string(int(j.fraction * 100)) + "%";
         if (j.passes > 1)
-            line += " (pass " + std::to_string(j.pass + 1) + " of " + std::to_string(j.passes) +
-                    ")";
+            line +=
+                " (pass " + std::to_string(j.pass + 1) + " of " + std::to_string(j.passes) + ")";
         hud += (hud.empty() ? "" : "   |   ") + line;
     }
 }
@@ -695,8 +703,8 @@ struct SdlVideo {
     bool fit_texture(ivec2 size) {
         if (texture && texture_size == size) return true;
         if (texture) SDL_DestroyTexture(texture);
-        texture = SDL_CreateTexture(renderer, SDL_PIXELFORMAT_ARGB8888,
-                                    SDL_TEXTUREACCESS_STREAMING, size.x, size.y);
+        texture = SDL_CreateTexture(renderer, SDL_PIXELFORMAT_ARGB8888, SDL_TEXTUREACCESS_STREAMING,
+                                    size.x, size.y);
         texture_size = size;
         return texture != nullptr;
     }
@@ -758,7 +766,8 @@ std::optional<ScriptEvent> event_from_key(const SDL_KeyboardEvent& k) {
     }
     if (repeat) return std::nullopt;
     if (sym >= SDLK_0 && sym <= SDLK_9) return action_event(A::digit, int(sym - SDLK_0));
-    if (sym >= SDLK_KP_1 && sym <= SDLK_KP_9) return action_event(A::digit, int(sym - SDLK_KP_1) + 1);
+    if (sym >= SDLK_KP_1 && sym <= SDLK_KP_9)
+        return action_event(A::digit, int(sym - SDLK_KP_1) + 1);
     if (sym == SDLK_KP_0) return action_event(A::digit, 0);
     switch (sym) {
     case SDLK_HOME: return action_event(A::home);
@@ -928,7 +937,8 @@ public:
             const double before = speed_;
             speed_ = std::clamp(speed_ * (e.action == A::faster ? 2.0 : 0.5), min_speed, max_speed);
             char buf[64];
-            std::snprintf(buf, sizeof buf, "%s %g steps/s", speed_ == before ? "play speed stays at" : "play speed", speed_);
+            std::snprintf(buf, sizeof buf, "%s %g steps/s",
+                          speed_ == before ? "play speed stays at" : "play speed", speed_);
             say(buf);
             break;
         }
@@ -992,8 +1002,7 @@ public:
                           typing_ == " " ? std::string("") + " " : typing_);
         if (!status_.empty() && clock_s_ < status_until_)
             hud += (hud.empty() ? "" : "   |   ") + status_;
-        draw_hud_bar(canvas_, theme, hud,
-                     std::string(compare_name(compare_)) + " (Y/D)   H help");
+        draw_hud_bar(canvas_, theme, hud, std::string(compare_name(compare_)) + " (Y/D)   H help");
         if (help_) draw_help_with(canvas_, theme, o_.title, help_lines(s));
         if (record && !o_.record_dir.empty()) {
             char name[32];
@@ -1030,7 +1039,8 @@ private:
         if (s.count <= 0 || !lab_.seek) return;
         const int to = std::clamp(n, 0, s.count);
         if (announce && to != n)
-            say(to == 0 ? "at the first step" : "at the last step (" + std::to_string(s.count) + ")");
+            say(to == 0 ? "at the first step"
+                        : "at the last step (" + std::to_string(s.count) + ")");
         if (to != s.at) lab_.seek(to);
     }
 
@@ -1149,9 +1159,9 @@ std::string event_name(const ScriptEvent& e) {
     case A::hover: return "move";
     default: break;
     }
-    static const char* names[] = {"input", "h", "s", "f", "esc", "c", "y", "d", "space",
-                                  "backspace", "home", "end", "g", "digit", "enter", "p", "[",
-                                  "]", "move"};
+    static const char* names[] = {"input", "h",     "s",         "f",    "esc", "c", "y",
+                                  "d",     "space", "backspace", "home", "end", "g", "digit",
+                                  "enter", "p",     "[",         "]",    "move"};
     return names[int(e.action)];
 }
 
@@ -1255,8 +1265,7 @@ int run_interactive(Session& session, SdlVideo& video) {
         });
     session.resize(video.output_size());
     bool dragging = false;
-    double last_frame = seconds(), cleared_status_until = session.status_until(),
-           last_progress = 0;
+    double last_frame = seconds(), cleared_status_until = session.status_until(), last_progress = 0;
 
     session.draw_frame();
     session.present();
@@ -1266,8 +1275,7 @@ int run_interactive(Session& session, SdlVideo& video) {
         double wait_s = 5.0;  // idle: nothing to draw until an event arrives
         if (session.ticking()) wait_s = std::max(0.0, session.next_frame_at(last_frame) - now);
         if (working) wait_s = std::min(wait_s, std::max(0.0, last_progress + 0.2 - now));
-        if (session.status_until() > now)
-            wait_s = std::min(wait_s, session.status_until() - now);
+        if (session.status_until() > now) wait_s = std::min(wait_s, session.status_until() - now);
         SDL_Event ev;
         bool got = SDL_WaitEventTimeout(&ev, std::max(1, int(std::ceil(wait_s * 1000)))) != 0;
 
@@ -1299,8 +1307,8 @@ int run_interactive(Session& session, SdlVideo& video) {
             case SDL_MOUSEBUTTONDOWN:
                 if (ev.button.button == SDL_BUTTON_LEFT) {
                     flush_motion();
-                    events.push_back(mouse_event(Input::Kind::click,
-                                                 clamp_to_canvas(mouse_at(ev.button.x, ev.button.y))));
+                    events.push_back(mouse_event(
+                        Input::Kind::click, clamp_to_canvas(mouse_at(ev.button.x, ev.button.y))));
                     dragging = true;
                 }
                 break;
@@ -1308,8 +1316,7 @@ int run_interactive(Session& session, SdlVideo& video) {
                 const vec2 p = clamp_to_canvas(mouse_at(ev.motion.x, ev.motion.y));
                 if (dragging && (ev.motion.state & SDL_BUTTON_LMASK))
                     pending_motion = mouse_event(Input::Kind::drag, p);
-                else if (session.wants_hover())
-                    pending_motion = hover_event(p);
+                else if (session.wants_hover()) pending_motion = hover_event(p);
                 break;
             }
             case SDL_MOUSEBUTTONUP:
@@ -1324,8 +1331,10 @@ int run_interactive(Session& session, SdlVideo& video) {
                 if (ev.wheel.y != 0) {
                     int x = 0, y = 0;
                     SDL_GetMouseState(&x, &y);
-                    ScriptEvent e = mouse_event(Input::Kind::wheel, clamp_to_canvas(mouse_at(x, y)));
-                    e.input.wheel = (ev.wheel.y > 0) != (ev.wheel.direction == SDL_MOUSEWHEEL_FLIPPED) ? 1 : -1;
+                    ScriptEvent e =
+                        mouse_event(Input::Kind::wheel, clamp_to_canvas(mouse_at(x, y)));
+                    e.input.wheel =
+                        (ev.wheel.y > 0) != (ev.wheel.direction == SDL_MOUSEWHEEL_FLIPPED) ? 1 : -1;
                     flush_motion();
                     events.push_back(e);
                 }

@@ -78,14 +78,14 @@ struct Stage {
 /// A stepper's state as the window shows it: the timeline under the picture and the pseudo-
 /// code panel beside it. Step 0 is the state before the first step; `count` the last.
 struct Steps {
-    int count = 0;           ///< steps in this view; 0: the view has no timeline
-    int at = 0;              ///< the current step, 0..count
-    std::string unit;        ///< what one step is, for the help: "one SDF evaluation"
-    std::string description; ///< what the current step did, in the words of the lecture
-    std::string pending;     ///< set while the steps are still being computed ("recording...")
-    std::string code_title;             ///< "sphere tracing (lab02.t2)"
-    std::vector<std::string> code;      ///< the algorithm as the lecture writes it
-    int line = -1;                      ///< the line the current step is on (lit), or -1
+    int count = 0;            ///< steps in this view; 0: the view has no timeline
+    int at = 0;               ///< the current step, 0..count
+    std::string unit;         ///< what one step is, for the help: "one SDF evaluation"
+    std::string description;  ///< what the current step did, in the words of the lecture
+    std::string pending;      ///< set while the steps are still being computed ("recording...")
+    std::string code_title;   ///< "sphere tracing (lab02.t2)"
+    std::vector<std::string> code;  ///< the algorithm as the lecture writes it
+    int line = -1;                  ///< the line the current step is on (lit), or -1
     std::vector<std::pair<std::string, std::string>> values;  ///< its variables: {"t", "1.25"}
 };
 
@@ -159,8 +159,8 @@ struct ScriptEvent {
         step_back,   ///< Backspace
         home,
         end,
-        go_to,   ///< G: type a step number, Enter
-        digit,   ///< 0..9 (a digit key; a view digit unless typing a step number)
+        go_to,  ///< G: type a step number, Enter
+        digit,  ///< 0..9 (a digit key; a view digit unless typing a step number)
         enter,
         play,    ///< P
         slower,  ///< [

@@ -77,10 +77,10 @@ TEST_CASE("window script parses every shared key", "[kit][window]") {
         "space backspace home end enter g p [ ] h s f c y d esc 0 7 r tab + - left right up down "
         "tick");
     REQUIRE(events.size() == 27);
-    const A actions[] = {A::step,   A::step_back, A::home,       A::end,        A::enter,
-                         A::go_to,  A::play,      A::slower,     A::faster,     A::help,
-                         A::screenshot, A::fullscreen, A::theme, A::flip,       A::difference,
-                         A::quit};
+    const A actions[] = {A::step,   A::step_back, A::home,       A::end,
+                         A::enter,  A::go_to,     A::play,       A::slower,
+                         A::faster, A::help,      A::screenshot, A::fullscreen,
+                         A::theme,  A::flip,      A::difference, A::quit};
     for (int i = 0; i < 16; ++i) {
         CAPTURE(i);
         CHECK(events[i].action == actions[i]);
@@ -265,12 +265,14 @@ TEST_CASE("window bad script fails before any frame", "[kit][window]") {
 TEST_CASE("window HUD and help draw on any canvas", "[kit][window]") {
     kit::Canvas c(640, 360);
     kit::draw_hud(c, "mode sphere trace   step 3   eps 1e-3");
+    const kit::Image hud = c.to_image();
+    // The bottom-left corner is inside the dark HUD bar, the top-left corner stays white.
+    CHECK(hud.rgb(2, 357).x < 0.5f);
+    CHECK(hud.rgb(2, 2).x > 0.9f);
     kit::draw_help(c, "Lab 02 Ray marching",
                    {"Space  one march step", "Tab  fixed step / sphere trace", "a note line"});
-    const kit::Image img = c.to_image();
-    // The bottom-left corner is inside the dark HUD bar, the top-left corner stays white.
-    CHECK(img.rgb(2, 357).x < 0.5f);
-    CHECK(img.rgb(2, 2).x > 0.9f);
+    // The help panel covers the middle of the frame.
+    CHECK(c.to_image().rgb(320, 180).x < 0.5f);
 }
 
 TEST_CASE("window scripted run works when SDL has no video driver at all", "[kit][window]") {
@@ -290,4 +292,133 @@ TEST_CASE("window scripted run works when SDL has no video driver at all", "[kit
                       Contains("--headless") && Contains("DISPLAY"));
     CHECK(SDL_WasInit(0) == 0);
     setenv("SDL_VIDEODRIVER", "dummy", 1);
+}
+
+namespace {
+
+/// A lab with a timeline of ten steps, a pseudo-code line per step, an inspector and the
+/// compare state recorded from each frame's stage.
+struct StepperLab {
+    int at = 0, seeks = 0;
+    std::vector<kit::Compare> compares;
+    std::vector<kit::vec2> inspected;
+    std::vector<kit::vec2> stage_sizes;
+    kit::Lab lab() {
+        kit::Lab l;
+        l.draw = [this](kit::Canvas& c, const kit::Stage& s) {
+            compares.push_back(s.compare);
+            stage_sizes.push_back(s.size);
+            c.disc(s.at + kit::vec2(30.0f + 20.0f * at, 40.0f), 12, kit::vec3(0.2f, 0.4f, 0.9f));
+            return "step " + std::to_string(at);
+        };
+        l.steps = [this] {
+            kit::Steps st;
+            st.count = 10, st.at = at, st.unit = "one test step";
+            st.code_title = "count (test)";
+            st.code = {"for i in 1..10:", "    step(i)"};
+            st.line = at == 0 ? 0 : 1;
+            st.values = {{"i", std::to_string(at)}};
+            return st;
+        };
+        l.seek = [this](int n) { at = n, ++seeks; };
+        l.inspect = [this](kit::vec2 p) -> std::optional<kit::Inspection> {
+            inspected.push_back(p);
+            return kit::Inspection{p, {"x = " + std::to_string(int(p.x))}};
+        };
+        return l;
+    }
+};
+
+int run_stepper(StepperLab& rec, const std::string& script, const std::string& name = "") {
+    kit::WindowOptions o = small_options(scratch("stepper" + name), script);
+    o.width = 1280, o.height = 720;
+    if (name.empty()) o.record_dir.clear();
+    return kit::run_window(o, rec.lab());
+}
+
+}  // namespace
+
+TEST_CASE("window timeline: steps clamp at both ends and never wrap", "[kit][window]") {
+    DummyDriver dummy;
+    StepperLab rec;
+    run_stepper(rec, "backspace space space");
+    CHECK(rec.at == 2);
+    StepperLab end;
+    run_stepper(end, "end space space");
+    CHECK(end.at == 10);
+    CHECK(end.seeks == 1);  // the Spaces past the end ask for nothing
+    StepperLab home;
+    run_stepper(home, "end home backspace");
+    CHECK(home.at == 0);
+}
+
+TEST_CASE("window timeline: G, a number and Enter go to a step, clamped", "[kit][window]") {
+    DummyDriver dummy;
+    StepperLab rec;
+    run_stepper(rec, "g 7 enter");
+    CHECK(rec.at == 7);
+    run_stepper(rec, "g 4 2 enter");
+    CHECK(rec.at == 10);  // 42 > 10 steps: the last one
+    run_stepper(rec, "g 3 backspace 1 enter");
+    CHECK(rec.at == 1);     // Backspace edits the number being typed
+    run_stepper(rec, "3");  // a digit without G is the lab's (no step change)
+    CHECK(rec.at == 1);
+}
+
+TEST_CASE("window timeline: P plays at its speed and stops at the end", "[kit][window]") {
+    DummyDriver dummy;
+    StepperLab rec;
+    run_stepper(rec, "p wait:12 p wait:24");
+    // 13 frames of 1/24 s at 8 steps a second: 4 steps; paused frames add none.
+    CHECK(rec.at == 4);
+    StepperLab fast;
+    run_stepper(fast, "] p wait:48");
+    CHECK(fast.at == 10);  // 16 steps a second for two seconds, stopped at the last step
+    StepperLab again;
+    run_stepper(again, "end p");
+    CHECK(again.at == 0);  // play at the end starts from the beginning
+}
+
+TEST_CASE("window timeline: a click on the bar scrubs, a drag follows", "[kit][window]") {
+    DummyDriver dummy;
+    StepperLab rec;
+    // The bar runs across the timeline just above the HUD; its far right is the last step.
+    const int y = 720 - 37 - 24;  // inside the timeline (HUD bar 37 px, timeline 48 px)
+    run_stepper(rec, "click:1100," + std::to_string(y) + " drag:20," + std::to_string(y) +
+                         " release:20," + std::to_string(y));
+    CHECK(rec.at == 0);  // dragged to the far left
+    StepperLab right;
+    run_stepper(right, "click:1270," + std::to_string(y));
+    CHECK(right.at == 10);
+}
+
+TEST_CASE("window Y and D set the compare mode the lab draws; move inspects", "[kit][window]") {
+    DummyDriver dummy;
+    StepperLab rec;
+    const fs::path dir = scratch("stepperframes");
+    kit::WindowOptions o = small_options(dir, "y y d move:200,150 c");
+    o.width = 1280, o.height = 720;
+    kit::run_window(o, rec.lab());
+    REQUIRE(rec.compares.size() >= 5);
+    using C = kit::Compare;
+    CHECK(rec.compares.back() == C::difference);
+    CHECK(std::find(rec.compares.begin(), rec.compares.end(), C::reference) != rec.compares.end());
+    REQUIRE_FALSE(rec.inspected.empty());
+    CHECK(rec.inspected.back() == kit::vec2(200.0f, 150.0f));
+    // The code panel takes the right of the window: the stage is narrower than the canvas,
+    // and the timeline and HUD are below it.
+    CHECK(rec.stage_sizes.back().x < 1100);
+    CHECK(rec.stage_sizes.back().y < 720 - 70);
+    // High contrast (c) turns the stage black.
+    const kit::Image last = kit::read_image((dir / "frame_0005.png").string());
+    CHECK(last.rgb(600, 300).x < 0.1f);
+    const kit::Image first = kit::read_image((dir / "frame_0000.png").string());
+    CHECK(first.rgb(600, 300).x > 0.9f);
+}
+
+TEST_CASE("window grows its text with the window and keeps it at 18 px or more", "[kit][window]") {
+    kit::Theme small, large;
+    large.scale = 1.5;
+    CHECK(small.small() >= 18);
+    CHECK(large.body() == Approx(1.5 * small.body()));
 }
