@@ -1206,10 +1206,18 @@ int run_script(Session& session, const std::vector<ScriptEvent>& events, SdlVide
     auto next = Clock::now();
     using ms = std::chrono::duration<double, std::milli>;
     std::vector<Latency> rows;
+    // The lab asks for its pictures while it draws: draw (unrecorded) until nothing more is
+    // wanted, waiting for the work each frame asked for, then record the final frame.
     auto settle = [&] {
-        if (!wait_for_jobs(script_work_timeout_s))
-            std::cerr << "note: background work still running after " << script_work_timeout_s
-                      << " s; recording the frame as it is\n";
+        for (int round = 0; round < 16; ++round) {
+            if (jobs_idle()) return;
+            if (!wait_for_jobs(script_work_timeout_s)) {
+                std::cerr << "note: background work still running after " << script_work_timeout_s
+                          << " s; recording the frame as it is\n";
+                return;
+            }
+            session.draw_frame(false);
+        }
     };
     session.draw_frame(false);  // frame 0: the state before the first event, once settled
     settle();
@@ -1225,20 +1233,17 @@ int run_script(Session& session, const std::vector<ScriptEvent>& events, SdlVide
         if (!tick_frame) session.apply(e);
         if (session.quit()) break;
         session.advance(script_frame_s, tick_frame);
-        if (latency && !tick_frame) {
-            session.draw_frame(false);  // the frame the key gets at once
-            const auto answered = Clock::now();
-            const bool work = !jobs_idle();
-            wait_for_result(published, script_work_timeout_s);
-            const auto first = Clock::now();
-            settle();
-            const auto final_ = Clock::now();
+        session.draw_frame(false);  // the frame the event gets at once; it asks for the work
+        const auto answered = Clock::now();
+        const bool work = !jobs_idle();
+        if (latency && !tick_frame && work) wait_for_result(published, script_work_timeout_s);
+        const auto first = Clock::now();
+        settle();
+        const auto final_ = Clock::now();
+        if (latency && !tick_frame)
             rows.push_back({event_name(e), ms(answered - t0).count(),
                             ms((work ? first : answered) - t0).count(),
                             ms((work ? final_ : answered) - t0).count(), work});
-        } else {
-            settle();
-        }
         session.draw_frame();
         session.present();
         if (paced) {
