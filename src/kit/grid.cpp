@@ -57,36 +57,47 @@ std::string dims_text(const std::vector<int>& n) {
     return s;
 }
 
-/// A file mapped read-only for the time of a read (the page cache, without a copy).
-struct Mapped {
+/// A file descriptor closed on every way out.
+struct File {
     int fd = -1;
-    const unsigned char* bytes = nullptr;
-    size_t size = 0;
-    ~Mapped() {
-        if (bytes) munmap(const_cast<unsigned char*>(bytes), size);
+    ~File() {
         if (fd >= 0) close(fd);
     }
 };
 
-/// Asks for huge pages under a large buffer about to be written (fewer page faults: the
-/// faults, not the copy, are most of the time of reading a big grid). A hint only.
-void advise_huge_pages(void* p, size_t bytes) {
+}  // namespace
+
+template <class T> std::vector<T> reserved_values(size_t count) {
+    std::vector<T> values;
+    values.reserve(count);
+    const size_t bytes = count * sizeof(T);
+    if (bytes < (4u << 20)) return values;  // small: the faults cost nothing
+    const uintptr_t p = reinterpret_cast<uintptr_t>(values.data()), huge = 2u << 20,
+                    a = (p + huge - 1) & ~(huge - 1), e = (p + bytes) & ~(huge - 1);
 #ifdef MADV_HUGEPAGE
-    const uintptr_t huge = 2u << 20, a = (reinterpret_cast<uintptr_t>(p) + huge - 1) & ~(huge - 1),
-                    e = (reinterpret_cast<uintptr_t>(p) + bytes) & ~(huge - 1);
     if (e > a) madvise(reinterpret_cast<void*>(a), e - a, MADV_HUGEPAGE);
-#else
-    (void)p, (void)bytes;
 #endif
+#ifdef MADV_POPULATE_WRITE  // Linux 5.14: fault every page in with one call
+    const uintptr_t page = uintptr_t(sysconf(_SC_PAGESIZE)), s = p & ~(page - 1),
+                    f = (p + bytes + page - 1) & ~(page - 1);
+    madvise(reinterpret_cast<void*>(s), f - s, MADV_POPULATE_WRITE);
+#endif
+    (void)a, (void)e;
+    return values;  // hints only: where the kernel says no, the pages fault in as written
 }
+template std::vector<float> reserved_values<float>(size_t);
+template std::vector<double> reserved_values<double>(size_t);
+
+namespace {
 
 /// The file's header sizes (into n) and its values as T, after checking everything: the file
-/// is mapped, the header checked against its size, then the values converted in one pass.
+/// is opened, the header checked against its size, then the values read and converted in one
+/// pass.
 template <class T> std::vector<T> read_raw(const std::string& path, std::vector<int>& n) {
     const size_t vb = value_bytes("read", path);
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) throw file_error("read", path, "no such file");
-    Mapped m;
+    File m;
     m.fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
     struct stat st {};
     if (m.fd < 0 || fstat(m.fd, &st) != 0)
@@ -131,30 +142,40 @@ template <class T> std::vector<T> read_raw(const std::string& path, std::vector<
                              dims_text(n) + " needs " +
                              (huge ? "more than 2^60" : std::to_string(need)) + hint);
     }
-    void* map = mmap(nullptr, size_t(size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, m.fd, 0);
-    if (map == MAP_FAILED)
-        throw file_error("read", path,
-                         std::string("the file cannot be mapped: ") + std::strerror(errno));
-    m.bytes = static_cast<const unsigned char*>(map), m.size = size_t(size);
-    const unsigned char* p = m.bytes + header;
-    std::vector<T> values;
-    values.reserve(count);
-    advise_huge_pages(values.data(), count * sizeof(T));
-    // One pass from the page cache into the values: a copy or a conversion where the file's
-    // byte order is the machine's and the values are aligned, else value by value.
-    auto straight = [&](auto tag) {
-        using F = decltype(tag);
-        const F* f = reinterpret_cast<const F*>(p);
-        values.assign(f, f + count);
-    };
-    const bool aligned = reinterpret_cast<uintptr_t>(p) % vb == 0;
-    if (std::endian::native == std::endian::little && aligned) {
-        if (vb == 8) straight(double{});
-        else straight(float{});
-    } else {
-        values.resize(count);
-        for (size_t i = 0; i < count; ++i, p += vb)
-            values[i] = T(vb == 4 ? double(from_le<float>(p)) : from_le<double>(p));
+    // One pass from the page cache: the values come in blocks small enough to stay in the
+    // cache (one bulk read each) and are converted from there into the grid's own memory, so
+    // nothing is written twice and nothing is zeroed first.
+    std::vector<T> values = reserved_values<T>(count);
+    const size_t block = (64u << 10) / vb;  // 64 KiB a block: in the cache, and on the heap (a
+    std::vector<double> f64(vb == 8 ? block : 0);  // larger buffer would be mapped anew, and
+    std::vector<float> f32(vb == 4 ? block : 0);   // faulted in, at every read)
+    unsigned long long at = header;
+    while (values.size() < count) {
+        const size_t want = std::min<size_t>(block, count - values.size()) * vb;
+        unsigned char* into = vb == 8 ? reinterpret_cast<unsigned char*>(f64.data())
+                                      : reinterpret_cast<unsigned char*>(f32.data());
+        size_t got = 0;
+        while (got < want) {
+            const ssize_t k = pread(m.fd, into + got, want - got, off_t(at + got));
+            if (k < 0 && errno == EINTR) continue;
+            if (k < 0)
+                throw file_error("read", path,
+                                 std::string("reading failed: ") + std::strerror(errno));
+            if (k == 0)
+                throw file_error("read", path,
+                                 "the file became shorter while it was read (" +
+                                     std::to_string(at + got) + " of " + std::to_string(need) +
+                                     " bytes)");
+            got += size_t(k);
+        }
+        at += want;
+        const size_t k = want / vb;
+        if constexpr (std::endian::native == std::endian::big)
+            for (size_t i = 0; i < k; ++i)
+                vb == 8 ? void(f64[i] = from_le<double>(into + 8 * i))
+                        : void(f32[i] = from_le<float>(into + 4 * i));
+        if (vb == 8) values.insert(values.end(), f64.data(), f64.data() + k);
+        else values.insert(values.end(), f32.data(), f32.data() + k);
     }
     return values;  // as they are: NaN and Inf included
 }

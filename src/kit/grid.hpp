@@ -4,6 +4,7 @@
 
 #include "kit/image.hpp"
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,10 @@ Grid2 read_grid2(const std::string& path);
 void write_grid2(const std::string& path, const Grid2& g);  ///< .f32 or .f64 by extension
 Grid3 read_grid3(const std::string& path);
 void write_grid3(const std::string& path, const Grid3& g);
+/// An empty vector with room for `count` values whose memory is already faulted in (in huge
+/// pages where the kernel gives them): a new grid's page faults, not the copy of its values, are
+/// most of the time of reading a large file. read_grid2/3 fill their grids in one.
+template <class T> std::vector<T> reserved_values(size_t count);
 /// Any image OpenImageIO reads, as a 2D field (channel 0, or luminance of RGB), row 0 = iy 0.
 Grid2 grid_from_image(const std::string& path);
 

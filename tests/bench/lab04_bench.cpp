@@ -6,11 +6,14 @@
 //
 // stdout: one JSON line per measurement (the peers' fields: tool, task, size, seconds_median,
 // seconds_min, repeats, segments, points, polylines, err_max, err_mid_max, length, ...);
-// stderr: a table with the ratios to vtkFlyingEdges2D and to reading the grid once.
+// stderr: a table with the ratios to vtkFlyingEdges2D and to reading the grid once, and the
+// read's time over one pass in memory (read_pass.hpp says what that pass is).
 #include "kit/contour.hpp"
 #include "kit/grid.hpp"
 #include "kit/measure.hpp"
 #include "kit/metaballs.hpp"
+
+#include "read_pass.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -57,17 +60,11 @@ static int run(int argc, char** argv) {
     for (int n : sizes) {
         std::string path = data + "/metaballs2d_" + std::to_string(n) + ".f64";
         std::cerr << "== engine on " << path << "\n";
-        Grid2 g;
-        // Reading the file is timed like everything else (median of repeats, after a warm-up).
-        Timing read = time_runs([&] { g = read_grid2(path); }, 1, 3, 0.5);
-        double sink = 0;
-        Timing pass = time_runs(
-            [&] {
-                double s = 0;
-                for (double v : g.values) s += v;
-                sink += s;
-            },
-            3, 10, 0.5);
+        Grid2 g = read_grid2(path);
+        // Reading the file against one pass over its values in memory (read_pass.hpp).
+        const ReadAgainstPass rp = read_against_pass(
+            "read_grid2", g.values, [&](std::vector<double>& v) { v = read_grid2(path).values; });
+        const Timing &read = rp.read, &pass = rp.pass;
         read_s[n] = read.median_s;
         pass_s[n] = pass.median_s;
         double h = 1.0 / (n - 1);
@@ -86,20 +83,19 @@ static int run(int argc, char** argv) {
             "\"seconds_median\": %.6g, \"seconds_min\": %.6g, \"repeats\": %d, \"threads\": %d, "
             "\"segments\": %zu, \"points\": %zu, \"polylines\": %zu, \"closed_polylines\": %d, "
             "\"err_max\": %.6g, \"err_mid_max\": %.6g, \"err_max_over_h\": %.6g, \"length\": %.8g, "
-            "\"crossed_cells\": %ld, \"read_seconds_median\": %.6g, \"pass_seconds_median\": %.6g}",
+            "\"crossed_cells\": %ld, \"read_seconds_median\": %.6g, \"read_seconds_min\": %.6g, "
+            "\"pass_seconds_median\": %.6g, \"pass_seconds_min\": %.6g, "
+            "\"pass_written_buffer_seconds_median\": %.6g}",
             n, t.median_s, t.min_s, t.repeats, threads, c.segments.size(), c.points.size(),
             lines.size(), closed, e.max, em.max, e.max / h, contour_length(c), c.crossed_cells,
-            read.median_s, pass.median_s + sink * 0);
+            read.median_s, read.min_s, pass.median_s, pass.min_s, rp.warm.median_s);
         std::cout << buf << std::endl;
         std::snprintf(buf, sizeof buf, "%-28s %6d %10.4f %9zu %11.3g %11.3g %10.6f",
                       "labkit.contour_grid", n, t.median_s, c.segments.size(), e.max, em.max,
                       contour_length(c));
         rows[n] = buf;
         engine_s[n] = t.median_s;
-        std::fprintf(stderr,
-                     "   read_grid2 %.3f s, one pass over the values %.3f s (read / pass = %.2f), "
-                     "contour %.4f s\n",
-                     read.median_s, pass.median_s, read.median_s / pass.median_s, t.median_s);
+        std::fprintf(stderr, "   contour %.4f s\n", t.median_s);
     }
     std::vector<std::string> peer_rows;
     if (peer) {
@@ -143,10 +139,11 @@ static int run(int argc, char** argv) {
         (void)r;
         std::fprintf(stderr,
                      "size %d: engine %.4f s; vtkFlyingEdges2D / engine = %s; engine / read_grid2 "
-                     "= %.3f; engine / one pass over the values in memory = %.2f\n",
+                     "= %.3f; engine / one pass in memory = %.2f\n",
                      n, t, vtk.count(n) ? std::to_string(vtk[n] / t).substr(0, 5).c_str() : "-",
                      t / read_s[n], t / pass_s[n]);
     }
+    std::fprintf(stderr, "%s", read_pass_note());
     return 0;
 }
 

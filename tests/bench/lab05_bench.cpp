@@ -12,6 +12,8 @@
 #include "kit/scene_grid.hpp"
 #include "kit/scenes.hpp"
 
+#include "read_pass.hpp"
+
 #include <cstring>
 #include <cmath>
 #include <cstdio>
@@ -167,9 +169,16 @@ static int run(int argc, char** argv) {
                      "euler", "err_max", "err_cen");
     for (int n : mc3d ? size_list : std::vector<int>{}) {
         const std::string path = data + "/metaballs3d_" + std::to_string(n) + ".f32";
-        Grid3 g;
-        Timing read = time_runs([&] { g = read_grid3(path); }, 3, 5, 1.0);
-        // The floor: the file's bytes into memory once (what any tool must at least do).
+        Grid3 g = read_grid3(path);
+        // Reading the file against one pass over its values in memory (read_pass.hpp).
+        const Timing read = read_against_pass("size " + std::to_string(n) + ": read_grid3",
+                                              g.values,
+                                              [&](std::vector<float>& v) {
+                                                  v = read_grid3(path).values;
+                                              })
+                                .read;
+        // The floor of the mc3d columns: the file's bytes into memory once (what any tool must
+        // at least do).
         std::vector<char> bytes;
         Timing raw = time_runs(
             [&] {
@@ -179,20 +188,6 @@ static int run(int argc, char** argv) {
                 in.read(bytes.data(), std::streamsize(bytes.size()));
             },
             3, 5, 1.0);
-        double sink = 0;  // one pass over the values in memory: what reading is measured against
-        Timing pass = time_runs(
-            [&] {
-                double a = 0;
-                for (float v : g.values) a += v;
-                sink += a;
-            },
-            3, 10, 0.5);
-        std::fprintf(stderr,
-                     "size %d: read_grid3 %.4f s, the bytes into memory %.4f s, one pass over the "
-                     "values %.4f s "
-                     "(read_grid3 / pass = %.2f)%s\n",
-                     n, read.median_s, raw.median_s, pass.median_s, read.median_s / pass.median_s,
-                     sink == 12345.678 ? " " : "");
         McSettings s;
         s.iso = 1.0f, s.outside = Outside::below;  // index coordinates, as the peers' tools get
         for (int threads : {0, 1}) {
@@ -235,6 +230,7 @@ static int run(int argc, char** argv) {
                 m.triangles.size(), c.euler, e.vertex_max, e.centroid_max);
         }
     }
+    if (mc3d) std::fprintf(stderr, "%s", read_pass_note());
     if (mc3d)
         std::fprintf(stderr,
                      "(read s: the file's bytes into memory once; x read: meshing time over that; "
