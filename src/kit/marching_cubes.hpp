@@ -60,7 +60,8 @@ std::vector<std::array<int, 3>> cube_triangle_edges(int case_index,
 
 // --- the fast mesher ---------------------------------------------------------------------------
 /// Marching cubes over nx x ny x nz values (x fastest). Output is the same for any number of
-/// threads. Throws std::invalid_argument for a size below 2 or non-positive spacing.
+/// threads. Throws std::invalid_argument for a size below 2, non-positive spacing or a
+/// non-finite iso.
 Mesh marching_cubes(const float* values, ivec3 size, const McSettings& settings,
                     McStats* stats = nullptr);
 Mesh marching_cubes(const Grid3& grid, const McSettings& settings, McStats* stats = nullptr);

@@ -232,6 +232,51 @@ TEST_CASE("kit marching_cubes: empty, uniform, NaN and far-away grids", "[kit][m
     CHECK(fc.degenerate_triangles == 0);
 }
 
+TEST_CASE("kit marching_cubes: odd sizes, plateaus at iso, a grazing plane, bad parameters",
+          "[kit][mc][stiff]") {
+    // Odd, unequal sizes and spacings: still one closed sphere.
+    const vec3 lo(-1.2f, -1.2f, -1.4f), hi(1.2f, 1.2f, 1.4f);
+    McSettings odd;
+    odd.origin = lo, odd.spacing = grid_spacing(lo, hi, ivec3(7, 13, 29));
+    const Grid3 g = sample_grid([](vec3 p) { return length(p) - 0.7f; }, lo, hi, ivec3(7, 13, 29));
+    MeshCheck c = check_mesh(marching_cubes(g, odd));
+    CHECK(c.watertight());
+    CHECK(c.euler == 2);
+    // The smallest grid: one cube, one corner below, one triangle.
+    Grid3 one{2, 2, 2, {-1, 1, 1, 1, 1, 1, 1, 1}};
+    c = check_mesh(marching_cubes(one, McSettings{}));
+    CHECK(c.triangles == 1);
+    CHECK(c.boundary_edges == 3);
+    // A plateau exactly at iso counts as above: max(d, 0) has no inside, min(d, 0) is closed.
+    McSettings s;
+    Grid3 top = sphere_grid(24, 0.7f, vec3(0), s), bottom = top;
+    for (float& v : top.values) v = std::max(v, 0.0f);
+    for (float& v : bottom.values) v = std::min(v, 0.0f);
+    CHECK(marching_cubes(top, s).triangles.empty());
+    c = check_mesh(marching_cubes(bottom, s));
+    CHECK(c.watertight());
+    CHECK(c.euler == 2);
+    CHECK(c.degenerate_triangles == 0);
+    // A plane grazing a layer of corners: crossings welded, nothing collapses, one open sheet.
+    const Grid3 plane = sample_grid([](vec3 p) { return p.z - 3.0f - 1e-6f * p.x; }, vec3(0),
+                                    vec3(8), ivec3(9));
+    McStats st;
+    c = check_mesh(marching_cubes(plane, McSettings{}, &st));
+    CHECK(st.corner_vertices > 0);
+    CHECK(c.triangles > 0);
+    CHECK(c.degenerate_triangles == 0);
+    CHECK(c.non_finite_vertices == 0);
+    CHECK(c.nonmanifold_edges == 0);
+    CHECK(c.euler == 1);
+    // Degenerate parameters are errors that say which.
+    McSettings flat = s, nan_iso = s;
+    flat.spacing.y = 0.0f;
+    CHECK_THROWS_WITH(marching_cubes(top, flat), Catch::Contains("spacing (") &&
+                                                     Catch::Contains("must be positive"));
+    nan_iso.iso = std::numeric_limits<float>::quiet_NaN();
+    CHECK_THROWS_WITH(marching_cubes(top, nan_iso), Catch::Contains("iso is nan"));
+}
+
 TEST_CASE("kit marching_cubes: per-cube steps follow the policy", "[kit][mc]") {
     CHECK(cube_case({0, -1, 0, 0, 0, 0, 0, 0}, 0.0f) == 2);
     CHECK(crossing_t(-1.0f, 3.0f, 0.0f) == 0.25f);

@@ -291,12 +291,58 @@ std::string stiff_section(const kit::LabOptions& o) {
         closed(2));
     row("tiny sphere, r = 1e-4", sphere_field(24, 1e-4f, vec3(0), 1.4e-4f), "closed, Euler 2",
         closed(2));
+    // Odd sizes: a box of 7 x 13 x 29 points (spacings 0.4, 0.2, 0.1); the smallest grid.
+    Field odd;
+    odd.grid = kit::sample_grid(
+        [](vec3 p) { return float(glm::length(dvec3(p)) - 0.7); }, vec3(-1.2f, -1.2f, -1.4f),
+        vec3(1.2f, 1.2f, 1.4f), ivec3(7, 13, 29));
+    odd.settings.origin = vec3(-1.2f, -1.2f, -1.4f);
+    odd.settings.spacing =
+        kit::grid_spacing(vec3(-1.2f, -1.2f, -1.4f), vec3(1.2f, 1.2f, 1.4f), ivec3(7, 13, 29));
+    odd.distance = [](dvec3 p) { return std::abs(glm::length(p) - 0.7); };
+    row("sphere on 7 × 13 × 29 points", odd, "closed, Euler 2", closed(2));
+    Field cube;
+    cube.grid.nx = cube.grid.ny = cube.grid.nz = 2, cube.grid.values = {-1, 1, 1, 1, 1, 1, 1, 1};
+    row("one cube 2 × 2 × 2, one corner below", cube, "1 triangle, open (the grid's edge)",
+        [](const kit::MeshCheck& c, const kit::McStats&) {
+            return c.triangles == 1 && c.boundary_edges == 3;
+        });
+    // Plateaus exactly at iso: max(d, 0) has nothing below iso (its inside equals iso, which
+    // counts as above), min(d, 0) is a plateau outside a closed inside.
+    Field top = sphere_field(24, 0.7f, vec3(0), 1.0f), bottom = top;
+    for (float& v : top.grid.values) v = std::max(v, 0.0f);
+    for (float& v : bottom.grid.values) v = std::min(v, 0.0f);
+    row("plateau at iso inside: max(d, 0)", top, "no triangles (nothing is below iso)", none);
+    row("plateau at iso outside: min(d, 0)", bottom, "closed, Euler 2, no degenerate", closed(2));
+    // Grazing: a plane that grazes the layer z = 3 of the grid, every crossing on or next to a
+    // corner.
+    Field graze;
+    graze.grid = kit::sample_grid([](vec3 p) { return p.z - 3.0f - 1e-6f * p.x; }, vec3(0),
+                                  vec3(8), ivec3(9));
+    graze.distance = [](dvec3 p) { return std::abs(p.z - 3.0 - 1e-6 * p.x) / 1.0; };
+    row("plane tilted 1e-6 from the layer z = 3", graze,
+        "the plane, no degenerate, open only at the grid's side",
+        [](const kit::MeshCheck& c, const kit::McStats&) {
+            return c.triangles > 0 && c.degenerate_triangles == 0 && c.non_finite_vertices == 0 &&
+                   c.euler == 1 && c.nonmanifold_edges == 0;
+        });
+    // Degenerate parameters.
+    Field flat_spacing = sphere_field(16, 0.7f, vec3(0), 1.0f), nan_iso = flat_spacing;
+    flat_spacing.settings.spacing.y = 0.0f;
+    row("spacing 0 in y", flat_spacing, "error naming the spacing", none);
+    nan_iso.settings.iso = std::numeric_limits<float>::quiet_NaN();
+    row("iso = NaN", nan_iso, "error naming iso", none);
     md << "\nThe fields: corners at iso is \\|p\\|² - 25 on the integer grid [-7, 7]³ (zero at (5, "
           "0, 0), "
           "(3, 4, 0), ...); all inside / outside are spheres larger than, or away from, the grid; "
           "the NaN case "
           "sets every 997th value within 0.2 of the surface to NaN; the tiny sphere has h = "
-          "1.2e-5.\n\n"
+          "1.2e-5. A plateau exactly at iso is above by the policy: max(d, 0) has no inside at "
+          "all, and min(d, 0) puts every crossing on the plateau's first corner (t = 1), so its "
+          "closed surface is up to one spacing h = 0.087 outside the sphere (the max dist). The "
+          "tilted plane has its crossings within 8e-6 of the corners of the layer z = 3 (those at "
+          "x = 0 are on them, and welded): thin triangles, none of zero area. Degenerate "
+          "parameters are refused with the value that is wrong, never meshed.\n\n"
           "Corners at iso: the engine welds the 54 corner crossings and drops what collapses; a "
           "mesher "
           "without that step (yours, unless you add it) keeps zero-area triangles, which break "

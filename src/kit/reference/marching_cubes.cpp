@@ -399,8 +399,17 @@ Mesh marching_cubes(const float* values, ivec3 n, const McSettings& s, McStats* 
                                     "; it needs at least 2 points per axis");
     if (!(s.spacing.x > 0 && s.spacing.y > 0 && s.spacing.z > 0) || !all_finite(s.spacing) ||
         !all_finite(s.origin))
-        throw std::invalid_argument(
-            "marching_cubes: spacing must be positive and finite, origin finite");
+        throw std::invalid_argument("marching_cubes: spacing (" + std::to_string(s.spacing.x) +
+                                    ", " + std::to_string(s.spacing.y) + ", " +
+                                    std::to_string(s.spacing.z) + ") and origin (" +
+                                    std::to_string(s.origin.x) + ", " +
+                                    std::to_string(s.origin.y) + ", " +
+                                    std::to_string(s.origin.z) +
+                                    "): the spacing must be positive and finite, the origin "
+                                    "finite");
+    if (!std::isfinite(s.iso))
+        throw std::invalid_argument("marching_cubes: iso is " + std::to_string(s.iso) +
+                                    "; it must be a finite value");
     if (double(n.x) * n.y * n.z > double(std::numeric_limits<std::uint32_t>::max()) / 4)
         throw std::invalid_argument("marching_cubes: grid too large for 32-bit vertex indices");
     Mesher m{values, n.x, n.y, n.z, s, dvec3(s.origin), dvec3(s.spacing)};
