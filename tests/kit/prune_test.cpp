@@ -5,11 +5,13 @@
 #include "kit/scene_file.hpp"
 #include "kit/scenes.hpp"
 #include "kit/trace.hpp"
+#include "kit/vm_file.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 
 using namespace kit;
@@ -77,6 +79,54 @@ TEST_CASE("prune tapes equal the full program bit for bit in their box, nested o
                 CHECK(inner.eval(p) == want);
             }
         }
+    }
+}
+
+TEST_CASE("prune stiff cases: far, tiny, NaN, ties and a box of one point, bit for bit",
+          "[kit][prune][stiff]") {
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    const Node field = builtin_scene("field").root;
+    const Node nan_first = unite(
+        {expression(parse_vm("_0 var-x\n_1 sqrt _0\n_2 const 0.5\n_3 sub _1 _2\n", "nan")),
+         translate({0, 0, 3}, sphere(1.5f))});
+    struct Case {
+        const char* name;
+        Node root;
+        vec3 centre;
+        float size;  // of the region the boxes are drawn in
+    };
+    const std::vector<Case> cases{
+        {"far", translate({1e4f, 0, 1e4f}, field), {1e4f, 0.1f, 1e4f}, 6.0f},
+        {"tiny", scale(1e-4f, field), {0, 1e-5f, 0}, 6e-4f},
+        {"nan", nan_first, {0, 0, 0}, 4.0f},
+        {"twin", unite({sphere(2.0f), sphere(2.0f)}), {0, 0, 0}, 3.0f},
+    };
+    for (const Case& c : cases) {
+        const Program program(c.root);
+        const Tape full = tape_of(program);
+        long nan_samples = 0, shorter = 0;
+        for (int k = 0; k < 40; ++k) {
+            const vec3 m = c.centre + c.size * vec3(2 * u(rng) - 1, 0.1f * u(rng), 2 * u(rng) - 1);
+            const vec3 h = 0.05f * c.size * vec3(u(rng), u(rng), u(rng));
+            const Tape t = prune(full, IntervalBox::of(m - h, m + h));
+            shorter += t.size() < full.size();
+            for (int j = 0; j < 10; ++j) {
+                const vec3 p = m + h * vec3(2 * u(rng) - 1, 2 * u(rng) - 1, 2 * u(rng) - 1);
+                const float want = program.eval(p), got = t.eval(p);
+                nan_samples += std::isnan(want);
+                CAPTURE(c.name, p.x, p.y, p.z, want, got, t.size());
+                CHECK(std::memcmp(&want, &got, sizeof want) == 0);
+            }
+            // A box of one point: pruned to almost nothing, the same float there.
+            const Tape point = prune(full, IntervalBox::of(m, m));
+            const float want = program.eval(m), got = point.eval(m);
+            CHECK(std::memcmp(&want, &got, sizeof want) == 0);
+        }
+        CAPTURE(c.name, shorter, nan_samples);
+        if (std::string(c.name) == "twin") CHECK(shorter == 0);  // equal ranges decide nothing
+        else CHECK(shorter > 0);
+        if (std::string(c.name) == "nan") CHECK(nan_samples > 0);
     }
 }
 

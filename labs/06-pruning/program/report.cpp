@@ -13,6 +13,7 @@
 #include "kit/scenes.hpp"
 #include "kit/task.hpp"
 #include "kit/trace.hpp"
+#include "kit/vm_file.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -207,6 +208,77 @@ std::string interval_section() {
     choice("max([0, 1], unknown)", false, iv(0, 1), Interval::unknown(),
            "never prune on a bound that may be NaN");
     md << "\n";
+    return md.str();
+}
+
+// --- the slice's stiff cases: far, tiny, NaN, ties and plateaus, odd sizes, degenerate ---------
+std::string slice_cases_section(const StudentRules& student) {
+    std::ostringstream md;
+    md << "## Stiff cases of the slice\n\n"
+       << "Each scene sliced on n^2 samples and refined to the depth asked (or as deep as tiles of "
+          "one sample allow); every sample compared bit for bit with the whole program. "
+          "*mean length*: instructions a sample after pruning; *NaN*: samples whose value is NaN "
+          "(the same bits pruned or not).\n\n"
+       << "| case | program | n, depth | mean length, engine | wrong, engine | yours: mean length, "
+          "wrong | NaN samples | expected | as expected |\n"
+       << "|---|--:|---|--:|--:|---|--:|---|---|\n";
+    auto row = [&](const std::string& name, const kit::Node& root, const kit::SlicePlane& plane,
+                   int n, int depth, const std::string& expected, bool must_prune) {
+        const kit::Program program(root);
+        const kit::Image reference = reference_slice(program, plane, n);
+        auto at_depth = [&](const kit::PruneRules* rules) {
+            Quadtree t(program, plane, n, rules);
+            for (int k = 0; k < depth; ++k) t.refine();
+            return std::pair{int(t.levels.size()) - 1,
+                             run_level(t, int(t.levels.size()) - 1, reference)};
+        };
+        const auto [reached, e] = at_depth(nullptr);
+        std::string yours = student.unfinished + " not done";
+        bool ok = e.wrong_pixels == 0 && (!must_prune || e.mean_length < program.size());
+        if (student.unfinished.empty()) {
+            const SliceRun y = at_depth(&student.rules).second;
+            yours = fmt(y.mean_length, "%.1f") + ", " +
+                    (y.wrong_pixels ? "**" + std::to_string(y.wrong_pixels) + "**" : "0");
+        }
+        md << "| " << name << " | " << program.size() << " | " << n << ", " << reached
+           << (reached < depth ? " (of " + std::to_string(depth) + " asked)" : "") << " | "
+           << fmt(e.mean_length, "%.1f") << " | " << e.wrong_pixels << " | " << yours << " | "
+           << kit::count_non_finite(reference) << " | " << expected << " | "
+           << (ok ? "yes" : "**no**") << " |\n";
+    };
+    const kit::Scene field = kit::builtin_scene("field");
+    const kit::SlicePlane top = top_slice(0.1f, 7.2f);
+    row("the field (for comparison)", field.root, top, 128, 4, "0 wrong, pruned", true);
+    const kit::vec3 far(1e4f, 0.0f, 1e4f);
+    row("the field moved to (1e4, 0, 1e4)", kit::translate(far, field.root),
+        top_slice(0.1f, 7.2f, {far.x, far.z}), 128, 4, "0 wrong, pruned", true);
+    row("the field scaled by 1e-4", kit::scale(1e-4f, field.root), top_slice(1e-5f, 7.2e-4f),
+        128, 4, "0 wrong, pruned", true);
+    // NaN: sqrt(x) - 0.5 is NaN wherever x < 0; its range there is "maybe NaN", never pruned on.
+    // (First in the union: min(NaN, d) is the NaN, min(d, NaN) is d.)
+    const kit::Node nan_field = kit::unite(
+        {kit::expression(kit::parse_vm("_0 var-x\n_1 sqrt _0\n_2 const 0.5\n_3 sub _1 _2\n",
+                                       "sqrt(x) - 0.5")),
+         kit::translate({0, 0, 3}, kit::sphere(1.5f))});
+    row("sphere and sqrt(x) - 0.5 (NaN for x < 0)", nan_field, top_slice(0.0f, 4.0f), 128, 4,
+        "0 wrong; NaN kept where it is", false);
+    // Ties: the same sphere twice (min of equal operands everywhere), sliced through its centre;
+    // a plateau: the slice in the floor's own plane, where the floor is exactly 0.
+    const kit::Node twin = kit::unite({kit::sphere(2.0f), kit::sphere(2.0f)});
+    row("the same sphere twice (ties everywhere)", twin, top_slice(0.0f, 3.0f), 128, 4, "0 wrong",
+        false);
+    row("the field sliced in its floor's plane (values exactly 0)", field.root,
+        top_slice(0.0f, 7.2f), 128, 4, "0 wrong, pruned", true);
+    // Odd sizes: tiles of 3 and 4 samples; one sample; more depth than samples allow.
+    row("97^2 samples at depth 5 (tiles of 3 or 4)", field.root, top, 97, 5, "0 wrong, pruned",
+        true);
+    row("one sample, depth 3 asked", field.root, top, 1, 3, "depth 0, 0 wrong", false);
+    row("a slice of size 0 (every sample one point)", field.root, top_slice(0.1f, 0.0f), 16, 3,
+        "0 wrong, pruned to the point", true);
+    md << "\nFar away the intervals round outward by a few ulps of 1e4 (1e-3) and still prune; "
+          "a tiny scene keeps its ratios. NaN samples stay NaN, the same bits: a range that may be "
+          "NaN decides nothing. Equal operands have equal ranges: no rule may drop either, so "
+          "the twin program stays whole. The quadtree stops at tiles of one sample, whatever depth is asked.\n\n";
     return md.str();
 }
 
@@ -410,6 +482,7 @@ int run_report(const kit::LabOptions& o) {
         "Data: [lab06_sweep.csv](lab06_sweep.csv) (error column: samples differing from the whole "
         "program).\n\n";
     md += interval_section();  // one at a time, in order (their progress lines too)
+    md += slice_cases_section(student);
     md += loose_section(o, student);
     md += wrong_section(o.out);
     md += trace_section(o);
