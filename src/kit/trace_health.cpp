@@ -2,6 +2,7 @@
 #include "kit/trace_health.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -26,6 +27,28 @@ float scene_size(const Camera& camera) { return length(camera.target - camera.ey
 float scene_epsilon(const Camera& camera) {
     const float size = scene_size(camera);
     return 1e-4f * (size < 10.0f ? size / 10.0f : size > 1000.0f ? size / 1000.0f : 1.0f);
+}
+
+Scene scaled_scene(Scene s, float factor) {
+    char name[32];
+    std::snprintf(name, sizeof name, " x %g", double(factor));
+    s.name += name;
+    s.root = scale(factor, s.root);
+    s.camera.eye *= factor, s.camera.target *= factor, s.light *= factor;
+    return s;
+}
+
+Scene grazing_floor(int width, int height) {
+    Scene s;
+    s.name = "floor seen at 0.5 degrees";
+    s.root = plane({0, 1, 0}, 0.0f);
+    s.camera = Camera{{0.0f, 0.05f, 0.0f},
+                      {0.0f, 0.05f - 10.0f * std::tan(radians(0.5f)), -10.0f},
+                      {0, 1, 0},
+                      2.0f,
+                      width,
+                      height};
+    return s;
 }
 
 TraceHealth trace_health(const TraceImages& frame, const TraceSettings& s, const Camera& camera) {
@@ -76,6 +99,12 @@ std::string TraceHealth::hint() const {
     if (bad_value > 0)
         return "hint: the field gives NaN somewhere along these rays: check the scene's parameters";
     return "";
+}
+
+TraceHealth trace_health(const Scene& scene, TraceSettings settings) {
+    settings.shade = false;
+    return trace_health(render_packets(Program(scene.root), scene.camera, settings), settings,
+                        scene.camera);
 }
 
 }  // namespace kit

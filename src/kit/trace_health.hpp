@@ -3,6 +3,7 @@
 // epsilon can resolve, and a one-line hint. Counted from a frame's images after the render.
 #pragma once
 
+#include "kit/scene.hpp"
 #include "kit/trace.hpp"
 
 #include <string>
@@ -31,9 +32,20 @@ float scene_size(const Camera& camera);
 /// and a far one stays above float resolution. For the labs that do not teach epsilon.
 float scene_epsilon(const Camera& camera);
 
+/// The two scenes where a plain epsilon or budget gives a wrong picture, as the tracing labs'
+/// reports and tests show them: `scene` with its camera and light scaled by `factor` (the
+/// classic scene x 1e-4 is the size of the default epsilon), and the floor y = 0 seen from 0.05
+/// above it, 0.5 degrees down, fov 2 (the rays graze it and spend the budget).
+Scene scaled_scene(Scene scene, float factor);
+Scene grazing_floor(int width, int height);
+
 /// Counts a frame (it needs the reason image: TraceSettings::diagnostics, the default) traced
 /// with `settings` by `camera`. Throws std::invalid_argument when the images are missing.
 TraceHealth trace_health(const TraceImages& frame, const TraceSettings& settings,
                          const Camera& camera);
+
+/// Traces `scene` from its camera with `settings` (shading off: only the counts are wanted) and
+/// counts the frame.
+TraceHealth trace_health(const Scene& scene, TraceSettings settings);
 
 }  // namespace kit

@@ -191,27 +191,11 @@ TEST_CASE("bad input: grid headers that lie are errors naming the file and both 
 
 namespace {
 Scene tiny_classic() {  // the classic scene and its camera scaled by 1e-4
-    Scene s = builtin_scene("classic");
-    s.root = scale(1e-4f, s.root);
-    s.camera.eye *= 1e-4f, s.camera.target *= 1e-4f;
+    Scene s = scaled_scene(builtin_scene("classic"), 1e-4f);
     s.camera.width = 160, s.camera.height = 90;
     return s;
 }
-Scene grazing_floor() {  // the floor y = 0 from 0.05 above, the view 0.5 degrees down
-    Scene s;
-    s.root = plane({0, 1, 0}, 0.0f);
-    s.camera = Camera{{0.0f, 0.05f, 0.0f},
-                      {0.0f, 0.05f - 10.0f * std::tan(radians(0.5f)), -10.0f},
-                      {0, 1, 0},
-                      2.0f,
-                      160,
-                      90};
-    return s;
-}
-TraceHealth health_of(const Scene& s, TraceSettings ts) {
-    ts.shade = false;
-    return trace_health(render_packets(Program(s.root), s.camera, ts), ts, s.camera);
-}
+TraceHealth health_of(const Scene& s, TraceSettings ts) { return trace_health(s, ts); }
 }  // namespace
 
 TEST_CASE("trace health: the classic scene is fine, its epsilon stays 1e-4",
@@ -248,13 +232,13 @@ TEST_CASE("trace health: a scene smaller than epsilon is flagged, a relative eps
 
 TEST_CASE("trace health: grazing rays that spend the budget are counted, with the hint",
           "[kit][bad_input][trace]") {
-    const TraceHealth h = health_of(grazing_floor(), {});
+    const TraceHealth h = health_of(grazing_floor(160, 90), {});
     CAPTURE(h.summary());
     CHECK(h.budget > h.pixels / 5);
     CHECK_THAT(h.hint(), Catch::Contains("raise the step budget"));
     TraceSettings more;
     more.max_steps = 4096;
-    CHECK(health_of(grazing_floor(), more).budget < h.budget / 4);
+    CHECK(health_of(grazing_floor(160, 90), more).budget < h.budget / 4);
 }
 
 TEST_CASE("trace health: NaN in the field, a far scene, and a frame without diagnostics",

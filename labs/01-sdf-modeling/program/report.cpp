@@ -10,6 +10,8 @@
 #include "kit/scene.hpp"
 #include "kit/task.hpp"
 #include "kit/trace.hpp"
+#include "kit/trace_health.hpp"
+#include "kit/scenes.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -151,7 +153,7 @@ void precision_figure(const std::string& path) {
 
 // Float has 24 bits: far from the origin the spacing of representable points grows, and so
 // does the error of every distance computed there.
-std::string precision_section(const std::string& out) {
+std::string precision_section(const std::string& out, double* worst_far) {
     std::ostringstream md;
     md << "## Float precision far from the origin\n\n"
        << "A unit sphere placed at (D, 0, 0) with `opRigid`, sampled at points within 2 units of "
@@ -178,6 +180,7 @@ std::string precision_section(const std::string& out) {
                              std::abs(double(sdSphere(opRigid(p, mat3(1.0f), c), 1.0f)) - exact));
         }
         double spacing = std::nextafter(float(D), INFINITY) - float(D);
+        if (D == 1e6) *worst_far = worst;
         md << "| " << fmt(D, "%g") << " | " << fmt(spacing) << " | " << fmt(worst) << " |\n";
         csv << D << ',' << spacing << ',' << worst << "\n";
     }
@@ -189,7 +192,7 @@ std::string precision_section(const std::string& out) {
 }
 
 // Each stiff input must give a finite, correct answer or a clear error, never a NaN or a crash.
-std::string stiff_section() {
+std::string stiff_section(int* as_expected, int* rows) {
     std::ostringstream md;
     md << "## Stiff and extreme cases\n\n| case | your result | expected | ok "
           "|\n|---|---|---|---|\n";
@@ -208,6 +211,7 @@ std::string stiff_section() {
         }
         md << "| " << name << " | " << result << " | " << expected << " | "
            << (good ? "yes" : "**no**") << " |\n";
+        *as_expected += good, ++*rows;
     };
     auto any = [](float) { return true; };
     row(
@@ -261,6 +265,85 @@ std::string stiff_section() {
     return md.str();
 }
 
+// --- the stiff-case matrix: each category, what was measured, what the lab does -------------
+std::string matrix_section(double worst_far, int stiff_ok, int stiff_rows) {
+    std::ostringstream md;
+    md << "## Stiff-case matrix\n\nEach kind of stiff input, measured here, with what the lab "
+          "does about it and the test that checks it. The traced frames are the engine's tracer "
+          "at 160x90 with the window's settings (epsilon relative to the scene's size, "
+          "`kit::scene_epsilon`) unless said.\n\n"
+       << "| category | case | measured | what the lab does | checked by |\n"
+          "|---|---|---|---|---|\n";
+    auto health = [](kit::Scene s, float epsilon) {
+        s.camera.width = 160, s.camera.height = 90;
+        kit::TraceSettings ts;
+        ts.epsilon = epsilon;
+        const kit::TraceHealth h = kit::trace_health(s, ts);
+        std::cout << "lab01: stiff case '" << s.name << "', epsilon " << fmt(epsilon, "%g")
+                  << ": " << h.summary() << "\n";
+        return h;
+    };
+    md << "| far from the origin | unit sphere at (1e6, 0, 0), points rounded to float | max "
+          "error "
+       << (worst_far >= 0 ? fmt(worst_far) : std::string("not measured (t1, t3 not done)"))
+       << " (float spacing there 0.0625) | the section above: keep scenes near the origin | "
+          "lab01.t3 \"a sphere placed 1e4 and 1e6 away\" |\n";
+    const kit::Scene tiny = kit::scaled_scene(kit::builtin_scene("classic"), 1e-4f);
+    const kit::TraceHealth fixed = health(tiny, 1e-4f), relative = health(tiny, kit::scene_epsilon(tiny.camera));
+    md << "| tiny | the classic scene x 1e-4 | epsilon 1e-4: " << fixed.hits << " hits, "
+       << fixed.coarse_hits << " coarser than 1% of their depth" << (fixed.tiny_scene ? ", flagged" : "")
+       << "; the window's epsilon " << fmt(relative.epsilon, "%.3g") << ": " << relative.hits
+       << " hits, " << relative.coarse_hits << " coarse" << (relative.ok() ? ", no hint" : "")
+       << " | epsilon relative to the scene's size; the counts and a hint on stdout | kit \"trace "
+          "health: a scene smaller than epsilon is flagged\" |\n";
+    const kit::Scene graze = kit::grazing_floor(160, 90);
+    const kit::TraceHealth g = health(graze, kit::scene_epsilon(graze.camera));
+    md << "| grazing | " << graze.name << " | budget spent on " << g.budget << " of " << g.pixels
+       << " pixels; " << (g.ok() ? "no hint" : "hint: " + g.hint().substr(6))
+       << " | the window prints the count and the hint | kit \"trace health: grazing rays\" |\n";
+    // NaN: your sphere where x >= 0, NaN where x < 0, traced.
+    std::string nan_row;
+    const std::string unfinished = kit::unfinished_task([] { sdSphere(vec3(0), 1); });
+    if (unfinished.empty()) {
+        kit::Camera cam{{0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 40.0f, 160, 90};
+        kit::TraceImages t = kit::render(
+            [](vec3 p) { return p.x < 0 ? std::numeric_limits<float>::quiet_NaN() : sdSphere(p, 1.0f); },
+            cam, {});
+        const kit::TraceHealth h = kit::trace_health(t, {}, cam);
+        nan_row = std::to_string(h.bad_value) + " of " + std::to_string(h.pixels) +
+                  " pixels 'bad value'; non-finite values in the shaded image: " +
+                  std::to_string(kit::count_non_finite(t.shaded)) + ", in depth: " +
+                  std::to_string(kit::count_non_finite(t.depth));
+    } else {
+        nan_row = unfinished + " not implemented";
+    }
+    md << "| NaN in the field | your sphere, NaN for x < 0, traced | " << nan_row
+       << " | the ray stops with 'bad value', drawn as no value | kit \"trace render of a NaN "
+          "field\"; lab01 table above |\n";
+    std::string on, blend;
+    if (unfinished.empty() && kit::unfinished_task([] { sdBox(vec3(0), vec3(1)); }).empty())
+        on = "sdSphere((1, 0, 0), 1) = " + fmt(sdSphere({1, 0, 0}, 1.0f), "%g") +
+             ", sdBox((0.8, 0.2, 0), (0.8, 0.5, 0.6)) = " +
+             fmt(sdBox({0.8f, 0.2f, 0}, {0.8f, 0.5f, 0.6f}), "%g");
+    else
+        on = "t1 not implemented";
+    const std::string t4 = kit::unfinished_task([] { opSmoothUnion(0.3f, 0.3f, 0.5f); });
+    blend = t4.empty() ? "opSmoothUnion(0.3, 0.3, k = 0.5) = " +
+                             fmt(opSmoothUnion(0.3f, 0.3f, 0.5f), "%g") + " (0.3 - k/4 = 0.175)"
+                       : t4 + " not implemented";
+    md << "| values exactly at iso | points on the surface | " << on
+       << " | 0 is on the surface: the tracer stops there | lab01.t1 \"sdBox is exact outside "
+          "faces\" |\n"
+       << "| plateaus (equal operands) | the smooth union of a distance with itself | " << blend
+       << " | the deepest point of the blend, finite | lab01.t4 tests |\n"
+       << "| odd grid sizes | does not apply | Lab 01 samples no grid | – | – |\n"
+       << "| degenerate parameters | k = 0, k < 0, s = 0, a zero period, zero sizes, NaN | "
+       << stiff_ok << " of " << stiff_rows
+       << " as expected (the table above) | plain min for k <= 0; an error naming s or c; the "
+          "limit distance for zero sizes | lab01.t3, t4 tests |\n\n";
+    return md.str();
+}
+
 }  // namespace
 
 int run_report(const kit::LabOptions& o) {
@@ -270,9 +353,12 @@ int run_report(const kit::LabOptions& o) {
                      "scene units",
                      "evaluations",
                      {}};
+    double worst_far = -1;
+    int stiff_ok = 0, stiff_rows = 0;
     std::string md = "# Lab 01 — SDF modeling: report\n\n" +
-                     exactness_section(o.out, o.quick, sweep) + precision_section(o.out) +
-                     stiff_section();
+                     exactness_section(o.out, o.quick, sweep) +
+                     precision_section(o.out, &worst_far) + stiff_section(&stiff_ok, &stiff_rows);
+    md += matrix_section(worst_far, stiff_ok, stiff_rows);
     kit::write_sweep(o.out + "/lab01_sweep", sweep);
     md += "## Error against run time\n\nOne point per case: how far |f| is from the true "
           "distance (exact fields sit at the brute-force resolution) against the time of one "

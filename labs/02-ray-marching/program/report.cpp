@@ -302,17 +302,7 @@ double median_of(std::vector<double> v) {
 std::string health_section() {
     const int w = 320, h = 180;
     kit::Scene classic = kit::builtin_scene("classic");
-    kit::Scene tiny = classic;  // the classic scene and camera scaled by 1e-4
-    tiny.root = kit::scale(1e-4f, classic.root);
-    tiny.camera.eye *= 1e-4f, tiny.camera.target *= 1e-4f, tiny.light *= 1e-4f;
-    kit::Scene graze;  // the floor y = 0 from 0.05 above it, the view 0.5 degrees down, fov 2
-    graze.root = kit::plane({0, 1, 0}, 0.0f);
-    graze.camera = kit::Camera{{0.0f, 0.05f, 0.0f},
-                               {0.0f, 0.05f - 10.0f * std::tan(kit::radians(0.5f)), -10.0f},
-                               {0, 1, 0},
-                               2.0f,
-                               w,
-                               h};
+    kit::Scene tiny = kit::scaled_scene(classic, 1e-4f), graze = kit::grazing_floor(w, h);
     classic.camera.width = tiny.camera.width = w, classic.camera.height = tiny.camera.height = h;
     struct Case {
         std::string name;
