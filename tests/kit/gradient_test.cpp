@@ -181,3 +181,25 @@ TEST_CASE("fd_normal: unit vectors or no direction, and a checked step", "[gradi
     CHECK_THROWS_AS(step_for_point(FdMethod::central, vec3(0.0f), 0.0f), std::invalid_argument);
     CHECK_THAT(angle_deg({1, 0, 0}, {1, 1e-9, 0}), WithinAbs(glm::degrees(1e-9), 1e-15));
 }
+
+TEST_CASE("fd_normal: stiff cases: a tiny torus wants a step of its size, a plateau no direction",
+          "[gradient][stiff]") {
+    // A point 60 degrees around the tube of a torus R = 1e-4, r = 3.5e-5 at the origin.
+    const float R = 1e-4f, r = 3.5e-5f, a = radians(60.0f);
+    Program torus_prog(torus(R, r));
+    const vec3 q(R + r * std::cos(a), r * std::sin(a), 0.0f);
+    const dvec3 want = glm::normalize(dvec3(q) - dvec3(R, 0, 0));
+    const std::optional<vec3> coarse = fd_normal(FdMethod::central, torus_prog, q, 5e-3f);
+    const std::optional<vec3> fine =
+        fd_normal(FdMethod::central, torus_prog, q, step_for_point(FdMethod::central, q, r));
+    REQUIRE(coarse);
+    REQUIRE(fine);
+    CHECK(angle_deg(dvec3(*coarse), want) > 10.0);  // the step sees a point, not the tube
+    CHECK(angle_deg(dvec3(*fine), want) < 1.0);
+    // A plateau: every difference is 0, so no direction, never a NaN.
+    for (FdMethod m : {FdMethod::central, FdMethod::forward, FdMethod::tetrahedron})
+        CHECK_FALSE(fd_normal(
+                        m, [](vec3 p) { return std::max(length(p) - 1.0f, -0.5f); },
+                        vec3(0.2f, 0, 0), 1e-3f)
+                        .has_value());
+}

@@ -564,6 +564,114 @@ std::string stiff_section(const std::string& out) {
     return md.str();
 }
 
+// --- the stiff-case matrix: each category, what was measured, what the lab does -------------
+std::string matrix_section() {
+    std::ostringstream md;
+    md << "## Stiff-case matrix\n\nEach kind of stiff input, measured here with your "
+          "normal_central (lab03.t1), with what the lab does about it and the test that checks "
+          "it.\n\n"
+       << "| category | case | measured | what the lab does | checked by |\n"
+          "|---|---|---|---|---|\n";
+    const std::string t1 = unfinished_of(FdMethod::central);
+    auto yours = [&](const std::function<std::string()>& f) {
+        return t1.empty() ? f() : t1 + " not implemented";
+    };
+    // A point 60 degrees around the tube of a torus (R, r = 0.35 R) centred c; its exact normal.
+    auto torus_case = [&](vec3 c, float R, const std::vector<float>& steps) {
+        const float r = 0.35f * R, a = radians(60.0f);
+        const vec3 q = c + vec3(R + r * std::cos(a), r * std::sin(a), 0.0f);
+        const dvec3 d = dvec3(q) - dvec3(c), core(R * glm::normalize(dvec2(d.x, d.z)).x, 0,
+                                                  R * glm::normalize(dvec2(d.x, d.z)).y);
+        const dvec3 want = glm::normalize(d - core);
+        Sdf f = [c, R, r](vec3 x) { return sdf::sdTorus(x - c, vec2(R, r)); };
+        std::string out;
+        for (float h : steps)
+            out += (out.empty() ? "" : "; ") + std::string("h = ") + fmt(h, "%.2g") + ": " +
+                   result_text(normal_central(f, q, h), want);
+        return out;
+    };
+    const vec3 far(1e4f, 0, 0);
+    const float far_q = 1e4f + 1.0f;
+    md << "| far from the origin | torus (R = 1, r = 0.35) at (1e4, 0, 0); h = 5e-3, then "
+          "`step_for_point(central, p, r)` | "
+       << yours([&] {
+              return torus_case(far, 1.0f,
+                                {5e-3f, step_for_point(FdMethod::central, vec3(far_q, 0, 0), 0.35f)});
+          })
+       << " | h from `kit::step_for_point(m, p, r)` (the section above) | lab03.t1 \"stiff: box "
+          "edges and corners, 1e4 from the origin\" |\n";
+    const float tiny_r = 0.35e-4f;
+    md << "| tiny | the same torus x 1e-4 at the origin; the same two steps | "
+       << yours([&] {
+              return torus_case(vec3(0), 1e-4f,
+                                {5e-3f, step_for_point(FdMethod::central, vec3(1.2e-4f, 0, 0), tiny_r)});
+          })
+       << " | a step larger than the shape sees another shape: h must scale with the feature "
+          "(step_for_point with r) | kit \"fd_normal: stiff cases\" |\n";
+    // Grazing: the floor seen at 0.5 degrees, hits as the window traces them.
+    const Scene graze = kit::grazing_floor(160, 90);
+    TraceHealth gh;
+    const Program floor(graze.root);
+    std::vector<Sample> hits = scene_samples(floor, graze.camera, 160, 90, &gh);
+    md << "| grazing | " << graze.name << ", traced (" << gh.budget << " of " << gh.pixels
+       << " pixels spent the budget) | "
+       << yours([&] {
+              double worst = 0;
+              long none = 0;
+              for (const Sample& h : hits) {
+                  Normal n = normal_central(Sdf([&](vec3 p) { return floor.eval(p); }), h.p, 1e-3f);
+                  if (!n) ++none;
+                  else worst = std::max(worst, angle_deg(dvec3(*n), h.exact));
+              }
+              return std::to_string(hits.size()) + " hits, largest error " + fmt(worst, "%.3g") +
+                     " deg, " + std::to_string(none) + " without a direction";
+          })
+       << " | a distance's gradient is the same just off the surface: grazing hits get good "
+          "normals; the tracer's count and hint say what is missing | kit \"trace health: "
+          "grazing rays\" |\n";
+    const vec3 p = normalize(vec3(0.6f, 0.8f, 0.3f));
+    md << "| NaN in the field | unit sphere, NaN beyond x = " << fmt(p.x + 5e-4f, "%.4g")
+       << " (one of the six samples), h = 1e-3 | "
+       << yours([&] {
+              Sdf f = [&](vec3 q) {
+                  return q.x > p.x + 5e-4f ? std::numeric_limits<float>::quiet_NaN()
+                                           : sdf::sdSphere(q, 1.0f);
+              };
+              Normal n = normal_central(f, p, 1e-3f);
+              return n ? "(" + fmt(n->x) + ", " + fmt(n->y) + ", " + fmt(n->z) + ")"
+                       : std::string("no direction");
+          })
+       << " | no direction, never a NaN in the vector | lab03.t1 \"stiff: ... for NaN\" |\n";
+    md << "| plateaus | max(sphere, -0.5) at (0.2, 0, 0), where it is flat | "
+       << yours([&] {
+              Sdf f = [](vec3 q) { return std::max(sdf::sdSphere(q, 1.0f), -0.5f); };
+              Normal n = normal_central(f, vec3(0.2f, 0, 0), 1e-3f);
+              return n ? std::string("a direction") : std::string("no direction");
+          })
+       << " | no direction (all differences 0), as at a sphere's centre | lab03.t1 \"stiff: no "
+          "direction at a sphere's centre\"; kit \"fd_normal: stiff cases\" |\n";
+    md << "| values exactly at iso | does not apply | the normal is asked at the surface anyway; "
+          "its value there (0) is never divided by | – | – |\n"
+       << "| odd grid sizes | does not apply | Lab 03 samples no grid | – | – |\n";
+    md << "| degenerate parameters | h = 0, -1e-3, NaN, Inf | "
+       << yours([&] {
+              std::string out;
+              for (float h : {0.0f, -1e-3f, std::numeric_limits<float>::quiet_NaN(),
+                              std::numeric_limits<float>::infinity()}) {
+                  std::string r;
+                  try {
+                      Normal n = normal_central(
+                          [](vec3 q) { return sdf::sdSphere(q, 1.0f); }, p, h);
+                      r = n ? "a direction" : "no direction";
+                  } catch (const std::invalid_argument& e) { r = "error"; }
+                  out += (out.empty() ? "" : ", ") + fmt(h, "%g") + ": " + r;
+              }
+              return out;
+          })
+       << " | an error naming h | lab03.t1, t2 \"stiff: ... h <= 0\" |\n\n";
+    return md.str();
+}
+
 }  // namespace
 
 int run_report(const LabOptions& o) {
@@ -588,6 +696,7 @@ int run_report(const LabOptions& o) {
     md += time_section(o.out, prog, samples, curves);
     progress(4, 4, "stiff cases");
     md += stiff_section(o.out);
+    md += matrix_section();
     std::ofstream(o.out + "/lab03_report.md") << md;
     std::cout << "lab03: report written to " << o.out << "/lab03_report.md\n";
     return 0;
