@@ -171,12 +171,10 @@ static int run(int argc, char** argv) {
         const std::string path = data + "/metaballs3d_" + std::to_string(n) + ".f32";
         Grid3 g = read_grid3(path);
         // Reading the file against one pass over its values in memory (read_pass.hpp).
-        const Timing read = read_against_pass("size " + std::to_string(n) + ": read_grid3",
-                                              g.values,
-                                              [&](std::vector<float>& v) {
-                                                  v = read_grid3(path).values;
-                                              })
-                                .read;
+        const Timing read =
+            read_against_pass("size " + std::to_string(n) + ": read_grid3", g.values,
+                              [&](std::vector<float>& v) { v = read_grid3(path).values; })
+                .read;
         // The floor of the mc3d columns: the file's bytes into memory once (what any tool must
         // at least do).
         std::vector<char> bytes;

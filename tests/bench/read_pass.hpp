@@ -23,9 +23,8 @@ struct ReadAgainstPass {
 
 /// Times `read_into(values)` (which replaces `values` with the file's) and the two passes, and
 /// prints them on stderr with their ratios (medians and minima of the repeats).
-template <class T, class Read>
-ReadAgainstPass read_against_pass(const std::string& name, std::vector<T>& values,
-                                  const Read& read_into) {
+template <class T, class Read> ReadAgainstPass
+read_against_pass(const std::string& name, std::vector<T>& values, const Read& read_into) {
     ReadAgainstPass r;
     r.read = kit::time_runs([&] { read_into(values); }, 5, 15, 1.0);
     std::vector<T> copy, warm(values.size());
@@ -35,8 +34,8 @@ ReadAgainstPass read_against_pass(const std::string& name, std::vector<T>& value
             copy.insert(copy.end(), values.begin(), values.end());
         },
         5, 15, 1.0);
-    r.warm = kit::time_runs([&] { std::copy(values.begin(), values.end(), warm.begin()); }, 5, 15,
-                            1.0);
+    r.warm =
+        kit::time_runs([&] { std::copy(values.begin(), values.end(), warm.begin()); }, 5, 15, 1.0);
     const bool same = copy == values;  // the pass did the whole work
     std::fprintf(stderr,
                  "   %s: read %.4f s (min %.4f); one pass in memory into a new grid %.4f s (min "

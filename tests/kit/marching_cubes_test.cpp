@@ -258,8 +258,8 @@ TEST_CASE("kit marching_cubes: odd sizes, plateaus at iso, a grazing plane, bad 
     CHECK(c.euler == 2);
     CHECK(c.degenerate_triangles == 0);
     // A plane grazing a layer of corners: crossings welded, nothing collapses, one open sheet.
-    const Grid3 plane = sample_grid([](vec3 p) { return p.z - 3.0f - 1e-6f * p.x; }, vec3(0),
-                                    vec3(8), ivec3(9));
+    const Grid3 plane =
+        sample_grid([](vec3 p) { return p.z - 3.0f - 1e-6f * p.x; }, vec3(0), vec3(8), ivec3(9));
     McStats st;
     c = check_mesh(marching_cubes(plane, McSettings{}, &st));
     CHECK(st.corner_vertices > 0);
@@ -271,8 +271,8 @@ TEST_CASE("kit marching_cubes: odd sizes, plateaus at iso, a grazing plane, bad 
     // Degenerate parameters are errors that say which.
     McSettings flat = s, nan_iso = s;
     flat.spacing.y = 0.0f;
-    CHECK_THROWS_WITH(marching_cubes(top, flat), Catch::Contains("spacing (") &&
-                                                     Catch::Contains("must be positive"));
+    CHECK_THROWS_WITH(marching_cubes(top, flat),
+                      Catch::Contains("spacing (") && Catch::Contains("must be positive"));
     nan_iso.iso = std::numeric_limits<float>::quiet_NaN();
     CHECK_THROWS_WITH(marching_cubes(top, nan_iso), Catch::Contains("iso is nan"));
 }

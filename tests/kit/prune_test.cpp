@@ -87,9 +87,9 @@ TEST_CASE("prune stiff cases: far, tiny, NaN, ties and a box of one point, bit f
     std::mt19937 rng(12);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
     const Node field = builtin_scene("field").root;
-    const Node nan_first = unite(
-        {expression(parse_vm("_0 var-x\n_1 sqrt _0\n_2 const 0.5\n_3 sub _1 _2\n", "nan")),
-         translate({0, 0, 3}, sphere(1.5f))});
+    const Node nan_first =
+        unite({expression(parse_vm("_0 var-x\n_1 sqrt _0\n_2 const 0.5\n_3 sub _1 _2\n", "nan")),
+               translate({0, 0, 3}, sphere(1.5f))});
     struct Case {
         const char* name;
         Node root;

@@ -279,8 +279,8 @@ std::string matrix_section(double worst_far, int stiff_ok, int stiff_rows) {
         kit::TraceSettings ts;
         ts.epsilon = epsilon;
         const kit::TraceHealth h = kit::trace_health(s, ts);
-        std::cout << "lab01: stiff case '" << s.name << "', epsilon " << fmt(epsilon, "%g")
-                  << ": " << h.summary() << "\n";
+        std::cout << "lab01: stiff case '" << s.name << "', epsilon " << fmt(epsilon, "%g") << ": "
+                  << h.summary() << "\n";
         return h;
     };
     md << "| far from the origin | unit sphere at (1e6, 0, 0), points rounded to float | max "
@@ -289,11 +289,13 @@ std::string matrix_section(double worst_far, int stiff_ok, int stiff_rows) {
        << " (float spacing there 0.0625) | the section above: keep scenes near the origin | "
           "lab01.t3 \"a sphere placed 1e4 and 1e6 away\" |\n";
     const kit::Scene tiny = kit::scaled_scene(kit::builtin_scene("classic"), 1e-4f);
-    const kit::TraceHealth fixed = health(tiny, 1e-4f), relative = health(tiny, kit::scene_epsilon(tiny.camera));
+    const kit::TraceHealth fixed = health(tiny, 1e-4f),
+                           relative = health(tiny, kit::scene_epsilon(tiny.camera));
     md << "| tiny | the classic scene x 1e-4 | epsilon 1e-4: " << fixed.hits << " hits, "
-       << fixed.coarse_hits << " coarser than 1% of their depth" << (fixed.tiny_scene ? ", flagged" : "")
-       << "; the window's epsilon " << fmt(relative.epsilon, "%.3g") << ": " << relative.hits
-       << " hits, " << relative.coarse_hits << " coarse" << (relative.ok() ? ", no hint" : "")
+       << fixed.coarse_hits << " coarser than 1% of their depth"
+       << (fixed.tiny_scene ? ", flagged" : "") << "; the window's epsilon "
+       << fmt(relative.epsilon, "%.3g") << ": " << relative.hits << " hits, "
+       << relative.coarse_hits << " coarse" << (relative.ok() ? ", no hint" : "")
        << " | epsilon relative to the scene's size; the counts and a hint on stdout | kit \"trace "
           "health: a scene smaller than epsilon is flagged\" |\n";
     const kit::Scene graze = kit::grazing_floor(160, 90);
@@ -307,13 +309,15 @@ std::string matrix_section(double worst_far, int stiff_ok, int stiff_rows) {
     if (unfinished.empty()) {
         kit::Camera cam{{0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 40.0f, 160, 90};
         kit::TraceImages t = kit::render(
-            [](vec3 p) { return p.x < 0 ? std::numeric_limits<float>::quiet_NaN() : sdSphere(p, 1.0f); },
+            [](vec3 p) {
+                return p.x < 0 ? std::numeric_limits<float>::quiet_NaN() : sdSphere(p, 1.0f);
+            },
             cam, {});
         const kit::TraceHealth h = kit::trace_health(t, {}, cam);
         nan_row = std::to_string(h.bad_value) + " of " + std::to_string(h.pixels) +
                   " pixels 'bad value'; non-finite values in the shaded image: " +
-                  std::to_string(kit::count_non_finite(t.shaded)) + ", in depth: " +
-                  std::to_string(kit::count_non_finite(t.depth));
+                  std::to_string(kit::count_non_finite(t.shaded)) +
+                  ", in depth: " + std::to_string(kit::count_non_finite(t.depth));
     } else {
         nan_row = unfinished + " not implemented";
     }
@@ -325,8 +329,7 @@ std::string matrix_section(double worst_far, int stiff_ok, int stiff_rows) {
         on = "sdSphere((1, 0, 0), 1) = " + fmt(sdSphere({1, 0, 0}, 1.0f), "%g") +
              ", sdBox((0.8, 0.2, 0), (0.8, 0.5, 0.6)) = " +
              fmt(sdBox({0.8f, 0.2f, 0}, {0.8f, 0.5f, 0.6f}), "%g");
-    else
-        on = "t1 not implemented";
+    else on = "t1 not implemented";
     const std::string t4 = kit::unfinished_task([] { opSmoothUnion(0.3f, 0.3f, 0.5f); });
     blend = t4.empty() ? "opSmoothUnion(0.3, 0.3, k = 0.5) = " +
                              fmt(opSmoothUnion(0.3f, 0.3f, 0.5f), "%g") + " (0.3 - k/4 = 0.175)"

@@ -595,17 +595,16 @@ std::string matrix_section() {
     md << "| far from the origin | torus (R = 1, r = 0.35) at (1e4, 0, 0); h = 5e-3, then "
           "`step_for_point(central, p, r)` | "
        << yours([&] {
-              return torus_case(far, 1.0f,
-                                {5e-3f, step_for_point(FdMethod::central, vec3(far_q, 0, 0), 0.35f)});
+              return torus_case(
+                  far, 1.0f, {5e-3f, step_for_point(FdMethod::central, vec3(far_q, 0, 0), 0.35f)});
           })
        << " | h from `kit::step_for_point(m, p, r)` (the section above) | lab03.t1 \"stiff: box "
           "edges and corners, 1e4 from the origin\" |\n";
     const float tiny_r = 0.35e-4f;
-    md << "| tiny | the same torus x 1e-4 at the origin; the same two steps | "
-       << yours([&] {
-              return torus_case(vec3(0), 1e-4f,
-                                {5e-3f, step_for_point(FdMethod::central, vec3(1.2e-4f, 0, 0), tiny_r)});
-          })
+    md << "| tiny | the same torus x 1e-4 at the origin; the same two steps | " << yours([&] {
+        return torus_case(vec3(0), 1e-4f,
+                          {5e-3f, step_for_point(FdMethod::central, vec3(1.2e-4f, 0, 0), tiny_r)});
+    })
        << " | a step larger than the shape sees another shape: h must scale with the feature "
           "(step_for_point with r) | kit \"fd_normal: stiff cases\" |\n";
     // Grazing: the floor seen at 0.5 degrees, hits as the window traces them.
@@ -614,8 +613,7 @@ std::string matrix_section() {
     const Program floor(graze.root);
     std::vector<Sample> hits = scene_samples(floor, graze.camera, 160, 90, &gh);
     md << "| grazing | " << graze.name << ", traced (" << gh.budget << " of " << gh.pixels
-       << " pixels spent the budget) | "
-       << yours([&] {
+       << " pixels spent the budget) | " << yours([&] {
               double worst = 0;
               long none = 0;
               for (const Sample& h : hits) {
@@ -631,8 +629,7 @@ std::string matrix_section() {
           "grazing rays\" |\n";
     const vec3 p = normalize(vec3(0.6f, 0.8f, 0.3f));
     md << "| NaN in the field | unit sphere, NaN beyond x = " << fmt(p.x + 5e-4f, "%.4g")
-       << " (one of the six samples), h = 1e-3 | "
-       << yours([&] {
+       << " (one of the six samples), h = 1e-3 | " << yours([&] {
               Sdf f = [&](vec3 q) {
                   return q.x > p.x + 5e-4f ? std::numeric_limits<float>::quiet_NaN()
                                            : sdf::sdSphere(q, 1.0f);
@@ -642,33 +639,29 @@ std::string matrix_section() {
                        : std::string("no direction");
           })
        << " | no direction, never a NaN in the vector | lab03.t1 \"stiff: ... for NaN\" |\n";
-    md << "| plateaus | max(sphere, -0.5) at (0.2, 0, 0), where it is flat | "
-       << yours([&] {
-              Sdf f = [](vec3 q) { return std::max(sdf::sdSphere(q, 1.0f), -0.5f); };
-              Normal n = normal_central(f, vec3(0.2f, 0, 0), 1e-3f);
-              return n ? std::string("a direction") : std::string("no direction");
-          })
+    md << "| plateaus | max(sphere, -0.5) at (0.2, 0, 0), where it is flat | " << yours([&] {
+        Sdf f = [](vec3 q) { return std::max(sdf::sdSphere(q, 1.0f), -0.5f); };
+        Normal n = normal_central(f, vec3(0.2f, 0, 0), 1e-3f);
+        return n ? std::string("a direction") : std::string("no direction");
+    })
        << " | no direction (all differences 0), as at a sphere's centre | lab03.t1 \"stiff: no "
           "direction at a sphere's centre\"; kit \"fd_normal: stiff cases\" |\n";
     md << "| values exactly at iso | does not apply | the normal is asked at the surface anyway; "
           "its value there (0) is never divided by | – | – |\n"
        << "| odd grid sizes | does not apply | Lab 03 samples no grid | – | – |\n";
-    md << "| degenerate parameters | h = 0, -1e-3, NaN, Inf | "
-       << yours([&] {
-              std::string out;
-              for (float h : {0.0f, -1e-3f, std::numeric_limits<float>::quiet_NaN(),
-                              std::numeric_limits<float>::infinity()}) {
-                  std::string r;
-                  try {
-                      Normal n = normal_central(
-                          [](vec3 q) { return sdf::sdSphere(q, 1.0f); }, p, h);
-                      r = n ? "a direction" : "no direction";
-                  } catch (const std::invalid_argument& e) { r = "error"; }
-                  out += (out.empty() ? "" : ", ") + fmt(h, "%g") + ": " + r;
-              }
-              return out;
-          })
-       << " | an error naming h | lab03.t1, t2 \"stiff: ... h <= 0\" |\n\n";
+    md << "| degenerate parameters | h = 0, -1e-3, NaN, Inf | " << yours([&] {
+        std::string out;
+        for (float h : {0.0f, -1e-3f, std::numeric_limits<float>::quiet_NaN(),
+                        std::numeric_limits<float>::infinity()}) {
+            std::string r;
+            try {
+                Normal n = normal_central([](vec3 q) { return sdf::sdSphere(q, 1.0f); }, p, h);
+                r = n ? "a direction" : "no direction";
+            } catch (const std::invalid_argument& e) { r = "error"; }
+            out += (out.empty() ? "" : ", ") + fmt(h, "%g") + ": " + r;
+        }
+        return out;
+    }) << " | an error naming h | lab03.t1, t2 \"stiff: ... h <= 0\" |\n\n";
     return md.str();
 }
 

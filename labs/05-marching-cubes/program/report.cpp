@@ -293,9 +293,9 @@ std::string stiff_section(const kit::LabOptions& o) {
         closed(2));
     // Odd sizes: a box of 7 x 13 x 29 points (spacings 0.4, 0.2, 0.1); the smallest grid.
     Field odd;
-    odd.grid = kit::sample_grid(
-        [](vec3 p) { return float(glm::length(dvec3(p)) - 0.7); }, vec3(-1.2f, -1.2f, -1.4f),
-        vec3(1.2f, 1.2f, 1.4f), ivec3(7, 13, 29));
+    odd.grid =
+        kit::sample_grid([](vec3 p) { return float(glm::length(dvec3(p)) - 0.7); },
+                         vec3(-1.2f, -1.2f, -1.4f), vec3(1.2f, 1.2f, 1.4f), ivec3(7, 13, 29));
     odd.settings.origin = vec3(-1.2f, -1.2f, -1.4f);
     odd.settings.spacing =
         kit::grid_spacing(vec3(-1.2f, -1.2f, -1.4f), vec3(1.2f, 1.2f, 1.4f), ivec3(7, 13, 29));
@@ -317,8 +317,8 @@ std::string stiff_section(const kit::LabOptions& o) {
     // Grazing: a plane that grazes the layer z = 3 of the grid, every crossing on or next to a
     // corner.
     Field graze;
-    graze.grid = kit::sample_grid([](vec3 p) { return p.z - 3.0f - 1e-6f * p.x; }, vec3(0),
-                                  vec3(8), ivec3(9));
+    graze.grid = kit::sample_grid([](vec3 p) { return p.z - 3.0f - 1e-6f * p.x; }, vec3(0), vec3(8),
+                                  ivec3(9));
     graze.distance = [](dvec3 p) { return std::abs(p.z - 3.0 - 1e-6 * p.x) / 1.0; };
     row("plane tilted 1e-6 from the layer z = 3", graze,
         "the plane, no degenerate, open only at the grid's side",

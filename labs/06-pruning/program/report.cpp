@@ -252,14 +252,14 @@ std::string slice_cases_section(const StudentRules& student) {
     const kit::vec3 far(1e4f, 0.0f, 1e4f);
     row("the field moved to (1e4, 0, 1e4)", kit::translate(far, field.root),
         top_slice(0.1f, 7.2f, {far.x, far.z}), 128, 4, "0 wrong, pruned", true);
-    row("the field scaled by 1e-4", kit::scale(1e-4f, field.root), top_slice(1e-5f, 7.2e-4f),
-        128, 4, "0 wrong, pruned", true);
+    row("the field scaled by 1e-4", kit::scale(1e-4f, field.root), top_slice(1e-5f, 7.2e-4f), 128,
+        4, "0 wrong, pruned", true);
     // NaN: sqrt(x) - 0.5 is NaN wherever x < 0; its range there is "maybe NaN", never pruned on.
     // (First in the union: min(NaN, d) is the NaN, min(d, NaN) is d.)
-    const kit::Node nan_field = kit::unite(
-        {kit::expression(kit::parse_vm("_0 var-x\n_1 sqrt _0\n_2 const 0.5\n_3 sub _1 _2\n",
-                                       "sqrt(x) - 0.5")),
-         kit::translate({0, 0, 3}, kit::sphere(1.5f))});
+    const kit::Node nan_field =
+        kit::unite({kit::expression(kit::parse_vm(
+                        "_0 var-x\n_1 sqrt _0\n_2 const 0.5\n_3 sub _1 _2\n", "sqrt(x) - 0.5")),
+                    kit::translate({0, 0, 3}, kit::sphere(1.5f))});
     row("sphere and sqrt(x) - 0.5 (NaN for x < 0)", nan_field, top_slice(0.0f, 4.0f), 128, 4,
         "0 wrong; NaN kept where it is", false);
     // Ties: the same sphere twice (min of equal operands everywhere), sliced through its centre;
@@ -278,7 +278,8 @@ std::string slice_cases_section(const StudentRules& student) {
     md << "\nFar away the intervals round outward by a few ulps of 1e4 (1e-3) and still prune; "
           "a tiny scene keeps its ratios. NaN samples stay NaN, the same bits: a range that may be "
           "NaN decides nothing. Equal operands have equal ranges: no rule may drop either, so "
-          "the twin program stays whole. The quadtree stops at tiles of one sample, whatever depth is asked.\n\n";
+          "the twin program stays whole. The quadtree stops at tiles of one sample, whatever depth "
+          "is asked.\n\n";
     return md.str();
 }
 

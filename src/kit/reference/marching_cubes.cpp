@@ -402,9 +402,8 @@ Mesh marching_cubes(const float* values, ivec3 n, const McSettings& s, McStats* 
         throw std::invalid_argument("marching_cubes: spacing (" + std::to_string(s.spacing.x) +
                                     ", " + std::to_string(s.spacing.y) + ", " +
                                     std::to_string(s.spacing.z) + ") and origin (" +
-                                    std::to_string(s.origin.x) + ", " +
-                                    std::to_string(s.origin.y) + ", " +
-                                    std::to_string(s.origin.z) +
+                                    std::to_string(s.origin.x) + ", " + std::to_string(s.origin.y) +
+                                    ", " + std::to_string(s.origin.z) +
                                     "): the spacing must be positive and finite, the origin "
                                     "finite");
     if (!std::isfinite(s.iso))
