@@ -242,6 +242,17 @@ TEST_CASE("kit marching_cubes: odd sizes, plateaus at iso, a grazing plane, bad 
     MeshCheck c = check_mesh(marching_cubes(g, odd));
     CHECK(c.watertight());
     CHECK(c.euler == 2);
+
+    // A tiny sphere, r = 1e-4 on h = 1.2e-5: only r / h matters.
+    McSettings tiny;
+    tiny.origin = vec3(-1.4e-4f),
+    tiny.spacing = grid_spacing(vec3(-1.4e-4f), vec3(1.4e-4f), ivec3(24));
+    c = check_mesh(marching_cubes(sample_grid([](vec3 p) { return length(p) - 1e-4f; },
+                                              vec3(-1.4e-4f), vec3(1.4e-4f), ivec3(24)),
+                                  tiny));
+    CHECK(c.watertight());
+    CHECK(c.euler == 2);
+    CHECK(c.degenerate_triangles == 0);
     // The smallest grid: one cube, one corner below, one triangle.
     Grid3 one{2, 2, 2, {-1, 1, 1, 1, 1, 1, 1, 1}};
     c = check_mesh(marching_cubes(one, McSettings{}));

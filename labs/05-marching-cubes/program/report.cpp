@@ -353,6 +353,21 @@ std::string stiff_section(const kit::LabOptions& o) {
           "are welded "
           "the same way. A tiny sphere keeps its relative error: only the ratio r / h matters.\n\n";
 
+    md << "The stiff-case matrix: which rows above are each kind of stiff input, and the kit "
+          "test (tests/kit/marching_cubes_test.cpp) that checks the engine on them.\n\n"
+          "| category | rows | checked by |\n|---|---|---|\n"
+          "| far from the origin | the same at (1e4, 1e4, 1e4) | \"empty, uniform, NaN and "
+          "far-away grids\" |\n"
+          "| tiny | tiny sphere | \"odd sizes, plateaus at iso, a grazing plane, bad "
+          "parameters\" |\n"
+          "| grazing | plane tilted 1e-6 | the same |\n"
+          "| NaN in the field | NaN corners | \"empty, uniform, NaN and far-away grids\" |\n"
+          "| plateaus, values exactly at iso | corners exactly at iso, both plateaus | \"corners "
+          "exactly at iso give no holes\"; \"odd sizes, plateaus at iso, ...\" |\n"
+          "| odd grid sizes | 7 × 13 × 29, 2 × 2 × 2, 1 × 8 × 8, 0³ | the same two |\n"
+          "| degenerate parameters | spacing 0, iso NaN | \"odd sizes, plateaus at iso, ...\" "
+          "|\n\n";
+
     // Ambiguous faces: the kit's table against the 1987 table with complement symmetry.
     kit::Random rng(5);
     kit::Grid3 g;

@@ -275,6 +275,19 @@ std::string slice_cases_section(const StudentRules& student) {
     row("one sample, depth 3 asked", field.root, top, 1, 3, "depth 0, 0 wrong", false);
     row("a slice of size 0 (every sample one point)", field.root, top_slice(0.1f, 0.0f), 16, 3,
         "0 wrong, pruned to the point", true);
+    md << "\nThe stiff-case matrix: which rows are each kind of stiff input, and the kit test "
+          "that checks the engine on them.\n\n"
+          "| category | rows | checked by |\n|---|---|---|\n"
+          "| far from the origin, tiny | moved to (1e4, 0, 1e4), scaled by 1e-4 | "
+          "tests/kit/prune_test.cpp \"prune stiff cases\" |\n"
+          "| grazing | the tracer's table below: the floor seen at 0.5 degrees | prune_test.cpp "
+          "\"the pruned tracer: the same hits\" (its 'grazing' scene) |\n"
+          "| NaN in the field | sqrt(x) - 0.5; the interval table above (maybe NaN) | \"prune "
+          "stiff cases\"; interval_test.cpp \"interval stiff cases\" |\n"
+          "| ties, values exactly at 0 | the same sphere twice, the floor's plane; the rule's "
+          "table above | \"prune stiff cases\"; \"prune rules for min and max\" |\n"
+          "| odd grid sizes, degenerate parameters | 97^2 samples, one sample, a slice of size 0 "
+          "| \"prune stiff cases\" (a box of one point) |\n";
     md << "\nFar away the intervals round outward by a few ulps of 1e4 (1e-3) and still prune; "
           "a tiny scene keeps its ratios. NaN samples stay NaN, the same bits: a range that may be "
           "NaN decides nothing. Equal operands have equal ranges: no rule may drop either, so "
@@ -391,6 +404,7 @@ std::string trace_section(const kit::LabOptions& o) {
     std::vector<kit::Scene> scenes{chosen};
     for (const char* name : {"field", "classic"})
         if (chosen.name != name) scenes.push_back(kit::builtin_scene(name));
+    scenes.push_back(kit::grazing_floor(640, 360));  // rays that graze: the budget, counted
     for (size_t i = 0; i < scenes.size(); ++i) {
         kit::Scene s = scenes[i];
         const std::string& name = s.name;
