@@ -178,8 +178,8 @@ TEST_CASE("bad input: grid headers that lie are errors naming the file and both 
     CHECK_THAT(refused(negative, false), Catch::Contains("nx=-3"));
     const std::string cut = temp_file("cut.f32", std::string("\x04\x00\x00", 3));
     CHECK_THAT(refused(cut, false), Catch::Contains("3 bytes, too short for the 8-byte header"));
-    // A 3D f64 file: its values start at byte 12, not aligned for a double (the value-by-value
-    // path).
+    // A 3D f64 file: its values start at byte 12, not aligned for a double in the file (the
+    // reader reads it in aligned blocks all the same).
     Grid3 g{3, 2, 2, {}};
     for (int i = 0; i < 12; ++i) g.values.push_back(float(i) - 0.5f);
     const std::string odd = (fs::temp_directory_path() / "labkit-tests" / "odd.f64").string();

@@ -140,3 +140,25 @@ TEST_CASE("grid grid_from_image: row 0 of the image is iy 0, RGB becomes luminan
     CHECK(kit::grid_from_image(out_path("grey.exr")).values == std::vector<double>{-1.5, 2, 3, 4});
     CHECK_THROWS_WITH(kit::grid_from_image(out_path("nope.png")), Catch::Contains("nope.png"));
 }
+
+TEST_CASE(
+    "grid files larger than the reader's blocks: every value, converted, the last block short",
+    "[kit][grid]") {
+    // 301 x 207 values: 0.5 MB as f64, 0.25 MB as f32 (64 KiB blocks, the last one partial).
+    const kit::Grid2 g = ramp2(301, 207);
+    for (const char* ext : {".f64", ".f32"}) {
+        const std::string path = out_path(std::string("large") + ext);
+        kit::write_grid2(path, g);
+        const kit::Grid2 back = kit::read_grid2(path);
+        REQUIRE(back.values.size() == g.values.size());
+        bool same = true;
+        for (size_t i = 0; i < g.values.size(); ++i)
+            same = same &&
+                   back.values[i] == (ext[2] == '6' ? g.values[i] : double(float(g.values[i])));
+        CHECK(same);
+    }
+    // Big enough for the memory to be faulted in up front: an empty vector with the room.
+    const std::vector<double> room = kit::reserved_values<double>(size_t(1) << 20);
+    CHECK(room.empty());
+    CHECK(room.capacity() >= size_t(1) << 20);
+}
