@@ -325,11 +325,13 @@ std::string matrix_section(double worst_far, int stiff_ok, int stiff_rows) {
        << " | the ray stops with 'bad value', drawn as no value | kit \"trace render of a NaN "
           "field\"; lab01 table above |\n";
     std::string on, blend;
-    if (unfinished.empty() && kit::unfinished_task([] { sdBox(vec3(0), vec3(1)); }).empty())
+    const std::string t1 =
+        unfinished.empty() ? kit::unfinished_task([] { sdBox(vec3(0), vec3(1)); }) : unfinished;
+    if (t1.empty())
         on = "sdSphere((1, 0, 0), 1) = " + fmt(sdSphere({1, 0, 0}, 1.0f), "%g") +
              ", sdBox((0.8, 0.2, 0), (0.8, 0.5, 0.6)) = " +
              fmt(sdBox({0.8f, 0.2f, 0}, {0.8f, 0.5f, 0.6f}), "%g");
-    else on = "t1 not implemented";
+    else on = t1 + " not implemented";
     const std::string t4 = kit::unfinished_task([] { opSmoothUnion(0.3f, 0.3f, 0.5f); });
     blend = t4.empty() ? "opSmoothUnion(0.3, 0.3, k = 0.5) = " +
                              fmt(opSmoothUnion(0.3f, 0.3f, 0.5f), "%g") + " (0.3 - k/4 = 0.175)"
