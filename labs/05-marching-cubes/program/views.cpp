@@ -5,6 +5,7 @@
 
 #include "kit/scene_grid.hpp"
 #include "kit/scenes.hpp"
+#include "kit/background.hpp"
 #include "kit/task.hpp"
 
 #include <filesystem>
@@ -111,11 +112,14 @@ template <class F> bool done(F&& f) {
     } catch (const std::exception&) { return true; }
 }
 
-// The loop every marching cubes has, with the per-cube steps given as functions. Each edge's
-// crossing is computed from its lower grid corner to its upper one (kit::mc::edge_corners
+}  // namespace
+
+// The loop every marching cubes has, with the per-cube steps given as functions; `cube` sees
+// every cube (cell, corners, case, crossings, triangles; case -1 where a corner is NaN). Each
+// edge's crossing is computed from its lower grid corner to its upper one (kit::mc::edge_corners
 // lists that one first), so the cubes around a grid edge compute the very same point: welding
 // by position then closes the mesh.
-template <class Emit> void march(const Field& f, const Steps& steps, Emit&& emit) {
+template <class Visit> void march(const Field& f, const Steps& steps, Visit&& cube) {
     const kit::Grid3& g = f.grid;
     const vec3 o = f.settings.origin, h = f.settings.spacing;
     for (int z = 0; z + 1 < g.nz; ++z)
@@ -128,15 +132,21 @@ template <class Emit> void march(const Field& f, const Steps& steps, Emit&& emit
                     v[i] = g.at(q.x, q.y, q.z);
                     nan = nan || std::isnan(v[i]);
                 }
-                if (nan) continue;  // the engine's policy: no triangles where data is missing
+                std::array<vec3, 12> at{};
+                if (nan) {  // the engine's policy: no triangles where data is missing
+                    cube(ivec3(x, y, z), v, -1, at, std::vector<Triangle>{});
+                    continue;
+                }
                 const int c = steps.cube_case(v, f.settings.iso);
                 if (c < 0 || c > 255)
                     throw std::runtime_error("lab05.t1: cube_case gave " + std::to_string(c) +
                                              " for the cube at (" + std::to_string(x) + ", " +
                                              std::to_string(y) + ", " + std::to_string(z) +
                                              "); a case is in 0..255");
-                if (c == 0 || c == 255) continue;
-                std::array<vec3, 12> at{};
+                if (c == 0 || c == 255) {
+                    cube(ivec3(x, y, z), v, c, at, std::vector<Triangle>{});
+                    continue;
+                }
                 for (int e = 0; e < 12; ++e) {
                     if (!(kit::mc::edge_table[c] >> e & 1)) continue;
                     int a = kit::mc::edge_corners[e][0], b = kit::mc::edge_corners[e][1];
@@ -144,9 +154,11 @@ template <class Emit> void march(const Field& f, const Steps& steps, Emit&& emit
                     vec3 pb = o + h * vec3(ivec3(x, y, z) + kit::mc::corner_offset[b]);
                     at[e] = steps.edge_crossing(pa, pb, v[a], v[b], f.settings.iso);
                 }
-                for (const Triangle& t : steps.cube_triangles(c, at)) emit(ivec3(x, y, z), t);
+                cube(ivec3(x, y, z), v, c, at, steps.cube_triangles(c, at));
             }
 }
+
+namespace {
 
 void add_soup(kit::Mesh& m, const Triangle& t, bool flip) {
     auto i = std::uint32_t(m.positions.size());
@@ -189,19 +201,26 @@ kit::Mesh march_mesh(const Field& f, const Steps& steps, bool* soup) {
     const ivec3 points(f.grid.nx, f.grid.ny, f.grid.nz);
     kit::Mesh m;
     std::unordered_map<std::int64_t, std::uint32_t> index;
-    march(f, steps, [&](ivec3 cell, const Triangle& t) {
-        if (!steps.edge_key) return add_soup(m, t, flip);
-        std::array<std::uint32_t, 3> tri;
-        const vec3 p[3] = {t.a, t.b, t.c};
-        for (int k = 0; k < 3; ++k) {
-            auto [it, added] = index.emplace(steps.edge_key(cell, t.edges[k], points),
-                                             std::uint32_t(m.positions.size()));
-            if (added) m.positions.push_back(p[k]);
-            tri[k] = it->second;
-        }
-        if (flip) std::swap(tri[1], tri[2]);
-        m.triangles.push_back(tri);
-    });
+    march(f, steps,
+          [&](ivec3 cell, const Corners&, int, const std::array<vec3, 12>&,
+              const std::vector<Triangle>& triangles) {
+              for (const Triangle& t : triangles) {
+                  if (!steps.edge_key) {
+                      add_soup(m, t, flip);
+                      continue;
+                  }
+                  std::array<std::uint32_t, 3> tri;
+                  const vec3 p[3] = {t.a, t.b, t.c};
+                  for (int k = 0; k < 3; ++k) {
+                      auto [it, added] = index.emplace(steps.edge_key(cell, t.edges[k], points),
+                                                       std::uint32_t(m.positions.size()));
+                      if (added) m.positions.push_back(p[k]);
+                      tri[k] = it->second;
+                  }
+                  if (flip) std::swap(tri[1], tri[2]);
+                  m.triangles.push_back(tri);
+              }
+          });
     if (steps.edge_key == nullptr && steps.weld) m = kit::weld_vertices(m);
     if (soup) *soup = steps.edge_key == nullptr && !steps.weld;
     return m;
@@ -209,11 +228,30 @@ kit::Mesh march_mesh(const Field& f, const Steps& steps, bool* soup) {
 
 kit::Mesh engine_soup(const Field& f) {
     kit::Mesh m;
-    const Steps engine{
-        kit::cube_case, kit::edge_crossing, engine_triangles, nullptr, false, false, "", ""};
     const bool flip = f.settings.outside == kit::Outside::below;
-    march(f, engine, [&](ivec3, const Triangle& t) { add_soup(m, t, flip); });
+    march(f, engine_steps(),
+          [&](ivec3, const Corners&, int, const std::array<vec3, 12>&,
+              const std::vector<Triangle>& triangles) {
+              for (const Triangle& t : triangles) add_soup(m, t, flip);
+          });
     return m;
+}
+
+Steps engine_steps() {
+    return {kit::cube_case, kit::edge_crossing, engine_triangles, nullptr, true, false, "", ""};
+}
+
+std::vector<CubeStep> record_march(const Field& f, const Steps& steps) {
+    std::vector<CubeStep> out;
+    const kit::Grid3& g = f.grid;
+    out.reserve(size_t(std::max(g.nx - 1, 0)) * std::max(g.ny - 1, 0) * std::max(g.nz - 1, 0));
+    march(f, steps,
+          [&](ivec3 cell, const Corners& v, int c, const std::array<vec3, 12>& at,
+              const std::vector<Triangle>& triangles) {
+              if (cell.x == 0) kit::cancel_point();  // once a row: the window may have moved on
+              out.push_back({cell, v, c, at, triangles});
+          });
+    return out;
 }
 
 kit::CubeView cube_view(int case_index, int step, float yaw_deg, float pitch_deg,

@@ -46,6 +46,23 @@ Steps mixed_steps();
 /// triangle soup. Throws std::runtime_error naming the cube when cube_case gives a case outside
 /// 0..255 (the tables have no row for it).
 kit::Mesh march_mesh(const Field& f, const Steps& steps, bool* soup = nullptr);
+/// The engine's per-cube steps (welding its soup), for what is compared with yours.
+Steps engine_steps();
+
+/// One cube of the march as the window steps it: its cell (the lowest corner's grid index), the
+/// corner values, the case (-1: a corner is NaN, skipped), the crossings (world positions, for
+/// the edges of the case) and the triangles the steps gave.
+struct CubeStep {
+    kit::ivec3 cell{0};
+    Corners values{};
+    int case_index = 0;
+    std::array<kit::vec3, 12> crossing{};
+    std::vector<Triangle> triangles;
+};
+/// Every cube of the field, in the loop's order (x fastest, then y, then z), through `steps`.
+/// Calls kit::cancel_point() once a row (it runs as a background job); throws as march_mesh.
+std::vector<CubeStep> record_march(const Field& f, const Steps& steps);
+
 /// The same loop with the engine's per-cube steps, as a soup in the same triangle order (to
 /// compare triangle by triangle with a soup of yours).
 kit::Mesh engine_soup(const Field& f);

@@ -12,15 +12,19 @@
 
 namespace lab06 {
 
-ProsperoView::ProsperoView(const kit::Expression& e, std::string scene_name)
-    : name(std::move(scene_name)), tape(kit::ExprTape::of(e)) {
-    engine = kit::quadtree2d(tape, kSamples, kLevels);
+ProsperoView::ProsperoView(const kit::Expression& e, std::string scene_name, int size)
+    : ProsperoView(kit::ExprTape::of(e), std::move(scene_name), size) {}
+
+ProsperoView::ProsperoView(const kit::ExprTape& t, std::string scene_name, int size)
+    : n(size), name(std::move(scene_name)), tape(t) {
+    const int levels = std::min(kLevels, int(std::log2(double(std::max(n, 1)))));
+    engine = kit::quadtree2d(tape, n, levels);
     kit::Render2DSettings s;
-    s.size = kSamples, s.prune = false, s.field = true;
+    s.size = n, s.prune = false, s.field = true;
     reference = kit::render2d(tape, s);
-    wrong = kit::Image(kSamples, kSamples, 1);
+    wrong = kit::Image(n, n, 1);
     if (!student.unfinished.empty()) return;
-    yours = kit::quadtree2d(tape, kSamples, kLevels, &student.rules);
+    yours = kit::quadtree2d(tape, n, levels, &student.rules);
     s.prune = true, s.rules = &student.rules;
     const kit::Render2D mine = kit::render2d(tape, s);
     for (size_t i = 0; i < mine.field.size(); ++i)
@@ -90,7 +94,6 @@ std::string num(double v) {
 }  // namespace
 
 kit::Canvas ProsperoView::figure(int level, std::string* summary) const {
-    const int n = kSamples;
     const kit::ColorScale scale = length_scale(tape.size());
     LevelCount e, y;
     kit::Image text = reference.field_image();
@@ -123,6 +126,66 @@ kit::Canvas ProsperoView::figure(int level, std::string* summary) const {
         *summary = "undecided tiles " + std::to_string(e.undecided) + ", mean length " +
                    num(e.mean_length) + " of " + std::to_string(tape.size());
     return kit::draw_panels({field, mine, eng}, {440, 440}, caption);
+}
+
+const kit::Tile2D* ProsperoView::tile_at(const std::vector<kit::Tile2D>& tiles, int level, int x,
+                                         int y) {
+    for (const kit::Tile2D& t : tiles)
+        if (shown(t, level) && x >= t.x0 && x < t.x1 && y >= t.y0 && y < t.y1) return &t;
+    return nullptr;
+}
+
+ProsperoView::Level ProsperoView::level(int lv) const {
+    Level out;
+    const kit::ColorScale scale = length_scale(tape.size());
+    LevelCount e, y;
+    out.field = reference.field_image();
+    for (const kit::Tile2D& t : engine) {
+        if (!shown(t, lv) || t.x1 - t.x0 < 6) continue;
+        for (int x = t.x0; x < t.x1; ++x) out.field.set_rgb(x, t.y0, out.field.rgb(x, t.y0) * 0.6f);
+        for (int yy = t.y0 + 1; yy < t.y1; ++yy)
+            out.field.set_rgb(t.x0, yy, out.field.rgb(t.x0, yy) * 0.6f);
+    }
+    out.engine = tiles_image(engine, lv, n, scale, nullptr, e);
+    out.undecided = e.undecided, out.inside = e.inside, out.outside = e.outside;
+    out.engine_mean = e.mean_length, out.engine_max = e.max_length;
+    if (!student.unfinished.empty()) return out;
+    out.yours = tiles_image(yours, lv, n, scale, &wrong, y);
+    out.yours_mean = y.mean_length, out.yours_max = y.max_length;
+    // Per pixel: the length (or state) of the tile each shows there.
+    auto per_pixel = [&](const std::vector<kit::Tile2D>& tiles) {
+        std::vector<int> v(size_t(n) * n, 0);
+        for (const kit::Tile2D& t : tiles) {
+            if (!shown(t, lv)) continue;
+            const int code = t.state == kit::Tile2D::ambiguous ? t.length : -1 - int(t.state);
+            for (int yy = t.y0; yy < t.y1; ++yy)
+                for (int x = t.x0; x < t.x1; ++x) v[size_t(yy) * n + x] = code;
+        }
+        return v;
+    };
+    const std::vector<int> a = per_pixel(yours), b = per_pixel(engine);
+    for (size_t i = 0; i < a.size(); ++i)
+        if (a[i] != b[i])
+            out.most_disagree =
+                std::max(out.most_disagree, std::abs(std::max(a[i], 0) - std::max(b[i], 0)));
+    const kit::ColorScale d{0.0f, float(std::max(out.most_disagree, 1)), kit::Colormap::magma,
+                            false};
+    out.difference = kit::Image(n, n, 3);
+    for (int yy = 0; yy < n; ++yy)
+        for (int x = 0; x < n; ++x) {
+            const size_t i = size_t(yy) * n + x;
+            kit::vec3 c =
+                a[i] == b[i]
+                    ? kit::vec3(0.93f)
+                    : kit::colormap(
+                          d.map, d.to_unit(float(std::abs(std::max(a[i], 0) - std::max(b[i], 0)))));
+            if (wrong.at(x, yy) != 0.0f) c = kit::vec3(1.0f, 0.0f, 0.0f);
+            out.difference.set_rgb(x, yy, c);
+        }
+    for (const kit::Tile2D& t : yours)
+        if (shown(t, lv) && t.x1 > t.x0 && t.y1 > t.y0)
+            out.disagree += a[size_t(t.y0) * n + t.x0] != b[size_t(t.y0) * n + t.x0];
+    return out;
 }
 
 }  // namespace lab06

@@ -237,7 +237,7 @@ Quadtree::Quadtree(const Program& program, const kit::SlicePlane& plane_, int n_
     Level root;
     Tile t{0, 0, n, n, {}};
     IntervalBox box = sample_box(plane, n, 0, 0, n, n);
-    t.tape = rules ? kit::prune(full, box, *rules) : kit::prune(full, box);
+    t.tape = rules ? kit::prune(full, box, *rules, &t.range) : kit::prune(full, box, &t.range);
     root.tiles.push_back(std::move(t));
     root.interval_nodes = full.size();
     levels.push_back(std::move(root));
@@ -264,7 +264,8 @@ void Quadtree::refine() {
                 const Tile& up = parent.tiles[size_t(j / 2) * (k / 2) + i / 2];
                 if (t.x1 <= t.x0 || t.y1 <= t.y0) continue;
                 IntervalBox box = sample_box(plane, n, t.x0, t.y0, t.x1, t.y1);
-                t.tape = rules ? kit::prune(up.tape, box, *rules) : kit::prune(up.tape, box);
+                t.tape = rules ? kit::prune(up.tape, box, *rules, &t.range)
+                               : kit::prune(up.tape, box, &t.range);
                 nodes += up.tape.size();
             }
         interval_nodes += nodes;
@@ -388,6 +389,15 @@ kit::Canvas level_figure(const Program& program, const Quadtree& engine, const Q
                        std::to_string(e.max_length),
                    length_image(engine, depth, e, scale), "", scale, "length"};
     return kit::draw_panels({slice, mine, eng}, {440, 440}, caption);
+}
+
+int primitive_count(const std::vector<Program::Instr>& code) {
+    using Op = Program::Op;
+    int n = 0;
+    for (const Program::Instr& in : code)
+        n += in.op == Op::sphere || in.op == Op::box || in.op == Op::torus ||
+             in.op == Op::cylinder || in.op == Op::plane;
+    return n;
 }
 
 kit::Canvas trace_figure(const kit::Scene& scene) {

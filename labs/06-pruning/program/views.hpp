@@ -35,6 +35,7 @@ kit::SlicePlane default_slice(const kit::Scene& scene);
 struct Tile {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< its pixels [x0, x1) x [y0, y1)
     kit::Tape tape;                      ///< the program pruned over the box of its samples
+    kit::Interval range;                 ///< the range of the result over that box
 };
 /// One level of the quadtree: 2^depth x 2^depth tiles (row-major), and the interval work done.
 struct Level {
@@ -82,5 +83,8 @@ kit::Canvas level_figure(const kit::Program& program, const Quadtree& engine, co
                          const std::string& scene_name, std::string* summary = nullptr);
 /// The 3D panel: the engine's tracer with pruning, shaded, program length and step count.
 kit::Canvas trace_figure(const kit::Scene& scene);
+
+/// The primitive instructions (sphere, box, torus, cylinder, plane) of a program.
+int primitive_count(const std::vector<kit::Program::Instr>& code);
 
 }  // namespace lab06
