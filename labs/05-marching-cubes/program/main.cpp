@@ -203,9 +203,9 @@ Mesh partial_mesh(const March& m, int k, Compare compare) {
     for (int i = 0; i < k && i < int(cubes.size()); ++i) {
         if (diff && m.differs[size_t(i)]) {
             for (const lab05::Triangle& t : m.yours[size_t(i)].triangles)
-                add(t, vec3(0.9f, 0.15f, 0.1f));
+                add(t, vec3(0.85f, 0.1f, 0.75f));
             for (const lab05::Triangle& t : m.engine[size_t(i)].triangles)
-                add(t, vec3(0.2f, 0.4f, 0.9f));
+                add(t, vec3(0.1f, 0.7f, 0.2f));
         } else {
             for (const lab05::Triangle& t : cubes[size_t(i)].triangles) add(t, vec3(0.8f));
         }
@@ -491,7 +491,7 @@ int program(const LabOptions& o) {
             cmp == Compare::reference ? "reference (engine)"
             : m->yours.empty()        ? "engine — " + m->not_yours
             : cmp == Compare::difference
-                ? "difference: red yours, blue engine (" + std::to_string(m->differing) +
+                ? "difference: magenta yours, green engine (" + std::to_string(m->differing) +
                       " cubes differ)"
                 : "yours" + (m->who.empty() ? std::string("") : " (" + m->who + ")");
         panel_title(c, left, whose + ": cubes 1.." + std::to_string(k), t);
@@ -533,6 +533,8 @@ int program(const LabOptions& o) {
             // The kit's cube view, at the window's scale; its own bottom lines (the case and
             // the counts, in the code panel here) fall below the clip, the legend is ours.
             const float sc = float(t.scale), legend = float(t.small() * 2.9);
+            if (t.high_contrast)  // the kit's cube view draws dark ink: give it white paper
+                c.fill_rect(right.at, right.size - vec2(0.0f, legend), vec3(1.0f), 1.0);
             cairo_save(c.cr());
             cairo_rectangle(c.cr(), right.at.x, right.at.y, right.size.x, right.size.y - legend);
             cairo_clip(c.cr());

@@ -4,6 +4,7 @@
 
 #include "lab06.hpp"
 
+#include "kit/background.hpp"
 #include "kit/trace_health.hpp"
 #include "kit/colormap.hpp"
 #include "kit/task.hpp"
@@ -293,7 +294,8 @@ SliceRun run_level(const Quadtree& tree, int depth, const Image& reference) {
             for (int i = i0; i < i1; ++i) {
                 const Tile& t = level.tiles[size_t(j) * k + i];
                 my_longest = std::max(my_longest, t.tape.size());
-                for (int y = t.y0; y < t.y1; ++y)
+                for (int y = t.y0; y < t.y1; ++y) {
+                    kit::cancel_point();  // a coarse level's tile is the whole slice: long
                     for (int x = t.x0; x < t.x1; ++x) {
                         vec3 p = tree.plane.pixel_point(x, y, n, n);
                         float d = t.tape.result < 0 ? INFINITY
@@ -306,6 +308,7 @@ SliceRun run_level(const Quadtree& tree, int depth, const Image& reference) {
                         r.wrong.at(x, y) = differs ? 1.0f : 0.0f;
                         my_nodes += t.tape.size(), my_wrong += differs;
                     }
+                }
             }
         nodes += my_nodes, wrong += my_wrong;
         int seen = longest.load();
