@@ -252,6 +252,20 @@ MeshSet make_mesh_set(const std::string& scene, int n) {
     return s;
 }
 
+/// The kit's colorbar at the window's scale (its ticks and title grow with the window).
+void scaled_colorbar(Canvas& c, vec2 at, vec2 size, const ColorScale& scale,
+                     const std::string& title, int ticks, const Theme& t) {
+    const double k = t.scale * (t.high_contrast ? 1.15 : 1.0);
+    if (t.high_contrast)  // its ink is dark: white paper under it
+        c.fill_rect(at - vec2(float(6 * k), float(30 * k)),
+                    vec2(size.x + float(96 * k), size.y + float(40 * k)), vec3(1.0f), 1.0);
+    cairo_save(c.cr());
+    cairo_translate(c.cr(), at.x, at.y);
+    cairo_scale(c.cr(), k, k);
+    c.colorbar(vec2(0.0f), size / float(k), scale, title, ticks);
+    cairo_restore(c.cr());
+}
+
 /// A title over a box, in the theme's sizes: smaller (never below small()) when it is wider
 /// than the box, and clipped to it.
 void panel_title(Canvas& c, const Box& b, const std::string& title, const Theme& t) {
@@ -494,7 +508,7 @@ int program(const LabOptions& o) {
                 ? "difference: magenta yours, green engine (" + std::to_string(m->differing) +
                       " cubes differ)"
                 : "yours" + (m->who.empty() ? std::string("") : " (" + m->who + ")");
-        panel_title(c, left, whose + ": cubes 1.." + std::to_string(k), t);
+        panel_title(c, left, whose + (k ? ": cubes 1.." + std::to_string(k) : ": no cube yet"), t);
         if (auto img = march_picture.latest()) c.image(*img, left.at, left.size);
         else draw_waiting(c, left.at, left.size, "drawing…", t);
         // The grid's box and the current cube, over the picture.
@@ -573,7 +587,7 @@ int program(const LabOptions& o) {
                     bottom = float(t.small() * 3.2);
         const bool error = s.view == Win::error;
         const bool bar = error || st.compare == Compare::difference;
-        const float bar_w = bar ? float(120 * t.scale) : 0.0f;
+        const float bar_w = bar ? float(145 * t.scale) : 0.0f;
         const Box box{st.at + vec2(pad, top),
                       vec2(st.size.x - 2 * pad - bar_w, st.size.y - top - bottom)};
         if (!ms) {
@@ -600,7 +614,7 @@ int program(const LabOptions& o) {
                 const Mesh& engine = have_error ? ms->engine_error : ms->m.engine;
                 const bool mine = ms->m.unfinished.empty();
                 const Mesh& yours = !mine ? engine : have_error ? ms->yours_error : ms->m.yours;
-                if (cmp == Compare::reference) return render_mesh(engine, cam);
+                if (cmp == Compare::reference || !mine) return render_mesh(engine, cam);
                 if (cmp == Compare::yours) return render_mesh(yours, cam);
                 return difference_heatmap(render_mesh(yours, cam), render_mesh(engine, cam), 1.0f);
             });
@@ -621,10 +635,11 @@ int program(const LabOptions& o) {
             const ColorScale sc = cmp == Compare::difference
                                       ? ColorScale{0.0f, 1.0f, Colormap::magma, false}
                                       : ms->scale;
-            if (cmp == Compare::difference || ms->m.field.distance)
-                c.colorbar(box.at + vec2(box.size.x + float(16 * t.scale), float(30 * t.scale)),
-                           vec2(float(22 * t.scale), box.size.y - float(90 * t.scale)), sc,
-                           cmp == Compare::difference ? "|Δ colour|" : "distance", 5);
+            if (cmp == Compare::difference ? mine : bool(ms->m.field.distance))
+                scaled_colorbar(
+                    c, box.at + vec2(box.size.x + float(16 * t.scale), float(30 * t.scale)),
+                    vec2(float(22 * t.scale), box.size.y - float(90 * t.scale)), sc,
+                    cmp == Compare::difference ? "|Δ colour|" : "distance", 5, t);
         }
         std::string line1 = ms->m.field.name + ", " + std::to_string(ms->m.field.grid.nx) +
                             "^3 points.  " + ms->engine_checks;

@@ -292,6 +292,20 @@ void draw_zoomed(Canvas& c, const Image& img, const Box& b, const View2D& v) {
     cairo_restore(c.cr());
 }
 
+/// The kit's colorbar at the window's scale (its ticks and title grow with the window).
+void scaled_colorbar(Canvas& c, vec2 at, vec2 size, const ColorScale& scale,
+                     const std::string& title, int ticks, const Theme& t) {
+    const double k = t.scale * (t.high_contrast ? 1.15 : 1.0);
+    if (t.high_contrast)  // its ink is dark: white paper under it
+        c.fill_rect(at - vec2(float(6 * k), float(30 * k)),
+                    vec2(size.x + float(96 * k), size.y + float(40 * k)), vec3(1.0f), 1.0);
+    cairo_save(c.cr());
+    cairo_translate(c.cr(), at.x, at.y);
+    cairo_scale(c.cr(), k, k);
+    c.colorbar(vec2(0.0f), size / float(k), scale, title, ticks);
+    cairo_restore(c.cr());
+}
+
 /// Caption lines at the foot of the stage: `parts` joined while they fit, the rest below.
 void caption_lines(Canvas& c, const Stage& st, float pad, const std::vector<std::string>& parts) {
     const Theme& t = st.theme;
@@ -315,8 +329,7 @@ void title_over(Canvas& c, const Box& b, const std::string& s, const Theme& t) {
     cairo_save(c.cr());
     cairo_rectangle(c.cr(), b.at.x, b.at.y - t.body() * 1.7, b.size.x, t.body() * 1.7);
     cairo_clip(c.cr());
-    c.text(b.at + vec2(0.0f, float(-t.body() * 0.45)), s, size, t.ink(), Canvas::Align::left,
-           true);
+    c.text(b.at + vec2(0.0f, float(-t.body() * 0.45)), s, size, t.ink(), Canvas::Align::left, true);
     cairo_restore(c.cr());
 }
 
@@ -447,9 +460,11 @@ int program(const LabOptions& o) {
         const auto L = level_job.latest();
         st.code_title = "pruning, per tile (lab06.t3)";
         const int k = 1 << st.at;
-        st.description = "Level " + std::to_string(st.at) + ": the slice cut into " +
-                         std::to_string(k) + " x " + std::to_string(k) +
-                         " tiles, each program pruned from its parent's over the tile.";
+        st.description = st.at == 0
+                             ? "Level 0: the whole slice is one tile, the program pruned over it."
+                             : "Level " + std::to_string(st.at) + ": every tile cut into four, " +
+                                   std::to_string(k) + " x " + std::to_string(k) +
+                                   " tiles, each program pruned from its parent's over the tile.";
         if (!L) return st;
         const bool mine = L->unfinished.empty();
         const auto& tiles = mine ? L->yours_tiles : L->engine_tiles;
@@ -472,10 +487,9 @@ int program(const LabOptions& o) {
                                          std::to_string(kk) + " x " + std::to_string(kk) +
                                          (picked.x >= 0 ? "" : ", the longest")});
         st.values.push_back({"range", interval_text(t.range)});
-        st.values.push_back({"kept", std::to_string(t.primitives) + " of " +
-                                         std::to_string(L->full_primitives) + " primitives"});
-        st.values.push_back(
-            {"pruned", std::to_string(L->full_primitives - t.primitives) + " primitives"});
+        st.values.push_back({"primitives", std::to_string(t.primitives) + " kept, " +
+                                               std::to_string(L->full_primitives - t.primitives) +
+                                               " pruned"});
         st.values.push_back(
             {"length", std::to_string(t.length) + " of " + std::to_string(L->full_length)});
         if (mine && L->engine_tiles[pick].length != t.length)
@@ -491,7 +505,7 @@ int program(const LabOptions& o) {
     auto layout = [&](const Stage& st, bool bar) {
         const Theme& t = st.theme;
         const float pad = float(t.body() * 0.7), top = float(t.body() * 1.7),
-                    bottom = float(t.small() * 3.4), bar_w = bar ? float(110 * t.scale) : 0.0f;
+                    bottom = float(t.small() * 3.4), bar_w = bar ? float(135 * t.scale) : 0.0f;
         const float side = std::max(
             16.0f, std::min((st.size.x - 3 * pad - bar_w) / 1.45f, st.size.y - top - bottom));
         const float field = std::min(0.45f * side, st.size.x - 3 * pad - bar_w - side);
@@ -546,12 +560,13 @@ int program(const LabOptions& o) {
         title_over(c, boxes[1], whose, t);
         draw_zoomed(c, L->field, boxes[0], zoom);
         draw_zoomed(c, *main, boxes[1], zoom);
-        c.colorbar(boxes[1].at + vec2(boxes[1].size.x + float(16 * t.scale), float(24 * t.scale)),
-                   vec2(float(22 * t.scale), boxes[1].size.y - float(60 * t.scale)), scale,
-                   scale_title, 5);
+        scaled_colorbar(
+            c, boxes[1].at + vec2(boxes[1].size.x + float(16 * t.scale), float(24 * t.scale)),
+            vec2(float(22 * t.scale), boxes[1].size.y - float(60 * t.scale)), scale, scale_title, 5,
+            t);
         std::vector<std::string> caption{
             "level " + std::to_string(L->depth) + ": " + std::to_string(1 << (2 * L->depth)) +
-                " tiles.",
+                (L->depth ? " tiles." : " tile."),
             "Per sample: whole program " + std::to_string(L->full_length) + ", engine " +
                 num(L->engine_run.mean_length, "%.1f") +
                 (mine ? ", yours " + num(L->yours_run.mean_length, "%.1f") + "." : ".")};
@@ -615,9 +630,10 @@ int program(const LabOptions& o) {
         title_over(c, boxes[1], whose, t);
         draw_zoomed(c, L->field, boxes[0], zoom);
         draw_zoomed(c, *main, boxes[1], zoom);
-        c.colorbar(boxes[1].at + vec2(boxes[1].size.x + float(16 * t.scale), float(24 * t.scale)),
-                   vec2(float(22 * t.scale), boxes[1].size.y - float(60 * t.scale)), scale,
-                   scale_title, 5);
+        scaled_colorbar(
+            c, boxes[1].at + vec2(boxes[1].size.x + float(16 * t.scale), float(24 * t.scale)),
+            vec2(float(22 * t.scale), boxes[1].size.y - float(60 * t.scale)), scale, scale_title, 5,
+            t);
         std::vector<std::string> caption{"level " + std::to_string(level) + ": " +
                                              std::to_string(L->undecided) + " undecided, " +
                                              std::to_string(L->inside) + " inside, " +
@@ -676,10 +692,10 @@ int program(const LabOptions& o) {
         c.image(p->shaded, big.at, big.size);
         c.image(p->length, b1.at, b1.size);
         c.image(p->steps, b2.at, b2.size);
-        c.colorbar(b1.at + vec2(b1.size.x + float(12 * t.scale), 0.0f),
-                   vec2(float(18 * t.scale), b1.size.y), p->length_scale, "nodes", 3);
-        c.colorbar(b2.at + vec2(b2.size.x + float(12 * t.scale), 0.0f),
-                   vec2(float(18 * t.scale), b2.size.y), p->steps_scale, "steps", 3);
+        scaled_colorbar(c, b1.at + vec2(b1.size.x + float(12 * t.scale), 0.0f),
+                        vec2(float(18 * t.scale), b1.size.y), p->length_scale, "nodes", 3, t);
+        scaled_colorbar(c, b2.at + vec2(b2.size.x + float(12 * t.scale), 0.0f),
+                        vec2(float(18 * t.scale), b2.size.y), p->steps_scale, "steps", 3, t);
         c.text(vec2(big.at.x, st.at.y + st.size.y - float(t.small() * 0.6)), p->caption, t.small(),
                t.muted());
         return "3D: the engine's tracer with pruning   scene: " + s.scene.name +
