@@ -461,10 +461,10 @@ int program(const LabOptions& o) {
         st.code_title = "pruning, per tile (lab06.t3)";
         const int k = 1 << st.at;
         st.description = st.at == 0
-                             ? "Level 0: the whole slice is one tile, the program pruned over it."
-                             : "Level " + std::to_string(st.at) + ": every tile cut into four, " +
+                             ? "Level 0: the whole slice is one tile, its program pruned over it."
+                             : "Level " + std::to_string(st.at) + ": each tile cut in four (" +
                                    std::to_string(k) + " x " + std::to_string(k) +
-                                   " tiles, each program pruned from its parent's over the tile.";
+                                   "), its program pruned from its parent's.";
         if (!L) return st;
         const bool mine = L->unfinished.empty();
         const auto& tiles = mine ? L->yours_tiles : L->engine_tiles;
