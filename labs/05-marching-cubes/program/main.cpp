@@ -169,7 +169,7 @@ March make_march(const std::string& scene, int n) {
     m.engine = lab05::record_march(f, lab05::engine_steps());
     const lab05::Steps mine = lab05::mixed_steps();
     if (!mine.any_yours) {
-        m.not_yours = "lab05.t1, t2, t3 are not done yet";
+        m.not_yours = "lab05.t1-t3 not done yet";
     } else {
         try {
             m.yours = lab05::record_march(f, mine);
