@@ -26,8 +26,9 @@ namespace {
 const LabInfo kInfo{
     "lab05-marching-cubes",
     "Lab 05 — marching cubes",
-    "Steps one cube through your labs/05-marching-cubes/lab05.cpp (its corners, case index,\n"
-    "crossings and triangles), then meshes a field with your functions beside the engine's:\n"
+    "Marches a small grid cube by cube through your labs/05-marching-cubes/lab05.cpp (each\n"
+    "cube's corners, case index, crossings, triangles), then meshes a field with your functions\n"
+    "beside the engine's:\n"
     "shaded, coloured by distance to the true surface, checked (watertight, Euler), as PLY/OBJ.\n"
     "--scene: metaballs (the peers' 8 balls), a built-in or file SDF scene, or a raw .f32/.f64\n"
     "grid (metaballs3d_N.* files: iso 1 on [0,1]^3; other grids: iso 0, below = inside).",

@@ -349,7 +349,8 @@ int program(const LabOptions& o) {
     View2D zoom;
     vec2 drag_from(0.0f);
     bool panning = false;
-    Box boxes[2];  // the two square panels of the last frame
+    int pan_box = -1;  // the panel a drag started on
+    Box boxes[2];      // the two square panels of the last frame
     int shown_n = 0;
     vec2 picked(-1.0f);  // image pixel of the tile the code panel shows (the last inspected)
 
@@ -398,9 +399,11 @@ int program(const LabOptions& o) {
                 }
         } else if (in.kind == Input::Kind::click) {
             drag_from = in.mouse;
-            panning = tiles && (boxes[0].contains(in.mouse) || boxes[1].contains(in.mouse));
+            pan_box = boxes[0].contains(in.mouse) ? 0 : boxes[1].contains(in.mouse) ? 1 : -1;
+            panning = tiles && pan_box >= 0;
         } else if (in.kind == Input::Kind::drag && panning && shown_n > 0) {
-            zoom.origin -= (in.mouse - drag_from) / (boxes[0].size.x / float(shown_n) * zoom.zoom);
+            zoom.origin -=
+                (in.mouse - drag_from) / (boxes[pan_box].size.x / float(shown_n) * zoom.zoom);
             zoom.clamp_to(shown_n);
             drag_from = in.mouse;
         } else if (in.kind == Input::Kind::release) {
