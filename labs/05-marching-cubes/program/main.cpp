@@ -163,9 +163,25 @@ bool same_cube(const lab05::CubeStep& a, const lab05::CubeStep& b, float tol) {
 
 March make_march(const std::string& scene, int n) {
     March m;
-    const lab05::Field f = lab05::make_field(scene, n);
-    m.name = f.name, m.n = n, m.lo = f.settings.origin, m.spacing = f.settings.spacing;
-    m.hi = m.lo + m.spacing * vec3(float(n - 1));
+    lab05::Field f = lab05::make_field(scene, n);
+    // A raw grid comes at its own size: march every k-th point, about n per axis.
+    const int k = std::max(1, (std::max({f.grid.nx, f.grid.ny, f.grid.nz}) - 2) / (n - 1) + 1);
+    if (k > 1) {
+        kit::Grid3 g;
+        g.nx = (f.grid.nx - 1) / k + 1, g.ny = (f.grid.ny - 1) / k + 1,
+        g.nz = (f.grid.nz - 1) / k + 1;
+        g.values.reserve(size_t(g.nx) * g.ny * g.nz);
+        for (int z = 0; z < g.nz; ++z)
+            for (int y = 0; y < g.ny; ++y)
+                for (int x = 0; x < g.nx; ++x) g.values.push_back(f.grid.at(k * x, k * y, k * z));
+        f.grid = std::move(g);
+        f.settings.spacing *= float(k);
+        f.name += ", every " + std::to_string(k) + "th point";
+    }
+    m.name = f.name, m.n = std::max({f.grid.nx, f.grid.ny, f.grid.nz});
+    m.lo = f.settings.origin, m.spacing = f.settings.spacing;
+    m.hi =
+        m.lo + m.spacing * vec3(float(f.grid.nx - 1), float(f.grid.ny - 1), float(f.grid.nz - 1));
     m.iso = f.settings.iso, m.flip = f.settings.outside == kit::Outside::below;
     m.engine = lab05::record_march(f, lab05::engine_steps());
     const lab05::Steps mine = lab05::mixed_steps();
