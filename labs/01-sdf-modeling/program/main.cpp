@@ -12,8 +12,13 @@
 #include "kit/scenes.hpp"
 #include "kit/trace.hpp"
 #include "kit/window.hpp"
+#include "kit/background.hpp"
+#include "kit/colormap.hpp"
+#include "kit/slice.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -30,11 +35,13 @@ const LabInfo kInfo{
     "engine's reference, with their difference; a slice of the field with iso-lines; and\n"
     "| |grad f| - 1 |, which is 0 where the field is an exact distance. A function you have\n"
     "not done yet is filled in from the engine, and the figure says so. The lab's scenes, one\n"
-    "per task: t1-primitives, t2-csg, t3-transforms, t4-smooth (--scene, or Space).",
+    "per task: t1-primitives, t2-csg, t3-transforms, t4-smooth (--scene, or the timeline).",
     "csg",
     "out/lab01",
-    {"Tab  render / slice / |grad f| - 1", "+/-  move the slice plane (z)",
-     "Space, Backspace  next / previous built-in scene", "drag  orbit the camera"}};
+    {"Tab, 1 2 3  render / slice / |grad f| - 1", "+/-  move the slice plane (z)",
+     "drag, arrows  orbit (render) / pan (slices)", "wheel  zoom the slices",
+     "mouse  t and steps (render); f and |grad f| (slices)",
+     "timeline  the opening scene, then one scene per task"}};
 
 const char* kViewNames[] = {"render", "slice", "|grad f| - 1"};
 
@@ -79,48 +86,432 @@ int headless(const LabOptions& o, State s) {
     return 0;
 }
 
+// ---- The window: renders and slices run in kit::Background jobs; draw shows the latest ------
+
+/// The render view's result: your functions' picture and the engine's, traced on a camera sized
+/// to the stage, and their difference.
+struct Shot {
+    TraceImages yours, engine;
+    Image diff;
+    ColorScale diff_scale{0, 1, Colormap::magma, false};
+    std::string owner, hint;
+    float epsilon = 0;
+};
+
+Shot render_shot(const Scene& scene, Camera cam) {
+    const Mix& mix = student_mix();
+    Shot s;
+    s.owner = panel_owner(scene.root, mix);
+    TraceSettings ts;
+    ts.light = scene.light, ts.epsilon = scene_epsilon(cam);
+    s.epsilon = ts.epsilon;
+    Program reference(scene.root);
+    s.engine = render(reference, cam, ts);
+    const TraceHealth health = trace_health(s.engine, ts, cam);
+    if (!health.ok()) s.hint = health.hint();
+    const Node& root = scene.root;
+    s.yours = render([&](vec3 p) { return eval_tree(root, p, mix.ops); }, cam, ts);
+    s.diff = difference_heatmap(s.yours.shaded, s.engine.shaded, 4.0f, &s.diff_scale);
+    return s;
+}
+
+/// The slice views' result: f and |grad f| of your field and of the engine's on the plane.
+struct FieldSlice {
+    SlicePlane plane;
+    Image f[2], grad[2];  ///< [0] yours, [1] the engine's
+    Image field_rgb[2], error_rgb[2], diff_f, diff_grad;
+    std::string owner;
+};
+const ColorScale kErrorScale{1e-3f, 1.0f, Colormap::magma, true};
+const ColorScale kDiffScale{1e-4f, 1.0f, Colormap::magma, true};
+
+template <class F>
+void sample_with_gradient(const F& f, const SlicePlane& plane, Image& v, Image& g) {
+    const float h = 1e-3f;
+    parallel_tiles(v.width, v.height, 16, 0, [&](int x0, int y0, int x1, int y1) {
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) {
+                vec3 p = plane.pixel_point(x, y, v.width, v.height);
+                v.at(x, y) = f(p);
+                vec3 d(f(p + vec3(h, 0, 0)) - f(p - vec3(h, 0, 0)),
+                       f(p + vec3(0, h, 0)) - f(p - vec3(0, h, 0)),
+                       f(p + vec3(0, 0, h)) - f(p - vec3(0, 0, h)));
+                g.at(x, y) = length(d) / (2 * h);
+            }
+    });
+}
+
+FieldSlice slice_field(const Scene& scene, SlicePlane plane, ivec2 size) {
+    const Mix& mix = student_mix();
+    FieldSlice s;
+    s.plane = plane, s.owner = panel_owner(scene.root, mix);
+    const Node& root = scene.root;
+    Program reference(root);
+    for (int k = 0; k < 2; ++k) s.f[k] = Image(size.x, size.y, 1), s.grad[k] = s.f[k];
+    sample_with_gradient(reference, plane, s.f[1], s.grad[1]);
+    sample_with_gradient([&](vec3 p) { return eval_tree(root, p, mix.ops); }, plane, s.f[0],
+                         s.grad[0]);
+    const float px = plane.pixel_size(size.x);
+    Image df(size.x, size.y, 1), dg = df;
+    for (int k = 0; k < 2; ++k) {
+        s.field_rgb[k] = colour_slice(s.f[k], 0.25f, px);
+        Image e = s.grad[k];
+        for (float& x : e.pixels) x = std::abs(x - 1.0f);
+        s.error_rgb[k] = apply_colormap(e, kErrorScale);
+    }
+    for (size_t i = 0; i < df.pixels.size(); ++i) {
+        df.pixels[i] = std::max(std::abs(s.f[0].pixels[i] - s.f[1].pixels[i]), 1e-6f);
+        dg.pixels[i] = std::max(std::abs(s.grad[0].pixels[i] - s.grad[1].pixels[i]), 1e-6f);
+    }
+    s.diff_f = apply_colormap(df, kDiffScale), s.diff_grad = apply_colormap(dg, kDiffScale);
+    return s;
+}
+
+/// One line per function of a task, in the lecture's notation (at most ~36 characters).
+std::vector<std::string> formula(const std::string& name) {
+    if (name == "sdSphere") return {"sdSphere(p, r) = length(p) - r"};
+    if (name == "sdBox")
+        return {"sdBox(p, b):  q = abs(p) - b", "  length(max(q,0)) + min(maxc(q),0)"};
+    if (name == "sdTorus") return {"sdTorus(p, (R, r)):", "  length((length(p.xz)-R, p.y)) - r"};
+    if (name == "sdCylinder")
+        return {"sdCylinder(p, r, h):", "  d = abs((length(p.xz), p.y)) - (r,h)",
+                "  min(maxc(d),0) + length(max(d,0))", "maxc(q) = max(q.x, q.y, q.z)"};
+    if (name == "opUnion") return {"opUnion(a, b) = min(a, b)"};
+    if (name == "opIntersection") return {"opIntersection(a, b) = max(a, b)"};
+    if (name == "opSubtraction") return {"opSubtraction(a, b) = max(a, -b)"};
+    if (name == "opSmoothUnion")
+        return {"opSmoothUnion(a, b, k):", "  h = max(k - abs(a - b), 0) / k",
+                "  min(a, b) - h*h*k/4"};
+    if (name == "opRigid") return {"opRigid(p, R, t) = R^T (p - t)"};
+    if (name == "opScale") return {"opScale(p, s, f) = f(p / s) * s"};
+    if (name == "opRepeat") return {"opRepeat(p, c) = p - c round(p/c)"};
+    return {name};
+}
+
+const char* scene_story(const std::string& name) {
+    if (name == "t1-primitives")
+        return "lab01.t1: the four primitives alone, in a row: a sphere, a box, a torus and a "
+               "capped cylinder.";
+    if (name == "t2-csg")
+        return "lab01.t2: one shape per operator: a box united with a cylinder, a box "
+               "intersected with a sphere, a box with a sphere cut away.";
+    if (name == "t3-transforms")
+        return "lab01.t3: a rotated box, a torus scaled by 1.6 and spheres repeated every 0.45 "
+               "(cut by a box).";
+    if (name == "t4-smooth")
+        return "lab01.t4: two spheres, and a box and a sphere, each pair smoothly united.";
+    return "The opening scene, from the engine's catalogue; Space goes on to the tasks' scenes.";
+}
+
+struct WindowState {
+    std::vector<std::string> scenes;  ///< the timeline: the opening scene, then t1 ... t4
+    int at = 0;                       ///< the step: the scene shown
+    Scene scene;
+    View view = View::render;
+    float slice_z = 0.0f;
+    vec2 centre{0.0f};     ///< the slice window's centre (x, y) ...
+    float half_h = 2.25f;  ///< ... and half its height (zoom)
+};
+
+/// Where the picture goes: the title above, the colour key right of it, a caption below.
+struct PictureLayout {
+    Box box;
+    vec2 title{0.0f}, key{0.0f}, caption{0.0f};
+};
+PictureLayout picture_layout(const Stage& st) {
+    const Theme& t = st.theme;
+    const float pad = float(t.small() * 0.7), title = float(t.body() * 1.6),
+                caption = float(t.small() * 1.8), key = float(t.small() * 5.5);
+    PictureLayout L;
+    L.box = {st.at + vec2(pad, title), vec2(std::max(8.0f, st.size.x - 2 * pad - key),
+                                            std::max(8.0f, st.size.y - title - caption))};
+    L.title = st.at + vec2(pad, float(t.body() * 1.15));
+    L.key = vec2(L.box.at.x + L.box.size.x + pad, L.box.at.y + float(t.small() * 1.6));
+    L.caption = vec2(st.at.x + pad, st.at.y + st.size.y - caption * 0.35f);
+    return L;
+}
+/// The pixels a picture of the box is computed at: the box's, at most about 640 x 360.
+/// The camera for a picture of `size` pixels: a narrower picture than the scene's camera gets a
+/// taller field of view, so it shows as much across (the task scenes are rows of shapes).
+Camera fill_camera(Camera c, ivec2 size) {
+    const float a0 = float(c.width) / float(c.height), a = float(size.x) / float(size.y);
+    if (a < a0)
+        c.fov_y_deg =
+            glm::degrees(2.0f * std::atan(std::tan(radians(c.fov_y_deg) * 0.5f) * a0 / a));
+    c.width = size.x, c.height = size.y;
+    return c;
+}
+ivec2 render_size(const Box& b) {
+    const float k = std::min(1.0f, std::sqrt(640.0f * 360.0f / (b.size.x * b.size.y)));
+    return ivec2(std::max(1, int(b.size.x * k)), std::max(1, int(b.size.y * k)));
+}
+
+std::string num(const char* f, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, v);
+    return buf;
+}
+
+std::string key_of(const Scene& s) {
+    const Camera& c = s.camera;
+    return s.name + num(" eye %.7g", c.eye.x) + num(" %.7g", c.eye.y) + num(" %.7g", c.eye.z);
+}
+
 int program(const LabOptions& o) {
-    State s{initial_scene(o)};
-    if (o.mode == LabOptions::Mode::headless) return headless(o, s);
+    State s0{initial_scene(o)};
+    if (o.mode == LabOptions::Mode::headless) return headless(o, s0);
     if (o.mode == LabOptions::Mode::report) return lab01::run_report(o);
 
-    std::vector<std::string> scenes = task_scene_names();  // the lab's, then the kit's
-    for (const std::string& name : window_scene_names()) scenes.push_back(name);
-    auto found = std::find(scenes.begin(), scenes.end(), s.scene.name);
-    int scene_index = found == scenes.end() ? -1 : int(found - scenes.begin());  // -1: from --scene
-    std::optional<Canvas> frame;  // redrawn only when the state changes
+    WindowState w;
+    std::vector<std::string> tasks = task_scene_names();
+    const bool opens_on_task = std::find(tasks.begin(), tasks.end(), s0.scene.name) != tasks.end();
+    w.scenes = {opens_on_task ? std::string(kInfo.default_scene) : s0.scene.name};
+    for (const std::string& t : tasks) w.scenes.push_back(t);
+    auto found = std::find(w.scenes.begin(), w.scenes.end(), s0.scene.name);
+    const int first = found == w.scenes.end() ? 0 : int(found - w.scenes.begin());
+    auto go_to = [&](int n) {
+        w.at = n;
+        w.scene = n == first ? s0.scene : sized(lab_scene(w.scenes[size_t(n)]), o);
+        w.centre = vec2(0.0f), w.half_h = 2.25f;
+    };
+    go_to(first);
+
+    Background<int> probe;  // tries each of your functions once (it may not return)
+    probe.want("probe",
+               {"trying each of your functions once", "lab01.t1 lab01.t2 lab01.t3 lab01.t4"}, 1,
+               [](int) { return int(student_mix().yours.size()); });
+    Background<Shot> shot;
+    Background<FieldSlice> field;
+    PictureLayout pic;
+    Stage last;
     vec2 drag_from(0.0f);
-    auto change = [&] { frame.reset(); };
+    bool panning = false;
+
+    auto orbit = [&](float yaw) {
+        Camera& c = w.scene.camera;  // about the target, around y
+        vec3 off = c.eye - c.target;
+        c.eye = c.target + vec3(std::cos(yaw) * off.x + std::sin(yaw) * off.z, off.y,
+                                -std::sin(yaw) * off.x + std::cos(yaw) * off.z);
+    };
+    // Half the slice's height: w.half_h, taller in a narrow box, so it shows at least as much
+    // across as a 16:9 one (the task scenes are rows of shapes).
+    auto half_height = [&](const Box& b) {
+        return w.half_h * std::max(1.0f, (16.0f / 9.0f) * b.size.y / b.size.x);
+    };
+    auto plane_of = [&](const Box& b) {
+        SlicePlane p;
+        p.origin = vec3(0, 0, w.slice_z);
+        const float aspect = b.size.x / b.size.y, h = half_height(b);
+        p.lo = w.centre - vec2(h * aspect, h);
+        p.hi = w.centre + vec2(h * aspect, h);
+        return p;
+    };
+    auto pan = [&](vec2 pixels) {
+        const float px = 2 * half_height(pic.box) / pic.box.size.y;
+        w.centre += vec2(-pixels.x, pixels.y) * px;
+    };
+
     Lab lab;
     lab.input = [&](const Input& in) {
+        const bool slice = w.view != View::render;
         if (in.kind == Input::Kind::key) {
-            if (in.key == Key::next_mode) s.view = View((int(s.view) + 1) % 3);
-            else if (in.key == Key::plus) s.slice_z += 0.1f;
-            else if (in.key == Key::minus) s.slice_z -= 0.1f;
-            else if (in.key == Key::step || in.key == Key::step_back) {
-                int n = int(scenes.size());
-                scene_index = (scene_index + (in.key == Key::step ? 1 : n - 1) + n) % n;
-                s.scene = lab_scene(scenes[scene_index]);
-            } else if (in.key == Key::reset) s = State{initial_scene(o)};
-            else return;
-            change();
+            if (in.key == Key::next_mode || in.key == Key::digit) {
+                w.view = in.key == Key::digit ? View(std::clamp(in.digit, 1, 3) - 1)
+                                              : View((int(w.view) + 1) % 3);
+                notify(std::string("view: ") + kViewNames[int(w.view)]);
+            } else if (in.key == Key::plus || in.key == Key::minus) {
+                w.slice_z += in.key == Key::plus ? 0.1f : -0.1f;
+                if (std::abs(w.slice_z) < 1e-4f) w.slice_z = 0;
+                notify("slice z = " + num("%.2f", w.slice_z) +
+                       (slice ? "" : " (the slice views show it: Tab)"));
+            } else if (in.key == Key::reset) {
+                go_to(first), w.view = View::render, w.slice_z = 0;
+                notify("reset: the opening scene, its camera, z = 0");
+            } else if (in.key == Key::left || in.key == Key::right) {
+                if (slice) pan(vec2(in.key == Key::left ? -40.0f : 40.0f, 0.0f));
+                else orbit(in.key == Key::left ? 0.26f : -0.26f);
+            } else if (in.key == Key::up || in.key == Key::down) {
+                if (slice) pan(vec2(0.0f, in.key == Key::up ? -40.0f : 40.0f));
+            }
         } else if (in.kind == Input::Kind::click) {
+            drag_from = in.mouse, panning = pic.box.contains(in.mouse);
+        } else if (in.kind == Input::Kind::drag && panning) {
+            if (slice) pan(in.mouse - drag_from);
+            else orbit((in.mouse.x - drag_from.x) * -0.01f);
             drag_from = in.mouse;
-        } else if (in.kind == Input::Kind::drag && s.view == View::render) {
-            Camera& c = s.scene.camera;  // orbit around the target
-            float yaw = (in.mouse.x - drag_from.x) * -0.01f;
-            drag_from = in.mouse;
-            vec3 offset = c.eye - c.target;
-            c.eye = c.target + vec3(std::cos(yaw) * offset.x + std::sin(yaw) * offset.z, offset.y,
-                                    -std::sin(yaw) * offset.x + std::cos(yaw) * offset.z);
-            change();
+        } else if (in.kind == Input::Kind::release) {
+            panning = false;
+        } else if (in.kind == Input::Kind::wheel && slice && pic.box.contains(in.mouse)) {
+            const SlicePlane p = plane_of(pic.box);
+            const vec2 f = (in.mouse - pic.box.at) / pic.box.size;
+            const vec2 under(p.lo.x + f.x * (p.hi.x - p.lo.x), p.hi.y - f.y * (p.hi.y - p.lo.y));
+            const float k = in.wheel > 0 ? 0.8f : 1.25f;
+            const float h = std::clamp(w.half_h * k, 0.05f, 50.0f);
+            w.centre = under + (w.centre - under) * (h / w.half_h), w.half_h = h;
+            notify("zoom: the slice is " + num("%.3g", 2 * half_height(pic.box)) + " units high");
         }
     };
-    lab.draw = [&](Canvas& canvas, const Stage&) {  // the figure, scaled to fit above the HUD line
-        if (!frame) frame = figure(s);
-        draw_fitted(canvas, *frame);
-        return std::string("view: ") + kViewNames[int(s.view)] + "   scene: " + s.scene.name +
-               "   slice z = " + std::to_string(s.slice_z).substr(0, 5);
+
+    lab.draw = [&](Canvas& canvas, const Stage& stage) {
+        last = stage;
+        const Theme& t = stage.theme;
+        canvas.fill_rect(stage.at, stage.size, t.background());
+        pic = picture_layout(stage);
+        const ivec2 size = render_size(pic.box);
+        const std::string hud = std::string("view: ") + kViewNames[int(w.view)] +
+                                "   scene: " + w.scene.name +
+                                "   slice z = " + num("%.2f", w.slice_z);
+        const std::string whose_tasks = "lab01.t1 lab01.t2 lab01.t3 lab01.t4";
+        const int passes = progressive_passes(size.x, size.y);
+        std::string title, caption;
+        bool finished = false;
+        const Image* img = nullptr;
+        std::optional<ColorScale> scale;
+        std::string scale_title;
+        if (w.view == View::render) {
+            const Camera cam = fill_camera(w.scene.camera, size);
+            const Scene scene = w.scene;
+            shot.want(key_of(w.scene) + num(" %.0f", size.x) + num("x%.0f", size.y),
+                      {"rendering your scene and the engine's", whose_tasks}, passes,
+                      [scene, cam, passes](int pass) {
+                          Camera c = cam;
+                          const int d = progressive_divisor(pass, passes);
+                          c.width = std::max(1, cam.width / d),
+                          c.height = std::max(1, cam.height / d);
+                          return render_shot(scene, c);
+                      });
+            finished = shot.finished();
+            if (auto r = shot.latest()) {
+                if (stage.compare == Compare::yours) img = &r->yours.shaded, title = r->owner;
+                else if (stage.compare == Compare::reference)
+                    img = &r->engine.shaded, title = "reference (engine)";
+                else
+                    img = &r->diff, title = "|yours - engine| x4 (" + r->owner + ")",
+                    scale = r->diff_scale, scale_title = "x4";
+                caption = "scene '" + w.scene.name + "': sphere traced, eps " +
+                          num("%.2g", r->epsilon) + ", 255 steps" +
+                          (r->hint.empty() ? "" : "; " + r->hint) + "; drag: orbit";
+                title = "render — " + title;
+            }
+        } else {
+            const SlicePlane plane = plane_of(pic.box);
+            const Scene scene = w.scene;
+            field.want(key_of(w.scene) + num(" z %.4f", w.slice_z) + num(" c %.6g", w.centre.x) +
+                           num(" %.6g", w.centre.y) + num(" h %.6g", w.half_h) +
+                           num(" %.0f", size.x) + num("x%.0f", size.y),
+                       {"sampling f and its gradient on the slice", whose_tasks}, passes,
+                       [scene, plane, size, passes](int pass) {
+                           const int d = progressive_divisor(pass, passes);
+                           return slice_field(
+                               scene, plane,
+                               ivec2(std::max(1, size.x / d), std::max(1, size.y / d)));
+                       });
+            finished = field.finished();
+            if (auto r = field.latest()) {
+                const bool grad = w.view == View::gradient;
+                const int k = stage.compare == Compare::reference ? 1 : 0;
+                const std::string who = k ? "reference (engine)" : r->owner;
+                if (stage.compare == Compare::difference) {
+                    img = grad ? &r->diff_grad : &r->diff_f;
+                    title = grad ? "| |grad f| yours - engine's |" : "|your f - engine f|";
+                    title += " (" + r->owner + ")";
+                    scale = kDiffScale, scale_title = grad ? "d|grad|" : "|df|";
+                } else if (grad) {
+                    img = &r->error_rgb[k], title = "| |grad f| - 1 | — " + who;
+                    scale = kErrorScale, scale_title = "error";
+                } else {
+                    img = &r->field_rgb[k], title = "f on the slice — " + who;
+                }
+                title += ", z = " + num("%.2f", w.slice_z);
+                caption = grad ? "dark: an exact distance; bright: only a bound (or worse)"
+                               : "iso-lines every 0.25; white: the surface f = 0";
+                caption += "; wheel: zoom, drag: pan";
+            }
+        }
+        if (!img) {
+            draw_waiting(canvas, pic.box.at, pic.box.size,
+                         w.view == View::render ? "rendering…" : "sampling the slice…", t);
+            return hud;
+        }
+        canvas.text(pic.title, title + (finished ? "" : "   refining…"), t.body(), t.ink(),
+                    Canvas::Align::left, true);
+        canvas.image(*img, pic.box.at, pic.box.size);
+        if (scale)
+            canvas.colorbar(pic.key,
+                            vec2(float(t.small()), pic.box.size.y - float(t.small() * 2.5)), *scale,
+                            scale_title);
+        canvas.text(pic.caption, caption, t.small(), t.muted());
+        return hud;
+    };
+
+    lab.steps = [&]() {
+        Steps s;
+        s.count = int(w.scenes.size()) - 1;
+        s.at = w.at;
+        s.unit = "one task's scene (step 0: the opening scene)";
+        const std::string& name = w.scenes[size_t(w.at)];
+        s.description = scene_story(name);
+        const std::vector<bool> used = used_functions(w.scene.root);
+        const bool probed = probe.finished();
+        const std::string task = w.at == 0 ? "" : "lab01.t" + std::to_string(w.at);
+        s.code_title = task.empty() ? "scene '" + name + "' calls" : task + ": " + name;
+        for (size_t i = 0; i < used.size(); ++i) {
+            const bool mine = task.empty() ? used[i] : function_task(i) == task;
+            if (!mine) continue;
+            const std::string& fn = function_names()[i];
+            const std::string whose = !probed                  ? "…"
+                                      : student_mix().yours[i] ? "yours"
+                                                               : "engine (not done yet)";
+            if (!task.empty()) {
+                for (const std::string& line : formula(fn)) s.code.push_back(line);
+                s.values.push_back({fn, whose});
+            } else {
+                s.code.push_back(fn + " (" + function_task(i).substr(6) + "): " + whose);
+            }
+        }
+        s.line = task.empty() ? -1 : 0;  // a task: its first function; the opening: a list
+        return s;
+    };
+    lab.seek = [&](int n) {
+        go_to(n);
+        notify("scene " + w.scene.name);
+    };
+
+    lab.inspect = [&](vec2 p) -> std::optional<Inspection> {
+        if (!pic.box.contains(p)) return std::nullopt;
+        const vec2 f = (p - pic.box.at) / pic.box.size;
+        auto pixel = [&](const Image& im) {
+            return ivec2(std::clamp(int(f.x * im.width), 0, im.width - 1),
+                         std::clamp(int(f.y * im.height), 0, im.height - 1));
+        };
+        Inspection in;
+        in.marker = p;
+        if (w.view == View::render) {
+            auto r = shot.latest();
+            if (!r) return std::nullopt;
+            for (int k = 0; k < 2; ++k) {
+                const TraceImages& ti = k ? r->engine : r->yours;
+                const ivec2 q = pixel(ti.depth);
+                const auto why = StopReason(int(ti.reason.at(q.x, q.y)));
+                in.lines.push_back(std::string(k ? "engine: " : "yours:  ") +
+                                   (why == StopReason::hit
+                                        ? "t = " + num("%.4g", ti.depth.at(q.x, q.y))
+                                        : std::string(stop_reason_name(why))) +
+                                   ", " + num("%.0f", ti.steps.at(q.x, q.y)) + " steps");
+            }
+            return in;
+        }
+        auto r = field.latest();
+        if (!r) return std::nullopt;
+        const ivec2 q = pixel(r->f[0]);
+        const vec3 at = r->plane.pixel_point(q.x, q.y, r->f[0].width, r->f[0].height);
+        in.lines = {"p = (" + num("%.3f", at.x) + ", " + num("%.3f", at.y) + ", " +
+                        num("%.2f", at.z) + ")",
+                    "f       = " + num("%.4f", r->f[0].at(q.x, q.y)) + "  engine " +
+                        num("%.4f", r->f[1].at(q.x, q.y)),
+                    "|grad f| = " + num("%.3f", r->grad[0].at(q.x, q.y)) + "  engine " +
+                        num("%.3f", r->grad[1].at(q.x, q.y))};
+        return in;
     };
     run_window(window_options(kInfo, o), lab);
     return 0;

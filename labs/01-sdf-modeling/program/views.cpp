@@ -131,6 +131,22 @@ std::string engine_label(const Node& root, const Mix& mix) {
     return label;
 }
 
+std::vector<bool> used_functions(const Node& root) {
+    std::array<bool, kFunctions> used = used_by(root);
+    return std::vector<bool>(used.begin(), used.end());
+}
+
+const std::string& function_task(size_t i) {
+    static const std::vector<std::string> tasks(kTask, kTask + kFunctions);
+    return tasks.at(i);
+}
+
+std::string panel_owner(const Node& root, const Mix& mix) {
+    const std::string none = none_yours(root, mix), label = engine_label(root, mix);
+    if (!none.empty()) return "engine — " + none + " is not done yet";
+    return label.empty() ? "yours" : "yours + " + label;
+}
+
 std::vector<std::string> task_scene_names() {
     return {"t1-primitives", "t2-csg", "t3-transforms", "t4-smooth"};
 }

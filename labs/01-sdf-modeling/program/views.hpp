@@ -26,6 +26,13 @@ const std::vector<std::string>& function_names();
 /// (or single functions) filled in, e.g. "engine: lab01.t2, sdBox (lab01.t1)".
 std::string engine_label(const kit::Node& root, const Mix& mix);
 
+/// Which of the functions (in the order of function_names()) a scene calls; their tasks.
+std::vector<bool> used_functions(const kit::Node& root);
+const std::string& function_task(size_t i);
+/// Whose a figure of the scene is: "yours", "yours + engine: sdBox (lab01.t1)", or, when it
+/// calls none of your functions, "engine — lab01.t2 is not done yet".
+std::string panel_owner(const kit::Node& root, const Mix& mix);
+
 /// The lab's own scenes, one per task ("t1-primitives" ... "t4-smooth"), and their figure names.
 std::vector<std::string> task_scene_names();
 /// A task scene, or else any kit scene name or file (kit::resolve_scene).

@@ -8,7 +8,16 @@
 #include "kit/trace_health.hpp"
 #include "kit/figure.hpp"
 #include "kit/window.hpp"
+#include "kit/background.hpp"
+#include "kit/colormap.hpp"
+#include "kit/plot.hpp"
+#include "kit/slice.hpp"
 
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -28,8 +37,8 @@ const LabInfo kInfo{
     "classic",
     "out/lab02",
     {"1 / 2  heatmaps / one ray in a slice", "Tab  fixed steps <-> sphere tracing",
-     "Space, Backspace  next / previous step", "+/-  dt (fixed) or epsilon (sphere)",
-     "click (heatmaps)  that pixel's ray", "click / drag (slice)  move the eye / aim"}};
+     "+/-  dt (fixed) or epsilon (sphere), both views", "click (heatmaps)  that pixel's ray",
+     "click / drag (slice)  move the eye / aim", "mouse  t, steps, why it stopped; d, t"}};
 
 struct State {
     Field field;
@@ -152,6 +161,8 @@ int headless(const LabOptions& o, State st) {
     return 0;
 }
 
+// ---- The window: every march runs in a kit::Background job; draw shows the latest result --
+
 State initial(const LabOptions& o) {
     State st{make_field(o.scene.empty() ? kInfo.default_scene : o.scene, o.width, o.height)};
     st.s = lab_settings(st.field);
@@ -160,52 +171,569 @@ State initial(const LabOptions& o) {
     return st;
 }
 
+/// Text at `size`, smaller when it would be wider than `width`, but never below the theme's
+/// smallest size.
+void fit_text(Canvas& c, const Theme& t, vec2 at, const std::string& text, double size,
+              double width, vec3 colour, bool bold) {
+    const double w = c.text_width(text, size, bold);
+    if (w > width) size = std::max(t.small(), size * width / w);
+    c.text(at, text, size, colour, Canvas::Align::left, bold);
+}
+
+/// A title above a picture, bold when it is the marcher that +/- tunes.
+void title_above(Canvas& c, const Theme& t, const Box& b, const std::string& text, bool lit) {
+    fit_text(c, t, b.at + vec2(0.0f, -0.35f * float(t.small())), text, t.small(), b.size.x,
+             lit ? t.accent() : t.ink(), lit);
+}
+
+/// t for the panel: the march's first t is 0 (not -0 or -1e-9 from the projection).
+std::string t_text(float t, const char* f = "%.5g");
+
+/// The heatmaps of one party (yours or the engine's), traced on a camera sized to the panels.
+struct Heat {
+    Frame frame[2];  ///< fixed steps, sphere tracing
+    Image steps_rgb[2], reason_rgb[2];
+    std::string standing_in[2];  ///< the task the engine's marcher stood in for, or ""
+    Camera camera;
+    float max_steps = 255;
+};
+
+Heat trace_heat(Field f, MarchSettings s, Camera cam, bool engine) {
+    f.camera = cam;
+    Heat h;
+    h.camera = cam, h.max_steps = float(s.max_steps);
+    for (int m = 0; m < 2; ++m) {
+        const bool sphere = m == 1;
+        Frame& fr = h.frame[m];
+        if (!engine) {
+            fr = trace_frame(f, [s, sphere](const Sdf& sdf, const Ray& r) {
+                return sphere ? sphere_trace(sdf, r, s) : fixed_step_march(sdf, r, s);
+            });
+            h.standing_in[m] = fr.unfinished;
+        }
+        if (engine || !fr.unfinished.empty()) {
+            fr = trace_frame(f, engine_marcher(sphere, s));
+            fr.engine = true;
+        }
+        h.steps_rgb[m] = steps_image(fr, h.max_steps);
+        h.reason_rgb[m] = reason_image(fr.reason);
+    }
+    return h;
+}
+
+/// The camera for a picture of `size` pixels: a narrower picture than the field's camera gets a
+/// taller field of view, so it shows as much across.
+Camera fill_camera(Camera c, ivec2 size) {
+    const float a0 = float(c.width) / float(c.height), a = float(size.x) / float(size.y);
+    if (a < a0)
+        c.fov_y_deg =
+            glm::degrees(2.0f * std::atan(std::tan(radians(c.fov_y_deg) * 0.5f) * a0 / a));
+    c.width = size.x, c.height = size.y;
+    return c;
+}
+
+/// Where the heatmaps go: a 2 x 2 grid (columns fixed / sphere, rows steps / stop reasons) and
+/// the colour key right of it; `render` is the size the frames are traced at.
+struct HeatLayout {
+    Box cell[2][2];  ///< [row][method]
+    vec2 key_at{0.0f};
+    ivec2 render{1};
+};
+HeatLayout heat_layout(const Stage& st) {
+    const Theme& t = st.theme;
+    const float title = float(t.small() * 1.5), gap = float(t.small() * 0.7),
+                key = float(t.small() * 7.5);
+    const float w = std::max(8.0f, (st.size.x - key - 3 * gap) / 2),
+                h = std::max(8.0f, (st.size.y - 2 * title - 2 * gap) / 2);
+    HeatLayout L;
+    for (int row = 0; row < 2; ++row)
+        for (int m = 0; m < 2; ++m)
+            L.cell[row][m] = {st.at + vec2(gap + m * (w + gap), title + row * (h + title + gap)),
+                              vec2(w, h)};
+    L.key_at = st.at + vec2(2 * w + 3 * gap, title);
+    const float k = std::min(1.0f, std::sqrt(640.0f * 360.0f / (w * h)));  // the old cost
+    L.render = ivec2(std::max(1, int(w * k)), std::max(1, int(h * k)));
+    return L;
+}
+
+/// One recorded march of the ray view: yours (or the engine's standing in) and the engine's, and
+/// the slice of the field that contains the ray, sampled for the picture.
+struct RayRec {
+    std::vector<Sample> yours, engine;
+    RayResult yours_result, engine_result;
+    bool engine_stood_in = false;
+    kit::SlicePlane plane;
+    Image values, colour;
+    double t_true = NAN;
+};
+
+RayRec record_ray(const Field& f, const RayView& v, vec2 box, int divisor) {
+    RayRec r;
+    r.yours = record_march(f, v, &r.yours_result, &r.engine_stood_in);
+    auto rec = [&](vec3 p) {
+        float d = f.sdf(p);
+        r.engine.push_back({dot(p - v.ray.origin, v.ray.dir), d});
+        return d;
+    };
+    r.engine_result = engine_marcher(v.sphere, v.settings)(rec, v.ray);
+    // The slice: the plane through the ray, spanned by its direction and the camera's up.
+    kit::SlicePlane& plane = r.plane;
+    vec3 up = std::abs(dot(v.ray.dir, f.camera.up)) > 0.99f ? vec3(1, 0, 0) : f.camera.up;
+    plane.origin = v.ray.origin, plane.axis_u = v.ray.dir;
+    plane.axis_v = normalize(up - dot(up, v.ray.dir) * v.ray.dir);
+    const RayResult& res = r.yours_result;
+    float u_hi = res.reason == StopReason::hit ? std::clamp(res.t * 1.3f, 3.0f, 40.0f) : 16.0f;
+    float half_v = 0.5f * (u_hi + 0.5f) * box.y / box.x;
+    plane.lo = vec2(-0.5f, -half_v), plane.hi = vec2(u_hi, half_v);
+    const int w = std::max(1, int(box.x / 2) / divisor), h = std::max(1, int(box.y / 2) / divisor);
+    r.values = kit::sample_slice(f.sdf, plane, w, h);
+    r.colour = kit::colour_slice(r.values, 0.5f, plane.pixel_size(w));
+    r.t_true = t_true(f, v.ray);
+    return r;
+}
+
+/// Where the ray view goes: the slice across the top, the plot of |d| per step below it.
+struct RayLayout {
+    Box slice, plot;
+    vec2 caption{0.0f};
+};
+RayLayout ray_layout(const Stage& st) {
+    const Theme& t = st.theme;
+    const float pad = float(t.small() * 0.7), title = float(t.body() * 1.6),
+                caption = float(t.small() * 1.6);
+    RayLayout L;
+    const float w = st.size.x - 2 * pad, avail = st.size.y - title - caption - 2 * pad;
+    L.slice = {st.at + vec2(pad, title), vec2(w, std::max(8.0f, avail * 0.66f))};
+    L.plot = {vec2(st.at.x + pad, L.slice.at.y + L.slice.size.y + pad),
+              vec2(w, std::max(8.0f, avail * 0.34f))};
+    L.caption = vec2(st.at.x + pad, st.at.y + st.size.y - caption * 0.4f);
+    return L;
+}
+
+std::string settings_key(const Field& f, const MarchSettings& s) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s dt %.9g eps %.9g steps %d tmax %.9g", f.name.c_str(),
+                  double(s.dt), double(s.epsilon), s.max_steps, double(s.t_max));
+    return buf;
+}
+
+std::string num(const char* f, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, v);
+    return buf;
+}
+
+std::string t_text(float t, const char* f) { return num(f, std::abs(t) < 1e-6f ? 0.0 : t); }
+
+std::vector<std::string> march_code(bool sphere) {
+    return {"t = 0",
+            "for i = 1 .. max_steps:",
+            "  d = f(origin + t * dir)",
+            "  if d is NaN: return bad_value",
+            sphere ? "  if d < epsilon: return hit, t" : "  if d <= 0: return hit, t",
+            sphere ? "  t = t + d / L" : "  t = t + dt",
+            "  if t >= t_max: return miss",
+            "return budget (max_steps spent)"};
+}
+
 int program(const LabOptions& o) {
     State st = initial(o);
     if (o.mode == LabOptions::Mode::headless) return headless(o, st);
     if (o.mode == LabOptions::Mode::report) return run_report(o);
-    std::optional<Canvas> heat;  // redrawn only when the scene changes
-    SlicePlane plane;
-    FigureFit fit;
+    kit::Background<Heat> heat_yours, heat_engine;
+    kit::Background<RayRec> ray_job;
+    HeatLayout heat_at;
+    RayLayout ray_at;
+    Stage last_stage;
+    // The difference images, computed once per pair of results.
+    struct HeatDiff {
+        const Heat *a = nullptr, *b = nullptr;
+        Image steps[2], reason[2];
+    } diff;
+
+    RayView& v = st.ray;  // its settings are st.s: one set for both views
+    auto set_param = [&](bool up) {
+        const float k = up ? 2.0f : 0.5f;
+        if (v.sphere) {
+            const float e = std::clamp(st.s.epsilon * k, 1e-7f, 0.5f);
+            notify(e == st.s.epsilon
+                       ? std::string("epsilon at its ") + (up ? "largest" : "smallest") + " (" +
+                             num("%.0e", e) + ")"
+                       : "epsilon " + num("%.0e", e));
+            st.s.epsilon = e;
+        } else {
+            const float dt = std::clamp(st.s.dt * k, 1e-3f, 2.0f);
+            notify(dt == st.s.dt ? std::string("dt at its ") + (up ? "largest" : "smallest") +
+                                       " (" + num("%.3g", dt) + ")"
+                                 : "dt " + num("%.3g", dt));
+            st.s.dt = dt;
+            st.s.max_steps = std::max(255, int(std::ceil(st.s.t_max / st.s.dt)));
+        }
+    };
+    // The march shown by the ray view: the engine's for the reference, else yours.
+    auto shown_samples = [&](const RayRec& r) -> const std::vector<Sample>& {
+        return last_stage.compare == Compare::reference ? r.engine : r.yours;
+    };
+    auto shown_result = [&](const RayRec& r) {
+        return last_stage.compare == Compare::reference ? r.engine_result : r.yours_result;
+    };
+
     Lab lab;
     lab.input = [&](const Input& in) {
-        RayView& v = st.ray;
         if (in.kind == Input::Kind::key) {
-            if (in.key == Key::digit) st.heatmaps = in.digit == 1;
-            else if (in.key == Key::next_mode) v.sphere = !v.sphere, v.step = 1;
-            else if (in.key == Key::step) ++v.step;
-            else if (in.key == Key::step_back) v.step = std::max(1, v.step - 1);
-            else if (in.key == Key::plus || in.key == Key::minus) {
-                float k = in.key == Key::plus ? 2.0f : 0.5f;
-                if (v.sphere) v.settings.epsilon = std::clamp(v.settings.epsilon * k, 1e-7f, 0.5f);
-                else v.settings.dt = std::clamp(v.settings.dt * k, 1e-3f, 2.0f);
-                v.settings.max_steps =
-                    std::max(255, int(std::ceil(v.settings.t_max / v.settings.dt)));
-            } else if (in.key == Key::reset) st = initial(o), heat.reset();
-        } else if (in.kind == Input::Kind::click && st.heatmaps) {  // a pixel of either panel
-            vec2 q = fit.to_figure(in.mouse) - vec2(24, 44);
-            int w = st.field.camera.width, x = int(q.x) % (w + 24), y = int(q.y);
-            if (q.x >= 0 && x < w && y >= 0 && y < st.field.camera.height)
-                v.ray = st.field.camera.ray(x + 0.5f, y + 0.5f), v.step = 1, st.heatmaps = false;
+            if (in.key == Key::digit && (in.digit == 1 || in.digit == 2)) {
+                st.heatmaps = in.digit == 1;
+                notify(st.heatmaps ? "heatmaps of both marchers (2: one ray)"
+                                   : "one ray through a slice (1: heatmaps)");
+            } else if (in.key == Key::next_mode) {
+                v.sphere = !v.sphere, v.step = 1;
+                notify(v.sphere ? "sphere tracing (+/- epsilon)" : "fixed steps (+/- dt)");
+            } else if (in.key == Key::plus || in.key == Key::minus) {
+                set_param(in.key == Key::plus);
+            } else if (in.key == Key::reset) {
+                st = initial(o);
+                notify("reset: the first ray, dt 0.05, epsilon 1e-4");
+            } else if (in.key == Key::step || in.key == Key::step_back) {
+                notify("the heatmaps have no steps: 2 shows one ray, step by step");
+            }
+        } else if (in.kind == Input::Kind::click && st.heatmaps) {  // a pixel of any panel
+            auto h = heat_yours.latest() ? heat_yours.latest() : heat_engine.latest();
+            if (!h) return;
+            for (auto& row : heat_at.cell)
+                for (const Box& b : row)
+                    if (b.contains(in.mouse)) {
+                        vec2 q = (in.mouse - b.at) / b.size;
+                        v.ray = h->camera.ray(q.x * h->camera.width, q.y * h->camera.height);
+                        v.step = 1, st.heatmaps = false;
+                        notify("the ray of that pixel (1: back to the heatmaps)");
+                    }
         } else if ((in.kind == Input::Kind::click || in.kind == Input::Kind::drag) &&
-                   !st.heatmaps) {
-            vec2 uv = (in.mouse - kSliceAt) * plane.pixel_size(int(kSliceSize.x));
+                   !st.heatmaps && ray_at.slice.contains(in.mouse)) {
+            auto r = ray_job.latest();
+            if (!r) return;
+            const kit::SlicePlane& plane = r->plane;
+            vec2 uv = (in.mouse - ray_at.slice.at) * plane.pixel_size(int(ray_at.slice.size.x));
             vec3 p = plane.point({plane.lo.x + uv.x, plane.hi.y - uv.y});
             if (in.kind == Input::Kind::click) v.ray.origin = p;
             else if (length(p - v.ray.origin) > 1e-3f) v.ray.dir = normalize(p - v.ray.origin);
             v.step = 1;
         }
     };
-    lab.draw = [&](Canvas& canvas, const Stage&) {
-        canvas.clear(vec3(1.0f));
-        if (st.heatmaps) {
-            if (!heat) heat = heatmap_figure(st);
-            fit = draw_fitted(canvas, *heat);
-            return "heatmaps   scene: " + st.field.name + "   click a pixel to follow its ray";
+
+    auto draw_heatmaps = [&](Canvas& c, const Stage& stage) {
+        const Theme& t = stage.theme;
+        heat_at = heat_layout(stage);
+        const Camera cam = fill_camera(st.field.camera, heat_at.render);
+        const std::string key = settings_key(st.field, st.s) + " " + std::to_string(cam.width) +
+                                "x" + std::to_string(cam.height);
+        const Field f = st.field;
+        const MarchSettings s = st.s;
+        const int passes = progressive_passes(cam.width, cam.height);
+        auto job = [f, s, cam, passes](bool engine) {
+            return [f, s, cam, passes, engine](int pass) {
+                Camera c = cam;
+                const int div = progressive_divisor(pass, passes);
+                c.width = std::max(1, cam.width / div), c.height = std::max(1, cam.height / div);
+                return trace_heat(f, s, c, engine);
+            };
+        };
+        const bool want_yours = stage.compare != Compare::reference,
+                   want_engine = stage.compare != Compare::yours;
+        if (want_yours)
+            heat_yours.want(key, {"marching every pixel with your code", "lab02.t1 lab02.t2"},
+                            passes, job(false));
+        if (want_engine)
+            heat_engine.want(key, {"marching every pixel with the engine", ""}, passes, job(true));
+        auto a = heat_yours.latest(), b = heat_engine.latest();
+        const bool difference = stage.compare == Compare::difference;
+        auto shown = stage.compare == Compare::reference ? b : a;
+        bool ready = difference ? a && b && a->camera.width == b->camera.width &&
+                                      a->camera.height == b->camera.height
+                                : bool(shown);
+        const bool done =
+            (!want_yours || heat_yours.finished()) && (!want_engine || heat_engine.finished());
+        const char* method[2] = {"fixed steps", "sphere tracing"};
+        if (!ready) {
+            draw_waiting(c, stage.at, stage.size, "marching every pixel…", t);
+            return;
         }
-        plane = draw_ray_view(canvas, st.field, st.ray);
-        return std::string(st.ray.sphere ? "sphere tracing" : "fixed steps") +
-               "   scene: " + st.field.name;
+        if (difference && (diff.a != a.get() || diff.b != b.get())) {
+            diff.a = a.get(), diff.b = b.get();
+            for (int m = 0; m < 2; ++m) {
+                const Frame &fa = a->frame[m], &fb = b->frame[m];
+                Image d(fa.steps.width, fa.steps.height, 1);
+                diff.reason[m] = Image(d.width, d.height, 3);
+                for (int y = 0; y < d.height; ++y)
+                    for (int x = 0; x < d.width; ++x) {
+                        d.at(x, y) =
+                            std::max(1.0f, std::abs(fa.steps.at(x, y) - fb.steps.at(x, y)));
+                        const bool same = fa.reason.at(x, y) == fb.reason.at(x, y);
+                        diff.reason[m].set_rgb(
+                            x, y,
+                            same ? vec3(0.0f) : reason_colour(StopReason(int(fa.reason.at(x, y)))));
+                    }
+                diff.steps[m] = apply_colormap(d, {1.0f, a->max_steps, Colormap::magma, true});
+            }
+        }
+        for (int m = 0; m < 2; ++m) {
+            const Frame& fr = shown->frame[m];
+            const bool lit = (m == 1) == v.sphere;
+            const std::string param = m == 0 ? " (dt " + num("%.3g", s.dt) + ")"
+                                             : " (eps " + num("%.0e", s.epsilon) + ")";
+            std::string whose = difference ? "|yours - engine|"
+                                : fr.engine
+                                    ? (shown == a && !a->standing_in[m].empty()
+                                           ? "engine — " + a->standing_in[m] + " is not done yet"
+                                           : "engine")
+                                    : "yours";
+            title_above(c, t, heat_at.cell[0][m], std::string(method[m]) + param + ": " + whose,
+                        lit);
+            c.image(difference ? diff.steps[m] : shown->steps_rgb[m], heat_at.cell[0][m].at,
+                    heat_at.cell[0][m].size);
+            title_above(c, t, heat_at.cell[1][m],
+                        (difference ? "where the stop reasons differ" : "why each ray stopped") +
+                            std::string(", ") + num("%.0f", fr.evaluations / 1000.0) +
+                            "k evaluations",
+                        false);
+            c.image(difference ? diff.reason[m] : shown->reason_rgb[m], heat_at.cell[1][m].at,
+                    heat_at.cell[1][m].size);
+            if (!done)
+                c.label(heat_at.cell[0][m].at + vec2(8.0f, float(t.small() * 1.4)), "refining…",
+                        t.small());
+        }
+        // The colour key: the steps' colorbar, then the stop reasons' swatches.
+        const Box& top = heat_at.cell[0][1];
+        const float bw = float(t.small()), bh = top.size.y - float(t.small() * 2.5);
+        c.colorbar(heat_at.key_at + vec2(0.0f, float(t.small() * 1.6)), vec2(bw, bh),
+                   {1.0f, shown->max_steps, Colormap::magma, true},
+                   difference ? "|d steps|" : "steps", 5, difference ? "" : "budget");
+        float y = heat_at.cell[1][1].at.y + float(t.small());
+        for (int r = 0; r < 4; ++r) {
+            if (difference && r == 0)
+                c.text({heat_at.key_at.x, y}, "black: same", t.small(), t.ink()),
+                    y += float(t.small() * 1.6);
+            c.fill_rect({heat_at.key_at.x, y - float(t.small())}, vec2(float(t.small())),
+                        reason_colour(StopReason(r)));
+            c.text({heat_at.key_at.x + float(t.small() * 1.4), y},
+                   r == 3   ? "NaN"
+                   : r == 2 ? "budget"
+                            : kit::stop_reason_name(StopReason(r)),
+                   t.small(), t.ink());
+            y += float(t.small() * 1.6);
+        }
+    };
+
+    auto ray_key = [&](const Stage& stage) {
+        const Box& b = ray_layout(stage).slice;
+        return settings_key(st.field, st.s) + num(" o %.9g", v.ray.origin.x) +
+               num(" %.9g", v.ray.origin.y) + num(" %.9g", v.ray.origin.z) +
+               num(" d %.9g", v.ray.dir.x) + num(" %.9g", v.ray.dir.y) + num(" %.9g", v.ray.dir.z) +
+               (v.sphere ? " sphere " : " fixed ") + std::to_string(int(b.size.x)) + "x" +
+               std::to_string(int(b.size.y));
+    };
+    auto want_ray = [&](const Stage& stage) {
+        v.settings = st.s;
+        const Box b = ray_layout(stage).slice;
+        const Field f = st.field;
+        const RayView rv = v;
+        const int passes = progressive_passes(int(b.size.x / 2), int(b.size.y / 2));
+        ray_job.want(ray_key(stage), {"recording the march", v.sphere ? "lab02.t2" : "lab02.t1"},
+                     passes, [f, rv, b, passes](int pass) {
+                         return record_ray(f, rv, b.size, progressive_divisor(pass, passes));
+                     });
+    };
+
+    auto draw_ray = [&](Canvas& c, const Stage& stage) {
+        const Theme& t = stage.theme;
+        ray_at = ray_layout(stage);
+        want_ray(stage);
+        auto r = ray_job.latest();
+        const Box& box = ray_at.slice;
+        const std::string task = v.sphere ? "lab02.t2" : "lab02.t1";
+        const std::string method = v.sphere ? "sphere tracing" : "fixed steps";
+        if (!r) {
+            draw_waiting(c, box.at, box.size, "recording the march…", t);
+            return;
+        }
+        const bool reference = stage.compare == Compare::reference,
+                   difference = stage.compare == Compare::difference;
+        std::string whose = reference            ? "the engine's"
+                            : r->engine_stood_in ? "engine — " + task + " is not done yet"
+                            : difference         ? "yours (dots), the engine's (rings)"
+                                                 : "yours";
+        fit_text(c, t, stage.at + vec2(float(t.small() * 0.7), float(t.body() * 1.15)),
+                 method + " (" + task + "): " + whose + (ray_job.finished() ? "" : "   refining…"),
+                 t.body(), box.size.x, t.ink(), true);
+        c.image(r->colour, box.at, box.size);
+        const kit::SlicePlane& plane = r->plane;
+        const float px = plane.pixel_size(int(box.size.x));
+        auto to_px = [&](float tt, float off) {
+            return box.at + vec2((tt - plane.lo.x) / px, (plane.hi.y - off) / px);
+        };
+        const auto& samples = shown_samples(*r);
+        const int shown = std::min<int>(v.step, int(samples.size()));
+        cairo_save(c.cr());  // the circles stay inside the slice
+        cairo_rectangle(c.cr(), box.at.x, box.at.y, box.size.x, box.size.y);
+        cairo_clip(c.cr());
+        const double lw = t.line();
+        c.arrow(to_px(0, 0), to_px(plane.hi.x * 0.98f, 0), vec3(0.1f), lw);
+        if (difference)
+            for (int i = 0; i < std::min<int>(shown, int(r->engine.size())); ++i)
+                c.circle(to_px(r->engine[i].t, 0), 7.0 * t.scale, vec3(0.0f, 0.45f, 0.95f), lw);
+        for (int i = 0; i < shown; ++i) {
+            vec2 p = to_px(samples[i].t, 0);
+            bool current = i == shown - 1;
+            if (v.sphere && std::isfinite(samples[i].d))
+                c.circle(p, std::abs(samples[i].d) / px,
+                         current ? vec3(0.0f, 0.45f, 0.95f) : vec3(0.2f, 0.3f, 0.5f),
+                         current ? 1.5 * lw : 0.6 * lw);
+            c.disc(p, (current ? 6.0 : 4.0) * t.scale,
+                   current ? vec3(0.9f, 0.1f, 0.1f) : vec3(0.1f));
+        }
+        cairo_restore(c.cr());
+        // |d| against the step number.
+        kit::PlotSpec plot;
+        plot.title = "|d| at each evaluation", plot.x_label = "evaluation", plot.y_label = "|d|",
+        plot.log_x = false;
+        kit::Series all{"all evaluations"}, now{"shown"};
+        for (size_t i = 0; i < samples.size(); ++i) {
+            all.x.push_back(double(i + 1)), all.y.push_back(std::abs(samples[i].d));
+            if (int(i) < shown)
+                now.x.push_back(double(i + 1)), now.y.push_back(std::abs(samples[i].d));
+        }
+        all.markers = false, now.line = false;
+        plot.series = {all, now};
+        kit::draw_plot(c, ray_at.plot.at, ray_at.plot.size, plot);
+        std::string caption = "white: the surface f = 0, lines every 0.5; " +
+                              std::string(v.sphere ? "circles: nothing is closer than d"
+                                                   : "dots: the samples, dt apart");
+        fit_text(c, t, ray_at.caption, caption, t.small(), box.size.x, t.muted(), false);
+    };
+
+    lab.draw = [&](Canvas& canvas, const Stage& stage) {
+        last_stage = stage;
+        canvas.fill_rect(stage.at, stage.size, stage.theme.background());
+        const std::string params = "   dt " + num("%.3g", st.s.dt) + "   epsilon " +
+                                   num("%.0e", st.s.epsilon) + "   +/- tunes " +
+                                   (v.sphere ? "epsilon" : "dt") + " (Tab)";
+        if (st.heatmaps) {
+            draw_heatmaps(canvas, stage);
+            return "heatmaps   scene: " + st.field.name + params;
+        }
+        draw_ray(canvas, stage);
+        return std::string(v.sphere ? "sphere tracing" : "fixed steps") +
+               "   scene: " + st.field.name + params;
+    };
+
+    lab.steps = [&]() {
+        Steps s;
+        if (st.heatmaps) return s;
+        s.unit = "one SDF evaluation of the march";
+        s.code_title = v.sphere ? "sphere tracing (lab02.t2)" : "fixed steps (lab02.t1)";
+        s.code = march_code(v.sphere);
+        auto r = ray_job.latest();
+        if (!r || !ray_job.fresh()) {
+            s.pending = "recording the march…";
+            return s;
+        }
+        const auto& samples = shown_samples(*r);
+        const RayResult res = shown_result(*r);
+        s.count = int(samples.size());
+        s.at = std::clamp(v.step, 0, s.count);
+        const std::string var = v.sphere ? "epsilon" : "dt";
+        const std::string val = v.sphere ? num("%.0e", st.s.epsilon) : num("%.3g", st.s.dt);
+        if (s.at == 0) {
+            s.line = 0;
+            s.values = {{"t", "0"}, {var, val}};
+            s.description = "Before the first evaluation: the march starts at the eye, t = 0.";
+            return s;
+        }
+        const Sample& now = samples[size_t(s.at - 1)];
+        s.values = {{"i", std::to_string(s.at)},
+                    {"t", t_text(now.t)},
+                    {"d", num("%.4g", now.d)},
+                    {var, val}};
+        const bool last = s.at == s.count;
+        if (!last) {
+            const float next = samples[size_t(s.at)].t;
+            s.line = 5;
+            s.values.push_back({"next t", t_text(next)});
+            s.description = "Evaluation " + std::to_string(s.at) +
+                            " at t = " + t_text(now.t, "%.4g") + ": d = " + num("%.3g", now.d) +
+                            (v.sphere ? " is not below epsilon, so step by d: t = "
+                                      : " is positive (outside), so step by dt: t = ") +
+                            t_text(next, "%.4g") + ".";
+            return s;
+        }
+        if (std::isfinite(r->t_true)) s.values.push_back({"t_true", num("%.6g", r->t_true)});
+        switch (res.reason) {
+        case StopReason::bad_value: s.line = 3; break;
+        case StopReason::hit: s.line = 4; break;
+        case StopReason::miss: s.line = 6; break;
+        case StopReason::budget: s.line = 7; break;
+        }
+        s.description =
+            "Evaluation " + std::to_string(s.at) + ", the last: the march stops, " +
+            kit::stop_reason_name(res.reason) + " at t = " + num("%.5g", res.t) +
+            (res.reason == StopReason::miss ? " (t_max " + num("%.3g", st.s.t_max) + ")" : "") +
+            ".";
+        return s;
+    };
+    lab.seek = [&](int n) { v.step = n; };
+
+    lab.inspect = [&](vec2 p) -> std::optional<Inspection> {
+        auto pixel_of = [](const Box& b, vec2 q, int w, int h) {
+            vec2 f = (q - b.at) / b.size;
+            return ivec2(std::clamp(int(f.x * w), 0, w - 1), std::clamp(int(f.y * h), 0, h - 1));
+        };
+        if (st.heatmaps) {
+            auto a = heat_yours.latest(), b = heat_engine.latest();
+            for (int row = 0; row < 2; ++row)
+                for (int m = 0; m < 2; ++m) {
+                    const Box& box = heat_at.cell[row][m];
+                    if (!box.contains(p)) continue;
+                    Inspection in;
+                    in.marker = p;
+                    in.lines.push_back(m == 0 ? "fixed steps" : "sphere tracing");
+                    for (auto h : {a, b}) {
+                        if (!h) continue;
+                        const Frame& fr = h->frame[m];
+                        ivec2 q = pixel_of(box, p, fr.t.width, fr.t.height);
+                        in.lines.push_back(
+                            std::string(h == a && !fr.engine ? "yours " : "engine") + ": t " +
+                            num("%.4g", fr.t.at(q.x, q.y)) + ", " +
+                            num("%.0f", fr.steps.at(q.x, q.y)) + " steps, " +
+                            kit::stop_reason_name(StopReason(int(fr.reason.at(q.x, q.y)))));
+                    }
+                    return in;
+                }
+            return std::nullopt;
+        }
+        auto r = ray_job.latest();
+        if (!r || !ray_at.slice.contains(p)) return std::nullopt;
+        const kit::SlicePlane& plane = r->plane;
+        const Box& box = ray_at.slice;
+        const float px = plane.pixel_size(int(box.size.x));
+        const vec2 uv(plane.lo.x + (p.x - box.at.x) * px, plane.hi.y - (p.y - box.at.y) * px);
+        ivec2 q = pixel_of(box, p, r->values.width, r->values.height);
+        Inspection in;
+        in.marker = p;
+        const auto& samples = shown_samples(*r);
+        const int shown = std::min<int>(v.step, int(samples.size()));
+        for (int i = 0; i < shown; ++i) {
+            vec2 at = box.at + vec2((samples[i].t - plane.lo.x) / px, (plane.hi.y) / px);
+            if (length(at - p) < 10 * last_stage.theme.scale) {
+                in.marker = at;
+                in.lines = {"evaluation " + std::to_string(i + 1),
+                            "t = " + t_text(samples[i].t, "%.6g"),
+                            "d = " + num("%.5g", samples[i].d)};
+                return in;
+            }
+        }
+        in.lines = {"t = " + num("%.4g", uv.x) + " along the ray",
+                    "off the ray: " + num("%.3g", uv.y),
+                    "d = " + num("%.4g", r->values.at(q.x, q.y)) + " (engine's field)"};
+        return in;
     };
     run_window(window_options(kInfo, o), lab);
     return 0;
