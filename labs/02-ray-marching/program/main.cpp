@@ -191,35 +191,36 @@ std::string t_text(float t, const char* f = "%.5g");
 
 /// The heatmaps of one party (yours or the engine's), traced on a camera sized to the panels.
 struct Heat {
-    Frame frame[2];  ///< fixed steps, sphere tracing
-    Image steps_rgb[2], reason_rgb[2];
-    std::string standing_in[2];  ///< the task the engine's marcher stood in for, or ""
+    Frame frame;
+    Image steps_rgb, reason_rgb;
+    std::string standing_in;  ///< the task the engine's marcher stood in for, or ""
     Camera camera;
     float max_steps = 255;
 };
 
-Heat trace_heat(Field f, MarchSettings s, Camera cam, bool engine) {
+/// One marcher over every pixel: yours (the engine's when yours is not done yet) or the engine's.
+Heat trace_heat(Field f, MarchSettings s, Camera cam, bool engine, bool sphere) {
     f.camera = cam;
     Heat h;
     h.camera = cam, h.max_steps = float(s.max_steps);
-    for (int m = 0; m < 2; ++m) {
-        const bool sphere = m == 1;
-        Frame& fr = h.frame[m];
-        if (!engine) {
-            fr = trace_frame(f, [s, sphere](const Sdf& sdf, const Ray& r) {
-                return sphere ? sphere_trace(sdf, r, s) : fixed_step_march(sdf, r, s);
-            });
-            h.standing_in[m] = fr.unfinished;
-        }
-        if (engine || !fr.unfinished.empty()) {
-            fr = trace_frame(f, engine_marcher(sphere, s));
-            fr.engine = true;
-        }
-        h.steps_rgb[m] = steps_image(fr, h.max_steps);
-        h.reason_rgb[m] = reason_image(fr.reason);
+    if (!engine) {
+        h.frame = trace_frame(f, [s, sphere](const Sdf& sdf, const Ray& r) {
+            return sphere ? sphere_trace(sdf, r, s) : fixed_step_march(sdf, r, s);
+        });
+        h.standing_in = h.frame.unfinished;
     }
+    if (engine || !h.frame.unfinished.empty()) {
+        h.frame = trace_frame(f, engine_marcher(sphere, s));
+        h.frame.engine = true;
+    }
+    h.steps_rgb = steps_image(h.frame, h.max_steps);
+    h.reason_rgb = reason_image(h.frame.reason);
     return h;
 }
+
+/// The heatmaps' passes: 1/16 of the size first (a scene of many primitives costs seconds even
+/// at 1/8), then 1/4, 1/2 and full.
+constexpr int kHeatDivisors[] = {16, 4, 2, 1};
 
 /// The camera for a picture of `size` pixels: a narrower picture than the field's camera gets a
 /// taller field of view, so it shows as much across.
@@ -340,7 +341,7 @@ int program(const LabOptions& o) {
     State st = initial(o);
     if (o.mode == LabOptions::Mode::headless) return headless(o, st);
     if (o.mode == LabOptions::Mode::report) return run_report(o);
-    kit::Background<Heat> heat_yours, heat_engine;
+    kit::Background<Heat> heat[2][2];  // [yours, engine's][fixed steps, sphere tracing]
     kit::Background<RayRec> ray_job;
     HeatLayout heat_at;
     RayLayout ray_at;
@@ -348,8 +349,8 @@ int program(const LabOptions& o) {
     // The difference images, computed once per pair of results.
     struct HeatDiff {
         const Heat *a = nullptr, *b = nullptr;
-        Image steps[2], reason[2];
-    } diff;
+        Image steps, reason;
+    } diff[2];
 
     RayView& v = st.ray;  // its settings are st.s: one set for both views
     auto set_param = [&](bool up) {
@@ -397,11 +398,11 @@ int program(const LabOptions& o) {
                 notify("the heatmaps have no steps: 2 shows one ray, step by step");
             }
         } else if (in.kind == Input::Kind::click && st.heatmaps) {  // a pixel of any panel
-            auto h = heat_yours.latest() ? heat_yours.latest() : heat_engine.latest();
-            if (!h) return;
             for (auto& row : heat_at.cell)
-                for (const Box& b : row)
-                    if (b.contains(in.mouse)) {
+                for (int m = 0; m < 2; ++m)
+                    if (const Box& b = row[m]; b.contains(in.mouse)) {
+                        auto h = heat[0][m].latest() ? heat[0][m].latest() : heat[1][m].latest();
+                        if (!h) return;
                         vec2 q = (in.mouse - b.at) / b.size;
                         v.ray = h->camera.ray(q.x * h->camera.width, q.y * h->camera.height);
                         v.step = 1, st.heatmaps = false;
@@ -424,88 +425,91 @@ int program(const LabOptions& o) {
         const Theme& t = stage.theme;
         heat_at = heat_layout(stage);
         const Camera cam = fill_camera(st.field.camera, heat_at.render);
-        const std::string key = settings_key(st.field, st.s) + " " + std::to_string(cam.width) +
-                                "x" + std::to_string(cam.height);
         const Field f = st.field;
         const MarchSettings s = st.s;
-        const int passes = progressive_passes(cam.width, cam.height);
-        auto job = [f, s, cam, passes](bool engine) {
-            return [f, s, cam, passes, engine](int pass) {
-                Camera c = cam;
-                const int div = progressive_divisor(pass, passes);
-                c.width = std::max(1, cam.width / div), c.height = std::max(1, cam.height / div);
-                return trace_heat(f, s, c, engine);
-            };
-        };
         const bool want_yours = stage.compare != Compare::reference,
                    want_engine = stage.compare != Compare::yours;
-        if (want_yours)
-            heat_yours.want(key, {"marching every pixel with your code", "lab02.t1 lab02.t2"},
-                            passes, job(false));
-        if (want_engine)
-            heat_engine.want(key, {"marching every pixel with the engine", ""}, passes, job(true));
-        auto a = heat_yours.latest(), b = heat_engine.latest();
         const bool difference = stage.compare == Compare::difference;
-        auto shown = stage.compare == Compare::reference ? b : a;
-        bool ready = difference ? a && b && a->camera.width == b->camera.width &&
-                                      a->camera.height == b->camera.height
-                                : bool(shown);
-        const bool done =
-            (!want_yours || heat_yours.finished()) && (!want_engine || heat_engine.finished());
         const char* method[2] = {"fixed steps", "sphere tracing"};
-        if (!ready) {
-            draw_waiting(c, stage.at, stage.size, "marching every pixel…", t);
-            return;
-        }
-        if (difference && (diff.a != a.get() || diff.b != b.get())) {
-            diff.a = a.get(), diff.b = b.get();
-            for (int m = 0; m < 2; ++m) {
-                const Frame &fa = a->frame[m], &fb = b->frame[m];
+        const char* task[2] = {"lab02.t1", "lab02.t2"};
+        std::shared_ptr<const Heat> shown[2];
+        for (int m = 0; m < 2; ++m) {
+            const bool sphere = m == 1;
+            // Each marcher's key holds only what it reads: fixed steps dt, sphere tracing epsilon.
+            const std::string key = st.field.name +
+                                    (sphere ? num(" eps %.9g", s.epsilon) : num(" dt %.9g", s.dt)) +
+                                    num(" steps %.0f", s.max_steps) + num(" tmax %.9g", s.t_max) +
+                                    num(" %.0f", cam.width) + num("x%.0f", cam.height);
+            auto job = [f, s, cam, sphere](bool engine) {
+                return [f, s, cam, sphere, engine](int pass) {
+                    Camera c = cam;
+                    const int div = kHeatDivisors[pass];
+                    c.width = std::max(1, cam.width / div),
+                    c.height = std::max(1, cam.height / div);
+                    return trace_heat(f, s, c, engine, sphere);
+                };
+            };
+            if (want_yours)
+                heat[0][m].want(key,
+                                {std::string("marching every pixel, your ") + method[m], task[m]},
+                                4, job(false));
+            if (want_engine)
+                heat[1][m].want(
+                    key, {std::string("marching every pixel, the engine's ") + method[m], ""}, 4,
+                    job(true));
+            auto a = heat[0][m].latest(), b = heat[1][m].latest();
+            shown[m] = stage.compare == Compare::reference ? b : a;
+            const Box &top = heat_at.cell[0][m], &bottom = heat_at.cell[1][m];
+            const bool ready = difference ? a && b && a->camera.width == b->camera.width &&
+                                                a->camera.height == b->camera.height
+                                          : bool(shown[m]);
+            if (!ready) {
+                draw_waiting(c, top.at, bottom.at + bottom.size - top.at,
+                             std::string("marching every pixel: ") + method[m] + "…", t);
+                continue;
+            }
+            const bool done =
+                (!want_yours || heat[0][m].finished()) && (!want_engine || heat[1][m].finished());
+            if (difference && (diff[m].a != a.get() || diff[m].b != b.get())) {
+                diff[m].a = a.get(), diff[m].b = b.get();
+                const Frame &fa = a->frame, &fb = b->frame;
                 Image d(fa.steps.width, fa.steps.height, 1);
-                diff.reason[m] = Image(d.width, d.height, 3);
+                diff[m].reason = Image(d.width, d.height, 3);
                 for (int y = 0; y < d.height; ++y)
                     for (int x = 0; x < d.width; ++x) {
                         d.at(x, y) =
                             std::max(1.0f, std::abs(fa.steps.at(x, y) - fb.steps.at(x, y)));
                         const bool same = fa.reason.at(x, y) == fb.reason.at(x, y);
-                        diff.reason[m].set_rgb(
+                        diff[m].reason.set_rgb(
                             x, y,
                             same ? vec3(0.0f) : reason_colour(StopReason(int(fa.reason.at(x, y)))));
                     }
-                diff.steps[m] = apply_colormap(d, {1.0f, a->max_steps, Colormap::magma, true});
+                diff[m].steps = apply_colormap(d, {1.0f, a->max_steps, Colormap::magma, true});
             }
-        }
-        for (int m = 0; m < 2; ++m) {
-            const Frame& fr = shown->frame[m];
-            const bool lit = (m == 1) == v.sphere;
-            const std::string param = m == 0 ? " (dt " + num("%.3g", s.dt) + ")"
-                                             : " (eps " + num("%.0e", s.epsilon) + ")";
-            std::string whose = difference ? "|yours - engine|"
-                                : fr.engine
-                                    ? (shown == a && !a->standing_in[m].empty()
-                                           ? "engine — " + a->standing_in[m] + " is not done yet"
-                                           : "engine")
-                                    : "yours";
-            title_above(c, t, heat_at.cell[0][m], std::string(method[m]) + param + ": " + whose,
-                        lit);
-            c.image(difference ? diff.steps[m] : shown->steps_rgb[m], heat_at.cell[0][m].at,
-                    heat_at.cell[0][m].size);
-            title_above(c, t, heat_at.cell[1][m],
+            const Frame& fr = shown[m]->frame;
+            const bool lit = sphere == v.sphere;
+            const std::string param = sphere ? " (eps " + num("%.0e", s.epsilon) + ")"
+                                             : " (dt " + num("%.3g", s.dt) + ")";
+            const std::string whose = difference   ? "|yours - engine|"
+                                      : !fr.engine ? "yours"
+                                      : shown[m] == a && !a->standing_in.empty()
+                                          ? "engine — " + a->standing_in + " is not done yet"
+                                          : "engine";
+            title_above(c, t, top, std::string(method[m]) + param + ": " + whose, lit);
+            c.image(difference ? diff[m].steps : shown[m]->steps_rgb, top.at, top.size);
+            title_above(c, t, bottom,
                         (difference ? "where the stop reasons differ" : "why each ray stopped") +
                             std::string(", ") + num("%.0f", fr.evaluations / 1000.0) +
                             "k evaluations",
                         false);
-            c.image(difference ? diff.reason[m] : shown->reason_rgb[m], heat_at.cell[1][m].at,
-                    heat_at.cell[1][m].size);
-            if (!done)
-                c.label(heat_at.cell[0][m].at + vec2(8.0f, float(t.small() * 1.4)), "refining…",
-                        t.small());
+            c.image(difference ? diff[m].reason : shown[m]->reason_rgb, bottom.at, bottom.size);
+            if (!done) c.label(top.at + vec2(8.0f, float(t.small() * 1.4)), "refining…", t.small());
         }
         // The colour key: the steps' colorbar, then the stop reasons' swatches.
         const Box& top = heat_at.cell[0][1];
         const float bw = float(t.small()), bh = top.size.y - float(t.small() * 2.5);
         c.colorbar(heat_at.key_at + vec2(0.0f, float(t.small() * 1.6)), vec2(bw, bh),
-                   {1.0f, shown->max_steps, Colormap::magma, true},
+                   {1.0f, float(s.max_steps), Colormap::magma, true},
                    difference ? "|d steps|" : "steps", 5, difference ? "" : "budget");
         float y = heat_at.cell[1][1].at.y + float(t.small());
         for (int r = 0; r < 4; ++r) {
@@ -613,9 +617,9 @@ int program(const LabOptions& o) {
     lab.draw = [&](Canvas& canvas, const Stage& stage) {
         last_stage = stage;
         canvas.fill_rect(stage.at, stage.size, stage.theme.background());
-        const std::string params = "   dt " + num("%.3g", st.s.dt) + "   epsilon " +
-                                   num("%.0e", st.s.epsilon) + "   +/- tunes " +
-                                   (v.sphere ? "epsilon" : "dt") + " (Tab)";
+        const std::string params = "   dt " + num("%.3g", st.s.dt) + (v.sphere ? "" : " (+/-)") +
+                                   "   epsilon " + num("%.0e", st.s.epsilon) +
+                                   (v.sphere ? " (+/-)" : "");
         if (st.heatmaps) {
             draw_heatmaps(canvas, stage);
             return "heatmaps   scene: " + st.field.name + params;
@@ -658,11 +662,11 @@ int program(const LabOptions& o) {
             const float next = samples[size_t(s.at)].t;
             s.line = 5;
             s.values.push_back({"next t", t_text(next)});
-            s.description = "Evaluation " + std::to_string(s.at) +
-                            " at t = " + t_text(now.t, "%.4g") + ": d = " + num("%.3g", now.d) +
+            s.description = "Evaluation " + std::to_string(s.at) + " at t = " + t_text(now.t) +
+                            ": d = " + num("%.3g", now.d) +
                             (v.sphere ? " is not below epsilon, so step by d: t = "
                                       : " is positive (outside), so step by dt: t = ") +
-                            t_text(next, "%.4g") + ".";
+                            t_text(next) + ".";
             return s;
         }
         if (std::isfinite(r->t_true)) s.values.push_back({"t_true", num("%.6g", r->t_true)});
@@ -687,7 +691,6 @@ int program(const LabOptions& o) {
             return ivec2(std::clamp(int(f.x * w), 0, w - 1), std::clamp(int(f.y * h), 0, h - 1));
         };
         if (st.heatmaps) {
-            auto a = heat_yours.latest(), b = heat_engine.latest();
             for (int row = 0; row < 2; ++row)
                 for (int m = 0; m < 2; ++m) {
                     const Box& box = heat_at.cell[row][m];
@@ -695,9 +698,10 @@ int program(const LabOptions& o) {
                     Inspection in;
                     in.marker = p;
                     in.lines.push_back(m == 0 ? "fixed steps" : "sphere tracing");
+                    auto a = heat[0][m].latest(), b = heat[1][m].latest();
                     for (auto h : {a, b}) {
                         if (!h) continue;
-                        const Frame& fr = h->frame[m];
+                        const Frame& fr = h->frame;
                         ivec2 q = pixel_of(box, p, fr.t.width, fr.t.height);
                         in.lines.push_back(
                             std::string(h == a && !fr.engine ? "yours " : "engine") + ": t " +

@@ -2,6 +2,7 @@
 // reasons, and the 2D step-by-step view of one ray (which runs the real marcher, recorded).
 #include "views.hpp"
 
+#include "kit/background.hpp"
 #include "kit/colormap.hpp"
 #include "kit/intersect.hpp"
 #include "kit/plot.hpp"
@@ -86,6 +87,7 @@ Frame trace_frame(const Field& f, const Marcher& march, int threads) {
                 long n = 0;
                 for (int y = y0; y < y1; ++y)
                     for (int x = x0; x < x1; ++x) {
+                        kit::cancel_point();  // a pixel of a heavy scene can take milliseconds
                         RayResult r = march(f.sdf, cam.ray(float(x) + 0.5f, float(y) + 0.5f));
                         out.t.at(x, y) = r.t, out.steps.at(x, y) = float(r.steps);
                         out.reason.at(x, y) = float(int(r.reason));
