@@ -110,7 +110,12 @@ Shot render_shot(const Scene& scene, Camera cam) {
     const TraceHealth health = trace_health(s.engine, ts, cam);
     if (!health.ok()) s.hint = health.hint();
     const Node& root = scene.root;
-    s.yours = render([&](vec3 p) { return eval_tree(root, p, mix.ops); }, cam, ts);
+    s.yours = render(
+        [&](vec3 p) {
+            cancel_point();  // your functions are slow: a tile may take long; Esc must not wait
+            return eval_tree(root, p, mix.ops);
+        },
+        cam, ts);
     s.diff = difference_heatmap(s.yours.shaded, s.engine.shaded, 4.0f, &s.diff_scale);
     return s;
 }
@@ -149,8 +154,12 @@ FieldSlice slice_field(const Scene& scene, SlicePlane plane, ivec2 size) {
     Program reference(root);
     for (int k = 0; k < 2; ++k) s.f[k] = Image(size.x, size.y, 1), s.grad[k] = s.f[k];
     sample_with_gradient(reference, plane, s.f[1], s.grad[1]);
-    sample_with_gradient([&](vec3 p) { return eval_tree(root, p, mix.ops); }, plane, s.f[0],
-                         s.grad[0]);
+    sample_with_gradient(
+        [&](vec3 p) {
+            cancel_point();
+            return eval_tree(root, p, mix.ops);
+        },
+        plane, s.f[0], s.grad[0]);
     const float px = plane.pixel_size(size.x);
     Image df(size.x, size.y, 1), dg = df;
     for (int k = 0; k < 2; ++k) {
@@ -433,8 +442,15 @@ int program(const LabOptions& o) {
                          w.view == View::render ? "rendering…" : "sampling the slice…", t);
             return hud;
         }
-        canvas.text(pic.title, title + (finished ? "" : "   refining…"), t.body(), t.ink(),
-                    Canvas::Align::left, true);
+        {  // the title, smaller when long, never below the smallest size
+            const std::string text = title + (finished ? "" : "   refining…");
+            const double width = canvas.text_width(text, t.body(), true),
+                         size = std::max(
+                             t.small(), t.body() * std::min(1.0, (stage.size.x -
+                                                                  2 * (pic.box.at.x - stage.at.x)) /
+                                                                     width));
+            canvas.text(pic.title, text, size, t.ink(), Canvas::Align::left, true);
+        }
         canvas.image(*img, pic.box.at, pic.box.size);
         if (scale)
             canvas.colorbar(pic.key,
@@ -493,7 +509,9 @@ int program(const LabOptions& o) {
                 const TraceImages& ti = k ? r->engine : r->yours;
                 const ivec2 q = pixel(ti.depth);
                 const auto why = StopReason(int(ti.reason.at(q.x, q.y)));
-                in.lines.push_back(std::string(k ? "engine: " : "yours:  ") +
+                in.lines.push_back(std::string(k                                 ? "engine: "
+                                               : r->owner.rfind("yours", 0) == 0 ? "yours:  "
+                                                                                 : "shown:  ") +
                                    (why == StopReason::hit
                                         ? "t = " + num("%.4g", ti.depth.at(q.x, q.y))
                                         : std::string(stop_reason_name(why))) +
