@@ -452,6 +452,10 @@ int program(const LabOptions& o) {
             canvas.text(pic.title, text, size, t.ink(), Canvas::Align::left, true);
         }
         canvas.image(*img, pic.box.at, pic.box.size);
+        canvas.rect(pic.box.at, pic.box.size, t.muted(), 1);  // a black picture still shows
+        if (scale && t.high_contrast)  // the colorbar's labels are dark: give them a light ground
+            canvas.fill_rect(pic.key - vec2(float(t.small() * 0.3), float(t.small() * 1.6)),
+                             vec2(float(t.small() * 5.2), pic.box.size.y), vec3(1.0f));
         if (scale)
             canvas.colorbar(pic.key,
                             vec2(float(t.small()), pic.box.size.y - float(t.small() * 2.5)), *scale,

@@ -503,11 +503,16 @@ int program(const LabOptions& o) {
                             "k evaluations",
                         false);
             c.image(difference ? diff[m].reason : shown[m]->reason_rgb, bottom.at, bottom.size);
+            c.rect(top.at, top.size, t.muted(), 1), c.rect(bottom.at, bottom.size, t.muted(), 1);
             if (!done) c.label(top.at + vec2(8.0f, float(t.small() * 1.4)), "refining…", t.small());
         }
         // The colour key: the steps' colorbar, then the stop reasons' swatches.
         const Box& top = heat_at.cell[0][1];
         const float bw = float(t.small()), bh = top.size.y - float(t.small() * 2.5);
+        if (t.high_contrast)  // the colorbar's labels are dark: give them a light ground
+            c.fill_rect(heat_at.key_at - vec2(float(t.small() * 0.3), 0.0f),
+                        vec2(float(t.small() * 7.2), top.size.y + float(t.small() * 1.2)),
+                        vec3(1.0f));
         c.colorbar(heat_at.key_at + vec2(0.0f, float(t.small() * 1.6)), vec2(bw, bh),
                    {1.0f, float(s.max_steps), Colormap::magma, true},
                    difference ? "|d steps|" : "steps", 5, difference ? "" : "budget");
