@@ -38,13 +38,16 @@ const LabInfo kInfo{
     "out/lab02",
     {"1 / 2  heatmaps / one ray in a slice", "Tab  fixed steps <-> sphere tracing",
      "+/-  dt (fixed) or epsilon (sphere), both views", "click (heatmaps)  that pixel's ray",
-     "click / drag (slice)  move the eye / aim", "mouse  t, steps, why it stopped; d, t"}};
+     "click / drag (slice)  move the eye / aim", "wheel (slice)  zoom about the cursor",
+     "mouse  t, steps, why it stopped; d, t"}};
 
 struct State {
     Field field;
     MarchSettings s;  // t_max 20: the classic scene lies within 16 of the eye
     RayView ray;
     bool heatmaps = false;
+    float zoom = 1.0f;  ///< the ray view's slice: magnified this much (the wheel) ...
+    vec2 focus{0.0f};   ///< ... about this point (t along the ray, offset), when zoom > 1
 };
 
 MarchSettings lab_settings(const Field& f) {
@@ -268,7 +271,7 @@ struct RayRec {
     double t_true = NAN;
 };
 
-RayRec record_ray(const Field& f, const RayView& v, vec2 box, int divisor) {
+RayRec record_ray(const Field& f, const RayView& v, vec2 box, int divisor, float zoom, vec2 focus) {
     RayRec r;
     r.yours = record_march(f, v, &r.yours_result, &r.engine_stood_in);
     auto rec = [&](vec3 p) {
@@ -286,6 +289,10 @@ RayRec record_ray(const Field& f, const RayView& v, vec2 box, int divisor) {
     float u_hi = res.reason == StopReason::hit ? std::clamp(res.t * 1.3f, 3.0f, 40.0f) : 16.0f;
     float half_v = 0.5f * (u_hi + 0.5f) * box.y / box.x;
     plane.lo = vec2(-0.5f, -half_v), plane.hi = vec2(u_hi, half_v);
+    if (zoom > 1.0f) {  // the wheel's window: the same aspect, `zoom` times smaller, about focus
+        const vec2 half = 0.5f * (plane.hi - plane.lo) / zoom;
+        plane.lo = focus - half, plane.hi = focus + half;
+    }
     const int w = std::max(1, int(box.x / 2) / divisor), h = std::max(1, int(box.y / 2) / divisor);
     r.values = kit::sample_slice(f.sdf, plane, w, h);
     r.colour = kit::colour_slice(r.values, 0.5f, plane.pixel_size(w));
@@ -405,7 +412,7 @@ int program(const LabOptions& o) {
                         if (!h) return;
                         vec2 q = (in.mouse - b.at) / b.size;
                         v.ray = h->camera.ray(q.x * h->camera.width, q.y * h->camera.height);
-                        v.step = 1, st.heatmaps = false;
+                        v.step = 1, st.heatmaps = false, st.zoom = 1;
                         notify("the ray of that pixel (1: back to the heatmaps)");
                     }
         } else if ((in.kind == Input::Kind::click || in.kind == Input::Kind::drag) &&
@@ -417,7 +424,19 @@ int program(const LabOptions& o) {
             vec3 p = plane.point({plane.lo.x + uv.x, plane.hi.y - uv.y});
             if (in.kind == Input::Kind::click) v.ray.origin = p;
             else if (length(p - v.ray.origin) > 1e-3f) v.ray.dir = normalize(p - v.ray.origin);
-            v.step = 1;
+            v.step = 1, st.zoom = 1;
+        } else if (in.kind == Input::Kind::wheel && !st.heatmaps &&
+                   ray_at.slice.contains(in.mouse)) {  // zoom about the point under the cursor
+            auto r = ray_job.latest();
+            if (!r) return;
+            const kit::SlicePlane& plane = r->plane;
+            const float px = plane.pixel_size(int(ray_at.slice.size.x));
+            const vec2 d = in.mouse - ray_at.slice.at;
+            const vec2 under(plane.lo.x + d.x * px, plane.hi.y - d.y * px);
+            const vec2 centre = 0.5f * (plane.lo + plane.hi);
+            const float zoom = std::clamp(st.zoom * (in.wheel > 0 ? 1.25f : 0.8f), 1.0f, 1e4f);
+            st.focus = under + (centre - under) * (st.zoom / zoom), st.zoom = zoom;
+            notify(zoom == 1.0f ? "the whole ray (zoom 1)" : "zoom x" + num("%.3g", zoom));
         }
     };
 
@@ -538,17 +557,21 @@ int program(const LabOptions& o) {
                num(" %.9g", v.ray.origin.y) + num(" %.9g", v.ray.origin.z) +
                num(" d %.9g", v.ray.dir.x) + num(" %.9g", v.ray.dir.y) + num(" %.9g", v.ray.dir.z) +
                (v.sphere ? " sphere " : " fixed ") + std::to_string(int(b.size.x)) + "x" +
-               std::to_string(int(b.size.y));
+               std::to_string(int(b.size.y)) + num(" zoom %.6g", st.zoom) +
+               num(" at %.9g", st.focus.x) + num(" %.9g", st.focus.y);
     };
     auto want_ray = [&](const Stage& stage) {
         v.settings = st.s;
         const Box b = ray_layout(stage).slice;
         const Field f = st.field;
         const RayView rv = v;
+        const float zoom = st.zoom;
+        const vec2 focus = st.focus;
         const int passes = progressive_passes(int(b.size.x / 2), int(b.size.y / 2));
         ray_job.want(ray_key(stage), {"recording the march", v.sphere ? "lab02.t2" : "lab02.t1"},
-                     passes, [f, rv, b, passes](int pass) {
-                         return record_ray(f, rv, b.size, progressive_divisor(pass, passes));
+                     passes, [f, rv, b, passes, zoom, focus](int pass) {
+                         return record_ray(f, rv, b.size, progressive_divisor(pass, passes), zoom,
+                                           focus);
                      });
     };
 
@@ -613,7 +636,7 @@ int program(const LabOptions& o) {
         all.markers = false, now.line = false;
         plot.series = {all, now};
         kit::draw_plot(c, ray_at.plot.at, ray_at.plot.size, plot);
-        std::string caption = "white: the surface f = 0, lines every 0.5; " +
+        std::string caption = "white: the surface f = 0, lines every 0.5; wheel: zoom; " +
                               std::string(v.sphere ? "circles: nothing is closer than d"
                                                    : "dots: the samples, dt apart");
         fit_text(c, t, ray_at.caption, caption, t.small(), box.size.x, t.muted(), false);
