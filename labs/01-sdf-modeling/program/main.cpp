@@ -40,8 +40,7 @@ const LabInfo kInfo{
     "out/lab01",
     {"Tab, 1 2 3  render / slice / |grad f| - 1", "+/-  move the slice plane (z)",
      "drag, arrows  orbit (render) / pan (slices)", "wheel  zoom the slices",
-     "mouse  t and steps (render); f and |grad f| (slices)",
-     "timeline  the opening scene, then one scene per task"}};
+     "mouse  t and steps (render); f and |grad f| (slices)"}};
 
 const char* kViewNames[] = {"render", "slice", "|grad f| - 1"};
 
@@ -341,6 +340,7 @@ int program(const LabOptions& o) {
                 else orbit(in.key == Key::left ? 0.26f : -0.26f);
             } else if (in.key == Key::up || in.key == Key::down) {
                 if (slice) pan(vec2(0.0f, in.key == Key::up ? -40.0f : 40.0f));
+                else notify("up / down pan the slices (Tab); left / right orbit here");
             }
         } else if (in.kind == Input::Kind::click) {
             drag_from = in.mouse, panning = pic.box.contains(in.mouse);
