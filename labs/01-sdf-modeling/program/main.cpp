@@ -254,15 +254,9 @@ ivec2 render_size(const Box& b) {
     return ivec2(std::max(1, int(b.size.x * k)), std::max(1, int(b.size.y * k)));
 }
 
-std::string num(const char* f, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, v);
-    return buf;
-}
-
 std::string key_of(const Scene& s) {
     const Camera& c = s.camera;
-    return s.name + num(" eye %.7g", c.eye.x) + num(" %.7g", c.eye.y) + num(" %.7g", c.eye.z);
+    return s.name + fmt(c.eye.x, " eye %.7g") + fmt(c.eye.y, " %.7g") + fmt(c.eye.z, " %.7g");
 }
 
 int program(const LabOptions& o) {
@@ -330,7 +324,7 @@ int program(const LabOptions& o) {
             } else if (in.key == Key::plus || in.key == Key::minus) {
                 w.slice_z += in.key == Key::plus ? 0.1f : -0.1f;
                 if (std::abs(w.slice_z) < 1e-4f) w.slice_z = 0;
-                notify("slice z = " + num("%.2f", w.slice_z) +
+                notify("slice z = " + fmt(w.slice_z, "%.2f") +
                        (slice ? "" : " (the slice views show it: Tab)"));
             } else if (in.key == Key::reset) {
                 go_to(first), w.view = View::render, w.slice_z = 0;
@@ -357,7 +351,7 @@ int program(const LabOptions& o) {
             const float k = in.wheel > 0 ? 0.8f : 1.25f;
             const float h = std::clamp(w.half_h * k, 0.05f, 50.0f);
             w.centre = under + (w.centre - under) * (h / w.half_h), w.half_h = h;
-            notify("zoom: the slice is " + num("%.3g", 2 * half_height(pic.box)) + " units high");
+            notify("zoom: the slice is " + fmt(2 * half_height(pic.box), "%.3g") + " units high");
         }
     };
 
@@ -369,7 +363,7 @@ int program(const LabOptions& o) {
         const ivec2 size = render_size(pic.box);
         const std::string hud = std::string("view: ") + kViewNames[int(w.view)] +
                                 "   scene: " + w.scene.name +
-                                "   slice z = " + num("%.2f", w.slice_z);
+                                "   slice z = " + fmt(w.slice_z, "%.2f");
         const std::string whose_tasks = "lab01.t1 lab01.t2 lab01.t3 lab01.t4";
         const int passes = progressive_passes(size.x, size.y);
         std::string title, caption;
@@ -380,7 +374,7 @@ int program(const LabOptions& o) {
         if (w.view == View::render) {
             const Camera cam = fill_camera(w.scene.camera, size);
             const Scene scene = w.scene;
-            shot.want(key_of(w.scene) + num(" %.0f", size.x) + num("x%.0f", size.y),
+            shot.want(key_of(w.scene) + fmt(size.x, " %.0f") + fmt(size.y, "x%.0f"),
                       {"rendering your scene and the engine's", whose_tasks}, passes,
                       [scene, cam, passes](int pass) {
                           Camera c = cam;
@@ -398,16 +392,16 @@ int program(const LabOptions& o) {
                     img = &r->diff, title = "|yours - engine| x4 (" + r->owner + ")",
                     scale = r->diff_scale, scale_title = "x4";
                 caption = "scene '" + w.scene.name + "': sphere traced, eps " +
-                          num("%.2g", r->epsilon) + ", 255 steps" +
+                          fmt(r->epsilon, "%.2g") + ", 255 steps" +
                           (r->hint.empty() ? "" : "; " + r->hint) + "; drag: orbit";
                 title = "render — " + title;
             }
         } else {
             const SlicePlane plane = plane_of(pic.box);
             const Scene scene = w.scene;
-            field.want(key_of(w.scene) + num(" z %.4f", w.slice_z) + num(" c %.6g", w.centre.x) +
-                           num(" %.6g", w.centre.y) + num(" h %.6g", w.half_h) +
-                           num(" %.0f", size.x) + num("x%.0f", size.y),
+            field.want(key_of(w.scene) + fmt(w.slice_z, " z %.4f") + fmt(w.centre.x, " c %.6g") +
+                           fmt(w.centre.y, " %.6g") + fmt(w.half_h, " h %.6g") +
+                           fmt(size.x, " %.0f") + fmt(size.y, "x%.0f"),
                        {"sampling f and its gradient on the slice", whose_tasks}, passes,
                        [scene, plane, size, passes](int pass) {
                            const int d = progressive_divisor(pass, passes);
@@ -431,7 +425,7 @@ int program(const LabOptions& o) {
                 } else {
                     img = &r->field_rgb[k], title = "f on the slice — " + who;
                 }
-                title += ", z = " + num("%.2f", w.slice_z);
+                title += ", z = " + fmt(w.slice_z, "%.2f");
                 caption = grad ? "dark: an exact distance; bright: only a bound (or worse)"
                                : "iso-lines every 0.25; white: the surface f = 0";
                 caption += "; wheel: zoom, drag: pan";
@@ -517,9 +511,9 @@ int program(const LabOptions& o) {
                                                : r->owner.rfind("yours", 0) == 0 ? "yours:  "
                                                                                  : "shown:  ") +
                                    (why == StopReason::hit
-                                        ? "t = " + num("%.4g", ti.depth.at(q.x, q.y))
+                                        ? "t = " + fmt(ti.depth.at(q.x, q.y), "%.4g")
                                         : std::string(stop_reason_name(why))) +
-                                   ", " + num("%.0f", ti.steps.at(q.x, q.y)) + " steps");
+                                   ", " + fmt(ti.steps.at(q.x, q.y), "%.0f") + " steps");
             }
             return in;
         }
@@ -527,12 +521,12 @@ int program(const LabOptions& o) {
         if (!r) return std::nullopt;
         const ivec2 q = pixel(r->f[0]);
         const vec3 at = r->plane.pixel_point(q.x, q.y, r->f[0].width, r->f[0].height);
-        in.lines = {"p = (" + num("%.3f", at.x) + ", " + num("%.3f", at.y) + ", " +
-                        num("%.2f", at.z) + ")",
-                    "f       = " + num("%.4f", r->f[0].at(q.x, q.y)) + "  engine " +
-                        num("%.4f", r->f[1].at(q.x, q.y)),
-                    "|grad f| = " + num("%.3f", r->grad[0].at(q.x, q.y)) + "  engine " +
-                        num("%.3f", r->grad[1].at(q.x, q.y))};
+        in.lines = {"p = (" + fmt(at.x, "%.3f") + ", " + fmt(at.y, "%.3f") + ", " +
+                        fmt(at.z, "%.2f") + ")",
+                    "f       = " + fmt(r->f[0].at(q.x, q.y), "%.4f") + "  engine " +
+                        fmt(r->f[1].at(q.x, q.y), "%.4f"),
+                    "|grad f| = " + fmt(r->grad[0].at(q.x, q.y), "%.3f") + "  engine " +
+                        fmt(r->grad[1].at(q.x, q.y), "%.3f")};
         return in;
     };
     run_window(window_options(kInfo, o), lab);

@@ -7,6 +7,7 @@
 #include "kit/cli.hpp"
 #include "kit/trace_health.hpp"
 #include "kit/figure.hpp"
+#include "kit/measure.hpp"
 #include "kit/window.hpp"
 #include "kit/background.hpp"
 #include "kit/colormap.hpp"
@@ -325,13 +326,7 @@ std::string settings_key(const Field& f, const MarchSettings& s) {
     return buf;
 }
 
-std::string num(const char* f, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, v);
-    return buf;
-}
-
-std::string t_text(float t, const char* f) { return num(f, std::abs(t) < 1e-6f ? 0.0 : t); }
+std::string t_text(float t, const char* f) { return fmt(std::abs(t) < 1e-6f ? 0.0 : t, f); }
 
 std::vector<std::string> march_code(bool sphere) {
     return {"t = 0",
@@ -366,14 +361,14 @@ int program(const LabOptions& o) {
             const float e = std::clamp(st.s.epsilon * k, 1e-7f, 0.5f);
             notify(e == st.s.epsilon
                        ? std::string("epsilon at its ") + (up ? "largest" : "smallest") + " (" +
-                             num("%.0e", e) + ")"
-                       : "epsilon " + num("%.0e", e));
+                             fmt(e, "%.0e") + ")"
+                       : "epsilon " + fmt(e, "%.0e"));
             st.s.epsilon = e;
         } else {
             const float dt = std::clamp(st.s.dt * k, 1e-3f, 2.0f);
             notify(dt == st.s.dt ? std::string("dt at its ") + (up ? "largest" : "smallest") +
-                                       " (" + num("%.3g", dt) + ")"
-                                 : "dt " + num("%.3g", dt));
+                                       " (" + fmt(dt, "%.3g") + ")"
+                                 : "dt " + fmt(dt, "%.3g"));
             st.s.dt = dt;
             st.s.max_steps = std::max(255, int(std::ceil(st.s.t_max / st.s.dt)));
         }
@@ -436,7 +431,7 @@ int program(const LabOptions& o) {
             const vec2 centre = 0.5f * (plane.lo + plane.hi);
             const float zoom = std::clamp(st.zoom * (in.wheel > 0 ? 1.25f : 0.8f), 1.0f, 1e4f);
             st.focus = under + (centre - under) * (st.zoom / zoom), st.zoom = zoom;
-            notify(zoom == 1.0f ? "the whole ray (zoom 1)" : "zoom x" + num("%.3g", zoom));
+            notify(zoom == 1.0f ? "the whole ray (zoom 1)" : "zoom x" + fmt(zoom, "%.3g"));
         }
     };
 
@@ -456,9 +451,9 @@ int program(const LabOptions& o) {
             const bool sphere = m == 1;
             // Each marcher's key holds only what it reads: fixed steps dt, sphere tracing epsilon.
             const std::string key = st.field.name +
-                                    (sphere ? num(" eps %.9g", s.epsilon) : num(" dt %.9g", s.dt)) +
-                                    num(" steps %.0f", s.max_steps) + num(" tmax %.9g", s.t_max) +
-                                    num(" %.0f", cam.width) + num("x%.0f", cam.height);
+                                    (sphere ? fmt(s.epsilon, " eps %.9g") : fmt(s.dt, " dt %.9g")) +
+                                    fmt(s.max_steps, " steps %.0f") + fmt(s.t_max, " tmax %.9g") +
+                                    fmt(cam.width, " %.0f") + fmt(cam.height, "x%.0f");
             auto job = [f, s, cam, sphere](bool engine) {
                 return [f, s, cam, sphere, engine](int pass) {
                     Camera c = cam;
@@ -507,8 +502,8 @@ int program(const LabOptions& o) {
             }
             const Frame& fr = shown[m]->frame;
             const bool lit = sphere == v.sphere;
-            const std::string param = sphere ? " (eps " + num("%.0e", s.epsilon) + ")"
-                                             : " (dt " + num("%.3g", s.dt) + ")";
+            const std::string param = sphere ? " (eps " + fmt(s.epsilon, "%.0e") + ")"
+                                             : " (dt " + fmt(s.dt, "%.3g") + ")";
             const std::string whose = difference   ? "|yours - engine|"
                                       : !fr.engine ? "yours"
                                       : shown[m] == a && !a->standing_in.empty()
@@ -518,7 +513,7 @@ int program(const LabOptions& o) {
             c.image(difference ? diff[m].steps : shown[m]->steps_rgb, top.at, top.size);
             title_above(c, t, bottom,
                         (difference ? "where the stop reasons differ" : "why each ray stopped") +
-                            std::string(", ") + num("%.0f", fr.evaluations / 1000.0) +
+                            std::string(", ") + fmt(fr.evaluations / 1000.0, "%.0f") +
                             "k evaluations",
                         false);
             c.image(difference ? diff[m].reason : shown[m]->reason_rgb, bottom.at, bottom.size);
@@ -553,12 +548,12 @@ int program(const LabOptions& o) {
 
     auto ray_key = [&](const Stage& stage) {
         const Box& b = ray_layout(stage).slice;
-        return settings_key(st.field, st.s) + num(" o %.9g", v.ray.origin.x) +
-               num(" %.9g", v.ray.origin.y) + num(" %.9g", v.ray.origin.z) +
-               num(" d %.9g", v.ray.dir.x) + num(" %.9g", v.ray.dir.y) + num(" %.9g", v.ray.dir.z) +
+        return settings_key(st.field, st.s) + fmt(v.ray.origin.x, " o %.9g") +
+               fmt(v.ray.origin.y, " %.9g") + fmt(v.ray.origin.z, " %.9g") +
+               fmt(v.ray.dir.x, " d %.9g") + fmt(v.ray.dir.y, " %.9g") + fmt(v.ray.dir.z, " %.9g") +
                (v.sphere ? " sphere " : " fixed ") + std::to_string(int(b.size.x)) + "x" +
-               std::to_string(int(b.size.y)) + num(" zoom %.6g", st.zoom) +
-               num(" at %.9g", st.focus.x) + num(" %.9g", st.focus.y);
+               std::to_string(int(b.size.y)) + fmt(st.zoom, " zoom %.6g") +
+               fmt(st.focus.x, " at %.9g") + fmt(st.focus.y, " %.9g");
     };
     auto want_ray = [&](const Stage& stage) {
         v.settings = st.s;
@@ -645,8 +640,8 @@ int program(const LabOptions& o) {
     lab.draw = [&](Canvas& canvas, const Stage& stage) {
         last_stage = stage;
         canvas.fill_rect(stage.at, stage.size, stage.theme.background());
-        const std::string params = "   dt " + num("%.3g", st.s.dt) + (v.sphere ? "" : " (+/-)") +
-                                   "   epsilon " + num("%.0e", st.s.epsilon) +
+        const std::string params = "   dt " + fmt(st.s.dt, "%.3g") + (v.sphere ? "" : " (+/-)") +
+                                   "   epsilon " + fmt(st.s.epsilon, "%.0e") +
                                    (v.sphere ? " (+/-)" : "");
         if (st.heatmaps) {
             draw_heatmaps(canvas, stage);
@@ -673,7 +668,7 @@ int program(const LabOptions& o) {
         s.count = int(samples.size());
         s.at = std::clamp(v.step, 0, s.count);
         const std::string var = v.sphere ? "epsilon" : "dt";
-        const std::string val = v.sphere ? num("%.0e", st.s.epsilon) : num("%.3g", st.s.dt);
+        const std::string val = v.sphere ? fmt(st.s.epsilon, "%.0e") : fmt(st.s.dt, "%.3g");
         if (s.at == 0) {
             s.line = 0;
             s.values = {{"t", "0"}, {var, val}};
@@ -683,7 +678,7 @@ int program(const LabOptions& o) {
         const Sample& now = samples[size_t(s.at - 1)];
         s.values = {{"i", std::to_string(s.at)},
                     {"t", t_text(now.t)},
-                    {"d", num("%.4g", now.d)},
+                    {"d", fmt(now.d, "%.4g")},
                     {var, val}};
         const bool last = s.at == s.count;
         if (!last) {
@@ -691,13 +686,13 @@ int program(const LabOptions& o) {
             s.line = 5;
             s.values.push_back({"next t", t_text(next)});
             s.description = "Evaluation " + std::to_string(s.at) + " at t = " + t_text(now.t) +
-                            ": d = " + num("%.3g", now.d) +
+                            ": d = " + fmt(now.d, "%.3g") +
                             (v.sphere ? " is not below epsilon, so step by d: t = "
                                       : " is positive (outside), so step by dt: t = ") +
                             t_text(next) + ".";
             return s;
         }
-        if (std::isfinite(r->t_true)) s.values.push_back({"t_true", num("%.6g", r->t_true)});
+        if (std::isfinite(r->t_true)) s.values.push_back({"t_true", fmt(r->t_true, "%.6g")});
         switch (res.reason) {
         case StopReason::bad_value: s.line = 3; break;
         case StopReason::hit: s.line = 4; break;
@@ -706,8 +701,8 @@ int program(const LabOptions& o) {
         }
         s.description =
             "Evaluation " + std::to_string(s.at) + ", the last: the march stops, " +
-            kit::stop_reason_name(res.reason) + " at t = " + num("%.5g", res.t) +
-            (res.reason == StopReason::miss ? " (t_max " + num("%.3g", st.s.t_max) + ")" : "") +
+            kit::stop_reason_name(res.reason) + " at t = " + fmt(res.t, "%.5g") +
+            (res.reason == StopReason::miss ? " (t_max " + fmt(st.s.t_max, "%.3g") + ")" : "") +
             ".";
         return s;
     };
@@ -733,8 +728,8 @@ int program(const LabOptions& o) {
                         ivec2 q = pixel_of(box, p, fr.t.width, fr.t.height);
                         in.lines.push_back(
                             std::string(h == a && !fr.engine ? "yours " : "engine") + ": t " +
-                            num("%.4g", fr.t.at(q.x, q.y)) + ", " +
-                            num("%.0f", fr.steps.at(q.x, q.y)) + " steps, " +
+                            fmt(fr.t.at(q.x, q.y), "%.4g") + ", " +
+                            fmt(fr.steps.at(q.x, q.y), "%.0f") + " steps, " +
                             kit::stop_reason_name(StopReason(int(fr.reason.at(q.x, q.y)))));
                     }
                     return in;
@@ -758,13 +753,13 @@ int program(const LabOptions& o) {
                 in.marker = at;
                 in.lines = {"evaluation " + std::to_string(i + 1),
                             "t = " + t_text(samples[i].t, "%.6g"),
-                            "d = " + num("%.5g", samples[i].d)};
+                            "d = " + fmt(samples[i].d, "%.5g")};
                 return in;
             }
         }
-        in.lines = {"t = " + num("%.4g", uv.x) + " along the ray",
-                    "off the ray: " + num("%.3g", uv.y),
-                    "d = " + num("%.4g", r->values.at(q.x, q.y)) + " (engine's field)"};
+        in.lines = {"t = " + fmt(uv.x, "%.4g") + " along the ray",
+                    "off the ray: " + fmt(uv.y, "%.3g"),
+                    "d = " + fmt(r->values.at(q.x, q.y), "%.4g") + " (engine's field)"};
         return in;
     };
     run_window(window_options(kInfo, o), lab);
