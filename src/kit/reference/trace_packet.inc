@@ -302,6 +302,7 @@ long march_cell(const Compiled& c, const RayGen& gen, const TraceSettings& s, Un
         }
     }
     while (in_flight > 0) {
+        ::kit::cancel_point();  // a window's job stops within one step of the cell's rays
         KIT_HALVES({
             const Packet T = vin(t + o);
             vout(pt + o, eye.x + T * vin(dx + o));
