@@ -139,7 +139,7 @@ TEST_CASE("prune the pruned tracer: the same hits, depths to epsilon, fewer eval
     // change of stop reason (a silhouette ray far from the origin) is rare: at most 0.1%.
     // The many-primitive scenes: the built-in field, and a file of 289 primitives (Lab 06's).
     const std::string forest = std::string(LABKIT_SOURCE_DIR) + "/labs/06-pruning/forest.scene";
-    for (const std::string& name :
+    for (const std::string name :
          {"classic", "csg", "grazing", "thin", "blend", "field", "far1e4", forest.c_str()}) {
         const Scene scene = resolve_scene(name);
         const Program program(scene.root);
