@@ -5,9 +5,13 @@
 #include "kit/measure.hpp"
 #include "kit/figure.hpp"
 #include "kit/colormap.hpp"
+#include "kit/background.hpp"
 #include "kit/task.hpp"
 
+#include <cairo.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -170,6 +174,7 @@ CellView run_cell(const Setup& s, const kit::Grid2& g, int ix, int iy, Method m,
     if (m == Method::blocky) {
         vec2 lo = s.corner(ix, iy);
         auto f = [&](vec2 q) { return float(s.field(dvec2(q), p)); };
+        c.centre_f = s.field(dvec2(lo + 0.5f * float(s.h())), p);
         if (!p.blocky.empty()) {
             c.inside_centre = s.field(dvec2(lo + 0.5f * float(s.h())), p) >= s.iso;
             return c;
@@ -642,6 +647,437 @@ kit::Canvas draw_field(const Setup& s, ivec2 size) {
         draw_iso_line(cv, s, panels.size() == 3 && i == 0 ? p : e, m, vec3(1.0f), 1.5);
     }
     return cv;
+}
+
+// --- the window --------------------------------------------------------------------------------
+
+namespace {
+
+const vec3 kEngineLine(0.1f, 0.3f, 0.9f);
+
+// Do two cells' answers agree (the case, the segments' edges and end points)?
+bool same_cell(const CellView& a, const CellView& b, Method m, double h) {
+    if (m == Method::blocky) return a.inside_centre == b.inside_centre;
+    if (a.case_index != b.case_index || undirected(a.edges) != undirected(b.edges) ||
+        a.segments.size() != b.segments.size())
+        return false;
+    auto close = [&](vec2 p, vec2 q) { return double(glm::length(p - q)) <= 1e-4 * h; };
+    for (const Segment& sa : a.segments) {
+        bool found = false;
+        for (const Segment& sb : b.segments)
+            found = found || (close(sa.a, sb.a) && close(sa.b, sb.b)) ||
+                    (close(sa.a, sb.b) && close(sa.b, sb.a));
+        if (!found) return false;
+    }
+    return true;
+}
+
+std::string bits_of(int c) {
+    std::string b;
+    for (int k = 3; k >= 0; --k) b += ((c >> k) & 1) ? '1' : '0';
+    return b;
+}
+std::string point_text(vec2 p) { return "(" + fmt(p.x, "%.3f") + ", " + fmt(p.y, "%.3f") + ")"; }
+
+// Text in lines no wider than `width` (broken at spaces), the first at baseline y; returns the
+// baseline after the last line.
+float wrapped(kit::Canvas& cv, float x, float y, const std::string& text, double size, float width,
+              float row, vec3 colour, bool bold = false) {
+    std::string line, word;
+    auto flush = [&](bool last) {
+        const std::string longer = line.empty() ? word : line + " " + word;
+        if (!line.empty() && cv.text_width(longer, size, bold) > width) {
+            cv.text({x, y}, line, size, colour, kit::Canvas::Align::left, bold);
+            y += row, line = "  " + word;
+        } else {
+            line = longer;
+        }
+        word.clear();
+        if (last && !line.empty())
+            cv.text({x, y}, line, size, colour, kit::Canvas::Align::left, bold), y += row;
+    };
+    for (char ch : text) {
+        if (ch == ' ') flush(false);
+        else word += ch;
+    }
+    flush(true);
+    return y;
+}
+
+// A title shrunk to fit `width`, never below `least`.
+void fitted_title(kit::Canvas& cv, vec2 at, const std::string& text, double size, double least,
+                  float width, vec3 colour) {
+    const double w = cv.text_width(text, size, true);
+    cv.text(at, text, w > width ? std::max(least, size * width / w) : size, colour,
+            kit::Canvas::Align::left, true);
+}
+
+// The field coloured: pale orange inside, pale blue outside, darker towards the iso-line.
+vec3 field_colour(double f, double iso) {
+    float k = float(std::min(1.0, std::abs(std::log(std::max(f, 1e-9) / iso)) / 2.0));
+    return !std::isfinite(f) ? kit::no_value_colour
+           : f >= iso        ? mix(vec3(0.98f, 0.8f, 0.6f), vec3(1.0f, 0.95f, 0.88f), k)
+                             : mix(vec3(0.72f, 0.82f, 0.95f), vec3(0.95f, 0.97f, 1.0f), k);
+}
+
+}  // namespace
+
+Marched march(const Setup& s, Method m) {
+    static std::atomic<long> serials{0};
+    Marched r;
+    r.serial = ++serials, r.setup = s, r.method = m, r.cells = s.cells;
+    r.parts = your_parts();
+    r.any_yours = !none_yours(m, r.parts);
+    r.missing = unfinished(m);
+    const Parts e = engine_parts();
+    r.g = s.corners(r.parts), r.ge = s.corners(e);
+    const size_t n = size_t(s.cells) * size_t(s.cells);
+    r.yours.reserve(n), r.engine.reserve(n), r.crossed.reserve(n), r.differ.reserve(n);
+    for (int iy = 0; iy < s.cells; ++iy) {
+        kit::cancel_point();  // your per-cell functions run here: a row at a time
+        for (int ix = 0; ix < s.cells; ++ix) {
+            r.engine.push_back(run_cell(s, r.ge, ix, iy, m, e));
+            r.yours.push_back(run_cell(s, r.g, ix, iy, m, r.parts));
+            r.dropped += r.yours.back().dropped;
+            std::array<double, 4> fd{r.ge.at(ix, iy), r.ge.at(ix + 1, iy), r.ge.at(ix + 1, iy + 1),
+                                     r.ge.at(ix, iy + 1)};
+            const int c = kit::ms_case_index(fd, s.iso);
+            r.crossed.push_back(c != 0 && c != 15);
+            r.differ.push_back(!same_cell(r.yours.back(), r.engine.back(), m, s.h()));
+            r.differing += r.differ.back();
+        }
+    }
+    const int fine = 256;
+    kit::Contour c =
+        kit::contour_grid(s.corners(e, fine), {s.iso, s.lo, dvec2((s.hi.x - s.lo.x) / fine),
+                                               kit::ContourMethod::interpolated, 0});
+    for (auto seg : c.segments)
+        r.iso.push_back({vec2(c.points[size_t(seg[0])]), vec2(c.points[size_t(seg[1])])});
+    return r;
+}
+
+FieldPictures field_pictures(const Setup& s, dvec2 lo, dvec2 hi, ivec2 px) {
+    FieldPictures f;
+    f.lo = lo, f.hi = hi;
+    const Parts& yours = your_parts();
+    f.yours_done = yours.field.empty();
+    auto picture = [&](const Parts& p, kit::Image& rgb, kit::Image& values) {
+        rgb = kit::Image(px.x, px.y, 3), values = kit::Image(px.x, px.y, 1);
+        for (int y = 0; y < px.y; ++y) {
+            kit::cancel_point();
+            for (int x = 0; x < px.x; ++x) {
+                dvec2 q = lo + (hi - lo) * dvec2((x + 0.5) / px.x, 1.0 - (y + 0.5) / px.y);
+                double v = s.field(q, p);
+                values.at(x, y) = float(v);
+                rgb.set_rgb(x, y, field_colour(v, s.iso));
+            }
+        }
+    };
+    picture(engine_parts(), f.engine, f.engine_f);
+    if (f.yours_done) picture(yours, f.yours, f.yours_f);
+    return f;
+}
+
+GridLayout grid_layout(const kit::Stage& st, const Setup& s, const GridView& view) {
+    GridLayout L;
+    const float pad = float(12 * st.theme.scale), title = float(st.theme.body() * 1.8);
+    const float side = std::max(16.0f, std::min(st.size.y - title - pad, st.size.x * 0.62f));
+    L.box = {st.at + vec2(pad, title), vec2(side)};
+    const double width = (s.hi.x - s.lo.x) / view.zoom;
+    L.map.scale = float(side / width);
+    L.map.lo = s.lo;
+    const vec2 mid = L.box.at + 0.5f * L.box.size;
+    L.map.origin = mid + vec2(-float(view.centre.x - s.lo.x) * L.map.scale,
+                              float(view.centre.y - s.lo.y) * L.map.scale);
+    L.lo = view.centre - 0.5 * width, L.hi = view.centre + 0.5 * width;
+    L.text_x = L.box.at.x + side + 2 * pad, L.text_y = L.box.at.y + float(st.theme.small());
+    return L;
+}
+
+std::vector<Segment> blocky_outline(const Marched& m, const Setup& s, int at, kit::Compare c) {
+    const std::vector<CellView>& cells = m.shown(c);
+    std::vector<std::uint8_t> in(cells.size(), 0);
+    for (int k = 0; k < std::min(at, int(cells.size())); ++k)
+        in[size_t(k)] = cells[size_t(k)].inside_centre;
+    kit::Contour ct = kit::contour_blocky(in, m.cells, m.cells, s.lo, dvec2(s.h()));
+    std::vector<Segment> out;
+    for (auto sg : ct.segments)
+        out.push_back({vec2(ct.points[size_t(sg[0])]), vec2(ct.points[size_t(sg[1])])});
+    return out;
+}
+
+kit::Steps grid_steps(const Marched& m, const Setup& s, int at, kit::Compare c) {
+    kit::Steps st;
+    const std::vector<CellView>& cells = m.shown(c);
+    st.count = int(cells.size());
+    st.at = std::clamp(at, 0, st.count);
+    st.unit = "one cell of marching squares (" + std::to_string(m.cells) + " x " +
+              std::to_string(m.cells) + " = " + std::to_string(st.count) + " cells)";
+    if (m.method == Method::blocky) {
+        st.code_title = "blocky cells (lab04.t2)";
+        st.code = {"for each cell (i, j), row by row:", "  c = the centre of the cell",
+                   "  inside = f(c) >= iso", "outline the cells inside"};
+    } else {
+        st.code_title = std::string(method_name(m.method)) + " marching squares";
+        st.code = {"for each cell (i, j), row by row:",
+                   "  f0..f3 = f at its 4 corners",
+                   "  case = sum of 2^k for f_k >= iso",
+                   "  edges = table[case]",
+                   "  if case is 5 or 10 (a saddle):",
+                   "    mean(f0..f3) >= iso: joined",
+                   "  for each edge pair (a, b):",
+                   m.method == Method::midpoint ? "    p, q = the middles of a, b"
+                                                : "    p, q = where f = iso on a, b",
+                   "    segment p -> q"};
+    }
+    st.values.push_back({"iso", fmt(s.iso, "%.4g")});
+    if (st.at == 0) {
+        st.line = 0;
+        st.description = "Before the first cell: " + std::to_string(st.count) +
+                         " cells to visit, row by row from the bottom left.";
+        return st;
+    }
+    const CellView& cv = cells[size_t(st.at - 1)];
+    st.values.push_back({"cell", "(" + std::to_string(cv.ix) + ", " + std::to_string(cv.iy) + ")"});
+    if (m.method == Method::blocky) {
+        st.line = st.at == st.count ? 3 : 2;
+        st.values.push_back({"f(c)", fmt(cv.centre_f, "%.4g")});
+        st.values.push_back({"inside", cv.inside_centre ? "yes" : "no"});
+        st.description = "Cell (" + std::to_string(cv.ix) + ", " + std::to_string(cv.iy) +
+                         "): f at its centre is " + fmt(cv.centre_f, "%.4g") +
+                         (cv.inside_centre ? " >= iso, so the whole cell is inside."
+                                           : " < iso, so the whole cell is outside.");
+        return st;
+    }
+    st.values.push_back({"f0, f1", fmt(cv.f[0], "%.4f") + ", " + fmt(cv.f[1], "%.4f")});
+    st.values.push_back({"f3, f2", fmt(cv.f[3], "%.4f") + ", " + fmt(cv.f[2], "%.4f")});
+    st.values.push_back({"case", bits_of(cv.case_index) + " = " + std::to_string(cv.case_index)});
+    std::string edges;
+    for (EdgePair e : cv.edges)
+        edges += (edges.empty() ? "" : ", ") + std::to_string(e.from) + "->" + std::to_string(e.to);
+    st.values.push_back({"edges", edges.empty() ? "none" : edges});
+    for (const Segment& sg : cv.segments)
+        st.values.push_back({"segment", point_text(sg.a) + " " + point_text(sg.b)});
+    const bool saddle = cv.case_index == 5 || cv.case_index == 10;
+    std::string where = "Cell (" + std::to_string(cv.ix) + ", " + std::to_string(cv.iy) +
+                        "): case " + std::to_string(cv.case_index);
+    if (cv.edges.empty()) {
+        st.line = 2;
+        st.description =
+            where +
+            (cv.case_index == 15 ? ", all four corners inside" : ", all four corners outside") +
+            ": the contour does not cross it, no segment.";
+    } else if (saddle) {
+        st.line = 5;
+        st.values.push_back({"mean", fmt((cv.f[0] + cv.f[1] + cv.f[2] + cv.f[3]) / 4, "%.4f")});
+        st.description = where + ", a saddle: the mean of the corners " +
+                         (cv.centre_inside ? ">= iso joins the two inside corners"
+                                           : "< iso keeps the two inside corners apart") +
+                         "; two segments.";
+    } else {
+        st.line = 8;
+        st.description = where + ": the table gives " + std::to_string(cv.edges.size()) +
+                         " segment" + (cv.edges.size() == 1 ? "" : "s") + ", edge " + edges + ".";
+    }
+    return st;
+}
+
+void draw_grid_view(kit::Canvas& cv, const kit::Stage& st, const Setup& s, const GridView& view,
+                    const Marched& m, const FieldPictures* f, int at,
+                    const std::vector<Segment>& outline, const std::vector<kit::Ball>& handles,
+                    bool updating) {
+    const kit::Theme& t = st.theme;
+    const kit::Compare c = st.compare;
+    const GridLayout L = grid_layout(st, s, view);
+    const PanelMap& map = L.map;
+    const double lw = t.line();
+    const bool engine_shown = c == kit::Compare::reference || !m.any_yours;
+    const std::vector<CellView>& cells = m.shown(c);
+    at = std::clamp(at, 0, int(cells.size()));
+    // Title: whose contour this is.
+    std::string whose = c == kit::Compare::reference ? "the engine's"
+                        : !m.any_yours ? "engine — " + m.missing + " is not done yet"
+                        : c == kit::Compare::difference ? "yours (red) over the engine's (blue)"
+                                                        : "yours";
+    fitted_title(cv, st.at + vec2(float(12 * t.scale), float(t.body() * 1.3)),
+                 whose + ": " + method_name(m.method) + ", " + std::to_string(m.cells) + " x " +
+                     std::to_string(m.cells) + " cells, '" + s.source + "'" + resampled(s),
+                 t.body(), t.small(), st.size.x - float(24 * t.scale),
+                 !m.any_yours && c != kit::Compare::reference ? t.accent() : t.ink());
+
+    cairo_save(cv.cr());
+    cairo_rectangle(cv.cr(), L.box.at.x, L.box.at.y, L.box.size.x, L.box.size.y);
+    cairo_clip(cv.cr());
+    cv.fill_rect(L.box.at, L.box.size, vec3(0.9f));
+    if (f) {  // the field (maybe of an older window while the new one computes)
+        const kit::Image& img = !engine_shown && f->yours_done ? f->yours : f->engine;
+        vec2 a = map.to_px(dvec2(f->lo.x, f->hi.y)), b = map.to_px(dvec2(f->hi.x, f->lo.y));
+        if (img.width > 0) cv.image(img, a, b - a);
+    }
+    // The grid lines inside the visible window.
+    const double h = s.h();
+    const int i0 = std::max(0, int(std::floor((L.lo.x - s.lo.x) / h))),
+              i1 = std::min(s.cells, int(std::ceil((L.hi.x - s.lo.x) / h)));
+    const int j0 = std::max(0, int(std::floor((L.lo.y - s.lo.y) / h))),
+              j1 = std::min(s.cells, int(std::ceil((L.hi.y - s.lo.y) / h)));
+    const float cell_px = float(h) * map.scale;
+    const vec3 grid_colour = cell_px > 6 ? kGridLine : vec3(0.88f);
+    for (int i = i0; i <= i1; ++i)
+        cv.line(map.to_px(dvec2(s.corner(i, 0))), map.to_px(dvec2(s.corner(i, s.cells))),
+                grid_colour, 1);
+    for (int j = j0; j <= j1; ++j)
+        cv.line(map.to_px(dvec2(s.corner(0, j))), map.to_px(dvec2(s.corner(s.cells, j))),
+                grid_colour, 1);
+    for (const Segment& sg : m.iso)
+        cv.line(map.to_px(dvec2(sg.a)), map.to_px(dvec2(sg.b)), kTrue, lw * 0.6);
+    // Cells where yours and the engine's disagree (difference view), up to the current step.
+    if (c == kit::Compare::difference && m.any_yours)
+        for (int k = 0; k < at; ++k)
+            if (m.differ[size_t(k)]) {
+                const CellView& d = m.yours[size_t(k)];
+                cv.fill_rect(map.to_px(dvec2(s.corner(d.ix, d.iy + 1))), vec2(cell_px),
+                             vec3(0.9f, 0.1f, 0.1f), 0.3);
+            }
+    auto contour = [&](const std::vector<CellView>& cs, const std::vector<Segment>& blocky,
+                       vec3 colour, double width) {
+        if (m.method == Method::blocky) {
+            for (const Segment& sg : blocky)
+                cv.line(map.to_px(dvec2(sg.a)), map.to_px(dvec2(sg.b)), colour, width);
+            return;
+        }
+        for (int k = 0; k < at; ++k)
+            for (const Segment& sg : cs[size_t(k)].segments)
+                cv.line(map.to_px(dvec2(sg.a)), map.to_px(dvec2(sg.b)), colour, width);
+    };
+    contour(cells, outline, kContour, lw * 1.8);
+    if (c == kit::Compare::difference && m.any_yours)
+        contour(m.engine, blocky_outline(m, s, at, kit::Compare::reference), kEngineLine, lw * 0.8);
+    // The corners, when the cells are large enough to tell them apart.
+    const kit::Grid2& g = engine_shown ? m.ge : m.g;
+    if (cell_px >= 10)
+        for (int iy = j0; iy <= j1; ++iy)
+            for (int ix = i0; ix <= i1; ++ix) {
+                vec2 q = map.to_px(dvec2(s.corner(ix, iy)));
+                double v = g.at(ix, iy);
+                double r = std::clamp(0.12 * cell_px, 2.0, 7.0 * t.scale);
+                if (!std::isfinite(v)) cv.disc(q, r, kit::no_value_colour);
+                else if (v >= s.iso) cv.disc(q, r, kInside);
+                else cv.circle(q, r, kOutside, 1.5);
+            }
+    // The current cell and the segments it made.
+    if (at > 0) {
+        const CellView& cur = cells[size_t(at - 1)];
+        cv.rect(map.to_px(dvec2(s.corner(cur.ix, cur.iy + 1))), vec2(cell_px), kCurrent,
+                std::max(2.0, 2 * lw));
+        for (const Segment& sg : cur.segments) {
+            cv.line(map.to_px(dvec2(sg.a)), map.to_px(dvec2(sg.b)), vec3(0.0f, 0.6f, 0.2f),
+                    2.5 * lw);
+            cv.disc(map.to_px(dvec2(sg.a)), 2.5 * lw, vec3(0.0f, 0.45f, 0.15f));
+            cv.disc(map.to_px(dvec2(sg.b)), 2.5 * lw, vec3(0.0f, 0.45f, 0.15f));
+        }
+        if (m.method == Method::blocky) {
+            dvec2 centre = dvec2(s.corner(cur.ix, cur.iy)) + 0.5 * h;
+            cv.disc(map.to_px(centre), std::clamp(0.15 * cell_px, 3.0, 8.0 * t.scale),
+                    cur.inside_centre ? kInside : kOutside);
+        }
+    }
+    for (const kit::Ball& b : handles) {  // the handles to drag
+        vec2 q = map.to_px(b.c);
+        const float r = float(9 * t.scale);
+        cv.line(q - vec2(r, 0), q + vec2(r, 0), vec3(0.1f), lw);
+        cv.line(q - vec2(0, r), q + vec2(0, r), vec3(0.1f), lw);
+        cv.circle(q, r * 0.7, vec3(0.1f), lw * 0.6);
+    }
+    cairo_restore(cv.cr());
+    cv.rect(L.box.at, L.box.size, t.muted(), 1);
+    if (updating)
+        cv.text(L.box.at +
+                    vec2(L.box.size.x - float(6 * t.scale), L.box.size.y - float(8 * t.scale)),
+                "updating…", t.small(), vec3(0.2f), kit::Canvas::Align::right);
+
+    // The column beside the grid: whose pieces, the current cell's case, counts, the legend.
+    const double fs = t.small();
+    const float row = float(fs * 1.4), width = st.at.x + st.size.x - L.text_x - float(8 * t.scale);
+    float y = L.text_y;
+    const Parts shown_parts = engine_shown ? engine_parts() : m.parts;
+    y = draw_parts(cv, {L.text_x, y}, parts_lines(m.method, shown_parts, true), fs, row, width) +
+        row * 0.4f;
+    auto line = [&](const std::string& text, vec3 colour, bool bold = false) {
+        y = wrapped(cv, L.text_x, y, text, fs, width, row, colour, bold);
+    };
+    size_t segs = 0;
+    if (m.method == Method::blocky) segs = outline.size();
+    else
+        for (int k = 0; k < at; ++k) segs += cells[size_t(k)].segments.size();
+    line(std::to_string(segs) + " segments after " + std::to_string(at) + " cells", t.ink());
+    if (c == kit::Compare::difference && m.any_yours) {
+        int n = 0;
+        for (int k = 0; k < at; ++k) n += m.differ[size_t(k)];
+        line(std::to_string(n) + " of these cells differ from the engine's (" +
+                 std::to_string(m.differing) + " in all)",
+             n ? kContour : t.ink(), true);
+    }
+    if (m.dropped > 0 && !engine_shown)
+        line(std::to_string(m.dropped) + " answers not drawable (edge outside 0..3?)", kContour,
+             true);
+    if (at > 0 && m.method != Method::blocky) {
+        const CellView& cur = cells[size_t(at - 1)];
+        const float side = std::min(float(110 * t.scale), width * 0.5f);
+        y += row * 0.3f;
+        draw_glyph(cv, {L.text_x + float(10 * t.scale), y}, side, cur.case_index, cur.edges);
+        cv.text({L.text_x + side + float(30 * t.scale), y + side * 0.5f},
+                "case " + std::to_string(cur.case_index), t.body(), t.ink(),
+                kit::Canvas::Align::left, true);
+        y += side + row * 1.2f;
+    }
+    line("grey: the true iso-line f = iso", kTrue);
+    line("filled corner: inside (f >= iso)", kInside);
+    line("hollow corner: outside", kOutside);
+    if (c == kit::Compare::difference) line("blue: the engine's contour", kEngineLine);
+    if (!s.balls.empty()) line("drag a ball (+); elsewhere: pan", t.muted());
+}
+
+std::optional<kit::Inspection> inspect_grid(const kit::Stage& st, const Setup& s,
+                                            const GridView& view, const Marched* m,
+                                            const FieldPictures* f, vec2 q) {
+    const GridLayout L = grid_layout(st, s, view);
+    if (!L.box.contains(q)) return std::nullopt;
+    const dvec2 d = L.map.to_domain(q);
+    kit::Inspection in;
+    in.marker = q;
+    in.lines.push_back("x, y = " + fmt(d.x, "%.4f") + ", " + fmt(d.y, "%.4f"));
+    const bool engine = st.compare == kit::Compare::reference || (m && !m->any_yours);
+    if (f && d.x >= f->lo.x && d.y >= f->lo.y && d.x < f->hi.x && d.y < f->hi.y) {
+        const bool yours = !engine && f->yours_done;
+        const kit::Image& v = yours ? f->yours_f : f->engine_f;
+        if (v.width > 0) {
+            int x =
+                std::clamp(int((d.x - f->lo.x) / (f->hi.x - f->lo.x) * v.width), 0, v.width - 1);
+            int y =
+                std::clamp(int((f->hi.y - d.y) / (f->hi.y - f->lo.y) * v.height), 0, v.height - 1);
+            in.lines.push_back("f = " + fmt(v.at(x, y), "%.5g") +
+                               (yours ? " (yours)" : " (engine)"));
+        }
+    }
+    const int ix = int(std::floor((d.x - s.lo.x) / s.h())),
+              iy = int(std::floor((d.y - s.lo.y) / s.h()));
+    if (!m || ix < 0 || iy < 0 || ix >= m->cells || iy >= m->cells) return in;
+    const CellView& c = m->shown(st.compare)[size_t(iy) * size_t(m->cells) + size_t(ix)];
+    in.lines.push_back("cell (" + std::to_string(ix) + ", " + std::to_string(iy) + ")");
+    if (m->method == Method::blocky) {
+        in.lines.push_back("f(centre) = " + fmt(c.centre_f, "%.5g") +
+                           (c.inside_centre ? ": inside" : ": outside"));
+    } else {
+        in.lines.push_back("case " + std::to_string(c.case_index) + " (" + bits_of(c.case_index) +
+                           ")");
+        in.lines.push_back("f3 " + fmt(c.f[3], "%.4f") + "  f2 " + fmt(c.f[2], "%.4f"));
+        in.lines.push_back("f0 " + fmt(c.f[0], "%.4f") + "  f1 " + fmt(c.f[1], "%.4f"));
+    }
+    if (st.compare == kit::Compare::difference && m->any_yours)
+        in.lines.push_back(m->differ[size_t(iy) * size_t(m->cells) + size_t(ix)]
+                               ? "differs from the engine's"
+                               : "the same as the engine's");
+    return in;
 }
 
 }  // namespace lab04

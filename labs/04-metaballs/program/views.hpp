@@ -6,9 +6,12 @@
 
 #include "kit/canvas.hpp"
 #include "kit/contour.hpp"
+#include "kit/figure.hpp"
 #include "kit/metaballs.hpp"
+#include "kit/window.hpp"
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,6 +67,7 @@ struct CellView {
     std::vector<EdgePair> edges;
     std::vector<Segment> segments;
     bool inside_centre = false;  ///< blocky: the cell's centre value >= iso
+    double centre_f = 0;         ///< blocky: f at the cell's centre
     int dropped = 0;  ///< answers that cannot be drawn (an edge outside 0..3, a case outside 0..15)
 };
 /// Cell (ix, iy) of the corner grid g, each piece from your function or the engine's (p).
@@ -103,5 +107,66 @@ struct PanelMap {
     }
 };
 PanelMap step_view_map(const Setup& s, ivec2 size);
+
+// --- the window: marching squares off its thread (kit::Background), drawn into the stage --
+
+/// Every cell of one method, with your pieces (where done) and with the engine's.
+struct Marched {
+    long serial = 0;  ///< a new number for every result
+    Setup setup;      ///< what was marched (the balls where they were then)
+    Method method = Method::interpolated;
+    int cells = 0;
+    Parts parts;                          ///< whose pieces ran (yours where done)
+    kit::Grid2 g, ge;                     ///< corner values: yours (t1), the engine's
+    std::vector<CellView> yours, engine;  ///< per cell, row by row from the bottom
+    std::vector<char> crossed;            ///< per cell: the engine's iso-line crosses it
+    std::vector<char> differ;             ///< per cell: yours and the engine's disagree
+    int differing = 0, dropped = 0;
+    std::vector<Segment> iso;  ///< the engine's true iso-line (256 cells)
+    bool any_yours = false;    ///< any piece of the method is yours
+    std::string missing;       ///< the first task of the method not done ("" all done)
+    const std::vector<CellView>& shown(kit::Compare c) const {
+        return c == kit::Compare::reference || !any_yours ? engine : yours;
+    }
+};
+/// Runs marching squares over every cell (your lab04.cpp where done).
+Marched march(const Setup& s, Method m);
+
+/// The field over a window [lo, hi] of the domain, yours (t1) and the engine's.
+struct FieldPictures {
+    dvec2 lo{0.0}, hi{1.0};
+    kit::Image yours, engine;      ///< RGB
+    kit::Image yours_f, engine_f;  ///< the values (1 channel), for the inspector
+    bool yours_done = false;
+};
+FieldPictures field_pictures(const Setup& s, dvec2 lo, dvec2 hi, ivec2 px);
+
+/// Where the window's grid is: zoom (1: the whole domain) about a centre.
+struct GridView {
+    dvec2 centre{0.5};
+    double zoom = 1;
+};
+struct GridLayout {
+    kit::Box box;                  ///< the grid panel
+    PanelMap map;                  ///< domain <-> pixels
+    dvec2 lo, hi;                  ///< the domain window visible in the box
+    float text_x = 0, text_y = 0;  ///< where the column of explanations starts
+};
+GridLayout grid_layout(const kit::Stage& st, const Setup& s, const GridView& view);
+
+/// The timeline's state at step `at` (cells done).
+kit::Steps grid_steps(const Marched& m, const Setup& s, int at, kit::Compare c);
+/// Draws the grid view: the field, the grid, the contour of the first `at` cells, the current
+/// cell and the balls' handles where they are now. `s` is m.setup; `blocky_outline`: the
+/// blocky outline of the cells done (see below).
+void draw_grid_view(kit::Canvas& cv, const kit::Stage& st, const Setup& s, const GridView& view,
+                    const Marched& m, const FieldPictures* f, int at,
+                    const std::vector<Segment>& blocky_outline,
+                    const std::vector<kit::Ball>& handles, bool updating);
+/// The blocky outline of the first `at` cells of m as the compare mode shows it.
+std::vector<Segment> blocky_outline(const Marched& m, const Setup& s, int at, kit::Compare c);
+std::optional<kit::Inspection> inspect_grid(const kit::Stage& st, const Setup& s,
+                                            const GridView& view, const Marched* m,
+                                            const FieldPictures* f, vec2 q);
 
 }  // namespace lab04
