@@ -34,11 +34,10 @@ const LabInfo kInfo{
     "view of one normal: the samples p +- h e_i, their values, the gradient beside the exact one.",
     "classic",
     "out/lab03",
-    {"Tab  normal map / shaded / angular error / step by step", "+ / -  h x10 / h /10 (decades)",
-     "1 2 3  the step view's method: central, forward, tetrahedron",
-     "Left / Right  the step view's surface point", "Up / Down  next / previous scene",
-     "Space / Backspace  (image views) next / previous scene",
-     "Y / D  yours, the engine's, and the angle between them"}};
+    {"Tab  normal map / shaded / error / steps", "+ / -  h x10 / h /10",
+     "1 2 3  steps: central / forward / tetrahedron", "Left / Right  steps: the surface point",
+     "Up / Down  next / previous scene", "Space / Backspace  images: the scene",
+     "D  the angle between yours and the engine's"}};
 
 int headless(const LabOptions& o, FigureState s) {
     std::filesystem::create_directories(o.out);
@@ -87,10 +86,11 @@ int program(const LabOptions& o) {
         View view = View::normals;
         std::array<lab03::ImagePanels, 3> panels;
     };
-    auto colour = [](std::shared_ptr<const lab03::NormalData> d, const kit::Scene& scene, View v) {
+    auto colour = [](std::shared_ptr<const lab03::NormalData> d, const kit::Scene& scene, View v,
+                     int stride) {
         Coloured c{d, v, {}};
         for (Compare k : {Compare::yours, Compare::reference, Compare::difference})
-            c.panels[size_t(k)] = lab03::make_panels(*d, scene, v, k);
+            c.panels[size_t(k)] = lab03::make_panels(*d, scene, v, k, stride);
         return c;
     };
     Background<Coloured> normals, panels;
@@ -133,13 +133,13 @@ int program(const LabOptions& o) {
                 const int d = progressive_divisor(pass, passes);
                 return colour(std::make_shared<const lab03::NormalData>(lab03::compute_normals(
                                   scene, h, std::max(1, px.x / d), std::max(1, px.y / d))),
-                              scene, v);
+                              scene, v, 1);
             });
         auto r = normals.latest();
-        if (r && r->view != v)
+        if (r && r->view != v)  // a quick picture from every 4th pixel, then all of them
             panels.want(std::to_string(r->data->serial) + " " + lab03::view_name(v),
-                        {"colouring the panels", ""}, 1,
-                        [=, d = r->data](int) { return colour(d, scene, v); });
+                        {"colouring the panels", ""}, 2,
+                        [=, d = r->data](int pass) { return colour(d, scene, v, pass ? 1 : 4); });
     };
 
     Lab lab;
@@ -237,7 +237,8 @@ int program(const LabOptions& o) {
         }
         cairo_set_source_surface(canvas.cr(), cache.canvas->surface(), st.at.x, st.at.y);
         cairo_paint(canvas.cr());
-        if (!normals.finished() || show->data != r->data) small("refining…");
+        if (!normals.finished() || show->data != r->data || (show != r && !panels.finished()))
+            small("refining…");
         return hud;
     };
     lab.inspect = [&](vec2 q) -> std::optional<Inspection> {

@@ -12,6 +12,8 @@
 #include "kit/task.hpp"
 #include "kit/trace.hpp"
 
+#include <cairo.h>
+
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -485,18 +487,19 @@ NormalData compute_normals(const Scene& scene, float h, int w, int height) {
     return d;
 }
 
-ImagePanels make_panels(const NormalData& d, const Scene& scene, View v, Compare c) {
+ImagePanels make_panels(const NormalData& d, const Scene& scene, View v, Compare c, int stride) {
+    const int w = std::max(1, d.w / stride), hgt = std::max(1, d.h / stride);
     ImagePanels out;
     out.serial = d.serial;
     out.heatmap = v == View::error || c == Compare::difference;
     // Per pixel, on all cores: a normal map or shaded picture, or the angle between two
     // normals on the error scale (white where the ray misses).
     auto picture = [&](const std::vector<Normal>& ns, bool shaded) {
-        Image img(d.w, d.h, 3);
-        parallel_tiles(d.w, d.h, 32, 0, [&](int x0, int y0, int x1, int y1) {
+        Image img(w, hgt, 3);
+        parallel_tiles(w, hgt, 32, 0, [&](int x0, int y0, int x1, int y1) {
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x) {
-                    size_t i = size_t(y) * size_t(d.w) + size_t(x);
+                    size_t i = size_t(y * stride) * size_t(d.w) + size_t(x * stride);
                     if (!d.hit[i]) continue;
                     const Normal& n = ns[i];
                     img.set_rgb(x, y,
@@ -508,11 +511,11 @@ ImagePanels make_panels(const NormalData& d, const Scene& scene, View v, Compare
         return img;
     };
     auto heat = [&](const std::vector<Normal>& a, const std::vector<Normal>& b) {
-        Image img(d.w, d.h, 3);
-        parallel_tiles(d.w, d.h, 32, 0, [&](int x0, int y0, int x1, int y1) {
+        Image img(w, hgt, 3);
+        parallel_tiles(w, hgt, 32, 0, [&](int x0, int y0, int x1, int y1) {
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x) {
-                    size_t i = size_t(y) * size_t(d.w) + size_t(x);
+                    size_t i = size_t(y * stride) * size_t(d.w) + size_t(x * stride);
                     img.set_rgb(x, y,
                                 d.hit[i] ? colormap(kErrorScale.map,
                                                     kErrorScale.to_unit(angle_or_nan(a[i], b[i])))
@@ -530,8 +533,15 @@ ImagePanels make_panels(const NormalData& d, const Scene& scene, View v, Compare
         const std::vector<Normal>& ns = engine ? d.engine[m] : d.yours[m];
         if (c == Compare::difference) {
             out.image[m + 1] = heat(d.yours[m], d.engine[m]);
-            out.title[m + 1] = done ? name + ": yours vs the engine's"
-                                    : name + ": " + task + " is not done yet (0)";
+            float largest = 0;  // said in the title: black can be 0 or just below the scale
+            for (size_t i = 0; i < d.hit.size(); i += size_t(stride))
+                if (d.hit[i])
+                    if (float a = angle_or_nan(d.yours[m][i], d.engine[m][i]); a > largest)
+                        largest = a;
+            out.title[m + 1] = !done              ? name + ": " + task + " is not done yet"
+                               : largest <= 1e-6f ? name + ": yours = the engine's"
+                                                  : name + ": yours vs engine's, up to " +
+                                                        fmt(largest, "%.2g") + " deg";
         } else {
             out.image[m + 1] =
                 v == View::error ? heat(ns, d.exact) : picture(ns, v == View::shaded);
@@ -540,6 +550,11 @@ ImagePanels make_panels(const NormalData& d, const Scene& scene, View v, Compare
                                                        : "engine — " + task + " is not done yet";
         }
         out.engine[m + 1] = !done;
+    }
+    for (size_t i = 0; i < 4; ++i) {  // uploaded here, so the window only copies pixels
+        out.surface[i] = std::make_shared<Canvas>(w, hgt);
+        out.surface[i]->image(out.image[i], vec2(0.0f), vec2(float(w), float(hgt)));
+        out.image[i] = Image();
     }
     return out;
 }
@@ -568,7 +583,16 @@ void draw_images(Canvas& cv, const Stage& st, const ImagePanels& p) {
         const Box& b = L.panel[i];
         cv.text(b.at - vec2(0.0f, float(L.title * 0.45)), p.title[i], L.title,
                 p.engine[i] ? red : ink, Canvas::Align::left, true);
-        cv.image(p.image[i], b.at, b.size);
+        if (!p.surface[i]) continue;
+        const Canvas& img = *p.surface[i];
+        cairo_save(cv.cr());
+        cairo_translate(cv.cr(), b.at.x, b.at.y);
+        cairo_scale(cv.cr(), b.size.x / img.width(), b.size.y / img.height());
+        cairo_set_source_surface(cv.cr(), img.surface(), 0, 0);
+        cairo_pattern_set_filter(cairo_get_source(cv.cr()), CAIRO_FILTER_NEAREST);
+        cairo_rectangle(cv.cr(), 0, 0, img.width(), img.height());
+        cairo_fill(cv.cr());
+        cairo_restore(cv.cr());
     }
     if (p.heatmap) cv.colorbar(L.bar.at, L.bar.size, kErrorScale, "degrees", 5, "none");
     else {  // what the colours of a normal map say
@@ -648,7 +672,7 @@ Steps step_state(const StepData& d, int at, Compare c) {
     Steps s;
     s.count = int(r.evals.size());
     s.at = std::clamp(at, 0, s.count);
-    s.unit = "one evaluation of f by the chosen method (central 6, forward 4, tetrahedron 4)";
+    s.unit = "one evaluation of f (6 central, 4 others)";
     s.code_title = method_title(d.method);
     s.code = method_code(d.method);
     s.values.push_back({"h", "1e" + std::to_string(int(std::lround(std::log10(d.h))))});

@@ -12,6 +12,7 @@
 #include "kit/window.hpp"
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -65,15 +66,18 @@ struct NormalData {
 /// Traces the scene at w x h and estimates every normal (runs your lab03.t1, t2, x1).
 NormalData compute_normals(const kit::Scene& scene, float h, int w, int height);
 
-/// The four panels of an image view for one compare mode, from `data`.
+/// The four panels of an image view for one compare mode, from `data`; every `stride`-th
+/// pixel (1: all, 4: a quick coarse picture).
 struct ImagePanels {
     long serial = 0;
-    std::array<kit::Image, 4> image;
+    std::array<kit::Image, 4> image;                      ///< while being made
+    std::array<std::shared_ptr<kit::Canvas>, 4> surface;  ///< the images, ready to draw
     std::array<std::string, 4> title;
     std::array<bool, 4> engine{};  ///< the panel shows the engine's (said in its title, in red)
     bool heatmap = false;          ///< panels 1..3 are degrees on kErrorScale
 };
-ImagePanels make_panels(const NormalData& d, const kit::Scene& scene, View v, kit::Compare c);
+ImagePanels make_panels(const NormalData& d, const kit::Scene& scene, View v, kit::Compare c,
+                        int stride = 1);
 /// The colour scale of the error and difference heatmaps (degrees, log).
 const kit::ColorScale& error_scale();
 

@@ -677,7 +677,7 @@ std::string bits_of(int c) {
     for (int k = 3; k >= 0; --k) b += ((c >> k) & 1) ? '1' : '0';
     return b;
 }
-std::string point_text(vec2 p) { return "(" + fmt(p.x, "%.3f") + ", " + fmt(p.y, "%.3f") + ")"; }
+std::string point_text(vec2 p) { return "(" + fmt(p.x, "%.3f") + "," + fmt(p.y, "%.3f") + ")"; }
 
 // Text in lines no wider than `width` (broken at spaces), the first at baseline y; returns the
 // baseline after the last line.
@@ -781,7 +781,7 @@ FieldPictures field_pictures(const Setup& s, dvec2 lo, dvec2 hi, ivec2 px) {
 GridLayout grid_layout(const kit::Stage& st, const Setup& s, const GridView& view) {
     GridLayout L;
     const float pad = float(12 * st.theme.scale), title = float(st.theme.body() * 1.8);
-    const float side = std::max(16.0f, std::min(st.size.y - title - pad, st.size.x * 0.62f));
+    const float side = std::max(16.0f, std::min(st.size.y - title - pad, st.size.x * 0.64f));
     L.box = {st.at + vec2(pad, title), vec2(side)};
     const double width = (s.hi.x - s.lo.x) / view.zoom;
     L.map.scale = float(side / width);
@@ -811,8 +811,8 @@ kit::Steps grid_steps(const Marched& m, const Setup& s, int at, kit::Compare c) 
     const std::vector<CellView>& cells = m.shown(c);
     st.count = int(cells.size());
     st.at = std::clamp(at, 0, st.count);
-    st.unit = "one cell of marching squares (" + std::to_string(m.cells) + " x " +
-              std::to_string(m.cells) + " = " + std::to_string(st.count) + " cells)";
+    st.unit = "one cell (" + std::to_string(m.cells) + " x " + std::to_string(m.cells) + " = " +
+              std::to_string(st.count) + " cells)";
     if (m.method == Method::blocky) {
         st.code_title = "blocky cells (lab04.t2)";
         st.code = {"for each cell (i, j), row by row:", "  c = the centre of the cell",
@@ -857,7 +857,7 @@ kit::Steps grid_steps(const Marched& m, const Setup& s, int at, kit::Compare c) 
         edges += (edges.empty() ? "" : ", ") + std::to_string(e.from) + "->" + std::to_string(e.to);
     st.values.push_back({"edges", edges.empty() ? "none" : edges});
     for (const Segment& sg : cv.segments)
-        st.values.push_back({"segment", point_text(sg.a) + " " + point_text(sg.b)});
+        st.values.push_back({"segment", point_text(sg.a) + "-" + point_text(sg.b)});
     const bool saddle = cv.case_index == 5 || cv.case_index == 10;
     std::string where = "Cell (" + std::to_string(cv.ix) + ", " + std::to_string(cv.iy) +
                         "): case " + std::to_string(cv.case_index);
@@ -954,7 +954,7 @@ void draw_grid_view(kit::Canvas& cv, const kit::Stage& st, const Setup& s, const
         contour(m.engine, blocky_outline(m, s, at, kit::Compare::reference), kEngineLine, lw * 0.8);
     // The corners, when the cells are large enough to tell them apart.
     const kit::Grid2& g = engine_shown ? m.ge : m.g;
-    if (cell_px >= 10)
+    if (cell_px >= 14)
         for (int iy = j0; iy <= j1; ++iy)
             for (int ix = i0; ix <= i1; ++ix) {
                 vec2 q = map.to_px(dvec2(s.corner(ix, iy)));
@@ -1030,11 +1030,11 @@ void draw_grid_view(kit::Canvas& cv, const kit::Stage& st, const Setup& s, const
                 kit::Canvas::Align::left, true);
         y += side + row * 1.2f;
     }
-    line("grey: the true iso-line f = iso", kTrue);
-    line("filled corner: inside (f >= iso)", kInside);
-    line("hollow corner: outside", kOutside);
+    line("grey: the true iso-line", kTrue);
+    line("filled: inside (f >= iso)", kInside);
+    line("hollow: outside", kOutside);
     if (c == kit::Compare::difference) line("blue: the engine's contour", kEngineLine);
-    if (!s.balls.empty()) line("drag a ball (+); elsewhere: pan", t.muted());
+    if (!s.balls.empty()) line("drag a ball (+), or pan", t.muted());
 }
 
 std::optional<kit::Inspection> inspect_grid(const kit::Stage& st, const Setup& s,
