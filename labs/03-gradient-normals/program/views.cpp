@@ -563,7 +563,8 @@ ImageLayout image_layout(const Stage& st) {
     ImageLayout L;
     const double s = st.theme.scale;
     L.title = st.theme.small();
-    const float gap = float(10 * s), title_h = float(L.title * 1.5), bar_w = float(150 * s);
+    // The same pixels in either theme (C must not start a new render): room for the larger.
+    const float gap = float(10 * s), title_h = float(18 * 1.15 * s * 1.5), bar_w = float(150 * s);
     const float pw = std::max(8.0f, (st.size.x - bar_w - 3 * gap) / 2);
     const float ph = std::max(8.0f, (st.size.y - 2 * title_h - 3 * gap) / 2);
     L.pixels = ivec2(int(pw), int(ph));

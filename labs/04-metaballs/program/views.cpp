@@ -999,7 +999,7 @@ void draw_grid_view(kit::Canvas& cv, const kit::Stage& st, const Setup& s, const
     const double fs = t.small();
     const float row = float(fs * 1.4), width = st.at.x + st.size.x - L.text_x - float(8 * t.scale);
     float y = L.text_y;
-    const Parts shown_parts = engine_shown ? engine_parts() : m.parts;
+    const Parts shown_parts = c == kit::Compare::reference ? engine_parts() : m.parts;
     y = draw_parts(cv, {L.text_x, y}, parts_lines(m.method, shown_parts, true), fs, row, width) +
         row * 0.4f;
     auto line = [&](const std::string& text, vec3 colour, bool bold = false) {
