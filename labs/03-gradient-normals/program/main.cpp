@@ -104,6 +104,7 @@ int program(const LabOptions& o) {
     Background<lab03::StepData> recorded;  // the step view's two runs and the field around p
     Stage last;  // the stage of the last frame, for the inspector and the work keys wants
     bool have_stage = false;
+    View drawn = View::normals;  // the view of the last frame
 
     auto h_name = [&] { return "h = 1e" + std::to_string(s.h_exponent); };
     // The work the view shows, asked for on every frame (nothing happens while the key is the
@@ -182,17 +183,23 @@ int program(const LabOptions& o) {
         } else {
             return;
         }
-        if (have_stage) want(last);  // start the work now, so the next frame can show it
+        // Start the work now, so the next frame can show it; not when the view changed between
+        // the step view and the image views, whose stages differ (the next draw asks then).
+        if (have_stage && (s.view == View::steps) == (drawn == View::steps)) want(last);
     };
     lab.steps = [&]() -> Steps {
         if (s.view != View::steps) return {};
         auto d = recorded.latest();
-        if (!d || !recorded.fresh()) return Steps{.pending = "recording the evaluations…"};
+        if (!d || !recorded.fresh()) {
+            Steps pending{.pending = "recording the evaluations…"};
+            lab03::method_steps_code(s.method, pending);  // the code stays beside the picture
+            return pending;
+        }
         return lab03::step_state(*d, s.step, last.compare);
     };
     lab.seek = [&](int n) { s.step = n; };
     lab.draw = [&](Canvas& canvas, const Stage& st) {
-        last = st, have_stage = true;
+        last = st, have_stage = true, drawn = s.view;
         want(st);
         std::string hud = std::string("view: ") + lab03::view_name(s.view) +
                           "   scene: " + s.scene.name + "   " + h_name();

@@ -456,6 +456,11 @@ std::string method_title(FdMethod m) {
 
 const kit::ColorScale& error_scale() { return kErrorScale; }
 
+void method_steps_code(FdMethod m, Steps& s) {
+    s.code_title = method_title(m);
+    s.code = method_code(m);
+}
+
 NormalData compute_normals(const Scene& scene, float h, int w, int height) {
     static std::atomic<long> serials{0};
     Program prog(scene.root);
@@ -567,11 +572,13 @@ ImageLayout image_layout(const Stage& st) {
     const float gap = float(10 * s), title_h = float(18 * 1.15 * s * 1.5), bar_w = float(150 * s);
     const float pw = std::max(8.0f, (st.size.x - bar_w - 3 * gap) / 2);
     const float ph = std::max(8.0f, (st.size.y - 2 * title_h - 3 * gap) / 2);
-    L.pixels = ivec2(int(pw), int(ph));
+    // The render's size in steps of 24 pixels, drawn to fill the panel: a theme's taller HUD
+    // bar or a small resize does not start a new render.
+    L.pixels = glm::max(ivec2(int(pw) / 24 * 24, int(ph) / 24 * 24), ivec2(8));
     for (int i = 0; i < 4; ++i)
         L.panel[size_t(i)] = {st.at + vec2(gap + float(i % 2) * (pw + gap),
                                            gap + title_h + float(i / 2) * (ph + gap + title_h)),
-                              vec2(float(L.pixels.x), float(L.pixels.y))};
+                              vec2(pw, ph)};
     L.bar = {st.at + vec2(2 * gap + 2 * pw + gap * 2, gap + title_h + st.theme.body()),
              vec2(float(24 * s), 2 * ph - 2 * float(st.theme.body()))};
     return L;
@@ -590,13 +597,22 @@ void draw_images(Canvas& cv, const Stage& st, const ImagePanels& p) {
         cairo_translate(cv.cr(), b.at.x, b.at.y);
         cairo_scale(cv.cr(), b.size.x / img.width(), b.size.y / img.height());
         cairo_set_source_surface(cv.cr(), img.surface(), 0, 0);
-        cairo_pattern_set_filter(cairo_get_source(cv.cr()), CAIRO_FILTER_NEAREST);
+        const bool whole =
+            std::abs(b.size.x / img.width() - std::round(b.size.x / img.width())) < 1e-3;
+        cairo_pattern_set_filter(cairo_get_source(cv.cr()),
+                                 whole ? CAIRO_FILTER_NEAREST : CAIRO_FILTER_GOOD);
         cairo_rectangle(cv.cr(), 0, 0, img.width(), img.height());
         cairo_fill(cv.cr());
         cairo_restore(cv.cr());
     }
-    if (p.heatmap) cv.colorbar(L.bar.at, L.bar.size, kErrorScale, "degrees", 5, "none");
-    else {  // what the colours of a normal map say
+    if (p.heatmap) {
+        if (st.theme.high_contrast)  // the colorbar's labels are dark: give them a light ground
+            cv.fill_rect(L.bar.at - vec2(float(8 * st.theme.scale), float(st.theme.body() * 1.4)),
+                         vec2(float(L.bar.size.x + 110 * st.theme.scale),
+                              L.bar.size.y + float(st.theme.body() * 3.2)),
+                         vec3(1.0f));
+        cv.colorbar(L.bar.at, L.bar.size, kErrorScale, "degrees", 5, "none");
+    } else {  // what the colours of a normal map say
         float y = L.bar.at.y;
         const std::pair<const char*, vec3> keys[] = {{"+x", vec3(1, 0.5f, 0.5f)},
                                                      {"+y", vec3(0.5f, 1, 0.5f)},

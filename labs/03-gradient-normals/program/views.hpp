@@ -107,6 +107,8 @@ struct StepData {
 };
 /// Records your normal and the engine's at preset point `point` (runs your function).
 StepData compute_steps(const kit::Scene& scene, int point, FdMethod m, float h, ivec2 px);
+/// The code panel's title and lines of method m (also while its steps are being recorded).
+void method_steps_code(FdMethod m, kit::Steps& s);
 /// The timeline's state of the step view at step `at` of the run shown for compare mode c.
 kit::Steps step_state(const StepData& d, int at, kit::Compare c);
 /// Draws the step view into the stage; `at` evaluations shown.

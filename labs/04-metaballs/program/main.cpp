@@ -255,8 +255,11 @@ int program(const LabOptions& o) {
     };
     lab.steps = [&]() -> Steps {
         auto m = marched.job.latest();
-        if (!m || m->cells != setup.cells || m->method != method)
-            return Steps{.pending = "marching the cells…"};
+        if (!m || m->cells != setup.cells || m->method != method) {
+            Steps pending{.pending = "marching the cells…"};
+            method_code(method, pending);  // the code stays beside the picture meanwhile
+            return pending;
+        }
         return grid_steps(*m, m->setup, step, last.compare);
     };
     lab.seek = [&](int n) { step = n; };

@@ -324,7 +324,7 @@ void draw_glyph(kit::Canvas& cv, vec2 at, float side, int c, const std::vector<E
 // The "yours: ..." and "engine: ..." lines at `at`, going down, wrapped after a comma to fit
 // `width`; returns the next y.
 float draw_parts(kit::Canvas& cv, vec2 at, const std::array<std::string, 2>& lines, double size,
-                 float step, float width) {
+                 float step, float width, vec3 ink = vec3(0.0f), vec3 engine = kEngine) {
     for (int i = 0; i < 2; ++i) {
         std::string rest = lines[i], line;
         while (!rest.empty()) {
@@ -333,13 +333,12 @@ float draw_parts(kit::Canvas& cv, vec2 at, const std::array<std::string, 2>& lin
             rest = cut == std::string::npos ? "" : rest.substr(cut + 2);
             std::string longer = line.empty() ? word : line + " " + word;
             if (!line.empty() && cv.text_width(longer, size, i == 1) > width) {
-                cv.text(at, line, size, i == 0 ? vec3(0.0f) : kEngine, kit::Canvas::Align::left,
-                        i == 1);
+                cv.text(at, line, size, i == 0 ? ink : engine, kit::Canvas::Align::left, i == 1);
                 at.y += step, line = "   " + word;
             } else line = longer;
         }
         if (line.empty()) continue;
-        cv.text(at, line, size, i == 0 ? vec3(0.0f) : kEngine, kit::Canvas::Align::left, i == 1);
+        cv.text(at, line, size, i == 0 ? ink : engine, kit::Canvas::Align::left, i == 1);
         at.y += step;
     }
     return at.y;
@@ -806,19 +805,13 @@ std::vector<Segment> blocky_outline(const Marched& m, const Setup& s, int at, ki
     return out;
 }
 
-kit::Steps grid_steps(const Marched& m, const Setup& s, int at, kit::Compare c) {
-    kit::Steps st;
-    const std::vector<CellView>& cells = m.shown(c);
-    st.count = int(cells.size());
-    st.at = std::clamp(at, 0, st.count);
-    st.unit = "one cell (" + std::to_string(m.cells) + " x " + std::to_string(m.cells) + " = " +
-              std::to_string(st.count) + " cells)";
-    if (m.method == Method::blocky) {
+void method_code(Method m, kit::Steps& st) {
+    if (m == Method::blocky) {
         st.code_title = "blocky cells (lab04.t2)";
         st.code = {"for each cell (i, j), row by row:", "  c = the centre of the cell",
                    "  inside = f(c) >= iso", "outline the cells inside"};
     } else {
-        st.code_title = std::string(method_name(m.method)) + " marching squares";
+        st.code_title = std::string(method_name(m)) + " marching squares";
         st.code = {"for each cell (i, j), row by row:",
                    "  f0..f3 = f at its 4 corners",
                    "  case = sum of 2^k for f_k >= iso",
@@ -826,10 +819,20 @@ kit::Steps grid_steps(const Marched& m, const Setup& s, int at, kit::Compare c) 
                    "  if case is 5 or 10 (a saddle):",
                    "    mean(f0..f3) >= iso: joined",
                    "  for each edge pair (a, b):",
-                   m.method == Method::midpoint ? "    p, q = the middles of a, b"
-                                                : "    p, q = where f = iso on a, b",
+                   m == Method::midpoint ? "    p, q = the middles of a, b"
+                                         : "    p, q = where f = iso on a, b",
                    "    segment p -> q"};
     }
+}
+
+kit::Steps grid_steps(const Marched& m, const Setup& s, int at, kit::Compare c) {
+    kit::Steps st;
+    const std::vector<CellView>& cells = m.shown(c);
+    st.count = int(cells.size());
+    st.at = std::clamp(at, 0, st.count);
+    st.unit = "one cell (" + std::to_string(m.cells) + " x " + std::to_string(m.cells) + " = " +
+              std::to_string(st.count) + " cells)";
+    method_code(m.method, st);
     st.values.push_back({"iso", fmt(s.iso, "%.4g")});
     if (st.at == 0) {
         st.line = 0;
@@ -1000,7 +1003,8 @@ void draw_grid_view(kit::Canvas& cv, const kit::Stage& st, const Setup& s, const
     const float row = float(fs * 1.4), width = st.at.x + st.size.x - L.text_x - float(8 * t.scale);
     float y = L.text_y;
     const Parts shown_parts = c == kit::Compare::reference ? engine_parts() : m.parts;
-    y = draw_parts(cv, {L.text_x, y}, parts_lines(m.method, shown_parts, true), fs, row, width) +
+    y = draw_parts(cv, {L.text_x, y}, parts_lines(m.method, shown_parts, true), fs, row, width,
+                   t.ink(), t.high_contrast ? t.accent() : kEngine) +
         row * 0.4f;
     auto line = [&](const std::string& text, vec3 colour, bool bold = false) {
         y = wrapped(cv, L.text_x, y, text, fs, width, row, colour, bold);

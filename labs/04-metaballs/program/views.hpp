@@ -154,6 +154,8 @@ struct GridLayout {
 };
 GridLayout grid_layout(const kit::Stage& st, const Setup& s, const GridView& view);
 
+/// The pseudo-code of method m (code_title, code) into st.
+void method_code(Method m, kit::Steps& st);
 /// The timeline's state at step `at` (cells done).
 kit::Steps grid_steps(const Marched& m, const Setup& s, int at, kit::Compare c);
 /// Draws the grid view: the field, the grid, the contour of the first `at` cells, the current
