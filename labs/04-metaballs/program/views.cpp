@@ -760,8 +760,9 @@ FieldPictures field_pictures(const Setup& s, dvec2 lo, dvec2 hi, ivec2 px) {
     f.lo = lo, f.hi = hi;
     const Parts& yours = your_parts();
     f.yours_done = yours.field.empty();
-    auto picture = [&](const Parts& p, kit::Image& rgb, kit::Image& values) {
-        rgb = kit::Image(px.x, px.y, 3), values = kit::Image(px.x, px.y, 1);
+    auto picture = [&](const Parts& p, std::shared_ptr<kit::Canvas>& out, kit::Image& values) {
+        kit::Image rgb(px.x, px.y, 3);
+        values = kit::Image(px.x, px.y, 1);
         for (int y = 0; y < px.y; ++y) {
             kit::cancel_point();
             for (int x = 0; x < px.x; ++x) {
@@ -771,6 +772,8 @@ FieldPictures field_pictures(const Setup& s, dvec2 lo, dvec2 hi, ivec2 px) {
                 rgb.set_rgb(x, y, field_colour(v, s.iso));
             }
         }
+        out = std::make_shared<kit::Canvas>(px.x, px.y);  // uploaded here, copied when drawn
+        out->image(rgb, vec2(0.0f), vec2(px));
     };
     picture(engine_parts(), f.engine, f.engine_f);
     if (f.yours_done) picture(yours, f.yours, f.yours_f);
@@ -913,9 +916,19 @@ void draw_grid_view(kit::Canvas& cv, const kit::Stage& st, const Setup& s, const
     cairo_clip(cv.cr());
     cv.fill_rect(L.box.at, L.box.size, vec3(0.9f));
     if (f) {  // the field (maybe of an older window while the new one computes)
-        const kit::Image& img = !engine_shown && f->yours_done ? f->yours : f->engine;
+        const std::shared_ptr<kit::Canvas>& img =
+            !engine_shown && f->yours_done ? f->yours : f->engine;
         vec2 a = map.to_px(dvec2(f->lo.x, f->hi.y)), b = map.to_px(dvec2(f->hi.x, f->lo.y));
-        if (img.width > 0) cv.image(img, a, b - a);
+        if (img) {
+            cairo_save(cv.cr());
+            cairo_translate(cv.cr(), a.x, a.y);
+            cairo_scale(cv.cr(), (b.x - a.x) / img->width(), (b.y - a.y) / img->height());
+            cairo_set_source_surface(cv.cr(), img->surface(), 0, 0);
+            cairo_pattern_set_filter(cairo_get_source(cv.cr()), CAIRO_FILTER_GOOD);
+            cairo_rectangle(cv.cr(), 0, 0, img->width(), img->height());
+            cairo_fill(cv.cr());
+            cairo_restore(cv.cr());
+        }
     }
     // The grid lines inside the visible window.
     const double h = s.h();
@@ -957,16 +970,31 @@ void draw_grid_view(kit::Canvas& cv, const kit::Stage& st, const Setup& s, const
         contour(m.engine, blocky_outline(m, s, at, kit::Compare::reference), kEngineLine, lw * 0.8);
     // The corners, when the cells are large enough to tell them apart.
     const kit::Grid2& g = engine_shown ? m.ge : m.g;
-    if (cell_px >= 14)
-        for (int iy = j0; iy <= j1; ++iy)
-            for (int ix = i0; ix <= i1; ++ix) {
-                vec2 q = map.to_px(dvec2(s.corner(ix, iy)));
-                double v = g.at(ix, iy);
-                double r = std::clamp(0.12 * cell_px, 2.0, 7.0 * t.scale);
-                if (!std::isfinite(v)) cv.disc(q, r, kit::no_value_colour);
-                else if (v >= s.iso) cv.disc(q, r, kInside);
-                else cv.circle(q, r, kOutside, 1.5);
+    // (All the discs of a kind as one path: thousands of corners cost one fill, not thousands.)
+    if (cell_px >= 14 && (i1 - i0 + 1) * (j1 - j0 + 1) <= 2500) {  // beyond that, only noise
+        const double r = std::clamp(0.12 * cell_px, 2.0, 7.0 * t.scale);
+        cairo_t* cr = cv.cr();
+        for (int kind = 0; kind < 3; ++kind) {  // inside, outside, no value
+            cairo_new_path(cr);
+            for (int iy = j0; iy <= j1; ++iy)
+                for (int ix = i0; ix <= i1; ++ix) {
+                    const double v = g.at(ix, iy);
+                    const int k = !std::isfinite(v) ? 2 : v >= s.iso ? 0 : 1;
+                    if (k != kind) continue;
+                    const vec2 q = map.to_px(dvec2(s.corner(ix, iy)));
+                    cairo_new_sub_path(cr);
+                    cairo_arc(cr, q.x, q.y, r, 0, 2 * M_PI);
+                }
+            const vec3 colour = kind == 0 ? kInside : kind == 1 ? kOutside : kit::no_value_colour;
+            cairo_set_source_rgb(cr, colour.x, colour.y, colour.z);
+            if (kind == 1) {
+                cairo_set_line_width(cr, 1.5);
+                cairo_stroke(cr);
+            } else {
+                cairo_fill(cr);
             }
+        }
+    }
     // The current cell and the segments it made.
     if (at > 0) {
         const CellView& cur = cells[size_t(at - 1)];
@@ -1003,9 +1031,11 @@ void draw_grid_view(kit::Canvas& cv, const kit::Stage& st, const Setup& s, const
     const float row = float(fs * 1.4), width = st.at.x + st.size.x - L.text_x - float(8 * t.scale);
     float y = L.text_y;
     const Parts shown_parts = c == kit::Compare::reference ? engine_parts() : m.parts;
-    y = draw_parts(cv, {L.text_x, y}, parts_lines(m.method, shown_parts, true), fs, row, width,
-                   t.ink(), t.high_contrast ? t.accent() : kEngine) +
-        row * 0.4f;
+    const std::array<std::string, 2> whose_lines = parts_lines(m.method, shown_parts, true);
+    y = wrapped(cv, L.text_x, y, whose_lines[0], fs, width, row, t.ink());
+    y = wrapped(cv, L.text_x, y, whose_lines[1], fs, width, row,
+                t.high_contrast ? t.accent() : kEngine, true);
+    y += row * 0.4f;
     auto line = [&](const std::string& text, vec3 colour, bool bold = false) {
         y = wrapped(cv, L.text_x, y, text, fs, width, row, colour, bold);
     };
@@ -1037,7 +1067,8 @@ void draw_grid_view(kit::Canvas& cv, const kit::Stage& st, const Setup& s, const
     line("grey: the true iso-line", kTrue);
     line("filled: inside (f >= iso)", kInside);
     line("hollow: outside", kOutside);
-    if (c == kit::Compare::difference) line("blue: the engine's contour", kEngineLine);
+    if (c == kit::Compare::difference && m.any_yours)
+        line("blue: the engine's contour", kEngineLine);
     if (!s.balls.empty()) line("drag a ball (+), or pan", t.muted());
 }
 

@@ -11,6 +11,7 @@
 #include "kit/window.hpp"
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -135,8 +136,8 @@ Marched march(const Setup& s, Method m);
 /// The field over a window [lo, hi] of the domain, yours (t1) and the engine's.
 struct FieldPictures {
     dvec2 lo{0.0}, hi{1.0};
-    kit::Image yours, engine;      ///< RGB
-    kit::Image yours_f, engine_f;  ///< the values (1 channel), for the inspector
+    std::shared_ptr<kit::Canvas> yours, engine;  ///< the pictures, ready to draw
+    kit::Image yours_f, engine_f;                ///< the values (1 channel), for the inspector
     bool yours_done = false;
 };
 FieldPictures field_pictures(const Setup& s, dvec2 lo, dvec2 hi, ivec2 px);
