@@ -37,7 +37,7 @@ const LabInfo kInfo{
     {"Tab  normal map / shaded / error / steps", "+ / -  h x10 / h /10",
      "1 2 3  steps: central / forward / tetrahedron", "Left / Right  steps: the surface point",
      "Up / Down  next / previous scene", "Space / Backspace  images: the scene",
-     "D  the angle between yours and the engine's"}};
+     "D  the angle between yours and the engine's", "a step (steps view)  one evaluation of f"}};
 
 int headless(const LabOptions& o, FigureState s) {
     std::filesystem::create_directories(o.out);

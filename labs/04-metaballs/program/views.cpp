@@ -1091,7 +1091,9 @@ std::optional<kit::Inspection> inspect_grid(const kit::Stage& st, const Setup& s
             int y =
                 std::clamp(int((f->hi.y - d.y) / (f->hi.y - f->lo.y) * v.height), 0, v.height - 1);
             in.lines.push_back("f = " + fmt(v.at(x, y), "%.5g") +
-                               (yours ? " (yours)" : " (engine)"));
+                               (!s.file.values.empty() ? " (the loaded grid)"
+                                : yours                ? " (yours)"
+                                                       : " (engine)"));
         }
     }
     const int ix = int(std::floor((d.x - s.lo.x) / s.h())),
