@@ -43,6 +43,7 @@ namespace {
 
 constexpr const char* expected_tokens =
     "space backspace home end enter g p [ ] r tab + - h s f c y d esc left right up down 0..9 "
+    "(or a number: its digits) "
     "tick wait:N click:X,Y drag:X,Y release:X,Y move:X,Y wheel:X,Y,N";
 constexpr long max_wait_frames = 100000;  // wait:N beyond an hour of frames is a typo
 
@@ -107,7 +108,6 @@ std::optional<ScriptEvent> simple_token(const std::string& t) {
     if (t == "right") return key_event(Key::right);
     if (t == "up") return key_event(Key::up);
     if (t == "down") return key_event(Key::down);
-    if (t.size() == 1 && t[0] >= '0' && t[0] <= '9') return action_event(A::digit, t[0] - '0');
     if (t == "tick") return tick_event(script_frame_s);
     return std::nullopt;
 }
@@ -151,6 +151,12 @@ std::vector<ScriptEvent> parse_script(const std::string& script) {
                        [](unsigned char c) { return char(std::tolower(c)); });
         if (auto e = simple_token(t)) {
             events.push_back(*e);
+            continue;
+        }
+        if (t.size() <= 7 && std::all_of(t.begin(), t.end(), [](char c) {
+                return c >= '0' && c <= '9';
+            })) {  // a digit key, or a number's digit keys, one a frame (g 200 enter)
+            for (char c : t) events.push_back(action_event(ScriptEvent::Action::digit, c - '0'));
             continue;
         }
         auto colon = t.find(':');
@@ -1235,7 +1241,7 @@ int run_script(Session& session, const std::vector<ScriptEvent>& events, SdlVide
         session.advance(script_frame_s, tick_frame);
         session.draw_frame(false);  // the frame the event gets at once; it asks for the work
         const auto answered = Clock::now();
-        const bool work = !jobs_idle();
+        const bool work = !jobs_idle() || results_published() > published;
         if (latency && !tick_frame && work) wait_for_result(published, script_work_timeout_s);
         const auto first = Clock::now();
         settle();

@@ -101,10 +101,11 @@ struct WindowOptions {
     std::vector<std::string> help;  ///< lab-specific lines of the help overlay ("Tab  mode")
     std::string record_dir;         ///< when set: write frame_0000.png ... one per frame
     /// Scripted input, replacing the keyboard: whitespace-separated events, one per frame:
-    /// space backspace home end enter g p [ ] r tab + - h s f c y d esc left right up down
-    /// 0..9, click:X,Y drag:X,Y release:X,Y move:X,Y wheel:X,Y,N, tick, wait:N (N ticks).
-    /// Before each frame the run waits for the background work the event started, so each
-    /// recorded frame shows its final picture. Errors name the bad token and its position.
+    /// space backspace home end enter g p [ ] r tab + - h s f c y d esc left right up down,
+    /// 0..9 (a number gives its digits), click:X,Y drag:X,Y release:X,Y move:X,Y wheel:X,Y,N,
+    /// tick, wait:N (N ticks). Before each frame the run waits for the background work the
+    /// event started, so each recorded frame shows its final picture. Errors name the bad
+    /// token and its position.
     std::string script;
     bool latency = false;  ///< scripted: print each event's latencies and a summary (stdout)
     std::string screenshot_dir = ".";  ///< where S writes screenshot_NN.png

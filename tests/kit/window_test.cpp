@@ -23,6 +23,7 @@ std::string describe(const Input& in) {
     case Input::Kind::click: os << "click " << in.mouse; break;
     case Input::Kind::drag: os << "drag " << in.mouse; break;
     case Input::Kind::release: os << "release " << in.mouse; break;
+    case Input::Kind::wheel: os << "wheel " << in.wheel << " at " << in.mouse; break;
     case Input::Kind::tick: os << "tick " << in.dt_s; break;
     }
     if (in.key == Key::digit) os << " digit " << in.digit;
@@ -357,7 +358,7 @@ TEST_CASE("window timeline: G, a number and Enter go to a step, clamped", "[kit]
     StepperLab rec;
     run_stepper(rec, "g 7 enter");
     CHECK(rec.at == 7);
-    run_stepper(rec, "g 4 2 enter");
+    run_stepper(rec, "g 42 enter");
     CHECK(rec.at == 10);  // 42 > 10 steps: the last one
     run_stepper(rec, "g 3 backspace 1 enter");
     CHECK(rec.at == 1);     // Backspace edits the number being typed
