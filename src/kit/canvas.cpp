@@ -287,7 +287,7 @@ void Canvas::colorbar(vec2 corner, vec2 size, const ColorScale& scale, const std
     const bool log_ok = !scale.log || lo > 0;
     if (log_ok && ticks > 0 && std::isfinite(lo) && std::isfinite(hi)) {
         const Ticks tk = scale.log ? log_ticks(lo, hi, ticks) : linear_ticks(lo, hi, ticks);
-        const double fs = text_size::small;
+        const double fs = text_size::small * std::max(1.0, ui_scale_);
         for (double v : tk.minor) {
             const double y = bottom - scale.to_unit(float(v)) * h;
             line({x + w, y}, {x + w + 4, y}, ink, 1);
@@ -312,13 +312,15 @@ void Canvas::colorbar(vec2 corner, vec2 size, const ColorScale& scale, const std
         }
     }
     // The title sits high enough that the top label's digits clear its descenders.
-    if (!title.empty()) text({x, top - 0.85 * text_size::small}, title, text_size::body, ink);
+    const double k = std::max(1.0, ui_scale_);
+    if (!title.empty())
+        text({x, top - 0.85 * text_size::small * k}, title, text_size::body * k, ink);
     if (!no_value_label.empty()) {
         const double sw = std::clamp(w, 12.0, 28.0), y = bottom + 14;
         fill_rect({x, y}, {sw, sw}, no_value_colour);
         rect({x, y}, {sw, sw}, ink, 1.5);
-        text({x + sw + 10, y + sw / 2 + 0.36 * text_size::small}, no_value_label, text_size::small,
-             ink);
+        text({x + sw + 10, y + sw / 2 + 0.36 * text_size::small * k}, no_value_label,
+             text_size::small * k, ink);
     }
 }
 

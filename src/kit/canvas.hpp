@@ -34,6 +34,10 @@ public:
     int width() const { return width_; }
     int height() const { return height_; }
     cairo_t* cr() const { return cr_; }  ///< for drawing the kit does not wrap
+    /// The window's text scale (Theme::scale), set on the window's canvas: colorbars and plots
+    /// grow their text with it and keep it at 18 px or more. 0 (figures): their own sizes.
+    void set_ui_scale(double scale) { ui_scale_ = scale; }
+    double ui_scale() const { return ui_scale_; }
     cairo_surface_t* surface() const { return surface_; }
 
     void clear(vec3 colour);
@@ -81,6 +85,7 @@ private:
     cairo_surface_t* surface_ = nullptr;
     cairo_t* cr_ = nullptr;
     std::string path_;  ///< SVG file, for error messages
+    double ui_scale_ = 0;
 };
 
 /// Axis ticks, shared by colorbar() and the plots: values, their labels, and unlabelled minors.

@@ -992,6 +992,7 @@ public:
         layout_ = layout_frame(canvas_, theme, s);
         layout_.stage.compare = compare_;
         const Stage& stage = layout_.stage;
+        canvas_.set_ui_scale(theme.small() / 18);
         cairo_save(canvas_.cr());  // the lab draws on its stage only
         cairo_rectangle(canvas_.cr(), stage.at.x, stage.at.y, stage.size.x, stage.size.y);
         cairo_clip(canvas_.cr());

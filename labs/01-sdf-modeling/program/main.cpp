@@ -92,6 +92,7 @@ int headless(const LabOptions& o, State s) {
 struct Shot {
     TraceImages yours, engine;
     Image diff;
+    long pixels_differ = 0;  ///< pixels whose colours are not the same, for the title
     ColorScale diff_scale{0, 1, Colormap::magma, false};
     std::string owner, hint;
     float epsilon = 0;
@@ -116,6 +117,10 @@ Shot render_shot(const Scene& scene, Camera cam) {
         },
         cam, ts);
     s.diff = difference_heatmap(s.yours.shaded, s.engine.shaded, 4.0f, &s.diff_scale);
+    for (size_t i = 0; i < s.yours.shaded.pixels.size(); i += 3)
+        s.pixels_differ += s.yours.shaded.pixels[i] != s.engine.shaded.pixels[i] ||
+                           s.yours.shaded.pixels[i + 1] != s.engine.shaded.pixels[i + 1] ||
+                           s.yours.shaded.pixels[i + 2] != s.engine.shaded.pixels[i + 2];
     return s;
 }
 
@@ -389,7 +394,12 @@ int program(const LabOptions& o) {
                 else if (stage.compare == Compare::reference)
                     img = &r->engine.shaded, title = "reference (engine)";
                 else
-                    img = &r->diff, title = "|yours - engine| x4 (" + r->owner + ")",
+                    img = &r->diff,
+                    title = "|yours - engine| x4: " +
+                            (r->pixels_differ == 0
+                                 ? std::string("identical")
+                                 : std::to_string(r->pixels_differ) + " pixels differ") +
+                            " (" + r->owner + ")",
                     scale = r->diff_scale, scale_title = "x4";
                 caption = "scene '" + w.scene.name + "': sphere traced, eps " +
                           fmt(r->epsilon, "%.2g") + ", 255 steps" +

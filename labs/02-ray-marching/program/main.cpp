@@ -352,6 +352,7 @@ int program(const LabOptions& o) {
     struct HeatDiff {
         const Heat *a = nullptr, *b = nullptr;
         Image steps, reason;
+        long steps_differ = 0, reasons_differ = 0, pixels = 0;  ///< counted, for the titles
     } diff[2];
 
     RayView& v = st.ray;  // its settings are st.s: one set for both views
@@ -489,11 +490,15 @@ int program(const LabOptions& o) {
                 const Frame &fa = a->frame, &fb = b->frame;
                 Image d(fa.steps.width, fa.steps.height, 1);
                 diff[m].reason = Image(d.width, d.height, 3);
+                diff[m].steps_differ = diff[m].reasons_differ = 0;
+                diff[m].pixels = long(d.width) * d.height;
                 for (int y = 0; y < d.height; ++y)
                     for (int x = 0; x < d.width; ++x) {
                         d.at(x, y) =
                             std::max(1.0f, std::abs(fa.steps.at(x, y) - fb.steps.at(x, y)));
                         const bool same = fa.reason.at(x, y) == fb.reason.at(x, y);
+                        diff[m].steps_differ += fa.steps.at(x, y) != fb.steps.at(x, y);
+                        diff[m].reasons_differ += !same;
                         diff[m].reason.set_rgb(
                             x, y,
                             same ? vec3(0.0f) : reason_colour(StopReason(int(fa.reason.at(x, y)))));
@@ -504,7 +509,12 @@ int program(const LabOptions& o) {
             const bool lit = sphere == v.sphere;
             const std::string param = sphere ? " (eps " + fmt(s.epsilon, "%.0e") + ")"
                                              : " (dt " + fmt(s.dt, "%.3g") + ")";
-            const std::string whose = difference   ? "|yours - engine|"
+            auto differ = [&](long n) {  // a black panel says in words that nothing differs
+                return n == 0 ? std::string(": identical")
+                              : ": " + std::to_string(n) + " of " + std::to_string(diff[m].pixels) +
+                                    " pixels differ";
+            };
+            const std::string whose = difference ? "|yours - engine|" + differ(diff[m].steps_differ)
                                       : !fr.engine ? "yours"
                                       : shown[m] == a && !a->standing_in.empty()
                                           ? "engine — " + a->standing_in + " is not done yet"
@@ -512,9 +522,10 @@ int program(const LabOptions& o) {
             title_above(c, t, top, std::string(method[m]) + param + ": " + whose, lit);
             c.image(difference ? diff[m].steps : shown[m]->steps_rgb, top.at, top.size);
             title_above(c, t, bottom,
-                        (difference ? "where the stop reasons differ" : "why each ray stopped") +
-                            std::string(", ") + fmt(fr.evaluations / 1000.0, "%.0f") +
-                            "k evaluations",
+                        difference
+                            ? "where the stop reasons differ" + differ(diff[m].reasons_differ)
+                            : "why each ray stopped, " + fmt(fr.evaluations / 1000.0, "%.0f") +
+                                  "k evaluations",
                         false);
             c.image(difference ? diff[m].reason : shown[m]->reason_rgb, bottom.at, bottom.size);
             c.rect(top.at, top.size, t.muted(), 1), c.rect(bottom.at, bottom.size, t.muted(), 1);
