@@ -23,4 +23,13 @@ Camera camera_classic_convention(vec3 eye, vec3 target, vec3 up, float shader_fo
     return Camera{eye, target, up, glm::degrees(real_fov), width, height};
 }
 
+Camera fill_camera(Camera c, ivec2 size) {
+    const float a0 = float(c.width) / float(c.height), a = float(size.x) / float(size.y);
+    if (a < a0)
+        c.fov_y_deg =
+            glm::degrees(2.0f * std::atan(std::tan(radians(c.fov_y_deg) * 0.5f) * a0 / a));
+    c.width = size.x, c.height = size.y;
+    return c;
+}
+
 }  // namespace kit

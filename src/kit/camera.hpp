@@ -32,4 +32,8 @@ struct Camera {
 Camera camera_classic_convention(vec3 eye, vec3 target, vec3 up, float shader_fov_deg, int width,
                                  int height);
 
+/// The camera for a picture of `size` pixels: a picture narrower than the camera's gets a
+/// taller field of view, so it shows as much across (a window's stage of any shape).
+Camera fill_camera(Camera c, ivec2 size);
+
 }  // namespace kit

@@ -1,6 +1,8 @@
 // Lab figures: panels with titles and colorbars.
 #include "kit/figure.hpp"
 
+#include <cairo.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -61,6 +63,40 @@ Box fit_box(vec2 content, vec2 at, vec2 size) {
     const float k = std::min(size.x / content.x, size.y / content.y);
     const vec2 s = content * k;
     return {at + 0.5f * (size - s), s};
+}
+
+void caption_lines(Canvas& c, const Stage& st, float pad, const std::vector<std::string>& parts) {
+    const Theme& t = st.theme;
+    std::vector<std::string> lines{""};
+    for (const std::string& p : parts) {
+        const std::string joined = lines.back().empty() ? p : lines.back() + "   " + p;
+        if (!lines.back().empty() && c.text_width(joined, t.small()) > st.size.x - 2 * pad)
+            lines.push_back(p);
+        else lines.back() = joined;
+    }
+    float y = st.at.y + st.size.y - float(t.small() * 0.6);
+    for (size_t i = lines.size(); i-- > 0; y -= float(t.small() * 1.35))
+        c.text(vec2(st.at.x + pad, y), lines[i], t.small(), t.muted());
+}
+
+void panel_title(Canvas& c, const Box& b, const std::string& title, const Theme& t) {
+    double size = t.body();
+    const double w = c.text_width(title, size, true);
+    if (w > b.size.x) size = std::max(t.small(), size * b.size.x / w);
+    cairo_save(c.cr());
+    cairo_rectangle(c.cr(), b.at.x, b.at.y - t.body() * 1.7, b.size.x, t.body() * 1.7);
+    cairo_clip(c.cr());
+    c.text(b.at + vec2(0.0f, float(-t.body() * 0.45)), title, size, t.ink(), Canvas::Align::left,
+           true);
+    cairo_restore(c.cr());
+}
+
+void themed_colorbar(Canvas& c, vec2 at, vec2 size, const ColorScale& scale,
+                     const std::string& title, int ticks, const Theme& t) {
+    const float k = float(t.small() / 18);
+    if (t.high_contrast)
+        c.fill_rect(at - vec2(6 * k, 44 * k), size + vec2(96 * k, 54 * k), vec3(1.0f), 1.0);
+    c.colorbar(at, size, scale, title, ticks);
 }
 
 void draw_waiting(Canvas& canvas, vec2 at, vec2 size, const std::string& what, const Theme& theme) {

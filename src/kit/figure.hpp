@@ -56,6 +56,21 @@ struct Box {
 /// The largest box with the aspect of `content` inside (at, size), centred.
 Box fit_box(vec2 content, vec2 at, vec2 size);
 
+/// Caption lines at the foot of the stage, in the theme's small muted text: `parts` joined
+/// (three spaces apart) while they fit the stage's width less `pad` each side, the rest on
+/// lines above.
+void caption_lines(Canvas& canvas, const Stage& stage, float pad,
+                   const std::vector<std::string>& parts);
+
+/// A panel's title over its box, bold in the theme's body size, smaller (never below small())
+/// when wider than the box, and clipped to it.
+void panel_title(Canvas& canvas, const Box& box, const std::string& title, const Theme& theme);
+
+/// Canvas::colorbar on the window: its text follows the window's scale (set by the window);
+/// in high contrast it gets white paper under it, since its ink is dark.
+void themed_colorbar(Canvas& canvas, vec2 at, vec2 size, const ColorScale& scale,
+                     const std::string& title, int ticks, const Theme& theme);
+
 /// A picture still being computed: a grey box with what is being done, in place of it.
 void draw_waiting(Canvas& canvas, vec2 at, vec2 size, const std::string& what, const Theme& theme);
 

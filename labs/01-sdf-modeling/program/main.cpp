@@ -243,17 +243,8 @@ PictureLayout picture_layout(const Stage& st) {
     L.caption = vec2(st.at.x + pad, st.at.y + st.size.y - caption * 0.35f);
     return L;
 }
+
 /// The pixels a picture of the box is computed at: the box's, at most about 640 x 360.
-/// The camera for a picture of `size` pixels: a narrower picture than the scene's camera gets a
-/// taller field of view, so it shows as much across (the task scenes are rows of shapes).
-Camera fill_camera(Camera c, ivec2 size) {
-    const float a0 = float(c.width) / float(c.height), a = float(size.x) / float(size.y);
-    if (a < a0)
-        c.fov_y_deg =
-            glm::degrees(2.0f * std::atan(std::tan(radians(c.fov_y_deg) * 0.5f) * a0 / a));
-    c.width = size.x, c.height = size.y;
-    return c;
-}
 ivec2 render_size(const Box& b) {
     const float k = std::min(1.0f, std::sqrt(640.0f * 360.0f / (b.size.x * b.size.y)));
     return ivec2(std::max(1, int(b.size.x * k)), std::max(1, int(b.size.y * k)));

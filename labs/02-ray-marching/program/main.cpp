@@ -226,17 +226,6 @@ Heat trace_heat(Field f, MarchSettings s, Camera cam, bool engine, bool sphere) 
 /// at 1/8), then 1/4, 1/2 and full.
 constexpr int kHeatDivisors[] = {16, 4, 2, 1};
 
-/// The camera for a picture of `size` pixels: a narrower picture than the field's camera gets a
-/// taller field of view, so it shows as much across.
-Camera fill_camera(Camera c, ivec2 size) {
-    const float a0 = float(c.width) / float(c.height), a = float(size.x) / float(size.y);
-    if (a < a0)
-        c.fov_y_deg =
-            glm::degrees(2.0f * std::atan(std::tan(radians(c.fov_y_deg) * 0.5f) * a0 / a));
-    c.width = size.x, c.height = size.y;
-    return c;
-}
-
 /// Where the heatmaps go: a 2 x 2 grid (columns fixed / sphere, rows steps / stop reasons) and
 /// the colour key right of it; `render` is the size the frames are traced at.
 struct HeatLayout {

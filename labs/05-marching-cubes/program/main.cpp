@@ -269,49 +269,6 @@ MeshSet make_mesh_set(const std::string& scene, int n) {
     return s;
 }
 
-/// The kit's colorbar at the window's scale (its ticks and title grow with the window).
-void scaled_colorbar(Canvas& c, vec2 at, vec2 size, const ColorScale& scale,
-                     const std::string& title, int ticks, const Theme& t) {
-    const double k = t.scale * (t.high_contrast ? 1.15 : 1.0);
-    if (t.high_contrast)  // its ink is dark: white paper under it
-        c.fill_rect(at - vec2(float(6 * k), float(30 * k)),
-                    vec2(size.x + float(96 * k), size.y + float(40 * k)), vec3(1.0f), 1.0);
-    cairo_save(c.cr());
-    cairo_translate(c.cr(), at.x, at.y);
-    cairo_scale(c.cr(), k, k);
-    c.colorbar(vec2(0.0f), size / float(k), scale, title, ticks);
-    cairo_restore(c.cr());
-}
-
-/// A title over a box, in the theme's sizes: smaller (never below small()) when it is wider
-/// than the box, and clipped to it.
-void panel_title(Canvas& c, const Box& b, const std::string& title, const Theme& t) {
-    double size = t.body();
-    const double w = c.text_width(title, size, true);
-    if (w > b.size.x) size = std::max(t.small(), size * b.size.x / w);
-    cairo_save(c.cr());
-    cairo_rectangle(c.cr(), b.at.x, b.at.y - t.body() * 1.7, b.size.x, t.body() * 1.7);
-    cairo_clip(c.cr());
-    c.text(b.at + vec2(0.0f, float(-t.body() * 0.45)), title, size, t.ink(), Canvas::Align::left,
-           true);
-    cairo_restore(c.cr());
-}
-
-/// Caption lines at the foot of the stage: `parts` joined while they fit, the rest below.
-void caption_lines(Canvas& c, const Stage& st, float pad, const std::vector<std::string>& parts) {
-    const Theme& t = st.theme;
-    std::vector<std::string> lines{""};
-    for (const std::string& p : parts) {
-        const std::string joined = lines.back().empty() ? p : lines.back() + "   " + p;
-        if (!lines.back().empty() && c.text_width(joined, t.small()) > st.size.x - 2 * pad)
-            lines.push_back(p);
-        else lines.back() = joined;
-    }
-    float y = st.at.y + st.size.y - float(t.small() * 0.6);
-    for (size_t i = lines.size(); i-- > 0; y -= float(t.small() * 1.35))
-        c.text(vec2(st.at.x + pad, y), lines[i], t.small(), t.muted());
-}
-
 std::string fixed(double v, int digits = 2) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.*f", digits, v);
@@ -653,7 +610,7 @@ int program(const LabOptions& o) {
                                       ? ColorScale{0.0f, 1.0f, Colormap::magma, false}
                                       : ms->scale;
             if (cmp == Compare::difference ? mine : bool(ms->m.field.distance))
-                scaled_colorbar(
+                themed_colorbar(
                     c, box.at + vec2(box.size.x + float(16 * t.scale), float(30 * t.scale)),
                     vec2(float(22 * t.scale), box.size.y - float(90 * t.scale)), sc,
                     cmp == Compare::difference ? "|Δ colour|" : "distance", 5, t);

@@ -292,47 +292,6 @@ void draw_zoomed(Canvas& c, const Image& img, const Box& b, const View2D& v) {
     cairo_restore(c.cr());
 }
 
-/// The kit's colorbar at the window's scale (its ticks and title grow with the window).
-void scaled_colorbar(Canvas& c, vec2 at, vec2 size, const ColorScale& scale,
-                     const std::string& title, int ticks, const Theme& t) {
-    const double k = t.scale * (t.high_contrast ? 1.15 : 1.0);
-    if (t.high_contrast)  // its ink is dark: white paper under it
-        c.fill_rect(at - vec2(float(6 * k), float(30 * k)),
-                    vec2(size.x + float(96 * k), size.y + float(40 * k)), vec3(1.0f), 1.0);
-    cairo_save(c.cr());
-    cairo_translate(c.cr(), at.x, at.y);
-    cairo_scale(c.cr(), k, k);
-    c.colorbar(vec2(0.0f), size / float(k), scale, title, ticks);
-    cairo_restore(c.cr());
-}
-
-/// Caption lines at the foot of the stage: `parts` joined while they fit, the rest below.
-void caption_lines(Canvas& c, const Stage& st, float pad, const std::vector<std::string>& parts) {
-    const Theme& t = st.theme;
-    std::vector<std::string> lines{""};
-    for (const std::string& p : parts) {
-        const std::string joined = lines.back().empty() ? p : lines.back() + "  " + p;
-        if (!lines.back().empty() && c.text_width(joined, t.small()) > st.size.x - 2 * pad)
-            lines.push_back(p);
-        else lines.back() = joined;
-    }
-    float y = st.at.y + st.size.y - float(t.small() * 0.6);
-    for (size_t i = lines.size(); i-- > 0; y -= float(t.small() * 1.35))
-        c.text(vec2(st.at.x + pad, y), lines[i], t.small(), t.muted());
-}
-
-/// A title over a box: smaller (never below small()) when wider than the box, and clipped.
-void title_over(Canvas& c, const Box& b, const std::string& s, const Theme& t) {
-    double size = t.body();
-    const double w = c.text_width(s, size, true);
-    if (w > b.size.x) size = std::max(t.small(), size * b.size.x / w);
-    cairo_save(c.cr());
-    cairo_rectangle(c.cr(), b.at.x, b.at.y - t.body() * 1.7, b.size.x, t.body() * 1.7);
-    cairo_clip(c.cr());
-    c.text(b.at + vec2(0.0f, float(-t.body() * 0.45)), s, size, t.ink(), Canvas::Align::left, true);
-    cairo_restore(c.cr());
-}
-
 int program(const LabOptions& o) {
     State s = initial(o);
     if (o.mode == LabOptions::Mode::headless) return headless(o, s);
@@ -559,11 +518,11 @@ int program(const LabOptions& o) {
         }
         char y[32];
         std::snprintf(y, sizeof y, "%.3g", double(L->plane.origin.y));
-        title_over(c, boxes[0], scene.name + ", y = " + y, t);
-        title_over(c, boxes[1], whose, t);
+        panel_title(c, boxes[0], scene.name + ", y = " + y, t);
+        panel_title(c, boxes[1], whose, t);
         draw_zoomed(c, L->field, boxes[0], zoom);
         draw_zoomed(c, *main, boxes[1], zoom);
-        scaled_colorbar(
+        themed_colorbar(
             c, boxes[1].at + vec2(boxes[1].size.x + float(16 * t.scale), float(24 * t.scale)),
             vec2(float(22 * t.scale), boxes[1].size.y - float(60 * t.scale)), scale, scale_title, 5,
             t);
@@ -629,11 +588,11 @@ int program(const LabOptions& o) {
             scale_title = "|Δ length|";
         } else if (st.compare == Compare::difference)
             whose = "engine — " + v->student.unfinished + " not done yet: no difference to show";
-        title_over(c, boxes[0], v->name + ": f < 0 blue", t);
-        title_over(c, boxes[1], whose, t);
+        panel_title(c, boxes[0], v->name + ": f < 0 blue", t);
+        panel_title(c, boxes[1], whose, t);
         draw_zoomed(c, L->field, boxes[0], zoom);
         draw_zoomed(c, *main, boxes[1], zoom);
-        scaled_colorbar(
+        themed_colorbar(
             c, boxes[1].at + vec2(boxes[1].size.x + float(16 * t.scale), float(24 * t.scale)),
             vec2(float(22 * t.scale), boxes[1].size.y - float(60 * t.scale)), scale, scale_title, 5,
             t);
@@ -685,9 +644,9 @@ int program(const LabOptions& o) {
         std::string who = st.compare == Compare::reference
                               ? "reference (engine)"
                               : "engine — the tracer prunes with the engine's rules only";
-        title_over(c, big, "shaded: " + who, t);
-        title_over(c, b1, "program length", t);
-        title_over(c, b2, "steps", t);
+        panel_title(c, big, "shaded: " + who, t);
+        panel_title(c, b1, "program length", t);
+        panel_title(c, b2, "steps", t);
         if (!p) {
             draw_waiting(c, big.at, big.size, "tracing…", t);
             return "3D: tracing";
@@ -695,9 +654,9 @@ int program(const LabOptions& o) {
         c.image(p->shaded, big.at, big.size);
         c.image(p->length, b1.at, b1.size);
         c.image(p->steps, b2.at, b2.size);
-        scaled_colorbar(c, b1.at + vec2(b1.size.x + float(12 * t.scale), 0.0f),
+        themed_colorbar(c, b1.at + vec2(b1.size.x + float(12 * t.scale), 0.0f),
                         vec2(float(18 * t.scale), b1.size.y), p->length_scale, "nodes", 3, t);
-        scaled_colorbar(c, b2.at + vec2(b2.size.x + float(12 * t.scale), 0.0f),
+        themed_colorbar(c, b2.at + vec2(b2.size.x + float(12 * t.scale), 0.0f),
                         vec2(float(18 * t.scale), b2.size.y), p->steps_scale, "steps", 3, t);
         c.text(vec2(big.at.x, st.at.y + st.size.y - float(t.small() * 0.6)), p->caption, t.small(),
                t.muted());
