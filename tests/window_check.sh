@@ -46,7 +46,8 @@ if command -v xvfb-run >/dev/null && command -v xdotool >/dev/null; then
     key="$heavy"
     xvfb-run -a -s "-screen 0 1280x720x24" bash -c '
       "$1" & pid=$!
-      xdotool search --sync --onlyvisible --name "Lab" windowactivate --sync >/dev/null 2>&1 || true
+      timeout 20 xdotool search --sync --onlyvisible --name "Lab" windowactivate --sync \
+        >/dev/null 2>&1 || true
       sleep 1
       xdotool key "$2"; sleep 0.2
       t0=$(date +%s.%N); xdotool key Escape

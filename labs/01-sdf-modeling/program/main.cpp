@@ -180,26 +180,26 @@ FieldSlice slice_field(const Scene& scene, SlicePlane plane, ivec2 size) {
     return s;
 }
 
-/// One line per function of a task, in the lecture's notation (at most ~36 characters).
+#if __has_include("lecture_formulas.inc")
+#include "lecture_formulas.inc"  // the instructor's kit: the formulas (the answers)
+std::vector<std::string> formula(const std::string& name) { return lecture_formula(name); }
+#else
+/// The student kit: what each function computes (its contract), not how.
 std::vector<std::string> formula(const std::string& name) {
-    if (name == "sdSphere") return {"sdSphere(p, r) = length(p) - r"};
-    if (name == "sdBox")
-        return {"sdBox(p, b):  q = abs(p) - b", "  length(max(q,0)) + min(maxc(q),0)"};
-    if (name == "sdTorus") return {"sdTorus(p, (R, r)):", "  length((length(p.xz)-R, p.y)) - r"};
-    if (name == "sdCylinder")
-        return {"sdCylinder(p, r, h):", "  d = abs((length(p.xz), p.y)) - (r,h)",
-                "  min(maxc(d),0) + length(max(d,0))", "maxc(q) = max(q.x, q.y, q.z)"};
-    if (name == "opUnion") return {"opUnion(a, b) = min(a, b)"};
-    if (name == "opIntersection") return {"opIntersection(a, b) = max(a, b)"};
-    if (name == "opSubtraction") return {"opSubtraction(a, b) = max(a, -b)"};
-    if (name == "opSmoothUnion")
-        return {"opSmoothUnion(a, b, k):", "  h = max(k - abs(a - b), 0) / k",
-                "  min(a, b) - h*h*k/4"};
-    if (name == "opRigid") return {"opRigid(p, R, t) = R^T (p - t)"};
-    if (name == "opScale") return {"opScale(p, s, f) = f(p / s) * s"};
-    if (name == "opRepeat") return {"opRepeat(p, c) = p - c round(p/c)"};
+    if (name == "sdSphere") return {"sdSphere(p, r): sphere, radius r"};
+    if (name == "sdBox") return {"sdBox(p, b): box, half-sizes b"};
+    if (name == "sdTorus") return {"sdTorus(p, (R, r)): ring in xz"};
+    if (name == "sdCylinder") return {"sdCylinder(p, r, h): capped, y axis"};
+    if (name == "opUnion") return {"opUnion(a, b): inside either"};
+    if (name == "opIntersection") return {"opIntersection(a, b): inside both"};
+    if (name == "opSubtraction") return {"opSubtraction(a, b): a without b"};
+    if (name == "opSmoothUnion") return {"opSmoothUnion(a, b, k): blended", "  within k"};
+    if (name == "opRigid") return {"opRigid(p, R, t): p in the shape's", "  own frame"};
+    if (name == "opScale") return {"opScale(p, s, f): f scaled by s,", "  still a distance"};
+    if (name == "opRepeat") return {"opRepeat(p, c): one cell of a", "  grid of copies"};
     return {name};
 }
+#endif
 
 const char* scene_story(const std::string& name) {
     if (name == "t1-primitives")
