@@ -44,11 +44,13 @@ if command -v xvfb-run >/dev/null && command -v xdotool >/dev/null; then
   for entry in "${labs[@]}"; do
     IFS='|' read -r program script heavy <<<"$entry"
     key="$heavy"
-    xvfb-run -a -s "-screen 0 1280x720x24" bash -c '
+    # A real (virtual) display: SDL's own choice of driver, whatever the caller exported.
+    env -u SDL_VIDEODRIVER xvfb-run -a -s "-screen 0 1280x720x24" bash -c '
       "$1" & pid=$!
       timeout 20 xdotool search --sync --onlyvisible --name "Lab" windowactivate --sync \
         >/dev/null 2>&1 || true
       sleep 1
+      if ! kill -0 $pid 2>/dev/null; then echo "the window did not open"; exit 1; fi
       xdotool key "$2"; sleep 0.2
       t0=$(date +%s.%N); xdotool key Escape
       for i in $(seq 1 100); do kill -0 $pid 2>/dev/null || break; sleep 0.02; done
