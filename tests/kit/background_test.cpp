@@ -7,7 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <atomic>
-#include <chrono>
+#include <chrono>  // the sleeps of the jobs, no timing
 #include <thread>
 
 using namespace std::chrono_literals;
@@ -107,10 +107,11 @@ TEST_CASE("background shows a job that does not return, and never blocks on it",
     for (const auto& s : kit::job_statuses())
         if (s.info.task == "lab02.t2" && s.cancelled) shown = true;
     CHECK(shown);
-    // A new key does not wait for it either: the job is queued behind the stuck one.
-    const auto t0 = std::chrono::steady_clock::now();
+    // A new key does not wait for it either (were it to, this would never return, as the
+    // stuck job is released only below): the new job is queued behind the stuck one.
     b->want("next", {"next", ""}, 1, [](int) { return 8; });
-    CHECK(std::chrono::steady_clock::now() - t0 < 50ms);
+    CHECK_FALSE(kit::jobs_idle());
+    CHECK_FALSE(b->latest());
     release = true;
     REQUIRE(kit::wait_for_jobs(10));
     CHECK(*b->latest() == 8);

@@ -607,16 +607,8 @@ int program(const LabOptions& o) {
         if (difference)
             for (int i = 0; i < std::min<int>(shown, int(r->engine.size())); ++i)
                 c.circle(to_px(r->engine[i].t, 0), 7.0 * t.scale, vec3(0.0f, 0.45f, 0.95f), lw);
-        for (int i = 0; i < shown; ++i) {
-            vec2 p = to_px(samples[i].t, 0);
-            bool current = i == shown - 1;
-            if (v.sphere && std::isfinite(samples[i].d))
-                c.circle(p, std::abs(samples[i].d) / px,
-                         current ? vec3(0.0f, 0.45f, 0.95f) : vec3(0.2f, 0.3f, 0.5f),
-                         current ? 1.5 * lw : 0.6 * lw);
-            c.disc(p, (current ? 6.0 : 4.0) * t.scale,
-                   current ? vec3(0.9f, 0.1f, 0.1f) : vec3(0.1f));
-        }
+        draw_samples(
+            c, samples, shown, v.sphere, [&](float tt) { return to_px(tt, 0); }, px, lw, t.scale);
         cairo_restore(c.cr());
         // |d| against the step number.
         kit::PlotSpec plot;

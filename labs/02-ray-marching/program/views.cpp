@@ -168,6 +168,19 @@ std::vector<Sample> record_march(const Field& f, const RayView& v, RayResult* re
     return samples;
 }
 
+void draw_samples(kit::Canvas& c, const std::vector<Sample>& samples, int shown, bool sphere,
+                  const std::function<vec2(float)>& to_px, float px, double line, double scale) {
+    for (int i = 0; i < shown; ++i) {
+        const vec2 p = to_px(samples[i].t);
+        const bool current = i == shown - 1;
+        if (sphere && std::isfinite(samples[i].d))
+            c.circle(p, std::abs(samples[i].d) / px,
+                     current ? vec3(0.0f, 0.45f, 0.95f) : vec3(0.2f, 0.3f, 0.5f),
+                     current ? 1.5 * line : 0.6 * line);
+        c.disc(p, (current ? 6.0 : 4.0) * scale, current ? vec3(0.9f, 0.1f, 0.1f) : vec3(0.1f));
+    }
+}
+
 kit::SlicePlane draw_ray_view(kit::Canvas& c, const Field& f, const RayView& v) {
     RayResult result;
     bool engine = false;
@@ -196,15 +209,8 @@ kit::SlicePlane draw_ray_view(kit::Canvas& c, const Field& f, const RayView& v) 
     cairo_clip(c.cr());
     c.arrow(to_px(0, 0), to_px(u_hi * 0.98f, 0), vec3(0.1f), 2.0);
     const int shown = std::min<int>(v.step, int(samples.size()));
-    for (int i = 0; i < shown; ++i) {
-        vec2 p = to_px(samples[i].t, 0);
-        bool current = i == shown - 1;
-        if (v.sphere && std::isfinite(samples[i].d))
-            c.circle(p, std::abs(samples[i].d) / px,
-                     current ? vec3(0.0f, 0.45f, 0.95f) : vec3(0.2f, 0.3f, 0.5f),
-                     current ? 3.0 : 1.2);
-        c.disc(p, current ? 6.0 : 4.0, current ? vec3(0.9f, 0.1f, 0.1f) : vec3(0.1f));
-    }
+    draw_samples(
+        c, samples, shown, v.sphere, [&](float t) { return to_px(t, 0); }, px, 2.0, 1.0);
     cairo_restore(c.cr());
     const std::string method = v.sphere ? "sphere tracing (lab02.t2)" : "fixed steps (lab02.t1)";
     c.text({20, 40}, method + (engine ? ": engine (yours is not implemented yet)" : ": yours"),

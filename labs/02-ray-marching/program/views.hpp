@@ -8,6 +8,7 @@
 #include "kit/scene.hpp"
 #include "kit/slice.hpp"
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -71,6 +72,12 @@ struct Sample {
 /// implemented: `engine_used` says so), and its result.
 std::vector<Sample> record_march(const Field& f, const RayView& v, RayResult* result,
                                  bool* engine_used);
+/// The recorded samples up to `shown` on a slice of the ray: a dot each (the current one red
+/// and larger) and, for sphere tracing, the circle of radius |d| about it (nothing is closer).
+/// `to_px(t)` is the canvas point at t along the ray, `px` the slice's world size of a pixel;
+/// `line` and `scale` size the strokes and dots (2 and 1 on a 1280 x 720 figure).
+void draw_samples(kit::Canvas& c, const std::vector<Sample>& samples, int shown, bool sphere,
+                  const std::function<vec2(float)>& to_px, float px, double line, double scale);
 /// Where draw_ray_view puts the slice on its 1280 x 720 canvas.
 inline const vec2 kSliceAt{20.0f, 64.0f}, kSliceSize{820.0f, 560.0f};
 /// Draws the slice, the samples up to v.step, the safe circles, the HUD text, and a plot of
