@@ -5,7 +5,9 @@
 #include "kit/interval.hpp"
 #include "kit/scene.hpp"
 
+#include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace kit {
@@ -63,13 +65,27 @@ struct ExprInstr {
     float c;
 };
 
-/// Four boxes at once (the four quarters of a tile): the range of every value of an expression
-/// tape over each, with the min/max rules (`rules` or the engine's) deciding per box. A min or
-/// max decided in box i takes the range of the operand it returns there. `choice[k]` receives,
-/// per instruction, 2 bits per box (box i at bit 2i: Choice::both 0, a 1, b 2); `result[i]`
-/// the range of the tape's value (its last instruction) over box i. The same ranges, bit for
-/// bit, as the operations of kit/interval.hpp one box at a time.
-void prune_expr4(const ExprInstr* code, size_t n, const Interval (&x)[4], const Interval (&y)[4],
-                 Interval z, const PruneRules* rules, unsigned char* choice, Interval (&result)[4]);
+/// How many boxes prune_boxes takes at once: the tiles of a 4 x 4 split.
+constexpr int kPruneBoxes = 16;
+/// What a min or max decided over each of the boxes: bit i of `a` where it returns its operand a
+/// in box i, of `b` where it returns b (neither: both can win there).
+struct BoxChoice {
+    std::uint16_t a, b;
+};
+
+/// Sixteen boxes at once (the tiles of a split; unused ones may repeat another): the range of
+/// every value of an expression tape over each, with the min/max rules (`rules` or the engine's)
+/// deciding per box. A min or max decided in box i takes the range of the operand it returns
+/// there. `choice[k]` receives instruction k's decisions (none for other instructions),
+/// `result[i]` the range of the tape's value (its last instruction) over box i. The same
+/// ranges, bit for bit, as the operations of kit/interval.hpp one box at a time.
+void prune_boxes(const ExprInstr* code, size_t n, const Interval (&x)[kPruneBoxes],
+                 const Interval (&y)[kPruneBoxes], Interval z, const PruneRules* rules,
+                 BoxChoice* choice, Interval (&result)[kPruneBoxes]);
+/// For tests: prune_boxes with its kernel compiled for `target` ("avx512f", "avx2" or
+/// "baseline"); false, doing nothing, when this machine cannot run it.
+bool prune_boxes_on(const std::string& target, const ExprInstr* code, size_t n,
+                    const Interval (&x)[kPruneBoxes], const Interval (&y)[kPruneBoxes], Interval z,
+                    const PruneRules* rules, BoxChoice* choice, Interval (&result)[kPruneBoxes]);
 
 }  // namespace kit

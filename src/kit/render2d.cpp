@@ -17,7 +17,11 @@
 #include <thread>
 
 // Each instruction is one IEEE operation stored on its own, as in Program::run: never fused.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC optimize("fp-contract=off")
+#else
+#pragma STDC FP_CONTRACT OFF
+#endif
 
 namespace kit {
 
@@ -216,35 +220,41 @@ constexpr int kMaxDepth = 16;  ///< levels below a task's tile: 8 << 16 pixels, 
 
 /// Registers for the tape: a value lives in a register from its instruction to its last reader,
 /// then the register is reused (Prospero needs a few dozen instead of thousands).
-void allocate(const ExprTape& t, Workspace& w) {
-    const size_t n = t.code.size();
-    w.last_use.assign(n, -1);
-    for (size_t k = 0; k < n; ++k) {
-        const int ni = inputs(t.code[k].op);
-        if (ni >= 1) w.last_use[size_t(t.code[k].a)] = int(k);
-        if (ni == 2) w.last_use[size_t(t.code[k].b)] = int(k);
-    }
+void allocate(const ExprInstr* code, size_t n, Workspace& w) {
+    w.last_use.resize(n);
     w.reg_of.resize(n);
-    w.free_regs.clear();
     w.reg_code.resize(n);
-    int regs = 0;
+    w.free_regs.resize(n + 1);
+    int* last_use = w.last_use.data();
+    int* reg_of = w.reg_of.data();
+    int* free_regs = w.free_regs.data();
+    std::fill(last_use, last_use + n, -1);
     for (size_t k = 0; k < n; ++k) {
-        const ExprTape::Instr& in = t.code[k];
-        Workspace::RegInstr r{in.op, 0, 0, 0, in.c};
+        const int ni = inputs(code[k].op);
+        if (ni >= 1) last_use[code[k].a] = int(k);
+        if (ni == 2) last_use[code[k].b] = int(k);
+    }
+    int regs = 0, free = 0;
+    for (size_t k = 0; k < n; ++k) {
+        const ExprInstr& in = code[k];
+        // Fields written one by one: a whole instruction built and copied stalls on the store.
+        Workspace::RegInstr& r = w.reg_code[k];
+        r.op = in.op, r.c = in.c, r.a = r.b = 0;
         const int ni = inputs(in.op);
-        if (ni >= 1) r.a = w.reg_of[size_t(in.a)];
-        if (ni == 2) r.b = w.reg_of[size_t(in.b)];
-        if (ni >= 1 && w.last_use[size_t(in.a)] == int(k)) w.free_regs.push_back(r.a);
-        if (ni == 2 && in.b != in.a && w.last_use[size_t(in.b)] == int(k))
-            w.free_regs.push_back(r.b);
-        if (w.free_regs.empty()) r.d = regs++;
-        else r.d = w.free_regs.back(), w.free_regs.pop_back();
-        w.reg_of[k] = r.d;
-        w.reg_code[k] = r;
+        if (ni >= 1) {
+            r.a = reg_of[in.a];
+            if (last_use[in.a] == int(k)) free_regs[free++] = r.a;
+        }
+        if (ni == 2) {
+            r.b = reg_of[in.b];
+            if (in.b != in.a && last_use[in.b] == int(k)) free_regs[free++] = r.b;
+        }
+        r.d = free ? free_regs[--free] : regs++;
+        reg_of[k] = r.d;
     }
     w.registers = std::max(regs, 1);
-    w.result_reg = n ? w.reg_of[n - 1] : 0;
-    w.regs.resize(size_t(w.registers) * kBatch);
+    w.result_reg = n ? reg_of[n - 1] : 0;
+    if (w.regs.size() < size_t(w.registers) * kBatch) w.regs.resize(size_t(w.registers) * kBatch);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
@@ -316,11 +326,20 @@ struct Stats {
     }
 };
 
-/// One depth's buffers of the quadtree walk: the choices of a split and the quarters' tapes.
+/// An expression tape's instructions, where they are stored (a tape, or a split's buffer).
+struct Code {
+    const ExprInstr* at;
+    size_t n;
+};
+
+/// One depth's buffers of the tile walk: the choices of a split and the children's tapes.
 struct Split {
-    std::vector<unsigned char> choice, live;
+    std::vector<BoxChoice> choice;
+    std::vector<std::uint16_t> live;
     std::vector<int> index;
-    ExprTape child[4];
+    ExprTape child[kPruneBoxes];
+    unsigned open = 0;  ///< the children still undecided (their tapes are held)
+    Code tape(int q) const { return {child[q].code.data(), child[q].code.size()}; }
 };
 
 class Renderer {
@@ -331,6 +350,14 @@ public:
     Interval xs(int x0, int x1) const { return {axis_[size_t(x0)], axis_[size_t(x1 - 1)], false}; }
     Interval ys(int y0, int y1) const {
         return {-axis_[size_t(y1 - 1)], -axis_[size_t(y0)], false};
+    }
+
+    /// How a tile of `size` pixels splits: 4 x 4 children, or 2 x 2 when size / leaf is an odd
+    /// power of 2 (then the rest of the way is 4 x 4 down to the leaves).
+    int ways(int size) const {
+        int k = 0;
+        while ((leaf_ << k) < size) ++k;
+        return k % 2 ? 2 : 4;
     }
 
     void fill(int x0, int y0, int x1, int y1, bool inside, Stats& st) const {
@@ -366,124 +393,110 @@ public:
         st.pixel_instructions += long(length) * long(x1 - x0) * long(y1 - y0);
     }
 
-    /// The pixels of a leaf tile with its tape: registers allocated once, batches of 8 x 8.
-    void evaluate(const ExprTape& tape, int x0, int y0, int size, Workspace& w, Stats& st) const {
-        allocate(tape, w);
+    /// The pixels of a leaf tile with its tape: registers allocated once, batches of 16 x 16.
+    void evaluate(Code tape, int x0, int y0, int size, Workspace& w, Stats& st) const {
+        allocate(tape.at, tape.n, w);
         const int x1 = std::min(x0 + size, n_), y1 = std::min(y0 + size, n_);
         for (int y = y0; y < y1; y += kLeaf)
             for (int x = x0; x < x1; x += kLeaf) leaf(x, y, w, w.regs.data(), st);
         st.leaves += 1;
     }
 
-    /// The four quarters of tile (x0, y0, size) over its tape in one interval pass: each is
-    /// decided (and filled) or gets its shortened tape in sp.child[q]; returns the open ones'
-    /// bits (1 << q).
-    unsigned split(const ExprTape& tape, int x0, int y0, int size, Split& sp, Stats& st) const {
-        const int h = size / 2;
-        Interval qx[4], qy[4], range[4];
+    /// The children of tile (x0, y0, size), `ways` x `ways` of them, over its tape in one
+    /// interval pass: each is decided (and filled) or gets its shortened tape in sp.child[q]
+    /// (q = row * ways + column); returns the open ones' bits (1 << q).
+    unsigned split(Code tape, int x0, int y0, int size, int ways, Split& sp, Stats& st) const {
+        const int h = size / ways, children = ways * ways;
+        Interval qx[kPruneBoxes], qy[kPruneBoxes], range[kPruneBoxes];
         unsigned exists = 0;
-        for (int q = 0; q < 4; ++q) {
-            const int cx = x0 + (q & 1) * h, cy = y0 + (q >> 1) * h;
-            if (cx >= n_ || cy >= n_) {
-                qx[q] = qx[0], qy[q] = qy[0];  // outside the image: a copy, ignored
+        for (int q = 0; q < kPruneBoxes; ++q) {
+            const int cx = x0 + (q % ways) * h, cy = y0 + (q / ways) * h;
+            if (q >= children || cx >= n_ || cy >= n_) {
+                qx[q] = qx[0], qy[q] = qy[0];  // no such child: a copy of the first, ignored
                 continue;
             }
             exists |= 1u << q;
             qx[q] = xs(cx, std::min(cx + h, n_)), qy[q] = ys(cy, std::min(cy + h, n_));
         }
-        const size_t n = tape.code.size();
+        const size_t n = tape.n;
         sp.choice.resize(n);
-        prune_expr4(tape.code.data(), n, qx, qy, Interval::point(s_.z), s_.rules, sp.choice.data(),
-                    range);
+        prune_boxes(tape.at, n, qx, qy, Interval::point(s_.z), s_.rules, sp.choice.data(), range);
         unsigned open = 0;
-        for (int q = 0; q < 4; ++q) {
+        for (int q = 0; q < children; ++q) {
             if (!(exists >> q & 1)) continue;
             st.tiles += 1;
             st.interval_instructions += long(n);
             const Interval r = range[q];
             if (!s_.field && !r.maybe_nan && r.lo <= r.hi && (r.hi < 0.0f || r.lo >= 0.0f)) {
-                const int cx = x0 + (q & 1) * h, cy = y0 + (q >> 1) * h;
+                const int cx = x0 + (q % ways) * h, cy = y0 + (q / ways) * h;
                 fill(cx, cy, cx + h, cy + h, r.hi < 0.0f, st);
                 continue;
             }
             open |= 1u << q;
         }
+        sp.open = open;
         if (open) shorten(tape, sp, open);
         return open;
     }
 
-    /// The quarters' tapes from a split's choices: what f still reads in each (a backward pass
-    /// for all four at once, a bit per quarter), renumbered; a decided min or max reads as the
+    /// The children's tapes from a split's choices: what f still reads in each (a backward
+    /// pass for all at once, a bit per child), renumbered; a decided min or max reads as the
     /// operand it returns.
-    static void shorten(const ExprTape& tape, Split& sp, unsigned open) {
-        // Per choice byte (2 bits per quarter): the quarters that read a, and those that read b.
-        struct Masks {
-            unsigned char a[256], b[256];
-            Masks() {
-                for (int c = 0; c < 256; ++c) {
-                    a[c] = b[c] = 0;
-                    for (int q = 0; q < 4; ++q) {
-                        const int ch = c >> (2 * q) & 3;
-                        if (ch != 2) a[c] |= (unsigned char)(1u << q);
-                        if (ch != 1) b[c] |= (unsigned char)(1u << q);
-                    }
-                }
-            }
-        };
-        static const Masks masks;
-        const size_t n = tape.code.size();
-        const ExprInstr* code = tape.code.data();
-        const unsigned char* choice = sp.choice.data();
+    static void shorten(Code tape, Split& sp, unsigned open) {
+        const size_t n = tape.n;
+        const ExprInstr* code = tape.at;
+        const BoxChoice* choice = sp.choice.data();
         sp.live.assign(n, 0);
-        unsigned char* live = sp.live.data();
-        live[n - 1] = (unsigned char)open;
+        std::uint16_t* live = sp.live.data();
+        live[n - 1] = std::uint16_t(open);
         for (size_t k = n; k-- > 0;) {
             const unsigned m = live[k];
             if (!m) continue;
             const ExprInstr& in = code[k];
-            if (in.op == Op::min || in.op == Op::max) {
-                live[in.a] |= (unsigned char)(m & masks.a[choice[k]]);
-                live[in.b] |= (unsigned char)(m & masks.b[choice[k]]);
-            } else {
-                const int ni = inputs(in.op);
-                if (ni >= 1) live[in.a] |= (unsigned char)m;
-                if (ni == 2) live[in.b] |= (unsigned char)m;
-            }
+            const int ni = inputs(in.op);
+            // a decided min or max reads only the operand it returns (its choice is 0 elsewhere)
+            if (ni >= 1) live[in.a] = std::uint16_t(live[in.a] | (m & ~unsigned(choice[k].b)));
+            if (ni == 2) live[in.b] = std::uint16_t(live[in.b] | (m & ~unsigned(choice[k].a)));
         }
-        // One forward pass writes the four tapes; index[4 k + q]: value k's number in tape q.
-        sp.index.resize(4 * n);
+        // One forward pass writes the tapes; index[16 k + q]: value k's number in tape q.
+        sp.index.resize(kPruneBoxes * n);
         int* index = sp.index.data();
-        std::vector<ExprInstr>* out[4];
-        for (int q = 0; q < 4; ++q) out[q] = &sp.child[q].code, out[q]->clear();
+        std::vector<ExprInstr>* out[kPruneBoxes];
+        for (int q = 0; q < kPruneBoxes; ++q) {
+            out[q] = &sp.child[q].code;
+            if (open >> q & 1) out[q]->clear();
+        }
         for (size_t k = 0; k < n; ++k) {
             unsigned m = live[k];
             if (!m) continue;
             const ExprInstr& in = code[k];
-            const bool minmax = in.op == Op::min || in.op == Op::max;
             const int ni = inputs(in.op);
+            int* at = index + kPruneBoxes * k;
+            const int* ia = index + kPruneBoxes * size_t(in.a);
+            const int* ib = index + kPruneBoxes * size_t(in.b);
+            const unsigned pa = choice[k].a, pb = choice[k].b;
             for (; m; m &= m - 1) {
                 const int q = __builtin_ctz(m);
-                if (minmax) {
-                    const unsigned c = choice[k] >> (2 * q) & 3u;
-                    if (c == 1) {
-                        index[4 * k + q] = index[4 * size_t(in.a) + q];
-                        continue;
-                    }
-                    if (c == 2) {
-                        index[4 * k + q] = index[4 * size_t(in.b) + q];
-                        continue;
-                    }
+                if (pa >> q & 1) {
+                    at[q] = ia[q];
+                    continue;
                 }
-                ExprInstr e = in;
-                if (ni >= 1) e.a = index[4 * size_t(in.a) + q];
-                if (ni == 2) e.b = index[4 * size_t(in.b) + q];
-                index[4 * k + q] = int(out[q]->size());
-                out[q]->push_back(e);
+                if (pb >> q & 1) {
+                    at[q] = ib[q];
+                    continue;
+                }
+                at[q] = int(out[q]->size());
+                // Fields written in place (an instruction built aside and copied in stalls on
+                // the store).
+                ExprInstr& e = out[q]->emplace_back();
+                e.op = in.op, e.c = in.c;
+                e.a = ni >= 1 ? ia[q] : 0;
+                e.b = ni == 2 ? ib[q] : 0;
             }
         }
-        for (int q = 0; q < 4; ++q) {
+        for (int q = 0; q < kPruneBoxes; ++q) {
             if (!(open >> q & 1)) continue;
-            const int r = index[4 * (n - 1) + q];
+            const int r = index[kPruneBoxes * (n - 1) + size_t(q)];
             if (r != int(out[q]->size()) - 1)
                 out[q]->push_back({Op::min, r, r, 0.0f});  // min(v, v) is v
         }
@@ -491,19 +504,23 @@ public:
 
     /// A tile still undecided, with its tape shortened over it: split (depth-first), or its
     /// pixels evaluated once it is a leaf.
-    void tile(const ExprTape& tape, int x0, int y0, int size, int depth, Workspace& w,
+    void tile(Code tape, int x0, int y0, int size, int depth, Workspace& w,
               std::vector<Split>& splits, Stats& st) const {
         if (size <= leaf_) return evaluate(tape, x0, y0, size, w, st);
         Split& sp = splits[size_t(depth)];
-        const unsigned open = split(tape, x0, y0, size, sp, st);
+        const int k = ways(size);
+        const unsigned open = split(tape, x0, y0, size, k, sp, st);
         long held = 0;
         for (int d = 0; d <= depth; ++d)
-            for (const ExprTape& c : splits[size_t(d)].child) held += long(c.code.size());
+            for (int q = 0; q < kPruneBoxes; ++q)
+                if (splits[size_t(d)].open >> q & 1)
+                    held += long(splits[size_t(d)].child[q].code.size());
         st.stack_peak = std::max(st.stack_peak, held);
-        const int h = size / 2;
-        for (int q = 0; q < 4; ++q)
+        const int h = size / k;
+        for (int q = 0; q < k * k; ++q)
             if (open >> q & 1)
-                tile(sp.child[q], x0 + (q & 1) * h, y0 + (q >> 1) * h, h, depth + 1, w, splits, st);
+                tile(sp.tape(q), x0 + (q % k) * h, y0 + (q / k) * h, h, depth + 1, w, splits, st);
+        sp.open = 0;
     }
 
     void run(const ExprTape& tape) {
@@ -513,7 +530,7 @@ public:
         if (!s_.prune) {
             // The whole tape at every pixel: registers allocated once, leaves on all threads.
             Workspace shared;
-            allocate(tape, shared);
+            allocate(tape.code.data(), tape.code.size(), shared);
             parallel_tiles(n_, n_, 64, threads, [&](int x0, int y0, int x1, int y1) {
                 thread_local std::vector<float> regs;
                 regs.resize(shared.regs.size());
@@ -526,10 +543,10 @@ public:
             finish(total, 0);
             return;
         }
-        int top = kLeaf;
+        int top = leaf_;
         while (top < n_) top *= 2;
         // Breadth-first from the whole image until a level holds enough undecided tiles for
-        // every thread (16 each): their tapes are kept; then depth-first per tile on all threads.
+        // every thread (8 each): their tapes are kept; then depth-first per tile on all threads.
         const int hw =
             threads > 0 ? threads : std::max(1, int(std::thread::hardware_concurrency()));
         struct Item {
@@ -540,44 +557,53 @@ public:
         std::vector<Item> items{{0, 0, 0}};
         int size = top;
         long stored_peak = long(tape.code.size());
-        while (size > leaf_ && int(items.size()) < 16 * hw) {
-            std::vector<ExprTape> next_tapes(4 * items.size());
-            std::vector<unsigned char> open(items.size(), 0);
+        while (size > leaf_ && int(items.size()) < 8 * hw) {
+            const int k = ways(size), h = size / k;
+            std::vector<ExprTape> next_tapes(size_t(kPruneBoxes) * items.size());
+            std::vector<unsigned> open(items.size(), 0);
             parallel_tiles(int(items.size()), 1, 1, threads, [&](int i0, int, int i1, int) {
                 thread_local Split sp;
                 Stats st;
                 for (int i = i0; i < i1; ++i) {
                     const Item& it = items[size_t(i)];
+                    const ExprTape& t = tapes[size_t(it.tape)];
                     open[size_t(i)] =
-                        (unsigned char)split(tapes[size_t(it.tape)], it.x0, it.y0, size, sp, st);
-                    for (int q = 0; q < 4; ++q)
-                        if (open[size_t(i)] >> q & 1) next_tapes[4 * size_t(i) + q] = sp.child[q];
+                        split({t.code.data(), t.code.size()}, it.x0, it.y0, size, k, sp, st);
+                    for (int q = 0; q < k * k; ++q)
+                        if (open[size_t(i)] >> q & 1)
+                            next_tapes[size_t(kPruneBoxes) * size_t(i) + size_t(q)] = sp.child[q];
                 }
                 std::lock_guard<std::mutex> lock(m);
                 total.add(st);
             });
             std::vector<Item> next;
-            const int h = size / 2;
             long stored = 0;
             for (size_t i = 0; i < items.size(); ++i)
-                for (int q = 0; q < 4; ++q)
+                for (int q = 0; q < k * k; ++q)
                     if (open[i] >> q & 1) {
-                        next.push_back({items[i].x0 + (q & 1) * h, items[i].y0 + (q >> 1) * h,
-                                        int(4 * i) + q});
-                        stored += long(next_tapes[4 * i + q].code.size());
+                        const size_t t = size_t(kPruneBoxes) * i + size_t(q);
+                        next.push_back(
+                            {items[i].x0 + (q % k) * h, items[i].y0 + (q / k) * h, int(t)});
+                        stored += long(next_tapes[t].code.size());
                     }
             stored_peak = std::max(stored_peak, stored);
             tapes = std::move(next_tapes);
             items = std::move(next);
             size = h;
         }
+        // The longest tapes first (the threads take tiles in order): the last tile taken is a
+        // short one, so no thread is left working alone at the end.
+        std::stable_sort(items.begin(), items.end(), [&](const Item& a, const Item& b) {
+            return tapes[size_t(a.tape)].code.size() > tapes[size_t(b.tape)].code.size();
+        });
         parallel_tiles(int(items.size()), 1, 1, threads, [&](int i0, int, int i1, int) {
             thread_local Workspace w;
             thread_local std::vector<Split> splits(kMaxDepth);
             Stats st;
             for (int i = i0; i < i1; ++i) {
                 const Item& it = items[size_t(i)];
-                tile(tapes[size_t(it.tape)], it.x0, it.y0, size, 0, w, splits, st);
+                const ExprTape& t = tapes[size_t(it.tape)];
+                tile({t.code.data(), t.code.size()}, it.x0, it.y0, size, 0, w, splits, st);
             }
             std::lock_guard<std::mutex> lock(m);
             total.add(st);

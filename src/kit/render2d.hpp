@@ -1,10 +1,13 @@
 // A 2D renderer of implicit functions f(x, y) (expression programs, such as a .vm file's): the
-// image is split into a quadtree of tiles; over each tile the interval range of f (kit/interval)
-// says "all inside", "all outside" or "cannot tell"; a tile that cannot tell gets the program
-// shortened to what can still win in it (min/max branches decided by the pruning rule of
+// image is split into tiles, 4 x 4 at a time (2 x 2 once at the top when the sizes need it),
+// down to 16 x 16 pixels (1024 -> 256 -> 64 -> 16); over each tile the interval range of f
+// (kit/interval) says "all inside", "all outside" or "cannot tell", the sixteen children of a
+// split in one interval pass (kit/prune.hpp's prune_boxes). A tile that cannot tell gets the
+// program shortened to what can still win in it (min/max branches decided by the pruning rule of
 // kit/prune.hpp) and is split again, down to leaves of 16 x 16 pixels evaluated in SIMD batches,
 // on all threads. The shortened program gives the same float as the whole one at every pixel of
 // its tile (a min or max is replaced by the operand it returns there, nothing else changes).
+// quadtree2d draws the same decisions level by level, 2 x 2 at a time, for figures.
 #pragma once
 
 #include "kit/image.hpp"
@@ -35,7 +38,7 @@ struct ExprTape {
 /// rows (row 0 is y = 1), as numpy.linspace computes them (in double, rounded to float).
 std::vector<float> pixel_axis(int n);
 
-/// What pruning decided over one tile of one level of the quadtree.
+/// What pruning decided over one tile of one level of the quadtree (quadtree2d).
 struct Tile2D {
     int x0, y0, x1, y1;  ///< pixels [x0, x1) x [y0, y1)
     int level;           ///< 0: the whole image

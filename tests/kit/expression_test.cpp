@@ -188,7 +188,7 @@ TEST_CASE("differential: random expressions, pruned and SIMD against the scalar 
           "[kit][expression][differential]") {
     std::mt19937 rng(20260601);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-    constexpr int kPrograms = 3000, kN = 24;
+    constexpr int kPrograms = 3000, kN = 40;  // 40: one 4 x 4 split, edge tiles cut
     const std::vector<float> axis = pixel_axis(kN);
     long nan_programs = 0, pruned_shorter = 0, checked = 0;
     for (int i = 0; i < kPrograms; ++i) {
@@ -250,7 +250,7 @@ TEST_CASE("differential: random expressions, pruned and SIMD against the scalar 
     CHECK(pruned_shorter > kPrograms / 2);  // and pruning had work to do
 }
 
-TEST_CASE("differential: the four-box interval pass equals the scalar one, bit for bit",
+TEST_CASE("differential: the sixteen-box interval pass equals the scalar one, bit for bit",
           "[kit][expression][differential]") {
     std::mt19937 rng(99);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
@@ -261,16 +261,36 @@ TEST_CASE("differential: the four-box interval pass equals the scalar one, bit f
     };
     for (int i = 0; i < 1000; ++i) {
         const ExprTape tape = ExprTape::of(random_expression(rng));
-        Interval x[4], y[4], got[4];
-        for (int q = 0; q < 4; ++q) {
+        Interval x[kPruneBoxes], y[kPruneBoxes], got[kPruneBoxes];
+        for (int q = 0; q < kPruneBoxes; ++q) {
             const float cx = u(rng), cy = u(rng),
                         h = std::ldexp(1.0f, -(i % 12)) * std::fabs(u(rng));
             x[q] = {cx - h, cx + h, false}, y[q] = {cy - h, cy + h, false};
         }
-        std::vector<unsigned char> choice(tape.code.size());
-        prune_expr4(tape.code.data(), tape.code.size(), x, y, Interval::point(0.0f), nullptr,
+        std::vector<BoxChoice> choice(tape.code.size());
+        prune_boxes(tape.code.data(), tape.code.size(), x, y, Interval::point(0.0f), nullptr,
                     choice.data(), got);
-        for (int q = 0; q < 4; ++q) {
+        for (const BoxChoice& c : choice) REQUIRE((c.a & c.b) == 0);  // a or b, never both
+        // The kernel of every instruction set this machine runs: the same ranges and choices.
+        for (const char* target : {"avx512f", "avx2", "baseline"}) {
+            std::vector<BoxChoice> other(tape.code.size());
+            Interval r[kPruneBoxes];
+            if (!prune_boxes_on(target, tape.code.data(), tape.code.size(), x, y,
+                                Interval::point(0.0f), nullptr, other.data(), r))
+                continue;
+            for (size_t k = 0; k < other.size(); ++k) {
+                CAPTURE(target, k);
+                REQUIRE(other[k].a == choice[k].a);
+                REQUIRE(other[k].b == choice[k].b);
+            }
+            for (int q = 0; q < kPruneBoxes; ++q) {
+                CAPTURE(target, q);
+                REQUIRE(r[q].maybe_nan == got[q].maybe_nan);
+                CHECK(bits(r[q].lo) == bits(got[q].lo));
+                CHECK(bits(r[q].hi) == bits(got[q].hi));
+            }
+        }
+        for (int q = 0; q < kPruneBoxes; ++q) {
             Interval want;
             prune_expr(tape, x[q], y[q], Interval::point(0.0f), nullptr, &want);
             CAPTURE(i, q, want.lo, want.hi, want.maybe_nan, got[q].lo, got[q].hi, got[q].maybe_nan);
@@ -336,4 +356,13 @@ TEST_CASE("the Prospero expression: pruned equals unpruned equals the reference"
                       (program.eval({axis[size_t(x)], -axis[size_t(y)], 0.0f}) < 0.0f);
     CHECK(differ == 0);
     CHECK(pruned.pixel_instructions < full.pixel_instructions / 5);  // 8x fewer at 96 x 96
+    // Rules given as functions (Lab 06 plugs in the student's) take the per-box path of the
+    // interval pass: the engine's rules that way decide the same tiles.
+    PruneRules rules;
+    rules.min = prune_min, rules.max = prune_max;
+    s.prune = true, s.rules = &rules;
+    const Render2D ruled = render2d(tape, s);
+    CHECK(ruled.inside == pruned.inside);
+    CHECK(ruled.pixel_instructions == pruned.pixel_instructions);
+    CHECK(ruled.tiles == pruned.tiles);
 }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <string>
 
 namespace kit {
 
@@ -200,159 +201,70 @@ Tape prune_with(const Tape& tape, const IntervalBox& box, const PruneRules* rule
 }
 }  // namespace
 
-// --- expression tapes over four boxes at once ------------------------------------------------
-// The operations of interval.cpp, four boxes per instruction in SSE vectors: lane for lane the
-// same floats (the same roundings outward, the same NaN rules, std::min / std::max's choice of
-// operand), so the renderer's decisions are those of the scalar pass (tests/kit/expression_test).
+// --- expression tapes over sixteen boxes at once ---------------------------------------------
+// The kernel is in prune_boxes.inc, compiled here once per instruction set (GCC on x86-64: AVX-512,
+// AVX2 and the baseline; elsewhere the baseline), the best the machine runs chosen at the first
+// call.
+// Its helpers pass vectors by value: inline and in this file only, so the ABI note GCC gives for
+// 64-byte vectors on machines without AVX-512 does not apply.
+// Each operation is rounded on its own, as interval.cpp's: never fused into a multiply-add.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#pragma GCC optimize("fp-contract=off")
+#else
+#pragma STDC FP_CONTRACT OFF
+#endif
 namespace {
-typedef float F4 __attribute__((vector_size(16)));
-typedef int I4 __attribute__((vector_size(16)));
-struct R4 {
-    F4 lo, hi;
-    I4 nan;  ///< -1 where maybe NaN
-};
-constexpr float kInf4 = std::numeric_limits<float>::infinity();
-inline F4 splat4(float v) { return F4{v, v, v, v}; }
-inline F4 fabs4(F4 x) { return (F4)((I4)x & 0x7fffffff); }
-inline F4 down4(F4 x) {
-    const F4 r = x - (fabs4(x) * 0x1p-23f + 0x1p-149f);
-    return r == r ? r : x;
+using Op = Program::Op;
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define KIT_PRUNE_BOXES_TARGETS 1
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+namespace avx512 {
+#include "prune_boxes.inc"
 }
-inline F4 up4(F4 x) {
-    const F4 r = x + (fabs4(x) * 0x1p-23f + 0x1p-149f);
-    return r == r ? r : x;
+#pragma GCC pop_options
+#pragma GCC push_options
+#pragma GCC target("avx2")
+namespace avx2 {
+#include "prune_boxes.inc"
 }
-inline R4 unknown_where(R4 r, I4 bad) {
-    return {bad ? splat4(-kInf4) : r.lo, bad ? splat4(kInf4) : r.hi, bad ? I4{} - 1 : r.nan};
+#pragma GCC pop_options
+#endif
+namespace baseline {
+#include "prune_boxes.inc"
 }
-inline R4 outward4(F4 lo, F4 hi, I4 nan) {
-    const I4 bad = (lo != lo) | (hi != hi) | nan;
-    return unknown_where({down4(lo), up4(hi), I4{}}, bad);
+using BoxesFn = decltype(&baseline::run);
+/// The kernel for `target` when this machine runs it, else nullptr.
+BoxesFn boxes_for(const std::string& target) {
+    if (target == "baseline") return &baseline::run;
+#ifdef KIT_PRUNE_BOXES_TARGETS
+    __builtin_cpu_init();
+    if (target == "avx512f" && __builtin_cpu_supports("avx512f")) return &avx512::run;
+    if (target == "avx2" && __builtin_cpu_supports("avx2")) return &avx2::run;
+#endif
+    return nullptr;
 }
-inline I4 unusable4(const R4& a) { return a.nan | ~(a.lo <= a.hi); }
-inline F4 min4(F4 x, F4 y) { return y < x ? y : x; }  // std::min(x, y)
-inline F4 max4(F4 x, F4 y) { return x < y ? y : x; }  // std::max(x, y)
-inline R4 add4(const R4& a, const R4& b) {
-    const I4 nan = ((a.hi == kInf4) & (b.lo == -kInf4)) | ((a.lo == -kInf4) & (b.hi == kInf4));
-    R4 r = outward4(a.lo + b.lo, a.hi + b.hi, nan);
-    const I4 pos = ~r.nan & (a.lo >= 0.0f) & (b.lo >= 0.0f);
-    r.lo = pos ? max4(r.lo, splat4(0.0f)) : r.lo;
-    return unknown_where(r, unusable4(a) | unusable4(b));
+BoxesFn best_boxes() {
+    for (const char* t : {"avx512f", "avx2"})
+        if (BoxesFn f = boxes_for(t)) return f;
+    return &baseline::run;
 }
-inline R4 neg4(const R4& a) { return {-a.hi, -a.lo, a.nan}; }
-inline R4 mul4(const R4& a, const R4& b) {
-    const F4 p0 = a.lo * b.lo, p1 = a.lo * b.hi, p2 = a.hi * b.lo, p3 = a.hi * b.hi;
-    I4 nan = (p0 != p0) | (p1 != p1) | (p2 != p2) | (p3 != p3);
-    const I4 zero_a = (a.lo <= 0.0f) & (a.hi >= 0.0f), zero_b = (b.lo <= 0.0f) & (b.hi >= 0.0f);
-    const I4 inf_a = (fabs4(a.lo) == kInf4) | (fabs4(a.hi) == kInf4);
-    const I4 inf_b = (fabs4(b.lo) == kInf4) | (fabs4(b.hi) == kInf4);
-    nan |= (zero_a & inf_b) | (zero_b & inf_a);
-    // std::min({p0, p1, p2, p3}): the first of the smallest; std::max: the first of the largest
-    const F4 lo = min4(min4(min4(p0, p1), p2), p3);
-    F4 hi = p0;
-    hi = hi < p1 ? p1 : hi, hi = hi < p2 ? p2 : hi, hi = hi < p3 ? p3 : hi;
-    return unknown_where(outward4(lo, hi, nan), unusable4(a) | unusable4(b));
-}
-inline R4 square4(const R4& a) {
-    const I4 pos = a.lo >= 0.0f, neg = ~pos & (a.hi <= 0.0f);
-    const F4 mlo = pos ? a.lo : neg ? -a.hi : splat4(0.0f);
-    const F4 mhi = pos ? a.hi : neg ? -a.lo : max4(-a.lo, a.hi);
-    R4 r = outward4(mlo * mlo, mhi * mhi, I4{});
-    r.lo = max4(r.lo, splat4(0.0f));
-    return unknown_where(r, unusable4(a));
-}
-inline R4 sqrt4(const R4& a) {
-    F4 lo, hi;
-    for (int i = 0; i < 4; ++i) lo[i] = std::sqrt(a.lo[i]), hi[i] = std::sqrt(a.hi[i]);
-    R4 r = outward4(lo, hi, I4{});
-    r.lo = max4(r.lo, splat4(0.0f));
-    return unknown_where(r, unusable4(a) | (a.lo < 0.0f));
-}
-inline R4 rmin4(const R4& a, const R4& b) {
-    return unknown_where({min4(a.lo, b.lo), min4(a.hi, b.hi), I4{}}, unusable4(a) | unusable4(b));
-}
-inline R4 rmax4(const R4& a, const R4& b) {
-    return unknown_where({max4(a.lo, b.lo), max4(a.hi, b.hi), I4{}}, unusable4(a) | unusable4(b));
-}
-inline R4 range4(const Interval (&v)[4]) {
-    R4 r;
-    for (int i = 0; i < 4; ++i)
-        r.lo[i] = v[i].lo, r.hi[i] = v[i].hi, r.nan[i] = v[i].maybe_nan ? -1 : 0;
-    return r;
-}
-inline Interval lane(const R4& r, int i) { return {r.lo[i], r.hi[i], r.nan[i] != 0}; }
 }  // namespace
 
-void prune_expr4(const ExprInstr* code, size_t n, const Interval (&x)[4], const Interval (&y)[4],
-                 Interval z, const PruneRules* rules, unsigned char* choice,
-                 Interval (&result)[4]) {
-    using Op = Program::Op;
-    thread_local std::vector<R4> ranges;
-    if (ranges.size() < n) ranges.resize(n);
-    R4* R = ranges.data();
-    const R4 X = range4(x), Y = range4(y);
-    const Interval zs[4] = {z, z, z, z};
-    const R4 Z = range4(zs);
-    const bool custom_min = rules && rules->min, custom_max = rules && rules->max;
-    for (size_t k = 0; k < n; ++k) {
-        const ExprInstr& in = code[k];
-        unsigned char c = 0;
-        switch (in.op) {
-        case Op::var_x: R[k] = X; break;
-        case Op::var_y: R[k] = Y; break;
-        case Op::var_z: R[k] = Z; break;
-        case Op::constant: {
-            const int nan = in.c != in.c ? -1 : 0;
-            R[k] = {splat4(in.c), splat4(in.c), I4{nan, nan, nan, nan}};
-            break;
-        }
-        case Op::add: R[k] = add4(R[in.a], R[in.b]); break;
-        case Op::sub: R[k] = add4(R[in.a], neg4(R[in.b])); break;
-        case Op::mul: R[k] = mul4(R[in.a], R[in.b]); break;
-        case Op::neg: R[k] = neg4(R[in.a]); break;
-        case Op::square: R[k] = square4(R[in.a]); break;
-        case Op::sqrt: R[k] = sqrt4(R[in.a]); break;
-        case Op::min:
-        case Op::max: {
-            const R4 A = R[in.a], B = R[in.b];
-            R4 r = in.op == Op::min ? rmin4(A, B) : rmax4(A, B);
-            if (!(in.op == Op::min ? custom_min : custom_max)) {
-                // prune_min / prune_max, four boxes at once: never on a range that may be NaN;
-                // min: a when b.lo >= a.hi, b when b.hi < a.lo; max: a when a.lo >= b.hi, b when
-                // a.hi < b.lo.
-                const I4 ok = ~(A.nan | B.nan);
-                const I4 pick_a = ok & (in.op == Op::min ? B.lo >= A.hi : A.lo >= B.hi);
-                const I4 pick_b = ok & ~pick_a & (in.op == Op::min ? B.hi < A.lo : A.hi < B.lo);
-                r.lo = pick_a ? A.lo : pick_b ? B.lo : r.lo;
-                r.hi = pick_a ? A.hi : pick_b ? B.hi : r.hi;
-                r.nan = pick_a ? A.nan : pick_b ? B.nan : r.nan;
-                // The lanes through arrays: GCC 12's UBSan misreads a subscript of a comparison
-                // mask (a false "index out of bounds for type int[4]").
-                int pa[4], pb[4];
-                std::memcpy(pa, &pick_a, sizeof pa), std::memcpy(pb, &pick_b, sizeof pb);
-                for (int i = 0; i < 4; ++i) c |= (pa[i] ? 1 : pb[i] ? 2 : 0) << (2 * i);
-                R[k] = r;
-                break;
-            }
-            for (int i = 0; i < 4; ++i) {
-                const Interval a = lane(A, i), b = lane(B, i);
-                const Choice ch = in.op == Op::min
-                                      ? (custom_min ? rules->min(a, b) : prune_min(a, b))
-                                      : (custom_max ? rules->max(a, b) : prune_max(a, b));
-                if (ch == Choice::both) continue;
-                const R4& w = ch == Choice::a ? A : B;
-                r.lo[i] = w.lo[i], r.hi[i] = w.hi[i], r.nan[i] = w.nan[i];
-                c |= (ch == Choice::a ? 1 : 2) << (2 * i);
-            }
-            R[k] = r;
-            break;
-        }
-        default: R[k] = unknown_where(R4{}, I4{} - 1); break;
-        }
-        choice[k] = c;
-    }
-    for (int i = 0; i < 4; ++i)
-        result[i] = n ? lane(R[n - 1], i) : Interval::point(std::numeric_limits<float>::infinity());
+void prune_boxes(const ExprInstr* code, size_t n, const Interval (&x)[kPruneBoxes],
+                 const Interval (&y)[kPruneBoxes], Interval z, const PruneRules* rules,
+                 BoxChoice* choice, Interval (&result)[kPruneBoxes]) {
+    static const BoxesFn run = best_boxes();
+    run(code, n, x, y, z, rules, choice, result);
+}
+
+bool prune_boxes_on(const std::string& target, const ExprInstr* code, size_t n,
+                    const Interval (&x)[kPruneBoxes], const Interval (&y)[kPruneBoxes], Interval z,
+                    const PruneRules* rules, BoxChoice* choice, Interval (&result)[kPruneBoxes]) {
+    const BoxesFn run = boxes_for(target);
+    if (run) run(code, n, x, y, z, rules, choice, result);
+    return run != nullptr;
 }
 
 Tape prune(const Tape& tape, const IntervalBox& box, Interval* range) {
