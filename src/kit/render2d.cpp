@@ -44,7 +44,15 @@ bool is_expr_op(Op op) {
     default: return false;
     }
 }
-int inputs(Op op) { return Program::value_inputs(op); }
+/// Program::value_inputs as a table: the tape walks below look it up once per instruction.
+struct InputsTable {
+    unsigned char n[256];
+    InputsTable() {
+        for (int i = 0; i < 256; ++i) n[i] = (unsigned char)Program::value_inputs(Op(i));
+    }
+};
+const InputsTable inputs_table;
+int inputs(Op op) { return inputs_table.n[static_cast<unsigned char>(op)]; }
 }  // namespace
 
 // --- tapes -------------------------------------------------------------------------------------
@@ -125,7 +133,20 @@ struct Workspace {
     };
     std::vector<RegInstr> reg_code;
     std::vector<int> last_use, reg_of, free_regs;
-    std::vector<float, std::allocator<float>> regs;
+    /// The leaves' registers, kBatch floats each, on 64-byte lines (a vector load that straddles
+    /// two cache lines costs two: the leaves ran 1.5 times as long from a misaligned heap block).
+    struct Registers {
+        std::vector<float> storage;
+        float* at = nullptr;
+        size_t size = 0;
+        void reserve(size_t floats) {
+            if (floats <= size) return;
+            storage.assign(floats + 16, 0.0f);
+            const uintptr_t p = reinterpret_cast<uintptr_t>(storage.data());
+            at = storage.data() + ((64 - p % 64) % 64) / sizeof(float);
+            size = floats;
+        }
+    } regs;
     int registers = 0, result_reg = 0;
 };
 
@@ -220,19 +241,25 @@ constexpr int kMaxDepth = 16;  ///< levels below a task's tile: 8 << 16 pixels, 
 
 /// Registers for the tape: a value lives in a register from its instruction to its last reader,
 /// then the register is reused (Prospero needs a few dozen instead of thousands).
-void allocate(const ExprInstr* code, size_t n, Workspace& w) {
-    w.last_use.resize(n);
+/// `known_last_use`, when given, holds each value's last reader (-1: none), as shortening
+/// recorded it.
+void allocate(const ExprInstr* code, size_t n, const int* known_last_use, Workspace& w) {
     w.reg_of.resize(n);
     w.reg_code.resize(n);
     w.free_regs.resize(n + 1);
-    int* last_use = w.last_use.data();
     int* reg_of = w.reg_of.data();
     int* free_regs = w.free_regs.data();
-    std::fill(last_use, last_use + n, -1);
-    for (size_t k = 0; k < n; ++k) {
-        const int ni = inputs(code[k].op);
-        if (ni >= 1) last_use[code[k].a] = int(k);
-        if (ni == 2) last_use[code[k].b] = int(k);
+    const int* last_use = known_last_use;
+    if (!last_use) {
+        w.last_use.resize(n);
+        int* lu = w.last_use.data();
+        std::fill(lu, lu + n, -1);
+        for (size_t k = 0; k < n; ++k) {
+            const int ni = inputs(code[k].op);
+            if (ni >= 1) lu[code[k].a] = int(k);
+            if (ni == 2) lu[code[k].b] = int(k);
+        }
+        last_use = lu;
     }
     int regs = 0, free = 0;
     for (size_t k = 0; k < n; ++k) {
@@ -254,7 +281,7 @@ void allocate(const ExprInstr* code, size_t n, Workspace& w) {
     }
     w.registers = std::max(regs, 1);
     w.result_reg = n ? reg_of[n - 1] : 0;
-    if (w.regs.size() < size_t(w.registers) * kBatch) w.regs.resize(size_t(w.registers) * kBatch);
+    w.regs.reserve(size_t(w.registers) * kBatch);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
@@ -317,11 +344,12 @@ namespace {
 
 struct Stats {
     long pixel_instructions = 0, interval_instructions = 0, tiles = 0, leaves = 0, filled = 0;
+    long inside = 0;  ///< pixels found inside, counted where they are written
     long stack_peak = 0;
     void add(const Stats& s) {
         pixel_instructions += s.pixel_instructions,
             interval_instructions += s.interval_instructions;
-        tiles += s.tiles, leaves += s.leaves, filled += s.filled;
+        tiles += s.tiles, leaves += s.leaves, filled += s.filled, inside += s.inside;
         stack_peak = std::max(stack_peak, s.stack_peak);
     }
 };
@@ -330,6 +358,7 @@ struct Stats {
 struct Code {
     const ExprInstr* at;
     size_t n;
+    const int* last_use = nullptr;  ///< each value's last reader (-1: none), when known
 };
 
 /// One depth's buffers of the tile walk: the choices of a split and the children's tapes.
@@ -338,8 +367,11 @@ struct Split {
     std::vector<std::uint16_t> live;
     std::vector<int> index;
     ExprTape child[kPruneBoxes];
+    std::vector<int> last_use[kPruneBoxes];  ///< per child, when the children are leaves
     unsigned open = 0;  ///< the children still undecided (their tapes are held)
-    Code tape(int q) const { return {child[q].code.data(), child[q].code.size()}; }
+    Code tape(int q, bool leaves) const {
+        return {child[q].code.data(), child[q].code.size(), leaves ? last_use[q].data() : nullptr};
+    }
 };
 
 class Renderer {
@@ -366,6 +398,7 @@ public:
             std::memset(out_.inside.data() + size_t(y) * size_t(n_) + size_t(x0), inside ? 1 : 0,
                         size_t(x1 - x0));
         st.filled += long(x1 - x0) * long(y1 - y0);
+        if (inside) st.inside += long(x1 - x0) * long(y1 - y0);
     }
 
     /// One batch of kLeaf x kLeaf pixels at (x0, y0) with the tape allocated in `a` (its
@@ -384,21 +417,24 @@ public:
         for (int y = y0; y < y1; ++y) {
             std::uint8_t* row = out_.inside.data() + size_t(y) * size_t(n_);
             float* frow = s_.field ? out_.field.data() + size_t(y) * size_t(n_) : nullptr;
+            long in = 0;
             for (int x = x0; x < x1; ++x) {
                 const float v = f[(y - y0) * kLeaf + (x - x0)];
                 row[x] = v < 0.0f;
+                in += v < 0.0f;
                 if (frow) frow[x] = v;
             }
+            st.inside += in;
         }
         st.pixel_instructions += long(length) * long(x1 - x0) * long(y1 - y0);
     }
 
     /// The pixels of a leaf tile with its tape: registers allocated once, batches of 16 x 16.
     void evaluate(Code tape, int x0, int y0, int size, Workspace& w, Stats& st) const {
-        allocate(tape.at, tape.n, w);
+        allocate(tape.at, tape.n, tape.last_use, w);
         const int x1 = std::min(x0 + size, n_), y1 = std::min(y0 + size, n_);
         for (int y = y0; y < y1; y += kLeaf)
-            for (int x = x0; x < x1; x += kLeaf) leaf(x, y, w, w.regs.data(), st);
+            for (int x = x0; x < x1; x += kLeaf) leaf(x, y, w, w.regs.at, st);
         st.leaves += 1;
     }
 
@@ -435,14 +471,16 @@ public:
             open |= 1u << q;
         }
         sp.open = open;
-        if (open) shorten(tape, sp, open);
+        if (open && h <= leaf_) shorten<true>(tape, sp, open);
+        else if (open) shorten<false>(tape, sp, open);
         return open;
     }
 
     /// The children's tapes from a split's choices: what f still reads in each (a backward
     /// pass for all at once, a bit per child), renumbered; a decided min or max reads as the
     /// operand it returns.
-    static void shorten(Code tape, Split& sp, unsigned open) {
+    /// With `leaves`, also each value's last reader in each tape (for allocate).
+    template <bool leaves> static void shorten(Code tape, Split& sp, unsigned open) {
         const size_t n = tape.n;
         const ExprInstr* code = tape.at;
         const BoxChoice* choice = sp.choice.data();
@@ -462,9 +500,11 @@ public:
         sp.index.resize(kPruneBoxes * n);
         int* index = sp.index.data();
         std::vector<ExprInstr>* out[kPruneBoxes];
+        std::vector<int>* last[kPruneBoxes];
         for (int q = 0; q < kPruneBoxes; ++q) {
             out[q] = &sp.child[q].code;
-            if (open >> q & 1) out[q]->clear();
+            last[q] = &sp.last_use[q];
+            if (open >> q & 1) out[q]->clear(), last[q]->clear();
         }
         for (size_t k = 0; k < n; ++k) {
             unsigned m = live[k];
@@ -474,31 +514,39 @@ public:
             int* at = index + kPruneBoxes * k;
             const int* ia = index + kPruneBoxes * size_t(in.a);
             const int* ib = index + kPruneBoxes * size_t(in.b);
-            const unsigned pa = choice[k].a, pb = choice[k].b;
-            for (; m; m &= m - 1) {
+            // Where a min or max is decided it is the operand it returns; elsewhere it is
+            // written into the tape (no branch per tape on the decision).
+            const unsigned pa = m & choice[k].a, pb = m & choice[k].b;
+            for (unsigned r = pa; r; r &= r - 1) at[__builtin_ctz(r)] = ia[__builtin_ctz(r)];
+            for (unsigned r = pb; r; r &= r - 1) at[__builtin_ctz(r)] = ib[__builtin_ctz(r)];
+            for (m &= ~(pa | pb); m; m &= m - 1) {
                 const int q = __builtin_ctz(m);
-                if (pa >> q & 1) {
-                    at[q] = ia[q];
-                    continue;
-                }
-                if (pb >> q & 1) {
-                    at[q] = ib[q];
-                    continue;
-                }
-                at[q] = int(out[q]->size());
+                const int j = int(out[q]->size());
+                at[q] = j;
                 // Fields written in place (an instruction built aside and copied in stalls on
                 // the store).
                 ExprInstr& e = out[q]->emplace_back();
                 e.op = in.op, e.c = in.c;
                 e.a = ni >= 1 ? ia[q] : 0;
                 e.b = ni == 2 ? ib[q] : 0;
+                if constexpr (leaves) {
+                    std::vector<int>& lu = *last[q];
+                    lu.push_back(-1);
+                    if (ni >= 1) lu[size_t(e.a)] = j;
+                    if (ni == 2) lu[size_t(e.b)] = j;
+                }
             }
         }
         for (int q = 0; q < kPruneBoxes; ++q) {
             if (!(open >> q & 1)) continue;
             const int r = index[kPruneBoxes * (n - 1) + size_t(q)];
-            if (r != int(out[q]->size()) - 1)
+            if (r != int(out[q]->size()) - 1) {
                 out[q]->push_back({Op::min, r, r, 0.0f});  // min(v, v) is v
+                if constexpr (leaves) {
+                    last[q]->push_back(-1);
+                    (*last[q])[size_t(r)] = int(out[q]->size()) - 1;
+                }
+            }
         }
     }
 
@@ -519,7 +567,8 @@ public:
         const int h = size / k;
         for (int q = 0; q < k * k; ++q)
             if (open >> q & 1)
-                tile(sp.tape(q), x0 + (q % k) * h, y0 + (q / k) * h, h, depth + 1, w, splits, st);
+                tile(sp.tape(q, h <= leaf_), x0 + (q % k) * h, y0 + (q / k) * h, h, depth + 1, w,
+                     splits, st);
         sp.open = 0;
     }
 
@@ -530,13 +579,13 @@ public:
         if (!s_.prune) {
             // The whole tape at every pixel: registers allocated once, leaves on all threads.
             Workspace shared;
-            allocate(tape.code.data(), tape.code.size(), shared);
+            allocate(tape.code.data(), tape.code.size(), nullptr, shared);
             parallel_tiles(n_, n_, 64, threads, [&](int x0, int y0, int x1, int y1) {
-                thread_local std::vector<float> regs;
-                regs.resize(shared.regs.size());
+                thread_local Workspace::Registers regs;
+                regs.reserve(shared.regs.size);
                 Stats st;
                 for (int y = y0; y < y1; y += kLeaf)
-                    for (int x = x0; x < x1; x += kLeaf) leaf(x, y, shared, regs.data(), st);
+                    for (int x = x0; x < x1; x += kLeaf) leaf(x, y, shared, regs.at, st);
                 std::lock_guard<std::mutex> lock(m);
                 total.add(st);
             });
@@ -571,7 +620,8 @@ public:
                         split({t.code.data(), t.code.size()}, it.x0, it.y0, size, k, sp, st);
                     for (int q = 0; q < k * k; ++q)
                         if (open[size_t(i)] >> q & 1)
-                            next_tapes[size_t(kPruneBoxes) * size_t(i) + size_t(q)] = sp.child[q];
+                            next_tapes[size_t(kPruneBoxes) * size_t(i) + size_t(q)] =
+                                std::move(sp.child[q]);
                 }
                 std::lock_guard<std::mutex> lock(m);
                 total.add(st);
@@ -616,9 +666,7 @@ public:
         out_.interval_instructions = st.interval_instructions;
         out_.tiles = st.tiles, out_.leaves = st.leaves, out_.filled_pixels = st.filled;
         out_.peak_tape_instructions = stored_peak + st.stack_peak;
-        long count = 0;
-        for (std::uint8_t v : out_.inside) count += v;
-        out_.inside_count = count;
+        out_.inside_count = st.inside;
     }
 
 private:
