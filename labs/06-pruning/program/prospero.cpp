@@ -1,5 +1,6 @@
-// Lab 06 — the Prospero view: the quadtree of kit::render2d level by level, with the engine's
-// rule and with yours, drawn as program lengths per tile.
+// Lab 06 — the Prospero view: the quadtree of kit::quadtree2d level by level (kit::render2d
+// decides the same tiles, two levels at a time), with the engine's rule and with yours, drawn as
+// program lengths per tile.
 #include "prospero.hpp"
 
 #include "kit/colormap.hpp"
