@@ -146,9 +146,15 @@ template <class T> std::vector<T> read_raw(const std::string& path, std::vector<
     // cache (one bulk read each) and are converted from there into the grid's own memory, so
     // nothing is written twice and nothing is zeroed first.
     std::vector<T> values = reserved_values<T>(count);
-    const size_t block = (64u << 10) / vb;  // 64 KiB a block: in the cache, and on the heap (a
-    std::vector<double> f64(vb == 8 ? block : 0);  // larger buffer would be mapped anew, and
-    std::vector<float> f32(vb == 4 ? block : 0);   // faulted in, at every read)
+    // 256 KiB a block: in the cache, and few enough calls (measured against 64 KiB to 2 MiB on
+    // 8 MB and 64 MB grids: 64 KiB took 1.5 times as long on the small one). The buffer is the
+    // thread's, kept from read to read: one this large, allocated for each read, would be
+    // mapped anew and faulted in every time.
+    const size_t block = (256u << 10) / vb;
+    thread_local std::vector<double> f64;
+    thread_local std::vector<float> f32;
+    if (vb == 8 && f64.size() < block) f64.resize(block);
+    if (vb == 4 && f32.size() < block) f32.resize(block);
     unsigned long long at = header;
     while (values.size() < count) {
         const size_t want = std::min<size_t>(block, count - values.size()) * vb;
