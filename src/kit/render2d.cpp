@@ -595,65 +595,58 @@ public:
         int top = leaf_;
         while (top < n_) top *= 2;
         // Breadth-first from the whole image until a level holds enough undecided tiles for
-        // every thread (8 each): their tapes are kept; then depth-first per tile on all threads.
+        // every thread (8 each); then depth-first per tile on all threads. The breadth-first
+        // levels' splits (their children's tapes) are this thread's, kept from frame to frame:
+        // the tapes are read where they were written, and their memory is not faulted in anew.
         const int hw =
             threads > 0 ? threads : std::max(1, int(std::thread::hardware_concurrency()));
         struct Item {
-            int x0, y0, tape;
+            int x0, y0;
+            Code tape;
         };
-        std::vector<ExprTape> tapes(1);
-        tapes[0] = tape;
-        std::vector<Item> items{{0, 0, 0}};
+        thread_local std::vector<std::vector<Split>> kept;
+        std::vector<std::vector<Split>>& levels = kept;  // the workers use this thread's
+        std::vector<Item> items{{0, 0, {tape.code.data(), tape.code.size()}}};
         int size = top;
-        long stored_peak = long(tape.code.size());
-        while (size > leaf_ && int(items.size()) < 8 * hw) {
+        long stored = long(tape.code.size());
+        for (size_t level = 0; size > leaf_ && int(items.size()) < 8 * hw; ++level) {
             const int k = ways(size), h = size / k;
-            std::vector<ExprTape> next_tapes(size_t(kPruneBoxes) * items.size());
+            if (levels.size() <= level) levels.resize(level + 1);
+            std::vector<Split>& sps = levels[level];
+            if (sps.size() < items.size()) sps.resize(items.size());
             std::vector<unsigned> open(items.size(), 0);
             parallel_tiles(int(items.size()), 1, 1, threads, [&](int i0, int, int i1, int) {
-                thread_local Split sp;
                 Stats st;
                 for (int i = i0; i < i1; ++i) {
                     const Item& it = items[size_t(i)];
-                    const ExprTape& t = tapes[size_t(it.tape)];
-                    open[size_t(i)] =
-                        split({t.code.data(), t.code.size()}, it.x0, it.y0, size, k, sp, st);
-                    for (int q = 0; q < k * k; ++q)
-                        if (open[size_t(i)] >> q & 1)
-                            next_tapes[size_t(kPruneBoxes) * size_t(i) + size_t(q)] =
-                                std::move(sp.child[q]);
+                    open[size_t(i)] = split(it.tape, it.x0, it.y0, size, k, sps[size_t(i)], st);
                 }
                 std::lock_guard<std::mutex> lock(m);
                 total.add(st);
             });
             std::vector<Item> next;
-            long stored = 0;
             for (size_t i = 0; i < items.size(); ++i)
                 for (int q = 0; q < k * k; ++q)
                     if (open[i] >> q & 1) {
-                        const size_t t = size_t(kPruneBoxes) * i + size_t(q);
-                        next.push_back(
-                            {items[i].x0 + (q % k) * h, items[i].y0 + (q / k) * h, int(t)});
-                        stored += long(next_tapes[t].code.size());
+                        next.push_back({items[i].x0 + (q % k) * h, items[i].y0 + (q / k) * h,
+                                        sps[i].tape(q, h <= leaf_)});
+                        stored += long(sps[i].child[q].code.size());
                     }
-            stored_peak = std::max(stored_peak, stored);
-            tapes = std::move(next_tapes);
             items = std::move(next);
             size = h;
         }
+        const long stored_peak = stored;  // every level's tapes are held until the end
         // The longest tapes first (the threads take tiles in order): the last tile taken is a
         // short one, so no thread is left working alone at the end.
-        std::stable_sort(items.begin(), items.end(), [&](const Item& a, const Item& b) {
-            return tapes[size_t(a.tape)].code.size() > tapes[size_t(b.tape)].code.size();
-        });
+        std::stable_sort(items.begin(), items.end(),
+                         [](const Item& a, const Item& b) { return a.tape.n > b.tape.n; });
         parallel_tiles(int(items.size()), 1, 1, threads, [&](int i0, int, int i1, int) {
             thread_local Workspace w;
             thread_local std::vector<Split> splits(kMaxDepth);
             Stats st;
             for (int i = i0; i < i1; ++i) {
                 const Item& it = items[size_t(i)];
-                const ExprTape& t = tapes[size_t(it.tape)];
-                tile({t.code.data(), t.code.size()}, it.x0, it.y0, size, 0, w, splits, st);
+                tile(it.tape, it.x0, it.y0, size, 0, w, splits, st);
             }
             std::lock_guard<std::mutex> lock(m);
             total.add(st);
