@@ -106,6 +106,71 @@ ExprTape ExprTape::of(const Program& program) {
     return t;
 }
 
+ExprTape grouped_by_operation(const ExprTape& t) {
+    const size_t n = t.code.size();
+    if (n < 2) return t;
+    // Who reads each value (compressed rows), and how many of its inputs each still waits for.
+    std::vector<int> first(n + 1, 0), readers, waiting(n, 0);
+    for (const ExprTape::Instr& in : t.code) {
+        const int ni = inputs(in.op);
+        if (ni >= 1) ++first[size_t(in.a) + 1];
+        if (ni == 2) ++first[size_t(in.b) + 1];
+    }
+    for (size_t k = 0; k < n; ++k) first[k + 1] += first[k];
+    readers.resize(size_t(first[n]));
+    std::vector<int> fill(first.begin(), first.end() - 1);
+    for (size_t k = 0; k < n; ++k) {
+        const ExprTape::Instr& in = t.code[k];
+        const int ni = inputs(in.op);
+        if (ni >= 1) readers[size_t(fill[size_t(in.a)]++)] = int(k), ++waiting[k];
+        if (ni == 2) readers[size_t(fill[size_t(in.b)]++)] = int(k), ++waiting[k];
+    }
+    // Kahn's order, taking the same operation as the last one while one is ready, else the
+    // operation with the most ready (the result, which nothing reads, is held back to stay
+    // last).
+    std::vector<std::vector<int>> ready(256);
+    std::vector<int> ops;  // the operations the tape has
+    bool seen[256] = {};
+    for (const ExprTape::Instr& in : t.code) {
+        const int o = static_cast<unsigned char>(in.op);
+        if (!seen[o]) seen[o] = true, ops.push_back(o), ready[size_t(o)].reserve(n);
+    }
+    auto make_ready = [&](int k) {
+        if (k != int(n) - 1) ready[static_cast<unsigned char>(t.code[size_t(k)].op)].push_back(k);
+    };
+    for (size_t k = 0; k < n; ++k)
+        if (!waiting[k]) make_ready(int(k));
+    std::vector<int> order, at(n);
+    order.reserve(n);
+    int op = -1;
+    while (order.size() + 1 < n) {
+        if (op < 0 || ready[size_t(op)].empty()) {
+            op = -1;
+            for (int o : ops)
+                if (!ready[size_t(o)].empty() &&
+                    (op < 0 || ready[size_t(o)].size() > ready[size_t(op)].size()))
+                    op = o;
+        }
+        const int k = ready[size_t(op)].back();
+        ready[size_t(op)].pop_back();
+        order.push_back(k);
+        for (int r = first[size_t(k)]; r < first[size_t(k) + 1]; ++r)
+            if (--waiting[size_t(readers[size_t(r)])] == 0) make_ready(readers[size_t(r)]);
+    }
+    order.push_back(int(n) - 1);
+    ExprTape g;
+    g.code.resize(n);
+    for (size_t j = 0; j < n; ++j) at[size_t(order[j])] = int(j);
+    for (size_t j = 0; j < n; ++j) {
+        ExprTape::Instr in = t.code[size_t(order[j])];
+        const int ni = inputs(in.op);
+        if (ni >= 1) in.a = at[size_t(in.a)];
+        if (ni == 2) in.b = at[size_t(in.b)];
+        g.code[j] = in;
+    }
+    return g;
+}
+
 std::vector<float> pixel_axis(int n) {
     std::vector<float> axis(size_t(std::max(n, 0)));
     // numpy.linspace(-1, 1, n): arange(n) * step + start in double, the last set to stop.
@@ -606,7 +671,10 @@ public:
         };
         thread_local std::vector<std::vector<Split>> kept;
         std::vector<std::vector<Split>>& levels = kept;  // the workers use this thread's
-        std::vector<Item> items{{0, 0, {tape.code.data(), tape.code.size()}}};
+        // In runs of one operation for the interval passes and the shortening (the whole tape
+        // keeps the program's order: grouped, it would hold ten times the values at once).
+        const ExprTape grouped = grouped_by_operation(tape);
+        std::vector<Item> items{{0, 0, {grouped.code.data(), grouped.code.size()}}};
         int size = top;
         long stored = long(tape.code.size());
         for (size_t level = 0; size > leaf_ && int(items.size()) < 8 * hw; ++level) {

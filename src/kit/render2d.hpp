@@ -28,11 +28,18 @@ struct ExprTape {
     /// The value at (x, y, z), instruction by instruction (the scalar reference).
     float eval(float x, float y, float z = 0.0f) const;
     /// The program of an expression scene (an expression node, possibly inside unions or
-    /// intersections of expressions: min and max): throws std::invalid_argument naming the first
-    /// instruction it cannot take (a primitive, a transform).
+    /// intersections of expressions: min and max), in the program's order: throws
+    /// std::invalid_argument naming the first instruction it cannot take (a primitive, a
+    /// transform).
     static ExprTape of(const Program& program);
     static ExprTape of(const Expression& e) { return of(Program(expression(e))); }
 };
+
+/// The same program (the same operations on the same values, so the same floats), its
+/// instructions reordered where their inputs allow into runs of one operation, the result last:
+/// every pass over a tape branches on the operation, and runs are what a branch predictor
+/// foresees. render2d prunes the grouped tape (Prospero: 7,866 instructions in 37 runs).
+ExprTape grouped_by_operation(const ExprTape& tape);
 
 /// The pixels of the renderer: N x N, x = linspace(-1, 1, N) along a row and y = -x down the
 /// rows (row 0 is y = 1), as numpy.linspace computes them (in double, rounded to float).

@@ -194,7 +194,7 @@ TEST_CASE("differential: random expressions, pruned and SIMD against the scalar 
     for (int i = 0; i < kPrograms; ++i) {
         const Expression e = random_expression(rng);
         const Program program(expression(e));
-        const ExprTape tape = ExprTape::of(program);
+        const ExprTape tape = ExprTape::of(program), grouped = grouped_by_operation(tape);
         // The 2D renderer, pruned and not, field and inside/outside, against Program::eval.
         Render2DSettings s;
         s.size = kN, s.threads = 1, s.field = true;
@@ -211,7 +211,8 @@ TEST_CASE("differential: random expressions, pruned and SIMD against the scalar 
                 any_nan |= want != want;
                 if (!same(pruned.field[at], want) || !same(full.field[at], want) ||
                     filled.inside[at] != (want < 0.0f) ||
-                    !same(tape.eval(axis[size_t(px)], -axis[size_t(py)]), want)) {
+                    !same(tape.eval(axis[size_t(px)], -axis[size_t(py)]), want) ||
+                    !same(grouped.eval(axis[size_t(px)], -axis[size_t(py)]), want)) {
                     CAPTURE(i, px, py, want, pruned.field[at], full.field[at],
                             int(filled.inside[at]));
                     CAPTURE(vm_to_text(e));
@@ -342,6 +343,16 @@ TEST_CASE("the Prospero expression: pruned equals unpruned equals the reference"
     REQUIRE(e.code.size() == 7866);
     const Program program(expression(e));
     const ExprTape tape = ExprTape::of(program);
+    // Grouped by operation (as render2d prunes it): runs of one operation, the same values.
+    const ExprTape grouped = grouped_by_operation(tape);
+    int runs = 1;
+    for (size_t k = 1; k < grouped.code.size(); ++k)
+        runs += grouped.code[k].op != grouped.code[k - 1].op;
+    CAPTURE(runs);
+    CHECK(runs < tape.size() / 100);
+    REQUIRE(grouped.size() == tape.size());
+    for (const float x : {-0.7f, 0.0f, 0.3f, 0.9f})
+        CHECK(grouped.eval(x, 0.5f * x - 0.2f) == tape.eval(x, 0.5f * x - 0.2f));
     Render2DSettings s;
     s.size = 96, s.threads = 2;
     const Render2D pruned = render2d(tape, s);
