@@ -13,25 +13,25 @@ struct R16 {
 };
 constexpr float kInf = __builtin_inff();
 inline F16 splat(float v) { return F16{} + v; }
-inline F16 fabs16(F16 x) { return (F16)((I16)x & 0x7fffffff); }
-inline F16 down16(F16 x) {
+inline F16 fabs16(const F16& x) { return (F16)((I16)x & 0x7fffffff); }
+inline F16 down16(const F16& x) {
     const F16 r = x - (fabs16(x) * 0x1p-23f + 0x1p-149f);
     return r == r ? r : x;
 }
-inline F16 up16(F16 x) {
+inline F16 up16(const F16& x) {
     const F16 r = x + (fabs16(x) * 0x1p-23f + 0x1p-149f);
     return r == r ? r : x;
 }
-inline R16 unknown_where(R16 r, I16 bad) {
+inline R16 unknown_where(const R16& r, const I16& bad) {
     return {bad ? splat(-kInf) : r.lo, bad ? splat(kInf) : r.hi, bad ? I16{} - 1 : r.nan};
 }
-inline R16 outward16(F16 lo, F16 hi, I16 nan) {
+inline R16 outward16(const F16& lo, const F16& hi, const I16& nan) {
     const I16 bad = (lo != lo) | (hi != hi) | nan;
     return unknown_where({down16(lo), up16(hi), I16{}}, bad);
 }
 inline I16 unusable16(const R16& a) { return a.nan | ~(a.lo <= a.hi); }
-inline F16 min16(F16 x, F16 y) { return y < x ? y : x; }  // std::min(x, y)
-inline F16 max16(F16 x, F16 y) { return x < y ? y : x; }  // std::max(x, y)
+inline F16 min16(const F16& x, const F16& y) { return y < x ? y : x; }  // std::min(x, y)
+inline F16 max16(const F16& x, const F16& y) { return x < y ? y : x; }  // std::max(x, y)
 inline R16 add16(const R16& a, const R16& b) {
     const I16 nan = ((a.hi == kInf) & (b.lo == -kInf)) | ((a.lo == -kInf) & (b.hi == kInf));
     R16 r = outward16(a.lo + b.lo, a.hi + b.hi, nan);
@@ -80,7 +80,7 @@ inline R16 rmax16(const R16& a, const R16& b) {
                          unusable16(a) | unusable16(b));
 }
 /// Lane i's bit (1 << i) where mask lane i is set.
-inline unsigned lane_bits(I16 mask) {
+inline unsigned lane_bits(const I16& mask) {
     typedef int I8 __attribute__((vector_size(32)));
     typedef int I4 __attribute__((vector_size(16)));
     const I16 v = mask & I16{1 << 0, 1 << 1, 1 << 2,  1 << 3,  1 << 4,  1 << 5,  1 << 6,  1 << 7,
