@@ -611,18 +611,7 @@ int program(const LabOptions& o) {
             c, samples, shown, v.sphere, [&](float tt) { return to_px(tt, 0); }, px, lw, t.scale);
         cairo_restore(c.cr());
         // |d| against the step number.
-        kit::PlotSpec plot;
-        plot.title = "|d| at each evaluation", plot.x_label = "evaluation", plot.y_label = "|d|",
-        plot.log_x = false;
-        kit::Series all{"all evaluations"}, now{"shown"};
-        for (size_t i = 0; i < samples.size(); ++i) {
-            all.x.push_back(double(i + 1)), all.y.push_back(std::abs(samples[i].d));
-            if (int(i) < shown)
-                now.x.push_back(double(i + 1)), now.y.push_back(std::abs(samples[i].d));
-        }
-        all.markers = false, now.line = false;
-        plot.series = {all, now};
-        kit::draw_plot(c, ray_at.plot.at, ray_at.plot.size, plot);
+        kit::draw_plot(c, ray_at.plot.at, ray_at.plot.size, d_plot(samples, shown, "evaluation"));
         std::string caption = "white: the surface f = 0, lines every 0.5; wheel: zoom; " +
                               std::string(v.sphere ? "circles: nothing is closer than d"
                                                    : "dots: the samples, dt apart");

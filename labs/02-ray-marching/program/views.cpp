@@ -233,19 +233,22 @@ kit::SlicePlane draw_ray_view(kit::Canvas& c, const Field& f, const RayView& v) 
     c.text({860, 472},
            v.sphere ? "circles: nothing is closer than d" : "dots: the samples, dt apart",
            kit::text_size::small);
-    // d against the step number.
+    kit::draw_plot(c, {850, 40}, {410, 360}, d_plot(samples, shown, "step"));
+    return plane;
+}
+
+kit::PlotSpec d_plot(const std::vector<Sample>& samples, int shown, const std::string& unit) {
     kit::PlotSpec plot;
-    plot.title = "|d| at each step", plot.x_label = "step", plot.y_label = "|d|",
+    plot.title = "|d| at each " + unit, plot.x_label = unit, plot.y_label = "|d|",
     plot.log_x = false;
-    kit::Series all{"all steps"}, now{"shown"};
+    kit::Series all{"all " + unit + "s"}, now{"shown"};
     for (size_t i = 0; i < samples.size(); ++i) {
         all.x.push_back(double(i + 1)), all.y.push_back(std::abs(samples[i].d));
         if (int(i) < shown) now.x.push_back(double(i + 1)), now.y.push_back(std::abs(samples[i].d));
     }
     all.markers = false, now.line = false;
     plot.series = {all, now};
-    kit::draw_plot(c, {850, 40}, {410, 360}, plot);
-    return plane;
+    return plot;
 }
 
 }  // namespace lab02

@@ -5,6 +5,7 @@
 #include "lab02.hpp"
 
 #include "kit/canvas.hpp"
+#include "kit/plot.hpp"
 #include "kit/scene.hpp"
 #include "kit/slice.hpp"
 
@@ -78,6 +79,9 @@ std::vector<Sample> record_march(const Field& f, const RayView& v, RayResult* re
 /// `line` and `scale` size the strokes and dots (2 and 1 on a 1280 x 720 figure).
 void draw_samples(kit::Canvas& c, const std::vector<Sample>& samples, int shown, bool sphere,
                   const std::function<vec2(float)>& to_px, float px, double line, double scale);
+/// The plot of |d| at each sample (`unit`: "step" or "evaluation"): every sample as a line, the
+/// first `shown` as dots.
+kit::PlotSpec d_plot(const std::vector<Sample>& samples, int shown, const std::string& unit);
 /// Where draw_ray_view puts the slice on its 1280 x 720 canvas.
 inline const vec2 kSliceAt{20.0f, 64.0f}, kSliceSize{820.0f, 560.0f};
 /// Draws the slice, the samples up to v.step, the safe circles, the HUD text, and a plot of

@@ -476,6 +476,44 @@ int program(const LabOptions& o) {
         boxes[1] = {vec2(x0 + field + pad, st.at.y + top), vec2(side)};
     };
 
+    // The two panels of a level: the field at the left; at the right the tiles' program
+    // lengths, the engine's, yours (Y) or the difference (D), with its colour bar. `unfinished`
+    // names the tasks still stubbed (then only the engine's is shown, and says why).
+    struct TileImages {
+        const Image &field, &engine, &yours, &difference;
+        std::string unfinished, yours_note;
+        long disagree;
+        int most_disagree, full_length;
+    };
+    auto draw_panels = [&](Canvas& c, const Stage& st, const std::string& left,
+                           const TileImages& tiles) {
+        const Theme& t = st.theme;
+        const bool mine = tiles.unfinished.empty();
+        const Image* main = &tiles.engine;
+        std::string whose = "reference (engine): program length", scale_title = "length";
+        ColorScale scale = lab06::length_scale(tiles.full_length);
+        if (st.compare == Compare::yours && mine) {
+            main = &tiles.yours, whose = "yours" + tiles.yours_note + ": program length";
+        } else if (st.compare == Compare::yours) {
+            whose = "engine — " + tiles.unfinished + " not done yet";
+        } else if (st.compare == Compare::difference && mine) {
+            main = &tiles.difference,
+            whose = "difference: " + std::to_string(tiles.disagree) + " tiles disagree";
+            scale = {0.0f, float(std::max(tiles.most_disagree, 1)), Colormap::magma, false};
+            scale_title = "|Δ length|";
+        } else if (st.compare == Compare::difference) {
+            whose = "engine — " + tiles.unfinished + " not done yet: no difference to show";
+        }
+        panel_title(c, boxes[0], left, t);
+        panel_title(c, boxes[1], whose, t);
+        draw_zoomed(c, tiles.field, boxes[0], zoom);
+        draw_zoomed(c, *main, boxes[1], zoom);
+        themed_colorbar(
+            c, boxes[1].at + vec2(boxes[1].size.x + float(16 * t.scale), float(24 * t.scale)),
+            vec2(float(22 * t.scale), boxes[1].size.y - float(60 * t.scale)), scale, scale_title, 5,
+            t);
+    };
+
     auto draw_slice = [&](Canvas& c, const Stage& st) -> std::string {
         const Theme& t = st.theme;
         const Scene scene = s.scene;
@@ -498,34 +536,12 @@ int program(const LabOptions& o) {
         }
         shown_n = L->n;
         const bool mine = L->unfinished.empty();
-        const Image* main = &L->engine;
-        std::string whose = "reference (engine): program length";
-        ColorScale scale = lab06::length_scale(L->full_length);
-        std::string scale_title = "length";
-        if (st.compare == Compare::yours && mine) {
-            main = &L->yours, whose = "yours" +
-                                      (L->who.empty() ? std::string("") : " (" + L->who + ")") +
-                                      ": program length";
-        } else if (st.compare == Compare::yours) {
-            whose = "engine — " + L->unfinished + " not done yet";
-        } else if (st.compare == Compare::difference && mine) {
-            main = &L->difference,
-            whose = "difference: " + std::to_string(L->disagree) + " tiles disagree";
-            scale = {0.0f, float(std::max(L->most_disagree, 1)), Colormap::magma, false};
-            scale_title = "|Δ length|";
-        } else if (st.compare == Compare::difference) {
-            whose = "engine — " + L->unfinished + " not done yet: no difference to show";
-        }
         char y[32];
         std::snprintf(y, sizeof y, "%.3g", double(L->plane.origin.y));
-        panel_title(c, boxes[0], scene.name + ", y = " + y, t);
-        panel_title(c, boxes[1], whose, t);
-        draw_zoomed(c, L->field, boxes[0], zoom);
-        draw_zoomed(c, *main, boxes[1], zoom);
-        themed_colorbar(
-            c, boxes[1].at + vec2(boxes[1].size.x + float(16 * t.scale), float(24 * t.scale)),
-            vec2(float(22 * t.scale), boxes[1].size.y - float(60 * t.scale)), scale, scale_title, 5,
-            t);
+        draw_panels(c, st, scene.name + ", y = " + y,
+                    {L->field, L->engine, L->yours, L->difference, L->unfinished,
+                     L->who.empty() ? std::string() : " (" + L->who + ")", L->disagree,
+                     L->most_disagree, L->full_length});
         std::vector<std::string> caption{
             "level " + std::to_string(L->depth) + ": " + std::to_string(1 << (2 * L->depth)) +
                 (L->depth ? " tiles." : " tile."),
@@ -573,29 +589,9 @@ int program(const LabOptions& o) {
         }
         shown_n = L->field.width;
         const bool mine = v->student.unfinished.empty();
-        const Image* main = &L->engine;
-        std::string whose = "reference (engine): program length";
-        ColorScale scale = lab06::length_scale(v->tape.size());
-        std::string scale_title = "length";
-        if (st.compare == Compare::yours && mine)
-            main = &L->yours, whose = "yours" + v->student.note + ": program length";
-        else if (st.compare == Compare::yours)
-            whose = "engine — " + v->student.unfinished + " not done yet";
-        else if (st.compare == Compare::difference && mine) {
-            main = &L->difference,
-            whose = "difference: " + std::to_string(L->disagree) + " tiles disagree";
-            scale = {0.0f, float(std::max(L->most_disagree, 1)), Colormap::magma, false};
-            scale_title = "|Δ length|";
-        } else if (st.compare == Compare::difference)
-            whose = "engine — " + v->student.unfinished + " not done yet: no difference to show";
-        panel_title(c, boxes[0], v->name + ": f < 0 blue", t);
-        panel_title(c, boxes[1], whose, t);
-        draw_zoomed(c, L->field, boxes[0], zoom);
-        draw_zoomed(c, *main, boxes[1], zoom);
-        themed_colorbar(
-            c, boxes[1].at + vec2(boxes[1].size.x + float(16 * t.scale), float(24 * t.scale)),
-            vec2(float(22 * t.scale), boxes[1].size.y - float(60 * t.scale)), scale, scale_title, 5,
-            t);
+        draw_panels(c, st, v->name + ": f < 0 blue",
+                    {L->field, L->engine, L->yours, L->difference, v->student.unfinished,
+                     v->student.note, L->disagree, L->most_disagree, int(v->tape.size())});
         std::vector<std::string> caption{"level " + std::to_string(level) + ": " +
                                              std::to_string(L->undecided) + " undecided, " +
                                              std::to_string(L->inside) + " inside, " +
