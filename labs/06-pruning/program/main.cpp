@@ -589,14 +589,15 @@ int program(const LabOptions& o) {
         }
         shown_n = L->field.width;
         const bool mine = v->student.unfinished.empty();
-        draw_panels(c, st, v->name + ": f < 0 blue",
+        draw_panels(c, st, v->name,
                     {L->field, L->engine, L->yours, L->difference, v->student.unfinished,
                      v->student.note, L->disagree, L->most_disagree, int(v->tape.size())});
         std::vector<std::string> caption{"level " + std::to_string(level) + ": " +
                                              std::to_string(L->undecided) + " undecided, " +
                                              std::to_string(L->inside) + " inside, " +
                                              std::to_string(L->outside) + " outside (grey).",
-                                         "Whole program " + std::to_string(v->tape.size()) + "."};
+                                         "Whole program " + std::to_string(v->tape.size()) +
+                                             ". Left: the text, blue where f < 0."};
         if (mine)
             caption.push_back(v->yours_wrong
                                   ? "WRONG (red): " + std::to_string(v->yours_wrong) + " pixels"
