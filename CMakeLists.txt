@@ -6,6 +6,7 @@ project(implicit_lab VERSION 0.1 LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)  # for editors (clangd) and the grader's include rule
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
@@ -62,6 +63,20 @@ endif()
 # missing-field-initializers would flag each one although every member has a default.)
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 
+# The gold linker where the toolchain has it (binutils ships it beside ld): a lab's test program
+# links in a fifth of GNU ld's time, most of a student's wait between a save and the verdict.
+include(CheckLinkerFlag)
+option(LABKIT_GOLD "Link with gold when the compiler accepts -fuse-ld=gold" ON)
+if(LABKIT_GOLD)
+  check_linker_flag(CXX -fuse-ld=gold LABKIT_HAVE_GOLD)
+  if(LABKIT_HAVE_GOLD)
+    add_link_options(-fuse-ld=gold)
+  endif()
+endif()
+# A program depends on the shared libraries it calls, no more: a lab's test program that draws
+# nothing does not load OpenImageIO's 260 libraries at each of its runs (one per graded test).
+add_link_options(LINKER:--as-needed)
+
 # The floating-point contract of the whole engine, and of everything that links it: each
 # operation is rounded on its own, never fused into a multiply-add (GCC's default contracts
 # a * b + c wherever the target has FMA, as aarch64 and AVX-512 do; clang's fuses within an
@@ -80,14 +95,17 @@ endif()
 
 # --- the engine ------------------------------------------------------------------------------
 add_library(labkit_kit STATIC
+  src/kit/string_instances.cpp  # first: see the file
   src/kit/task.cpp
   src/kit/camera.cpp
   src/kit/image.cpp
+  src/kit/image_file.cpp
   src/kit/grid.cpp
   src/kit/colormap.cpp
   src/kit/canvas.cpp
   src/kit/plot.cpp
   src/kit/window.cpp
+  src/kit/follow.cpp
   src/kit/serve.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/serve_page.cpp
   src/kit/background.cpp

@@ -11,7 +11,8 @@ function(labkit_add_lab dir lab)
   else()
     set(impl "${lab_src}/${lab}.cpp")
   endif()
-  add_library(${lab}_impl STATIC "${impl}")
+  # (An object library: linked as the object itself, no archive to write after each edit.)
+  add_library(${lab}_impl OBJECT "${impl}")
   # A stub leaves its parameters unused until the task is done: only that warning is off here.
   # One section per function: grade.sh reads which task's function references which symbol.
   target_compile_options(${lab}_impl PRIVATE -Wno-unused-parameter -ffunction-sections)
@@ -39,12 +40,15 @@ function(labkit_add_lab dir lab)
   target_link_libraries(${lab}_test PRIVATE ${lab}_impl labkit_grading Catch2::Catch2WithMain)
   set_target_properties(${lab}_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
   # Catch2 v2 flattens a LABELS list passed through PROPERTIES, so the labels go on afterwards.
-  catch_discover_tests(${lab}_test TEST_PREFIX "${lab}:" TEST_LIST ${lab}_tests
-                       PROPERTIES TIMEOUT 120 ENVIRONMENT "SDL_VIDEODRIVER=dummy")
-  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/${lab}_labels.cmake"
-       "set_tests_properties(\${${lab}_tests} PROPERTIES LABELS \"graded;${lab}\")\n")
+  # ctest lists the tests from the program when it starts (cmake/labkit_ctest_tests.cmake).
+  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/${lab}_ctest.cmake"
+       "set(LABKIT_LAB ${lab})\nset(LABKIT_BIN \"${CMAKE_BINARY_DIR}/bin/${lab}_test\")\n"
+       "set(LABKIT_LISTING \"${CMAKE_CURRENT_BINARY_DIR}/${lab}_ctest.listing\")\n"
+       "set(LABKIT_CMAKE \"${CMAKE_COMMAND}\")\n"
+       "set(LABKIT_RUN \"${CMAKE_CROSSCOMPILING_EMULATOR}\")\n"
+       "include(\"${PROJECT_SOURCE_DIR}/cmake/labkit_ctest_tests.cmake\")\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
-               "${CMAKE_CURRENT_BINARY_DIR}/${lab}_labels.cmake")
+               "${CMAKE_CURRENT_BINARY_DIR}/${lab}_ctest.cmake")
 
   if(LABKIT_SKELETON_DIR AND NOT EXISTS "${LABKIT_SKELETON_DIR}/labs/${dir}/${lab}.cpp")
     message(WARNING "${lab}: no committed skeleton in ${LABKIT_SKELETON_DIR}: commit "

@@ -36,10 +36,11 @@ Interval ilength(Interval x, Interval y, Interval z);  // sqrt(x*x + y*y + z*z)
 // (kit/sdf.hpp) at every point of the box p, written with the ENGINE's interval operators
 // (kit::operator+, kit::abs, kit::length, ... in kit/interval.hpp), which round outward, so the
 // float evaluation at any point of p lies inside.
-Interval sphere_bound(const IntervalBox& p, float r);  // sdSphere: length(p) - r
-Interval box_bound(const IntervalBox& p, vec3 b);      // sdBox: length(max(q, 0)) + min(max(q), 0)
-Interval torus_bound(const IntervalBox& p,
-                     vec2 t);  // sdTorus: length(length(p.xz) - t.x, p.y) - t.y
+// Each follows the formula of its SDF as you wrote it in lab01.t1 (kit/sdf.hpp declares the
+// engine's): the same operations, on intervals.
+Interval sphere_bound(const IntervalBox& p, float r);  // of sdSphere(p, r)
+Interval box_bound(const IntervalBox& p, vec3 b);      // of sdBox(p, b)
+Interval torus_bound(const IntervalBox& p, vec2 t);    // of sdTorus(p, t)
 
 // --- lab06.t3 the pruning rule for min and max --------------------------------------------------
 /// Which operand of min(a, b) can win over ranges a and b. glm's min is `b < a ? b : a`:

@@ -1,6 +1,7 @@
 // The shared command line of the lab programs.
 #include "kit/cli.hpp"
 
+#include "kit/follow.hpp"
 #include "kit/glsl.hpp"
 #include "kit/measure.hpp"
 #include "kit/scenes.hpp"
@@ -10,6 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 
 namespace kit {
@@ -32,6 +35,10 @@ void print_help(const LabInfo& info) {
               << "  --latency            with --script: print each key's time to its first and\n"
               << "                       final picture, and their medians\n"
               << "  --window WxH         window size (default 1280x720)\n"
+              << "  --replay \"...\"       events (as --script's) applied before the first frame:\n"
+              << "                       the window runs itself again with them when its\n"
+              << "                       --scene file changes, or the program is rebuilt under\n"
+              << "                       ./labkit watch LAB --window, so the view and step stay\n"
               << "  --serve [ADDR:]PORT  the window in a browser tab, for machines without a\n"
               << "                       display: prints http://127.0.0.1:PORT/?token=...\n"
               << "                       (ADDR 0.0.0.0 listens on every interface; PORT 0 any)\n\n"
@@ -94,6 +101,7 @@ LabOptions parse_lab_options(int argc, char** argv, const LabInfo& info) {
         else if (a == "--quick") o.quick = true;
         else if (a == "--export-glsl") o.export_glsl = value("a file to write the shader to");
         else if (a == "--latency") o.latency = true;
+        else if (a == "--replay") o.replay = value("the events to replay, in the script's words");
         else if (a == "--serve") {
             o.serve = value("[ADDR:]PORT, e.g. 8765 or 0.0.0.0:8765");
             try {
@@ -174,10 +182,42 @@ WindowOptions window_options(const LabInfo& info, const LabOptions& o) {
     w.serve = o.serve;
     if (o.window_width > 0) w.width = o.window_width, w.height = o.window_height;
     w.screenshot_dir = o.out;  // S writes out/labNN/screenshot_NN.png, beside the figures
+    w.replay = o.replay;
+    if (o.mode != LabOptions::Mode::window || !o.serve.empty()) return w;
+    // What the window follows (kit/follow.hpp): the --scene file, when it is one that loads,
+    // and the status ./labkit watch --window writes after each rebuild of this program.
+    bool scene_file = false;
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(o.scene, ec)) try {
+            options_scene(o);
+            scene_file = true;
+        } catch (const std::exception&) {}  // (a lab's own input, e.g. Lab 05's raw grids)
+    const char* built = std::getenv("LABKIT_FOLLOW_BUILD");
+    if (scene_file) w.follow.push_back(o.scene);
+    if (built && *built) w.follow.push_back(built);
+    const std::string build_status = built ? built : "";
+    w.check_follow = [o, scene_file, build_status]() -> std::string {
+        if (!build_status.empty()) {  // "ok", or "failed" and the compiler's first error
+            std::ifstream in(build_status);
+            std::string first, why, line;
+            std::getline(in, first);
+            while (why.size() < 400 && std::getline(in, line))
+                why += (why.empty() ? "" : " ") + line;
+            if (first == "failed")
+                return "your file did not compile, so the last build still runs: " + why;
+        }
+        if (scene_file) try {
+                options_scene(o);
+            } catch (const std::exception& e) {
+                return std::string(e.what()) + " (the last scene that loaded stays)";
+            }
+        return "";
+    };
     return w;
 }
 
 int run_lab_main(const LabInfo& info, int (*body)(const LabOptions&), int argc, char** argv) {
+    set_program_arguments(argc, argv);  // (a window that follows its files runs it again)
     LabOptions o = parse_lab_options(argc, argv, info);
     try {
         if (!o.export_glsl.empty()) {  // the scene as a shader instead of the program's work

@@ -42,6 +42,7 @@ struct LabOptions {
     std::string serve;        ///< --serve [ADDR:]PORT: the window in a browser (kit/serve.hpp)
     bool quick = false;       ///< --quick: smaller sweeps (for CI and smoke tests)
     std::string export_glsl;  ///< --export-glsl FILE: write the scene as a shader and exit
+    std::string replay;       ///< --replay EVENTS: the window's state after a restart (follow)
     std::map<std::string, std::string> lab_values;  ///< the lab's own options, as given
 
     /// The value given for a lab option (LabInfo::options), or `fallback`.

@@ -9,19 +9,6 @@
 
 namespace kit {
 
-double Random::next() {
-    unsigned long long z = (state += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    z ^= z >> 31;
-    return double(z >> 11) * 0x1.0p-53;
-}
-
-vec3 Random::in_box(vec3 lo, vec3 hi) {
-    float x = float(next()), y = float(next()), z = float(next());
-    return lo + (hi - lo) * vec3(x, y, z);
-}
-
 namespace {
 
 // Points on the zero set: linear interpolation on every grid edge whose ends change sign.

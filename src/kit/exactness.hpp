@@ -31,11 +31,21 @@ Exactness measure_exactness(const std::function<float(vec3)>& f, vec3 lo, vec3 h
                             int samples = 2000, int grid = 96, bool timed = false);
 
 /// A deterministic uniform random number in [0, 1) (splitmix64), for reproducible samples.
+/// (Inline: a test that draws random points links none of the measuring code.)
 struct Random {
     unsigned long long state;
     explicit Random(unsigned long long seed) : state(seed) {}
-    double next();
-    vec3 in_box(vec3 lo, vec3 hi);
+    double next() {
+        unsigned long long z = (state += 0x9e3779b97f4a7c15ULL);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+        z ^= z >> 31;
+        return double(z >> 11) * 0x1.0p-53;
+    }
+    vec3 in_box(vec3 lo, vec3 hi) {
+        float x = float(next()), y = float(next()), z = float(next());
+        return lo + (hi - lo) * vec3(x, y, z);
+    }
 };
 
 }  // namespace kit

@@ -15,6 +15,8 @@
 // into ScriptEvents; the browser's keys arrive as --script tokens, parsed by parse_script.
 #include "kit/window.hpp"
 
+#include "kit/follow.hpp"
+
 #include "kit/background.hpp"
 #include "kit/serve.hpp"
 
@@ -212,6 +214,34 @@ std::vector<ScriptEvent> parse_script(const std::string& script) {
             position, token, std::string("is not an event; expected one of ") + expected_tokens));
     }
     return events;
+}
+
+std::string script_token(const ScriptEvent& e) {
+    using A = ScriptEvent::Action;
+    auto at = [](vec2 p) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%g,%g", double(p.x), double(p.y));
+        return std::string(buf);
+    };
+    if (e.action == A::digit) return std::to_string(e.digit);
+    if (e.action == A::hover) return "move:" + at(e.input.mouse);
+    if (e.action == A::input) switch (e.input.kind) {
+        case Input::Kind::click: return "click:" + at(e.input.mouse);
+        case Input::Kind::drag: return "drag:" + at(e.input.mouse);
+        case Input::Kind::release: return "release:" + at(e.input.mouse);
+        case Input::Kind::wheel:
+            return "wheel:" + at(e.input.mouse) + (e.input.wheel > 0 ? ",1" : ",-1");
+        default: break;
+        }
+    for (const char* name :
+         {"space", "backspace", "home", "end",   "enter", "g",    "p",   "[", "]",
+          "h",     "s",         "f",    "c",     "y",     "d",    "esc", "r", "tab",
+          "+",     "-",         "left", "right", "up",    "down", "tick"}) {
+        const ScriptEvent t = *simple_token(name);
+        if (t.action == e.action && t.input.kind == e.input.kind && t.input.key == e.input.key)
+            return name;
+    }
+    return "tick";
 }
 
 // ============================================================================================
@@ -847,6 +877,7 @@ public:
 
     int frames() const { return frames_; }
     bool quit() const { return quit_; }
+    const WindowOptions& options() const { return o_; }
     bool animating() const { return lab_.animating && lab_.animating(); }
     bool ticking() const { return playing_ || animating(); }
     double status_until() const { return status_until_; }
@@ -868,6 +899,11 @@ public:
     /// Acts on one event: the window's own keys here, everything else to the lab.
     void apply(const ScriptEvent& e) {
         using A = ScriptEvent::Action;
+        // (what makes the state, for a restart's --replay: not the help, screenshots or hovers)
+        if (e.action != A::help && e.action != A::screenshot && e.action != A::fullscreen &&
+            e.action != A::quit && e.action != A::hover &&
+            !(e.action == A::input && e.input.kind == Input::Kind::tick))
+            history_.push_back(script_token(e));
         const Steps s = steps();
         const bool stepper = s.count > 0;
         switch (e.action) {
@@ -1005,6 +1041,7 @@ public:
         std::string hud = lab_.draw(canvas_, stage);
         std::string banner;
         describe_jobs(hud, banner);
+        if (!follow_error_.empty()) banner = follow_error_ + (banner.empty() ? "" : "\n" + banner);
         if (!banner.empty()) draw_banner(canvas_, theme, stage, banner);
         if (has_hover_ && lab_.inspect && stage.contains(hover_))
             if (auto in = lab_.inspect(hover_)) draw_inspection(canvas_, theme, hover_, *in, stage);
@@ -1038,6 +1075,15 @@ public:
 
     double clock_s() const { return clock_s_; }
     void set_clock(double s) { clock_s_ = s; }
+    /// The events so far, in the script's words (a restart replays them).
+    std::string history() const {
+        std::string out;
+        for (const std::string& t : history_) out += (out.empty() ? "" : " ") + t;
+        return out;
+    }
+    /// A followed file's change that could not be taken (shown as a banner until the next).
+    void set_follow_error(const std::string& text) { follow_error_ = text; }
+    bool steps_pending() const { return !steps().pending.empty(); }
     const Canvas& canvas() const { return canvas_; }
     /// The screenshot S wrote in the last frame (then forgotten), or "".
     std::string take_screenshot() { return std::exchange(screenshot_path_, std::string()); }
@@ -1142,6 +1188,8 @@ private:
     std::string status_;
     double status_until_ = -1;
     std::string screenshot_path_;
+    std::vector<std::string> history_;  // the events so far, as script tokens (history())
+    std::string follow_error_;
 };
 
 /// True for a window close or Esc/Q: the only user input a scripted run listens to.
@@ -1304,11 +1352,22 @@ int run_interactive(Session& session, Screen& screen) {
         screen.show(session, settled);
     };
 
+    // --replay: the events of the window a restart replaced, before the first frame. A stepper
+    // whose steps are still being computed (Lab 02 records its rays) is given time first.
+    if (!session.options().replay.empty())
+        for (const ScriptEvent& e : parse_script(session.options().replay)) {
+            for (int k = 0; k < 100 && session.steps_pending(); ++k) wait_for_jobs(0.05);
+            session.apply(e);
+        }
+    FileFollower follow(session.options().follow);
+    double next_look = 0;
+
     draw();
     while (!session.quit()) {
         double now = seconds();
         const bool working = !jobs_idle();
         double wait_s = 5.0;  // idle: nothing to draw until an event arrives
+        if (!follow.empty()) wait_s = std::min(wait_s, std::max(0.0, next_look - now));
         if (session.ticking()) wait_s = std::max(0.0, session.next_frame_at(last_frame) - now);
         if (working) wait_s = std::min(wait_s, std::max(0.0, last_progress + 0.2 - now));
         if (session.status_until() > now) wait_s = std::min(wait_s, session.status_until() - now);
@@ -1336,6 +1395,23 @@ int run_interactive(Session& session, Screen& screen) {
         }
         if (working && now >= last_progress + 0.2) redraw = true, last_progress = now;
         if (!working && !jobs_idle()) last_progress = now;
+        // A followed file changed: take it (run again, as it is now, with this state), or say
+        // why not and keep what is shown.
+        if (!follow.empty() && now >= next_look) {
+            next_look = now + 0.25;
+            if (!follow.changed().empty()) {
+                const WindowOptions& o = session.options();
+                std::string why = o.check_follow ? o.check_follow() : "";
+                if (why.empty()) {
+                    const ivec2 size = max(session.canvas_size(), ivec2(320, 180));
+                    std::cout.flush();
+                    why = restart_program({"--replay", session.history(), "--window",
+                                           std::to_string(size.x) + "x" + std::to_string(size.y)});
+                }
+                session.set_follow_error(why);
+                redraw = true;
+            }
+        }
         // The status line ("saved screenshot_00.png") disappears by itself.
         if (session.status_until() != cleared_status_until && now >= session.status_until()) {
             cleared_status_until = session.status_until();

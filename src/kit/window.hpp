@@ -112,6 +112,14 @@ struct WindowOptions {
     /// --serve [ADDR:]PORT: the same window in a browser tab instead of on a display
     /// (kit/serve.hpp); S also downloads the screenshot in the browser. Not with a script.
     std::string serve;
+    /// Files the window follows (kit/follow.hpp): when one changes it asks `check_follow`
+    /// (empty: fine; else the message to show, e.g. a scene's "file:line:col: ..." or the
+    /// compiler's first error) and, when fine, runs the program again in its place with its
+    /// events so far (`replay`), so the view and step stay. Not with a script or --serve.
+    std::vector<std::string> follow;
+    std::function<std::string()> check_follow;
+    /// Events applied before the first frame, in the script's words (--replay).
+    std::string replay;
 };
 
 /// Play (P) advances the timeline this many steps a second at first; [ and ] halve and double.
@@ -181,6 +189,8 @@ struct ScriptEvent {
 /// throws std::invalid_argument naming the bad token and its position. Exposed for tests and
 /// for headless replays.
 std::vector<ScriptEvent> parse_script(const std::string& script);
+/// The event in the script's words: parse_script(script_token(e)) gives e back.
+std::string script_token(const ScriptEvent& e);
 
 /// Where a mouse position in window coordinates falls on the canvas, when the canvas is shown
 /// centred with its aspect kept (letterboxed) in a window of `window` coordinates whose

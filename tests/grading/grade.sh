@@ -36,6 +36,8 @@ Options
   --test-timeout S   one test's limit when its tags name none (default 10; a test may carry
                      [timeout=30])
   --jobs N           parallel compile jobs (default 2, or $LABKIT_JOBS)
+  --test-jobs N      graded tests run at once, each in its own process and folder (default:
+                     2 for your own files, 1 for a --submission, whose time limits stay fair)
   --build-dir DIR    the build folder (default: build/student, or WORK/build for a submission)
   --as-user USER     run the tests as USER (Gradescope: "student", not root)
   --prebuilt BDIR    use the kit already built in BDIR (./labkit grade --class): the student's
@@ -54,8 +56,10 @@ required score; extra credit is shown beside it (tests/grading/policy.sh can add
 A task whose compiled code calls the engine's own answer (src/kit/reference/), starts a
 program or a process, loads code, opens a socket or a file scores 0, with the call named.
 
-Exit status: 0 graded (whatever the score); 1 could not grade (the kit did not configure or
-build); 2 bad arguments (a lab or task that does not exist, a folder without lab files).
+Exit status: 0 graded (whatever the score); 3 graded, but a lab file did not compile (its tests
+score 0; results.json is written all the same); 1 could not grade (the kit itself did not
+configure or build); 2 bad arguments (a lab or task that does not exist, a folder without lab
+files).
 EOF
 }
 
@@ -73,6 +77,7 @@ prebuilt="" metadata=""
 lab_budget=${LABKIT_TIMEOUT:-300}
 test_timeout=10
 jobs=${LABKIT_JOBS:-2}
+test_jobs=""
 output_limit_kib=8192   # what one test may print (stdout and stderr), in KiB
 labs=()
 while [[ $# -gt 0 ]]; do
@@ -85,6 +90,7 @@ while [[ $# -gt 0 ]]; do
         --timeout) [[ $# -ge 2 && $2 =~ ^[0-9]+$ && $2 -gt 0 ]] || die "--timeout needs seconds"; lab_budget=$2; shift ;;
         --test-timeout) [[ $# -ge 2 && $2 =~ ^[0-9]+$ && $2 -gt 0 ]] || die "--test-timeout needs seconds"; test_timeout=$2; shift ;;
         --jobs) [[ $# -ge 2 && $2 =~ ^[0-9]+$ ]] || die "--jobs needs a number"; jobs=$2; shift ;;
+        --test-jobs) [[ $# -ge 2 && $2 =~ ^[1-9][0-9]*$ ]] || die "--test-jobs needs a number (1 or more)"; test_jobs=$2; shift ;;
         --build-dir) [[ $# -ge 2 ]] || die "--build-dir needs a folder"; build_dir=$2; shift ;;
         --as-user) [[ $# -ge 2 ]] || die "--as-user needs a user name"; as_user=$2; shift ;;
         --prebuilt) [[ $# -ge 2 && -f $2/compile_commands.json ]] || die "--prebuilt needs a built kit (a folder with compile_commands.json)"; prebuilt=$(cd "$2" && pwd); shift ;;
@@ -227,12 +233,29 @@ if [[ -n $prebuilt ]]; then
 else
 say "grade: configuring and building the kit (${bdir#"$kit"/})"
 fi
-if [[ -z $prebuilt ]] && ! cmake -S "$tree" -B "$bdir" -DLABKIT_SOLUTIONS=OFF -DLABKIT_TESTS=ON -DCMAKE_EXPORT_COMPILE_COMMANDS=ON \
-        -DCMAKE_BUILD_TYPE="${LABKIT_BUILD_TYPE:-RelWithDebInfo}" > "$logs/configure.log" 2>&1 ||
-   ! cmake --build "$bdir" -j "$jobs" --target labkit_kit labkit_grading > "$logs/kit.log" 2>&1; then
+# Configured once: a build already configured from this tree, for the student files, with the
+# tests, is not configured again (its own build step re-runs CMake when a CMake file changes).
+build_type=${LABKIT_BUILD_TYPE:-RelWithDebInfo}
+configured() {
+    local c="$bdir/CMakeCache.txt" want
+    [[ -f $c && -f $bdir/compile_commands.json ]] || return 1
+    for want in "CMAKE_HOME_DIRECTORY:INTERNAL=$tree" LABKIT_SOLUTIONS:BOOL=OFF LABKIT_TESTS:BOOL=ON \
+                "CMAKE_BUILD_TYPE:STRING=$build_type"; do
+        grep -qxF "$want" "$c" || return 1
+    done
+}
+kit_failed() {  # the kit's own targets do not build: nothing can be graded
     cat "$logs/configure.log" "$logs/kit.log" 2>/dev/null | tail -n 40 >&2
     echo "grade: the kit itself did not configure or build (logs in $logs); nothing was graded" >&2
     exit 1
+}
+# (The kit's own targets are built with the first lab's test program; kit_built checks them
+# apart only when that build fails, to tell the kit's failure from the student's file's.)
+kit_built() { cmake --build "$bdir" -j "$jobs" --target labkit_kit labkit_grading > "$logs/kit.log" 2>&1; }
+: > "$logs/configure.log"
+if [[ -z $prebuilt ]] && ! configured && ! cmake -S "$tree" -B "$bdir" -DLABKIT_SOLUTIONS=OFF -DLABKIT_TESTS=ON \
+        -DCMAKE_EXPORT_COMPILE_COMMANDS=ON -DCMAKE_BUILD_TYPE="$build_type" > "$logs/configure.log" 2>&1; then
+    kit_failed
 fi
 
 # The test program of LAB (a prebuilt build's are in WORK, the build's own in BDIR/bin).
@@ -261,6 +284,7 @@ ensure_table() {  # ensure_table LAB -> appends LAB's rows to the table
         rm -f "$lister" "$cache"
         if ! py_helper prebuilt.py table "$bdir" "$lab" "$lister" > "$logs/$lab.table-link.log" 2>&1 ||
            ! ( cd "${cache%/*}" && LABKIT_TABLE_OUT="$cache" SDL_VIDEODRIVER=dummy timeout 60 "$lister" ) > "$logs/$lab.table-list.log" 2>&1; then
+            [[ -n $prebuilt ]] || kit_built || kit_failed
             cat "$logs/$lab.table-build.log" "$logs/$lab.table-link.log" "$logs/$lab.table-list.log" 2> /dev/null | tail -n 30 >&2
             echo "grade: could not list the tests of $lab from its test program (logs in $logs); nothing was graded" >&2
             exit 1
@@ -294,11 +318,13 @@ records="$work/records.tsv"
 notes="$work/notes"
 rm -rf "$notes" && mkdir -p "$notes"
 note_n=0
+# (A test run beside others records into a file of its own, RUN_RECORD, merged in the table's order.)
 record() {  # record LAB TASK NAME SCORE MAX STATUS VISIBILITY KIND TEXT
-    note_n=$((note_n + 1))
-    printf '%s\n' "$9" > "$notes/$note_n.txt"
+    local f
+    if [[ -n ${RUN_RECORD:-} ]]; then f="$RUN_RECORD.txt"; else note_n=$((note_n + 1)); f="$notes/$note_n.txt"; fi
+    printf '%s\n' "$9" > "$f"
     printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "$3" "$4" "$5" "$6" "$7" "$8" \
-        "$notes/$note_n.txt" >> "$records"
+        "$f" >> "${RUN_RECORD:-$records}"
 }
 # Every test of LAB in the table (of TASK if given) failed with TEXT (the lab could not run).
 fail_all() {  # fail_all LAB TEXT
@@ -310,8 +336,9 @@ fail_all() {  # fail_all LAB TEXT
             "${T_kind[$i]}" "$2"
     done
 }
-lab_max() {  # the required points of LAB
-    awk -F'\t' -v l="$1" '$1 == l && $7 == "required" { s += $4 } END { print s + 0 }' "$table_file"
+lab_max() {  # the required points of LAB (of --task's task alone, when given)
+    awk -F'\t' -v l="$1" -v t="$task" '$1 == l && $7 == "required" && (t == "" || $2 == t) { s += $4 }
+                                        END { print s + 0 }' "$table_file"
 }
 
 # The compiler's flags for the student's file, from the build's compile_commands.json.
@@ -384,7 +411,7 @@ check_symbols() {  # check_symbols LAB
     local lab=$1 obj ref findings t sym kind why all=""
     obj=$(object_of "$lab") ref=$(reference_lib "$lab")
     findings=$(py_helper symbols.py --lab "$lab" --object "$obj" --header "$tree/${lab_dir[$lab]}/$lab.hpp" \
-                   ${ref:+--reference "$ref"} --allowed "$tree/tests/grading/engine_allowed.txt" 2> "$logs/$lab.symbols.log") ||
+                   ${ref:+--reference "$ref" --reference-cache "$work/reference.symbols"} --allowed "$tree/tests/grading/engine_allowed.txt" 2> "$logs/$lab.symbols.log") ||
         { findings=""; echo "grade: $lab: could not read the symbols of $obj (see $logs/$lab.symbols.log)" >&2; }
     [[ -n $findings ]] || return 0
     while IFS=$'\t' read -r t sym kind; do
@@ -415,6 +442,7 @@ fi
 # Build every lab before any student code runs: code run by one lab's tests cannot change
 # what another lab is built from. A failed build never leaves a binary that could run.
 declare -A built=()
+not_compiled=()
 for lab in "${labs[@]}"; do
     dir=${lab_dir[$lab]} src="$tree/${lab_dir[$lab]}/$lab.cpp" max=$(lab_max "$lab")
     if [[ -n $submission ]]; then
@@ -437,11 +465,13 @@ A lab file may include its own header ($lab.hpp), the kit's headers (kit/*.hpp) 
         fail_all "$lab" "$msg"
         record "$lab" "$lab" "$lab: includes refused" 0 0 failed visible note "$msg"
         say "grade: $lab: refused: $(tr '\n' ' ' <<< "$refused")"
+        not_compiled+=("$lab")
         continue
     fi
     say "grade: $lab: building ${lab}_test"
     if ! build_lab "$lab" "$src" > "$logs/$lab.build.log" 2>&1; then
         rm -f "$bin"
+        [[ -n $prebuilt ]] || kit_built || kit_failed
         # The compiler's diagnostics in full (file:line:col, caret, notes), without make's lines.
         diag=$(grep -av -E '^(\[ *[0-9]+%\]|g?make(\[[0-9]+\])?:|Consolidate compiler)|Built target|Scanning dependencies' \
                    "$logs/$lab.build.log" | sed -E "s#$work/src/##g; s#$tree/##g; s#(^|[ ‘'])(\.\./)+(labs|src|tests)/#\1\3/#g" | head -n 300 || true)
@@ -451,6 +481,7 @@ $diag"
         fail_all "$lab" "Compilation failed (see \"$lab: Compilation failed\")."
         record "$lab" "$lab" "$lab: Compilation failed" 0 0 failed visible note "$msg"
         say "grade: $lab: Compilation failed"
+        not_compiled+=("$lab")
         continue
     fi
     check_symbols "$lab"
@@ -461,9 +492,14 @@ done
 rundir=$(mktemp -d "${TMPDIR:-/tmp}/labkit-grade.XXXXXX")
 chmod 700 "$rundir"
 trap 'rm -rf "$rundir"' EXIT
-scratch="$rundir/scratch"   # the test's working folder, the only one it may write
-mkdir -p "$scratch"
-[[ -z $as_user ]] || chown "$as_user" "$scratch"
+# Each test runs in a scratch folder of its own (RUNDIR/scratch.N), the only one it may write.
+scratch_of() { local d="$rundir/scratch.$1"; mkdir -p "$d"; [[ -z $as_user ]] || chown "$as_user" "$d"; echo "$d"; }
+# Tests at once: for a student's own files, as many as the machine's cores (up to 2); for a
+# submission one, so that each test has the machine to itself and its time limit means the same.
+if [[ -z $test_jobs ]]; then
+    test_jobs=1
+    [[ -n $submission || -n ${LABKIT_AUTOGRADER:-} ]] || test_jobs=$(( $(nproc 2>/dev/null || echo 1) >= 2 ? 2 : 1 ))
+fi
 runner=()
 [[ -z $as_user ]] || runner=(runuser -u "$as_user" --)
 # The guard (tests/grading/guard.cpp): required when grading a submission, best effort when a
@@ -476,11 +512,10 @@ spec_of() { sed 's/[]\\",[*~]/\\&/g' <<< "$1"; }
 sig_name() { kill -l "$1" 2>/dev/null || echo "signal $1"; }
 
 run_one() {  # run_one INDEX SECONDS -> record
-    local i=$1 limit=$2 why_limit=$3 lab=${T_lab[$1]} name=${T_name[$1]} key vfile log rc=0
+    local i=$1 limit=$2 why_limit=$3 lab=${T_lab[$1]} name=${T_name[$1]} key vfile log rc=0 scratch
     key=$(od -An -N16 -tx1 /dev/urandom | tr -d ' \n')
-    vfile="$rundir/verdict" log="$logs/$lab.t$i.log"
+    vfile="$rundir/verdict.$i" log="$logs/$lab.t$i.log" scratch=$(scratch_of "$i")
     : > "$vfile"; : > "$log"
-    find "$scratch" -mindepth 1 -delete 2>/dev/null || true
     local started=$SECONDS
     # (The braces keep bash's own "Segmentation fault" line out of the terminal.)
     { ( ulimit -f "$output_limit_kib"; ulimit -c 0; ulimit -v $((8 * 1024 * 1024))
@@ -516,7 +551,7 @@ run_one() {  # run_one INDEX SECONDS -> record
         status=""
     elif [[ -z $status && $rc == $((128 + 31)) ]]; then
         cause="stopped by the grader's guard (SIGSYS): the code tried to start a program or a process, open a socket or trace a process, which a graded test may not do; ${T_task[$i]} scores 0"
-        zero_reason[${T_task[$i]}]+="${T_task[$i]}: a test was stopped by the grader's guard (SIGSYS: a program, a process, a socket or ptrace)"$'\n'
+        printf '%s\t%s\n' "${T_task[$i]}" "${T_task[$i]}: a test was stopped by the grader's guard (SIGSYS: a program, a process, a socket or ptrace)" >> "$rundir/zero.$i"
     elif [[ -z $status && $rc == 97 ]] && grep -q '^labkit guard: not installed' "$log"; then
         cause="the grader's guard could not be installed here ($(sed -n 's/^labkit guard: not installed: //p' "$log" | head -n 1)); nothing is graded without it. This is not your fault: tell your instructor"
     elif [[ -z $status && $rc -gt 128 ]]; then
@@ -566,6 +601,7 @@ for lab in "${labs[@]}"; do
     bin=$(bin_of "$lab")
     # The tests the program holds that are not in the table are not graded; say so.
     # (As every run of the student's code: as the test user, in the scratch folder, limited.)
+    scratch=$(scratch_of list)
     { ( ulimit -f "$output_limit_kib"; ulimit -c 0; ulimit -v $((8 * 1024 * 1024))
         cd "$scratch" && exec "${runner[@]}" timeout -k 2 10 env SDL_VIDEODRIVER=dummy LABKIT_GUARD="$guard" \
             LABKIT_TABLE_OUT=- "$bin" 7>&- 8>&- ) 2> /dev/null | cut -f1 > "$work/$lab.listed"; } 2> /dev/null || true
@@ -574,8 +610,8 @@ for lab in "${labs[@]}"; do
     [[ -z $extra ]] || record "$lab" "$lab" "$lab: tests not in the instructor's table" 0 0 failed \
         visible note "The test program lists tests the instructor's table does not have; they were not run and count nothing:
 $(sed 's/^/  /' <<< "$extra")"
-    say "grade: $lab: running the graded tests (one process each; ${lab_budget} s for all)"
-    lab_started=$SECONDS
+    say "grade: $lab: running the graded tests (one process each, $test_jobs at once; ${lab_budget} s for all)"
+    lab_started=$SECONDS running=0 ran=()
     for i in "${!T_name[@]}"; do
         [[ ${T_lab[$i]} == "$lab" ]] || continue
         [[ -z $task || ${T_task[$i]} == "$task" ]] || continue
@@ -588,7 +624,20 @@ $(sed 's/^/  /' <<< "$extra")"
         limit=${T_timeout[$i]}; [[ $limit -gt 0 ]] || limit=$test_timeout
         why="the limit for this test"
         [[ $limit -le $left ]] || { limit=$left; why="what was left of the $lab_budget s for all tests of $lab"; }
-        run_one "$i" "$limit" "$why"
+        if [[ $test_jobs -le 1 ]]; then run_one "$i" "$limit" "$why"; continue; fi
+        if [[ $running -ge $test_jobs ]]; then wait -n || true; running=$((running - 1)); fi
+        ( RUN_RECORD="$notes/run.$i" run_one "$i" "$limit" "$why" ) &
+        running=$((running + 1)) ran+=("$i")
+    done
+    wait || true
+    # (the records of the tests run at once, in the table's order; a guard's stop zeroes the task)
+    for i in ${ran[@]+"${ran[@]}"}; do
+        [[ ! -f $notes/run.$i ]] || cat "$notes/run.$i" >> "$records"
+    done
+    for f in "$rundir"/zero.*; do
+        [[ -f $f ]] || continue
+        while IFS=$'\t' read -r t why; do zero_reason[$t]+="$why"$'\n'; done < "$f"
+        rm -f "$f"
     done
     changed=$(kit_sums | diff "$sums" - | sed -n 's/^[<>] [0-9a-f]*  //p' | sort -u | head -n 20 || true)
     if [[ -n $changed ]]; then
@@ -635,10 +684,11 @@ for lab in "${labs[@]}"; do
     done
 done
 
-summary() {  # the table (MODE=table) or the failing tests (MODE=details), from the records
+summary() {  # MODE: table (Markdown), text (the terminal's), score or summary; from the records
     awk -F'\t' -v mode="$1" -v rule="${EXTRA_CREDIT:-separate}" -v late="${late_why:-}" -v factor="${late_factor:-1}" '
         function pts(s, m, k) { return k == "note" ? "-" : k == "extra" ? sprintf("+%g of %g", s, m) : sprintf("%g / %g", s, m) }
         function dash(w,   s) { s = ""; while (w-- > 0) s = s "-"; return s }
+        function bold(s) { return mode == "table" ? "**" s "**" : s }
         function row(a, b, c, d, e) { n++; A[n] = a; B[n] = b; C[n] = c; D[n] = d; E[n] = e }
         {
             lab = $1; if (!(lab in seen)) { seen[lab] = 1; order[++nl] = lab }
@@ -662,24 +712,27 @@ summary() {  # the table (MODE=table) or the failing tests (MODE=details), from 
             for (i = 1; i <= nl; i++) {
                 l = order[i]
                 for (j = 1; j <= cnt[l]; j++) {
-                    split(R[l, j], f, "\t"); name = f[3]; gsub(/\|/, "\\|", name)
+                    split(R[l, j], f, "\t"); name = f[3]; if (mode == "table") gsub(/\|/, "\\|", name)
                     st = f[6]; if (f[7] == "after_due_date") st = st " (shown after the due date)"
                     if (f[8] == "extra") st = st ", extra credit"
                     row(l, f[8] == "note" ? "-" : f[2], name, pts(f[4], f[5], f[8]), st)
                 }
-                tot = sprintf("**%g / %g**", got[l], max[l]); if (xm[l] > 0) tot = tot sprintf(" +%g extra", xg[l])
-                row("**" l "**", "", "**total**", tot, "")
+                tot = bold(sprintf("%g / %g", got[l], max[l])); if (xm[l] > 0) tot = tot sprintf(" +%g extra", xg[l])
+                row(bold(l), "", bold("total"), tot, "")
             }
-            tot = sprintf("**%g / %g**", tg, tm); if (txm > 0) tot = tot sprintf(" +%g extra", txg)
-            row("**all**", "", "**total**", tot, "")
+            tot = bold(sprintf("%g / %g", tg, tm)); if (txm > 0) tot = tot sprintf(" +%g extra", txg)
+            row(bold("all"), "", bold("total"), tot, "")
             for (i = 1; i <= n; i++) {
                 if (length(A[i]) > wa) wa = length(A[i]); if (length(B[i]) > wb) wb = length(B[i])
                 if (length(C[i]) > wc) wc = length(C[i]); if (length(D[i]) > wd) wd = length(D[i])
                 if (length(E[i]) > we) we = length(E[i])
             }
-            fmt = "| %-" wa "s | %-" wb "s | %-" wc "s | %" wd "s | %-" we "s |\n"
+            # (the terminal: columns two spaces apart, a rule under the heading; Markdown: a table)
+            if (mode == "table") fmt = "| %-" wa "s | %-" wb "s | %-" wc "s | %" wd "s | %-" we "s |\n"
+            else fmt = "%-" wa "s  %-" wb "s  %-" wc "s  %" wd "s  %s\n"
             for (i = 1; i <= n; i++) {
-                if (i == 2) printf "|%s|%s|%s|%s|%s|\n", dash(wa + 2), dash(wb + 2), dash(wc + 2), dash(wd + 2), dash(we + 2)
+                if (i == 2 && mode == "table") printf "|%s|%s|%s|%s|%s|\n", dash(wa + 2), dash(wb + 2), dash(wc + 2), dash(wd + 2), dash(we + 2)
+                else if (i == 2) print dash(wa + wb + wc + wd + we + 8)
                 else printf fmt, A[i], B[i], C[i], D[i], E[i]
             }
         }' "$records"
@@ -786,7 +839,7 @@ cp "$records" "$out/scores.tsv"   # for ./labkit watch: the last field is the ou
 
 if [[ $quiet == 0 ]]; then
     echo
-    summary table
+    summary text
     if grep -q -P '\tfailed\t' "$records"; then
         echo
         echo "What failed:"
@@ -797,6 +850,10 @@ if [[ $quiet == 0 ]]; then
     echo "grade: wrote ${out#"$PWD"/}/scores.md and results.json"
 else
     summary score
+fi
+if [[ ${#not_compiled[@]} -gt 0 ]]; then
+    echo "grade: ${not_compiled[*]}: not compiled, so every test of it scored 0 (the reason is above, under \"${not_compiled[0]}: ...\")" >&2
+    exit 3
 fi
 exit 0
 }

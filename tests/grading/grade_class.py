@@ -175,7 +175,7 @@ def main():
         for n, (sid, rc, secs) in enumerate(pool.map(grade, subs), 1):
             took[sid], status[sid] = secs, rc
             print(f"  [{n}/{len(subs)}] {sid}: {secs:.1f} s"
-                  f"{'' if rc == 0 else f' (grade.sh exit {rc}: see {sid}/terminal.log)'}",
+                  f"{'' if rc == 0 else ' (a lab did not compile)' if rc == 3 else f' (grade.sh exit {rc}: see {sid}/terminal.log)'}",
                   flush=True)
     grade_s = time.time() - t_grade
 

@@ -49,10 +49,11 @@ def main(argv):
         binary = os.path.abspath(argv[5] if what == "link" else argv[4])
         with open(os.path.join(bdir, "CMakeFiles", lab + "_test.dir", "link.txt")) as f:
             link = shlex.split(f.read())
-        impl = "lib" + lab + "_impl.a"
-        if not any(os.path.basename(a) == impl for a in link):
+        # (the lab's object, as the link line names it: relative to BDIR)
+        impl = os.path.relpath(os.path.join(e["directory"], args[out + 1]), bdir)
+        if impl not in link:
             sys.exit(f"prebuilt: the link line of {lab}_test has no {impl}")
-        link = [obj if os.path.basename(a) == impl else a for a in link]
+        link = [obj if a == impl else a for a in link]
         link[link.index("-o") + 1] = binary
         if obj is None:
             # Not position-independent, so the missing functions resolve to nothing at link

@@ -34,7 +34,7 @@ fi
 rc=0
 LABKIT_AUTOGRADER=1 bash "$kit/tests/grading/grade.sh" "${opts[@]}" ${labs[@]+"${labs[@]}"} > "$log" 2>&1 || rc=$?
 cat "$log"
-if [[ $rc == 0 && -s $work/out/results.json ]]; then
+if [[ ( $rc == 0 || $rc == 3 ) && -s $work/out/results.json ]]; then  # (3: a lab did not compile; graded)
     python3 "$kit/tests/prairielearn/to_prairielearn.py" "$work/out/results.json" > "$results/results.json.new" &&
         mv "$results/results.json.new" "$results/results.json"
 fi

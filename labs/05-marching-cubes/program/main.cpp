@@ -37,7 +37,16 @@ const LabInfo kInfo{
     {"Tab  march / mesh / distance error", "+/-  the grid size (the march's, or the mesh's)",
      "Left, Right  the previous / next cube with triangles (march)",
      "Space, Backspace  one cube of the grid on (the march)", "drag  rotate",
-     "R  reset sizes, view and step", "Y, D  yours / the engine's / where they differ"}};
+     "R  reset sizes, view and step", "Y, D  yours / the engine's / where they differ"},
+    {{"--iso", "V",
+      "the iso level to mesh (default: 1 for the peers' metaballs, 0 for any other grid or "
+      "scene)"}}};
+
+/// --iso, when given.
+std::optional<float> iso_option(const LabOptions& o) {
+    if (!o.given("--iso")) return std::nullopt;
+    return float(o.number("--iso", 0.0, -1e30, 1e30));
+}
 
 enum class View { cube, mesh, error };
 const int kSizes[] = {8, 12, 16, 24, 32, 48, 64, 96, 128};
@@ -93,7 +102,8 @@ Canvas figure(const State& s, const lab05::Meshes& m) {
     std::string caption =
         lab05::checks("engine", m.engine, false) +
         (m.unfinished.empty() ? "   |   " + lab05::checks("yours", m.yours, m.soup) : "");
-    if (error && !m.field.distance) caption = "a raw grid: no true surface to measure against";
+    if (error && !m.field.distance) caption = "no true surface known to measure against";
+    if (!m.empty.empty()) caption = m.empty;
     return draw_panels({mine, ref}, size,
                        m.field.name + ", " + std::to_string(m.field.grid.nx) + "^3 points.  " +
                            caption);
@@ -101,7 +111,8 @@ Canvas figure(const State& s, const lab05::Meshes& m) {
 
 int headless(const LabOptions& o, State s) {
     std::filesystem::create_directories(o.out);
-    lab05::Meshes m = lab05::make_meshes(o.scene, kSizes[s.size]);
+    lab05::Meshes m = lab05::make_meshes(o.scene, kSizes[s.size], iso_option(o));
+    if (!m.empty.empty()) std::cout << "lab05: " << m.field.name << ": " << m.empty << "\n";
     const std::pair<View, const char*> figures[] = {
         {View::cube, "lab05_cube"}, {View::mesh, "lab05_mesh"}, {View::error, "lab05_error"}};
     for (int i = 0; i < 3; ++i) {
@@ -161,9 +172,9 @@ bool same_cube(const lab05::CubeStep& a, const lab05::CubeStep& b, float tol) {
     return true;
 }
 
-March make_march(const std::string& scene, int n) {
+March make_march(const std::string& scene, int n, std::optional<float> iso) {
     March m;
-    lab05::Field f = lab05::make_field(scene, n);
+    lab05::Field f = lab05::make_field(scene, n, iso);
     // A raw grid comes at its own size: march every k-th point, about n per axis.
     const int k = std::max(1, (std::max({f.grid.nx, f.grid.ny, f.grid.nz}) - 2) / (n - 1) + 1);
     if (k > 1) {
@@ -246,8 +257,8 @@ struct MeshSet {
     std::string engine_checks, yours_checks;
 };
 
-MeshSet make_mesh_set(const std::string& scene, int n) {
-    MeshSet s{lab05::make_meshes(scene, n)};
+MeshSet make_mesh_set(const std::string& scene, int n, std::optional<float> iso) {
+    MeshSet s{lab05::make_meshes(scene, n, iso)};
     const lab05::Meshes& m = s.m;
     s.engine_checks = lab05::checks("engine", m.engine, false);
     if (m.unfinished.empty()) s.yours_checks = lab05::checks("yours", m.yours, m.soup);
@@ -295,12 +306,13 @@ int program(const LabOptions& o) {
     Box march_box;
     std::optional<Camera> march_camera;
     const std::string scene = o.scene;
+    const std::optional<float> iso = iso_option(o);
 
     auto march_key = [&] { return scene + "|" + std::to_string(kMarchSizes[s.march_size]); };
     auto want_march = [&] {
         const int n = kMarchSizes[s.march_size];
         march.want(march_key(), {"recording the march", "lab05.t1 lab05.t2 lab05.t3"}, 1,
-                   [scene, n](int) { return make_march(scene, n); });
+                   [scene, n, iso](int) { return make_march(scene, n, iso); });
     };
     // The next (d = +1) or previous cube from the current step that makes triangles.
     auto jump = [&](int d) {
@@ -555,7 +567,7 @@ int program(const LabOptions& o) {
         const int n = kSizes[s.size];
         const std::string mkey = scene + "|" + std::to_string(n);
         meshes.want(mkey, {"meshing the field", "lab05.t1 lab05.t2 lab05.t3 lab05.x1"}, 1,
-                    [scene, n](int) { return make_mesh_set(scene, n); });
+                    [scene, n, iso](int) { return make_mesh_set(scene, n, iso); });
         const auto ms = meshes.latest();
         const float pad = float(t.body() * 0.6), top = float(t.body() * 1.7),
                     bottom = float(t.small() * 3.2);
@@ -616,7 +628,8 @@ int program(const LabOptions& o) {
                     cmp == Compare::difference ? "|Δ colour|" : "distance", 5, t);
         }
         std::string line1 = ms->m.field.name + ", " + std::to_string(ms->m.field.grid.nx) +
-                            "^3 points.  " + ms->engine_checks;
+                            "^3 points.  " +
+                            (ms->m.empty.empty() ? ms->engine_checks : ms->m.empty);
         std::string line2 =
             mine ? ms->yours_checks : "yours: " + ms->m.unfinished + " is not done yet";
         if (error && !ms->m.field.distance)

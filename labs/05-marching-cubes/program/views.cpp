@@ -3,6 +3,7 @@
 
 #include "lab05.hpp"
 
+#include "kit/measure.hpp"
 #include "kit/scene_grid.hpp"
 #include "kit/scenes.hpp"
 #include "kit/background.hpp"
@@ -39,7 +40,34 @@ std::array<vec3, 2> scene_bounds(const kit::Program& sdf) {
 
 }  // namespace
 
-Field make_field(const std::string& input, int n) {
+namespace {
+Field input_field(const std::string& input, int n);  // the input at its own iso (below)
+}
+
+Field make_field(const std::string& input, int n, std::optional<float> iso) {
+    Field f = input_field(input, n);
+    if (iso && *iso != f.settings.iso) {  // another level set: no known distance to it
+        f.settings.iso = *iso;
+        f.distance = nullptr;
+    }
+    if (iso) f.name += ", iso " + kit::fmt(*iso);
+    return f;
+}
+
+std::string no_surface(const Field& f) {
+    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    for (float v : f.grid.values)
+        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    const std::string iso = kit::fmt(f.settings.iso);
+    if (lo > hi) return "no surface: the grid holds no finite value";
+    if (lo < f.settings.iso && hi >= f.settings.iso) return "";
+    return "no surface: the values lie in [" + kit::fmt(lo) + ", " + kit::fmt(hi) + "], iso " +
+           iso + (f.settings.iso < lo || f.settings.iso > hi ? " is outside them" : "") +
+           " (--iso V meshes another level)";
+}
+
+namespace {
+Field input_field(const std::string& input, int n) {
     if (n < 2 || n > 512)
         throw std::invalid_argument("grid size " + std::to_string(n) + " is not in 2..512");
     Field f;
@@ -93,6 +121,7 @@ Field make_field(const std::string& input, int n) {
     f.distance = [sdf](dvec3 p) { return double(std::abs(sdf(vec3(p)))); };
     return f;
 }
+}  // namespace
 
 namespace {
 
@@ -284,9 +313,10 @@ kit::CubeView cube_view(int case_index, int step, float yaw_deg, float pitch_deg
     return v;
 }
 
-Meshes make_meshes(const std::string& input, int n) {
-    Meshes m{make_field(input, n)};
+Meshes make_meshes(const std::string& input, int n, std::optional<float> iso) {
+    Meshes m{make_field(input, n, iso)};
     m.engine = kit::marching_cubes(m.field.grid, m.field.settings);
+    if (m.engine.triangles.empty()) m.empty = no_surface(m.field);
     m.steps = mixed_steps();
     m.unfinished = kit::unfinished_task([&] { m.yours = march_mesh(m.field, m.steps, &m.soup); });
     return m;

@@ -7,6 +7,7 @@
 #include "kit/marching_cubes.hpp"
 
 #include <functional>
+#include <optional>
 #include <string>
 
 namespace lab05 {
@@ -21,7 +22,12 @@ struct Field {
 
 /// The input of --scene: "metaballs" (the peers' 8 balls, seed 6), a .f32/.f64 raw grid, or an
 /// SDF scene (built-in name or file) sampled on n points per axis. Files are read as they are.
-Field make_field(const std::string& input, int n);
+/// `iso` (--iso) in place of the input's own: 1 for the peers' metaballs (recognised by their
+/// values, whatever the file is called), 0 for any other grid and for scenes (distances).
+Field make_field(const std::string& input, int n, std::optional<float> iso = {});
+/// Why a mesh of `f` is empty, in numbers ("no surface: the values lie in [0.07, 684], iso 0"),
+/// or "" when the field crosses its iso.
+std::string no_surface(const Field& f);
 
 /// The per-cube steps a mesh is made with (lab05.t1, t2, t3, x1): yours, or the engine's in
 /// place of a task that is not done yet, and a line saying which is which.
@@ -79,8 +85,9 @@ struct Meshes {
     Steps steps;             ///< what yours was made with (mixed_steps())
     std::string unfinished;  ///< a task ID when your mesh could not be made
     bool soup = false;       ///< yours is a triangle soup
+    std::string empty;       ///< no_surface(field) when the engine's mesh is empty, else ""
 };
-Meshes make_meshes(const std::string& input, int n);
+Meshes make_meshes(const std::string& input, int n, std::optional<float> iso = {});
 /// "who: V .. F .. Euler .. open edges ..", for captions.
 std::string checks(const char* who, const kit::Mesh& m, bool soup);
 
