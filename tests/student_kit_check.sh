@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The student kit, tried as a student would, by CI: exported from this kit, then
-#   1. every command of its README, as written (the window under Xvfb for a few seconds);
+#   1. every command of its README, as written (the window under Xvfb for a few seconds), and
+#      the window following its scene file and the rebuilt code (tests/follow_check.sh);
 #   2. a compile error in lab01.cpp: `./labkit build` exits non-zero, shows the compiler's caret,
 #      and the lab 01 program refuses to run instead of running the stale one;
 #   3. the required tasks only (the solutions with the optional tasks left as stubs) score
@@ -42,6 +43,10 @@ for line in "${commands[@]}"; do
     bash -c "$cmd" || fail "'$cmd' exited $?"
   fi
 done
+
+step "1b. the window follows the scene file and the code (tests/follow_check.sh, under Xvfb)"
+bash "$KIT/tests/follow_check.sh" "$dir" "$KIT/solutions/01-sdf-modeling/lab01.cpp" \
+  || fail "the window did not follow its scene file or the rebuilt code"
 
 step "2. a compile error: the build says so and the stale program does not run"
 cp labs/01-sdf-modeling/lab01.cpp /tmp/lab01.cpp.orig

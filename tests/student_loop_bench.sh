@@ -13,6 +13,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 ROUNDS="${1:-5}"
 DIR="${2:-$(mktemp -d /tmp/labkit-loop.XXXXXX)}"
+mkdir -p "$DIR"
 [ -d "$ROOT/solutions" ] || { echo "student_loop_bench: needs the instructor's kit (solutions/)" >&2; exit 2; }
 KIT="$DIR/kit"
 rm -rf "$KIT"

@@ -104,9 +104,18 @@ Canvas figure(const State& s, const lab05::Meshes& m) {
         (m.unfinished.empty() ? "   |   " + lab05::checks("yours", m.yours, m.soup) : "");
     if (error && !m.field.distance) caption = "no true surface known to measure against";
     if (!m.empty.empty()) caption = m.empty;
-    return draw_panels({mine, ref}, size,
-                       m.field.name + ", " + std::to_string(m.field.grid.nx) + "^3 points.  " +
-                           caption);
+    const std::vector<Panel> panels{mine, ref};
+    Canvas c = draw_panels(panels, size,
+                           m.field.name + ", " + std::to_string(m.field.grid.nx) + "^3 points.  " +
+                               caption);
+    if (!m.empty.empty()) {  // an empty mesh: its panels say so, where the mesh would be
+        const std::vector<vec2> at = panel_origins(panels, size);
+        for (size_t i = 0; i < panels.size(); ++i)
+            if (panels[i].unfinished.empty())
+                c.text(at[i] + vec2(size) * 0.5f, "no surface at this iso", text_size::body,
+                       vec3(0.35f), Canvas::Align::centre);
+    }
+    return c;
 }
 
 int headless(const LabOptions& o, State s) {
