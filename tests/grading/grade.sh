@@ -235,10 +235,14 @@ say "grade: configuring and building the kit (${bdir#"$kit"/})"
 fi
 # Configured once: a build already configured from this tree, for the student files, with the
 # tests, is not configured again (its own build step re-runs CMake when a CMake file changes).
+# What CMake decides from files that exist (a hidden test, tests/hidden/labNN_test.cpp, joins
+# its lab's program) is stamped, so a hidden test added since is configured in.
 build_type=${LABKIT_BUILD_TYPE:-RelWithDebInfo}
+configure_stamp() { echo "$tree"; ls "$tree/tests/hidden" 2> /dev/null || true; }
 configured() {
     local c="$bdir/CMakeCache.txt" want
     [[ -f $c && -f $bdir/compile_commands.json ]] || return 1
+    [[ $(cat "$bdir/.labkit-configured" 2> /dev/null) == "$(configure_stamp)" ]] || return 1
     for want in "CMAKE_HOME_DIRECTORY:INTERNAL=$tree" LABKIT_SOLUTIONS:BOOL=OFF LABKIT_TESTS:BOOL=ON \
                 "CMAKE_BUILD_TYPE:STRING=$build_type"; do
         grep -qxF "$want" "$c" || return 1
@@ -257,6 +261,7 @@ if [[ -z $prebuilt ]] && ! configured && ! cmake -S "$tree" -B "$bdir" -DLABKIT_
         -DCMAKE_EXPORT_COMPILE_COMMANDS=ON -DCMAKE_BUILD_TYPE="$build_type" > "$logs/configure.log" 2>&1; then
     kit_failed
 fi
+[[ -n $prebuilt ]] || configure_stamp > "$bdir/.labkit-configured"
 
 # The test program of LAB (a prebuilt build's are in WORK, the build's own in BDIR/bin).
 bin_of() { if [[ -n $prebuilt ]]; then echo "$work/bin/${1}_test"; else echo "$bdir/bin/${1}_test"; fi; }

@@ -59,7 +59,9 @@ def main(argv):
             # Not position-independent, so the missing functions resolve to nothing at link
             # time and the loader has nothing to look up.
             link = [a for a in link if a is not None]
+            # (GNU ld: gold would leave them for the loader to look up, and fail there)
             link[1:1] = ["-no-pie", "-Wl,--unresolved-symbols=ignore-all"]
+            link.append("-fuse-ld=bfd")
         return subprocess.call(link, cwd=bdir)
     sys.exit(f"prebuilt: unknown command {what}")
 
