@@ -12,6 +12,7 @@ endif()
 
 option(LABKIT_SOLUTIONS "Build each lab from solutions/ instead of the student files in labs/" OFF)
 option(LABKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LABKIT_TSAN "Build with ThreadSanitizer (the window's threads: tests/window_sanitize.sh)" OFF)
 option(LABKIT_TESTS "Build the graded lab tests" ON)
 # The engine's own tests and benchmarks are the instructor's (the student kit leaves them out).
 if(EXISTS "${CMAKE_SOURCE_DIR}/tests/kit")
@@ -76,6 +77,10 @@ target_compile_options(labkit_float_contract INTERFACE
 if(LABKIT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(LABKIT_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 # --- the engine ------------------------------------------------------------------------------

@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
 # The classroom window of every lab, as a lecturer uses it, measured:
-#   1. a scripted run of each lab at 1280x720 and 1920x1080 (no display needed): the frames go
-#      to OUT/NN-SIZE/, and --latency prints each key's time to its answered, first and final
-#      picture; the summary line of each run is collected in OUT/latency.txt;
+#   1. a scripted run of each lab at 1280x720 and 1920x1080, in normal and high contrast (C),
+#      no display needed: the frames go to OUT/NN-SIZE[-hc]/, and --latency prints each key's
+#      time to its answered, first and final picture (the summary lines: OUT/latency.txt).
+#      The text check is on (LABKIT_TEXT_CHECK): any text drawn past its box fails the run
+#      (OUT/clipped.txt counts them per run), and so does the "your code has not returned"
+#      banner when the build is the solutions' (the engine's and the solutions' code never
+#      raise it); each run's measured margin is in OUT/alarm.txt;
 #   2. with Xvfb and xdotool: each lab's window opened, its heaviest view asked for, and Esc
 #      pressed at once; the time from Esc to the end of the process goes to OUT/esc.txt.
 # Usage: tests/window_check.sh [BUILD_DIR (build/solutions)] [OUT (out/window-check)]
@@ -11,17 +15,14 @@ cd "$(dirname "$0")/.."
 build="$(realpath -m "${1:-build/solutions}")"
 out="$(realpath -m "${2:-out/window-check}")"
 mkdir -p "$out"
-: >"$out/latency.txt"
+: >"$out/latency.txt"; : >"$out/clipped.txt"; : >"$out/alarm.txt"
+export LABKIT_TEXT_CHECK=1
+solutions=0
+grep -q '^LABKIT_SOLUTIONS:BOOL=ON' "$build/CMakeCache.txt" 2>/dev/null && solutions=1
+started=$SECONDS
 
-# lab program | a script through its views and keys | the key that opens its heaviest view
-labs=(
-  "lab01-sdf-modeling|space space y d y move:300,300 tab + c c h h|End"
-  "lab02-ray-marching|space space end home g 5 enter y d y 1 move:300,300 2 tab|1"
-  "lab03-gradient-normals|space space y d y move:300,300 tab tab tab end g 2 enter|Up"
-  "lab04-metaballs|space space g 200 enter y d y move:300,300 wheel:300,300,1 end tab|1"
-  "lab05-marching-cubes|space space g 100 enter end y d y move:300,300 tab|Tab"
-  "lab06-pruning|space space end y d y move:300,300 tab|Tab"
-)
+# labs=(lab program | a script through its views and keys | the key that opens its heaviest view)
+source tests/window_scripts.sh
 
 # scripted PROGRAM SIZE DIR LOG SCRIPT: one scripted run, with core dumps on; a crash prints the
 # backtrace of every thread (gdb, from the core) into the log. Exit status: the program's.
@@ -39,10 +40,13 @@ scripted() {
   return "$rc"
 }
 
+failed=0
 for entry in "${labs[@]}"; do
-  IFS='|' read -r program script heavy <<<"$entry"
-  for size in 1280x720 1920x1080; do
-    dir="$out/${program%%-*}-$size"
+  IFS='|' read -r program script0 heavy <<<"$entry"
+  for run in 1280x720 1920x1080 1280x720-hc 1920x1080-hc; do
+    size="${run%-hc}" script="$script0"
+    [ "$run" = "$size" ] || script="c $script0"  # high contrast from the first frame on
+    dir="$out/${program%%-*}-$run"
     log="$dir.log"
     rc=0
     scripted "$program" "$size" "$dir" "$log" "$script" || rc=$?
@@ -58,13 +62,29 @@ for entry in "${labs[@]}"; do
       [ "$rc" -ne 0 ] || echo "window check: $program at $size passed when run again" >&2
     fi
     if [ "$rc" -ne 0 ]; then
-      echo "window check: $program at $size FAILED; see $log" >&2
+      echo "window check: $program at $run FAILED; see $log" >&2
       exit 1
     fi
-    printf '%-24s %-10s %s\n' "$program" "$size" "$(grep '^latency summary' "$log")" \
+    printf '%-24s %-13s %s\n' "$program" "$run" "$(grep '^latency summary' "$log")" \
       | tee -a "$out/latency.txt"
+    clipped=$(grep -c '^clipped text' "$log" || true)
+    printf '%-24s %-13s %s clipped texts\n' "$program" "$run" "$clipped" >>"$out/clipped.txt"
+    if [ "$clipped" -gt 0 ]; then
+      echo "window check: $program at $run drew $clipped texts past their boxes:" >&2
+      grep '^clipped text' "$log" | sed 's/^/  | /' >&2
+      failed=1
+    fi
+    printf '%-24s %-13s %s\n' "$program" "$run" "$(grep '^alarm margin' "$log" || echo 'alarm margin: no pass timed both')" \
+      >>"$out/alarm.txt"
+    if [ "$solutions" = 1 ] && grep -q '^alarm shown' "$log"; then
+      echo "window check: $program at $run showed the 'has not returned' banner with the solutions' code:" >&2
+      grep '^alarm shown' "$log" | sed 's/^/  | /' >&2
+      failed=1
+    fi
   done
 done
+echo "window check: the scripted runs took $((SECONDS - started)) s"
+[ "$failed" = 0 ] || { echo "window check: FAILED (clipped text or a false alarm, above)" >&2; exit 1; }
 
 if command -v xvfb-run >/dev/null && command -v xdotool >/dev/null; then
   : >"$out/esc.txt"

@@ -36,6 +36,8 @@ struct Board {
     long published = 0;
     int running = 0;  // jobs running or pending
     std::function<void()> wake;
+    double worst_ratio = 0;  // student_part against engine_part, the worst pass so far
+    std::string worst_what;
 
     static Board& get() {
         static Board* board = new Board;  // never destroyed: worker threads may outlive main
@@ -60,6 +62,39 @@ void cancel_point() {
 }
 
 JobContext* current_job() { return this_thread_job; }
+
+double detail::now_s() {
+    return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
+
+void detail::student_begin(JobContext* job) {
+    if (job->student_depth++ == 0)
+        job->student_from_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                   Clock::now().time_since_epoch())
+                                   .count();
+}
+
+void detail::student_end(JobContext* job) {
+    if (--job->student_depth != 0) return;
+    const long long from = job->student_from_ns.exchange(0);
+    if (from == 0) return;
+    const double s = now_s() - double(from) * 1e-9;
+    job->student_done_s = job->student_done_s + s;
+}
+
+void detail::engine_add(JobContext* job, double seconds) { job->engine_s = job->engine_s + seconds; }
+
+bool JobStatus::alarm() const {
+    if (student_s <= 0) return false;  // the engine's work, or nothing of the student's yet
+    if (cancelled) return student_s > alarm_cancelled_s;
+    return student_s > std::max(alarm_floor_s, alarm_ratio * engine_s);
+}
+
+std::pair<double, std::string> worst_student_ratio() {
+    Board& board = Board::get();
+    std::lock_guard<std::mutex> lock(board.mutex);
+    return {board.worst_ratio, board.worst_what};
+}
 void set_current_job(JobContext* job) { this_thread_job = job; }
 
 struct detail::Worker::State {
@@ -121,6 +156,14 @@ void detail::Worker::State::loop(const std::shared_ptr<State>& self) {
                 failure = "an unknown exception";
             }
             set_current_job(nullptr);
+            if (!cancelled && failure.empty() && context->engine_s > 0 &&
+                context->student_done_s > 0) {
+                // Only passes long enough to time: a pass of 20 ms is mostly the clock's noise.
+                const double ratio = context->student_done_s / context->engine_s;
+                std::lock_guard<std::mutex> b(board.mutex);
+                if (context->student_done_s + context->engine_s > 0.05 && ratio > board.worst_ratio)
+                    board.worst_ratio = ratio, board.worst_what = current.info.what;
+            }
             lock.lock();
             if (context->cancelled) cancelled = true;
             if (!failure.empty()) {
@@ -270,6 +313,9 @@ std::vector<JobStatus> job_statuses() {
                 const long total = s->context->tiles_total, done = s->context->tiles_done;
                 st.fraction = total > 0 ? std::min(1.0, double(done) / double(total)) : 0.0;
                 st.cancelled = s->context->cancelled;
+                st.engine_s = s->context->engine_s;
+                if (const long long from = s->context->student_from_ns; from != 0)
+                    st.student_s = detail::now_s() - double(from) * 1e-9;
             }
             out.push_back(st);
         } else if (s->pending) {

@@ -15,6 +15,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace kit {
@@ -33,10 +34,28 @@ void cancel_point();
 struct JobContext {
     std::atomic<bool> cancelled{false};
     std::atomic<long> tiles_done{0}, tiles_total{0};
+    /// The clocks of the "has not returned" banner (student_part, engine_part): seconds of the
+    /// engine's own work in this pass, and since when the student's code has been running.
+    std::atomic<double> engine_s{0}, student_done_s{0};
+    std::atomic<long long> student_from_ns{0};  ///< steady clock; 0: not in the student's code
+    std::atomic<int> student_depth{0};          ///< student_part calls running (tiles nest)
 };
 JobContext* current_job();
 /// parallel_tiles' pool threads take on the caller's job for the tiles they run.
 void set_current_job(JobContext* job);
+
+/// Runs f(), the student's code of the job running on this thread, on the banner's clock: the
+/// window says "your code has not returned" only while f() runs, and only when it has run far
+/// longer than the engine's own work on the same input (engine_part). Outside a job: just f().
+template <class F> decltype(auto) student_part(F&& f);
+/// Runs f(), the engine's own work on the input the job's student_part gets, and times it.
+/// Run it first: the banner compares the student's code against it. `scale`: f did only a
+/// sample of that work (every 4th pixel each way: 16), its time counts this many times.
+template <class F> decltype(auto) engine_part(F&& f, double scale = 1);
+/// How much longer than the engine's work the student's code may run before the banner says
+/// it has not returned ("far longer": the solutions' code runs at most a few times the
+/// engine's, measured by tests/window_check.sh), and the least time it waits in any case.
+inline constexpr double alarm_ratio = 25, alarm_floor_s = 2.0, alarm_cancelled_s = 1.0;
 
 /// What a job is, in the words of the course, for the HUD.
 struct JobInfo {
@@ -52,6 +71,10 @@ struct JobStatus {
     double fraction = 0;     ///< of the current pass, from parallel_tiles' tiles (0 if untiled)
     bool cancelled = false;  ///< asked to stop but not yet returned: the student's code is stuck
     std::string error;       ///< set when the last job failed (its exception's message)
+    double student_s = 0;    ///< how long the student's code has been running now (0: not)
+    double engine_s = 0;     ///< the engine's own work on the same input, this pass
+    /// True when the banner should say the student's code has not returned (see alarm_ratio).
+    bool alarm() const;
 };
 
 /// The jobs of every Background, for the window.
@@ -71,7 +94,17 @@ void cancel_all_jobs();
 /// sets it to wake its event loop.
 void set_job_wake(std::function<void()> wake);
 
+/// The most the student's code took against the engine's work on the same input, over every
+/// pass that timed both (student_part, engine_part) since the start: {ratio, the job's what}.
+/// The window check prints it, which proves the banner's margin on the solutions.
+std::pair<double, std::string> worst_student_ratio();
+
 namespace detail {
+void student_begin(JobContext* job);
+void student_end(JobContext* job);
+void engine_add(JobContext* job, double seconds);
+double now_s();
+
 /// The type-erased worker behind Background<T>.
 class Worker {
 public:
@@ -94,7 +127,9 @@ private:
 
 /// A result computed off the window's thread. Ask for it with want() every frame (it does
 /// nothing while the key is unchanged); draw latest(), which may still be a coarser pass or an
-/// older key's result (say so on screen when !finished()).
+/// older key's result (say so on screen when !finished()). Hold the shared_ptr latest() gives
+/// for as long as anything points into the result: the worker may publish a newer one at any
+/// moment, and the older is freed as soon as nobody holds it.
 template <class T> class Background {
 public:
     /// Starts `work(pass)` for pass = 0 .. passes-1 on the worker thread when `key` differs
@@ -117,6 +152,28 @@ public:
 private:
     detail::Worker worker_;
 };
+
+template <class F> decltype(auto) student_part(F&& f) {
+    JobContext* job = current_job();
+    if (!job) return f();
+    struct End {
+        JobContext* job;
+        ~End() { detail::student_end(job); }
+    } end{job};
+    detail::student_begin(job);
+    return f();
+}
+
+template <class F> decltype(auto) engine_part(F&& f, double scale) {
+    JobContext* job = current_job();
+    if (!job) return f();
+    struct End {
+        JobContext* job;
+        double scale, from = detail::now_s();
+        ~End() { detail::engine_add(job, (detail::now_s() - from) * scale); }
+    } end{job, scale};
+    return f();
+}
 
 /// The usual passes of a progressive picture: pass 0 at 1/8 of the size, then 1/2, then full
 /// (passes = 3); for sizes so small that a coarse pass gains nothing, fewer.

@@ -10,7 +10,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <utility>
 
@@ -107,11 +110,13 @@ Canvas::~Canvas() {
 
 Canvas::Canvas(Canvas&& o) noexcept
     : width_(o.width_), height_(o.height_), surface_(std::exchange(o.surface_, nullptr)),
-      cr_(std::exchange(o.cr_, nullptr)), path_(std::move(o.path_)) {}
+      cr_(std::exchange(o.cr_, nullptr)), path_(std::move(o.path_)), ui_scale_(o.ui_scale_),
+      boxes_(std::move(o.boxes_)) {}
 
 Canvas& Canvas::operator=(Canvas&& o) noexcept {
     std::swap(width_, o.width_), std::swap(height_, o.height_);
     std::swap(surface_, o.surface_), std::swap(cr_, o.cr_), std::swap(path_, o.path_);
+    std::swap(ui_scale_, o.ui_scale_), std::swap(boxes_, o.boxes_);
     return *this;
 }
 
@@ -190,6 +195,119 @@ void Canvas::arrow(vec2 from, vec2 to, vec3 colour, double width) {
 
 // ---- text ----
 
+namespace {
+
+struct TextCheck {
+    std::mutex mutex;
+    bool on = [] {
+        const char* v = std::getenv("LABKIT_TEXT_CHECK");
+        return v && *v && std::string(v) != "0";
+    }();
+    std::vector<std::string> clipped;
+    std::set<std::string> seen;
+    static TextCheck& get() {
+        static TextCheck* check = new TextCheck;  // never destroyed: any thread may draw late
+        return *check;
+    }
+};
+
+/// The device-space bounding box of a user-space rectangle.
+std::array<double, 4> device_box(cairo_t* cr, double x0, double y0, double x1, double y1) {
+    std::array<double, 4> b{1e300, 1e300, -1e300, -1e300};
+    for (double x : {x0, x1})
+        for (double y : {y0, y1}) {
+            double dx = x, dy = y;
+            cairo_user_to_device(cr, &dx, &dy);
+            b[0] = std::min(b[0], dx), b[1] = std::min(b[1], dy);
+            b[2] = std::max(b[2], dx), b[3] = std::max(b[3], dy);
+        }
+    return b;
+}
+
+std::string px_text(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+    return buf;
+}
+
+}  // namespace
+
+bool text_check_on() {
+    TextCheck& t = TextCheck::get();
+    std::lock_guard<std::mutex> lock(t.mutex);
+    return t.on;
+}
+
+void set_text_check(bool on) {
+    TextCheck& t = TextCheck::get();
+    std::lock_guard<std::mutex> lock(t.mutex);
+    t.on = on;
+}
+
+std::vector<std::string> take_clipped_texts() {
+    TextCheck& t = TextCheck::get();
+    std::lock_guard<std::mutex> lock(t.mutex);
+    return std::exchange(t.clipped, {});
+}
+
+void Canvas::push_text_box(vec2 at, vec2 size) {
+    std::array<double, 4> b = device_box(cr_, at.x, at.y, at.x + size.x, at.y + size.y);
+    if (!boxes_.empty()) {  // within the box before it
+        const auto& o = boxes_.back();
+        b = {std::max(b[0], o[0]), std::max(b[1], o[1]), std::min(b[2], o[2]),
+             std::min(b[3], o[3])};
+    }
+    boxes_.push_back(b);
+}
+
+void Canvas::pop_text_box() {
+    if (!boxes_.empty()) boxes_.pop_back();
+}
+
+void Canvas::check_text(const std::string& s, double x, double y) const {
+    if (s.empty() || !text_check_on()) return;
+    cairo_text_extents_t e;
+    cairo_text_extents(cr_, s.c_str(), &e);
+    if (e.width <= 0 || e.height <= 0) return;  // spaces only: no ink
+    const auto ink = device_box(cr_, x + e.x_bearing, y + e.y_bearing, x + e.x_bearing + e.width,
+                                y + e.y_bearing + e.height);
+    double cx0, cy0, cx1, cy1;
+    cairo_clip_extents(cr_, &cx0, &cy0, &cx1, &cy1);
+    std::array<double, 4> box = device_box(cr_, cx0, cy0, cx1, cy1);
+    box = {std::max(box[0], 0.0), std::max(box[1], 0.0), std::min(box[2], double(width_)),
+           std::min(box[3], double(height_))};
+    if (!boxes_.empty()) {
+        const auto& b = boxes_.back();
+        box = {std::max(box[0], b[0]), std::max(box[1], b[1]), std::min(box[2], b[2]),
+               std::min(box[3], b[3])};
+    }
+    // Anti-aliasing may touch the pixel beyond the ink's extents: one pixel is allowed.
+    const double tol = 1.0;
+    const double over[4] = {box[0] - ink[0], box[1] - ink[1], ink[2] - box[2], ink[3] - box[3]};
+    const char* side[4] = {"left", "top", "right", "bottom"};
+    int worst = 0;
+    for (int i = 1; i < 4; ++i)
+        if (over[i] > over[worst]) worst = i;
+    if (over[worst] <= tol) return;
+    cairo_font_extents_t fe;
+    cairo_font_extents(cr_, &fe);
+    const std::string line = "'" + s + "' at " + px_text(fe.ascent + fe.descent) + " px: " +
+                             px_text(over[worst]) + " px past its box on the " + side[worst] +
+                             ", box x " + px_text(box[0]) + ".." + px_text(box[2]) + " y " +
+                             px_text(box[1]) + ".." + px_text(box[3]) + " of " +
+                             std::to_string(width_) + "x" + std::to_string(height_);
+    TextCheck& t = TextCheck::get();
+    std::lock_guard<std::mutex> lock(t.mutex);
+    if (t.seen.insert(line).second) t.clipped.push_back(line);
+}
+
+double Canvas::fit_size(const std::string& s, double size, double min_size, double width,
+                        bool bold) const {
+    const double w = text_width(s, size, bold);
+    if (w <= width || w <= 0) return size;
+    return std::max(min_size, size * width / w);
+}
+
 double Canvas::text_width(const std::string& s, double size, bool bold) const {
     cairo_save(cr_);
     set_font(cr_, size, bold);
@@ -206,6 +324,7 @@ double Canvas::text(vec2 at, const std::string& s, double size, vec3 colour, Ali
     cairo_save(cr_);
     set_font(cr_, size, bold);
     set_colour(cr_, colour);
+    check_text(s, x, at.y);
     cairo_move_to(cr_, x, at.y);
     cairo_show_text(cr_, s.c_str());
     cairo_new_path(cr_);
@@ -226,6 +345,7 @@ double Canvas::code(vec2 at, const std::string& s, double size, vec3 colour, boo
     cairo_save(cr_);
     set_font(cr_, size, bold, mono_family);
     set_colour(cr_, colour);
+    check_text(s, at.x, at.y);
     cairo_move_to(cr_, at.x, at.y);
     cairo_show_text(cr_, s.c_str());
     cairo_text_extents_t e;

@@ -5,6 +5,7 @@
 #include "kit/colormap.hpp"
 #include "kit/image.hpp"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,9 @@ public:
     void arrow(vec2 from, vec2 to, vec3 colour, double width = 2.5);  ///< head scales with width
     enum class Align { left, centre, right };
     /// Text with its baseline at `at`; returns its width. Uses a sans font, `size` in pixels.
+    /// Every text the kit draws comes through here or code(): both know the box it must stay
+    /// in (the innermost TextBox, within Cairo's clip and the canvas), and the text check
+    /// (text_check_on()) records any text whose ink leaves it.
     double text(vec2 at, const std::string& s, double size = text_size::body,
                 vec3 colour = vec3(0.0f), Align align = Align::left, bool bold = false);
     double text_width(const std::string& s, double size = text_size::body, bool bold = false) const;
@@ -58,6 +62,11 @@ public:
     double code(vec2 at, const std::string& s, double size = text_size::body,
                 vec3 colour = vec3(0.0f), bool bold = false);
     double code_width(const std::string& s, double size = text_size::body, bool bold = false) const;
+    /// `s` at `size`, or smaller (never below `min_size`) so it is at most `width` wide: the
+    /// size to draw it at. Text that does not fit even at min_size is the layout's bug, and
+    /// the text check says so when it is drawn.
+    double fit_size(const std::string& s, double size, double min_size, double width,
+                    bool bold = false) const;
     /// Text on a translucent dark box, for HUDs and labels over images.
     void label(vec2 at, const std::string& s, double size = text_size::body);
     /// Draws an RGB(A) float image (sRGB values) with its top-left at `at`, scaled to `size`
@@ -79,14 +88,42 @@ public:
     /// The pixels as an RGB Image (image canvases only).
     Image to_image() const;
 
+    /// The box text must stay inside from now on (canvas pixels), within the box before it;
+    /// pop_text_box() returns to that. Use the TextBox scope rather than these two.
+    void push_text_box(vec2 at, vec2 size);
+    void pop_text_box();
+
 private:
     Canvas() = default;
+    void check_text(const std::string& s, double x, double y) const;  ///< font already set
     int width_ = 0, height_ = 0;
     cairo_surface_t* surface_ = nullptr;
     cairo_t* cr_ = nullptr;
     std::string path_;  ///< SVG file, for error messages
     double ui_scale_ = 0;
+    std::vector<std::array<double, 4>> boxes_;  ///< text boxes, device pixels: x0 y0 x1 y1
 };
+
+/// A panel's, a title's or a bar's box for the text drawn while it lives (see Canvas::text).
+class TextBox {
+public:
+    TextBox(Canvas& c, vec2 at, vec2 size) : c_(c) { c_.push_text_box(at, size); }
+    ~TextBox() { c_.pop_text_box(); }
+    TextBox(const TextBox&) = delete;
+    TextBox& operator=(const TextBox&) = delete;
+
+private:
+    Canvas& c_;
+};
+
+/// The text check, a debug aid that tests turn on: when on, every text drawn past its box
+/// (or past Cairo's clip, or the canvas) is recorded. On when LABKIT_TEXT_CHECK is set (not
+/// "0") or after set_text_check(true). Thread-safe.
+bool text_check_on();
+void set_text_check(bool on);
+/// The clipped texts recorded since the last call, one line each ("'step 12 / 449' at 22 px:
+/// 14 px past its box on the right, box x 0..1280 y 620..660"), each once.
+std::vector<std::string> take_clipped_texts();
 
 /// Axis ticks, shared by colorbar() and the plots: values, their labels, and unlabelled minors.
 struct Ticks {

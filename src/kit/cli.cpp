@@ -29,6 +29,8 @@ void print_help(const LabInfo& info) {
               << "                       [ ] r tab + - y d c h s esc left right up down, tick\n"
               << "                       wait:N click:X,Y drag:X,Y release:X,Y move:X,Y\n"
               << "                       wheel:X,Y,N (each frame waits for its final picture)\n"
+              << "  --start \"...\"        open at a prepared state, in the script's words:\n"
+              << "                       \"view 2 step 14 method sphere\" (and any keys)\n"
               << "  --latency            with --script: print each key's time to its first and\n"
               << "                       final picture, and their medians\n"
               << "  --window WxH         window size (default 1280x720)\n"
@@ -89,7 +91,12 @@ LabOptions parse_lab_options(int argc, char** argv, const LabInfo& info) {
             o.mode = LabOptions::Mode::record, o.record_dir = value("a folder");
         else if (a == "--script")
             o.script = value("a quoted list of keys, e.g. \"space space tab\"");
-        else if (a == "--out") o.out = value("a folder");
+        else if (a == "--start") {
+            o.start = value("a quoted prepared state, e.g. \"view 2 step 14 method sphere\"");
+            try {
+                parse_script(o.start, "--start");
+            } catch (const std::invalid_argument& e) { usage_error(info, e.what()); }
+        } else if (a == "--out") o.out = value("a folder");
         else if (a == "--scene") o.scene = value("a built-in scene name or a scene file");
         else if (a == "--quick") o.quick = true;
         else if (a == "--export-glsl") o.export_glsl = value("a file to write the shader to");
@@ -171,7 +178,7 @@ WindowOptions window_options(const LabInfo& info, const LabOptions& o) {
     w.title = info.title;
     w.help = info.keys;
     w.record_dir = o.record_dir, w.script = o.script, w.latency = o.latency;
-    w.serve = o.serve;
+    w.serve = o.serve, w.start = o.start;
     if (o.window_width > 0) w.width = o.window_width, w.height = o.window_height;
     w.screenshot_dir = o.out;  // S writes out/labNN/screenshot_NN.png, beside the figures
     return w;

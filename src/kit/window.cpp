@@ -50,12 +50,10 @@ namespace {
 constexpr const char* expected_tokens =
     "space backspace home end enter g p [ ] r tab + - h s f c y d esc left right up down 0..9 "
     "(or a number: its digits) "
-    "tick wait:N click:X,Y drag:X,Y release:X,Y move:X,Y wheel:X,Y,N";
+    "tick wait:N click:X,Y drag:X,Y release:X,Y move:X,Y wheel:X,Y,N, "
+    "or a prepared state: view N, step N, method NAME";
 constexpr long max_wait_frames = 100000;  // wait:N beyond an hour of frames is a typo
 
-std::string script_error(size_t position, const std::string& token, const std::string& what) {
-    return "--script: token " + std::to_string(position) + " '" + token + "' " + what;
-}
 
 ScriptEvent key_event(Key key, int digit = 0) {
     ScriptEvent e;
@@ -139,22 +137,71 @@ std::optional<std::vector<float>> parse_numbers(const std::string& s, size_t cou
 }  // namespace
 
 std::vector<ScriptEvent> parse_script(const std::string& script) {
-    std::vector<ScriptEvent> events;
-    size_t position = 0, i = 0;
-    while (i < script.size()) {
+    return parse_script(script, "--script");
+}
+
+std::vector<ScriptEvent> parse_script(const std::string& script, const std::string& option) {
+    std::vector<std::string> tokens;
+    for (size_t i = 0; i < script.size();) {
         if (std::isspace(static_cast<unsigned char>(script[i]))) {
             ++i;
             continue;
         }
         size_t end = i;
         while (end < script.size() && !std::isspace(static_cast<unsigned char>(script[end]))) ++end;
-        const std::string token = script.substr(i, end - i);
+        tokens.push_back(script.substr(i, end - i));
         i = end;
-        ++position;
-
+    }
+    auto error = [&](size_t position, const std::string& token, const std::string& what) {
+        return std::invalid_argument(option + ": token " + std::to_string(position) + " '" +
+                                     token + "' " + what);
+    };
+    std::vector<ScriptEvent> events;
+    for (size_t k = 0; k < tokens.size(); ++k) {
+        const std::string& token = tokens[k];
+        const size_t position = k + 1;
         std::string t = token;  // keys are matched case-insensitively ("Space", "ESC")
         std::transform(t.begin(), t.end(), t.begin(),
                        [](unsigned char c) { return char(std::tolower(c)); });
+        // The prepared state's words, each with its argument: view 2, step 14, method sphere
+        // (or view:2, step:14, method:sphere as one word).
+        if (const size_t colon = t.find(':'); t == "view" || t == "step" || t == "method" ||
+                                              (colon != std::string::npos &&
+                                               (t.substr(0, colon) == "view" ||
+                                                t.substr(0, colon) == "step" ||
+                                                t.substr(0, colon) == "method"))) {
+            const std::string word = colon == std::string::npos ? t : t.substr(0, colon);
+            std::string arg = colon == std::string::npos ? "" : t.substr(colon + 1);
+            if (colon == std::string::npos && k + 1 < tokens.size()) arg = tokens[++k];
+            std::transform(arg.begin(), arg.end(), arg.begin(),
+                           [](unsigned char c) { return char(std::tolower(c)); });
+            const bool number = !arg.empty() && arg.size() <= 7 &&
+                                std::all_of(arg.begin(), arg.end(),
+                                            [](char c) { return c >= '0' && c <= '9'; });
+            ScriptEvent e;
+            if (word == "step") {
+                if (!number)
+                    throw error(position, token,
+                                "needs a step number after it, as in 'step 14' (step 0 is the "
+                                "state before the first step)");
+                e = action_event(ScriptEvent::Action::go_step, std::stoi(arg));
+            } else if (word == "view") {
+                if (arg.empty() || (number && (std::stoi(arg) < 1 || std::stoi(arg) > 9)))
+                    throw error(position, token,
+                                "needs the view's number (its key, 1 to 9) or its name after it, "
+                                "as in 'view 2'");
+                e = action_event(ScriptEvent::Action::view, number ? std::stoi(arg) : 0);
+                if (!number) e.name = arg;
+            } else {
+                if (arg.empty() || number)
+                    throw error(position, token,
+                                "needs the method's name after it, as in 'method sphere'");
+                e = action_event(ScriptEvent::Action::method);
+                e.name = arg;
+            }
+            events.push_back(e);
+            continue;
+        }
         if (auto e = simple_token(t)) {
             events.push_back(*e);
             continue;
@@ -172,10 +219,10 @@ std::vector<ScriptEvent> parse_script(const std::string& script) {
             char* stop = nullptr;
             long n = arg.empty() ? 0 : std::strtol(arg.c_str(), &stop, 10);
             if (arg.empty() || stop != arg.c_str() + arg.size() || n < 1 || n > max_wait_frames)
-                throw std::invalid_argument(script_error(
+                throw error(
                     position, token,
                     "needs a whole number of frames from 1 to " + std::to_string(max_wait_frames) +
-                        ", as in wait:24 (one second)"));
+                        ", as in wait:24 (one second)");
             events.insert(events.end(), size_t(n), tick_event(script_frame_s));
             continue;
         }
@@ -183,9 +230,8 @@ std::vector<ScriptEvent> parse_script(const std::string& script) {
             (name == "click" || name == "drag" || name == "release" || name == "move")) {
             auto at = parse_numbers(arg, 2);
             if (!at)
-                throw std::invalid_argument(
-                    script_error(position, token,
-                                 "needs a position in canvas pixels, as in " + name + ":320,180"));
+                throw error(position, token,
+                            "needs a position in canvas pixels, as in " + name + ":320,180");
             const vec2 p((*at)[0], (*at)[1]);
             if (name == "move") {
                 events.push_back(hover_event(p));
@@ -200,16 +246,16 @@ std::vector<ScriptEvent> parse_script(const std::string& script) {
         if (colon != std::string::npos && name == "wheel") {
             auto v = parse_numbers(arg, 3);
             if (!v || ((*v)[2] != 1 && (*v)[2] != -1))
-                throw std::invalid_argument(script_error(
+                throw error(
                     position, token,
-                    "needs a position and +1 (zoom in) or -1 (out), as in wheel:320,180,1"));
+                    "needs a position and +1 (zoom in) or -1 (out), as in wheel:320,180,1");
             ScriptEvent e = mouse_event(Input::Kind::wheel, vec2((*v)[0], (*v)[1]));
             e.input.wheel = int((*v)[2]);
             events.push_back(e);
             continue;
         }
-        throw std::invalid_argument(script_error(
-            position, token, std::string("is not an event; expected one of ") + expected_tokens));
+        throw error(position, token,
+                    std::string("is not an event; expected one of ") + expected_tokens);
     }
     return events;
 }
@@ -247,6 +293,7 @@ Theme theme_for(ivec2 canvas, bool high_contrast) {
 double bar_height(const Theme& t) { return std::round(t.body() * 1.7); }
 double timeline_height(const Theme& t) { return std::round(t.body() * 2.2); }
 double code_size(const Theme& t) { return std::max(18.0 * t.scale, t.body() * 0.86); }
+constexpr double code_fraction = 0.34;  // of the window's width, when the view has code
 
 /// Words of `text` in lines no wider than `width` at `size`.
 std::vector<std::string> wrap(const Canvas& c, const std::string& text, double size, double width) {
@@ -273,27 +320,49 @@ std::vector<std::string> wrap(const Canvas& c, const std::string& text, double s
     return lines;
 }
 
-/// The bar at the bottom: `left` (the lab's line) and `right`, shrunk to fit.
+/// `text` shortened at a word to at most `width` at `size`, ending in "…" when shortened.
+std::string elide(const Canvas& c, const std::string& text, double size, double width) {
+    if (c.text_width(text, size) <= width) return text;
+    std::string t = text;
+    while (!t.empty()) {
+        const size_t cut = t.find_last_of(' ');
+        t = cut == std::string::npos ? std::string() : t.substr(0, cut);
+        while (!t.empty() && (t.back() == ' ' || t.back() == '|')) t.pop_back();
+        if (c.text_width(t + "…", size) <= width) return t + "…";
+    }
+    return "…";
+}
+
+/// The bar at the bottom: `left` (the lab's line, then the jobs and the status, between
+/// "   |   ") and `right`, shrunk to fit; when even the smallest size is too wide, the lab's
+/// own line gives way first (its words are also in the titles), then the end.
 void draw_hud_bar(Canvas& canvas, const Theme& t, const std::string& left,
                   const std::string& right) {
     const double w = canvas.width(), h = canvas.height();
-    double size = t.body();
     const double margin = 14 * t.scale, gap = 40 * t.scale;
-    auto needed = [&](double s) {
-        return 2 * margin + canvas.text_width(left, s) +
-               (right.empty() ? 0 : gap + canvas.text_width(right, s, true));
-    };
-    if (double n = needed(size); n > w) size = std::max(t.small(), size * w / n);
     const double bar_h = bar_height(t);
     canvas.fill_rect(vec2(0.0f, float(h - bar_h)), vec2(float(w), float(bar_h)), panel_colour,
                      t.high_contrast ? 1.0 : 0.92);
+    TextBox bar(canvas, vec2(0.0f, float(h - bar_h)), vec2(float(w), float(bar_h)));
+    auto room = [&](double s) {
+        return w - 2 * margin - (right.empty() ? 0 : gap + canvas.text_width(right, s, true));
+    };
+    double size = t.body();
+    if (canvas.text_width(left, size) > room(size))
+        size = std::max(t.small(), size * room(size) / canvas.text_width(left, size));
+    std::string shown = left;
+    if (canvas.text_width(shown, size) > room(size)) {
+        const std::string sep = "   |   ";
+        const size_t first = left.find(sep);
+        if (first != std::string::npos) {
+            const std::string rest = left.substr(first);
+            const double rest_w = canvas.text_width(rest, size);
+            shown = elide(canvas, left.substr(0, first), size, room(size) - rest_w) + rest;
+        }
+        shown = elide(canvas, shown, size, room(size));
+    }
     const float baseline = float(h - bar_h * 0.5 + size * 0.36);
-    cairo_save(canvas.cr());  // a HUD line too long even at the smallest size is cut, not shrunk
-    const double right_w = right.empty() ? 0 : canvas.text_width(right, size, true) + gap;
-    cairo_rectangle(canvas.cr(), 0, h - bar_h, std::max(0.0, w - margin - right_w), bar_h);
-    cairo_clip(canvas.cr());
-    if (!left.empty()) canvas.text(vec2(float(margin), baseline), left, size, text_colour);
-    cairo_restore(canvas.cr());
+    if (!shown.empty()) canvas.text(vec2(float(margin), baseline), shown, size, text_colour);
     if (!right.empty())
         canvas.text(vec2(float(w - margin), baseline), right, size, key_colour,
                     Canvas::Align::right, true);
@@ -415,10 +484,22 @@ void draw_help_with(Canvas& canvas, const Theme& theme, const std::string& title
             }
         }
     }
-    if (!found) {  // nothing fits at the smallest size: the arrangement that overflows least
+    // Nothing fits at the theme's smallest size (high contrast's is larger): down to the
+    // 18 px floor, then the arrangement that overflows least.
+    for (double s = theme.small() * 0.95; !found && s >= 18 * theme.scale - 1e-9;
+         s = s > 18 * theme.scale ? std::max(18 * theme.scale, s * 0.95) : 0) {
+        for (const auto& arrangement : arrangements) {
+            L = layout(s, arrangement);
+            if (fits(L)) {
+                found = true;
+                break;
+            }
+        }
+    }
+    if (!found) {
         double best = 1e300;
         for (const auto& arrangement : arrangements) {
-            Layout c = layout(theme.small(), arrangement);
+            Layout c = layout(18 * theme.scale, arrangement);
             const double over = std::max(c.w / avail_w, c.h / avail_h);
             if (over < best) best = over, L = c;
         }
@@ -427,8 +508,10 @@ void draw_help_with(Canvas& canvas, const Theme& theme, const std::string& title
 
     const double x0 = std::max(0.0, std::round((W - L.w) / 2)),
                  y0 = std::max(0.0, std::round((avail_h - L.h) / 2));
-    canvas.fill_rect(vec2(float(x0), float(y0)), vec2(float(L.w), float(L.h)), panel_colour, 0.94);
+    // Opaque: the picture under it would make the keys hard to read from the back row.
+    canvas.fill_rect(vec2(float(x0), float(y0)), vec2(float(L.w), float(L.h)), panel_colour, 1.0);
     canvas.rect(vec2(float(x0), float(y0)), vec2(float(L.w), float(L.h)), heading_colour, 1.5);
+    TextBox box(canvas, vec2(float(x0), float(y0)), vec2(float(L.w), float(L.h)));
     const double title_s = s * 28 / 22;
     canvas.text(vec2(float(x0 + L.pad), float(y0 + L.pad + title_s)), title, title_s, text_colour,
                 Canvas::Align::left, true);
@@ -472,14 +555,10 @@ Layout layout_frame(const Canvas& canvas, const Theme& theme, const Steps& steps
     const double bottom = bar_height(theme);
     const bool timeline = steps.count > 0 || !steps.pending.empty();
     const double th = timeline ? timeline_height(theme) : 0;
-    double code_w = 0;
-    if (!steps.code.empty()) {
-        const double cs = code_size(theme);
-        double widest = canvas.text_width(steps.code_title, theme.body(), true);
-        for (const auto& line : steps.code)
-            widest = std::max(widest, canvas.code_width("  " + line, cs));
-        code_w = std::clamp(widest + 2.2 * theme.body(), 0.24 * W, 0.44 * W);
-    }
+    // The code panel's width is the window's, not its text's: the picture beside it keeps its
+    // size from step to step (lines too long for it wrap, draw_code_panel).
+    (void)canvas;
+    const double code_w = steps.code.empty() ? 0 : std::round(code_fraction * W);
     L.stage.theme = theme;
     L.stage.at = vec2(0.0f);
     L.stage.size = vec2(float(W - code_w), float(std::max(1.0, H - bottom - th)));
@@ -503,6 +582,7 @@ void draw_timeline(Canvas& c, Layout& L, const Theme& t, const Steps& s, bool pl
                    const std::string& typing) {
     const vec2 at = L.timeline_at, size = L.timeline_size;
     c.fill_rect(at, size, t.high_contrast ? vec3(0.0f) : vec3(0.16f, 0.18f, 0.22f), 1.0);
+    TextBox box(c, at, size);
     const double body = t.body(), mid = at.y + size.y * 0.5, base = mid + body * 0.36;
     const double margin = 14 * t.scale;
     std::string left = !typing.empty()      ? "go to step: " + typing + "_  (Enter)"
@@ -532,42 +612,147 @@ void draw_timeline(Canvas& c, Layout& L, const Theme& t, const Steps& s, bool pl
     }
 }
 
+/// `line` of code in pieces no wider than `width`: broken at spaces, the pieces after the
+/// first indented two more than the line's own indent.
+std::vector<std::string> wrap_code(const Canvas& c, const std::string& line, double size,
+                                   double width) {
+    if (c.code_width(line, size) <= width) return {line};
+    const size_t indent = std::min(line.find_first_not_of(' '), line.size());
+    const std::string more(indent + 2, ' ');
+    std::vector<std::string> out;
+    std::string rest = line;
+    while (c.code_width(rest, size) > width) {
+        size_t cut = std::string::npos;
+        for (size_t at = rest.find(' ', indent + 1); at != std::string::npos;
+             at = rest.find(' ', at + 1)) {
+            if (c.code_width(rest.substr(0, at), size) > width) break;
+            cut = at;
+        }
+        if (cut == std::string::npos || cut <= more.size()) break;  // one long word: as it is
+        out.push_back(rest.substr(0, cut));
+        rest = more + rest.substr(rest.find_first_not_of(' ', cut));
+    }
+    out.push_back(rest);
+    return out;
+}
+
+/// One method's block of the code panel, laid out (lines wrapped) at code size `cs`.
+struct CodeBlock {
+    std::string title;
+    std::vector<std::pair<std::string, bool>> lines;  ///< wrapped, lit
+    std::vector<std::string> values, description;
+    double cs = 0, height = 0;  ///< code size, and the block's height
+};
+
+CodeBlock layout_block(const Canvas& c, const Theme& t, const Steps& s, bool with_step,
+                       double cs, double width, bool describe) {
+    CodeBlock b;
+    b.cs = cs;
+    b.title = s.code_title;
+    if (with_step)
+        b.title += "   " + (!s.pending.empty()      ? s.pending
+                            : !s.step_label.empty() ? s.step_label
+                                                    : step_text(s));
+    const double row = cs * 1.45;
+    b.height = t.body() * 1.25 + row * 0.4;
+    for (size_t i = 0; i < s.code.size(); ++i) {
+        const bool lit = int(i) == s.line;
+        for (const std::string& piece : wrap_code(c, "  " + s.code[i], cs, width))
+            b.lines.push_back({piece, lit}), b.height += row;
+    }
+    // Values two to a row when they fit ("t = 1.25   d = 0.31"), one a row otherwise.
+    std::string joined;
+    for (const auto& [name, value] : s.values) {
+        const std::string v = name + " = " + value;
+        const std::string both = joined.empty() ? v : joined + "   " + v;
+        if (!joined.empty() && c.code_width(both, cs) > width) b.values.push_back(joined), joined = v;
+        else joined = both;
+    }
+    if (!joined.empty()) b.values.push_back(joined);
+    std::vector<std::string> values;
+    for (const std::string& v : b.values)
+        for (const std::string& piece : wrap_code(c, v, cs, width)) values.push_back(piece);
+    b.values = values;
+    if (!b.values.empty()) b.height += row * 0.3 + row * double(b.values.size());
+    if (describe && !s.description.empty()) {
+        b.description = wrap(c, s.description, t.small(), width);
+        b.height += t.small() * 0.4 + t.small() * 1.4 * double(b.description.size());
+    }
+    return b;
+}
+
 /// The pseudo-code panel: the algorithm with the current line lit, the values of its
-/// variables at this step, and what the step did.
+/// variables at this step, and what the step did; below it, the methods stepped beside it
+/// (Steps::beside), each with its own step and lit line.
 void draw_code_panel(Canvas& c, const Layout& L, const Theme& t, const Steps& s) {
     const vec2 at = L.code_at, size = L.code_size;
     const vec3 bg = t.high_contrast ? vec3(0.0f) : vec3(0.11f, 0.12f, 0.15f);
     c.fill_rect(at, size, bg, 1.0);
-    const double pad = t.body() * 0.8, cs = code_size(t), row = cs * 1.45;
-    double y = at.y + pad + t.body();
+    const double pad = t.body() * 0.8, width = size.x - 2 * pad;
+    std::vector<const Steps*> methods{&s};
+    for (const Steps& b : s.beside) methods.push_back(&b);
+    const bool several = methods.size() > 1;
+    // The largest code size (down to the 18 px floor) at which every block fits, with the
+    // descriptions if they fit too, else without them.
+    std::vector<CodeBlock> blocks;
+    const double floor = 18.0 * t.scale;
+    for (int describe = 1; describe >= 0 && blocks.empty(); --describe)
+        for (double cs = code_size(t);; cs = std::max(floor, cs * 0.92)) {
+            std::vector<CodeBlock> tried;
+            double h = 2 * pad;
+            for (const Steps* m : methods) {
+                tried.push_back(layout_block(c, t, *m, several, cs, width, describe));
+                h += tried.back().height + (tried.size() > 1 ? pad : 0);
+            }
+            if (h <= size.y || (cs <= floor && describe == 0)) {
+                blocks = tried;
+                break;
+            }
+            if (cs <= floor) break;
+        }
     cairo_save(c.cr());
     cairo_rectangle(c.cr(), at.x, at.y, size.x, size.y);
     cairo_clip(c.cr());
-    c.text(vec2(float(at.x + pad), float(y)), s.code_title, t.body(), heading_colour,
-           Canvas::Align::left, true);
-    y += row * 0.9;
-    for (size_t i = 0; i < s.code.size(); ++i) {
-        y += row;
-        const bool lit = int(i) == s.line;
-        if (lit)
-            c.fill_rect(vec2(float(at.x + pad * 0.4), float(y - cs * 1.05)),
-                        vec2(float(size.x - pad * 0.8), float(row)), lit_colour, 1.0);
-        c.code(vec2(float(at.x + pad), float(y)), (lit ? "> " : "  ") + s.code[i], cs,
-               lit ? vec3(0.05f) : vec3(0.92f), lit);
-    }
-    y += row * 1.2;
-    if (!s.values.empty()) {
-        for (const auto& [name, value] : s.values) {
+    TextBox box(c, at, size);
+    double y = at.y + pad;
+    for (const CodeBlock& b : blocks) {
+        const double cs = b.cs;
+        const double row = cs * 1.45;
+        if (&b != &blocks.front()) {
+            c.line(vec2(float(at.x + pad), float(y + pad * 0.3)),
+                   vec2(float(at.x + size.x - pad), float(y + pad * 0.3)), vec3(0.45f), 1);
+            y += pad;
+        }
+        const double title_s = c.fit_size(b.title, t.body(), t.small(), width, true);
+        c.text(vec2(float(at.x + pad), float(y + t.body())), b.title, title_s, heading_colour,
+               Canvas::Align::left, true);
+        y += t.body() * 1.25 + row * 0.4;
+        for (const auto& [text, lit] : b.lines) {
             y += row;
-            c.code(vec2(float(at.x + pad), float(y)), name + " = " + value, cs, key_colour);
+            if (lit)
+                c.fill_rect(vec2(float(at.x + pad * 0.4), float(y - cs * 1.05)),
+                            vec2(float(size.x - pad * 0.8), float(row)), lit_colour, 1.0);
+            std::string shown = text;
+            if (lit && shown.size() >= 2 && shown[0] == ' ' && shown[1] == ' ')
+                shown[0] = '>';
+            c.code(vec2(float(at.x + pad), float(y)), shown, cs, lit ? vec3(0.05f) : vec3(0.92f),
+                   lit);
         }
-        y += row * 0.6;
-    }
-    if (!s.description.empty()) {
-        for (const auto& line : wrap(c, s.description, t.small(), size.x - 2 * pad)) {
-            y += t.small() * 1.4;
-            c.text(vec2(float(at.x + pad), float(y)), line, t.small(), text_colour);
+        if (!b.values.empty()) {
+            y += row * 0.3;
+            for (const std::string& v : b.values) {
+                y += row;
+                c.code(vec2(float(at.x + pad), float(y)), v, cs, key_colour);
+            }
         }
+        if (!b.description.empty()) {
+            y += t.small() * 0.4;
+            for (const auto& line : b.description) {
+                y += t.small() * 1.4;
+                c.text(vec2(float(at.x + pad), float(y)), line, t.small(), text_colour);
+            }
+        }
+        y += row * 0.3;
     }
     cairo_restore(c.cr());
 }
@@ -589,6 +774,7 @@ void draw_inspection(Canvas& c, const Theme& t, vec2 cursor, const Inspection& i
     if (y + h > stage.at.y + stage.size.y) y = cursor.y - 22 * t.scale - h;
     x = std::max(double(stage.at.x), x), y = std::max(double(stage.at.y), y);
     c.fill_rect(vec2(float(x), float(y)), vec2(float(w), float(h)), panel_colour, 0.9);
+    TextBox box(c, vec2(float(x), float(y)), vec2(float(w), float(h)));
     for (size_t i = 0; i < in.lines.size(); ++i)
         c.code(vec2(float(x + pad), float(y + row * (i + 1) - s * 0.2)), in.lines[i], s,
                text_colour);
@@ -600,6 +786,7 @@ void draw_banner(Canvas& c, const Theme& t, const Stage& stage, const std::strin
     const auto lines = wrap(c, text, s, stage.size.x - 4 * pad);
     const double h = lines.size() * s * 1.4 + 2 * pad;
     c.fill_rect(stage.at, vec2(stage.size.x, float(h)), warning_colour, 0.95);
+    TextBox box(c, stage.at, vec2(stage.size.x, float(h)));
     double y = stage.at.y + pad;
     for (const auto& l : lines) {
         y += s * 1.4;
@@ -616,16 +803,19 @@ std::string seconds_text(double s) {
 
 /// The HUD's words for the running jobs ("rendering the heatmaps 45%, pass 2 of 3") and the
 /// banner's, when the student's code has run long or was asked to stop and has not.
-void describe_jobs(std::string& hud, std::string& banner) {
+bool describe_jobs(std::string& hud, std::string& banner) {
+    bool alarm = false;
     for (const JobStatus& j : job_statuses()) {
         if (!j.error.empty()) {
             banner = j.error;
             continue;
         }
-        const bool student = !j.info.task.empty();
-        if (student && (j.cancelled ? j.seconds > 1.0 : j.seconds > 3.0)) {
+        // Only the student's code, and only far longer than the engine's work on the same
+        // input (JobStatus::alarm): the engine's own work, however heavy, is progress.
+        if (!j.info.task.empty() && j.alarm()) {
+            alarm = true;
             banner = "your code (" + j.info.task + ") has not returned for " +
-                     seconds_text(j.seconds) + ": " + j.info.what +
+                     seconds_text(j.student_s) + ": " + j.info.what +
                      (j.cancelled ? ". Look for a loop that never ends; Esc quits."
                                   : ". It is still running; keys work meanwhile.");
         }
@@ -637,6 +827,7 @@ void describe_jobs(std::string& hud, std::string& banner) {
                 " (pass " + std::to_string(j.pass + 1) + " of " + std::to_string(j.passes) + ")";
         hud += (hud.empty() ? "" : "   |   ") + line;
     }
+    return alarm;
 }
 
 }  // namespace
@@ -958,6 +1149,24 @@ public:
             hover_ = e.input.mouse;
             has_hover_ = true;
             break;
+        case A::view:
+            if (lab_.set_view) lab_.set_view(view_number(e) - 1);
+            else send_key(Key::digit, view_number(e));
+            break;
+        case A::go_step:
+            if (!stepper)
+                throw std::invalid_argument(
+                    "step " + std::to_string(e.digit) + ": " +
+                    (s.pending.empty() ? "this view has no steps (choose a view with steps first, "
+                                         "as in 'view 2 step 14')"
+                                       : "the steps are still being recorded (" + s.pending + ")"));
+            if (e.digit > s.count)
+                throw std::invalid_argument("step " + std::to_string(e.digit) +
+                                            ": this view has steps 0 to " +
+                                            std::to_string(s.count));
+            seek(e.digit, false);
+            break;
+        case A::method: choose_method(e.name); break;
         case A::input: input(e.input); break;
         }
     }
@@ -1002,12 +1211,16 @@ public:
         cairo_save(canvas_.cr());  // the lab draws on its stage only
         cairo_rectangle(canvas_.cr(), stage.at.x, stage.at.y, stage.size.x, stage.size.y);
         cairo_clip(canvas_.cr());
+        std::optional<TextBox> stage_box(std::in_place, canvas_, stage.at, stage.size);
         std::string hud = lab_.draw(canvas_, stage);
         std::string banner;
-        describe_jobs(hud, banner);
+        const bool alarm = describe_jobs(hud, banner);
         if (!banner.empty()) draw_banner(canvas_, theme, stage, banner);
+        if (alarm && text_check_on())  // the window check: no alarm with the solutions' code
+            std::cerr << "alarm shown (frame " << frames_ << "): " << banner << std::endl;
         if (has_hover_ && lab_.inspect && stage.contains(hover_))
             if (auto in = lab_.inspect(hover_)) draw_inspection(canvas_, theme, hover_, *in, stage);
+        stage_box.reset();
         cairo_restore(canvas_.cr());
         if (layout_.code_size.x > 0) draw_code_panel(canvas_, layout_, theme, s);
         if (layout_.timeline_size.x > 0)
@@ -1017,6 +1230,10 @@ public:
             hud += (hud.empty() ? "" : "   |   ") + status_;
         draw_hud_bar(canvas_, theme, hud, std::string(compare_name(compare_)) + " (Y/D)   H help");
         if (help_) draw_help_with(canvas_, theme, o_.title, help_lines(s));
+        if (text_check_on())  // the debug check of tests: every text stays in its box
+            for (const std::string& line : take_clipped_texts())
+                std::cerr << "clipped text (frame " << frames_ << (high_contrast_ ? ", high contrast" : "")
+                          << "): " << line << std::endl;
         if (record && !o_.record_dir.empty()) {
             char name[32];
             std::snprintf(name, sizeof name, "frame_%04d.png", frames_);
@@ -1065,6 +1282,50 @@ private:
         std::vector<std::string> lines = o_.help;
         if (!s.unit.empty()) lines.push_back("one step here  " + s.unit);
         return lines;
+    }
+
+    /// The digit key of `view N` or `view NAME`; throws naming the lab's views.
+    int view_number(const ScriptEvent& e) const {
+        const auto& views = lab_.views;
+        std::string list;
+        for (size_t i = 0; i < views.size(); ++i)
+            list += (i ? ", " : "") + std::to_string(i + 1) + " " + views[i];
+        if (e.name.empty()) {
+            if (!views.empty() && e.digit > int(views.size()))
+                throw std::invalid_argument("view " + std::to_string(e.digit) + ": this lab has " +
+                                            std::to_string(views.size()) + " views: " + list);
+            return e.digit;
+        }
+        for (size_t i = 0; i < views.size(); ++i) {
+            std::string v = views[i];
+            std::transform(v.begin(), v.end(), v.begin(),
+                           [](unsigned char c) { return char(std::tolower(c)); });
+            if (v == e.name || v.rfind(e.name, 0) == 0) return int(i) + 1;
+        }
+        throw std::invalid_argument("view '" + e.name + "': " +
+                                    (views.empty() ? std::string("this lab's views have numbers only")
+                                                   : "this lab's views are " + list));
+    }
+
+    /// Shows the lab's method `name` (or the only one it starts); throws naming them.
+    void choose_method(const std::string& name) {
+        const auto& methods = lab_.methods;
+        std::string list;
+        int want = -1;
+        for (size_t i = 0; i < methods.size(); ++i) {
+            list += (i ? ", " : "") + methods[i];
+            std::string m = methods[i];
+            std::transform(m.begin(), m.end(), m.begin(),
+                           [](unsigned char c) { return char(std::tolower(c)); });
+            if (want < 0 && (m == name || m.rfind(name, 0) == 0)) want = int(i);
+        }
+        if (methods.empty() || !lab_.set_method)
+            throw std::invalid_argument("method '" + name +
+                                        "': this lab has no methods to choose (Tab changes its "
+                                        "mode)");
+        if (want < 0)
+            throw std::invalid_argument("method '" + name + "': this lab's methods are " + list);
+        lab_.set_method(want);
     }
 
     bool on_timeline(vec2 p) const {
@@ -1217,6 +1478,36 @@ void print_latency(const std::vector<Latency>& rows) {
 /// not hang a recorded run forever).
 constexpr double script_work_timeout_s = 120;
 
+/// The lab asks for its pictures while it draws: draw (unrecorded) until nothing more is
+/// wanted, waiting for the work each frame asked for.
+void settle(Session& session) {
+    for (int round = 0; round < 16; ++round) {
+        if (jobs_idle()) return;
+        if (!wait_for_jobs(script_work_timeout_s)) {
+            std::cerr << "note: background work still running after " << script_work_timeout_s
+                      << " s; recording the frame as it is\n";
+            return;
+        }
+        session.draw_frame(false);
+    }
+}
+
+/// --start: each event of the prepared state gets its unrecorded frame and the work it asked
+/// for, so the first frame shown (or recorded) is the state the lecture begins at.
+void play_start(Session& session, const std::vector<ScriptEvent>& events) {
+    if (events.empty()) return;
+    session.draw_frame(false);
+    settle(session);
+    for (const auto& e : events) {
+        const bool tick_frame =
+            e.action == ScriptEvent::Action::input && e.input.kind == Input::Kind::tick;
+        if (!tick_frame) session.apply(e);
+        session.advance(script_frame_s, tick_frame);
+        session.draw_frame(false);
+        settle(session);
+    }
+}
+
 int run_script(Session& session, const std::vector<ScriptEvent>& events, SdlVideo* video,
                bool latency) {
     // On a screen nobody records, play the script at its own pace so it can be watched.
@@ -1224,19 +1515,7 @@ int run_script(Session& session, const std::vector<ScriptEvent>& events, SdlVide
     auto next = Clock::now();
     using ms = std::chrono::duration<double, std::milli>;
     std::vector<Latency> rows;
-    // The lab asks for its pictures while it draws: draw (unrecorded) until nothing more is
-    // wanted, waiting for the work each frame asked for, then record the final frame.
-    auto settle = [&] {
-        for (int round = 0; round < 16; ++round) {
-            if (jobs_idle()) return;
-            if (!wait_for_jobs(script_work_timeout_s)) {
-                std::cerr << "note: background work still running after " << script_work_timeout_s
-                          << " s; recording the frame as it is\n";
-                return;
-            }
-            session.draw_frame(false);
-        }
-    };
+    auto settle = [&] { kit::settle(session); };
     session.draw_frame(false);  // frame 0: the state before the first event, once settled
     settle();
     session.draw_frame();
@@ -1547,6 +1826,7 @@ int run_served(const WindowOptions& options, const Lab& lab) {
                   << std::endl;
         Session session(options, lab, nullptr);
         BrowserScreen screen(server);
+        play_start(session, parse_script(options.start, "--start"));
         frames = run_interactive(session, screen);
     }  // the server tells the tabs, closes them and joins its threads
     std::unique_ptr<SdlVideo> no_video;
@@ -1567,6 +1847,7 @@ int run_window(const WindowOptions& options, const Lab& lab) {
     const bool scripted = !options.script.empty();
     std::vector<ScriptEvent> events;
     if (scripted) events = parse_script(options.script);  // bad scripts fail before any window
+    const std::vector<ScriptEvent> start = parse_script(options.start, "--start");
     if (!options.record_dir.empty()) {
         std::error_code ec;
         fs::create_directories(options.record_dir, ec);
@@ -1595,10 +1876,19 @@ int run_window(const WindowOptions& options, const Lab& lab) {
     {
         Session session(options, lab, video.get());
         if (scripted) {
+            play_start(session, start);
             frames = run_script(session, events, video.get(), options.latency);
         } else {
             SdlScreen screen(session, *video);
+            play_start(session, start);
             frames = run_interactive(session, screen);
+        }
+        if (options.latency) {  // the banner's margin (JobStatus::alarm), measured
+            const auto [ratio, what] = worst_student_ratio();
+            if (ratio > 0)
+                std::printf("alarm margin: your code took at most %.1f times the engine's work on "
+                            "the same input (%s); the banner waits for %.0f times\n",
+                            ratio, what.c_str(), alarm_ratio);
         }
     }
     finish_jobs(video);

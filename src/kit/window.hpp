@@ -87,6 +87,13 @@ struct Steps {
     std::vector<std::string> code;  ///< the algorithm as the lecture writes it
     int line = -1;                  ///< the line the current step is on (lit), or -1
     std::vector<std::pair<std::string, std::string>> values;  ///< its variables: {"t", "1.25"}
+    /// Other methods stepped on the same timeline, shown below this one in the code panel,
+    /// each with its own step (at / count), lit line and values: fixed steps beside sphere
+    /// tracing on one ray. The timeline is this Steps' (count: the longest of them).
+    std::vector<Steps> beside;
+    /// With beside: this method's own step, "step 14 / 21", for its block's title (the
+    /// timeline's count is the longest method's). Empty: step at / count.
+    std::string step_label;
 };
 
 /// What the inspector shows under the cursor: a marker there and lines of values.
@@ -103,7 +110,8 @@ struct WindowOptions {
     /// Scripted input, replacing the keyboard: whitespace-separated events, one per frame:
     /// space backspace home end enter g p [ ] r tab + - h s f c y d esc left right up down,
     /// 0..9 (a number gives its digits), click:X,Y drag:X,Y release:X,Y move:X,Y wheel:X,Y,N,
-    /// tick, wait:N (N ticks). Before each frame the run waits for the background work the
+    /// tick, wait:N (N ticks); and the prepared state's words: view N (or its name), step N,
+    /// method NAME. Before each frame the run waits for the background work the
     /// event started, so each recorded frame shows its final picture. Errors name the bad
     /// token and its position.
     std::string script;
@@ -112,6 +120,9 @@ struct WindowOptions {
     /// --serve [ADDR:]PORT: the same window in a browser tab instead of on a display
     /// (kit/serve.hpp); S also downloads the screenshot in the browser. Not with a script.
     std::string serve;
+    /// --start "view 2 step 14 method sphere": the prepared state the window opens at, in the
+    /// words of a script (parse_script), played before the first frame is shown.
+    std::string start;
 };
 
 /// Play (P) advances the timeline this many steps a second at first; [ and ] halve and double.
@@ -135,6 +146,13 @@ struct Lab {
     /// True while the lab animates (balls moving): the window then sends a Kind::tick at
     /// about 60 frames a second. Otherwise it draws only when something changed.
     std::function<bool()> animating;
+    /// The prepared state's words (--start, scripts). `view 2` or `view slice`: the lab's
+    /// views by number (from 1) or name; set_view(index from 0) shows one, or, when empty,
+    /// view N is the digit key N. `method sphere`: set_method(index into methods).
+    std::vector<std::string> views;
+    std::function<void(int)> set_view;
+    std::vector<std::string> methods;
+    std::function<void(int)> set_method;
 };
 
 /// A short message in the HUD for two seconds ("epsilon 2e-4", "dt at its smallest, 0.001"):
@@ -171,9 +189,13 @@ struct ScriptEvent {
         play,    ///< P
         slower,  ///< [
         faster,  ///< ]
-        hover    ///< move:X,Y (the inspector)
+        hover,   ///< move:X,Y (the inspector)
+        view,    ///< view N / view NAME: the lab's view (its digit key)
+        go_step,  ///< step N: the timeline at step N, once the view's steps are recorded
+        method   ///< method NAME: the lab's method of that name (Lab::set_method)
     } action = Action::input;
-    int digit = 0;
+    int digit = 0;     ///< for digit and view (0: by name), and step N
+    std::string name;  ///< for view NAME and method NAME
     Input input;  ///< for Action::input; `tick` and each frame of `wait:N` are Kind::tick
 };
 
@@ -181,6 +203,8 @@ struct ScriptEvent {
 /// throws std::invalid_argument naming the bad token and its position. Exposed for tests and
 /// for headless replays.
 std::vector<ScriptEvent> parse_script(const std::string& script);
+/// The same, with errors naming `option` ("--start: token 3 'vew' is not an event; ...").
+std::vector<ScriptEvent> parse_script(const std::string& script, const std::string& option);
 
 /// Where a mouse position in window coordinates falls on the canvas, when the canvas is shown
 /// centred with its aspect kept (letterboxed) in a window of `window` coordinates whose

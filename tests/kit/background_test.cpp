@@ -125,3 +125,51 @@ TEST_CASE("progressive passes go from coarse to full size", "[kit][background]")
     CHECK(kit::progressive_passes(32, 32) == 1);
     CHECK(kit::progressive_divisor(0, 1) == 1);
 }
+
+TEST_CASE("the 'has not returned' alarm is for the student's code only, measured against the "
+          "engine's work on the same input",
+          "[kit][background]") {
+    kit::JobStatus j;
+    j.info = {"rendering", "lab01.t1"};
+    j.seconds = 30;  // the job's own time (the engine's work included) raises nothing
+    CHECK_FALSE(j.alarm());
+    j.student_s = 1.5;
+    CHECK_FALSE(j.alarm());  // below the floor
+    j.student_s = 3, j.engine_s = 1;
+    CHECK_FALSE(j.alarm());  // 3 times the engine's: a heavy view, not a stuck loop
+    j.student_s = kit::alarm_ratio * 1 + 0.1;
+    CHECK(j.alarm());
+    j.engine_s = 0, j.student_s = kit::alarm_floor_s + 0.1;
+    CHECK(j.alarm());
+    j.student_s = kit::alarm_cancelled_s + 0.1, j.cancelled = true, j.engine_s = 10;
+    CHECK(j.alarm());  // asked to stop and still in the student's code
+}
+
+TEST_CASE("student_part and engine_part time a job's two parts for the window",
+          "[kit][background]") {
+    kit::Background<int> b;
+    std::atomic<bool> release{false}, inside{false};
+    b.want("timed", {"timing", "lab02.t1"}, 1, [&](int) {
+        kit::engine_part([] { std::this_thread::sleep_for(50ms); });
+        return kit::student_part([&] {
+            inside = true;
+            while (!release) std::this_thread::sleep_for(1ms);
+            return 3;
+        });
+    });
+    REQUIRE(eventually([&] { return inside.load(); }));
+    std::this_thread::sleep_for(20ms);
+    bool seen = false;
+    for (const auto& s : kit::job_statuses())
+        if (s.info.task == "lab02.t1") {
+            seen = true;
+            CHECK(s.engine_s >= 0.045);
+            CHECK(s.student_s > 0.0);
+            CHECK_FALSE(s.alarm());
+        }
+    CHECK(seen);
+    release = true;
+    REQUIRE(kit::wait_for_jobs(10));
+    CHECK(*b.latest() == 3);
+    CHECK(kit::student_part([] { return 4; }) == 4);  // outside a job: just the call
+}

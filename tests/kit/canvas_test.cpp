@@ -241,3 +241,45 @@ TEST_CASE("canvas log_ticks put labelled ticks at decades and minors at 2..9", "
     CHECK(floats.labels.front() == "1e-7");
     CHECK(floats.labels.back() == "1e-2");
 }
+
+TEST_CASE("the text check records text drawn past its box, the clip or the canvas, once",
+          "[kit][canvas]") {
+    const bool was = text_check_on();
+    set_text_check(true);
+    take_clipped_texts();
+    Canvas c(400, 200);
+    c.text({10, 40}, "fits", 22);
+    {
+        TextBox box(c, {0, 0}, {200, 100});
+        c.text({10, 40}, "inside its box", 22);
+        c.text({150, 40}, "runs past the box's right edge", 22);
+        c.code({10, 98}, "gjpqy", 22);  // descenders below the box's bottom
+    }
+    c.text({390, 150}, "past the canvas", 22);
+    c.text({390, 150}, "past the canvas", 22);  // once, however often it is drawn
+    cairo_save(c.cr());
+    cairo_rectangle(c.cr(), 0, 0, 100, 200);
+    cairo_clip(c.cr());
+    c.text({60, 150}, "cut by the clip", 22);
+    cairo_restore(c.cr());
+    const auto clipped = take_clipped_texts();
+    set_text_check(was);
+    CAPTURE(clipped);
+    REQUIRE(clipped.size() == 4);
+    CHECK(clipped[0].find("'runs past the box's right edge'") == 0);
+    CHECK(clipped[0].find("on the right, box x 0..200 y 0..100") != std::string::npos);
+    CHECK(clipped[1].find("'gjpqy'") == 0);
+    CHECK(clipped[1].find("on the bottom") != std::string::npos);
+    CHECK(clipped[2].find("'past the canvas'") == 0);
+    CHECK(clipped[3].find("'cut by the clip'") == 0);
+}
+
+TEST_CASE("fit_size shrinks text to its width, never below the smallest size", "[kit][canvas]") {
+    Canvas c(400, 200);
+    const std::string s = "a title rather longer than its box";
+    CHECK(c.fit_size("short", 22, 18, 300) == 22);
+    const double fitted = c.fit_size(s, 22, 10, 200);
+    CHECK(fitted < 22);
+    CHECK(c.text_width(s, fitted) <= 200.5);
+    CHECK(c.fit_size(s, 22, 18, 50) == 18);
+}

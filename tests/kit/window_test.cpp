@@ -424,3 +424,83 @@ TEST_CASE("window grows its text with the window and keeps it at 18 px or more",
     CHECK(small.small() >= 18);
     CHECK(large.body() == Approx(1.5 * small.body()));
 }
+
+TEST_CASE("window prepared state: view, step and method words, in --start and scripts",
+          "[kit][window]") {
+    using Catch::Matchers::ContainsSubstring;
+    using A = ScriptEvent::Action;
+    auto e = kit::parse_script("view 2 step 14 method sphere view:slice step:0 Method:Fixed");
+    REQUIRE(e.size() == 6);
+    CHECK((e[0].action == A::view && e[0].digit == 2));
+    CHECK((e[1].action == A::go_step && e[1].digit == 14));
+    CHECK((e[2].action == A::method && e[2].name == "sphere"));
+    CHECK((e[3].action == A::view && e[3].name == "slice"));
+    CHECK((e[4].action == A::go_step && e[4].digit == 0));
+    CHECK((e[5].action == A::method && e[5].name == "fixed"));
+    CHECK_THROWS_WITH(kit::parse_script("view 2 step fourteen", "--start"),
+                      ContainsSubstring("--start: token 3 'step'") &&
+                          ContainsSubstring("needs a step number"));
+    CHECK_THROWS_WITH(kit::parse_script("view", "--start"),
+                      ContainsSubstring("'view' needs the view's number"));
+    CHECK_THROWS_WITH(kit::parse_script("method 3", "--start"),
+                      ContainsSubstring("needs the method's name"));
+    CHECK_THROWS_WITH(kit::parse_script("vew 2", "--start"),
+                      ContainsSubstring("--start: token 1 'vew' is not an event") &&
+                          ContainsSubstring("view N, step N, method NAME"));
+}
+
+TEST_CASE("window --start opens at a step, view and method; bad ones name the lab's",
+          "[kit][window]") {
+    using Catch::Matchers::ContainsSubstring;
+    DummyDriver dummy;
+    StepperLab rec;
+    int view = -1, method = -1;
+    kit::Lab lab = rec.lab();
+    lab.views = {"render", "slice"};
+    lab.set_view = [&](int v) { view = v; };
+    lab.methods = {"fixed", "sphere"};
+    lab.set_method = [&](int m) { method = m; };
+    kit::WindowOptions o = small_options(scratch("start"), "tick");
+    o.record_dir.clear();
+    o.start = "view slice step 7 method sph";
+    kit::run_window(o, lab);
+    CHECK(view == 1);
+    CHECK(rec.at == 7);
+    CHECK(method == 1);
+    o.start = "step 11";
+    CHECK_THROWS_WITH(kit::run_window(o, lab), ContainsSubstring("step 11: this view has steps 0 "
+                                                                 "to 10"));
+    o.start = "view 3";
+    CHECK_THROWS_WITH(kit::run_window(o, lab),
+                      ContainsSubstring("view 3: this lab has 2 views: 1 render, 2 slice"));
+    o.start = "method marching";
+    CHECK_THROWS_WITH(kit::run_window(o, lab),
+                      ContainsSubstring("method 'marching': this lab's methods are fixed, sphere"));
+}
+
+TEST_CASE("window code panel keeps its width from step to step and steps two methods",
+          "[kit][window]") {
+    DummyDriver dummy;
+    StepperLab rec;
+    kit::Lab lab = rec.lab();
+    const auto steps = lab.steps;
+    lab.steps = [&, steps] {
+        kit::Steps s = steps();
+        s.code = {rec.at % 2 ? "a much longer line of pseudo-code at odd steps, wrapped" : "x"};
+        kit::Steps other = s;
+        other.code_title = "the other method";
+        other.step_label = "step 3 / 3";
+        s.beside = {other};
+        return s;
+    };
+    const bool was = kit::text_check_on();
+    kit::set_text_check(true);
+    kit::take_clipped_texts();
+    kit::WindowOptions o = small_options(scratch("panel"), "space space space");
+    o.width = 1280, o.height = 720;
+    kit::run_window(o, lab);
+    kit::set_text_check(was);
+    CHECK(kit::take_clipped_texts().empty());
+    REQUIRE(rec.stage_sizes.size() >= 3);
+    for (const kit::vec2& size : rec.stage_sizes) CHECK(size == rec.stage_sizes.front());
+}

@@ -110,12 +110,20 @@ Shot render_shot(const Scene& scene, Camera cam) {
     const TraceHealth health = trace_health(s.engine, ts, cam);
     if (!health.ok()) s.hint = health.hint();
     const Node& root = scene.root;
-    s.yours = render(
-        [&](vec3 p) {
-            cancel_point();  // your functions are slow: a tile may take long; Esc must not wait
-            return eval_tree(root, p, mix.ops);
-        },
-        cam, ts);
+    // The "has not returned" banner measures your functions against the engine's through the
+    // same path (eval_tree), on every 4th pixel each way, first.
+    Camera sample = cam;
+    sample.width = std::max(1, cam.width / 4), sample.height = std::max(1, cam.height / 4);
+    engine_part([&] { render([&](vec3 p) { return eval_tree(root, p, engine_ops()); }, sample, ts); },
+                double(cam.width) * cam.height / (double(sample.width) * sample.height));
+    s.yours = student_part([&] {
+        return render(
+            [&](vec3 p) {
+                cancel_point();  // your functions are slow: a tile may take long; Esc must not wait
+                return eval_tree(root, p, mix.ops);
+            },
+            cam, ts);
+    });
     s.diff = difference_heatmap(s.yours.shaded, s.engine.shaded, 4.0f, &s.diff_scale);
     for (size_t i = 0; i < s.yours.shaded.pixels.size(); i += 3)
         s.pixels_differ += s.yours.shaded.pixels[i] != s.engine.shaded.pixels[i] ||
@@ -158,12 +166,23 @@ FieldSlice slice_field(const Scene& scene, SlicePlane plane, ivec2 size) {
     Program reference(root);
     for (int k = 0; k < 2; ++k) s.f[k] = Image(size.x, size.y, 1), s.grad[k] = s.f[k];
     sample_with_gradient(reference, plane, s.f[1], s.grad[1]);
-    sample_with_gradient(
-        [&](vec3 p) {
-            cancel_point();
-            return eval_tree(root, p, mix.ops);
-        },
-        plane, s.f[0], s.grad[0]);
+    {  // the banner's measure, as in render_shot: the engine's functions on every 4th pixel
+        Image f(std::max(1, size.x / 4), std::max(1, size.y / 4), 1), g = f;
+        engine_part(
+            [&] {
+                sample_with_gradient([&](vec3 p) { return eval_tree(root, p, engine_ops()); },
+                                     plane, f, g);
+            },
+            double(size.x) * size.y / (double(f.width) * f.height));
+    }
+    student_part([&] {
+        sample_with_gradient(
+            [&](vec3 p) {
+                cancel_point();
+                return eval_tree(root, p, mix.ops);
+            },
+            plane, s.f[0], s.grad[0]);
+    });
     const float px = plane.pixel_size(size.x);
     Image df(size.x, size.y, 1), dg = df;
     for (int k = 0; k < 2; ++k) {
@@ -277,7 +296,7 @@ int program(const LabOptions& o) {
     Background<int> probe;  // tries each of your functions once (it may not return)
     probe.want("probe",
                {"trying each of your functions once", "lab01.t1 lab01.t2 lab01.t3 lab01.t4"}, 1,
-               [](int) { return int(student_mix().yours.size()); });
+               [](int) { return student_part([] { return int(student_mix().yours.size()); }); });
     Background<Shot> shot;
     Background<FieldSlice> field;
     PictureLayout pic;
@@ -364,6 +383,11 @@ int program(const LabOptions& o) {
         const int passes = progressive_passes(size.x, size.y);
         std::string title, caption;
         bool finished = false;
+        // The results drawn from, held to the end of the frame: `img` points into one, and the
+        // worker may publish a newer pass at any moment, which frees the older result once
+        // nobody holds it (a frame drawing from a freed picture crashed CI once).
+        std::shared_ptr<const Shot> shown_shot;
+        std::shared_ptr<const FieldSlice> shown_field;
         const Image* img = nullptr;
         std::optional<ColorScale> scale;
         std::string scale_title;
@@ -380,7 +404,7 @@ int program(const LabOptions& o) {
                           return render_shot(scene, c);
                       });
             finished = shot.finished();
-            if (auto r = shot.latest()) {
+            if (auto r = shown_shot = shot.latest()) {
                 if (stage.compare == Compare::yours) img = &r->yours.shaded, title = r->owner;
                 else if (stage.compare == Compare::reference)
                     img = &r->engine.shaded, title = "reference (engine)";
@@ -411,7 +435,7 @@ int program(const LabOptions& o) {
                                ivec2(std::max(1, size.x / d), std::max(1, size.y / d)));
                        });
             finished = field.finished();
-            if (auto r = field.latest()) {
+            if (auto r = shown_field = field.latest()) {
                 const bool grad = w.view == View::gradient;
                 const int k = stage.compare == Compare::reference ? 1 : 0;
                 const std::string who = k ? "reference (engine)" : r->owner;
@@ -530,6 +554,7 @@ int program(const LabOptions& o) {
                         fmt(r->grad[1].at(q.x, q.y), "%.3f")};
         return in;
     };
+    lab.views = {"render", "slice", "|grad f| - 1"};
     run_window(window_options(kInfo, o), lab);
     return 0;
 }

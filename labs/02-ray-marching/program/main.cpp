@@ -171,7 +171,7 @@ State initial(const LabOptions& o) {
     State st{make_field(o.scene.empty() ? kInfo.default_scene : o.scene, o.width, o.height)};
     st.s = lab_settings(st.field);
     const Camera& c = st.field.camera;  // a ray that grazes the box and reaches the torus
-    st.ray = {c.ray(0.56f * c.width, 0.52f * c.height), true, 4, st.s};
+    st.ray = {c.ray(0.56f * c.width, 0.52f * c.height), true, 0, st.s};
     return st;
 }
 
@@ -183,6 +183,9 @@ void fit_text(Canvas& c, const Theme& t, vec2 at, const std::string& text, doubl
     if (w > width) size = std::max(t.small(), size * width / w);
     c.text(at, text, size, colour, Canvas::Align::left, bold);
 }
+
+/// The fixed steps' dots on the ray view, apart from sphere tracing's.
+const vec3 kFixedColour{0.95f, 0.55f, 0.1f};
 
 /// A title above a picture, bold when it is the marcher that +/- tunes.
 void title_above(Canvas& c, const Theme& t, const Box& b, const std::string& text, bool lit) {
@@ -208,8 +211,17 @@ Heat trace_heat(Field f, MarchSettings s, Camera cam, bool engine, bool sphere) 
     Heat h;
     h.camera = cam, h.max_steps = float(s.max_steps);
     if (!engine) {
-        h.frame = trace_frame(f, [s, sphere](const Sdf& sdf, const Ray& r) {
-            return sphere ? sphere_trace(sdf, r, s) : fixed_step_march(sdf, r, s);
+        // The banner's measure of your marcher: the engine's on every 4th pixel each way.
+        Field sample = f;
+        sample.camera.width = std::max(1, cam.width / 4);
+        sample.camera.height = std::max(1, cam.height / 4);
+        kit::engine_part([&] { trace_frame(sample, engine_marcher(sphere, s)); },
+                         double(cam.width) * cam.height /
+                             (double(sample.camera.width) * sample.camera.height));
+        h.frame = kit::student_part([&] {
+            return trace_frame(f, [s, sphere](const Sdf& sdf, const Ray& r) {
+                return sphere ? sphere_trace(sdf, r, s) : fixed_step_march(sdf, r, s);
+            });
         });
         h.standing_in = h.frame.unfinished;
     }
@@ -250,12 +262,13 @@ HeatLayout heat_layout(const Stage& st) {
     return L;
 }
 
-/// One recorded march of the ray view: yours (or the engine's standing in) and the engine's, and
-/// the slice of the field that contains the ray, sampled for the picture.
+/// One recorded ray of the ray view: both marchers on it, fixed steps [0] and sphere tracing
+/// [1], yours (or the engine's standing in) and the engine's; and the slice of the field that
+/// contains the ray, sampled for the picture.
 struct RayRec {
-    std::vector<Sample> yours, engine;
-    RayResult yours_result, engine_result;
-    bool engine_stood_in = false;
+    std::vector<Sample> yours[2], engine[2];
+    RayResult yours_result[2], engine_result[2];
+    bool engine_stood_in[2] = {false, false};
     kit::SlicePlane plane;
     Image values, colour;
     double t_true = NAN;
@@ -263,30 +276,42 @@ struct RayRec {
 
 RayRec record_ray(const Field& f, const RayView& v, vec2 box, int divisor, float zoom, vec2 focus) {
     RayRec r;
-    r.yours = record_march(f, v, &r.yours_result, &r.engine_stood_in);
-    auto rec = [&](vec3 p) {
-        float d = f.sdf(p);
-        r.engine.push_back({dot(p - v.ray.origin, v.ray.dir), d});
-        return d;
-    };
-    r.engine_result = engine_marcher(v.sphere, v.settings)(rec, v.ray);
-    // The slice: the plane through the ray, spanned by its direction and the camera's up.
-    kit::SlicePlane& plane = r.plane;
-    vec3 up = std::abs(dot(v.ray.dir, f.camera.up)) > 0.99f ? vec3(1, 0, 0) : f.camera.up;
-    plane.origin = v.ray.origin, plane.axis_u = v.ray.dir;
-    plane.axis_v = normalize(up - dot(up, v.ray.dir) * v.ray.dir);
-    const RayResult& res = r.yours_result;
-    float u_hi = res.reason == StopReason::hit ? std::clamp(res.t * 1.3f, 3.0f, 40.0f) : 16.0f;
-    float half_v = 0.5f * (u_hi + 0.5f) * box.y / box.x;
-    plane.lo = vec2(-0.5f, -half_v), plane.hi = vec2(u_hi, half_v);
-    if (zoom > 1.0f) {  // the wheel's window: the same aspect, `zoom` times smaller, about focus
-        const vec2 half = 0.5f * (plane.hi - plane.lo) / zoom;
-        plane.lo = focus - half, plane.hi = focus + half;
-    }
-    const int w = std::max(1, int(box.x / 2) / divisor), h = std::max(1, int(box.y / 2) / divisor);
-    r.values = kit::sample_slice(f.sdf, plane, w, h);
-    r.colour = kit::colour_slice(r.values, 0.5f, plane.pixel_size(w));
-    r.t_true = t_true(f, v.ray);
+    kit::engine_part([&] {  // first: the banner measures your marches against it
+        for (int m = 0; m < 2; ++m) {
+            auto rec = [&](vec3 p) {
+                float d = f.sdf(p);
+                r.engine[m].push_back({dot(p - v.ray.origin, v.ray.dir), d});
+                return d;
+            };
+            r.engine_result[m] = engine_marcher(m == 1, v.settings)(rec, v.ray);
+        }
+        // The slice: the plane through the ray, spanned by its direction and the camera's up,
+        // as long as the engine's sphere tracing needs (the same for every method and party).
+        kit::SlicePlane& plane = r.plane;
+        vec3 up = std::abs(dot(v.ray.dir, f.camera.up)) > 0.99f ? vec3(1, 0, 0) : f.camera.up;
+        plane.origin = v.ray.origin, plane.axis_u = v.ray.dir;
+        plane.axis_v = normalize(up - dot(up, v.ray.dir) * v.ray.dir);
+        const RayResult& res = r.engine_result[1];
+        float u_hi = res.reason == StopReason::hit ? std::clamp(res.t * 1.3f, 3.0f, 40.0f) : 16.0f;
+        float half_v = 0.5f * (u_hi + 0.5f) * box.y / box.x;
+        plane.lo = vec2(-0.5f, -half_v), plane.hi = vec2(u_hi, half_v);
+        if (zoom > 1.0f) {  // the wheel's window: the same aspect, `zoom` times smaller
+            const vec2 half = 0.5f * (plane.hi - plane.lo) / zoom;
+            plane.lo = focus - half, plane.hi = focus + half;
+        }
+        const int w = std::max(1, int(box.x / 2) / divisor),
+                  h = std::max(1, int(box.y / 2) / divisor);
+        r.values = kit::sample_slice(f.sdf, plane, w, h);
+        r.colour = kit::colour_slice(r.values, 0.5f, plane.pixel_size(w));
+        r.t_true = t_true(f, v.ray);
+    });
+    kit::student_part([&] {
+        for (int m = 0; m < 2; ++m) {
+            RayView vm = v;
+            vm.sphere = m == 1;
+            r.yours[m] = record_march(f, vm, &r.yours_result[m], &r.engine_stood_in[m]);
+        }
+    });
     return r;
 }
 
@@ -301,9 +326,9 @@ RayLayout ray_layout(const Stage& st) {
                 caption = float(t.small() * 1.6);
     RayLayout L;
     const float w = st.size.x - 2 * pad, avail = st.size.y - title - caption - 2 * pad;
-    L.slice = {st.at + vec2(pad, title), vec2(w, std::max(8.0f, avail * 0.66f))};
+    L.slice = {st.at + vec2(pad, title), vec2(w, std::max(8.0f, avail * 0.56f))};
     L.plot = {vec2(st.at.x + pad, L.slice.at.y + L.slice.size.y + pad),
-              vec2(w, std::max(8.0f, avail * 0.34f))};
+              vec2(w, std::max(8.0f, avail * 0.44f))};
     L.caption = vec2(st.at.x + pad, st.at.y + st.size.y - caption * 0.4f);
     return L;
 }
@@ -363,12 +388,13 @@ int program(const LabOptions& o) {
             st.s.max_steps = std::max(255, int(std::ceil(st.s.t_max / st.s.dt)));
         }
     };
-    // The march shown by the ray view: the engine's for the reference, else yours.
-    auto shown_samples = [&](const RayRec& r) -> const std::vector<Sample>& {
-        return last_stage.compare == Compare::reference ? r.engine : r.yours;
+    // The march of method m (0 fixed steps, 1 sphere tracing) shown by the ray view: the
+    // engine's for the reference, else yours.
+    auto shown_samples = [&](const RayRec& r, int m) -> const std::vector<Sample>& {
+        return last_stage.compare == Compare::reference ? r.engine[m] : r.yours[m];
     };
-    auto shown_result = [&](const RayRec& r) {
-        return last_stage.compare == Compare::reference ? r.engine_result : r.yours_result;
+    auto shown_result = [&](const RayRec& r, int m) {
+        return last_stage.compare == Compare::reference ? r.engine_result[m] : r.yours_result[m];
     };
 
     Lab lab;
@@ -379,7 +405,7 @@ int program(const LabOptions& o) {
                 notify(st.heatmaps ? "heatmaps of both marchers (2: one ray)"
                                    : "one ray through a slice (1: heatmaps)");
             } else if (in.key == Key::next_mode) {
-                v.sphere = !v.sphere, v.step = 1;
+                v.sphere = !v.sphere;  // both are on the timeline: its step stays
                 notify(v.sphere ? "sphere tracing (+/- epsilon)" : "fixed steps (+/- dt)");
             } else if (in.key == Key::plus || in.key == Key::minus) {
                 set_param(in.key == Key::plus);
@@ -551,7 +577,7 @@ int program(const LabOptions& o) {
         return settings_key(st.field, st.s) + fmt(v.ray.origin.x, " o %.9g") +
                fmt(v.ray.origin.y, " %.9g") + fmt(v.ray.origin.z, " %.9g") +
                fmt(v.ray.dir.x, " d %.9g") + fmt(v.ray.dir.y, " %.9g") + fmt(v.ray.dir.z, " %.9g") +
-               (v.sphere ? " sphere " : " fixed ") + std::to_string(int(b.size.x)) + "x" +
+               " " + std::to_string(int(b.size.x)) + "x" +
                std::to_string(int(b.size.y)) + fmt(st.zoom, " zoom %.6g") +
                fmt(st.focus.x, " at %.9g") + fmt(st.focus.y, " %.9g");
     };
@@ -563,7 +589,7 @@ int program(const LabOptions& o) {
         const float zoom = st.zoom;
         const vec2 focus = st.focus;
         const int passes = progressive_passes(int(b.size.x / 2), int(b.size.y / 2));
-        ray_job.want(ray_key(stage), {"recording the march", v.sphere ? "lab02.t2" : "lab02.t1"},
+        ray_job.want(ray_key(stage), {"recording both marches", "lab02.t1 lab02.t2"},
                      passes, [f, rv, b, passes, zoom, focus](int pass) {
                          return record_ray(f, rv, b.size, progressive_divisor(pass, passes), zoom,
                                            focus);
@@ -576,20 +602,26 @@ int program(const LabOptions& o) {
         want_ray(stage);
         auto r = ray_job.latest();
         const Box& box = ray_at.slice;
-        const std::string task = v.sphere ? "lab02.t2" : "lab02.t1";
-        const std::string method = v.sphere ? "sphere tracing" : "fixed steps";
         if (!r) {
             draw_waiting(c, box.at, box.size, "recording the march…", t);
             return;
         }
         const bool reference = stage.compare == Compare::reference,
                    difference = stage.compare == Compare::difference;
-        std::string whose = reference            ? "the engine's"
-                            : r->engine_stood_in ? "engine — " + task + " is not done yet"
-                            : difference         ? "yours (dots), the engine's (rings)"
-                                                 : "yours";
+        const bool stood_in = r->engine_stood_in[0] || r->engine_stood_in[1];
+        std::string whose = reference ? "the engine's"
+                            : stood_in
+                                ? std::string("engine — ") +
+                                      (r->engine_stood_in[0] && r->engine_stood_in[1]
+                                           ? "lab02.t1 and t2 are"
+                                       : r->engine_stood_in[0] ? "lab02.t1 is"
+                                                               : "lab02.t2 is") +
+                                      " not done yet"
+                            : difference ? "yours (dots), the engine's (rings)"
+                                         : "yours";
         fit_text(c, t, stage.at + vec2(float(t.small() * 0.7), float(t.body() * 1.15)),
-                 method + " (" + task + "): " + whose + (ray_job.finished() ? "" : "   refining…"),
+                 "fixed steps and sphere tracing on one ray: " + whose +
+                     (ray_job.finished() ? "" : "   refining…"),
                  t.body(), box.size.x, t.ink(), true);
         c.image(r->colour, box.at, box.size);
         const kit::SlicePlane& plane = r->plane;
@@ -597,24 +629,44 @@ int program(const LabOptions& o) {
         auto to_px = [&](float tt, float off) {
             return box.at + vec2((tt - plane.lo.x) / px, (plane.hi.y - off) / px);
         };
-        const auto& samples = shown_samples(*r);
-        const int shown = std::min<int>(v.step, int(samples.size()));
         cairo_save(c.cr());  // the circles stay inside the slice
         cairo_rectangle(c.cr(), box.at.x, box.at.y, box.size.x, box.size.y);
         cairo_clip(c.cr());
         const double lw = t.line();
         c.arrow(to_px(0, 0), to_px(plane.hi.x * 0.98f, 0), vec3(0.1f), lw);
-        if (difference)
-            for (int i = 0; i < std::min<int>(shown, int(r->engine.size())); ++i)
-                c.circle(to_px(r->engine[i].t, 0), 7.0 * t.scale, vec3(0.0f, 0.45f, 0.95f), lw);
-        draw_samples(
-            c, samples, shown, v.sphere, [&](float tt) { return to_px(tt, 0); }, px, lw, t.scale);
+        for (int m = 0; m < 2; ++m) {  // fixed steps first: sphere tracing's circles on top
+            const auto& samples = shown_samples(*r, m);
+            const int shown = std::min<int>(v.step, int(samples.size()));
+            if (difference)
+                for (int i = 0; i < std::min<int>(shown, int(r->engine[m].size())); ++i)
+                    c.circle(to_px(r->engine[m][i].t, 0), 7.0 * t.scale, vec3(0.0f, 0.45f, 0.95f),
+                             lw);
+            draw_samples(
+                c, samples, shown, m == 1, [&](float tt) { return to_px(tt, 0); }, px, lw,
+                t.scale, m == 1 ? vec3(0.1f) : kFixedColour);
+        }
         cairo_restore(c.cr());
-        // |d| against the step number.
-        kit::draw_plot(c, ray_at.plot.at, ray_at.plot.size, d_plot(samples, shown, "evaluation"));
-        std::string caption = "white: the surface f = 0, lines every 0.5; wheel: zoom; " +
-                              std::string(v.sphere ? "circles: nothing is closer than d"
-                                                   : "dots: the samples, dt apart");
+        // |d| against the evaluation number, both marchers.
+        kit::PlotSpec plot;
+        plot.title = "|d| at each evaluation", plot.x_label = "evaluation", plot.y_label = "|d|";
+        plot.log_x = false;
+        for (int m = 0; m < 2; ++m) {
+            const auto& samples = shown_samples(*r, m);
+            const int shown = std::min<int>(v.step, int(samples.size()));
+            kit::Series all{m ? "sphere tracing" : "fixed steps"},
+                now{m ? "sphere, so far" : "fixed, so far"};
+            for (size_t i = 0; i < samples.size(); ++i) {
+                all.x.push_back(double(i + 1)), all.y.push_back(std::abs(samples[i].d));
+                if (int(i) < shown)
+                    now.x.push_back(double(i + 1)), now.y.push_back(std::abs(samples[i].d));
+            }
+            all.markers = false, now.line = false;
+            plot.series.push_back(all), plot.series.push_back(now);
+        }
+        kit::draw_plot(c, ray_at.plot.at, ray_at.plot.size, plot);
+        const std::string caption =
+            "white: f = 0, lines every 0.5; circles: sphere tracing (nothing is closer than d); "
+            "orange dots: fixed steps, dt apart; wheel: zoom";
         fit_text(c, t, ray_at.caption, caption, t.small(), box.size.x, t.muted(), false);
     };
 
@@ -633,23 +685,19 @@ int program(const LabOptions& o) {
                "   scene: " + st.field.name + params;
     };
 
-    lab.steps = [&]() {
+    // One method's block of the code panel at timeline step `at` (m: 0 fixed, 1 sphere).
+    auto method_steps = [&](const RayRec& r, int m, int at) {
+        const bool sphere = m == 1;
         Steps s;
-        if (st.heatmaps) return s;
-        s.unit = "one SDF evaluation of the march";
-        s.code_title = v.sphere ? "sphere tracing (lab02.t2)" : "fixed steps (lab02.t1)";
-        s.code = march_code(v.sphere);
-        auto r = ray_job.latest();
-        if (!r || !ray_job.fresh()) {
-            s.pending = "recording the march…";
-            return s;
-        }
-        const auto& samples = shown_samples(*r);
-        const RayResult res = shown_result(*r);
+        s.code_title = sphere ? "sphere tracing (lab02.t2)" : "fixed steps (lab02.t1)";
+        s.code = march_code(sphere);
+        const auto& samples = shown_samples(r, m);
+        const RayResult res = shown_result(r, m);
         s.count = int(samples.size());
-        s.at = std::clamp(v.step, 0, s.count);
-        const std::string var = v.sphere ? "epsilon" : "dt";
-        const std::string val = v.sphere ? fmt(st.s.epsilon, "%.0e") : fmt(st.s.dt, "%.3g");
+        s.at = std::clamp(at, 0, s.count);
+        s.step_label = "step " + std::to_string(s.at) + " / " + std::to_string(s.count);
+        const std::string var = sphere ? "epsilon" : "dt";
+        const std::string val = sphere ? fmt(st.s.epsilon, "%.0e") : fmt(st.s.dt, "%.3g");
         if (s.at == 0) {
             s.line = 0;
             s.values = {{"t", "0"}, {var, val}};
@@ -661,19 +709,18 @@ int program(const LabOptions& o) {
                     {"t", t_text(now.t)},
                     {"d", fmt(now.d, "%.4g")},
                     {var, val}};
-        const bool last = s.at == s.count;
-        if (!last) {
+        if (s.at < s.count) {
             const float next = samples[size_t(s.at)].t;
             s.line = 5;
             s.values.push_back({"next t", t_text(next)});
             s.description = "Evaluation " + std::to_string(s.at) + " at t = " + t_text(now.t) +
                             ": d = " + fmt(now.d, "%.3g") +
-                            (v.sphere ? " is not below epsilon, so step by d: t = "
-                                      : " is positive (outside), so step by dt: t = ") +
+                            (sphere ? " is not below epsilon, so step by d: t = "
+                                    : " is positive (outside), so step by dt: t = ") +
                             t_text(next) + ".";
             return s;
         }
-        if (std::isfinite(r->t_true)) s.values.push_back({"t_true", fmt(r->t_true, "%.6g")});
+        if (std::isfinite(r.t_true)) s.values.push_back({"t_true", fmt(r.t_true, "%.6g")});
         switch (res.reason) {
         case StopReason::bad_value: s.line = 3; break;
         case StopReason::hit: s.line = 4; break;
@@ -681,10 +728,32 @@ int program(const LabOptions& o) {
         case StopReason::budget: s.line = 7; break;
         }
         s.description =
-            "Evaluation " + std::to_string(s.at) + ", the last: the march stops, " +
-            kit::stop_reason_name(res.reason) + " at t = " + fmt(res.t, "%.5g") +
+            (s.at < at ? "Stopped at evaluation " : "Evaluation ") + std::to_string(s.count) +
+            ", the last: the march stops, " + kit::stop_reason_name(res.reason) + " at t = " +
+            fmt(res.t, "%.5g") +
             (res.reason == StopReason::miss ? " (t_max " + fmt(st.s.t_max, "%.3g") + ")" : "") +
             ".";
+        return s;
+    };
+
+    // The ray view's timeline drives both marchers: the one Tab picked (lit by +/-) first.
+    lab.steps = [&]() {
+        Steps s;
+        if (st.heatmaps) return s;
+        const int first = v.sphere ? 1 : 0;
+        auto r = ray_job.latest();
+        if (!r || !ray_job.fresh()) {
+            s.code_title = first ? "sphere tracing (lab02.t2)" : "fixed steps (lab02.t1)";
+            s.code = march_code(first == 1);
+            s.pending = "recording the march…";
+            return s;
+        }
+        const int count = int(std::max(shown_samples(*r, 0).size(), shown_samples(*r, 1).size()));
+        const int at = std::clamp(v.step, 0, count);
+        s = method_steps(*r, first, at);
+        s.beside = {method_steps(*r, 1 - first, at)};
+        s.count = count, s.at = at;
+        s.unit = "one SDF evaluation of each march";
         return s;
     };
     lab.seek = [&](int n) { v.step = n; };
@@ -726,16 +795,19 @@ int program(const LabOptions& o) {
         ivec2 q = pixel_of(box, p, r->values.width, r->values.height);
         Inspection in;
         in.marker = p;
-        const auto& samples = shown_samples(*r);
-        const int shown = std::min<int>(v.step, int(samples.size()));
-        for (int i = 0; i < shown; ++i) {
-            vec2 at = box.at + vec2((samples[i].t - plane.lo.x) / px, (plane.hi.y) / px);
-            if (length(at - p) < 10 * last_stage.theme.scale) {
-                in.marker = at;
-                in.lines = {"evaluation " + std::to_string(i + 1),
-                            "t = " + t_text(samples[i].t, "%.6g"),
-                            "d = " + fmt(samples[i].d, "%.5g")};
-                return in;
+        for (int m = 1; m >= 0; --m) {
+            const auto& samples = shown_samples(*r, m);
+            const int shown = std::min<int>(v.step, int(samples.size()));
+            for (int i = 0; i < shown; ++i) {
+                vec2 at = box.at + vec2((samples[i].t - plane.lo.x) / px, (plane.hi.y) / px);
+                if (length(at - p) < 10 * last_stage.theme.scale) {
+                    in.marker = at;
+                    in.lines = {std::string(m ? "sphere tracing" : "fixed steps") +
+                                    ", evaluation " + std::to_string(i + 1),
+                                "t = " + t_text(samples[i].t, "%.6g"),
+                                "d = " + fmt(samples[i].d, "%.5g")};
+                    return in;
+                }
             }
         }
         in.lines = {"t = " + fmt(uv.x, "%.4g") + " along the ray",
@@ -743,6 +815,9 @@ int program(const LabOptions& o) {
                     "d = " + fmt(r->values.at(q.x, q.y), "%.4g") + " (engine's field)"};
         return in;
     };
+    lab.views = {"heatmaps", "ray"};
+    lab.methods = {"fixed", "sphere"};
+    lab.set_method = [&](int m) { v.sphere = m == 1; };
     run_window(window_options(kInfo, o), lab);
     return 0;
 }

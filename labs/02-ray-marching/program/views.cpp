@@ -169,7 +169,8 @@ std::vector<Sample> record_march(const Field& f, const RayView& v, RayResult* re
 }
 
 void draw_samples(kit::Canvas& c, const std::vector<Sample>& samples, int shown, bool sphere,
-                  const std::function<vec2(float)>& to_px, float px, double line, double scale) {
+                  const std::function<vec2(float)>& to_px, float px, double line, double scale,
+                  vec3 dot_colour) {
     for (int i = 0; i < shown; ++i) {
         const vec2 p = to_px(samples[i].t);
         const bool current = i == shown - 1;
@@ -177,7 +178,7 @@ void draw_samples(kit::Canvas& c, const std::vector<Sample>& samples, int shown,
             c.circle(p, std::abs(samples[i].d) / px,
                      current ? vec3(0.0f, 0.45f, 0.95f) : vec3(0.2f, 0.3f, 0.5f),
                      current ? 1.5 * line : 0.6 * line);
-        c.disc(p, (current ? 6.0 : 4.0) * scale, current ? vec3(0.9f, 0.1f, 0.1f) : vec3(0.1f));
+        c.disc(p, (current ? 6.0 : 4.0) * scale, current ? vec3(0.9f, 0.1f, 0.1f) : dot_colour);
     }
 }
 

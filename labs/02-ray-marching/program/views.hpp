@@ -78,7 +78,8 @@ std::vector<Sample> record_march(const Field& f, const RayView& v, RayResult* re
 /// `to_px(t)` is the canvas point at t along the ray, `px` the slice's world size of a pixel;
 /// `line` and `scale` size the strokes and dots (2 and 1 on a 1280 x 720 figure).
 void draw_samples(kit::Canvas& c, const std::vector<Sample>& samples, int shown, bool sphere,
-                  const std::function<vec2(float)>& to_px, float px, double line, double scale);
+                  const std::function<vec2(float)>& to_px, float px, double line, double scale,
+                  vec3 dot_colour = vec3(0.1f));
 /// The plot of |d| at each sample (`unit`: "step" or "evaluation"): every sample as a line, the
 /// first `shown` as dots.
 kit::PlotSpec d_plot(const std::vector<Sample>& samples, int shown, const std::string& unit);

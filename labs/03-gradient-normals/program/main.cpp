@@ -120,8 +120,18 @@ int program(const LabOptions& o) {
             recorded.want(scene.name + " " + std::to_string(point) + " " + fd_method_name(m) + " " +
                               std::to_string(s.h_exponent) + " " + std::to_string(px.x) + "x" +
                               std::to_string(px.y),
-                          {"recording your normal", lab03::task_of(m)}, 1,
-                          [=](int) { return lab03::compute_steps(scene, point, m, h, px); });
+                          {"recording your normal", lab03::task_of(m)}, 1, [=](int) {
+                              // Central and forward differences side by side on one timeline.
+                              lab03::StepData d = lab03::compute_steps(scene, point, m, h, px);
+                              if (m != FdMethod::tetrahedron)
+                                  d.beside = std::make_shared<const lab03::StepData>(
+                                      lab03::compute_steps(scene, point,
+                                                           m == FdMethod::central
+                                                               ? FdMethod::forward
+                                                               : FdMethod::central,
+                                                           h, ivec2(8)));
+                              return d;
+                          });
             return;
         }
         const ivec2 px = lab03::image_layout(st).pixels;
@@ -195,7 +205,15 @@ int program(const LabOptions& o) {
             lab03::method_steps_code(s.method, pending);  // the code stays beside the picture
             return pending;
         }
-        return lab03::step_state(*d, s.step, last.compare);
+        Steps steps = lab03::step_state(*d, s.step, last.compare);
+        if (!d->beside) return steps;
+        Steps other = lab03::step_state(*d->beside, s.step, last.compare);
+        for (Steps* m : {&steps, &other})
+            m->step_label = "step " + std::to_string(m->at) + " / " + std::to_string(m->count);
+        const int count = std::max(steps.count, other.count);
+        steps.beside = {other};
+        steps.count = count, steps.at = std::clamp(s.step, 0, count);
+        return steps;
     };
     lab.seek = [&](int n) { s.step = n; };
     lab.draw = [&](Canvas& canvas, const Stage& st) {
@@ -215,7 +233,9 @@ int program(const LabOptions& o) {
                 draw_waiting(canvas, st.at, st.size, "recording the evaluations…", st.theme);
                 return hud;
             }
-            const int count = int(d->shown(st.compare).evals.size());
+            const int count =
+                int(std::max(d->shown(st.compare).evals.size(),
+                             d->beside ? d->beside->shown(st.compare).evals.size() : size_t(0)));
             s.step = std::clamp(s.step, 0, count);
             lab03::draw_steps(canvas, st, *d, s.step);
             if (!recorded.finished()) small("updating…");
@@ -256,6 +276,10 @@ int program(const LabOptions& o) {
         auto r = normals.latest();
         return r ? lab03::inspect_images(last, *r->data, s.view, q) : std::nullopt;
     };
+    for (int v = 0; v < lab03::kViewCount; ++v) lab.views.push_back(lab03::view_name(View(v)));
+    lab.set_view = [&](int v) { s.view = View(v), s.step = 0; };
+    for (FdMethod m : lab03::kMethods) lab.methods.push_back(fd_method_name(m));
+    lab.set_method = [&](int m) { s.method = lab03::kMethods[m], s.step = 0; };
     run_window(window_options(kInfo, o), lab);
     return 0;
 }

@@ -11,6 +11,7 @@
 #include "kit/slice.hpp"
 #include "kit/task.hpp"
 #include "kit/trace.hpp"
+#include "kit/background.hpp"
 
 #include <cairo.h>
 
@@ -359,6 +360,7 @@ void write_exr_files(const FigureState& s, const std::string& out) {
 namespace {
 
 const vec3 kEstimate(0.85f, 0.1f, 0.1f), kExact(0.1f, 0.6f, 0.2f), kEngineRing(0.1f, 0.3f, 0.9f);
+const vec3 kBeside(0.55f, 0.2f, 0.75f);  // the other method of the step view (squares)
 
 // A normal as short text: "(0.577, 0.577, 0.577)" or "none".
 std::string normal_text(const Normal& n) { return n ? fmt_vec(*n, "%.5f") : std::string("none"); }
@@ -476,18 +478,28 @@ NormalData compute_normals(const Scene& scene, float h, int w, int height) {
             unfinished_task([&] { student_normal(kMethods[m], f, vec3(0.1f, 0.2f, 0.3f), h); });
         d.yours[size_t(m)].resize(d.hit.size()), d.engine[size_t(m)].resize(d.hit.size());
     }
-    parallel_tiles(d.w, d.h, 16, 0, [&](int x0, int y0, int x1, int y1) {
-        for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) {
-                size_t i = size_t(y) * size_t(d.w) + size_t(x);
-                if (!d.hit[i]) continue;
-                for (size_t m = 0; m < 3; ++m) {
-                    d.engine[m][i] = fd_normal(kMethods[m], prog, d.p[i], h);
-                    d.yours[m][i] = d.unfinished[m].empty()
-                                        ? student_normal(kMethods[m], f, d.p[i], h)
-                                        : d.engine[m][i];
+    // The engine's normals first, then yours: the "has not returned" banner measures your
+    // code against the engine's on the same points (kit::engine_part, kit::student_part).
+    auto every_hit = [&](auto&& normal_at) {
+        parallel_tiles(d.w, d.h, 16, 0, [&](int x0, int y0, int x1, int y1) {
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) {
+                    size_t i = size_t(y) * size_t(d.w) + size_t(x);
+                    if (d.hit[i]) normal_at(i);
                 }
-            }
+        });
+    };
+    engine_part([&] {
+        every_hit([&](size_t i) {
+            for (size_t m = 0; m < 3; ++m) d.engine[m][i] = fd_normal(kMethods[m], prog, d.p[i], h);
+        });
+    });
+    student_part([&] {
+        every_hit([&](size_t i) {
+            for (size_t m = 0; m < 3; ++m)
+                d.yours[m][i] = d.unfinished[m].empty() ? student_normal(kMethods[m], f, d.p[i], h)
+                                                        : d.engine[m][i];
+        });
     });
     return d;
 }
@@ -672,8 +684,9 @@ StepData compute_steps(const Scene& scene, int point, FdMethod m, float h, ivec2
     StepData d;
     d.p = points[size_t(point) % points.size()], d.h = h, d.method = m;
     const vec3 p = d.p;
-    d.yours = record(prog, [&](const Sdf& f) { return student_normal(m, f, p, h); });
-    d.engine = record(prog, [&](const Sdf& f) { return fd_normal(m, f, p, h); });
+    d.engine = engine_part([&] { return record(prog, [&](const Sdf& f) { return fd_normal(m, f, p, h); }); });
+    d.yours = student_part(
+        [&] { return record(prog, [&](const Sdf& f) { return student_normal(m, f, p, h); }); });
     d.exact = exact_normal(prog, p);
     const float half = std::max(4.0f * h, 1e-7f);
     px = glm::max(px, ivec2(8));
@@ -741,13 +754,18 @@ void draw_steps(Canvas& cv, const Stage& st, const StepData& d, int at) {
     const Run& r = d.shown(c);
     const bool yours_done = d.yours.unfinished.empty();
     const bool both = c == Compare::difference && yours_done;
-    at = std::clamp(at, 0, int(r.evals.size()));
+    const int longest = int(
+        std::max(r.evals.size(), d.beside ? d.beside->shown(c).evals.size() : size_t(0)));
+    at = std::clamp(at, 0, longest);
     std::string whose = c == Compare::reference ? "engine (kit::fd_normal)"
                         : !yours_done ? "engine — " + d.yours.unfinished + " is not done yet"
                         : both        ? "yours (red), the engine's (blue rings)"
                                       : std::string("yours (") + task_of(d.method) + ")";
     const float pad = float(12 * t.scale);
-    const std::string title = whose + ": " + fd_method_name(d.method) + ", " + h_text(d.h);
+    const std::string title =
+        whose + ": " + fd_method_name(d.method) +
+        (d.beside ? std::string(" and ") + fd_method_name(d.beside->method) : std::string()) +
+        ", " + h_text(d.h);
     const double room = st.size.x - 2 * pad, wide = cv.text_width(title, t.body(), true);
     cv.text(st.at + vec2(pad, float(t.body() * 1.3)), title,
             wide > room ? std::max(t.small(), t.body() * room / wide) : t.body(),
@@ -787,8 +805,15 @@ void draw_steps(Canvas& cv, const Stage& st, const StepData& d, int at) {
     };
     if (both || c != Compare::difference) samples(r, false);
     if (both) samples(d.engine, true);
+    if (d.beside) {  // the other method's evaluations so far: squares, in their own colour
+        const Run& other = d.beside->shown(c);
+        for (int i = 0; i < std::min(at, int(other.evals.size())); ++i) {
+            const vec2 q = to_px(other.evals[size_t(i)].q);
+            cv.rect(q - vec2(r_dot * 1.25f), vec2(r_dot * 2.5f), kBeside, 3 * t.scale);
+        }
+    }
     const float len = 0.8f * (d.plane.hi.y - d.plane.lo.y) / 2;
-    if (at == int(r.evals.size())) {
+    if (at >= int(r.evals.size())) {
         if (d.exact) cv.arrow(centre, to_px(d.p + *d.exact * len), kExact, 5 * t.scale);
         if (r.n) cv.arrow(centre, to_px(d.p + *r.n * len), kEstimate, 3.5 * t.scale);
         if (both && d.engine.n)
@@ -819,7 +844,7 @@ void draw_steps(Canvas& cv, const Stage& st, const StepData& d, int at) {
         cv.text({x, y}, text, fs, colour, Canvas::Align::left, true);
         y += float(row);
     };
-    if (at == int(r.evals.size())) {
+    if (at >= int(r.evals.size())) {
         say("n = " + short_normal(r.n), kEstimate);
         say("exact " + short_normal(d.exact), kExact);
         float err = angle_or_nan(r.n, d.exact);
@@ -831,6 +856,17 @@ void draw_steps(Canvas& cv, const Stage& st, const StepData& d, int at) {
         }
     } else {
         say("End: the normal and its error", t.muted());
+    }
+    if (d.beside) {  // the other method's normal, once its evaluations are all shown
+        const Run& other = d.beside->shown(c);
+        const std::string name = fd_method_name(d.beside->method);
+        if (at >= int(other.evals.size())) {
+            say(name + ": n = " + short_normal(other.n), kBeside);
+            const float err = angle_or_nan(other.n, d.exact);
+            if (!std::isnan(err)) say(name + ": error " + fmt(err, "%.3g") + " deg", kBeside);
+        } else {
+            say(name + ": squares", kBeside);
+        }
     }
     y += float(row * 0.5);
     cv.text({x, y}, "white: f = 0, lines every h", fs, t.muted());

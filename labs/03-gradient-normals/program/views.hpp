@@ -101,6 +101,9 @@ struct StepData {
     kit::SlicePlane plane;
     kit::Image values;                        ///< f on the slice (1 channel), for the inspector
     kit::Image slice;                         ///< RGB, the field with iso-lines every h
+    /// The other difference method at the same point and h (central beside forward), stepped
+    /// on the same timeline; null for the tetrahedron.
+    std::shared_ptr<const StepData> beside;
     const Run& shown(kit::Compare c) const {  ///< the run the panel shows (yours if done)
         return c == kit::Compare::reference || !yours.unfinished.empty() ? engine : yours;
     }

@@ -301,7 +301,9 @@ namespace {
 constexpr int kLanes =
     48;  ///< rays marched together: packets of kPacket, independent chains in flight
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// (Not under ThreadSanitizer: target_clones' ifunc resolvers run while the program is being
+// loaded, before TSan's runtime, and crash in its instrumentation; the default path is used.)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define KIT_X86_DISPATCH 1
 #endif
 #define KIT_INLINE [[gnu::always_inline]] inline
