@@ -289,6 +289,9 @@ void Canvas::check_text(const std::string& s, double x, double y) const {
     for (int i = 1; i < 4; ++i)
         if (over[i] > over[worst]) worst = i;
     if (over[worst] <= tol) return;
+    // Ink wholly outside its box is not shown at all (a label scrolled away, lines a caller
+    // clips off on purpose): only text cut by its box's edge is clipped text.
+    if (ink[2] <= box[0] || ink[0] >= box[2] || ink[3] <= box[1] || ink[1] >= box[3]) return;
     cairo_font_extents_t fe;
     cairo_font_extents(cr_, &fe);
     const std::string line = "'" + s + "' at " + px_text(fe.ascent + fe.descent) + " px: " +

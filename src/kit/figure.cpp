@@ -80,15 +80,17 @@ void caption_lines(Canvas& c, const Stage& st, float pad, const std::vector<std:
 }
 
 void panel_title(Canvas& c, const Box& b, const std::string& title, const Theme& t) {
-    double size = t.body();
-    const double w = c.text_width(title, size, true);
-    if (w > b.size.x) size = std::max(t.small(), size * b.size.x / w);
-    cairo_save(c.cr());
-    cairo_rectangle(c.cr(), b.at.x, b.at.y - t.body() * 1.7, b.size.x, t.body() * 1.7);
-    cairo_clip(c.cr());
-    c.text(b.at + vec2(0.0f, float(-t.body() * 0.45)), title, size, t.ink(), Canvas::Align::left,
+    const double size = c.fit_size(title, t.body(), t.small(), b.size.x, true);
+    // Too long even at the smallest size: shortened at a word, with an ellipsis, never cut.
+    std::string shown = title;
+    while (c.text_width(shown, size, true) > b.size.x && shown.find(' ') != std::string::npos) {
+        shown = shown.substr(0, shown.find_last_of(' ', shown.size() - (shown.size() > 1 ? 2 : 1)));
+        while (!shown.empty() && (shown.back() == ':' || shown.back() == ',')) shown.pop_back();
+        shown += "…";
+    }
+    TextBox box(c, b.at - vec2(0.0f, float(t.body() * 1.7)), vec2(b.size.x, float(t.body() * 1.7)));
+    c.text(b.at + vec2(0.0f, float(-t.body() * 0.45)), shown, size, t.ink(), Canvas::Align::left,
            true);
-    cairo_restore(c.cr());
 }
 
 void themed_colorbar(Canvas& c, vec2 at, vec2 size, const ColorScale& scale,

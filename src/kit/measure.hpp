@@ -48,5 +48,9 @@ std::string sweep_markdown(const Sweep& sweep);
 
 /// A number printed with a printf format, for report tables: fmt(0.000123) is "0.000123".
 std::string fmt(double v, const char* format = "%.3g");
+/// "1 segment", "3 segments": a count and its noun, plural when it is not 1.
+inline std::string count_of(long n, const std::string& noun) {
+    return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
 
 }  // namespace kit

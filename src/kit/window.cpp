@@ -638,23 +638,26 @@ std::vector<std::string> wrap_code(const Canvas& c, const std::string& line, dou
 
 /// One method's block of the code panel, laid out (lines wrapped) at code size `cs`.
 struct CodeBlock {
-    std::string title;
+    std::string title, step;  ///< the step on the title's line, or on its own below it
     std::vector<std::pair<std::string, bool>> lines;  ///< wrapped, lit
     std::vector<std::string> values, description;
-    double cs = 0, height = 0;  ///< code size, and the block's height
+    double cs = 0, row = 0, height = 0;  ///< code size, row height, the block's height
+    bool step_below = false;
 };
 
 CodeBlock layout_block(const Canvas& c, const Theme& t, const Steps& s, bool with_step,
-                       double cs, double width, bool describe) {
+                       double cs, double row_k, double width, bool describe, bool values) {
     CodeBlock b;
-    b.cs = cs;
+    b.cs = cs, b.row = cs * row_k;
+    const double row = b.row;
     b.title = s.code_title;
     if (with_step)
-        b.title += "   " + (!s.pending.empty()      ? s.pending
-                            : !s.step_label.empty() ? s.step_label
-                                                    : step_text(s));
-    const double row = cs * 1.45;
-    b.height = t.body() * 1.25 + row * 0.4;
+        b.step = !s.pending.empty()      ? s.pending
+                 : !s.step_label.empty() ? s.step_label
+                                         : step_text(s);
+    b.step_below = !b.step.empty() &&
+                   c.text_width(b.title + "   " + b.step, t.small(), true) > width;
+    b.height = t.body() * 1.25 + row * 0.4 + (b.step_below ? t.body() * 1.15 : 0);
     for (size_t i = 0; i < s.code.size(); ++i) {
         const bool lit = int(i) == s.line;
         for (const std::string& piece : wrap_code(c, "  " + s.code[i], cs, width))
@@ -669,10 +672,11 @@ CodeBlock layout_block(const Canvas& c, const Theme& t, const Steps& s, bool wit
         else joined = both;
     }
     if (!joined.empty()) b.values.push_back(joined);
-    std::vector<std::string> values;
+    if (!values) b.values.clear();
+    std::vector<std::string> wrapped;
     for (const std::string& v : b.values)
-        for (const std::string& piece : wrap_code(c, v, cs, width)) values.push_back(piece);
-    b.values = values;
+        for (const std::string& piece : wrap_code(c, v, cs, width)) wrapped.push_back(piece);
+    b.values = wrapped;
     if (!b.values.empty()) b.height += row * 0.3 + row * double(b.values.size());
     if (describe && !s.description.empty()) {
         b.description = wrap(c, s.description, t.small(), width);
@@ -692,40 +696,56 @@ void draw_code_panel(Canvas& c, const Layout& L, const Theme& t, const Steps& s)
     std::vector<const Steps*> methods{&s};
     for (const Steps& b : s.beside) methods.push_back(&b);
     const bool several = methods.size() > 1;
-    // The largest code size (down to the 18 px floor) at which every block fits, with the
-    // descriptions if they fit too, else without them.
+    // The largest code size (down to the 18 px floor) at which every block fits: with the
+    // descriptions, then without them, then with closer rows, then with only the first
+    // method's values (the others keep their lit line and step).
     std::vector<CodeBlock> blocks;
     const double floor = 18.0 * t.scale;
-    for (int describe = 1; describe >= 0 && blocks.empty(); --describe)
+    struct Try {
+        bool describe;
+        double row_k;
+        bool all_values;
+    };
+    const Try tries[] = {{true, 1.45, true}, {false, 1.45, true}, {false, 1.25, true},
+                         {false, 1.2, false}};
+    for (const Try& k : tries) {
         for (double cs = code_size(t);; cs = std::max(floor, cs * 0.92)) {
             std::vector<CodeBlock> tried;
             double h = 2 * pad;
             for (const Steps* m : methods) {
-                tried.push_back(layout_block(c, t, *m, several, cs, width, describe));
+                const bool values = k.all_values || m == methods.front();
+                tried.push_back(
+                    layout_block(c, t, *m, several, cs, k.row_k, width, k.describe, values));
                 h += tried.back().height + (tried.size() > 1 ? pad : 0);
             }
-            if (h <= size.y || (cs <= floor && describe == 0)) {
-                blocks = tried;
-                break;
-            }
-            if (cs <= floor) break;
+            if (h <= size.y || (cs <= floor && &k == &tries[3])) blocks = tried;
+            if (!blocks.empty() || cs <= floor) break;
         }
+        if (!blocks.empty()) break;
+    }
     cairo_save(c.cr());
     cairo_rectangle(c.cr(), at.x, at.y, size.x, size.y);
     cairo_clip(c.cr());
     TextBox box(c, at, size);
     double y = at.y + pad;
     for (const CodeBlock& b : blocks) {
-        const double cs = b.cs;
-        const double row = cs * 1.45;
+        const double cs = b.cs, row = b.row;
         if (&b != &blocks.front()) {
             c.line(vec2(float(at.x + pad), float(y + pad * 0.3)),
                    vec2(float(at.x + size.x - pad), float(y + pad * 0.3)), vec3(0.45f), 1);
             y += pad;
         }
-        const double title_s = c.fit_size(b.title, t.body(), t.small(), width, true);
-        c.text(vec2(float(at.x + pad), float(y + t.body())), b.title, title_s, heading_colour,
+        const std::string title = b.step_below || b.step.empty() ? b.title
+                                                                   : b.title + "   " + b.step;
+        const double title_s = c.fit_size(title, t.body(), t.small(), width, true);
+        c.text(vec2(float(at.x + pad), float(y + t.body())), title, title_s, heading_colour,
                Canvas::Align::left, true);
+        if (b.step_below) {
+            y += t.body() * 1.15;
+            c.text(vec2(float(at.x + pad), float(y + t.body())), b.step,
+                   c.fit_size(b.step, t.body(), t.small(), width, true), key_colour,
+                   Canvas::Align::left, true);
+        }
         y += t.body() * 1.25 + row * 0.4;
         for (const auto& [text, lit] : b.lines) {
             y += row;

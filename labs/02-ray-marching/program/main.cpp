@@ -665,8 +665,7 @@ int program(const LabOptions& o) {
         }
         kit::draw_plot(c, ray_at.plot.at, ray_at.plot.size, plot);
         const std::string caption =
-            "white: f = 0, lines every 0.5; circles: sphere tracing (nothing is closer than d); "
-            "orange dots: fixed steps, dt apart; wheel: zoom";
+            "circles: nothing is closer than d; orange: fixed steps, dt apart; wheel: zoom";
         fit_text(c, t, ray_at.caption, caption, t.small(), box.size.x, t.muted(), false);
     };
 

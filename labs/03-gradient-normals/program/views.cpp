@@ -833,11 +833,21 @@ void draw_steps(Canvas& cv, const Stage& st, const StepData& d, int at) {
             (size_t(i) >= d.engine.evals.size() || d.engine.evals[size_t(i)].v != e.v ||
              d.engine.evals[size_t(i)].q != e.q))
             line += " *";  // not the engine's evaluation
+        // A line too long for the table (the offsets of a tiny h are not whole numbers) goes
+        // on two rows, the value under its point.
+        std::vector<std::string> rows{line};
+        const double room = st.at.x + st.size.x - x - pad;
+        if (const size_t colon = line.find(": "); cv.code_width(line, fs) > room &&
+                                                   colon != std::string::npos)
+            rows = {line.substr(0, colon + 1), "   " + line.substr(colon + 2)};
         if (i + 1 == at)
-            cv.fill_rect({x - 4, float(y - fs)}, vec2(float(st.at.x + st.size.x - x), float(row)),
+            cv.fill_rect({x - 4, float(y - fs)},
+                         vec2(float(st.at.x + st.size.x - x), float(row * rows.size())),
                          t.accent(), 0.25);
-        cv.code({x, y}, line, fs, shown ? t.ink() : t.muted());
-        y += float(row);
+        for (const std::string& part : rows) {
+            cv.code({x, y}, part, fs, shown ? t.ink() : t.muted());
+            y += float(row);
+        }
     }
     y += float(row * 0.5);
     auto say = [&](const std::string& text, vec3 colour) {

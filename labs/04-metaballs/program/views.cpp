@@ -405,7 +405,7 @@ kit::Canvas draw_step_view(const StepView& v, ivec2 size) {
         if (step >= total) {
             Parts e = engine_parts();
             line("the engine's: " +
-                 std::to_string(run_contour(s, s.corners(e), v.method, e).size()) + " segments");
+                 kit::count_of(long(run_contour(s, s.corners(e), v.method, e).size()), "segment"));
             if (p.polylines.empty() && v.method != Method::blocky) {
                 auto lines = join_segments(segs);
                 int closed = 0;
@@ -1037,13 +1037,16 @@ void draw_grid_view(kit::Canvas& cv, const kit::Stage& st, const Setup& s, const
                 t.high_contrast ? t.accent() : kEngine, true);
     y += row * 0.4f;
     auto line = [&](const std::string& text, vec3 colour, bool bold = false) {
+        // The legend's last lines give way when the column is full (high contrast's larger
+        // text), rather than run past the stage.
+        if (y + row * 0.3f > st.at.y + st.size.y) return;
         y = wrapped(cv, L.text_x, y, text, fs, width, row, colour, bold);
     };
     size_t segs = 0;
     if (m.method == Method::blocky) segs = outline.size();
     else
         for (int k = 0; k < at; ++k) segs += cells[size_t(k)].segments.size();
-    line(std::to_string(segs) + " segments after " + std::to_string(at) + " cells", t.ink());
+    line(kit::count_of(long(segs), "segment") + " after " + kit::count_of(at, "cell"), t.ink());
     if (c == kit::Compare::difference && m.any_yours) {
         int n = 0;
         for (int k = 0; k < at; ++k) n += m.differ[size_t(k)];

@@ -8,6 +8,7 @@
 #include "kit/background.hpp"
 #include "kit/figure.hpp"
 #include "kit/mc_tables.hpp"
+#include "kit/measure.hpp"
 #include "kit/task.hpp"
 #include "kit/window.hpp"
 
@@ -312,7 +313,7 @@ int program(const LabOptions& o) {
                 s.step = k;
                 const auto& c = cubes[size_t(k - 1)];
                 notify("cube " + std::to_string(k) + ": case " + std::to_string(c.case_index) +
-                       ", " + std::to_string(c.triangles.size()) + " triangles");
+                       ", " + count_of(long(c.triangles.size()), "triangle"));
                 return;
             }
         notify(d > 0 ? "no cube with triangles after this one"
@@ -441,7 +442,7 @@ int program(const LabOptions& o) {
                 buf + std::string("corners ") + below + " below iso " + fixed(m->iso, 2) +
                 ": case " + std::to_string(ci) + ", " +
                 std::to_string(std::popcount(unsigned(kit::mc::edge_table[size_t(ci)]))) +
-                " crossings, " + std::to_string(c.triangles.size()) + " triangles added.";
+                " crossings, " + count_of(long(c.triangles.size()), "triangle") + " added.";
         return st;
     };
     lab.seek = [&](int n) { s.step = std::max(0, n); };
@@ -479,8 +480,7 @@ int program(const LabOptions& o) {
             cmp == Compare::reference ? "reference (engine)"
             : m->yours.empty()        ? "engine — " + m->not_yours
             : cmp == Compare::difference
-                ? "difference: magenta yours, green engine (" + std::to_string(m->differing) +
-                      " cubes differ)"
+                ? "yours - engine: " + count_of(m->differing, "cube") + " differ"
                 : "yours" + (m->who.empty() ? std::string("") : " (" + m->who + ")");
         panel_title(c, left, whose + (k ? ": cubes 1.." + std::to_string(k) : ": no cube yet"), t);
         if (auto img = march_picture.latest()) c.image(*img, left.at, left.size);
@@ -533,13 +533,16 @@ int program(const LabOptions& o) {
             cairo_restore(c.cr());
             c.text(right.at + vec2(0.0f, right.size.y - float(t.small() * 1.6)),
                    "filled corner: below iso (bit set)", t.small(), t.muted());
-            c.text(right.at + vec2(0.0f, right.size.y - float(t.small() * 0.3)),
-                   "red: crossings; orange: front, blue: back", t.small(), t.muted());
+            const std::string legend_2 = "red: crossings; orange: front, blue: back";
+            c.text(right.at + vec2(0.0f, right.size.y - float(t.small() * 0.3)), legend_2,
+                   c.fit_size(legend_2, t.small(), 18 * t.scale, right.size.x), t.muted());
         } else {
             draw_waiting(c, right.at, right.size, "step 0: the empty grid", t);
         }
         std::vector<std::string> caption{m->name + ", " + std::to_string(m->n) + "^3 points, iso " +
                                          fixed(m->iso, 2)};
+        if (cmp == Compare::difference && !m->yours.empty())
+            caption.push_back("magenta: your cubes, green: the engine's");
         if (!m->yours.empty())
             caption.push_back(m->differing ? std::to_string(m->differing) +
                                                  " of your cubes differ from the engine's (D)"
@@ -656,7 +659,7 @@ int program(const LabOptions& o) {
                       cube.cell.z, best + 1);
         Inspection in{at,
                       {buf, "case " + std::to_string(cube.case_index) + ", " +
-                                std::to_string(cube.triangles.size()) + " triangles"}};
+                                count_of(long(cube.triangles.size()), "triangle")}};
         if (!m->yours.empty() && m->differs[size_t(best)])
             in.lines.push_back("engine: case " +
                                std::to_string(m->engine[size_t(best)].case_index) + " (differs)");
