@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The window's threads under a sanitizer: every lab's window script (tests/window_scripts.sh)
-# run PASSES times at 1280x720 and 1920x1080 in turn, with frames recorded, on a build made
+# run PASSES times at the WINDOW_SIZES in turn (1280x720 1920x1080), frames recorded, on a build made
 # with ThreadSanitizer (LABKIT_TSAN) or AddressSanitizer (LABKIT_SANITIZE). Any report of the
 # sanitizer, a crash or a non-zero exit fails; the reports are in OUT/NN-pass-P.log.
 # Usage: tests/window_sanitize.sh BUILD_DIR [PASSES (3)] [OUT (out/window-sanitize)]
@@ -19,9 +19,9 @@ export TSAN_OPTIONS="halt_on_error=0 exitcode=66 second_deadlock_stack=1 history
 export ASAN_OPTIONS="detect_leaks=0 abort_on_error=0 ${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="print_stacktrace=1 ${UBSAN_OPTIONS:-}"
 started=$SECONDS failed=0 runs=0
+read -r -a sizes <<<"${WINDOW_SIZES:-1280x720 1920x1080}"  # the passes take them in turn
 for pass in $(seq 1 "$passes"); do
-  size=1280x720
-  [ $((pass % 2)) -eq 0 ] && size=1920x1080
+  size="${sizes[$(((pass - 1) % ${#sizes[@]}))]}"
   for entry in "${labs[@]}"; do
     IFS='|' read -r program script heavy <<<"$entry"
     log="$out/${program%%-*}-pass-$pass.log"

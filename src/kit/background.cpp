@@ -69,9 +69,9 @@ double detail::now_s() {
 
 void detail::student_begin(JobContext* job) {
     if (job->student_depth++ == 0)
-        job->student_from_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                   Clock::now().time_since_epoch())
-                                   .count();
+        job->student_from_ns =
+            std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+                .count();
 }
 
 void detail::student_end(JobContext* job) {
@@ -82,7 +82,9 @@ void detail::student_end(JobContext* job) {
     job->student_done_s = job->student_done_s + s;
 }
 
-void detail::engine_add(JobContext* job, double seconds) { job->engine_s = job->engine_s + seconds; }
+void detail::engine_add(JobContext* job, double seconds) {
+    job->engine_s = job->engine_s + seconds;
+}
 
 bool JobStatus::alarm() const {
     if (student_s <= 0) return false;  // the engine's work, or nothing of the student's yet

@@ -294,10 +294,10 @@ void Canvas::check_text(const std::string& s, double x, double y) const {
     if (ink[2] <= box[0] || ink[0] >= box[2] || ink[3] <= box[1] || ink[1] >= box[3]) return;
     cairo_font_extents_t fe;
     cairo_font_extents(cr_, &fe);
-    const std::string line = "'" + s + "' at " + px_text(fe.ascent + fe.descent) + " px: " +
-                             px_text(over[worst]) + " px past its box on the " + side[worst] +
-                             ", box x " + px_text(box[0]) + ".." + px_text(box[2]) + " y " +
-                             px_text(box[1]) + ".." + px_text(box[3]) + " of " +
+    const std::string line = "'" + s + "' at " + px_text(fe.ascent + fe.descent) +
+                             " px: " + px_text(over[worst]) + " px past its box on the " +
+                             side[worst] + ", box x " + px_text(box[0]) + ".." + px_text(box[2]) +
+                             " y " + px_text(box[1]) + ".." + px_text(box[3]) + " of " +
                              std::to_string(width_) + "x" + std::to_string(height_);
     TextCheck& t = TextCheck::get();
     std::lock_guard<std::mutex> lock(t.mutex);

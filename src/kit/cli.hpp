@@ -36,7 +36,7 @@ struct LabOptions {
     std::string out;  ///< output folder (headless, report)
     std::string record_dir, script;
     std::string start;  ///< --start "view 2 step 14 method sphere": the window's opening state
-    std::string scene;                        ///< name or file, as given
+    std::string scene;  ///< name or file, as given
     int width = 0, height = 0;                ///< 0: the scene camera's own size
     int window_width = 0, window_height = 0;  ///< --window WxH (0: 1280x720)
     bool latency = false;                     ///< --latency (with --script)

@@ -54,7 +54,6 @@ constexpr const char* expected_tokens =
     "or a prepared state: view N, step N, method NAME";
 constexpr long max_wait_frames = 100000;  // wait:N beyond an hour of frames is a typo
 
-
 ScriptEvent key_event(Key key, int digit = 0) {
     ScriptEvent e;
     e.input.kind = Input::Kind::key;
@@ -153,8 +152,8 @@ std::vector<ScriptEvent> parse_script(const std::string& script, const std::stri
         i = end;
     }
     auto error = [&](size_t position, const std::string& token, const std::string& what) {
-        return std::invalid_argument(option + ": token " + std::to_string(position) + " '" +
-                                     token + "' " + what);
+        return std::invalid_argument(option + ": token " + std::to_string(position) + " '" + token +
+                                     "' " + what);
     };
     std::vector<ScriptEvent> events;
     for (size_t k = 0; k < tokens.size(); ++k) {
@@ -165,19 +164,19 @@ std::vector<ScriptEvent> parse_script(const std::string& script, const std::stri
                        [](unsigned char c) { return char(std::tolower(c)); });
         // The prepared state's words, each with its argument: view 2, step 14, method sphere
         // (or view:2, step:14, method:sphere as one word).
-        if (const size_t colon = t.find(':'); t == "view" || t == "step" || t == "method" ||
-                                              (colon != std::string::npos &&
-                                               (t.substr(0, colon) == "view" ||
-                                                t.substr(0, colon) == "step" ||
-                                                t.substr(0, colon) == "method"))) {
+        if (const size_t colon = t.find(':');
+            t == "view" || t == "step" || t == "method" ||
+            (colon != std::string::npos &&
+             (t.substr(0, colon) == "view" || t.substr(0, colon) == "step" ||
+              t.substr(0, colon) == "method"))) {
             const std::string word = colon == std::string::npos ? t : t.substr(0, colon);
             std::string arg = colon == std::string::npos ? "" : t.substr(colon + 1);
             if (colon == std::string::npos && k + 1 < tokens.size()) arg = tokens[++k];
             std::transform(arg.begin(), arg.end(), arg.begin(),
                            [](unsigned char c) { return char(std::tolower(c)); });
-            const bool number = !arg.empty() && arg.size() <= 7 &&
-                                std::all_of(arg.begin(), arg.end(),
-                                            [](char c) { return c >= '0' && c <= '9'; });
+            const bool number =
+                !arg.empty() && arg.size() <= 7 &&
+                std::all_of(arg.begin(), arg.end(), [](char c) { return c >= '0' && c <= '9'; });
             ScriptEvent e;
             if (word == "step") {
                 if (!number)
@@ -219,10 +218,9 @@ std::vector<ScriptEvent> parse_script(const std::string& script, const std::stri
             char* stop = nullptr;
             long n = arg.empty() ? 0 : std::strtol(arg.c_str(), &stop, 10);
             if (arg.empty() || stop != arg.c_str() + arg.size() || n < 1 || n > max_wait_frames)
-                throw error(
-                    position, token,
-                    "needs a whole number of frames from 1 to " + std::to_string(max_wait_frames) +
-                        ", as in wait:24 (one second)");
+                throw error(position, token,
+                            "needs a whole number of frames from 1 to " +
+                                std::to_string(max_wait_frames) + ", as in wait:24 (one second)");
             events.insert(events.end(), size_t(n), tick_event(script_frame_s));
             continue;
         }
@@ -246,9 +244,8 @@ std::vector<ScriptEvent> parse_script(const std::string& script, const std::stri
         if (colon != std::string::npos && name == "wheel") {
             auto v = parse_numbers(arg, 3);
             if (!v || ((*v)[2] != 1 && (*v)[2] != -1))
-                throw error(
-                    position, token,
-                    "needs a position and +1 (zoom in) or -1 (out), as in wheel:320,180,1");
+                throw error(position, token,
+                            "needs a position and +1 (zoom in) or -1 (out), as in wheel:320,180,1");
             ScriptEvent e = mouse_event(Input::Kind::wheel, vec2((*v)[0], (*v)[1]));
             e.input.wheel = int((*v)[2]);
             events.push_back(e);
@@ -645,8 +642,8 @@ struct CodeBlock {
     bool step_below = false;
 };
 
-CodeBlock layout_block(const Canvas& c, const Theme& t, const Steps& s, bool with_step,
-                       double cs, double row_k, double width, bool describe, bool values) {
+CodeBlock layout_block(const Canvas& c, const Theme& t, const Steps& s, bool with_step, double cs,
+                       double row_k, double width, bool describe, bool values) {
     CodeBlock b;
     b.cs = cs, b.row = cs * row_k;
     const double row = b.row;
@@ -655,8 +652,8 @@ CodeBlock layout_block(const Canvas& c, const Theme& t, const Steps& s, bool wit
         b.step = !s.pending.empty()      ? s.pending
                  : !s.step_label.empty() ? s.step_label
                                          : step_text(s);
-    b.step_below = !b.step.empty() &&
-                   c.text_width(b.title + "   " + b.step, t.small(), true) > width;
+    b.step_below =
+        !b.step.empty() && c.text_width(b.title + "   " + b.step, t.small(), true) > width;
     b.height = t.body() * 1.25 + row * 0.4 + (b.step_below ? t.body() * 1.15 : 0);
     for (size_t i = 0; i < s.code.size(); ++i) {
         const bool lit = int(i) == s.line;
@@ -668,7 +665,8 @@ CodeBlock layout_block(const Canvas& c, const Theme& t, const Steps& s, bool wit
     for (const auto& [name, value] : s.values) {
         const std::string v = name + " = " + value;
         const std::string both = joined.empty() ? v : joined + "   " + v;
-        if (!joined.empty() && c.code_width(both, cs) > width) b.values.push_back(joined), joined = v;
+        if (!joined.empty() && c.code_width(both, cs) > width)
+            b.values.push_back(joined), joined = v;
         else joined = both;
     }
     if (!joined.empty()) b.values.push_back(joined);
@@ -706,8 +704,8 @@ void draw_code_panel(Canvas& c, const Layout& L, const Theme& t, const Steps& s)
         double row_k;
         bool all_values;
     };
-    const Try tries[] = {{true, 1.45, true}, {false, 1.45, true}, {false, 1.25, true},
-                         {false, 1.2, false}};
+    const Try tries[] = {
+        {true, 1.45, true}, {false, 1.45, true}, {false, 1.25, true}, {false, 1.2, false}};
     for (const Try& k : tries) {
         for (double cs = code_size(t);; cs = std::max(floor, cs * 0.92)) {
             std::vector<CodeBlock> tried;
@@ -735,8 +733,8 @@ void draw_code_panel(Canvas& c, const Layout& L, const Theme& t, const Steps& s)
                    vec2(float(at.x + size.x - pad), float(y + pad * 0.3)), vec3(0.45f), 1);
             y += pad;
         }
-        const std::string title = b.step_below || b.step.empty() ? b.title
-                                                                   : b.title + "   " + b.step;
+        const std::string title =
+            b.step_below || b.step.empty() ? b.title : b.title + "   " + b.step;
         const double title_s = c.fit_size(title, t.body(), t.small(), width, true);
         c.text(vec2(float(at.x + pad), float(y + t.body())), title, title_s, heading_colour,
                Canvas::Align::left, true);
@@ -753,8 +751,7 @@ void draw_code_panel(Canvas& c, const Layout& L, const Theme& t, const Steps& s)
                 c.fill_rect(vec2(float(at.x + pad * 0.4), float(y - cs * 1.05)),
                             vec2(float(size.x - pad * 0.8), float(row)), lit_colour, 1.0);
             std::string shown = text;
-            if (lit && shown.size() >= 2 && shown[0] == ' ' && shown[1] == ' ')
-                shown[0] = '>';
+            if (lit && shown.size() >= 2 && shown[0] == ' ' && shown[1] == ' ') shown[0] = '>';
             c.code(vec2(float(at.x + pad), float(y)), shown, cs, lit ? vec3(0.05f) : vec3(0.92f),
                    lit);
         }
@@ -1242,18 +1239,23 @@ public:
             if (auto in = lab_.inspect(hover_)) draw_inspection(canvas_, theme, hover_, *in, stage);
         stage_box.reset();
         cairo_restore(canvas_.cr());
-        if (layout_.code_size.x > 0) draw_code_panel(canvas_, layout_, theme, s);
+        // The steps again, after the lab drew and inspected: what the code panel shows may
+        // follow the mouse (Lab 06's tile), and must be this frame's, not the last one's.
+        Steps now = steps();
+        if (now.code.empty() != s.code.empty() || (now.count > 0) != (s.count > 0)) now = s;
+        if (layout_.code_size.x > 0) draw_code_panel(canvas_, layout_, theme, now);
         if (layout_.timeline_size.x > 0)
-            draw_timeline(canvas_, layout_, theme, s, playing_, speed_,
+            draw_timeline(canvas_, layout_, theme, now, playing_, speed_,
                           typing_ == " " ? std::string("") + " " : typing_);
         if (!status_.empty() && clock_s_ < status_until_)
             hud += (hud.empty() ? "" : "   |   ") + status_;
         draw_hud_bar(canvas_, theme, hud, std::string(compare_name(compare_)) + " (Y/D)   H help");
-        if (help_) draw_help_with(canvas_, theme, o_.title, help_lines(s));
+        if (help_) draw_help_with(canvas_, theme, o_.title, help_lines(now));
         if (text_check_on())  // the debug check of tests: every text stays in its box
             for (const std::string& line : take_clipped_texts())
-                std::cerr << "clipped text (frame " << frames_ << (high_contrast_ ? ", high contrast" : "")
-                          << "): " << line << std::endl;
+                std::cerr << "clipped text (frame " << frames_
+                          << (high_contrast_ ? ", high contrast" : "") << "): " << line
+                          << std::endl;
         if (record && !o_.record_dir.empty()) {
             char name[32];
             std::snprintf(name, sizeof name, "frame_%04d.png", frames_);
@@ -1323,8 +1325,9 @@ private:
             if (v == e.name || v.rfind(e.name, 0) == 0) return int(i) + 1;
         }
         throw std::invalid_argument("view '" + e.name + "': " +
-                                    (views.empty() ? std::string("this lab's views have numbers only")
-                                                   : "this lab's views are " + list));
+                                    (views.empty()
+                                         ? std::string("this lab's views have numbers only")
+                                         : "this lab's views are " + list));
     }
 
     /// Shows the lab's method `name` (or the only one it starts); throws naming them.

@@ -186,17 +186,17 @@ struct ScriptEvent {
         go_to,  ///< G: type a step number, Enter
         digit,  ///< 0..9 (a digit key; a view digit unless typing a step number)
         enter,
-        play,    ///< P
-        slower,  ///< [
-        faster,  ///< ]
-        hover,   ///< move:X,Y (the inspector)
-        view,    ///< view N / view NAME: the lab's view (its digit key)
+        play,     ///< P
+        slower,   ///< [
+        faster,   ///< ]
+        hover,    ///< move:X,Y (the inspector)
+        view,     ///< view N / view NAME: the lab's view (its digit key)
         go_step,  ///< step N: the timeline at step N, once the view's steps are recorded
-        method   ///< method NAME: the lab's method of that name (Lab::set_method)
+        method    ///< method NAME: the lab's method of that name (Lab::set_method)
     } action = Action::input;
     int digit = 0;     ///< for digit and view (0: by name), and step N
     std::string name;  ///< for view NAME and method NAME
-    Input input;  ///< for Action::input; `tick` and each frame of `wait:N` are Kind::tick
+    Input input;       ///< for Action::input; `tick` and each frame of `wait:N` are Kind::tick
 };
 
 /// Parses a script (see WindowOptions::script) into events, one per frame (`wait:N` gives N);

@@ -114,8 +114,9 @@ Shot render_shot(const Scene& scene, Camera cam) {
     // same path (eval_tree), on every 4th pixel each way, first.
     Camera sample = cam;
     sample.width = std::max(1, cam.width / 4), sample.height = std::max(1, cam.height / 4);
-    engine_part([&] { render([&](vec3 p) { return eval_tree(root, p, engine_ops()); }, sample, ts); },
-                double(cam.width) * cam.height / (double(sample.width) * sample.height));
+    engine_part(
+        [&] { render([&](vec3 p) { return eval_tree(root, p, engine_ops()); }, sample, ts); },
+        double(cam.width) * cam.height / (double(sample.width) * sample.height));
     s.yours = student_part([&] {
         return render(
             [&](vec3 p) {

@@ -577,9 +577,8 @@ int program(const LabOptions& o) {
         return settings_key(st.field, st.s) + fmt(v.ray.origin.x, " o %.9g") +
                fmt(v.ray.origin.y, " %.9g") + fmt(v.ray.origin.z, " %.9g") +
                fmt(v.ray.dir.x, " d %.9g") + fmt(v.ray.dir.y, " %.9g") + fmt(v.ray.dir.z, " %.9g") +
-               " " + std::to_string(int(b.size.x)) + "x" +
-               std::to_string(int(b.size.y)) + fmt(st.zoom, " zoom %.6g") +
-               fmt(st.focus.x, " at %.9g") + fmt(st.focus.y, " %.9g");
+               " " + std::to_string(int(b.size.x)) + "x" + std::to_string(int(b.size.y)) +
+               fmt(st.zoom, " zoom %.6g") + fmt(st.focus.x, " at %.9g") + fmt(st.focus.y, " %.9g");
     };
     auto want_ray = [&](const Stage& stage) {
         v.settings = st.s;
@@ -589,8 +588,8 @@ int program(const LabOptions& o) {
         const float zoom = st.zoom;
         const vec2 focus = st.focus;
         const int passes = progressive_passes(int(b.size.x / 2), int(b.size.y / 2));
-        ray_job.want(ray_key(stage), {"recording both marches", "lab02.t1 lab02.t2"},
-                     passes, [f, rv, b, passes, zoom, focus](int pass) {
+        ray_job.want(ray_key(stage), {"recording both marches", "lab02.t1 lab02.t2"}, passes,
+                     [f, rv, b, passes, zoom, focus](int pass) {
                          return record_ray(f, rv, b.size, progressive_divisor(pass, passes), zoom,
                                            focus);
                      });
@@ -609,16 +608,15 @@ int program(const LabOptions& o) {
         const bool reference = stage.compare == Compare::reference,
                    difference = stage.compare == Compare::difference;
         const bool stood_in = r->engine_stood_in[0] || r->engine_stood_in[1];
-        std::string whose = reference ? "the engine's"
-                            : stood_in
-                                ? std::string("engine — ") +
-                                      (r->engine_stood_in[0] && r->engine_stood_in[1]
-                                           ? "lab02.t1 and t2 are"
-                                       : r->engine_stood_in[0] ? "lab02.t1 is"
-                                                               : "lab02.t2 is") +
-                                      " not done yet"
-                            : difference ? "yours (dots), the engine's (rings)"
-                                         : "yours";
+        std::string whose =
+            reference  ? "the engine's"
+            : stood_in ? std::string("engine — ") +
+                             (r->engine_stood_in[0] && r->engine_stood_in[1] ? "lab02.t1 and t2 are"
+                              : r->engine_stood_in[0]                        ? "lab02.t1 is"
+                                                                             : "lab02.t2 is") +
+                             " not done yet"
+            : difference ? "yours (dots), the engine's (rings)"
+                         : "yours";
         fit_text(c, t, stage.at + vec2(float(t.small() * 0.7), float(t.body() * 1.15)),
                  "fixed steps and sphere tracing on one ray: " + whose +
                      (ray_job.finished() ? "" : "   refining…"),
@@ -642,8 +640,8 @@ int program(const LabOptions& o) {
                     c.circle(to_px(r->engine[m][i].t, 0), 7.0 * t.scale, vec3(0.0f, 0.45f, 0.95f),
                              lw);
             draw_samples(
-                c, samples, shown, m == 1, [&](float tt) { return to_px(tt, 0); }, px, lw,
-                t.scale, m == 1 ? vec3(0.1f) : kFixedColour);
+                c, samples, shown, m == 1, [&](float tt) { return to_px(tt, 0); }, px, lw, t.scale,
+                m == 1 ? vec3(0.1f) : kFixedColour);
         }
         cairo_restore(c.cr());
         // |d| against the evaluation number, both marchers.
@@ -728,8 +726,8 @@ int program(const LabOptions& o) {
         }
         s.description =
             (s.at < at ? "Stopped at evaluation " : "Evaluation ") + std::to_string(s.count) +
-            ", the last: the march stops, " + kit::stop_reason_name(res.reason) + " at t = " +
-            fmt(res.t, "%.5g") +
+            ", the last: the march stops, " + kit::stop_reason_name(res.reason) +
+            " at t = " + fmt(res.t, "%.5g") +
             (res.reason == StopReason::miss ? " (t_max " + fmt(st.s.t_max, "%.3g") + ")" : "") +
             ".";
         return s;

@@ -117,21 +117,20 @@ int program(const LabOptions& o) {
             const ivec2 px = glm::max(ivec2(b.size / 2.0f), ivec2(8));  // half size, shown enlarged
             const int point = s.point_index;
             const FdMethod m = s.method;
-            recorded.want(scene.name + " " + std::to_string(point) + " " + fd_method_name(m) + " " +
-                              std::to_string(s.h_exponent) + " " + std::to_string(px.x) + "x" +
-                              std::to_string(px.y),
-                          {"recording your normal", lab03::task_of(m)}, 1, [=](int) {
-                              // Central and forward differences side by side on one timeline.
-                              lab03::StepData d = lab03::compute_steps(scene, point, m, h, px);
-                              if (m != FdMethod::tetrahedron)
-                                  d.beside = std::make_shared<const lab03::StepData>(
-                                      lab03::compute_steps(scene, point,
-                                                           m == FdMethod::central
-                                                               ? FdMethod::forward
-                                                               : FdMethod::central,
-                                                           h, ivec2(8)));
-                              return d;
-                          });
+            recorded.want(
+                scene.name + " " + std::to_string(point) + " " + fd_method_name(m) + " " +
+                    std::to_string(s.h_exponent) + " " + std::to_string(px.x) + "x" +
+                    std::to_string(px.y),
+                {"recording your normal", lab03::task_of(m)}, 1, [=](int) {
+                    // Central and forward differences side by side on one timeline.
+                    lab03::StepData d = lab03::compute_steps(scene, point, m, h, px);
+                    if (m != FdMethod::tetrahedron)
+                        d.beside = std::make_shared<const lab03::StepData>(lab03::compute_steps(
+                            scene, point,
+                            m == FdMethod::central ? FdMethod::forward : FdMethod::central, h,
+                            ivec2(8)));
+                    return d;
+                });
             return;
         }
         const ivec2 px = lab03::image_layout(st).pixels;

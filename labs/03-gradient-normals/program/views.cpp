@@ -684,7 +684,8 @@ StepData compute_steps(const Scene& scene, int point, FdMethod m, float h, ivec2
     StepData d;
     d.p = points[size_t(point) % points.size()], d.h = h, d.method = m;
     const vec3 p = d.p;
-    d.engine = engine_part([&] { return record(prog, [&](const Sdf& f) { return fd_normal(m, f, p, h); }); });
+    d.engine = engine_part(
+        [&] { return record(prog, [&](const Sdf& f) { return fd_normal(m, f, p, h); }); });
     d.yours = student_part(
         [&] { return record(prog, [&](const Sdf& f) { return student_normal(m, f, p, h); }); });
     d.exact = exact_normal(prog, p);
@@ -754,8 +755,8 @@ void draw_steps(Canvas& cv, const Stage& st, const StepData& d, int at) {
     const Run& r = d.shown(c);
     const bool yours_done = d.yours.unfinished.empty();
     const bool both = c == Compare::difference && yours_done;
-    const int longest = int(
-        std::max(r.evals.size(), d.beside ? d.beside->shown(c).evals.size() : size_t(0)));
+    const int longest =
+        int(std::max(r.evals.size(), d.beside ? d.beside->shown(c).evals.size() : size_t(0)));
     at = std::clamp(at, 0, longest);
     std::string whose = c == Compare::reference ? "engine (kit::fd_normal)"
                         : !yours_done ? "engine — " + d.yours.unfinished + " is not done yet"
@@ -837,13 +838,13 @@ void draw_steps(Canvas& cv, const Stage& st, const StepData& d, int at) {
         // on two rows, the value under its point.
         std::vector<std::string> rows{line};
         const double room = st.at.x + st.size.x - x - pad;
-        if (const size_t colon = line.find(": "); cv.code_width(line, fs) > room &&
-                                                   colon != std::string::npos)
+        if (const size_t colon = line.find(": ");
+            cv.code_width(line, fs) > room && colon != std::string::npos)
             rows = {line.substr(0, colon + 1), "   " + line.substr(colon + 2)};
         if (i + 1 == at)
             cv.fill_rect({x - 4, float(y - fs)},
-                         vec2(float(st.at.x + st.size.x - x), float(row * rows.size())),
-                         t.accent(), 0.25);
+                         vec2(float(st.at.x + st.size.x - x), float(row * rows.size())), t.accent(),
+                         0.25);
         for (const std::string& part : rows) {
             cv.code({x, y}, part, fs, shown ? t.ink() : t.muted());
             y += float(row);

@@ -99,8 +99,8 @@ struct StepData {
     Run yours, engine;
     std::optional<vec3> exact;
     kit::SlicePlane plane;
-    kit::Image values;                        ///< f on the slice (1 channel), for the inspector
-    kit::Image slice;                         ///< RGB, the field with iso-lines every h
+    kit::Image values;  ///< f on the slice (1 channel), for the inspector
+    kit::Image slice;   ///< RGB, the field with iso-lines every h
     /// The other difference method at the same point and h (central beside forward), stepped
     /// on the same timeline; null for the tetrahedron.
     std::shared_ptr<const StepData> beside;
