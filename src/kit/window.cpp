@@ -1459,6 +1459,9 @@ std::string event_name(const ScriptEvent& e) {
     case A::step: return "space";
     case A::step_back: return "backspace";
     case A::hover: return "move";
+    case A::view: return "view " + (e.name.empty() ? std::to_string(e.digit) : e.name);
+    case A::go_step: return "step " + std::to_string(e.digit);
+    case A::method: return "method " + e.name;
     default: break;
     }
     static const char* names[] = {"input", "h",     "s",         "f",    "esc", "c", "y",

@@ -236,9 +236,16 @@ const char* scene_story(const std::string& name) {
     return "The opening scene, from the engine's catalogue; Space goes on to the tasks' scenes.";
 }
 
+/// A step of the timeline: a scene of the timeline and the function of its task the code panel
+/// lights (an index into function_names(); -1 for the opening scene, which lists them all).
+struct Stop {
+    int scene = 0, function = -1;
+};
+
 struct WindowState {
-    std::vector<std::string> scenes;  ///< the timeline: the opening scene, then t1 ... t4
-    int at = 0;                       ///< the step: the scene shown
+    std::vector<std::string> scenes;  ///< the opening scene, then t1 ... t4
+    std::vector<Stop> stops;          ///< the timeline: the opening, then each task's functions
+    int at = 0;                       ///< the step: an index into stops
     Scene scene;
     View view = View::render;
     float slice_z = 0.0f;
@@ -286,10 +293,20 @@ int program(const LabOptions& o) {
     w.scenes = {opens_on_task ? std::string(kInfo.default_scene) : s0.scene.name};
     for (const std::string& t : tasks) w.scenes.push_back(t);
     auto found = std::find(w.scenes.begin(), w.scenes.end(), s0.scene.name);
-    const int first = found == w.scenes.end() ? 0 : int(found - w.scenes.begin());
+    const int first_scene = found == w.scenes.end() ? 0 : int(found - w.scenes.begin());
+    w.stops = {{0, -1}};
+    for (int k = 1; k < int(w.scenes.size()); ++k)
+        for (size_t i = 0; i < function_names().size(); ++i)
+            if (function_task(i) == "lab01.t" + std::to_string(k)) w.stops.push_back({k, int(i)});
+    int first = 0;
+    while (first + 1 < int(w.stops.size()) && w.stops[size_t(first)].scene < first_scene) ++first;
+    // A step to another function of the same scene keeps the scene, its camera and the slice.
     auto go_to = [&](int n) {
+        const int from = w.stops[size_t(w.at)].scene, to = w.stops[size_t(n)].scene;
+        const bool again = to == from && !w.scene.name.empty();
         w.at = n;
-        w.scene = n == first ? s0.scene : sized(lab_scene(w.scenes[size_t(n)]), o);
+        if (again) return;
+        w.scene = to == first_scene ? s0.scene : sized(lab_scene(w.scenes[size_t(to)]), o);
         w.centre = vec2(0.0f), w.half_h = 2.25f;
     };
     go_to(first);
@@ -343,6 +360,7 @@ int program(const LabOptions& o) {
                 notify("slice z = " + fmt(w.slice_z, "%.2f") +
                        (slice ? "" : " (the slice views show it: Tab)"));
             } else if (in.key == Key::reset) {
+                w.scene.name.clear();  // the scene as it opened, camera and all
                 go_to(first), w.view = View::render, w.slice_z = 0;
                 notify("reset: the opening scene, its camera, z = 0");
             } else if (in.key == Key::left || in.key == Key::right) {
@@ -486,14 +504,18 @@ int program(const LabOptions& o) {
 
     lab.steps = [&]() {
         Steps s;
-        s.count = int(w.scenes.size()) - 1;
+        s.count = int(w.stops.size()) - 1;
         s.at = w.at;
-        s.unit = "one task's scene (step 0: the opening scene)";
-        const std::string& name = w.scenes[size_t(w.at)];
+        s.unit = "one function of a task, in its task's scene (step 0: the opening scene)";
+        const Stop stop = w.stops[size_t(w.at)];
+        const std::string& name = w.scenes[size_t(stop.scene)];
         s.description = scene_story(name);
+        if (stop.function >= 0)
+            s.description +=
+                std::string(" The lit line: ") + function_names()[size_t(stop.function)] + ".";
         const std::vector<bool> used = used_functions(w.scene.root);
         const bool probed = probe.finished();
-        const std::string task = w.at == 0 ? "" : "lab01.t" + std::to_string(w.at);
+        const std::string task = stop.scene == 0 ? "" : "lab01.t" + std::to_string(stop.scene);
         s.code_title = task.empty() ? "scene '" + name + "' calls" : task + ": " + name;
         for (size_t i = 0; i < used.size(); ++i) {
             const bool mine = task.empty() ? used[i] : function_task(i) == task;
@@ -503,18 +525,22 @@ int program(const LabOptions& o) {
                                       : student_mix().yours[i] ? "yours"
                                                                : "engine (not done yet)";
             if (!task.empty()) {
+                if (int(i) == stop.function) s.line = int(s.code.size());  // its first line
                 for (const std::string& line : formula(fn)) s.code.push_back(line);
                 s.values.push_back({fn, whose});
             } else {
                 s.code.push_back(fn + " (" + function_task(i).substr(6) + "): " + whose);
             }
         }
-        s.line = task.empty() ? -1 : 0;  // a task: its first function; the opening: a list
-        return s;
+        return s;  // the opening scene lists the functions it calls, none lit
     };
     lab.seek = [&](int n) {
+        const std::string before = w.scene.name;
         go_to(n);
-        notify("scene " + w.scene.name);
+        const int fn = w.stops[size_t(w.at)].function;
+        notify(w.scene.name != before || fn < 0
+                   ? "scene " + w.scene.name
+                   : std::string("function ") + function_names()[size_t(fn)]);
     };
 
     lab.inspect = [&](vec2 p) -> std::optional<Inspection> {

@@ -387,6 +387,11 @@ int program(const LabOptions& o) {
         st.at = std::min(s.depth, deepest);
         st.unit = "one level of subdivision: every tile cut in four, each pruned from its parent";
         st.code = code;
+        // The line lit is what the rule did to the tile shown (hovered, else the longest): its
+        // interval decided it (line 2), branches were dropped (7), or both are kept (6).
+        auto line_for = [&](bool decided, bool pruned) {
+            return st.at == 0 && !decided ? 2 : decided ? 2 : pruned ? 7 : 6;
+        };
         st.line = st.at == 0 ? 2 : 8;
         if (s.prospero) {
             st.code_title = "pruning, per tile (lab06.t3)";
@@ -414,6 +419,7 @@ int program(const LabOptions& o) {
                                                                  : "undecided"});
                 st.values.push_back({"length", std::to_string(t->length) + " of " +
                                                    std::to_string(v->tape.size())});
+                st.line = line_for(t->state != kit::Tile2D::ambiguous, t->length < v->tape.size());
             } else {
                 st.values.push_back({"tile", "(hover a tile)"});
             }
@@ -454,6 +460,7 @@ int program(const LabOptions& o) {
                                                " pruned"});
         st.values.push_back(
             {"length", std::to_string(t.length) + " of " + std::to_string(L->full_length)});
+        st.line = line_for(t.range.lo > 0 || t.range.hi < 0, t.length < L->full_length);
         if (mine && L->engine_tiles[pick].length != t.length)
             st.values.push_back(
                 {"engine", std::to_string(L->engine_tiles[pick].length) + " (differs)"});
