@@ -345,7 +345,9 @@ void allocate(const ExprInstr* code, size_t n, const int* known_last_use, Worksp
     w.regs.reserve(size_t(w.registers) * kBatch);
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// (Not under ThreadSanitizer: the ifunc resolvers of target_clones run before its runtime is
+// up and crash in its instrumentation; the default path is used there.)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define KIT_RENDER2D_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define KIT_RENDER2D_CLONES

@@ -506,7 +506,7 @@ int program(const LabOptions& o) {
         Steps s;
         s.count = int(w.stops.size()) - 1;
         s.at = w.at;
-        s.unit = "one function of a task, in its task's scene (step 0: the opening scene)";
+        s.unit = "a task's function, in its scene";
         const Stop stop = w.stops[size_t(w.at)];
         const std::string& name = w.scenes[size_t(stop.scene)];
         s.description = scene_story(name);

@@ -615,11 +615,10 @@ int program(const LabOptions& o) {
                               : r->engine_stood_in[0]                        ? "lab02.t1 is"
                                                                              : "lab02.t2 is") +
                              " not done yet"
-            : difference ? "yours (dots), the engine's (rings)"
+            : difference ? "yours (dots), engine (rings)"
                          : "yours";
         fit_text(c, t, stage.at + vec2(float(t.small() * 0.7), float(t.body() * 1.15)),
-                 "fixed steps and sphere tracing on one ray: " + whose +
-                     (ray_job.finished() ? "" : "   refining…"),
+                 "one ray, both marchers: " + whose + (ray_job.finished() ? "" : "   refining…"),
                  t.body(), box.size.x, t.ink(), true);
         c.image(r->colour, box.at, box.size);
         const kit::SlicePlane& plane = r->plane;

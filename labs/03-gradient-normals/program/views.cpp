@@ -872,9 +872,10 @@ void draw_steps(Canvas& cv, const Stage& st, const StepData& d, int at) {
         const Run& other = d.beside->shown(c);
         const std::string name = fd_method_name(d.beside->method);
         if (at >= int(other.evals.size())) {
-            say(name + ": n = " + short_normal(other.n), kBeside);
+            say(name + " (squares):", kBeside);
+            say("n = " + short_normal(other.n), kBeside);
             const float err = angle_or_nan(other.n, d.exact);
-            if (!std::isnan(err)) say(name + ": error " + fmt(err, "%.3g") + " deg", kBeside);
+            if (!std::isnan(err)) say("error " + fmt(err, "%.3g") + " degrees", kBeside);
         } else {
             say(name + ": squares", kBeside);
         }

@@ -729,14 +729,17 @@ Marched march(const Setup& s, Method m) {
     r.any_yours = !none_yours(m, r.parts);
     r.missing = unfinished(m);
     const Parts e = engine_parts();
-    r.g = s.corners(r.parts), r.ge = s.corners(e);
+    // The engine's work first, then yours, each timed for the "has not returned" banner.
+    r.ge = kit::engine_part([&] { return s.corners(e); });
+    r.g = kit::student_part([&] { return s.corners(r.parts); });
     const size_t n = size_t(s.cells) * size_t(s.cells);
     r.yours.reserve(n), r.engine.reserve(n), r.crossed.reserve(n), r.differ.reserve(n);
     for (int iy = 0; iy < s.cells; ++iy) {
         kit::cancel_point();  // your per-cell functions run here: a row at a time
         for (int ix = 0; ix < s.cells; ++ix) {
-            r.engine.push_back(run_cell(s, r.ge, ix, iy, m, e));
-            r.yours.push_back(run_cell(s, r.g, ix, iy, m, r.parts));
+            r.engine.push_back(kit::engine_part([&] { return run_cell(s, r.ge, ix, iy, m, e); }));
+            r.yours.push_back(
+                kit::student_part([&] { return run_cell(s, r.g, ix, iy, m, r.parts); }));
             r.dropped += r.yours.back().dropped;
             std::array<double, 4> fd{r.ge.at(ix, iy), r.ge.at(ix + 1, iy), r.ge.at(ix + 1, iy + 1),
                                      r.ge.at(ix, iy + 1)};
@@ -775,8 +778,8 @@ FieldPictures field_pictures(const Setup& s, dvec2 lo, dvec2 hi, ivec2 px) {
         out = std::make_shared<kit::Canvas>(px.x, px.y);  // uploaded here, copied when drawn
         out->image(rgb, vec2(0.0f), vec2(px));
     };
-    picture(engine_parts(), f.engine, f.engine_f);
-    if (f.yours_done) picture(yours, f.yours, f.yours_f);
+    kit::engine_part([&] { picture(engine_parts(), f.engine, f.engine_f); });
+    if (f.yours_done) kit::student_part([&] { picture(yours, f.yours, f.yours_f); });
     return f;
 }
 

@@ -184,13 +184,14 @@ March make_march(const std::string& scene, int n) {
     m.hi =
         m.lo + m.spacing * vec3(float(f.grid.nx - 1), float(f.grid.ny - 1), float(f.grid.nz - 1));
     m.iso = f.settings.iso, m.flip = f.settings.outside == kit::Outside::below;
-    m.engine = lab05::record_march(f, lab05::engine_steps());
+    // The engine first, then yours: the "has not returned" banner times yours against it.
+    m.engine = kit::engine_part([&] { return lab05::record_march(f, lab05::engine_steps()); });
     const lab05::Steps mine = lab05::mixed_steps();
     if (!mine.any_yours) {
         m.not_yours = "lab05.t1-t3 not done yet";
     } else {
         try {
-            m.yours = lab05::record_march(f, mine);
+            m.yours = kit::student_part([&] { return lab05::record_march(f, mine); });
             m.who = mine.brief;
         } catch (const std::exception& e) {  // (kit::Cancelled is no exception: it passes)
             m.not_yours = e.what();

@@ -182,8 +182,12 @@ SliceLevel make_level(const Scene& scene, const SlicePlane& plane, int depth, in
     const Image& reference = *shared_reference;
     const lab06::StudentRules student = lab06::student_rules();
     L.unfinished = student.unfinished, L.who = student.who;
-    lab06::Quadtree engine(program, plane, n, nullptr);
-    while (int(engine.levels.size()) <= L.depth) engine.refine();
+    // The engine's quadtree first, then yours, each timed for the "has not returned" banner.
+    lab06::Quadtree engine = kit::engine_part([&] {
+        lab06::Quadtree q(program, plane, n, nullptr);
+        while (int(q.levels.size()) <= L.depth) q.refine();
+        return q;
+    });
     L.full_length = program.size(), L.full_primitives = lab06::primitive_count(engine.full.code);
     const ColorScale scale = lab06::length_scale(program.size());
     L.engine_run = lab06::run_level(engine, L.depth, reference);
@@ -199,8 +203,11 @@ SliceLevel make_level(const Scene& scene, const SlicePlane& plane, int depth, in
             L.field.set_rgb(t.x0, y, L.field.rgb(t.x0, y) * 0.35f);
     }
     if (!student.unfinished.empty()) return L;
-    lab06::Quadtree yours(program, plane, n, &student.rules);
-    while (int(yours.levels.size()) <= L.depth) yours.refine();
+    lab06::Quadtree yours = kit::student_part([&] {
+        lab06::Quadtree q(program, plane, n, &student.rules);
+        while (int(q.levels.size()) <= L.depth) q.refine();
+        return q;
+    });
     L.yours_run = lab06::run_level(yours, L.depth, reference);
     L.yours = lab06::length_image(yours, L.depth, L.yours_run, scale);
     L.yours_tiles = tile_infos(yours.levels[size_t(L.depth)]);

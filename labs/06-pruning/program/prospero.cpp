@@ -3,6 +3,8 @@
 // program lengths per tile.
 #include "prospero.hpp"
 
+#include "kit/background.hpp"
+
 #include "kit/colormap.hpp"
 #include "kit/slice.hpp"
 
@@ -19,15 +21,20 @@ ProsperoView::ProsperoView(const kit::Expression& e, std::string scene_name, int
 ProsperoView::ProsperoView(const kit::ExprTape& t, std::string scene_name, int size)
     : n(size), name(std::move(scene_name)), tape(t) {
     const int levels = std::min(kLevels, int(std::log2(double(std::max(n, 1)))));
-    engine = kit::quadtree2d(tape, n, levels);
     kit::Render2DSettings s;
     s.size = n, s.prune = false, s.field = true;
-    reference = kit::render2d(tape, s);
+    // The engine's work first, then yours, each timed for the "has not returned" banner.
+    kit::engine_part([&] {
+        engine = kit::quadtree2d(tape, n, levels);
+        reference = kit::render2d(tape, s);
+    });
     wrong = kit::Image(n, n, 1);
     if (!student.unfinished.empty()) return;
-    yours = kit::quadtree2d(tape, n, levels, &student.rules);
     s.prune = true, s.rules = &student.rules;
-    const kit::Render2D mine = kit::render2d(tape, s);
+    const kit::Render2D mine = kit::student_part([&] {
+        yours = kit::quadtree2d(tape, n, levels, &student.rules);
+        return kit::render2d(tape, s);
+    });
     for (size_t i = 0; i < mine.field.size(); ++i)
         if (std::memcmp(&mine.field[i], &reference.field[i], sizeof(float)) != 0) {
             ++yours_wrong;
