@@ -308,7 +308,11 @@ double Canvas::fit_size(const std::string& s, double size, double min_size, doub
                         bool bold) const {
     const double w = text_width(s, size, bold);
     if (w <= width || w <= 0) return size;
-    return std::max(min_size, size * width / w);
+    // Widths are not quite proportional to the size (hinting): a few steps down to be sure.
+    double fitted = size * width / w;
+    for (int i = 0; i < 8 && fitted > min_size && text_width(s, fitted, bold) > width; ++i)
+        fitted *= 0.98;
+    return std::max(min_size, fitted);
 }
 
 double Canvas::text_width(const std::string& s, double size, bool bold) const {
