@@ -57,7 +57,7 @@ std::string restart_program(const std::vector<std::string>& extra) {
     if (was.empty()) return "the program's command line is not known (set_program_arguments)";
     std::vector<std::string> args{was[0]};
     for (size_t i = 1; i < was.size(); ++i) {
-        if (was[i] == "--replay" || was[i] == "--window") {
+        if (was[i] == "--replay" || was[i] == "--window" || was[i] == "--start") {
             ++i;  // and its value
             continue;
         }

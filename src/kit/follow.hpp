@@ -35,8 +35,9 @@ private:
 
 /// The command line the program was started with (run_lab_main keeps it), for restart_program.
 void set_program_arguments(int argc, char** argv);
-/// Runs this program again in this process (exec), with its command line less any --replay
-/// and --window and their values, plus `extra`. Returns only when that failed, with why.
+/// Runs this program again in this process (exec), with its command line less any --replay,
+/// --window and --start and their values (the replayed events hold --start's), plus `extra`.
+/// Returns only when that failed, with why.
 std::string restart_program(const std::vector<std::string>& extra);
 
 }  // namespace kit

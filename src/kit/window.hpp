@@ -87,6 +87,13 @@ struct Steps {
     std::vector<std::string> code;  ///< the algorithm as the lecture writes it
     int line = -1;                  ///< the line the current step is on (lit), or -1
     std::vector<std::pair<std::string, std::string>> values;  ///< its variables: {"t", "1.25"}
+    /// Other methods stepped on the same timeline, shown below this one in the code panel,
+    /// each with its own step (at / count), lit line and values: fixed steps beside sphere
+    /// tracing on one ray. The timeline is this Steps' (count: the longest of them).
+    std::vector<Steps> beside;
+    /// With beside: this method's own step, "step 14 / 21", for its block's title (the
+    /// timeline's count is the longest method's). Empty: step at / count.
+    std::string step_label;
 };
 
 /// What the inspector shows under the cursor: a marker there and lines of values.
@@ -103,7 +110,8 @@ struct WindowOptions {
     /// Scripted input, replacing the keyboard: whitespace-separated events, one per frame:
     /// space backspace home end enter g p [ ] r tab + - h s f c y d esc left right up down,
     /// 0..9 (a number gives its digits), click:X,Y drag:X,Y release:X,Y move:X,Y wheel:X,Y,N,
-    /// tick, wait:N (N ticks). Before each frame the run waits for the background work the
+    /// tick, wait:N (N ticks); and the prepared state's words: view N (or its name), step N,
+    /// method NAME. Before each frame the run waits for the background work the
     /// event started, so each recorded frame shows its final picture. Errors name the bad
     /// token and its position.
     std::string script;
@@ -120,6 +128,9 @@ struct WindowOptions {
     std::function<std::string()> check_follow;
     /// Events applied before the first frame, in the script's words (--replay).
     std::string replay;
+    /// --start "view 2 step 14 method sphere": the prepared state the window opens at, in the
+    /// words of a script (parse_script), played before the first frame is shown.
+    std::string start;
 };
 
 /// Play (P) advances the timeline this many steps a second at first; [ and ] halve and double.
@@ -143,6 +154,13 @@ struct Lab {
     /// True while the lab animates (balls moving): the window then sends a Kind::tick at
     /// about 60 frames a second. Otherwise it draws only when something changed.
     std::function<bool()> animating;
+    /// The prepared state's words (--start, scripts). `view 2` or `view slice`: the lab's
+    /// views by number (from 1) or name; set_view(index from 0) shows one, or, when empty,
+    /// view N is the digit key N. `method sphere`: set_method(index into methods).
+    std::vector<std::string> views;
+    std::function<void(int)> set_view;
+    std::vector<std::string> methods;
+    std::function<void(int)> set_method;
 };
 
 /// A short message in the HUD for two seconds ("epsilon 2e-4", "dt at its smallest, 0.001"):
@@ -176,13 +194,17 @@ struct ScriptEvent {
         go_to,  ///< G: type a step number, Enter
         digit,  ///< 0..9 (a digit key; a view digit unless typing a step number)
         enter,
-        play,    ///< P
-        slower,  ///< [
-        faster,  ///< ]
-        hover    ///< move:X,Y (the inspector)
+        play,     ///< P
+        slower,   ///< [
+        faster,   ///< ]
+        hover,    ///< move:X,Y (the inspector)
+        view,     ///< view N / view NAME: the lab's view (its digit key)
+        go_step,  ///< step N: the timeline at step N, once the view's steps are recorded
+        method    ///< method NAME: the lab's method of that name (Lab::set_method)
     } action = Action::input;
-    int digit = 0;
-    Input input;  ///< for Action::input; `tick` and each frame of `wait:N` are Kind::tick
+    int digit = 0;     ///< for digit and view (0: by name), and step N
+    std::string name;  ///< for view NAME and method NAME
+    Input input;       ///< for Action::input; `tick` and each frame of `wait:N` are Kind::tick
 };
 
 /// Parses a script (see WindowOptions::script) into events, one per frame (`wait:N` gives N);
@@ -191,6 +213,8 @@ struct ScriptEvent {
 std::vector<ScriptEvent> parse_script(const std::string& script);
 /// The event in the script's words: parse_script(script_token(e)) gives e back.
 std::string script_token(const ScriptEvent& e);
+/// The same, with errors naming `option` ("--start: token 3 'vew' is not an event; ...").
+std::vector<ScriptEvent> parse_script(const std::string& script, const std::string& option);
 
 /// Where a mouse position in window coordinates falls on the canvas, when the canvas is shown
 /// centred with its aspect kept (letterboxed) in a window of `window` coordinates whose

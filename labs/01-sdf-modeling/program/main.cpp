@@ -110,12 +110,21 @@ Shot render_shot(const Scene& scene, Camera cam) {
     const TraceHealth health = trace_health(s.engine, ts, cam);
     if (!health.ok()) s.hint = health.hint();
     const Node& root = scene.root;
-    s.yours = render(
-        [&](vec3 p) {
-            cancel_point();  // your functions are slow: a tile may take long; Esc must not wait
-            return eval_tree(root, p, mix.ops);
-        },
-        cam, ts);
+    // The "has not returned" banner measures your functions against the engine's through the
+    // same path (eval_tree), on every 4th pixel each way, first.
+    Camera sample = cam;
+    sample.width = std::max(1, cam.width / 4), sample.height = std::max(1, cam.height / 4);
+    engine_part(
+        [&] { render([&](vec3 p) { return eval_tree(root, p, engine_ops()); }, sample, ts); },
+        double(cam.width) * cam.height / (double(sample.width) * sample.height));
+    s.yours = student_part([&] {
+        return render(
+            [&](vec3 p) {
+                cancel_point();  // your functions are slow: a tile may take long; Esc must not wait
+                return eval_tree(root, p, mix.ops);
+            },
+            cam, ts);
+    });
     s.diff = difference_heatmap(s.yours.shaded, s.engine.shaded, 4.0f, &s.diff_scale);
     for (size_t i = 0; i < s.yours.shaded.pixels.size(); i += 3)
         s.pixels_differ += s.yours.shaded.pixels[i] != s.engine.shaded.pixels[i] ||
@@ -158,12 +167,23 @@ FieldSlice slice_field(const Scene& scene, SlicePlane plane, ivec2 size) {
     Program reference(root);
     for (int k = 0; k < 2; ++k) s.f[k] = Image(size.x, size.y, 1), s.grad[k] = s.f[k];
     sample_with_gradient(reference, plane, s.f[1], s.grad[1]);
-    sample_with_gradient(
-        [&](vec3 p) {
-            cancel_point();
-            return eval_tree(root, p, mix.ops);
-        },
-        plane, s.f[0], s.grad[0]);
+    {  // the banner's measure, as in render_shot: the engine's functions on every 4th pixel
+        Image f(std::max(1, size.x / 4), std::max(1, size.y / 4), 1), g = f;
+        engine_part(
+            [&] {
+                sample_with_gradient([&](vec3 p) { return eval_tree(root, p, engine_ops()); },
+                                     plane, f, g);
+            },
+            double(size.x) * size.y / (double(f.width) * f.height));
+    }
+    student_part([&] {
+        sample_with_gradient(
+            [&](vec3 p) {
+                cancel_point();
+                return eval_tree(root, p, mix.ops);
+            },
+            plane, s.f[0], s.grad[0]);
+    });
     const float px = plane.pixel_size(size.x);
     Image df(size.x, size.y, 1), dg = df;
     for (int k = 0; k < 2; ++k) {
@@ -216,9 +236,16 @@ const char* scene_story(const std::string& name) {
     return "The opening scene, from the engine's catalogue; Space goes on to the tasks' scenes.";
 }
 
+/// A step of the timeline: a scene of the timeline and the function of its task the code panel
+/// lights (an index into function_names(); -1 for the opening scene, which lists them all).
+struct Stop {
+    int scene = 0, function = -1;
+};
+
 struct WindowState {
-    std::vector<std::string> scenes;  ///< the timeline: the opening scene, then t1 ... t4
-    int at = 0;                       ///< the step: the scene shown
+    std::vector<std::string> scenes;  ///< the opening scene, then t1 ... t4
+    std::vector<Stop> stops;          ///< the timeline: the opening, then each task's functions
+    int at = 0;                       ///< the step: an index into stops
     Scene scene;
     View view = View::render;
     float slice_z = 0.0f;
@@ -266,10 +293,20 @@ int program(const LabOptions& o) {
     w.scenes = {opens_on_task ? std::string(kInfo.default_scene) : s0.scene.name};
     for (const std::string& t : tasks) w.scenes.push_back(t);
     auto found = std::find(w.scenes.begin(), w.scenes.end(), s0.scene.name);
-    const int first = found == w.scenes.end() ? 0 : int(found - w.scenes.begin());
+    const int first_scene = found == w.scenes.end() ? 0 : int(found - w.scenes.begin());
+    w.stops = {{0, -1}};
+    for (int k = 1; k < int(w.scenes.size()); ++k)
+        for (size_t i = 0; i < function_names().size(); ++i)
+            if (function_task(i) == "lab01.t" + std::to_string(k)) w.stops.push_back({k, int(i)});
+    int first = 0;
+    while (first + 1 < int(w.stops.size()) && w.stops[size_t(first)].scene < first_scene) ++first;
+    // A step to another function of the same scene keeps the scene, its camera and the slice.
     auto go_to = [&](int n) {
+        const int from = w.stops[size_t(w.at)].scene, to = w.stops[size_t(n)].scene;
+        const bool again = to == from && !w.scene.name.empty();
         w.at = n;
-        w.scene = n == first ? s0.scene : sized(lab_scene(w.scenes[size_t(n)]), o);
+        if (again) return;
+        w.scene = to == first_scene ? s0.scene : sized(lab_scene(w.scenes[size_t(to)]), o);
         w.centre = vec2(0.0f), w.half_h = 2.25f;
     };
     go_to(first);
@@ -277,7 +314,7 @@ int program(const LabOptions& o) {
     Background<int> probe;  // tries each of your functions once (it may not return)
     probe.want("probe",
                {"trying each of your functions once", "lab01.t1 lab01.t2 lab01.t3 lab01.t4"}, 1,
-               [](int) { return int(student_mix().yours.size()); });
+               [](int) { return student_part([] { return int(student_mix().yours.size()); }); });
     Background<Shot> shot;
     Background<FieldSlice> field;
     PictureLayout pic;
@@ -323,6 +360,7 @@ int program(const LabOptions& o) {
                 notify("slice z = " + fmt(w.slice_z, "%.2f") +
                        (slice ? "" : " (the slice views show it: Tab)"));
             } else if (in.key == Key::reset) {
+                w.scene.name.clear();  // the scene as it opened, camera and all
                 go_to(first), w.view = View::render, w.slice_z = 0;
                 notify("reset: the opening scene, its camera, z = 0");
             } else if (in.key == Key::left || in.key == Key::right) {
@@ -364,6 +402,11 @@ int program(const LabOptions& o) {
         const int passes = progressive_passes(size.x, size.y);
         std::string title, caption;
         bool finished = false;
+        // The results drawn from, held to the end of the frame: `img` points into one, and the
+        // worker may publish a newer pass at any moment, which frees the older result once
+        // nobody holds it (a frame drawing from a freed picture crashed CI once).
+        std::shared_ptr<const Shot> shown_shot;
+        std::shared_ptr<const FieldSlice> shown_field;
         const Image* img = nullptr;
         std::optional<ColorScale> scale;
         std::string scale_title;
@@ -380,7 +423,7 @@ int program(const LabOptions& o) {
                           return render_shot(scene, c);
                       });
             finished = shot.finished();
-            if (auto r = shot.latest()) {
+            if (auto r = shown_shot = shot.latest()) {
                 if (stage.compare == Compare::yours) img = &r->yours.shaded, title = r->owner;
                 else if (stage.compare == Compare::reference)
                     img = &r->engine.shaded, title = "reference (engine)";
@@ -411,7 +454,7 @@ int program(const LabOptions& o) {
                                ivec2(std::max(1, size.x / d), std::max(1, size.y / d)));
                        });
             finished = field.finished();
-            if (auto r = field.latest()) {
+            if (auto r = shown_field = field.latest()) {
                 const bool grad = w.view == View::gradient;
                 const int k = stage.compare == Compare::reference ? 1 : 0;
                 const std::string who = k ? "reference (engine)" : r->owner;
@@ -461,14 +504,18 @@ int program(const LabOptions& o) {
 
     lab.steps = [&]() {
         Steps s;
-        s.count = int(w.scenes.size()) - 1;
+        s.count = int(w.stops.size()) - 1;
         s.at = w.at;
-        s.unit = "one task's scene (step 0: the opening scene)";
-        const std::string& name = w.scenes[size_t(w.at)];
+        s.unit = "a task's function, in its scene";
+        const Stop stop = w.stops[size_t(w.at)];
+        const std::string& name = w.scenes[size_t(stop.scene)];
         s.description = scene_story(name);
+        if (stop.function >= 0)
+            s.description +=
+                std::string(" The lit line: ") + function_names()[size_t(stop.function)] + ".";
         const std::vector<bool> used = used_functions(w.scene.root);
         const bool probed = probe.finished();
-        const std::string task = w.at == 0 ? "" : "lab01.t" + std::to_string(w.at);
+        const std::string task = stop.scene == 0 ? "" : "lab01.t" + std::to_string(stop.scene);
         s.code_title = task.empty() ? "scene '" + name + "' calls" : task + ": " + name;
         for (size_t i = 0; i < used.size(); ++i) {
             const bool mine = task.empty() ? used[i] : function_task(i) == task;
@@ -478,18 +525,22 @@ int program(const LabOptions& o) {
                                       : student_mix().yours[i] ? "yours"
                                                                : "engine (not done yet)";
             if (!task.empty()) {
+                if (int(i) == stop.function) s.line = int(s.code.size());  // its first line
                 for (const std::string& line : formula(fn)) s.code.push_back(line);
                 s.values.push_back({fn, whose});
             } else {
                 s.code.push_back(fn + " (" + function_task(i).substr(6) + "): " + whose);
             }
         }
-        s.line = task.empty() ? -1 : 0;  // a task: its first function; the opening: a list
-        return s;
+        return s;  // the opening scene lists the functions it calls, none lit
     };
     lab.seek = [&](int n) {
+        const std::string before = w.scene.name;
         go_to(n);
-        notify("scene " + w.scene.name);
+        const int fn = w.stops[size_t(w.at)].function;
+        notify(w.scene.name != before || fn < 0
+                   ? "scene " + w.scene.name
+                   : std::string("function ") + function_names()[size_t(fn)]);
     };
 
     lab.inspect = [&](vec2 p) -> std::optional<Inspection> {
@@ -530,6 +581,7 @@ int program(const LabOptions& o) {
                         fmt(r->grad[1].at(q.x, q.y), "%.3f")};
         return in;
     };
+    lab.views = {"render", "slice", "|grad f| - 1"};
     run_window(window_options(kInfo, o), lab);
     return 0;
 }

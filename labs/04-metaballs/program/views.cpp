@@ -405,7 +405,7 @@ kit::Canvas draw_step_view(const StepView& v, ivec2 size) {
         if (step >= total) {
             Parts e = engine_parts();
             line("the engine's: " +
-                 std::to_string(run_contour(s, s.corners(e), v.method, e).size()) + " segments");
+                 kit::count_of(long(run_contour(s, s.corners(e), v.method, e).size()), "segment"));
             if (p.polylines.empty() && v.method != Method::blocky) {
                 auto lines = join_segments(segs);
                 int closed = 0;
@@ -729,14 +729,17 @@ Marched march(const Setup& s, Method m) {
     r.any_yours = !none_yours(m, r.parts);
     r.missing = unfinished(m);
     const Parts e = engine_parts();
-    r.g = s.corners(r.parts), r.ge = s.corners(e);
+    // The engine's work first, then yours, each timed for the "has not returned" banner.
+    r.ge = kit::engine_part([&] { return s.corners(e); });
+    r.g = kit::student_part([&] { return s.corners(r.parts); });
     const size_t n = size_t(s.cells) * size_t(s.cells);
     r.yours.reserve(n), r.engine.reserve(n), r.crossed.reserve(n), r.differ.reserve(n);
     for (int iy = 0; iy < s.cells; ++iy) {
         kit::cancel_point();  // your per-cell functions run here: a row at a time
         for (int ix = 0; ix < s.cells; ++ix) {
-            r.engine.push_back(run_cell(s, r.ge, ix, iy, m, e));
-            r.yours.push_back(run_cell(s, r.g, ix, iy, m, r.parts));
+            r.engine.push_back(kit::engine_part([&] { return run_cell(s, r.ge, ix, iy, m, e); }));
+            r.yours.push_back(
+                kit::student_part([&] { return run_cell(s, r.g, ix, iy, m, r.parts); }));
             r.dropped += r.yours.back().dropped;
             std::array<double, 4> fd{r.ge.at(ix, iy), r.ge.at(ix + 1, iy), r.ge.at(ix + 1, iy + 1),
                                      r.ge.at(ix, iy + 1)};
@@ -775,8 +778,8 @@ FieldPictures field_pictures(const Setup& s, dvec2 lo, dvec2 hi, ivec2 px) {
         out = std::make_shared<kit::Canvas>(px.x, px.y);  // uploaded here, copied when drawn
         out->image(rgb, vec2(0.0f), vec2(px));
     };
-    picture(engine_parts(), f.engine, f.engine_f);
-    if (f.yours_done) picture(yours, f.yours, f.yours_f);
+    kit::engine_part([&] { picture(engine_parts(), f.engine, f.engine_f); });
+    if (f.yours_done) kit::student_part([&] { picture(yours, f.yours, f.yours_f); });
     return f;
 }
 
@@ -1037,13 +1040,16 @@ void draw_grid_view(kit::Canvas& cv, const kit::Stage& st, const Setup& s, const
                 t.high_contrast ? t.accent() : kEngine, true);
     y += row * 0.4f;
     auto line = [&](const std::string& text, vec3 colour, bool bold = false) {
+        // The legend's last lines give way when the column is full (high contrast's larger
+        // text), rather than run past the stage.
+        if (y + row * 0.3f > st.at.y + st.size.y) return;
         y = wrapped(cv, L.text_x, y, text, fs, width, row, colour, bold);
     };
     size_t segs = 0;
     if (m.method == Method::blocky) segs = outline.size();
     else
         for (int k = 0; k < at; ++k) segs += cells[size_t(k)].segments.size();
-    line(std::to_string(segs) + " segments after " + std::to_string(at) + " cells", t.ink());
+    line(kit::count_of(long(segs), "segment") + " after " + kit::count_of(at, "cell"), t.ink());
     if (c == kit::Compare::difference && m.any_yours) {
         int n = 0;
         for (int k = 0; k < at; ++k) n += m.differ[size_t(k)];
