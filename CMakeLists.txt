@@ -28,6 +28,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo>=1.16)
 # Debian 12's OpenImageIO CMake export names /usr/include/opencv4, which does not exist: use pkg-config.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.2)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)  # --serve's fast PNG frames
+pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)  # --record FILE.png (libpng-dev's zlib)
 find_package(Threads REQUIRED)
 # --serve: civetweb (libcivetweb-dev) for HTTP and the WebSocket. Found by header and library,
 # not by its CMake export, which not every distribution's package ships.
@@ -86,6 +87,7 @@ add_library(labkit_kit STATIC
   src/kit/grid.cpp
   src/kit/colormap.cpp
   src/kit/canvas.cpp
+  src/kit/animation.cpp
   src/kit/plot.cpp
   src/kit/window.cpp
   src/kit/serve.cpp
@@ -106,7 +108,7 @@ add_library(labkit_kit STATIC
   src/kit/cli.cpp)
 target_include_directories(labkit_kit PUBLIC src)
 target_include_directories(labkit_kit PRIVATE ${CIVETWEB_INCLUDE_DIR})
-target_link_libraries(labkit_kit PRIVATE PkgConfig::PNG)
+target_link_libraries(labkit_kit PRIVATE PkgConfig::PNG PkgConfig::ZLIB)
 # The --serve page, embedded in the programs: src/kit/serve_page.html as a string literal.
 file(READ src/kit/serve_page.html LABKIT_SERVE_PAGE)
 configure_file(src/kit/serve_page.cpp.in generated/serve_page.cpp @ONLY)

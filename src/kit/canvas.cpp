@@ -3,6 +3,8 @@
 // Sections: lifetime, shapes, text, images and colorbars, output, ticks.
 #include "kit/canvas.hpp"
 
+#include "kit/animation.hpp"
+
 #include <cairo-svg.h>
 #include <cairo.h>
 
@@ -107,11 +109,13 @@ Canvas::~Canvas() {
 
 Canvas::Canvas(Canvas&& o) noexcept
     : width_(o.width_), height_(o.height_), surface_(std::exchange(o.surface_, nullptr)),
-      cr_(std::exchange(o.cr_, nullptr)), path_(std::move(o.path_)) {}
+      cr_(std::exchange(o.cr_, nullptr)), path_(std::move(o.path_)),
+      smallest_text_(o.smallest_text_) {}
 
 Canvas& Canvas::operator=(Canvas&& o) noexcept {
     std::swap(width_, o.width_), std::swap(height_, o.height_);
     std::swap(surface_, o.surface_), std::swap(cr_, o.cr_), std::swap(path_, o.path_);
+    std::swap(smallest_text_, o.smallest_text_);
     return *this;
 }
 
@@ -190,6 +194,13 @@ void Canvas::arrow(vec2 from, vec2 to, vec3 colour, double width) {
 
 // ---- text ----
 
+void Canvas::count_text(double size) {
+    double dx = size, dy = 0;  // the size in pixels of the image, through any transform
+    cairo_user_to_device_distance(cr_, &dx, &dy);
+    const double px = std::hypot(dx, dy);
+    if (px > 0 && (smallest_text_ == 0 || px < smallest_text_)) smallest_text_ = px;
+}
+
 double Canvas::text_width(const std::string& s, double size, bool bold) const {
     cairo_save(cr_);
     set_font(cr_, size, bold);
@@ -207,6 +218,7 @@ double Canvas::text(vec2 at, const std::string& s, double size, vec3 colour, Ali
     set_font(cr_, size, bold);
     set_colour(cr_, colour);
     cairo_move_to(cr_, x, at.y);
+    if (!s.empty()) count_text(size);
     cairo_show_text(cr_, s.c_str());
     cairo_new_path(cr_);
     cairo_restore(cr_);
@@ -227,6 +239,7 @@ double Canvas::code(vec2 at, const std::string& s, double size, vec3 colour, boo
     set_font(cr_, size, bold, mono_family);
     set_colour(cr_, colour);
     cairo_move_to(cr_, at.x, at.y);
+    if (!s.empty()) count_text(size);
     cairo_show_text(cr_, s.c_str());
     cairo_text_extents_t e;
     cairo_text_extents(cr_, s.c_str(), &e);
@@ -361,6 +374,7 @@ void Canvas::write_png(const std::string& path) const {
     if (st != CAIRO_STATUS_SUCCESS)
         throw std::runtime_error("Canvas::write_png: cannot write '" + path +
                                  "': " + cairo_status_to_string(st));
+    png_add_text(path, min_text_key, min_text_label(smallest_text_));
 }
 
 void Canvas::finish() {

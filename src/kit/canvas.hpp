@@ -38,6 +38,9 @@ public:
     /// grow their text with it and keep it at 18 px or more. 0 (figures): their own sizes.
     void set_ui_scale(double scale) { ui_scale_ = scale; }
     double ui_scale() const { return ui_scale_; }
+    /// The smallest text drawn so far, in pixels of the image (0: none): write_png writes it
+    /// into the file (kit/animation.hpp, min_text_key), for the slide check.
+    double smallest_text() const { return smallest_text_; }
     cairo_surface_t* surface() const { return surface_; }
 
     void clear(vec3 colour);
@@ -86,6 +89,8 @@ private:
     cairo_t* cr_ = nullptr;
     std::string path_;  ///< SVG file, for error messages
     double ui_scale_ = 0;
+    double smallest_text_ = 0;
+    void count_text(double size);
 };
 
 /// Axis ticks, shared by colorbar() and the plots: values, their labels, and unlabelled minors.

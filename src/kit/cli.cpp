@@ -1,6 +1,8 @@
 // The shared command line of the lab programs.
 #include "kit/cli.hpp"
 
+#include "kit/figure.hpp"
+
 #include "kit/glsl.hpp"
 #include "kit/measure.hpp"
 #include "kit/scenes.hpp"
@@ -24,7 +26,8 @@ void print_help(const LabInfo& info) {
               << "  --headless           write the lab's figures and data into --out, no display\n"
               << "  --report             measure error against run time and the stiff cases;\n"
               << "                       writes CSV, Markdown and plots into --out\n"
-              << "  --record DIR         run the window on a --script, one PNG per frame in DIR\n"
+              << "  --record DIR         run the window on a --script, one PNG per frame in DIR;\n"
+              << "  --record FILE.png    or one animated PNG of all of them (for slides)\n"
               << "  --script \"...\"       scripted keys: space backspace home end g 0..9 enter p\n"
               << "                       [ ] r tab + - y d c h s esc left right up down, tick\n"
               << "                       wait:N click:X,Y drag:X,Y release:X,Y move:X,Y\n"
@@ -41,6 +44,8 @@ void print_help(const LabInfo& info) {
               << info.default_scene << ")\n"
               << "  --size WxH           image size, e.g. 640x360 (default: the scene's)\n"
               << "  --quick              smaller sweeps in --report (for smoke tests)\n"
+              << "  --slides             with --headless: figures for slides, without the caption\n"
+              << "                       line under the panels (the slide has its own)\n"
               << "  --export-glsl FILE   write --scene as a GLSL fragment shader and exit:\n"
               << "                       FILE.frag desktop GLSL 3.30, any other name (scene.glsl)\n"
               << "                       Shadertoy's mainImage, to paste into shadertoy.com\n"
@@ -86,12 +91,14 @@ LabOptions parse_lab_options(int argc, char** argv, const LabInfo& info) {
         else if (a == "--headless") o.mode = LabOptions::Mode::headless;
         else if (a == "--report") o.mode = LabOptions::Mode::report;
         else if (a == "--record")
-            o.mode = LabOptions::Mode::record, o.record_dir = value("a folder");
+            o.mode = LabOptions::Mode::record,
+            o.record_dir = value("a folder, or FILE.png for an animation");
         else if (a == "--script")
             o.script = value("a quoted list of keys, e.g. \"space space tab\"");
         else if (a == "--out") o.out = value("a folder");
         else if (a == "--scene") o.scene = value("a built-in scene name or a scene file");
         else if (a == "--quick") o.quick = true;
+        else if (a == "--slides") set_slide_figures(true);
         else if (a == "--export-glsl") o.export_glsl = value("a file to write the shader to");
         else if (a == "--latency") o.latency = true;
         else if (a == "--serve") {

@@ -106,7 +106,14 @@ void draw_waiting(Canvas& canvas, vec2 at, vec2 size, const std::string& what, c
                 theme.high_contrast ? vec3(1.0f) : vec3(0.25f), Canvas::Align::centre);
 }
 
-Canvas draw_panels(const std::vector<Panel>& panels, ivec2 size, const std::string& caption) {
+namespace {
+bool slide_figures = false;
+}
+
+void set_slide_figures(bool on) { slide_figures = on; }
+
+Canvas draw_panels(const std::vector<Panel>& panels, ivec2 size, const std::string& caption_) {
+    const std::string& caption = slide_figures ? std::string() : caption_;
     int width = kGap, height = size.y + kTitle + kGap + (caption.empty() ? 0 : kCaption);
     const Canvas measure(1, 1);
     for (const Panel& p : panels) width += size.x + bar_width(measure, p) + kGap;

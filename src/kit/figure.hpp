@@ -19,6 +19,10 @@ struct Panel {
     std::string scale_title, no_value_label;
 };
 
+/// Figures for slides (the lab programs' --slides): draw_panels leaves out its caption line,
+/// which the slide says in its own words. Off by default; set once, at start-up.
+void set_slide_figures(bool on);
+
 /// Panels in a row, each image scaled to `size`, titles above, an optional caption line below.
 Canvas draw_panels(const std::vector<Panel>& panels, ivec2 size, const std::string& caption = "");
 

@@ -103,7 +103,7 @@ template <class ToScreen> void draw_point_labels(Canvas& canvas, const PlotSpec&
                                                  const Box& axes, const std::optional<Box>& legend,
                                                  const ToScreen& to_screen, const Axis& xa,
                                                  const Axis& ya, double s) {
-    const double fs = text_size::small * s, r = 4.8 * s, gap = 5 * s;
+    const double fs = std::max(text_size::small, text_size::small * s), r = 4.8 * s, gap = 5 * s;
     const float height = float(fs), pad = float(2 * s);  // ascenders to descenders
     std::vector<Box> markers, taken;
     std::vector<std::pair<vec2, vec2>> segments;
@@ -164,8 +164,9 @@ template <class ToScreen> void draw_point_labels(Canvas& canvas, const PlotSpec&
 void draw_plot(Canvas& canvas, vec2 corner, vec2 size, const PlotSpec& spec) {
     // Sizes scale with the plot (1 at the default 960x640) but text stays readable when small.
     const double s = std::clamp(std::min(size.x / 960.0, size.y / 640.0), 0.8, 2.0);
-    const double tick_fs = 1.1 * text_size::small * s, label_fs = text_size::body * s;
-    const double title_fs = text_size::title * s, legend_fs = tick_fs;
+    const double tick_fs = std::max(text_size::small, 1.1 * text_size::small * s);
+    const double label_fs = std::max(text_size::small, text_size::body * s);
+    const double title_fs = std::max(text_size::body, text_size::title * s), legend_fs = tick_fs;
     canvas.fill_rect(corner, size, vec3(1.0f));
 
     // ---- data and ranges ----

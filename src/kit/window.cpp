@@ -15,6 +15,7 @@
 // into ScriptEvents; the browser's keys arrive as --script tokens, parsed by parse_script.
 #include "kit/window.hpp"
 
+#include "kit/animation.hpp"
 #include "kit/background.hpp"
 #include "kit/serve.hpp"
 
@@ -846,6 +847,12 @@ public:
         : o_(o), lab_(lab), video_(video), canvas_(o.width, o.height) {}
 
     int frames() const { return frames_; }
+    /// --record FILE.png: writes the animation of the frames drawn (kit/animation.hpp).
+    void finish_recording() {
+        if (!animation_) return;
+        const int stored = animation_->finish();
+        std::cout << "wrote " << o_.record_dir << " (animated PNG, " << stored << " frames)\n";
+    }
     bool quit() const { return quit_; }
     bool animating() const { return lab_.animating && lab_.animating(); }
     bool ticking() const { return playing_ || animating(); }
@@ -1017,7 +1024,9 @@ public:
             hud += (hud.empty() ? "" : "   |   ") + status_;
         draw_hud_bar(canvas_, theme, hud, std::string(compare_name(compare_)) + " (Y/D)   H help");
         if (help_) draw_help_with(canvas_, theme, o_.title, help_lines(s));
-        if (record && !o_.record_dir.empty()) {
+        if (record && animation_) {
+            animation_->add(canvas_);
+        } else if (record && !o_.record_dir.empty()) {
             char name[32];
             std::snprintf(name, sizeof name, "frame_%04d.png", frames_);
             canvas_.write_png((fs::path(o_.record_dir) / name).string());
@@ -1133,6 +1142,10 @@ private:
     Canvas canvas_;
     Layout layout_;
     int frames_ = 0;
+    std::unique_ptr<AnimationWriter> animation_ =
+        records_animation(o_.record_dir)
+            ? std::make_unique<AnimationWriter>(o_.record_dir, script_frame_s)
+            : nullptr;
     bool help_ = false, playing_ = false, quit_ = false, screenshot_due_ = false;
     bool high_contrast_ = false, scrubbing_ = false, has_hover_ = false;
     Compare compare_ = Compare::yours;
@@ -1569,7 +1582,10 @@ int run_window(const WindowOptions& options, const Lab& lab) {
     if (scripted) events = parse_script(options.script);  // bad scripts fail before any window
     if (!options.record_dir.empty()) {
         std::error_code ec;
-        fs::create_directories(options.record_dir, ec);
+        const fs::path dir = records_animation(options.record_dir)
+                                 ? fs::path(options.record_dir).parent_path()
+                                 : fs::path(options.record_dir);
+        if (!dir.empty()) fs::create_directories(dir, ec);
         if (ec)
             throw std::runtime_error("--record: cannot create directory '" + options.record_dir +
                                      "': " + ec.message());
@@ -1596,6 +1612,7 @@ int run_window(const WindowOptions& options, const Lab& lab) {
         Session session(options, lab, video.get());
         if (scripted) {
             frames = run_script(session, events, video.get(), options.latency);
+            session.finish_recording();
         } else {
             SdlScreen screen(session, *video);
             frames = run_interactive(session, screen);
