@@ -92,5 +92,7 @@ function Div(div)
   simple.headers = pick(simple.headers, cols)
   simple.aligns = pick(simple.aligns, cols)
   simple.widths = pick(simple.widths, cols)
+  -- No fixed column widths (pandoc sets them for long cells): the columns fit their text.
+  for i = 1, #simple.widths do simple.widths[i] = 0 end
   return pandoc.Div({ pandoc.utils.from_simple_table(simple) }, div.attr)
 end
