@@ -21,14 +21,22 @@ function Meta(meta)
   return meta
 end
 
+-- The block without its audience class: its content, or the div when it has other classes
+-- (`::: {.solution .small-code}` keeps .small-code).
+local function unwrap(div, class)
+  div.classes = div.classes:filter(function(c) return c ~= class end)
+  if #div.classes == 0 and #div.attributes == 0 then return div.content end
+  return div
+end
+
 function Div(div)
   if div.classes:includes("solution") then
     if audience == "student" then return {} end
-    return div.content
+    return unwrap(div, "solution")
   end
   if div.classes:includes("idea") then
     if audience == "lecturer" then return {} end
-    return div.content
+    return unwrap(div, "idea")
   end
 end
 
