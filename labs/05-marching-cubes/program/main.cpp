@@ -46,6 +46,7 @@ struct State {
     View view = View::cube;
     int case_index = 0b10100011, step = 99, size = 5;  // corners 0, 1, 5 and 7 below: two pieces
     float yaw = 35.0f, pitch = 25.0f;
+    ivec2 panel{600, 480};  // a mesh panel of the figures (--size WxH)
 };
 
 Canvas figure(const State& s, const lab05::Meshes& m) {
@@ -66,7 +67,7 @@ Canvas figure(const State& s, const lab05::Meshes& m) {
         return c;
     }
     const bool error = s.view == View::error;
-    const ivec2 size(600, 480);
+    const ivec2 size = s.panel;
     Camera cam = camera_for_bounds(mesh_bounds(m.engine), s.yaw, s.pitch, size.x, size.y);
     ColorScale scale{1e-5f, 1e-2f, Colormap::magma, true};
     if (error && m.field.distance &&
@@ -102,6 +103,7 @@ Canvas figure(const State& s, const lab05::Meshes& m) {
 int headless(const LabOptions& o, State s) {
     std::filesystem::create_directories(o.out);
     lab05::Meshes m = lab05::make_meshes(o.scene, kSizes[s.size]);
+    if (o.width > 0) s.panel = ivec2(o.width, o.height);
     const std::pair<View, const char*> figures[] = {
         {View::cube, "lab05_cube"}, {View::mesh, "lab05_mesh"}, {View::error, "lab05_error"}};
     for (int i = 0; i < 3; ++i) {
