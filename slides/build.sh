@@ -81,6 +81,10 @@ Build it first: ./labkit build --solutions (or run ./labkit slides)"
     [ "$deck_num" = "$num" ] || continue
     if [ "$file" = figures ]; then
       run "$prog" --headless --slides --size "$size" --out "$figs/$size"
+    elif [[ "$file" == still:* ]]; then  # one picture: the last frame of the script
+      file="${file#still:}"
+      run "$prog" --window "$size" --record "$figs/frames-${file%.png}" --script "$(echo "$script" | xargs)"
+      cp "$(ls "$figs/frames-${file%.png}"/frame_*.png | tail -n 1)" "$figs/$file"
     else
       run "$prog" --window "$size" --record "$figs/$file" --script "$(echo "$script" | xargs)"
     fi
