@@ -17,7 +17,7 @@
 #   5. pandoc -> slides/build/NN-slug.html (the lecturer's deck: solution code, `::: solution`)
 #      and slides/build/NN-slug.student.html (the students' deck: the task's idea and
 #      pseudo-code instead, `::: idea`; audience.lua); tables marked .report-table come from
-#      the report (report-table.lua); N opens the presenter view (presenter.html: notes, clock).
+#      the report (report-table.lua); N opens the presenter view (presenter.html: notes, the next slide, a clock).
 # Then `tests/slides/run.sh` checks that every slide of every deck fits at 1280x720.
 set -euo pipefail
 

@@ -6,7 +6,7 @@
 //     kit writes it into the PNG, tEXt "labkit:min-text-px") times the scale at which the
 //     slide shows the figure, at least 18 px;
 //   - presenter notes and at least one animation (an animated PNG of two frames or more) in
-//     every deck.
+//     every deck, and the presenter view (N) showing a slide's notes and moving with the deck.
 // Usage: node fit_check.mjs DECK_DIR [SCREENSHOT_DIR]
 //   DECK_DIR         slides/build (every NN-*.html in it)
 //   SCREENSHOT_DIR   when given: one PNG per slide, DECK-SS.png, to look at
@@ -178,6 +178,46 @@ try {
       }
     }
     await page.close();
+  }
+  // The presenter view (slides/presenter.html), once: N opens it on the slide shown, with that
+  // slide's notes, and either window moves the other.
+  const deck = decks.find((d) => !d.includes(".student")) || decks[0];
+  const page = await context.newPage();
+  await page.goto("file://" + path.resolve(deckDir, deck));
+  const withNotes = await page.evaluate(() => {
+    const all = [...document.querySelectorAll("body > section")];
+    const i = all.findIndex((s, k) => k + 1 < all.length && s.querySelector("[role='note']"));
+    return i < 0 ? null : { n: i + 1, text: all[i].querySelector("[role='note']").textContent.trim() };
+  });
+  let presenter = "no slide with notes";
+  if (withNotes) {
+    await page.evaluate((n) => { window.location.hash = "#" + n + ".0"; }, withNotes.n);
+    await page.waitForTimeout(200);
+    const [view] = await Promise.all([context.waitForEvent("page"), page.keyboard.press("n")]);
+    await view.waitForLoadState("load");
+    await view.waitForFunction(() => document.getElementById("presenter-notes").textContent.trim().length > 0,
+                               null, { timeout: 5000 }).catch(() => {});
+    const shown = (await view.evaluate(() => document.getElementById("presenter-notes").textContent)).trim();
+    await page.keyboard.press("ArrowRight");
+    await view.waitForFunction((n) => parseInt(location.hash.slice(1), 10) === n, withNotes.n + 1,
+                               { timeout: 5000 }).catch(() => {});
+    const followed = await view.evaluate(() => parseInt(location.hash.slice(1), 10));
+    await view.keyboard.press("ArrowLeft");
+    await page.waitForFunction((n) => parseInt(location.hash.slice(1), 10) === n, withNotes.n,
+                               { timeout: 5000 }).catch(() => {});
+    const led = await page.evaluate(() => parseInt(location.hash.slice(1), 10));
+    presenter = shown !== withNotes.text ? `shows "${shown.slice(0, 40)}", not slide ${withNotes.n}'s notes`
+              : followed !== withNotes.n + 1 ? `stays on slide ${followed} when the deck moves to ${withNotes.n + 1}`
+              : led !== withNotes.n ? `the deck stays on slide ${led} when the presenter goes back to ${withNotes.n}`
+              : "";
+    await view.close();
+  }
+  await page.close();
+  if (presenter) {
+    console.log(`${deck.replace(/\.html$/, "")}: the presenter view (N) ${presenter}`);
+    problems++;
+  } else {
+    console.log(`presenter view (N, ${deck}): the slide's notes, and the two windows move together`);
   }
 } finally {
   await browser.close();
