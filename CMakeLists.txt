@@ -172,6 +172,7 @@ if(LABKIT_TESTS AND LABKIT_ENGINE_CHECKS)
     tests/kit/grid_test.cpp
     tests/kit/colormap_test.cpp
     tests/kit/canvas_test.cpp
+    tests/kit/animation_test.cpp
     tests/kit/plot_test.cpp
     tests/kit/window_test.cpp
     tests/kit/background_test.cpp
