@@ -3,6 +3,8 @@
 // Sections: lifetime, shapes, text, images and colorbars, output, ticks.
 #include "kit/canvas.hpp"
 
+#include "kit/animation.hpp"
+
 #include <cairo-svg.h>
 #include <cairo.h>
 
@@ -111,12 +113,13 @@ Canvas::~Canvas() {
 Canvas::Canvas(Canvas&& o) noexcept
     : width_(o.width_), height_(o.height_), surface_(std::exchange(o.surface_, nullptr)),
       cr_(std::exchange(o.cr_, nullptr)), path_(std::move(o.path_)), ui_scale_(o.ui_scale_),
-      boxes_(std::move(o.boxes_)) {}
+      boxes_(std::move(o.boxes_)), smallest_text_(o.smallest_text_) {}
 
 Canvas& Canvas::operator=(Canvas&& o) noexcept {
     std::swap(width_, o.width_), std::swap(height_, o.height_);
     std::swap(surface_, o.surface_), std::swap(cr_, o.cr_), std::swap(path_, o.path_);
     std::swap(ui_scale_, o.ui_scale_), std::swap(boxes_, o.boxes_);
+    std::swap(smallest_text_, o.smallest_text_);
     return *this;
 }
 
@@ -315,6 +318,13 @@ double Canvas::fit_size(const std::string& s, double size, double min_size, doub
     return std::max(min_size, fitted);
 }
 
+void Canvas::count_text(double size) {
+    double dx = size, dy = 0;  // the size in pixels of the image, through any transform
+    cairo_user_to_device_distance(cr_, &dx, &dy);
+    const double px = std::hypot(dx, dy);
+    if (px > 0 && (smallest_text_ == 0 || px < smallest_text_)) smallest_text_ = px;
+}
+
 double Canvas::text_width(const std::string& s, double size, bool bold) const {
     cairo_save(cr_);
     set_font(cr_, size, bold);
@@ -333,6 +343,7 @@ double Canvas::text(vec2 at, const std::string& s, double size, vec3 colour, Ali
     set_colour(cr_, colour);
     check_text(s, x, at.y);
     cairo_move_to(cr_, x, at.y);
+    if (!s.empty()) count_text(size);
     cairo_show_text(cr_, s.c_str());
     cairo_new_path(cr_);
     cairo_restore(cr_);
@@ -354,6 +365,7 @@ double Canvas::code(vec2 at, const std::string& s, double size, vec3 colour, boo
     set_colour(cr_, colour);
     check_text(s, at.x, at.y);
     cairo_move_to(cr_, at.x, at.y);
+    if (!s.empty()) count_text(size);
     cairo_show_text(cr_, s.c_str());
     cairo_text_extents_t e;
     cairo_text_extents(cr_, s.c_str(), &e);
@@ -488,6 +500,7 @@ void Canvas::write_png(const std::string& path) const {
     if (st != CAIRO_STATUS_SUCCESS)
         throw std::runtime_error("Canvas::write_png: cannot write '" + path +
                                  "': " + cairo_status_to_string(st));
+    png_add_text(path, min_text_key, min_text_label(smallest_text_));
 }
 
 void Canvas::finish() {

@@ -15,6 +15,7 @@
 // into ScriptEvents; the browser's keys arrive as --script tokens, parsed by parse_script.
 #include "kit/window.hpp"
 
+#include "kit/animation.hpp"
 #include "kit/follow.hpp"
 
 #include "kit/background.hpp"
@@ -1084,6 +1085,12 @@ public:
         : o_(o), lab_(lab), video_(video), canvas_(o.width, o.height) {}
 
     int frames() const { return frames_; }
+    /// --record FILE.png: writes the animation of the frames drawn (kit/animation.hpp).
+    void finish_recording() {
+        if (!animation_) return;
+        const int stored = animation_->finish();
+        std::cout << "wrote " << o_.record_dir << " (animated PNG, " << stored << " frames)\n";
+    }
     bool quit() const { return quit_; }
     const WindowOptions& options() const { return o_; }
     bool animating() const { return lab_.animating && lab_.animating(); }
@@ -1293,7 +1300,9 @@ public:
                 std::cerr << "clipped text (frame " << frames_
                           << (high_contrast_ ? ", high contrast" : "") << "): " << line
                           << std::endl;
-        if (record && !o_.record_dir.empty()) {
+        if (record && animation_) {
+            animation_->add(canvas_);
+        } else if (record && !o_.record_dir.empty()) {
             char name[32];
             std::snprintf(name, sizeof name, "frame_%04d.png", frames_);
             canvas_.write_png((fs::path(o_.record_dir) / name).string());
@@ -1463,6 +1472,10 @@ private:
     Canvas canvas_;
     Layout layout_;
     int frames_ = 0;
+    std::unique_ptr<AnimationWriter> animation_ =
+        records_animation(o_.record_dir)
+            ? std::make_unique<AnimationWriter>(o_.record_dir, script_frame_s)
+            : nullptr;
     bool help_ = false, playing_ = false, quit_ = false, screenshot_due_ = false;
     bool high_contrast_ = false, scrubbing_ = false, has_hover_ = false;
     Compare compare_ = Compare::yours;
@@ -1952,7 +1965,10 @@ int run_window(const WindowOptions& options, const Lab& lab) {
     const std::vector<ScriptEvent> start = parse_script(options.start, "--start");
     if (!options.record_dir.empty()) {
         std::error_code ec;
-        fs::create_directories(options.record_dir, ec);
+        const fs::path dir = records_animation(options.record_dir)
+                                 ? fs::path(options.record_dir).parent_path()
+                                 : fs::path(options.record_dir);
+        if (!dir.empty()) fs::create_directories(dir, ec);
         if (ec)
             throw std::runtime_error("--record: cannot create directory '" + options.record_dir +
                                      "': " + ec.message());
@@ -1980,6 +1996,7 @@ int run_window(const WindowOptions& options, const Lab& lab) {
         if (scripted) {
             play_start(session, start);
             frames = run_script(session, events, video.get(), options.latency);
+            session.finish_recording();
         } else {
             SdlScreen screen(session, *video);
             play_start(session, start);
