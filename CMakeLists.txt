@@ -103,6 +103,7 @@ add_library(labkit_kit STATIC
   src/kit/mc_tables.cpp
   src/kit/mesh.cpp
   src/kit/scene_grid.cpp
+  src/kit/scene_bounds.cpp
   src/kit/cli.cpp)
 target_include_directories(labkit_kit PUBLIC src)
 target_include_directories(labkit_kit PRIVATE ${CIVETWEB_INCLUDE_DIR})
@@ -176,6 +177,7 @@ if(LABKIT_TESTS AND LABKIT_ENGINE_CHECKS)
     tests/kit/sdf_test.cpp
     tests/kit/scene_test.cpp
     tests/kit/scene_file_test.cpp
+    tests/kit/scene_bounds_test.cpp
     tests/kit/trace_test.cpp
     tests/kit/gradient_test.cpp
     tests/kit/intersect_test.cpp

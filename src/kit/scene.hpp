@@ -116,6 +116,10 @@ public:
     int size() const { return int(code_.size()); }  ///< instructions, the cost of one evaluation
     int result() const { return result_; }          ///< the value register of the distance
     int values() const { return values_; }          ///< value registers
+    /// The program the tracers step by: this one, or for a scene with an off-centre repeat the
+    /// program of marching_tree(root) (kit/scene_bounds.hpp): the same surface, and values that
+    /// never exceed the distance to a neighbouring copy, so a step cannot cross one.
+    const Program& marching() const { return march_ ? *march_ : *this; }
 
     enum class Op : unsigned char {
         sphere,
@@ -180,9 +184,12 @@ public:
     static float run(const std::vector<Instr>& code, int result, int values, int points, vec3 p);
 
 private:
+    struct Plain {};  ///< compiles the tree as it is, with no marching program
+    Program(const Node& root, Plain);
     int compile(const Node& node, int point);
     std::vector<Instr> code_;
     int values_ = 0, points_ = 1, result_ = 0;
+    std::shared_ptr<const Program> march_;
 };
 
 /// A distance function of a point, for the operators that take one (uniform scale).

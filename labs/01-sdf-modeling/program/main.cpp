@@ -5,6 +5,7 @@
 #include "views.hpp"
 
 #include "kit/cli.hpp"
+#include "kit/scene_bounds.hpp"
 #include "kit/trace_health.hpp"
 #include "kit/measure.hpp"
 #include "kit/figure.hpp"
@@ -82,6 +83,8 @@ int headless(const LabOptions& o, State s) {
         trace_health(render(Program(s.scene.root), s.scene.camera, ts), ts, s.scene.camera);
     std::cout << "lab01: engine frame: " << health.summary() << "\n"
               << (health.ok() ? "" : "lab01: " + health.hint() + "\n");
+    const std::string bounds = scene_bounds(s.scene.root).hint();
+    if (!bounds.empty()) std::cout << "lab01: " << bounds << "\n";
     return 0;
 }
 
@@ -109,6 +112,8 @@ Shot render_shot(const Scene& scene, Camera cam) {
     s.engine = render(reference, cam, ts);
     const TraceHealth health = trace_health(s.engine, ts, cam);
     if (!health.ok()) s.hint = health.hint();
+    const std::string bounds = scene_bounds(scene.root).hint();  // a repeat stepped over?
+    if (!bounds.empty()) s.hint = bounds + (s.hint.empty() ? "" : "; " + s.hint);
     const Node& root = scene.root;
     s.yours = render(
         [&](vec3 p) {

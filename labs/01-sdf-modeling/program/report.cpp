@@ -3,11 +3,14 @@
 #include "report.hpp"
 
 #include "lab01.hpp"
+#include "views.hpp"
 
 #include "kit/exactness.hpp"
 #include "kit/figure.hpp"
 #include "kit/measure.hpp"
 #include "kit/scene.hpp"
+#include "kit/scene_bounds.hpp"
+#include "kit/scene_file.hpp"
 #include "kit/task.hpp"
 #include "kit/trace.hpp"
 #include "kit/trace_health.hpp"
@@ -349,6 +352,35 @@ std::string matrix_section(double worst_far, int stiff_ok, int stiff_rows) {
     return md.str();
 }
 
+/// The scene's nodes, each exact, a bound, guarded or unsafe to step by, and why; and the
+/// off-centre repeat a tracer steps over when it believes the child.
+std::string bounds_section(const kit::LabOptions& o) {
+    std::ostringstream md;
+    const kit::Scene scene = lab_scene(o.scene);
+    md << "## The scene's distance, node by node\n\nWhich nodes of the scene (`" << scene.name
+       << "`) give the distance itself, which only a bound (never more than the distance: "
+          "sphere tracing steps by it safely), and which can claim more than the distance, "
+          "decided from what each node holds (`kit::scene_bounds`):\n\n"
+       << kit::scene_bounds(scene.root).markdown() << "\n";
+    // A repeat whose child sits off the centre of its cell: the copy in the next cell can be
+    // nearer than the child says, and a tracer that believes the child steps over it.
+    const char* text = "repeat 2 100 100 { translate 0.8 0 0 { sphere 0.1 } }";
+    const kit::Program p(kit::parse_scene(text).root);
+    const kit::Ray ray{vec3(5.0f, 0.0f, 0.0f), vec3(-1.0f, 0.0f, 0.0f)};
+    kit::TraceSettings ts;
+    const kit::RayResult plain = kit::sphere_trace([&](vec3 q) { return p.eval(q); }, ray, ts),
+                         guarded = kit::sphere_trace(p, ray, ts);
+    md << "`" << text
+       << "`, one ray from x = 5 towards -x (the first copy's surface is at x = "
+          "4.9):\n\n| stepping by | stop | x at the stop | steps |\n|---|---|---|---|\n"
+       << "| the child's distance, believed | " << kit::stop_reason_name(plain.reason) << " | "
+       << fmt(ray.at(plain.t).x, "%.4f") << " | " << plain.steps << " |\n"
+       << "| the engine's tracers (the repeat guarded) | " << kit::stop_reason_name(guarded.reason)
+       << " | " << fmt(ray.at(guarded.t).x, "%.4f") << " | " << guarded.steps << " |\n\n"
+       << kit::scene_bounds(kit::parse_scene(text).root).markdown() << "\n";
+    return md.str();
+}
+
 }  // namespace
 
 int run_report(const kit::LabOptions& o) {
@@ -364,6 +396,7 @@ int run_report(const kit::LabOptions& o) {
                      exactness_section(o.out, o.quick, sweep) +
                      precision_section(o.out, &worst_far) + stiff_section(&stiff_ok, &stiff_rows);
     md += matrix_section(worst_far, stiff_ok, stiff_rows);
+    md += bounds_section(o);
     kit::write_sweep(o.out + "/lab01_sweep", sweep);
     md += "## Error against run time\n\nOne point per case: how far |f| is from the true "
           "distance (exact fields sit at the brute-force resolution) against the time of one "

@@ -108,6 +108,7 @@ int headless(const LabOptions& o, State st) {
         trace_health(ref, ts, st.field.camera);  // say it when the picture is wrong
     std::cout << "lab02: engine frame: " << health.summary() << "\n"
               << (health.ok() ? "" : "lab02: " + health.hint() + "\n");
+    if (!st.field.bounds.empty()) std::cout << "lab02: " << st.field.bounds << "\n";
     write_image(p + "depth.exr", ref.depth);
     write_image(p + "steps.exr", ref.steps);
     ColorScale depth_scale{0.0f, st.s.t_max, Colormap::viridis, false};
@@ -621,9 +622,13 @@ int program(const LabOptions& o) {
     lab.draw = [&](Canvas& canvas, const Stage& stage) {
         last_stage = stage;
         canvas.fill_rect(stage.at, stage.size, stage.theme.background());
-        const std::string params = "   dt " + fmt(st.s.dt, "%.3g") + (v.sphere ? "" : " (+/-)") +
-                                   "   epsilon " + fmt(st.s.epsilon, "%.0e") +
-                                   (v.sphere ? " (+/-)" : "");
+        const std::string params =
+            "   dt " + fmt(st.s.dt, "%.3g") + (v.sphere ? "" : " (+/-)") + "   epsilon " +
+            fmt(st.s.epsilon, "%.0e") + (v.sphere ? " (+/-)" : "") +
+            // "guarded" or "unsafe to step by": the details on stdout
+            (st.field.bounds.empty()
+                 ? ""
+                 : "   " + st.field.bounds.substr(0, st.field.bounds.find(':')));
         if (st.heatmaps) {
             draw_heatmaps(canvas, stage);
             return "heatmaps   scene: " + st.field.name + params;

@@ -6,6 +6,7 @@
 #include "kit/colormap.hpp"
 #include "kit/intersect.hpp"
 #include "kit/plot.hpp"
+#include "kit/scene_bounds.hpp"
 #include "kit/scenes.hpp"
 #include "kit/slice.hpp"
 #include "kit/task.hpp"
@@ -60,8 +61,10 @@ Field make_field(const std::string& name, int w, int h) {
         f.name = s.name.empty() ? name : s.name, f.camera = s.camera, f.light = s.light;
         f.program.emplace(s.root);
         if (kit::intersect_supported(s.root)) f.root = s.root;
+        f.bounds = kit::scene_bounds(s.root).hint();
+        // the field a tracer steps by: an off-centre repeat guarded (kit/scene_bounds.hpp)
         kit::Program prog(s.root);
-        f.sdf = [prog](vec3 p) { return prog(p); };
+        f.sdf = [prog](vec3 p) { return prog.marching()(p); };
     }
     if (w > 0 && h > 0) f.camera.width = w, f.camera.height = h;
     return f;

@@ -25,6 +25,7 @@ struct Field {
     std::optional<kit::Node> root;        ///< for t_true (kit::intersect_node), when supported
     vec3 squash{1.0f};                    ///< "stretched": f(p) = scene(p / squash)
     float lipschitz = 1.0f;               ///< a factor that makes sphere tracing safe on it
+    std::string bounds;  ///< a scene's nodes a tracer cannot step by as they are (scene_bounds)
     kit::Camera camera;
     vec3 light{4.0f, 8.0f, 6.0f};
 };

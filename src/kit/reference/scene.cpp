@@ -3,6 +3,7 @@
 #include "kit/scene.hpp"
 
 #include "kit/reference/sdf_impl.hpp"
+#include "kit/scene_bounds.hpp"
 #include "kit/sdf.hpp"
 
 #include <algorithm>
@@ -223,7 +224,23 @@ Node expression(Expression e) {
 }
 
 // --- compiler ------------------------------------------------------------------------------
-Program::Program(const Node& root) { result_ = compile(root, 0); }
+Program::Program(const Node& root, Plain) { result_ = compile(root, 0); }
+
+namespace {
+bool has_repeat(const Node& n) {
+    if (n.kind == NodeKind::repeat) return true;
+    for (const Node& c : n.children)
+        if (has_repeat(c)) return true;
+    return false;
+}
+}  // namespace
+
+Program::Program(const Node& root) : Program(root, Plain{}) {
+    if (!has_repeat(root)) return;  // only a repeat is ever guarded
+    bool guarded = false;
+    const Node m = marching_tree(root, &guarded);
+    if (guarded) march_ = std::shared_ptr<const Program>(new Program(m, Plain{}));
+}
 
 int Program::compile(const Node& node, int point) {
     auto emit = [&](Op op, int a, int b, int pt) {

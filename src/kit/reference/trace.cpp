@@ -235,8 +235,10 @@ TraceImages render_any(const Sdf& sdf, const Camera& camera, const TraceSettings
 RayResult sphere_trace(SdfRef sdf, const Ray& ray, const TraceSettings& s) {
     return sphere_trace_any(sdf, ray, s);
 }
+// A compiled scene is stepped by its marching program (Program::marching): the same surface,
+// with the steps of an off-centre repeat limited so that none crosses a neighbouring copy.
 RayResult sphere_trace(const Program& sdf, const Ray& ray, const TraceSettings& s) {
-    return sphere_trace_any(sdf, ray, s);
+    return sphere_trace_any(sdf.marching(), ray, s);
 }
 
 RayResult fixed_step_trace(SdfRef sdf, const Ray& ray, float dt, const TraceSettings& s) {
@@ -258,7 +260,7 @@ TraceImages render(SdfRef sdf, const Camera& camera, const TraceSettings& s) {
     return render_any(sdf, camera, s);
 }
 TraceImages render(const Program& sdf, const Camera& camera, const TraceSettings& s) {
-    return render_any(sdf, camera, s);
+    return render_any(sdf.marching(), camera, s);
 }
 
 // ---- the packet tracer ----------------------------------------------------------------------
@@ -732,8 +734,9 @@ struct UnitMarch {
 
 }  // namespace
 
-void render_packets_into(const Program& program, const Camera& camera, const TraceSettings& s,
+void render_packets_into(const Program& scene, const Camera& camera, const TraceSettings& s,
                          TraceImages& out) {
+    const Program& program = scene.marching();  // as sphere_trace: steps that cross no copy
     const int W = camera.width, H = camera.height;
     auto fit = [&](Image& img, int channels) {
         if (img.width != W || img.height != H || img.channels != channels)

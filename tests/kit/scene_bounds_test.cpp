@@ -1,0 +1,131 @@
+// Tests of kit/scene_bounds: each node said exact, bound, guarded or unsafe from what it holds,
+// and the guarded repeat traced where it should hit by the scalar and the packet tracers.
+#include "kit/scene_bounds.hpp"
+
+#include "kit/exactness.hpp"
+#include "kit/scene_file.hpp"
+#include "kit/trace.hpp"
+
+#include "grading/catch.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+using namespace kit;
+using Catch::Matchers::ContainsSubstring;
+using Catch::Matchers::WithinAbs;
+
+namespace {
+const char* const kOffCentre = "repeat 2 100 100 { translate 0.8 0 0 { sphere 0.1 } }";
+
+/// The node of `b` whose path ends with `keyword ...` (the last one listed).
+const NodeBound* find(const SceneBounds& b, const std::string& keyword) {
+    const NodeBound* found = nullptr;
+    for (const NodeBound& n : b.nodes) {
+        const size_t at = n.path.rfind(" > ");
+        const std::string last = at == std::string::npos ? n.path : n.path.substr(at + 3);
+        if (last.rfind(keyword, 0) == 0) found = &n;
+    }
+    return found;
+}
+}  // namespace
+
+TEST_CASE("scene_bounds an off-centre repeat is guarded, and says why", "[kit][scene_bounds]") {
+    const SceneBounds b = scene_bounds(parse_scene(kOffCentre).root);
+    const NodeBound* r = find(b, "repeat");
+    REQUIRE(r != nullptr);
+    CHECK(r->path == "repeat 2 100 100");
+    CHECK(r->bound == Bound::guarded);
+    CHECK_THAT(r->why, ContainsSubstring("on x [0.7, 0.9] against half the period 1"));
+    CHECK(b.worst() == Bound::guarded);
+    CHECK_THAT(b.hint(), ContainsSubstring("guarded: repeat 2 100 100"));
+    CHECK_THAT(b.markdown(), ContainsSubstring("| `repeat 2 100 100` | guarded |"));
+}
+
+TEST_CASE("scene_bounds a centred, symmetric child keeps repeat exact; overlapping copies are "
+          "unsafe",
+          "[kit][scene_bounds]") {
+    struct Case {
+        const char* text;
+        Bound bound;
+        const char* why;
+    };
+    const Case cases[] = {
+        {"repeat 2 2 2 { sphere 0.5 }", Bound::exact, "as exact as its child"},
+        {"repeat 2 2 2 { rotate 0 1 0 90 { torus 0.6 0.2 } }", Bound::exact, "mirror-symmetric"},
+        {"repeat 2 2 2 { union { sphere 0.5 box 0.2 0.9 0.2 } }", Bound::bound, "a bound"},
+        {"repeat 1 1 1 { sphere 0.8 }", Bound::unsafe, "the copies overlap"},
+        {"repeat 2 2 2 { plane 1 0 0 0 }", Bound::unsafe, "unbounded"},
+        // a slab |y| <= 0.5: the same along x and z; on y its box fits, its symmetry unproved
+        {"repeat 2 2 2 { intersection { plane 0 1 0 -0.5 plane 0 -1 0 -0.5 } }", Bound::guarded,
+         "on y [-0.5, 0.5]"},
+        {"repeat 2 2 2 { translate 0 0.5 0 { box 0.3 0.3 0.3 } }", Bound::guarded, "on y"},
+        {"repeat 2 2 2 { translate 0 0.8 0 { box 0.3 0.3 0.3 } }", Bound::unsafe, "overlap"},
+    };
+    for (const Case& c : cases) {
+        CAPTURE(c.text);
+        const SceneBounds b = scene_bounds(parse_scene(c.text).root);
+        const NodeBound* r = find(b, "repeat");
+        REQUIRE(r != nullptr);
+        CAPTURE(r->why);
+        CHECK(r->bound == c.bound);
+        CHECK_THAT(r->why, ContainsSubstring(c.why));
+        const Program p(parse_scene(c.text).root);
+        CHECK((&p.marching() != &p) == (c.bound == Bound::guarded));  // only guarded is changed
+    }
+}
+
+TEST_CASE("scene_bounds the off-centre repeat hits at x = 4.9 in both tracers",
+          "[kit][scene_bounds][trace]") {
+    // Unguarded, the sphere tracer steps over every copy (the child says 4.2 from x = 5, the
+    // copy at x = 4.8 is 0.1 away) and stops far beyond. The guard limits each step to the
+    // distance to the neighbouring copies' boxes, so the ray stops at the first copy's surface.
+    const Program program(parse_scene(kOffCentre).root);
+    TraceSettings s;
+    const Ray ray{vec3(5.0f, 0.0f, 0.0f), vec3(-1.0f, 0.0f, 0.0f)};
+    const RayResult r = sphere_trace(program, ray, s);
+    CHECK(r.reason == StopReason::hit);
+    CHECK_THAT(ray.at(r.t).x, WithinAbs(4.9, 2e-4));  // epsilon 1e-4, and the float sums
+
+    Camera cam;  // the same ray through the centre pixel of a 3 x 3 image
+    cam.eye = vec3(5.0f, 0.0f, 0.0f), cam.target = vec3(0.0f), cam.width = cam.height = 3;
+    for (int packets = 0; packets < 3; ++packets) {
+        s.prune = packets == 2;
+        CAPTURE(packets, s.prune);
+        const TraceImages img = packets ? render_packets(program, cam, s) : render(program, cam, s);
+        CHECK(img.reason.at(1, 1) == float(StopReason::hit));
+        CHECK_THAT(5.0f - img.depth.at(1, 1), WithinAbs(4.9, 2e-4));
+    }
+}
+
+TEST_CASE("scene_bounds a guarded repeat never says more than the distance, same surface",
+          "[kit][scene_bounds]") {
+    // Random off-centre spheres in random periods, all fitting in their cell: the marching value
+    // at random points is at most the distance to the nearest copy (brute force over the copies
+    // around), and has the program's sign (the surface is not moved).
+    Random rng(23);
+    long guarded = 0;
+    for (int scene = 0; scene < 60; ++scene) {
+        const vec3 c(0.5f + 2.0f * float(rng.next()), 0.5f + 2.0f * float(rng.next()),
+                     0.5f + 2.0f * float(rng.next()));
+        const float r = 0.05f + 0.2f * float(rng.next()) * std::min(c.x, std::min(c.y, c.z));
+        vec3 o;  // the centre, off the cell's middle but with the sphere inside it
+        for (int k = 0; k < 3; ++k) o[k] = (float(rng.next()) - 0.5f) * (c[k] - 2.2f * r);
+        const Program p(repeat(c, translate(o, sphere(r))));
+        guarded += &p.marching() != &p;
+        for (int i = 0; i < 400; ++i) {
+            const vec3 x = rng.in_box(vec3(-6.0f), vec3(6.0f));
+            float d = 1e30f;
+            const vec3 cell = glm::round(x / c);
+            for (int a = -2; a <= 2; ++a)
+                for (int b = -2; b <= 2; ++b)
+                    for (int e = -2; e <= 2; ++e)
+                        d = std::min(d, length(x - (o + c * (cell + vec3(a, b, e)))) - r);
+            const float m = p.marching().eval(x), f = p.eval(x);
+            CAPTURE(scene, c, r, o, x, d, m, f);
+            CHECK(m <= d + 1e-5f);  // float rounding of the lengths
+            CHECK((m < 0.0f) == (f < 0.0f));
+        }
+    }
+    CHECK(guarded > 50);  // almost every centre is off the middle
+}
