@@ -10,9 +10,12 @@
 
 namespace kit {
 
-/// A closed range [lo, hi] of floats; maybe_nan when the value it bounds may be NaN (then lo
-/// and hi say nothing). An interval is never "empty": lo <= hi always, or maybe_nan (every
-/// operation treats a malformed one, lo > hi, as unknown).
+/// A closed range [lo, hi] of floats; maybe_nan when the value it bounds may be NaN. The
+/// engine's operations keep [lo, hi] the range of the values that are not NaN even then (sqrt
+/// of [-1, 4] is [0, 2] or NaN), so that pruning can still decide where NaN cannot change the
+/// choice; contains() reads a maybe-NaN range as "anything", as Lab 06's contract does. An
+/// interval is never "empty": lo <= hi always (every operation treats a malformed one, lo > hi
+/// or a NaN end, as unknown).
 struct Interval {
     float lo = 0.0f, hi = 0.0f;
     bool maybe_nan = false;
@@ -32,7 +35,7 @@ Interval min(Interval a, Interval b);
 Interval max(Interval a, Interval b);
 Interval abs(Interval a);
 Interval square(Interval a);  ///< x * x: never negative, unlike a * a
-Interval sqrt(Interval a);    ///< maybe NaN when a reaches below 0
+Interval sqrt(Interval a);    ///< maybe NaN when a reaches below 0, the roots of [0, hi] beside
 Interval length(Interval x, Interval y);
 Interval length(Interval x, Interval y, Interval z);
 

@@ -95,3 +95,84 @@ TEST_CASE("interval repeat many cells away: the rounding of c * round(p / c) sta
     CHECK(outside == 0);
     CHECK(r.contains(program.eval(vec3(-14.9499989f, 0.0f, 0.0f))));
 }
+
+namespace {
+/// The engine's promise, stricter than contains(): a NaN only where maybe_nan says so, and every
+/// other value in [lo, hi] even when it does.
+bool holds(Interval r, float x) { return x != x ? r.maybe_nan : r.lo <= x && x <= r.hi; }
+}  // namespace
+
+TEST_CASE("interval sqrt below 0 keeps the range of its non-negative part beside the NaN flag",
+          "[kit][interval]") {
+    const Interval r = sqrt(Interval{-1.0f, 4.0f});
+    CHECK(r.maybe_nan);
+    CHECK(r.lo == 0.0f);
+    CHECK(r.hi >= 2.0f);
+    CHECK(r.hi <= 2.0000005f);                       // two ulps out
+    CHECK(sqrt(Interval{-4.0f, -1.0f}).hi == kInf);  // NaN everywhere: no range at all
+    // glm's min(x, y) and max(x, y) return x where either is NaN: the flag follows x only, and
+    // y's NaN lets x through anywhere in its range.
+    const Interval five{5.0f, 6.0f};
+    CHECK(min(r, five).maybe_nan);
+    CHECK(min(r, five).hi == r.hi);
+    CHECK(!min(five, r).maybe_nan);
+    CHECK(min(five, r).lo == 0.0f);
+    CHECK(min(five, r).hi == 6.0f);  // y NaN: x = 6 is the result
+    CHECK(!max(five, r).maybe_nan);
+    CHECK(max(five, r).lo == 5.0f);
+    // sqrt(r^2 - x^2) with x beyond r: a range, not "unknown", so a max or min can still decide.
+    const Interval x{-2.0f, 2.0f}, s = sqrt(Interval::point(1.0f) - square(x));
+    CHECK(s.maybe_nan);
+    CHECK(s.hi <= 1.0000005f);
+}
+
+TEST_CASE("interval operations on ranges that may be NaN hold every value they bound",
+          "[kit][interval]") {
+    // Random ranges, some maybe-NaN (a sqrt of a range below 0 made them), sampled with NaN
+    // where the flag allows it: each result holds the float result at every pair of samples.
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<float> u(-3.0f, 3.0f);
+    const float nan = std::nanf("");
+    long nan_results = 0;
+    for (int k = 0; k < 20000; ++k) {
+        float a0 = u(rng), a1 = u(rng), b0 = u(rng), b1 = u(rng);
+        const Interval a{std::min(a0, a1), std::max(a0, a1), rng() % 3 == 0},
+            b{std::min(b0, b1), std::max(b0, b1), rng() % 3 == 0};
+        for (int j = 0; j < 12; ++j) {
+            float x = std::min(a.hi, a.lo + (a.hi - a.lo) * float(j % 10) / 9.0f);
+            float y = std::max(b.lo, b.hi - (b.hi - b.lo) * float((j * 7) % 10) / 9.0f);
+            if (j == 10 && a.maybe_nan) x = nan;
+            if (j == 11 && b.maybe_nan) y = nan;
+            CAPTURE(a.lo, a.hi, a.maybe_nan, b.lo, b.hi, b.maybe_nan, x, y);
+            CHECK(holds(a + b, x + y));
+            CHECK(holds(a - b, x - y));
+            CHECK(holds(a * b, x * y));
+            CHECK(holds(-a, -x));
+            CHECK(holds(min(a, b), glm::min(x, y)));  // the program's min and max: glm's
+            CHECK(holds(max(a, b), glm::max(x, y)));
+            CHECK(holds(abs(a), std::fabs(x)));
+            CHECK(holds(square(a), x * x));
+            CHECK(holds(sqrt(a), std::sqrt(x)));
+            CHECK(holds(length(a, b), std::sqrt(x * x + y * y)));
+            nan_results += std::isnan(std::sqrt(x)) && sqrt(a).hi < kInf;
+        }
+    }
+    CHECK(nan_results > 1000);  // the NaN of a range with a range beside it was sampled
+}
+
+TEST_CASE("interval repeat with a period whose quotient p / c overflows is unknown",
+          "[kit][interval]") {
+    // c = 1.2e-38 (about the smallest normal float, which the scene text accepts): p / c is
+    // finite below x = 4.08 and inf beyond, where the cell point is p - c * inf = -inf. A range
+    // across that edge is not "several cells of [-c/2, c/2]".
+    const Program program(repeat(vec3(1.2e-38f, 1.0f, 1.0f), sphere(0.1f)));
+    const IntervalBox box = IntervalBox::of(vec3(3.0f, -0.1f, -0.1f), vec3(5.0f, 0.1f, 0.1f));
+    const Interval r = eval_interval(program, box);
+    CAPTURE(r.lo, r.hi, r.maybe_nan);
+    for (float x : {3.0f, 4.0f, 4.5f, 5.0f}) {
+        const float v = program.eval(vec3(x, 0.0f, 0.0f));
+        CAPTURE(x, v);
+        CHECK(holds(r, v));
+    }
+    CHECK(r.hi == kInf);
+}

@@ -205,3 +205,55 @@ TEST_CASE("prune a repeat many cells away is not pruned on a bound its rounding 
         }
     }
 }
+
+TEST_CASE("prune rules on ranges that may be NaN: keep the first operand, bit for bit",
+          "[kit][prune][bit-for-bit]") {
+    // glm's min(a, b) = b < a ? b : a and max(a, b) = a < b ? b : a return a where either is
+    // NaN. So a rule that keeps a is exact when b < a (max: a < b) never holds for the values
+    // that are not NaN, NaN flags or not; one that keeps b needs neither to be NaN. Proved here
+    // on random ranges (ties and NaN flags common) at every pair of their samples and NaN.
+    std::mt19937 rng(2323);
+    std::uniform_int_distribution<int> small(-4, 4);
+    const float nan = std::nanf("");
+    long decided_with_nan = 0;
+    auto same = [](float x, float y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+    for (int k = 0; k < 200000; ++k) {
+        int a0 = small(rng), a1 = small(rng), b0 = small(rng), b1 = small(rng);
+        const Interval a{float(std::min(a0, a1)), float(std::max(a0, a1)), rng() % 2 == 0},
+            b{float(std::min(b0, b1)), float(std::max(b0, b1)), rng() % 2 == 0};
+        const Choice cmin = prune_min(a, b), cmax = prune_max(a, b);
+        decided_with_nan += (a.maybe_nan || b.maybe_nan) && cmin != Choice::both;
+        for (int i = 0; i <= 5; ++i)
+            for (int j = 0; j <= 5; ++j) {
+                const float x = i == 5 ? (a.maybe_nan ? nan : a.lo) : a.lo + (a.hi - a.lo) * i / 4;
+                const float y = j == 5 ? (b.maybe_nan ? nan : b.lo) : b.lo + (b.hi - b.lo) * j / 4;
+                CAPTURE(a.lo, a.hi, a.maybe_nan, b.lo, b.hi, b.maybe_nan, x, y);
+                if (cmin != Choice::both) CHECK(same(glm::min(x, y), cmin == Choice::a ? x : y));
+                if (cmax != Choice::both) CHECK(same(glm::max(x, y), cmax == Choice::a ? x : y));
+            }
+    }
+    CHECK(decided_with_nan > 10000);
+}
+
+TEST_CASE("prune decides past a sqrt that may be NaN: sqrt(1 - x^2) over |x| <= 2",
+          "[kit][prune][bit-for-bit]") {
+    // min(sqrt(1 - x^2), 3): the root is at most 1 where it is not NaN, so the min is the root
+    // (NaN where it is: glm's min returns its first operand). max(5, root): always 5. Before the
+    // root kept its range beside the NaN flag, neither could be decided.
+    const char* text = "_0 var-x\n_1 square _0\n_2 const 1\n_3 sub _2 _1\n_4 sqrt _3\n"
+                       "_5 const 3\n_6 min _4 _5\n_7 const 5\n_8 max _7 _6\n_9 add _8 _6\n";
+    const Program program(expression(parse_vm(text, "root")));
+    const Tape full = tape_of(program);
+    const Tape t = prune(full, IntervalBox::of(vec3(-2.0f, 0.0f, 0.0f), vec3(2.0f, 0.0f, 0.0f)));
+    CAPTURE(full.size(), t.size());
+    CHECK(t.size() == full.size() - 3);  // min -> the root, max -> 5, the 3 left out
+    long nan = 0;
+    for (int i = 0; i <= 400; ++i) {
+        const vec3 p(-2.0f + 4.0f * float(i) / 400.0f, 0.0f, 0.0f);
+        const float want = program.eval(p), got = t.eval(p);
+        nan += std::isnan(want);
+        CAPTURE(p.x, want, got);
+        CHECK(std::memcmp(&want, &got, sizeof want) == 0);
+    }
+    CHECK(nan > 100);
+}

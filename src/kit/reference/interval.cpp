@@ -26,72 +26,84 @@ inline float up(float x) {
     return r == r ? r : x;
 }
 
-/// [lo, hi] widened by an ulp or two each way; NaN endpoints make it maybe-NaN.
+/// [lo, hi] widened by an ulp or two each way, maybe NaN when `nan`; a NaN endpoint says
+/// nothing about the range: unknown.
 inline Interval outward(float lo, float hi, bool nan) {
-    if (lo != lo || hi != hi || nan) return Interval::unknown();
-    return {down(lo), up(hi), false};
+    if (lo != lo || hi != hi) return Interval::unknown();
+    return {down(lo), up(hi), nan};
 }
-/// A range that says nothing: maybe NaN, or malformed (lo > hi, or a NaN end: never made by
-/// these operations, but a caller's may be); every operation answers unknown() for it.
-bool unusable(Interval a) { return a.maybe_nan || !(a.lo <= a.hi); }
-bool any_nan(Interval a, Interval b) { return unusable(a) || unusable(b); }
+/// A range that says nothing: malformed (lo > hi, or a NaN end: never made by these operations,
+/// but a caller's may be); every operation answers unknown() for it. A maybe-NaN range is not
+/// malformed: NaN gives NaN, and the values that are not NaN stay in [lo, hi], so each operation
+/// works on the ranges and carries the flag.
+bool malformed(Interval a) { return !(a.lo <= a.hi); }
+bool malformed(Interval a, Interval b) { return malformed(a) || malformed(b); }
 }  // namespace
 
 Interval Interval::unknown() { return {-kInf, kInf, true}; }
 
 // --- the operations ----------------------------------------------------------------------------
 Interval operator+(Interval a, Interval b) {
-    if (any_nan(a, b)) return Interval::unknown();
+    if (malformed(a, b)) return Interval::unknown();
     // inf + -inf is NaN: possible only when the ranges reach opposite infinities.
-    bool nan = (a.hi == kInf && b.lo == -kInf) || (a.lo == -kInf && b.hi == kInf);
+    bool nan = a.maybe_nan || b.maybe_nan || (a.hi == kInf && b.lo == -kInf) ||
+               (a.lo == -kInf && b.hi == kInf);
     Interval r = outward(a.lo + b.lo, a.hi + b.hi, nan);
-    if (!r.maybe_nan && a.lo >= 0.0f && b.lo >= 0.0f) r.lo = std::max(r.lo, 0.0f);  // x + y >= 0
+    if (a.lo >= 0.0f && b.lo >= 0.0f) r.lo = std::max(r.lo, 0.0f);  // x + y >= 0
     return r;
 }
 Interval operator-(Interval a) { return {-a.hi, -a.lo, a.maybe_nan}; }
 Interval operator-(Interval a, Interval b) { return a + (-b); }
 Interval operator*(Interval a, Interval b) {
-    if (any_nan(a, b)) return Interval::unknown();
+    if (malformed(a, b)) return Interval::unknown();
     const float p[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
-    bool nan = false;
-    for (float x : p) nan |= x != x;  // 0 * inf at the ends
+    for (float x : p)
+        if (x != x) return Interval::unknown();  // 0 * inf at the ends: no range of the others
     // 0 * inf inside: one range holds 0, the other reaches an infinity
     auto zero = [](Interval r) { return r.lo <= 0.0f && r.hi >= 0.0f; };
     auto infinite = [](Interval r) { return std::isinf(r.lo) || std::isinf(r.hi); };
-    nan |= (zero(a) && infinite(b)) || (zero(b) && infinite(a));
+    const bool nan =
+        a.maybe_nan || b.maybe_nan || (zero(a) && infinite(b)) || (zero(b) && infinite(a));
     return outward(std::min({p[0], p[1], p[2], p[3]}), std::max({p[0], p[1], p[2], p[3]}), nan);
 }
 Interval operator/(Interval a, Interval b) {
-    if (any_nan(a, b)) return Interval::unknown();
+    if (malformed(a, b)) return Interval::unknown();
     if (b.lo <= 0.0f && b.hi >= 0.0f) return Interval::unknown();  // a divisor that may be 0
     const float p[4] = {a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi};
-    bool nan = false;
-    for (float x : p) nan |= x != x;  // inf / inf
-    return outward(std::min({p[0], p[1], p[2], p[3]}), std::max({p[0], p[1], p[2], p[3]}), nan);
+    for (float x : p)
+        if (x != x) return Interval::unknown();  // inf / inf
+    return outward(std::min({p[0], p[1], p[2], p[3]}), std::max({p[0], p[1], p[2], p[3]}),
+                   a.maybe_nan || b.maybe_nan);
 }
+// glm's min(x, y) is (y < x ? y : x) and max(x, y) is (x < y ? y : x): where either is NaN the
+// comparison is false and x is returned. So the result is NaN only where x is, and where y is
+// NaN it is x, anywhere in x's range.
 Interval min(Interval a, Interval b) {
-    if (any_nan(a, b)) return Interval::unknown();
-    return {std::min(a.lo, b.lo), std::min(a.hi, b.hi), false};
+    if (malformed(a, b)) return Interval::unknown();
+    return {std::min(a.lo, b.lo), b.maybe_nan ? a.hi : std::min(a.hi, b.hi), a.maybe_nan};
 }
 Interval max(Interval a, Interval b) {
-    if (any_nan(a, b)) return Interval::unknown();
-    return {std::max(a.lo, b.lo), std::max(a.hi, b.hi), false};
+    if (malformed(a, b)) return Interval::unknown();
+    return {b.maybe_nan ? a.lo : std::max(a.lo, b.lo), std::max(a.hi, b.hi), a.maybe_nan};
 }
 Interval abs(Interval a) {
-    if (unusable(a)) return Interval::unknown();
+    if (malformed(a)) return Interval::unknown();
     if (a.lo >= 0.0f) return a;
     if (a.hi <= 0.0f) return -a;
-    return {0.0f, std::max(-a.lo, a.hi), false};
+    return {0.0f, std::max(-a.lo, a.hi), a.maybe_nan};
 }
 Interval square(Interval a) {
-    if (unusable(a)) return Interval::unknown();
-    Interval m = abs(a), r = outward(m.lo * m.lo, m.hi * m.hi, false);
+    if (malformed(a)) return Interval::unknown();
+    Interval m = abs(a), r = outward(m.lo * m.lo, m.hi * m.hi, a.maybe_nan);
     r.lo = std::max(r.lo, 0.0f);  // x * x is never negative
     return r;
 }
 Interval sqrt(Interval a) {
-    if (unusable(a) || a.lo < 0.0f) return Interval::unknown();  // sqrt of a negative is NaN
-    Interval r = outward(std::sqrt(a.lo), std::sqrt(a.hi), false);
+    // sqrt of a negative is NaN: below 0 the result may be NaN, and the square roots of the
+    // rest, [0, hi], are still the range of every value that is not. All below 0: NaN only.
+    if (malformed(a) || a.hi < 0.0f) return Interval::unknown();
+    Interval r = outward(std::sqrt(std::max(a.lo, 0.0f)), std::sqrt(std::max(a.hi, 0.0f)),
+                         a.maybe_nan || a.lo < 0.0f);
     r.lo = std::max(r.lo, 0.0f);  // a square root is never negative
     return r;
 }
@@ -108,16 +120,18 @@ Interval times(float k, Interval a) { return Interval::point(k) * a; }
 
 /// The cell coordinate p - c * round(p / c) of one axis (opRepeat).
 Interval repeat_axis(Interval p, float c) {
-    if (unusable(p)) return Interval::unknown();
-    if (std::isinf(p.lo) || std::isinf(p.hi))
-        return Interval::unknown();  // inf - c * round(inf / c) is NaN
-    const float k_lo = std::round(p.lo / c), k_hi = std::round(p.hi / c);
+    if (malformed(p)) return Interval::unknown();
+    // p / c not finite (p infinite, or a period so small that the quotient overflows): the
+    // cell index is infinite and p - c * inf is -inf, inf or NaN, in no cell at all.
+    const float q_lo = p.lo / c, q_hi = p.hi / c;
+    if (!std::isfinite(q_lo) || !std::isfinite(q_hi)) return Interval::unknown();
+    const float k_lo = std::round(q_lo), k_hi = std::round(q_hi);
     if (k_lo == k_hi) return p - Interval::point(c * k_lo);  // one cell: a shift
     // Several cells: the whole cell, widened by the rounding of c * k (about an ulp of |p|, far
     // more than an ulp of c / 2 when p is many cells away) and of p / c at a cell's edge.
     const float slack = (std::max(std::fabs(p.lo), std::fabs(p.hi)) + std::fabs(c)) * 0x1p-21f;
     const float half = 0.5f * std::fabs(c) + slack;
-    return outward(-half, half, false);
+    return outward(-half, half, p.maybe_nan);
 }
 }  // namespace
 

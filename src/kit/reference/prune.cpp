@@ -29,17 +29,21 @@ Tape tape_of(const Program& program) {
     return t;
 }
 
+// glm's min(a, b) is (b < a ? b : a): a comparison with NaN is false, so it returns a where
+// either may be NaN. Keeping a is therefore exact whenever b < a never holds for the values that
+// are not NaN, whatever the NaN flags; keeping b needs b < a to hold at every point, which a NaN
+// on either side breaks. The same for max(a, b), (a < b ? b : a).
 Choice prune_min(Interval a, Interval b) {
-    if (a.maybe_nan || b.maybe_nan) return Choice::both;  // never prune on a bound that may be NaN
-    if (b.lo >= a.hi) return Choice::a;                   // b < a never: glm's min returns a
-    if (b.hi < a.lo) return Choice::b;                    // b < a always
+    if (!(a.lo <= a.hi) || !(b.lo <= b.hi)) return Choice::both;  // malformed: says nothing
+    if (b.lo >= a.hi) return Choice::a;  // b < a never: glm's min returns a, NaN or not
+    if (!a.maybe_nan && !b.maybe_nan && b.hi < a.lo) return Choice::b;  // b < a always
     return Choice::both;
 }
 
 Choice prune_max(Interval a, Interval b) {
-    if (a.maybe_nan || b.maybe_nan) return Choice::both;
-    if (a.lo >= b.hi) return Choice::a;  // a < b never: glm's max returns a
-    if (a.hi < b.lo) return Choice::b;   // a < b always
+    if (!(a.lo <= a.hi) || !(b.lo <= b.hi)) return Choice::both;
+    if (a.lo >= b.hi) return Choice::a;  // a < b never: glm's max returns a, NaN or not
+    if (!a.maybe_nan && !b.maybe_nan && a.hi < b.lo) return Choice::b;  // a < b always
     return Choice::both;
 }
 

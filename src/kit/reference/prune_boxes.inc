@@ -26,23 +26,24 @@ inline R16 unknown_where(const R16& r, const I16& bad) {
     return {bad ? splat(-kInf) : r.lo, bad ? splat(kInf) : r.hi, bad ? I16{} - 1 : r.nan};
 }
 inline R16 outward16(const F16& lo, const F16& hi, const I16& nan) {
-    const I16 bad = (lo != lo) | (hi != hi) | nan;
-    return unknown_where({down16(lo), up16(hi), I16{}}, bad);
+    return unknown_where({down16(lo), up16(hi), nan}, (lo != lo) | (hi != hi));
 }
-inline I16 unusable16(const R16& a) { return a.nan | ~(a.lo <= a.hi); }
+inline I16 malformed16(const R16& a) { return ~(a.lo <= a.hi); }
 inline F16 min16(const F16& x, const F16& y) { return y < x ? y : x; }  // std::min(x, y)
 inline F16 max16(const F16& x, const F16& y) { return x < y ? y : x; }  // std::max(x, y)
 inline R16 add16(const R16& a, const R16& b) {
-    const I16 nan = ((a.hi == kInf) & (b.lo == -kInf)) | ((a.lo == -kInf) & (b.hi == kInf));
+    const I16 nan =
+        a.nan | b.nan | ((a.hi == kInf) & (b.lo == -kInf)) | ((a.lo == -kInf) & (b.hi == kInf));
     R16 r = outward16(a.lo + b.lo, a.hi + b.hi, nan);
-    const I16 pos = ~r.nan & (a.lo >= 0.0f) & (b.lo >= 0.0f);
+    const I16 pos = (a.lo >= 0.0f) & (b.lo >= 0.0f);
     r.lo = pos ? max16(r.lo, splat(0.0f)) : r.lo;
-    return unknown_where(r, unusable16(a) | unusable16(b));
+    return unknown_where(r, malformed16(a) | malformed16(b));
 }
 inline R16 neg16(const R16& a) { return {-a.hi, -a.lo, a.nan}; }
 inline R16 mul16(const R16& a, const R16& b) {
     const F16 p0 = a.lo * b.lo, p1 = a.lo * b.hi, p2 = a.hi * b.lo, p3 = a.hi * b.hi;
-    I16 nan = (p0 != p0) | (p1 != p1) | (p2 != p2) | (p3 != p3);
+    const I16 corner_nan = (p0 != p0) | (p1 != p1) | (p2 != p2) | (p3 != p3);
+    I16 nan = a.nan | b.nan;
     const I16 zero_a = (a.lo <= 0.0f) & (a.hi >= 0.0f), zero_b = (b.lo <= 0.0f) & (b.hi >= 0.0f);
     const I16 inf_a = (fabs16(a.lo) == kInf) | (fabs16(a.hi) == kInf);
     const I16 inf_b = (fabs16(b.lo) == kInf) | (fabs16(b.hi) == kInf);
@@ -51,33 +52,35 @@ inline R16 mul16(const R16& a, const R16& b) {
     const F16 lo = min16(min16(min16(p0, p1), p2), p3);
     F16 hi = p0;
     hi = hi < p1 ? p1 : hi, hi = hi < p2 ? p2 : hi, hi = hi < p3 ? p3 : hi;
-    return unknown_where(outward16(lo, hi, nan), unusable16(a) | unusable16(b));
+    return unknown_where(outward16(lo, hi, nan), malformed16(a) | malformed16(b) | corner_nan);
 }
 inline R16 square16(const R16& a) {
     const I16 pos = a.lo >= 0.0f, neg = ~pos & (a.hi <= 0.0f);
     const F16 mlo = pos ? a.lo : neg ? -a.hi : splat(0.0f);
     const F16 mhi = pos ? a.hi : neg ? -a.lo : max16(-a.lo, a.hi);
-    R16 r = outward16(mlo * mlo, mhi * mhi, I16{});
+    R16 r = outward16(mlo * mlo, mhi * mhi, a.nan);
     r.lo = max16(r.lo, splat(0.0f));
-    return unknown_where(r, unusable16(a));
+    return unknown_where(r, malformed16(a));
 }
 inline R16 sqrt16(const R16& a) {
-    // A lane whose lo is below 0 (or NaN) is unknown whatever its square root: the roots are
-    // taken of lo and hi clamped at 0, so that the loop is one vector square root per bound.
+    // A lane whose lo is below 0 may be NaN, with the roots of [0, hi] beside; one all below 0
+    // is unknown. The roots are taken of lo and hi clamped at 0 (std::max(x, 0.0f), as the
+    // scalar pass), so that the loop is one vector square root per bound.
     const F16 lo0 = max16(a.lo, splat(0.0f)), hi0 = max16(a.hi, splat(0.0f));
     F16 lo, hi;
     for (int i = 0; i < 16; ++i) lo[i] = __builtin_sqrtf(lo0[i]), hi[i] = __builtin_sqrtf(hi0[i]);
-    R16 r = outward16(lo, hi, I16{});
+    R16 r = outward16(lo, hi, a.nan | (a.lo < 0.0f));
     r.lo = max16(r.lo, splat(0.0f));
-    return unknown_where(r, unusable16(a) | ~(a.lo >= 0.0f));
+    return unknown_where(r, malformed16(a) | (a.hi < 0.0f));
 }
+// glm's min and max return their first operand where either is NaN (interval.cpp's min, max)
 inline R16 rmin16(const R16& a, const R16& b) {
-    return unknown_where({min16(a.lo, b.lo), min16(a.hi, b.hi), I16{}},
-                         unusable16(a) | unusable16(b));
+    return unknown_where({min16(a.lo, b.lo), b.nan ? a.hi : min16(a.hi, b.hi), a.nan},
+                         malformed16(a) | malformed16(b));
 }
 inline R16 rmax16(const R16& a, const R16& b) {
-    return unknown_where({max16(a.lo, b.lo), max16(a.hi, b.hi), I16{}},
-                         unusable16(a) | unusable16(b));
+    return unknown_where({b.nan ? a.lo : max16(a.lo, b.lo), max16(a.hi, b.hi), a.nan},
+                         malformed16(a) | malformed16(b));
 }
 /// Lane i's bit (1 << i) where mask lane i is set.
 inline unsigned lane_bits(const I16& mask) {
@@ -131,12 +134,13 @@ void run(const ExprInstr* code, size_t n, const Interval (&x)[kPruneBoxes],
             const R16 A = R[in.a], B = R[in.b];
             R16 r = in.op == Op::min ? rmin16(A, B) : rmax16(A, B);
             if (!(in.op == Op::min ? custom_min : custom_max)) {
-                // prune_min / prune_max, sixteen boxes at once: never on a range that may be
-                // NaN; min: a when b.lo >= a.hi, b when b.hi < a.lo; max: a when a.lo >= b.hi, b
-                // when a.hi < b.lo.
-                const I16 ok = ~(A.nan | B.nan);
-                const I16 pick_a = ok & (in.op == Op::min ? B.lo >= A.hi : A.lo >= B.hi);
-                const I16 pick_b = ok & ~pick_a & (in.op == Op::min ? B.hi < A.lo : A.hi < B.lo);
+                // prune_min / prune_max, sixteen boxes at once: min: a when b.lo >= a.hi (NaN or
+                // not: glm returns a then), b when b.hi < a.lo and neither may be NaN; max: a when
+                // a.lo >= b.hi, b when a.hi < b.lo and neither may be NaN.
+                const I16 formed = ~(malformed16(A) | malformed16(B)), ok = ~(A.nan | B.nan);
+                const I16 pick_a = formed & (in.op == Op::min ? B.lo >= A.hi : A.lo >= B.hi);
+                const I16 pick_b =
+                    formed & ok & ~pick_a & (in.op == Op::min ? B.hi < A.lo : A.hi < B.lo);
                 r.lo = pick_a ? A.lo : pick_b ? B.lo : r.lo;
                 r.hi = pick_a ? A.hi : pick_b ? B.hi : r.hi;
                 r.nan = pick_a ? A.nan : pick_b ? B.nan : r.nan;
