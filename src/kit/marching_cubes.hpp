@@ -30,6 +30,10 @@ enum class Outside { above, below };
 /// - a crossing that lands on a grid corner (t = 0 or 1, or rounding to the corner's position)
 ///   becomes that corner's one vertex, and triangles that collapse are dropped: no degenerate
 ///   triangles;
+/// - two welded triangles on the same corners, wound opposite ways, are both dropped (the
+///   plateau rule, marching squares' ridge in 3D): a layer exactly at iso between two inside
+///   regions would otherwise be a zero-width wall of two sheets, edges shared by four
+///   triangles; so the mesh stays manifold and watertight on plateaus and integer grids;
 /// - a cube with a NaN corner makes no triangles (the data is missing there, and the mesh
 ///   shows an open boundary instead of an invented surface); McStats counts them.
 struct McSettings {
@@ -45,6 +49,7 @@ struct McStats {
     long nan_cubes = 0;          ///< cubes skipped for a NaN corner
     long corner_vertices = 0;    ///< crossings that landed on a corner (welded)
     long dropped_triangles = 0;  ///< collapsed by welding
+    long plateau_triangles = 0;  ///< dropped in coincident, opposite pairs (the plateau rule)
 };
 
 // --- the per-cube steps (the engine's versions of the lab's tasks) ----------------------------

@@ -300,3 +300,80 @@ TEST_CASE("kit marching_cubes: per-cube steps follow the policy", "[kit][mc]") {
     CHECK(cube_triangle_edges(1, Outside::below)[0] == std::array<int, 3>{8, 3, 0});
     CHECK(cube_triangle_edges(1, Outside::above)[0] == std::array<int, 3>{8, 0, 3});
 }
+
+namespace {
+/// Every edge of exactly two triangles, no degenerate triangle: what the plateau rule promises.
+void check_closed(const Mesh& m, const McStats& st, const char* what) {
+    const MeshCheck c = check_mesh(m);
+    CAPTURE(what, c.triangles, c.boundary_edges, c.nonmanifold_edges, c.misoriented_edges,
+            c.degenerate_triangles, st.corner_vertices, st.plateau_triangles);
+    CHECK(c.boundary_edges == 0);
+    CHECK(c.nonmanifold_edges == 0);
+    CHECK(c.misoriented_edges == 0);
+    CHECK(c.degenerate_triangles == 0);
+}
+}  // namespace
+
+TEST_CASE("kit marching_cubes: two boxes touching on a grid plane are one closed surface",
+          "[kit][mc][stiff]") {
+    // The interface x = 0 is a layer of grid points exactly at iso (the min of the two box
+    // distances is 0 there), between two inside layers: without the plateau rule, 16 triangles
+    // on it in coincident opposite pairs and 12 edges of four triangles.
+    const auto box = [](vec3 p, vec3 c, vec3 b) {
+        const vec3 q = abs(p - c) - b;
+        return length(max(q, vec3(0.0f))) + std::min(std::max(q.x, std::max(q.y, q.z)), 0.0f);
+    };
+    const Grid3 g = sample_grid(
+        [&](vec3 p) {
+            return std::min(box(p, vec3(-0.5f, 0, 0), vec3(0.5f, 0.375f, 0.375f)),
+                            box(p, vec3(0.5f, 0, 0), vec3(0.5f, 0.375f, 0.375f)));
+        },
+        vec3(-1.5f), vec3(1.5f), ivec3(13));  // h = 0.25, exact in float: x = 0 is a grid plane
+    McSettings s;
+    s.origin = vec3(-1.5f), s.spacing = grid_spacing(vec3(-1.5f), vec3(1.5f), ivec3(13));
+    McStats st;
+    const Mesh m = marching_cubes(g, s, &st);
+    check_closed(m, st, "two boxes");
+    CHECK(check_mesh(m).euler == 2);    // one surface around both
+    CHECK(st.plateau_triangles == 16);  // 2 x 2 quads on the interface, from each side
+    for (vec3 p : m.positions)
+        CHECK(!(p.x == 0.0f && std::abs(p.y) < 0.2f && std::abs(p.z) < 0.2f));
+}
+
+TEST_CASE("kit marching_cubes: integer grids and random grids with many corners at iso are "
+          "manifold and watertight",
+          "[kit][mc][stiff]") {
+    // Values in {-1, 0, 1} (a third of the corners exactly at iso) and small integers, on grids
+    // whose border is outside (so every surface is closed): each mesh has no boundary edge, no
+    // edge of more than two triangles, and no degenerate triangle.
+    std::uint64_t state = 2305;
+    auto next = [&]() {
+        state += 0x9e3779b97f4a7c15ull;
+        std::uint64_t z = state;
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        return z ^ (z >> 31);
+    };
+    // Kinds: -1..1, -2..2, -3..3, and {-1, 0} (inside or exactly at iso: plateaus everywhere).
+    long plateau = 0;
+    for (int trial = 0; trial < 800; ++trial) {
+        const int n = 4 + int(next() % 5), kind = trial % 4, range = kind == 3 ? 1 : 1 + kind;
+        Grid3 g{n, n, n, std::vector<float>(size_t(n) * n * n, 1.0f)};
+        for (int z = 1; z + 1 < n; ++z)
+            for (int y = 1; y + 1 < n; ++y)
+                for (int x = 1; x + 1 < n; ++x)
+                    g.values[(size_t(z) * n + y) * n + x] =
+                        kind == 3 ? -float(next() % 2)
+                                  : float(int(next() % std::uint64_t(2 * range + 1)) - range);
+        for (Outside side : {Outside::above, Outside::below}) {
+            McSettings s;
+            s.outside = side;
+            McStats st;
+            const Mesh m = marching_cubes(g, s, &st);
+            CAPTURE(trial, n, kind, int(side));
+            check_closed(m, st, "random integers");
+            plateau += st.plateau_triangles;
+        }
+    }
+    CHECK(plateau > 0);  // the rule had work to do
+}

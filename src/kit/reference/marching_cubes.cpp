@@ -73,6 +73,7 @@ std::vector<std::array<int, 3>> cube_triangle_edges(int c, Outside outside) {
 namespace {
 
 constexpr std::uint8_t kBelow = 1, kNan = 2;
+constexpr std::uint32_t kNoVertex = 0xffffffffu;
 constexpr std::uint8_t kRowAbove = 0, kRowBelow = 1, kRowMixed = 2;
 
 // Case index from the column codes of a cube's two x positions (see Slab::cells).
@@ -123,7 +124,9 @@ struct Slab {
     bool last = false;
     std::vector<vec3> pos;
     std::vector<std::array<std::uint32_t, 3>> tris;
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> corners;  // (grid corner id, local vertex)
+    /// (grid corner id, local vertex); the id's top byte: 2 axis + 2 when the edge goes on from
+    /// the corner to +axis, 2 axis + 1 when it came from -axis
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> corners;
     std::uint32_t bottom_end = 0, top_begin = 0;
     long nan_cubes = 0;
 };
@@ -196,11 +199,13 @@ struct Mesher {
         p[axis] = float(ca + (cb - ca) * double(t));
         const std::uint32_t id = std::uint32_t(sl.pos.size());
         std::uint64_t corner = std::numeric_limits<std::uint64_t>::max();
-        if (t == 0.0f || p[axis] == float(ca)) corner = (std::uint64_t(k) * ny + j) * nx + i;
+        // the corner's id, and in the top byte the way along its edge to the other end
+        if (t == 0.0f || p[axis] == float(ca))
+            corner = (std::uint64_t(k) * ny + j) * nx + i | std::uint64_t(2 * axis + 2) << 56;
         else if (t == 1.0f || p[axis] == float(cb)) {
             ivec3 q(i, j, k);
             q[axis] += 1;
-            corner = (std::uint64_t(q.z) * ny + q.y) * nx + q.x;
+            corner = (std::uint64_t(q.z) * ny + q.y) * nx + q.x | std::uint64_t(2 * axis + 1) << 56;
         }
         if (corner != std::numeric_limits<std::uint64_t>::max()) sl.corners.push_back({corner, id});
         sl.pos.push_back(p);
@@ -394,6 +399,248 @@ template <class F> void run_parallel(int threads, int jobs, const F& job) {
 // Merge and weld
 // ---------------------------------------------------------------------------------------------
 
+namespace {
+/// Vertex sets by union-find, each set named by its smallest vertex (so the mesh does not
+/// depend on the order of the unions).
+struct Sets {
+    std::vector<std::uint32_t> up;
+    explicit Sets(size_t n) : up(n) {
+        for (size_t i = 0; i < n; ++i) up[i] = std::uint32_t(i);
+    }
+    std::uint32_t find(std::uint32_t v) {
+        while (up[v] != v) v = up[v] = up[up[v]];
+        return v;
+    }
+    void unite(std::uint32_t a, std::uint32_t b) {
+        a = find(a), b = find(b);
+        if (a != b) up[std::max(a, b)] = std::min(a, b);
+    }
+};
+
+// Welding, and the plateau rule (marching squares' ridge, in 3D).
+// Crossings that landed on the same grid corner are one vertex when the mesh's own edges join
+// them (they share a triangle): those edges have length 0 and collapse, with the triangles they
+// leave flat. Crossings on one corner from surfaces that only touch there stay apart.
+// A layer of grid points exactly at iso between two inside regions (two boxes touching on a
+// grid plane) counts as outside, so the cubes on both sides make a sheet on it: a face covered
+// twice, wound opposite ways, a zero-width wall. Like the 2D ridge, both sides are dropped and
+// the surfaces around them joined at their corners: one surface around both regions.
+// Neither may pinch: where the inside touches itself at a corner (or along a face's diagonal of
+// corners at iso), one vertex for several crossings can leave an edge of four triangles. Such a
+// join is undone: a sheet stays (two coincident sheets, each closed), and crossings joined by
+// zero-length edges alone move off the corner by 2^-10 of their edge (no triangle is flat).
+class Welder {
+public:
+    Welder(Mesh& mesh, const std::vector<std::pair<std::uint64_t, std::uint32_t>>& corners, ivec3 n)
+        : mesh_(mesh), corners_(corners), n_(n), corner_of_(mesh.positions.size(), kNone),
+          way_(mesh.positions.size(), 0), sets_(mesh.positions.size()),
+          drop_(mesh.triangles.size(), 0) {
+        for (const auto& [id, v] : corners)
+            corner_of_[v] = id & kId, way_[v] = std::uint8_t(id >> 56);
+        for (std::uint32_t t = 0; t < std::uint32_t(mesh.triangles.size()); ++t) {
+            const auto& tri = mesh.triangles[t];
+            if (corner_of_[tri[0]] != kNone || corner_of_[tri[1]] != kNone ||
+                corner_of_[tri[2]] != kNone)
+                touch_.push_back(t);
+        }
+    }
+
+    void run(dvec3 origin, dvec3 spacing, McStats& st) {
+        join_zero_edges();
+        // Sets that pinch on their own: their crossings stay apart, off the corner.
+        const std::vector<char> pinched = pinches();
+        apart_.assign(mesh_.positions.size(), 0);
+        for (const auto& c : corners_) apart_[c.second] = pinched[sets_.find(c.second)];
+        for (std::uint32_t v = 0; v < std::uint32_t(apart_.size()); ++v)
+            if (apart_[v]) sets_.up[v] = v, corner_of_[v] = kNone;
+        // The sheets; a sheet whose join pinches is kept, and the others tried again.
+        find_sheets();
+        const std::vector<std::uint32_t> base = sets_.up;
+        std::vector<char> on(sheets_.size(), 1);
+        for (int round = 0;; ++round) {
+            sets_.up = base;
+            for (std::uint32_t t : touch_) drop_[t] = 0;
+            for (size_t k = 0; k < sheets_.size(); ++k)
+                if (on[k]) apply(sheets_[k]);
+            const std::vector<char> p = pinches();
+            bool any = false;
+            for (size_t k = 0; k < sheets_.size(); ++k)
+                if (on[k])
+                    for (const auto& [a, b] : sheets_[k].joins)
+                        if (p[sets_.find(a)]) on[k] = 0, any = true;
+            if (!any) break;
+            if (round == 8) std::fill(on.begin(), on.end(), 0);  // not reached in the tests
+        }
+        for (size_t k = 0; k < sheets_.size(); ++k)
+            if (on[k]) st.plateau_triangles += long(sheets_[k].tris.size());
+        finish(origin, spacing, st);
+    }
+
+private:
+    static constexpr std::uint64_t kNone = std::numeric_limits<std::uint64_t>::max();
+    static constexpr std::uint64_t kId = (std::uint64_t(1) << 56) - 1;
+    struct Sheet {
+        std::vector<std::uint32_t> tris;                             // dropped
+        std::vector<std::pair<std::uint32_t, std::uint32_t>> joins;  // vertices made one
+    };
+    Mesh& mesh_;
+    const std::vector<std::pair<std::uint64_t, std::uint32_t>>& corners_;
+    ivec3 n_;
+    std::vector<std::uint64_t> corner_of_;
+    std::vector<std::uint8_t> way_;
+    Sets sets_;
+    std::vector<char> drop_, apart_;
+    std::vector<Sheet> sheets_;
+    std::vector<std::uint32_t> touch_;  ///< the triangles with a vertex on a corner
+
+    void join_zero_edges() {
+        for (std::uint32_t t : touch_)
+            for (int k = 0; k < 3; ++k)
+                for (int j = k + 1; j < 3; ++j)
+                    if (const auto& tri = mesh_.triangles[t];
+                        corner_of_[tri[k]] != kNone && corner_of_[tri[k]] == corner_of_[tri[j]])
+                        sets_.unite(tri[k], tri[j]);
+    }
+
+    /// Per set (by its name): whether its one vertex would have an edge of three or more of the
+    /// triangles kept.
+    std::vector<char> pinches() {
+        const size_t nv = mesh_.positions.size();
+        std::vector<std::uint32_t> members(nv, 0);
+        for (const auto& c : corners_) ++members[sets_.find(c.second)];
+        std::vector<std::pair<std::uint32_t, std::uint32_t>> ends;  // (set, the edge's far end)
+        for (std::uint32_t t : touch_) {
+            if (drop_[t]) continue;
+            std::array<std::uint32_t, 3> m = mesh_.triangles[t];
+            bool welded = false;
+            for (auto& v : m) {
+                const std::uint32_t r = sets_.find(v);
+                welded |= r != v || members[r] >= 2;
+                v = r;
+            }
+            if (!welded || m[0] == m[1] || m[1] == m[2] || m[0] == m[2]) continue;  // collapses
+            for (int k = 0; k < 3; ++k)
+                if (members[m[k]] >= 2)
+                    for (int j = 0; j < 3; ++j)
+                        if (j != k) ends.push_back({m[k], m[j]});
+        }
+        std::sort(ends.begin(), ends.end());
+        std::vector<char> p(nv, 0);
+        for (size_t k = 0; k + 2 < ends.size(); ++k)
+            if (ends[k] == ends[k + 2]) p[ends[k].first] = 1;
+        return p;
+    }
+
+    ivec3 grid_of(std::uint64_t id) const {
+        return ivec3(int(id % std::uint64_t(n_.x)),
+                     int(id / std::uint64_t(n_.x) % std::uint64_t(n_.y)),
+                     int(id / (std::uint64_t(n_.x) * std::uint64_t(n_.y))));
+    }
+
+    /// Flat triangles by the grid face they lie in and the way they face: a face covered from
+    /// both sides (its quad twice: each side picks its own diagonal), or single triangles on the
+    /// same three corners wound opposite ways.
+    void find_sheets() {
+        struct Key {
+            std::uint64_t face;
+            std::array<std::uint64_t, 3> c;  ///< its corners, smallest first
+            bool up;                         ///< facing +axis
+            std::uint32_t t;
+        };
+        std::vector<Key> keys;
+        for (std::uint32_t t : touch_) {
+            const auto& tri = mesh_.triangles[t];
+            std::array<std::uint64_t, 3> c{corner_of_[tri[0]], corner_of_[tri[1]],
+                                           corner_of_[tri[2]]};
+            if (c[0] == kNone || c[1] == kNone || c[2] == kNone) continue;
+            if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2]) continue;  // collapses anyway
+            const ivec3 g0 = grid_of(c[0]), g1 = grid_of(c[1]), g2 = grid_of(c[2]);
+            int axis = -1;
+            for (int k = 0; k < 3; ++k)
+                if (g0[k] == g1[k] && g1[k] == g2[k]) axis = k;
+            if (axis < 0) continue;  // across a cube: no other cube can make it
+            const ivec3 lo = min(g0, min(g1, g2));
+            const vec3 e = cross(vec3(g1 - g0), vec3(g2 - g0));  // small integers: exact
+            std::sort(c.begin(), c.end());
+            keys.push_back({((std::uint64_t(lo.z) * n_.y + lo.y) * n_.x + lo.x) * 3 + axis, c,
+                            e[axis] > 0, t});
+        }
+        std::sort(keys.begin(), keys.end(), [](const Key& x, const Key& y) {
+            return x.face != y.face ? x.face < y.face
+                   : x.c != y.c     ? x.c < y.c
+                   : x.up != y.up   ? x.up < y.up
+                                    : x.t < y.t;
+        });
+        for (size_t i = 0; i < keys.size();) {
+            size_t j = i;
+            int up = 0;
+            while (j < keys.size() && keys[j].face == keys[i].face) up += keys[j++].up;
+            if (j - i == 4 && up == 2) {  // the quad from both sides
+                Sheet sh;
+                for (size_t k = i; k < j; ++k) sh.tris.push_back(keys[k].t);
+                for (size_t k = i; k < j; ++k)
+                    for (size_t q = i; q < j; ++q) join(sh, keys[k].t, keys[q].t);
+                sheets_.push_back(std::move(sh));
+            } else {
+                for (size_t k = i; k + 1 < j; ++k)
+                    if (keys[k].c == keys[k + 1].c && keys[k].up != keys[k + 1].up) {
+                        Sheet sh;
+                        sh.tris = {keys[k].t, keys[k + 1].t};
+                        join(sh, keys[k].t, keys[k + 1].t);
+                        sheets_.push_back(std::move(sh));
+                        ++k;
+                    }
+            }
+            i = j;
+        }
+    }
+    void join(Sheet& sh, std::uint32_t a, std::uint32_t b) const {  // b's corners onto a's
+        for (std::uint32_t v : mesh_.triangles[b])
+            for (std::uint32_t u : mesh_.triangles[a])
+                if (u != v && corner_of_[u] == corner_of_[v]) sh.joins.push_back({u, v});
+    }
+    void apply(const Sheet& sh) {
+        for (std::uint32_t t : sh.tris) drop_[t] = 1;
+        for (const auto& [a, b] : sh.joins) sets_.unite(a, b);
+    }
+
+    /// Each set becomes its smallest vertex, at its corner exactly; vertices no triangle keeps
+    /// (a sheet's inner corners) go.
+    void finish(dvec3 origin, dvec3 spacing, McStats& st) {
+        std::vector<std::uint32_t> compact(mesh_.positions.size(), kNoVertex);
+        size_t w = 0;
+        for (size_t t = 0; t < mesh_.triangles.size(); ++t) {
+            if (drop_[t]) continue;
+            const auto& tri = mesh_.triangles[t];
+            std::array<std::uint32_t, 3> r{sets_.find(tri[0]), sets_.find(tri[1]),
+                                           sets_.find(tri[2])};
+            if (r[0] == r[1] || r[1] == r[2] || r[0] == r[2]) {
+                ++st.dropped_triangles;
+                continue;
+            }
+            for (std::uint32_t v : r) compact[v] = 0;  // kept
+            mesh_.triangles[w++] = r;
+        }
+        mesh_.triangles.resize(w);
+        std::uint32_t kept = 0;
+        for (std::uint32_t v = 0; v < std::uint32_t(compact.size()); ++v) {
+            if (compact[v] == kNoVertex) continue;
+            vec3 p = mesh_.positions[v];
+            if (apart_[v]) {  // off its corner, along its edge
+                const int axis = (way_[v] - 1) / 2;
+                p[axis] += float(spacing[axis] * 0x1p-10 * (way_[v] % 2 == 0 ? 1.0 : -1.0));
+            } else if (corner_of_[v] != kNone) {
+                p = vec3(origin + spacing * dvec3(grid_of(corner_of_[v])));
+            }
+            compact[v] = kept, mesh_.positions[kept++] = p;
+        }
+        mesh_.positions.resize(kept);
+        for (auto& t : mesh_.triangles)
+            for (auto& v : t) v = compact[v];
+    }
+};
+}  // namespace
+
 Mesh marching_cubes(const float* values, ivec3 n, const McSettings& s, McStats* stats) {
     if (n.x < 2 || n.y < 2 || n.z < 2)
         throw std::invalid_argument("marching_cubes: the grid is " + std::to_string(n.x) + " x " +
@@ -473,39 +720,7 @@ Mesh marching_cubes(const float* values, ivec3 n, const McSettings& s, McStats* 
     slabs.clear();
     give_back(pool().slabs, slab_ptrs, 256);
     st.corner_vertices = long(corners.size());
-    if (!corners.empty()) {  // weld crossings on the same corner, drop what collapses
-        std::sort(corners.begin(), corners.end());
-        std::vector<std::uint32_t> to(mesh.positions.size());
-        for (size_t i = 0; i < to.size(); ++i) to[i] = std::uint32_t(i);
-        for (size_t i = 0; i < corners.size();) {
-            size_t j = i;
-            std::uint32_t keep = corners[i].second;
-            for (; j < corners.size() && corners[j].first == corners[i].first; ++j)
-                keep = std::min(keep, corners[j].second);
-            std::uint64_t id = corners[i].first;
-            dvec3 g(double(id % std::uint64_t(n.x)),
-                    double(id / std::uint64_t(n.x) % std::uint64_t(n.y)),
-                    double(id / (std::uint64_t(n.x) * std::uint64_t(n.y))));
-            mesh.positions[keep] = vec3(m.origin + m.spacing * g);
-            for (size_t k = i; k < j; ++k) to[corners[k].second] = keep;
-            i = j;
-        }
-        std::vector<std::uint32_t> compact(mesh.positions.size(), 0);
-        std::uint32_t kept = 0;
-        for (size_t i = 0; i < to.size(); ++i)
-            if (to[i] == i) compact[i] = kept, mesh.positions[kept++] = mesh.positions[i];
-        mesh.positions.resize(kept);
-        size_t w = 0;
-        for (const auto& t : mesh.triangles) {
-            std::array<std::uint32_t, 3> r{compact[to[t[0]]], compact[to[t[1]]], compact[to[t[2]]]};
-            if (r[0] == r[1] || r[1] == r[2] || r[0] == r[2]) {
-                ++st.dropped_triangles;
-                continue;
-            }
-            mesh.triangles[w++] = r;
-        }
-        mesh.triangles.resize(w);
-    }
+    if (!corners.empty()) Welder(mesh, corners, n).run(m.origin, m.spacing, st);
     if (stats) *stats = st;
     return mesh;
 }
