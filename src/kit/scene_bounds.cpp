@@ -216,8 +216,8 @@ struct Analysis {
     }
 
     // --- the decision for a repeat -----------------------------------------------------------
+    /// `level` > 0: the repeat is blended by a smooth union above it (its children's level).
     Info repeat(Node& n, float level) {
-        (void)level;  // the copies fill space: the box is everywhere whatever the level
         Info child = fold(n, 0.0f);
         Info out = everywhere();
         for (int k = 0; k < 3; ++k) out.sym[k] = child.sym[k], out.inv[k] = child.inv[k];
@@ -238,12 +238,14 @@ struct Analysis {
             const bool fits = child.lo[k] >= -half[k] && child.hi[k] <= half[k];
             const bool room = child.lo[k] > -half[k] && child.hi[k] < half[k];
             if (child.inv[k] || (child.sym[k] && fits)) continue;
-            if (room && child.value <= Bound::bound) {
+            if (room && child.value <= Bound::bound && level == 0.0f) {
                 guarded[k] = true;
                 if (why_guard.empty()) why_guard = box_text(k);
             } else if (why_unsafe.empty()) {
-                why_unsafe = child.value > Bound::bound
-                                 ? "its child is not a distance bound"
+                why_unsafe = child.value > Bound::bound ? "its child is not a distance bound"
+                             : room  // blended: a guard could move the surface
+                                 ? box_text(k) + ": off-centre, inside a smooth union (a guard "
+                                                 "would change the blend)"
                                  : box_text(k) + ": " +
                                        (std::isinf(child.lo[k]) || std::isinf(child.hi[k])
                                             ? "the child is unbounded along it, so the copies "

@@ -24,7 +24,7 @@ mkdir -p "$OUT/work" "$OUT/crashes"
 # The kit sources a scene tree goes through, wherever under src/ they live; every folder that
 # holds a kit/ header folder is an include path.
 sources=()
-for name in scene_file scene camera glsl interval vm_file sdf; do
+for name in scene_file scene scene_bounds camera glsl interval vm_file sdf; do
   f="$(find "$ROOT/src" -name "$name.cpp" | head -1)"
   [ -n "$f" ] || { echo "fuzz: src/**/$name.cpp not found" >&2; exit 2; }
   sources+=("$f")

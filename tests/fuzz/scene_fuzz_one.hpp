@@ -7,6 +7,7 @@
 
 #include "kit/glsl.hpp"
 #include "kit/interval.hpp"
+#include "kit/scene_bounds.hpp"
 #include "kit/scene_file.hpp"
 
 #include <string>
@@ -28,7 +29,13 @@ inline std::string fuzz_one_scene(const std::string& text) {
     for (vec3 p : {vec3(0.0f), vec3(0.3f, -0.7f, 1.9f), vec3(1e6f, -3.0f, 2.0f)}) {
         (void)program.eval(p);
         (void)eval_tree(s.root, p, engine_ops());
+        // The program a tracer steps by: never more than the field outside, the same sign.
+        const float f = program.eval(p), m = program.marching().eval(p);
+        if (p.x < 1e5f && f == f && m == m && (f >= 0.0f ? !(m >= 0.0f && m <= f) : !(m < 0.0f)))
+            return "the marching program says " + std::to_string(m) + " where the field is " +
+                   std::to_string(f);
     }
+    if (scene_bounds(s.root).markdown().empty()) return "scene_bounds wrote nothing";
     (void)eval_interval(program, IntervalBox::of(vec3(-1.0f, -2.0f, 0.0f), vec3(1.0f, 0.5f, 3.0f)));
     if (export_glsl(s).empty()) return "export_glsl wrote nothing";
     const std::string once = scene_to_text(s);

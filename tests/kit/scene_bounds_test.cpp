@@ -61,6 +61,9 @@ TEST_CASE("scene_bounds a centred, symmetric child keeps repeat exact; overlappi
          "on y [-0.5, 0.5]"},
         {"repeat 2 2 2 { translate 0 0.5 0 { box 0.3 0.3 0.3 } }", Bound::guarded, "on y"},
         {"repeat 2 2 2 { translate 0 0.8 0 { box 0.3 0.3 0.3 } }", Bound::unsafe, "overlap"},
+        // blended: min(child, guard) in a smooth union could move the surface
+        {"smooth_union 0.4 { repeat 2 2 2 { translate 0.5 0 0 { sphere 0.2 } } sphere 3 }",
+         Bound::unsafe, "inside a smooth union"},
     };
     for (const Case& c : cases) {
         CAPTURE(c.text);
