@@ -65,7 +65,8 @@ struct Expression {
     float eval(vec3 p) const;
 };
 
-/// The scene-file keyword of a kind ("smooth_union"), and whether its distance is exact.
+/// The scene-file keyword of a kind ("smooth_union"), and whether its distance is exact (by
+/// kind: a repeat is exact only for some children, which kit/scene_bounds.hpp decides).
 const char* node_keyword(NodeKind kind);
 bool node_is_exact(NodeKind kind);
 

@@ -112,7 +112,8 @@ Shot render_shot(const Scene& scene, Camera cam) {
     s.engine = render(reference, cam, ts);
     const TraceHealth health = trace_health(s.engine, ts, cam);
     if (!health.ok()) s.hint = health.hint();
-    const std::string bounds = scene_bounds(scene.root).hint();  // a repeat stepped over?
+    std::string bounds = scene_bounds(scene.root).hint();  // "guarded: repeat ...: why"
+    bounds = bounds.substr(0, bounds.find(':', bounds.find(':') + 1));  // why: the scene panel
     if (!bounds.empty()) s.hint = bounds + (s.hint.empty() ? "" : "; " + s.hint);
     const Node& root = scene.root;
     s.yours = render(
@@ -471,6 +472,9 @@ int program(const LabOptions& o) {
         s.unit = "one task's scene (step 0: the opening scene)";
         const std::string& name = w.scenes[size_t(w.at)];
         s.description = scene_story(name);
+        // a node a tracer cannot step by as it is: which, and why (kit/scene_bounds.hpp)
+        const std::string bounds = scene_bounds(w.scene.root).hint();
+        if (!bounds.empty()) s.description += "\n\nThe scene's distance: " + bounds + ".";
         const std::vector<bool> used = used_functions(w.scene.root);
         const bool probed = probe.finished();
         const std::string task = w.at == 0 ? "" : "lab01.t" + std::to_string(w.at);
