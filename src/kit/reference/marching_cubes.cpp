@@ -201,11 +201,12 @@ struct Mesher {
         std::uint64_t corner = std::numeric_limits<std::uint64_t>::max();
         // the corner's id, and in the top byte the way along its edge to the other end
         if (t == 0.0f || p[axis] == float(ca))
-            corner = (std::uint64_t(k) * ny + j) * nx + i | std::uint64_t(2 * axis + 2) << 56;
+            corner = ((std::uint64_t(k) * ny + j) * nx + i) | std::uint64_t(2 * axis + 2) << 56;
         else if (t == 1.0f || p[axis] == float(cb)) {
             ivec3 q(i, j, k);
             q[axis] += 1;
-            corner = (std::uint64_t(q.z) * ny + q.y) * nx + q.x | std::uint64_t(2 * axis + 1) << 56;
+            corner = ((std::uint64_t(q.z) * ny + q.y) * nx + q.x) | std::uint64_t(2 * axis + 1)
+                                                                        << 56;
         }
         if (corner != std::numeric_limits<std::uint64_t>::max()) sl.corners.push_back({corner, id});
         sl.pos.push_back(p);
