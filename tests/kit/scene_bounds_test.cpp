@@ -3,6 +3,7 @@
 #include "kit/scene_bounds.hpp"
 
 #include "kit/exactness.hpp"
+#include "kit/glsl.hpp"
 #include "kit/scene_file.hpp"
 #include "kit/trace.hpp"
 
@@ -131,4 +132,12 @@ TEST_CASE("scene_bounds a guarded repeat never says more than the distance, same
         }
     }
     CHECK(guarded > 50);  // almost every centre is off the middle
+}
+
+TEST_CASE("scene_bounds the exported shader steps by the guarded tree too", "[kit][scene_bounds]") {
+    // The guard on x: var-x, two constants, a sub, an add and their min.
+    CHECK_THAT(export_glsl(parse_scene(kOffCentre)),
+               ContainsSubstring("expression of 6 instructions"));
+    CHECK_THAT(export_glsl(parse_scene("repeat 2 2 2 { sphere 0.5 }")),
+               !ContainsSubstring("expression of"));
 }

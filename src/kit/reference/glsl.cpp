@@ -4,6 +4,8 @@
 // used) | kTracer (march, normal, Phong, camera) | export_glsl, shadertoy_standalone, write_glsl.
 #include "kit/glsl.hpp"
 
+#include "kit/scene_bounds.hpp"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -347,7 +349,9 @@ std::string export_glsl(const Scene& scene, const GlslOptions& options) {
         throw std::invalid_argument(
             "export_glsl: the trace settings need epsilon > 0, a finite t_max > 0, max_steps >= 1");
     SdfWriter sdf;
-    const std::string result = sdf.node(scene.root, "p0", 0);
+    // the tree a tracer steps by: an off-centre repeat guarded, as in kit::render_packets
+    const Node tree = marching_tree(scene.root);
+    const std::string result = sdf.node(tree, "p0", 0);
     const Camera& c = scene.camera;
     const bool desktop = options.target == GlslTarget::desktop;
     const std::string name = scene.name.empty() ? "a scene" : "scene '" + scene.name + "'";
