@@ -5,6 +5,7 @@
 #include "views.hpp"
 
 #include "kit/cli.hpp"
+#include "kit/scene_bounds.hpp"
 #include "kit/trace_health.hpp"
 #include "kit/measure.hpp"
 #include "kit/figure.hpp"
@@ -82,6 +83,8 @@ int headless(const LabOptions& o, State s) {
         trace_health(render(Program(s.scene.root), s.scene.camera, ts), ts, s.scene.camera);
     std::cout << "lab01: engine frame: " << health.summary() << "\n"
               << (health.ok() ? "" : "lab01: " + health.hint() + "\n");
+    const std::string bounds = scene_bounds(s.scene.root).hint();
+    if (!bounds.empty()) std::cout << "lab01: " << bounds << "\n";
     return 0;
 }
 
@@ -109,6 +112,9 @@ Shot render_shot(const Scene& scene, Camera cam) {
     s.engine = render(reference, cam, ts);
     const TraceHealth health = trace_health(s.engine, ts, cam);
     if (!health.ok()) s.hint = health.hint();
+    std::string bounds = scene_bounds(scene.root).hint();  // "guarded: repeat ...: why"
+    bounds = bounds.substr(0, bounds.find(':', bounds.find(':') + 1));  // why: the scene panel
+    if (!bounds.empty()) s.hint = bounds + (s.hint.empty() ? "" : "; " + s.hint);
     const Node& root = scene.root;
     // The "has not returned" banner measures your functions against the engine's through the
     // same path (eval_tree), on every 4th pixel each way, first.
@@ -513,6 +519,9 @@ int program(const LabOptions& o) {
         if (stop.function >= 0)
             s.description +=
                 std::string(" The lit line: ") + function_names()[size_t(stop.function)] + ".";
+        // a node a tracer cannot step by as it is: which, and why (kit/scene_bounds.hpp)
+        const std::string bounds = scene_bounds(w.scene.root).hint();
+        if (!bounds.empty()) s.description += "\n\nThe scene's distance: " + bounds + ".";
         const std::vector<bool> used = used_functions(w.scene.root);
         const bool probed = probe.finished();
         const std::string task = stop.scene == 0 ? "" : "lab01.t" + std::to_string(stop.scene);
