@@ -65,7 +65,7 @@ TEST_CASE("lab01.t1 sdSphere is the distance to a sphere", "[lab01][t1][points=2
     CHECK_NEAR(sdSphere_({0, 0, -0.25f}, 1.0f), -0.75, kTol);
     CHECK_NEAR(sdSphere_({0, 0, 0}, 2.0f), -2.0, kTol);
     CHECK_NEAR(sdSphere_({3, 4, 0}, 0.0f), 5.0, kTol);  // radius 0: a point
-    auto nan_point = sdSphere_(vec3(NAN), 1.0f);  // a NaN point has no distance: say so (NaN)
+    auto nan_point = sdSphere_(vec3(NAN), 1.0f);        // a NaN point has no distance: say so (NaN)
     CHECK_SAYS(std::isnan(nan_point.value), nan_point, "NaN");
 }
 
@@ -87,7 +87,7 @@ TEST_CASE("lab01.t1 sdTorus is the distance to a ring around y", "[lab01][t1][po
     CHECK_NEAR(sdTorus_({0, 0, -1}, t), -0.25, kTol);               // in the tube's core
     CHECK_NEAR(sdTorus_({0, 0, 0}, t), 0.75, kTol);                 // the hole's centre
     CHECK_NEAR(sdTorus_({1, 1, 0}, t), 0.75, kTol);                 // above the core
-    CHECK_NEAR(sdTorus_({0, 1, 0}, {1, 0}), std::sqrt(2.0), kTol);    // a circle
+    CHECK_NEAR(sdTorus_({0, 1, 0}, {1, 0}), std::sqrt(2.0), kTol);  // a circle
 }
 
 TEST_CASE("lab01.t1 sdCylinder is capped, along y", "[lab01][t1][points=2]") {
@@ -228,8 +228,8 @@ TEST_CASE("lab01.t3 opRepeat folds space into one cell, and refuses a zero perio
 // ---------------------------------------------------------------------------------------------
 
 TEST_CASE("lab01.t4 opSmoothUnion blends within k and is min outside it", "[lab01][t4][points=3]") {
-    CHECK_EQ(opSmoothUnion_(0.2f, 1.0f, 0.5f), 0.2f);          // |a - b| >= k: plain min
-    CHECK_NEAR(opSmoothUnion_(0.3f, 0.3f, 0.4f), 0.2, kTol);  // a = b: min - k/4
+    CHECK_EQ(opSmoothUnion_(0.2f, 1.0f, 0.5f), 0.2f);             // |a - b| >= k: plain min
+    CHECK_NEAR(opSmoothUnion_(0.3f, 0.3f, 0.4f), 0.2, kTol);      // a = b: min - k/4
     CHECK_NEAR(opSmoothUnion_(0.3f, 0.4f, 0.4f), 0.24375, kTol);  // h = 0.75: min - 0.75^2 * 0.1
     CHECK_EQ(opSmoothUnion_(0.3f, 0.4f, 0.4f), opSmoothUnion(0.4f, 0.3f, 0.4f));  // symmetric
     kit::Exactness e = kit::measure_exactness(

@@ -20,9 +20,9 @@ namespace lab02 {  // your settings, printed by value in failures
 inline std::string kit_show(const MarchSettings& s) {
     using kit_check::text;
     return "{t_max = " + text(s.t_max) + ", max_steps = " + std::to_string(s.max_steps) +
-           ", dt = " + text(s.dt) + ", epsilon = " + text(s.epsilon) + ", lipschitz = " +
-           text(s.lipschitz) + ", omega = " + text(s.omega) + ", pixel_angle = " +
-           text(s.pixel_angle) + "}";
+           ", dt = " + text(s.dt) + ", epsilon = " + text(s.epsilon) +
+           ", lipschitz = " + text(s.lipschitz) + ", omega = " + text(s.omega) +
+           ", pixel_angle = " + text(s.pixel_angle) + "}";
 }
 }  // namespace lab02
 
@@ -162,7 +162,9 @@ TEST_CASE("lab02.t2 sphere_trace halves the distance each step on a plane at 30 
     // From height 1 at 30 degrees to the plane y = 0, t += d lowers the height by d sin 30 =
     // d / 2: d_k = 2^-k, and the first d below 1e-3 is 2^-10 (a margin of 2 %, far above
     // float rounding): 11 evaluations.
-    const Sdf floor = labelled("the plane y = 0", [](vec3 p) { return kit::sdf::sdPlane(p, {0, 1, 0}, 0.0f); });
+    const Sdf floor = labelled("the plane y = 0", [](vec3 p) {
+        return kit::sdf::sdPlane(p, {0, 1, 0}, 0.0f);
+    });
     Ray ray{{0, 1, 0}, normalize(vec3(std::sqrt(3.0f), -1.0f, 0.0f))};
     MarchSettings s;
     s.epsilon = 1e-3f;
@@ -215,7 +217,8 @@ TEST_CASE("lab02.t2 sphere_trace stops within the step budget (0, 1, and a grazi
     CHECK_EQ(PART(none, t), 0.0f);
     s.max_steps = 1;
     auto one = sphere_trace_(unit_sphere, kHeadOn, s);
-    CHECK_EQ(PART(one, reason), StopReason::budget);  // the one evaluation said d = 4: not there yet
+    CHECK_EQ(PART(one, reason),
+             StopReason::budget);  // the one evaluation said d = 4: not there yet
     CHECK_EQ(PART(one, steps), 1);
     CHECK_EQ(PART(one, t), 4.0f);
     // A ray tangent to the sphere: d shrinks towards 0 but not below epsilon; 20 steps run out.
@@ -296,7 +299,9 @@ TEST_CASE("lab02.t2 sphere_trace far from the origin: a finite t or a clear stop
 
 TEST_CASE("lab02.x1 sphere_trace_relaxed hits where sphere tracing does, in fewer steps on a plane",
           "[lab02][x1][points=2]") {
-    const Sdf floor = labelled("the plane y = 0", [](vec3 p) { return kit::sdf::sdPlane(p, {0, 1, 0}, 0.0f); });
+    const Sdf floor = labelled("the plane y = 0", [](vec3 p) {
+        return kit::sdf::sdPlane(p, {0, 1, 0}, 0.0f);
+    });
     Ray ray{{0, 1, 0}, normalize(vec3(6.0f, -1.0f, 0.0f))};  // a shallow, grazing-ish ray
     double t_true = std::sqrt(37.0);
     MarchSettings s;
@@ -331,7 +336,9 @@ TEST_CASE("lab02.x1 sphere_trace_relaxed falls back instead of stepping through 
 
 TEST_CASE("lab02.x2 sphere_trace_footprint stops once d is below the pixel's footprint",
           "[lab02][x2][points=2]") {
-    const Sdf floor = labelled("the plane y = 0", [](vec3 p) { return kit::sdf::sdPlane(p, {0, 1, 0}, 0.0f); });
+    const Sdf floor = labelled("the plane y = 0", [](vec3 p) {
+        return kit::sdf::sdPlane(p, {0, 1, 0}, 0.0f);
+    });
     Ray ray{{0, 1, 0}, normalize(vec3(20.0f, -1.0f, 0.0f))};  // meets the floor at t = 20.02
     MarchSettings s;
     s.epsilon = 1e-4f;

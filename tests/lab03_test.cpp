@@ -157,10 +157,11 @@ TEST_CASE("lab03.t1 stiff: no direction at a sphere's centre, below float resolu
     CHECK_NO_NORMAL(normal_central_(sphere_at_origin, vec3(0.0f), kH));
     // h = 1e-9 is below half an ulp of 1 (6e-8): p + h e_x rounds to p, every difference is 0.
     CHECK_NO_NORMAL(normal_central_(sphere_at_origin, vec3(1, 0, 0), 1e-9f));
-    CHECK_NO_NORMAL(normal_central_(labelled("f(p) = NaN", [](vec3) { return NAN; }), vec3(1, 0, 0), kH));
-    float inf = std::numeric_limits<float>::infinity();  // an empty scene: inf - inf = NaN
     CHECK_NO_NORMAL(
-        normal_central_(labelled("f(p) = +infinity", [=](vec3) { return inf; }), vec3(1, 0, 0), kH));
+        normal_central_(labelled("f(p) = NaN", [](vec3) { return NAN; }), vec3(1, 0, 0), kH));
+    float inf = std::numeric_limits<float>::infinity();  // an empty scene: inf - inf = NaN
+    CHECK_NO_NORMAL(normal_central_(labelled("f(p) = +infinity", [=](vec3) { return inf; }),
+                                    vec3(1, 0, 0), kH));
     CHECK_REFUSES(normal_central_(sphere_at_origin, vec3(1, 0, 0), 0.0f), std::invalid_argument);
     CHECK_REFUSES(normal_central_(sphere_at_origin, vec3(1, 0, 0), -1e-3f), std::invalid_argument);
     CHECK_REFUSES(normal_central_(sphere_at_origin, vec3(1, 0, 0), NAN), std::invalid_argument);
@@ -225,9 +226,11 @@ TEST_CASE("lab03.t2 stiff: below float resolution, NaN, h <= 0, and at a sphere'
           "(biased) unit vector",
           "[lab03][t2][points=2]") {
     CHECK_NO_NORMAL(normal_forward_(sphere_at_origin, vec3(1, 0, 0), 1e-9f));
-    CHECK_NO_NORMAL(normal_forward_(labelled("f(p) = NaN", [](vec3) { return NAN; }), vec3(1, 0, 0), kH));
+    CHECK_NO_NORMAL(
+        normal_forward_(labelled("f(p) = NaN", [](vec3) { return NAN; }), vec3(1, 0, 0), kH));
     CHECK_REFUSES(normal_forward_(sphere_at_origin, vec3(1, 0, 0), 0.0f), std::invalid_argument);
-    CHECK_REFUSES(normal_forward_(sphere_at_origin, vec3(1, 0, 0), INFINITY), std::invalid_argument);
+    CHECK_REFUSES(normal_forward_(sphere_at_origin, vec3(1, 0, 0), INFINITY),
+                  std::invalid_argument);
     // At the centre every forward difference is +h: forward differences see the direction
     // (1, 1, 1), an artefact of stepping only towards +x, +y, +z (central ones see nothing).
     auto c = normal_forward_(sphere_at_origin, vec3(0.0f), kH);
@@ -264,5 +267,6 @@ TEST_CASE("lab03.x1 normal_tetrahedron uses 4 evaluations and has no axis bias",
     CHECK_NO_NORMAL(normal_tetrahedron_(sphere_at_origin, vec3(1, 0, 0), 1e-9f));
     CHECK_NO_NORMAL(
         normal_tetrahedron_(labelled("f(p) = NaN", [](vec3) { return NAN; }), vec3(1, 0, 0), kH));
-    CHECK_REFUSES(normal_tetrahedron_(sphere_at_origin, vec3(1, 0, 0), 0.0f), std::invalid_argument);
+    CHECK_REFUSES(normal_tetrahedron_(sphere_at_origin, vec3(1, 0, 0), 0.0f),
+                  std::invalid_argument);
 }

@@ -80,7 +80,8 @@ int engine_case(const std::array<float, 4>& f, float iso) {
 }
 /// cell_segments may use your case_index (the hint invites it): when it fails, was that it?
 std::string blame_case_index(const std::array<float, 4>& f, float iso) {
-    return kit_check::uses_task("lab04.t3", [&] { return case_index_(f, iso); }, engine_case(f, iso));
+    return kit_check::uses_task(
+        "lab04.t3", [&] { return case_index_(f, iso); }, engine_case(f, iso));
 }
 std::array<float, 4> corners_of_case(int c, float in = 1.5f, float out = 0.2f) {
     std::array<float, 4> f{};
@@ -131,8 +132,9 @@ TEST_CASE("lab04.t2 classify_cells marks the cells whose centre is inside",
           "[lab04][t2][points=3]") {
     // A disc of radius 0.3 around (0.5, 0.5) as the engine's field; 4 x 4 cells of 0.25.
     auto f = kit_check::labelled<float(vec2)>(
-        "the engine's metaball field of one ball {c = (0.5, 0.5), r = 0.3}",
-        [](vec2 p) { return float(kit::metaball_field({{{0.5, 0.5}, 0.3}}, kit::dvec2(p))); });
+        "the engine's metaball field of one ball {c = (0.5, 0.5), r = 0.3}", [](vec2 p) {
+            return float(kit::metaball_field({{{0.5, 0.5}, 0.3}}, kit::dvec2(p)));
+        });
     auto in = classify_cells_(f, {{0, 0}, 0.25f, 4, 4}, 1.0f);
     REQUIRE_EQ(PART(in, size()), 16u);
     // Centres at 0.125, 0.375, ...: only the middle four are within 0.3 of (0.5, 0.5).
@@ -267,7 +269,8 @@ std::vector<Segment> engine_segments(const std::vector<kit::Ball>& balls, int n)
     return s;
 }
 /// What a call of join_segments gave, line by line: how many points, closed or open.
-kit_check::Called<std::string> shape_of(const kit_check::Called<std::vector<std::vector<vec2>>>& l) {
+kit_check::Called<std::string>
+shape_of(const kit_check::Called<std::vector<std::vector<vec2>>>& l) {
     std::string s = std::to_string(l.value.size()) + " lines";
     for (auto& line : l.value)
         s += ", " + std::to_string(line.size()) + " points " +
@@ -316,8 +319,9 @@ TEST_CASE("lab04.t4 edge_crossing error shrinks as h^2 on a circle", "[lab04][t4
             }
         kit_check::Called<double> err{
             worst, "the largest distance to the circle |p - (0.5, 0.5)| = 0.3 of your crossings "
-                   "on a grid of " + std::to_string(n) + " x " + std::to_string(n) +
-                       " points (at " + worst_call + ")"};
+                   "on a grid of " +
+                       std::to_string(n) + " x " + std::to_string(n) + " points (at " + worst_call +
+                       ")"};
         REQUIRE_GT(err, 0.0);
         if (prev > 0) CHECK_LT(err, prev / 3.0);  // the error of the grid twice as coarse, / 3
         prev = worst;

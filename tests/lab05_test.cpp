@@ -125,9 +125,7 @@ double max_vertex_error(const kit::Mesh& m, float r, vec3 centre = vec3(0.0f)) {
 
 TEST_CASE("lab05.t1 cube_case gives all 256 case indices", "[lab05][t1][points=4]") {
     for (float iso : {0.0f, 1.0f, -2.5f}) {
-        for (int c = 0; c < 256; ++c) {
-            REQUIRE_EQ(cube_case_(corners_of_case(c, iso), iso), c);
-        }
+        for (int c = 0; c < 256; ++c) { REQUIRE_EQ(cube_case_(corners_of_case(c, iso), iso), c); }
     }
 }
 
@@ -180,8 +178,8 @@ TEST_CASE("lab05.t2 edge_crossing is guarded: equal values, NaN, inf, iso off th
     CHECK_EQ(edge_crossing_(a, b, 0.2f, 0.2f, 0.5f), mid);
     CHECK_EQ(edge_crossing_(a, b, nan, 1.0f, 0.0f), mid);
     CHECK_EQ(edge_crossing_(a, b, -inf, inf, 0.0f), mid);  // inf - inf
-    CHECK_EQ(edge_crossing_(a, b, -1.0f, inf, 0.0f), a);  // the far end is infinitely high
-    CHECK_EQ(edge_crossing_(a, b, 1.0f, 2.0f, 0.0f), a);  // iso below both: clamped onto the edge
+    CHECK_EQ(edge_crossing_(a, b, -1.0f, inf, 0.0f), a);   // the far end is infinitely high
+    CHECK_EQ(edge_crossing_(a, b, 1.0f, 2.0f, 0.0f), a);   // iso below both: clamped onto the edge
     CHECK_EQ(edge_crossing_(a, b, 1.0f, 2.0f, 5.0f), b);
 }
 
@@ -229,15 +227,17 @@ TEST_CASE("lab05.t3 cube_triangles: the table's triangles for all 256 cases",
             expected.insert(kit::mc::tri_table[c][i]);
         for (const Triangle& t : tris.value) {
             for (int k = 0; k < 3; ++k) {
-                REQUIRE_SAYS(t.edges[k] >= 0 && t.edges[k] < 12 &&
-                                 (kit::mc::edge_table[c] >> t.edges[k] & 1),
-                             tris, "triangles on edges 0..11 that case " + std::to_string(c) + " crosses");
+                REQUIRE_SAYS(
+                    t.edges[k] >= 0 && t.edges[k] < 12 &&
+                        (kit::mc::edge_table[c] >> t.edges[k] & 1),
+                    tris, "triangles on edges 0..11 that case " + std::to_string(c) + " crosses");
                 used.insert(t.edges[k]);
             }
             CHECK_SAYS(t.a == at[t.edges[0]] && t.b == at[t.edges[1]] && t.c == at[t.edges[2]],
                        tris, "each corner at crossing[its edge]");
         }
-        kit_check::Called<std::multiset<int>> edges{used, tris.call + " (the edges its triangles use)"};
+        kit_check::Called<std::multiset<int>> edges{used,
+                                                    tris.call + " (the edges its triangles use)"};
         CHECK_EQ(edges, expected);
     }
     CHECK_EQ(PART(cube_triangles_(0, at), size()), 0u);
@@ -261,9 +261,9 @@ TEST_CASE("lab05.t3 cube_triangles face the corners above iso", "[lab05][t3][poi
             vec3 n = cross(t.b - t.a, t.c - t.a);
             REQUIRE_SAYS(dot(n, toward_above) > 0, tris,
                          "every triangle facing the corners above iso: the triangle " +
-                             kit_check::show(t) + " has cross(b - a, c - a) = " +
-                             kit_check::show(n) + ", the corners above lie towards " +
-                             kit_check::show(toward_above));
+                             kit_check::show(t) +
+                             " has cross(b - a, c - a) = " + kit_check::show(n) +
+                             ", the corners above lie towards " + kit_check::show(toward_above));
         }
     }
 }
@@ -324,8 +324,9 @@ TEST_CASE("lab05.x1 edge_key: the cubes around a grid edge agree, different edge
                     // One key, one grid edge: the key is another cube's key for another edge.
                     REQUIRE_SAYS(it->second == want, k,
                                  "a key of its own: it is also the key of the grid edge the "
-                                 "engine numbers " + std::to_string(it->second) +
-                                     " (this edge is " + std::to_string(want) + ")");
+                                 "engine numbers " +
+                                     std::to_string(it->second) + " (this edge is " +
+                                     std::to_string(want) + ")");
                 }
     // Grid edges touched by some cube: x edges (nx-1) ny nz, likewise y and z.
     const long edges =
@@ -333,8 +334,8 @@ TEST_CASE("lab05.x1 edge_key: the cubes around a grid edge agree, different edge
     std::set<std::int64_t> distinct_engine;
     for (auto& [k, w] : engine_for) distinct_engine.insert(w);
     kit_check::Called<long> keys{long(engine_for.size()),
-                                 "the distinct edge_key(cell, edge, points = " + kit_check::show(n) +
-                                     ") over all cubes and edges"};
+                                 "the distinct edge_key(cell, edge, points = " +
+                                     kit_check::show(n) + ") over all cubes and edges"};
     CHECK_EQ(keys, edges);  // one per grid edge
     CHECK_EQ(keys, long(distinct_engine.size()));
 }
@@ -346,7 +347,8 @@ TEST_CASE("lab05.x1 a sphere indexed by your edge keys has no duplicate vertices
     kit::Mesh m = sphere_mesh(20, 0.7f, s);
     kit::Mesh welded = kit::weld_vertices(m);  // merges equal positions: it must find none
     kit::MeshCheck check = kit::check_mesh(m);
-    const std::string what = "the sphere r = 0.7 on 20^3 points, its vertices shared by your edge_key";
+    const std::string what = "the sphere r = 0.7 on 20^3 points, its vertices shared by your "
+                             "edge_key(cell, edge, points)";
     kit_check::Called<std::size_t> vertices{m.positions.size(), what + ": its vertices"};
     CHECK_EQ(vertices, welded.positions.size());  // after merging equal positions
     CHECK_SAYS(check.watertight() && check.euler == 2, mesh_facts(what, check),

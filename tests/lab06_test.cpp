@@ -40,10 +40,11 @@ const auto imin_ = KIT_FN(lab06::imin, "a", "b");
 const auto imax_ = KIT_FN(lab06::imax, "a", "b");
 const auto iabs_ = KIT_FN(lab06::iabs, "a");
 const auto isqrt_ = KIT_FN(lab06::isqrt, "a");
-const auto ilength2_ =
-    kit_check::fn("ilength", static_cast<Interval (*)(Interval, Interval)>(lab06::ilength), "x", "y");
+const auto ilength2_ = kit_check::fn(
+    "ilength", static_cast<Interval (*)(Interval, Interval)>(lab06::ilength), "x", "y");
 const auto ilength3_ = kit_check::fn(
-    "ilength", static_cast<Interval (*)(Interval, Interval, Interval)>(lab06::ilength), "x", "y", "z");
+    "ilength", static_cast<Interval (*)(Interval, Interval, Interval)>(lab06::ilength), "x", "y",
+    "z");
 const auto sphere_bound_ = KIT_FN(lab06::sphere_bound, "p", "r");
 const auto box_bound_ = KIT_FN(lab06::box_bound, "p", "b");
 const auto torus_bound_ = KIT_FN(lab06::torus_bound, "p", "t");
@@ -58,18 +59,36 @@ std::string blame_t1(const IntervalBox& p) {
         auto near = [](float x, float y) {
             return x == y || std::abs(x - y) <= 1e-5f * (1 + std::abs(y));
         };
-        return a.maybe_nan == b.maybe_nan && (a.maybe_nan || (near(a.lo, b.lo) && near(a.hi, b.hi)));
+        return a.maybe_nan == b.maybe_nan &&
+               (a.maybe_nan || (near(a.lo, b.lo) && near(a.hi, b.hi)));
     };
     auto one = [&](auto call, Interval engine) {
         return kit_check::uses_task("lab06.t1", call, engine, close);
     };
+    const Interval c[3] = {p.x, p.y, p.z};
+    for (int i = 0; i < 3; ++i) {
+        for (std::string why :
+             {one([&] { return iabs_(c[i]); }, kit::abs(c[i])),
+              one([&] { return imul_(c[i], c[i]); }, c[i] * c[i]),
+              one([&] { return imul_(c[i], c[(i + 1) % 3]); }, c[i] * c[(i + 1) % 3]),
+              one([&] { return iadd_(c[i], c[(i + 1) % 3]); }, c[i] + c[(i + 1) % 3]),
+              one([&] { return isub_(c[i], c[(i + 1) % 3]); }, c[i] - c[(i + 1) % 3]),
+              one([&] { return imax_(c[i], c[(i + 1) % 3]); }, kit::max(c[i], c[(i + 1) % 3])),
+              one([&] { return imin_(c[i], c[(i + 1) % 3]); }, kit::min(c[i], c[(i + 1) % 3]))})
+            if (!why.empty()) return why;
+    }
     for (std::string why :
-         {one([&] { return iabs_(p.x); }, kit::abs(p.x)), one([&] { return iabs_(p.y); }, kit::abs(p.y)),
-          one([&] { return iabs_(p.z); }, kit::abs(p.z)),
-          one([&] { return imul_(p.x, p.x); }, p.x * p.x),
-          one([&] { return ilength3_(p.x, p.y, p.z); }, kit::length(p.x, p.y, p.z)),
+         {one([&] { return ilength3_(p.x, p.y, p.z); }, kit::length(p.x, p.y, p.z)),
           one([&] { return ilength2_(p.x, p.z); }, kit::length(p.x, p.z))})
         if (!why.empty()) return why;
+    return "";
+}
+/// The same on the tile's box and on boxes across zero (pruning reads boxes of the scene's own
+/// coordinates, which straddle zero where the tile does not).
+std::string blame_t1_anywhere(const IntervalBox& tile) {
+    for (const IntervalBox& b : {tile, IntervalBox{iv(-2, 1), iv(-1, 3), iv(-0.5f, 0.25f)},
+                                 IntervalBox{iv(1, 2), iv(-3, -1), iv(-2, 2)}})
+        if (std::string why = blame_t1(b); !why.empty()) return why;
     return "";
 }
 bool bits_equal(float x, float y) { return std::memcmp(&x, &y, sizeof x) == 0; }
@@ -92,9 +111,12 @@ IntervalBox random_box(kit::Random& rng, float scale) {
 /// Prunes the field scene over 40 random tiles with `rules` (the engine's pruning with a
 /// student's rule plugged in) and checks, at 30 points of each tile, that the pruned program
 /// gives the whole program's float bit for bit; sizes(yours, engine's, whole) checks the lengths.
+/// `blame(box)`, when given, names a task the rules depend on that is wrong on the tile.
 template <class Sizes>
 void check_field_tiles(const kit::PruneRules& rules, const std::string& with, unsigned seed,
-                       Sizes sizes) {
+                       Sizes sizes,
+                       std::function<std::string(const IntervalBox&)> blame = nullptr) {
+    auto blame_on = [&](const IntervalBox& box) { return blame ? blame(box) : std::string(); };
     const kit::Program program(kit::builtin_scene("field").root);
     const kit::Tape full = kit::tape_of(program);
     kit::Random rng(seed);
@@ -105,15 +127,15 @@ void check_field_tiles(const kit::PruneRules& rules, const std::string& with, un
         const kit::Tape yours = kit::prune(full, box, rules), engine = kit::prune(full, box);
         const std::string what = "prune(the field scene, tile = " + show(box) + ") with " + with;
         sizes(kit_check::Called<int>{yours.size(), what + ": its length"}, engine.size(),
-              full.size());
+              full.size(), blame_on(box));
         for (int k = 0; k < 30; ++k) {
             const vec3 p =
                 kit::clamp(rng.in_box(lo, hi), lo, hi);  // inside the box, rounding or not
             const kit_check::Called<float> mine{yours.eval(p),
                                                 what + ", evaluated at p = " + show(p)};
             const float whole = program.eval(p);
-            CHECK_SAYS(bits_equal(mine.value, whole), mine,
-                       "the whole program's " + show(whole) + ", bit for bit");
+            CHECK_SAYS_BLAME(bits_equal(mine.value, whole), mine, blame_on(box),
+                             "the whole program's " + show(whole) + ", bit for bit");
         }
     }
 }
@@ -302,10 +324,14 @@ TEST_CASE("lab06.t2 pruning the field scene with your bounds keeps every float",
         if (in.op == Op::torus) return lab06::torus_bound(p, {in.v.x, in.v.y});
         return kit::primitive_bound(in, p);
     };
-    check_field_tiles(rules, "your sphere_bound, box_bound, torus_bound", 64,
-                      [](const kit_check::Called<int>& yours, int engine, int) {
-        CHECK_LE(yours, engine + 2);  // the engine's length: as tight, as short a program
-    });
+    check_field_tiles(
+        rules, "your sphere_bound, box_bound, torus_bound", 64,
+        [](const kit_check::Called<int>& yours, int engine, int, const std::string& blame) {
+            // The engine's length: as tight, as short a program.
+            CHECK_SAYS_BLAME(yours.value <= engine + 2, yours, blame,
+                             "at most " + std::to_string(engine + 2));
+        },
+        blame_t1_anywhere);  // your bounds may use your t1 operators
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -326,9 +352,7 @@ TEST_CASE("lab06.t3 choose_min keeps the operand that always wins", "[lab06][t3]
         {iv(kInf, kInf), iv(1, 2), Choice::b},  // an empty scene (+inf) never wins
         {iv(-kInf, 0), iv(1, kInf), Choice::a},
     };
-    for (const Row& r : rows) {
-        CHECK_EQ(choose_min_(r.a, r.b), r.expected);
-    }
+    for (const Row& r : rows) { CHECK_EQ(choose_min_(r.a, r.b), r.expected); }
 }
 
 TEST_CASE("lab06.t3 choose_max keeps the operand that always wins", "[lab06][t3][points=2]") {
@@ -341,9 +365,7 @@ TEST_CASE("lab06.t3 choose_max keeps the operand that always wins", "[lab06][t3]
         {iv(0, 2), iv(1, 3), Choice::both},      {iv(1, 2), iv(-1, 5), Choice::both},
         {iv(-kInf, -kInf), iv(0, 1), Choice::b},
     };
-    for (const Row& r : rows) {
-        CHECK_EQ(choose_max_(r.a, r.b), r.expected);
-    }
+    for (const Row& r : rows) { CHECK_EQ(choose_max_(r.a, r.b), r.expected); }
 }
 
 TEST_CASE("lab06.t3 ties and NaN: never prune what could change a bit", "[lab06][t3][points=2]") {
@@ -372,9 +394,10 @@ TEST_CASE("lab06.t3 pruning the field scene with your rule keeps every float",
     kit::PruneRules rules;
     rules.min = lab06::choose_min;
     rules.max = lab06::choose_max;
-    check_field_tiles(rules, "your choose_min, choose_max", 65,
-                      [](const kit_check::Called<int>& yours, int engine, int full) {
-        CHECK_EQ(yours, engine);  // the engine's length: the same decisions
-        CHECK_LT(yours, full);    // shorter than the whole program
-    });
+    check_field_tiles(
+        rules, "your choose_min, choose_max", 65,
+        [](const kit_check::Called<int>& yours, int engine, int full, const std::string&) {
+            CHECK_EQ(yours, engine);  // the engine's length: the same decisions
+            CHECK_LT(yours, full);    // shorter than the whole program
+        });
 }

@@ -52,9 +52,15 @@ namespace kit_check {
 // --- 1. show(x) -------------------------------------------------------------------------------
 
 /// The shortest text that reads back as the same value (1.16f -> "1.16", not 1.15999997).
+/// A double that is a float (a float's value widened) prints as that float: 0.33333334.
 template <class T> std::string text(T x) {
     if constexpr (std::is_same_v<T, bool>) return x ? "true" : "false";
-    else {
+    else if constexpr (std::is_same_v<T, double>) {
+        if (std::isfinite(x) && std::abs(x) < 3e38 && double(float(x)) == x) return text(float(x));
+        char buf[64];
+        auto r = std::to_chars(buf, buf + sizeof buf, x);
+        return std::string(buf, r.ptr);
+    } else {
         char buf[64];
         auto r = std::to_chars(buf, buf + sizeof buf, x);
         return std::string(buf, r.ptr);
@@ -85,8 +91,9 @@ template <class T, class C, class A> std::string show(const std::multiset<T, C, 
 template <class A, class B> std::string show(const std::pair<A, B>& p);
 template <class T> std::string show(const std::optional<T>& o);
 template <class R, class... A> std::string show(const std::function<R(A...)>& f);
-inline std::string show(const std::string& s) { return '"' + s + '"'; }
-inline std::string show(const char* s) { return '"' + std::string(s) + '"'; }
+// Text is a description (a mesh's counts, a field's name): shown as it is.
+inline std::string show(const std::string& s) { return s; }
+inline std::string show(const char* s) { return s; }
 
 template <class It> std::string show_range(It begin, It end, const char* open, const char* close) {
     constexpr std::size_t most = 24;  // a longer list is cut, with its size
@@ -98,8 +105,7 @@ template <class It> std::string show_range(It begin, It end, const char* open, c
 }
 
 template <class T, class = void> struct has_kit_show : std::false_type {};
-template <class T>
-struct has_kit_show<T, std::void_t<decltype(kit_show(std::declval<const T&>()))>>
+template <class T> struct has_kit_show<T, std::void_t<decltype(kit_show(std::declval<const T&>()))>>
     : std::true_type {};
 
 template <class T> std::string show(const T& x) {
@@ -249,7 +255,8 @@ std::string uses_task(const char* task, F call, const E& expected, Same same) {
     }
 }
 template <class F, class E> std::string uses_task(const char* task, F call, const E& expected) {
-    return uses_task(task, call, expected, [](const auto& a, const auto& b) { return equal(a, b); });
+    return uses_task(task, call, expected,
+                     [](const auto& a, const auto& b) { return equal(a, b); });
 }
 
 }  // namespace kit_check
@@ -271,7 +278,9 @@ inline std::string kit_show(const Interval& r) {
 inline std::string kit_show(const IntervalBox& b) {
     return "{x " + kit_show(b.x) + ", y " + kit_show(b.y) + ", z " + kit_show(b.z) + "}";
 }
-inline std::string kit_show(Choice c) { return c == Choice::a ? "a" : c == Choice::b ? "b" : "both"; }
+inline std::string kit_show(Choice c) {
+    return c == Choice::a ? "a" : c == Choice::b ? "b" : "both";
+}
 }  // namespace kit
 
 /// A student's function with its parameters named, in the order of its declaration:
@@ -354,9 +363,9 @@ inline const char* kit_check_name_(const char* expr) {
         const auto kit_v_ = kit_check::value_of(kit_got_);                                         \
         if (kit_v_ >= (lo) && kit_v_ <= (hi)) SUCCEED(#got);                                       \
         else                                                                                       \
-            fail(kit_check::says(kit_got_, #got,                                             \
-                                       "within [" + kit_check::show(lo) + ", " +                   \
-                                           kit_check::show(hi) + "]"));                            \
+            fail(kit_check::says(kit_got_, #got,                                                   \
+                                 "within [" + kit_check::show(lo) + ", " + kit_check::show(hi) +   \
+                                     "]"));                                                        \
     } while (false)
 
 #define KIT_NEAR_(fail, got, expected, tol, relative)                                              \
@@ -382,7 +391,6 @@ inline const char* kit_check_name_(const char* expr) {
     do {                                                                                           \
         try {                                                                                      \
             const auto& kit_got_ = (call);                                                         \
-            FAIL_CHECK(kit_check::says(kit_got_, #call,                                            \
-                                       "it to refuse (throw " #exception ")"));                   \
+            FAIL_CHECK(kit_check::says(kit_got_, #call, "it to refuse (throw " #exception ")"));   \
         } catch (const exception&) { SUCCEED(#call " refused"); }                                  \
     } while (false)

@@ -32,6 +32,7 @@ if variant.startswith("bug-"):
     allowed = {task}
 else:
     a, b = variant[5:].split("-")
+    a = a.split(".")[0]  # uses-t1.2-t2: t1's second bug
     task, allowed = b, {a, b}
 
 print("  %s: %d tests failed, %d passed" % (variant, len(blocks), len(passed)))

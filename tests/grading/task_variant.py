@@ -9,11 +9,12 @@ Usage: task_variant.py STUB SOLUTION NN VARIANT [BUGS_FILE]     (prints the vari
   only-tK     the solution's tK, every other task a stub (the engine fills in the rest)
   bug-tK      the solution with the first deliberate bug listed for tK; bug-tK.2 the second, ...
   uses-tA-tB  the solution whose task B calls task A's function (a "tB uses tA" line), with
-              A's first bug: B's tests must send the student to A
+              A's first bug (uses-tA.2-tB: its second): B's tests must send the student to A
 
 The bugs file (solutions/NN-name/task_bugs.txt), one line each, # for comments:
   tK @@ text in the solution @@ what it becomes          a bug of task tK (several lines: several)
   tB uses tA @@ text in the solution @@ what it becomes  task B calling task A's function
+  tB uses tA.2 @@ ...                                    the same, planting A's second bug
 """
 import difflib, re, sys
 
@@ -26,7 +27,7 @@ def read_bugs(path):
             if not line.strip() or line.startswith("#"):
                 continue
             head, old, new = line.split(" @@ ", 2)
-            m = re.fullmatch(r"([tx]\d+) uses ([tx]\d+)", head.strip())
+            m = re.fullmatch(r"([tx]\d+) uses ([tx]\d+(?:\.\d+)?)", head.strip())
             if m:
                 uses.append((m.group(1), m.group(2), old, new))
             elif re.fullmatch(r"[tx]\d+", head.strip()):
@@ -78,12 +79,13 @@ def main():
         out = replace_once("".join(sol), old, new, "the bug " + variant, sol_path)
     elif variant.startswith("uses-"):
         a, b = variant[5:].split("-")
+        task, _, k = a.partition(".")
         use = [(o, n) for tb, ta, o, n in uses if (ta, tb) == (a, b)]
-        bug = [(o, n) for t, o, n in bugs if t == a]
-        if not use or not bug:
-            sys.exit("task_variant: %s needs a '%s uses %s' line and a bug of %s" % (variant, b, a, a))
+        bug = [(o, n) for t, o, n in bugs if t == task]
+        if not use or len(bug) < int(k or 1):
+            sys.exit("task_variant: %s needs a '%s uses %s' line and bug %s of %s" % (variant, b, a, k or 1, task))
         out = replace_once("".join(sol), *use[0], "'%s uses %s'" % (b, a), sol_path)
-        out = replace_once(out, *bug[0], "the bug of " + a, sol_path)
+        out = replace_once(out, *bug[int(k or 1) - 1], "the bug of " + a, sol_path)
     else:
         sys.exit("task_variant: unknown variant %r" % variant)
     sys.stdout.write(out)

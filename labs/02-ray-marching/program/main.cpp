@@ -160,6 +160,7 @@ int headless(const LabOptions& o, State st) {
         draw_ray_view(c, s.field, s.ray);
         c.write_png(p + (sph ? "ray_sphere.png" : "ray_fixed.png"));
     }
+    lipschitz_figure().write_png(p + "lipschitz.png");  // the factor at work (lab02.t2)
     progress(4, 4, "done");
     std::cout << "lab02: figures written to " << o.out << "/\n";
     return 0;

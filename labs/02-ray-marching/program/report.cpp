@@ -383,4 +383,38 @@ int run_report(const LabOptions& o) {
     return 0;
 }
 
+kit::Canvas lipschitz_figure() {
+    const Field f = make_field("stretched", 320, 180);
+    MarchSettings s;
+    s.t_max = 20.0f, s.lipschitz = f.lipschitz;
+    const Frame yours =
+        trace_frame(f, [s](const Sdf& sdf, const Ray& r) { return sphere_trace(sdf, r, s); });
+    const ivec2 size(f.camera.width, f.camera.height);
+    kit::Panel stops{
+        "your sphere tracing, lipschitz = 1/0.6: why each ray stopped", {}, yours.unfinished},
+        wrong{"hit or miss unlike the exact surface (red)", {}, yours.unfinished};
+    long holes = 0;
+    if (yours.unfinished.empty()) {
+        stops.image = reason_image(yours.reason);
+        wrong.image = kit::Image(size.x, size.y, 3);
+        for (int y = 0; y < size.y; ++y)
+            for (int x = 0; x < size.x; ++x) {
+                const bool hit = yours.reason.at(x, y) == float(int(StopReason::hit));
+                const bool true_hit =
+                    t_true(f, f.camera.ray(float(x) + 0.5f, float(y) + 0.5f)) < s.t_max;
+                holes += hit != true_hit;
+                wrong.image.set_rgb(x, y,
+                                    hit != true_hit ? vec3(0.9f, 0.1f, 0.1f)
+                                    : true_hit      ? vec3(0.8f)
+                                                    : vec3(0.15f));
+            }
+    }
+    return kit::draw_panels(
+        {stops, wrong}, size * 2,
+        yours.unfinished.empty()
+            ? "the classic scene squashed to 0.6 in y: |grad f| <= 1/0.6, steps of d overshoot; " +
+                  std::to_string(holes) + " pixels differ"
+            : "sphere_trace is lab02.t2");
+}
+
 }  // namespace lab02

@@ -113,6 +113,7 @@ int headless(const LabOptions& o, const State& s) {
     }
     progress(kMaxDepth + 2, kMaxDepth + 2, "drawing lab06_trace (the engine's pruned tracer)");
     lab06::trace_figure(s.scene).write_png(o.out + "/lab06_trace.png");
+    lab06::product_figure().write_png(o.out + "/lab06_products.png");  // ranges across zero
     std::cout << "lab06: figures written to " << o.out << "/\n";
     return 0;
 }

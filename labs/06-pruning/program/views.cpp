@@ -425,4 +425,46 @@ kit::Canvas trace_figure(const kit::Scene& scene) {
                             caption);
 }
 
+kit::Canvas product_figure() {
+    // 8 x 8 tiles of [-1, 1]^2 (tile edges on 0, so every tile touches an axis or straddles
+    // it shifted by a third), 320 x 320 pixels; a tile is judged by the range of x * y.
+    constexpr int kPixels = 320, kTiles = 7;
+    const kit::ivec2 size(kPixels);
+    kit::Panel panel{"your imul(x, y) on tiles of [-1, 1]^2", Image(kPixels, kPixels, 3)};
+    long missed = 0;
+    try {
+        for (int ty = 0; ty < kTiles; ++ty)
+            for (int tx = 0; tx < kTiles; ++tx) {
+                auto edge = [](int i) { return -1.0f + 2.0f * float(i) / float(kTiles); };
+                const Interval x{edge(tx), edge(tx + 1), false}, y{edge(ty), edge(ty + 1), false};
+                const Interval r = imul(x, y);
+                const vec3 colour = r.maybe_nan   ? vec3(0.5f)
+                                    : r.hi < 0.0f ? vec3(0.23f, 0.35f, 0.75f)  // proven < 0
+                                    : r.lo > 0.0f ? vec3(0.93f, 0.55f, 0.2f)   // proven > 0
+                                                  : vec3(0.75f);               // either
+                const int x0 = tx * kPixels / kTiles, x1 = (tx + 1) * kPixels / kTiles;
+                const int y0 = ty * kPixels / kTiles, y1 = (ty + 1) * kPixels / kTiles;
+                for (int py = y0; py < y1; ++py)
+                    for (int px = x0; px < x1; ++px) {
+                        const float u = -1.0f + 2.0f * (float(px) + 0.5f) / kPixels,
+                                    v = -1.0f + 2.0f * (float(py) + 0.5f) / kPixels;
+                        const bool wrong = !r.contains(u * v);
+                        missed += wrong;
+                        const bool border = px == x0 || py == y0;
+                        panel.image.set_rgb(px, kPixels - 1 - py,
+                                            wrong    ? vec3(0.85f, 0.1f, 0.1f)
+                                            : border ? colour * 0.6f
+                                                     : colour);
+                    }
+            }
+    } catch (const kit::NotImplemented& e) { panel.unfinished = e.task(); }
+    const std::string caption =
+        panel.unfinished.empty()
+            ? "blue: proven < 0   orange: proven > 0   grey: either   red: x * y outside your "
+              "range (" +
+                  std::to_string(missed) + " pixels)"
+            : "imul is lab06.t1";
+    return kit::draw_panels({panel}, size, caption);
+}
+
 }  // namespace lab06

@@ -84,6 +84,11 @@ kit::Canvas level_figure(const kit::Program& program, const Quadtree& engine, co
 /// The 3D panel: the engine's tracer with pruning, shaded, program length and step count.
 kit::Canvas trace_figure(const kit::Scene& scene);
 
+/// lab06.t1 on boxes that straddle zero: tiles of [-1, 1]^2 and f(x, y) = x * y by your imul,
+/// each tile coloured by what its range proves (< 0, > 0, either) and red where a value of
+/// x * y inside the tile lies outside your range (a product from too few corners).
+kit::Canvas product_figure();
+
 /// The primitive instructions (sphere, box, torus, cylinder, plane) of a program.
 int primitive_count(const std::vector<kit::Program::Instr>& code);
 
