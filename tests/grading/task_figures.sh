@@ -6,8 +6,9 @@
 #   only-tK    the solution's tK, every other task a stub (the engine fills in the rest)
 #   bug-tK     the solution with a deliberate bug in tK (solutions/NN-name/task_bugs.txt; bug-tK.2
 #              its second, ...)
-# A task passes when only-tK differs from stub in at least one figure and each of its bugs differs
-# from solution in at least one. The student file is restored at the end, whatever happens.
+# A task passes when only-tK differs from stub in at least one figure (an optional xK that no
+# --headless figure shows is said, not failed) and each of its bugs differs from solution in at
+# least one. The student file is restored at the end, whatever happens.
 #
 # With --messages, each bug's variant also runs the lab's graded tests (one build: the program
 # and the tests share the student's library) and tests/grading/task_messages.py checks that every
@@ -72,7 +73,9 @@ fail=0
 for t in $TASKS; do
   run "only-$t"
   printf '  only-%-4s vs stub: ' "$t"; a=$(differ "only-$t" stub 2>"$OUT/d"); echo "$a ($(cat "$OUT/d"))"
-  [ "$a" -gt 0 ] || fail=1
+  # (An optional task, xK, may show in the window or the --report only: said, not a failure.)
+  if [ "$a" = 0 ] && [[ $t = x* ]]; then echo "    (lab$NN.$t is optional: no --headless figure shows it)"
+  elif [ "$a" = 0 ]; then fail=1; fi
   for v in $(grep -E "^bug-$t(\.[0-9]+)?$" <<< "$BUGS"); do
     run "$v"
     printf '  %-9s vs solution: ' "$v"; b=$(differ "$v" solution 2>"$OUT/d"); echo "$b ($(cat "$OUT/d"))"

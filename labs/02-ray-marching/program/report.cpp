@@ -390,9 +390,8 @@ kit::Canvas lipschitz_figure() {
     const Frame yours =
         trace_frame(f, [s](const Sdf& sdf, const Ray& r) { return sphere_trace(sdf, r, s); });
     const ivec2 size(f.camera.width, f.camera.height);
-    kit::Panel stops{
-        "your sphere tracing, lipschitz = 1/0.6: why each ray stopped", {}, yours.unfinished},
-        wrong{"hit or miss unlike the exact surface (red)", {}, yours.unfinished};
+    kit::Panel stops{"your sphere tracing, lipschitz = 1/0.6", {}, yours.unfinished},
+        wrong{"red: hit or miss unlike the exact surface", {}, yours.unfinished};
     long holes = 0;
     if (yours.unfinished.empty()) {
         stops.image = reason_image(yours.reason);

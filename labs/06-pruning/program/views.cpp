@@ -426,11 +426,12 @@ kit::Canvas trace_figure(const kit::Scene& scene) {
 }
 
 kit::Canvas product_figure() {
-    // 8 x 8 tiles of [-1, 1]^2 (tile edges on 0, so every tile touches an axis or straddles
-    // it shifted by a third), 320 x 320 pixels; a tile is judged by the range of x * y.
-    constexpr int kPixels = 320, kTiles = 7;
+    // 7 x 7 tiles of [-1, 1]^2: the middle row and column straddle zero, and the tiles of the
+    // quadrants where x and y differ in sign need the corners lo * hi and hi * lo. 480 x 480
+    // pixels, each tested against its tile's range.
+    constexpr int kPixels = 480, kTiles = 7;
     const kit::ivec2 size(kPixels);
-    kit::Panel panel{"your imul(x, y) on tiles of [-1, 1]^2", Image(kPixels, kPixels, 3)};
+    kit::Panel panel{"x * y by your imul, on tiles of [-1, 1]^2", Image(kPixels, kPixels, 3)};
     long missed = 0;
     try {
         for (int ty = 0; ty < kTiles; ++ty)
