@@ -461,9 +461,7 @@ kit::Canvas product_figure() {
     } catch (const kit::NotImplemented& e) { panel.unfinished = e.task(); }
     const std::string caption =
         panel.unfinished.empty()
-            ? "blue: proven < 0   orange: proven > 0   grey: either   red: x * y outside your "
-              "range (" +
-                  std::to_string(missed) + " pixels)"
+            ? "blue < 0, orange > 0, grey: either, red: missed " + std::to_string(missed)
             : "imul is lab06.t1";
     return kit::draw_panels({panel}, size, caption);
 }
