@@ -57,6 +57,16 @@ shot() {  # shot OUT NAME: S in the window, the screenshot it wrote moved to W/N
   sleep 2.5  # (the "saved ..." line goes before the next screenshot)
 }
 same() { cmp -s "$W/$1.png" "$W/$2.png"; }
+fresh() {  # fresh NAME OUT [program options]: W/NAME.png from a window started afresh
+  local name=$1 out=$2 keep=$WIN_PID
+  shift 2
+  "$PROG" --out "$out" "$@" > "$out.log" 2>&1 & pids+=($!)
+  WIN_PID=$!
+  sleep 4
+  shot "$out" "$name"
+  kill "$WIN_PID"
+  WIN_PID=$keep
+}
 
 echo "== 1. the --scene file, rewritten"
 cat > "$W/s.scene" <<'EOF'
@@ -73,12 +83,7 @@ sed -i 's/union { sphere 0.8 }/union { sphere 0.8 translate 1 0 0 { box 0.4 0.4 
 sleep 5
 shot "$W/a" after
 kill -0 "$a" 2>/dev/null || { cat "$W/a.log"; fail "the window ended when its scene changed"; }
-"$PROG" --scene "$W/s.scene" --out "$W/b" --replay "tab" > "$W/b.log" 2>&1 & pids+=($!); b=$!
-WIN_PID=$b
-sleep 4
-shot "$W/b" fresh
-kill "$b"
-WIN_PID=$a
+fresh fresh "$W/b" --scene "$W/s.scene" --replay "tab"
 ! same before after || fail "the window shows the same picture after its scene changed"
 same after fresh || fail "after the change the window differs from a fresh window at the same view ($W/after.png, $W/fresh.png)"
 sed -i 's/box 0.4 0.4 0.4/box 0.4 0.4/' "$W/s.scene"
@@ -119,13 +124,7 @@ for k in $(seq 1 240); do [ "$(rounds)" -ge 2 ] && break; sleep 0.5; done
 [ "$(rounds)" -ge 2 ] || { cat "$W/watch.log"; fail "watch did not grade the edit"; }
 sleep 4
 shot "$W/c" done
-watch_pid=$WIN_PID
-"$PROG" --out "$W/d" --replay "space" > "$W/d.log" 2>&1 & pids+=($!); d=$!
-WIN_PID=$d
-sleep 4
-shot "$W/d" done_fresh
-kill "$d"
-WIN_PID=$watch_pid
+fresh done_fresh "$W/d" --replay "space"
 ! same stub done || fail "the window shows the same picture after lab01.t1 was filled in"
 same done done_fresh || fail "after the rebuild the window differs from a fresh one at the same step ($W/done.png, $W/done_fresh.png)"
 printf '\nfloat broken( {\n' >> labs/01-sdf-modeling/lab01.cpp
