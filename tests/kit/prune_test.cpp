@@ -211,28 +211,39 @@ TEST_CASE("prune rules on ranges that may be NaN: keep the first operand, bit fo
     // glm's min(a, b) = b < a ? b : a and max(a, b) = a < b ? b : a return a where either is
     // NaN. So a rule that keeps a is exact when b < a (max: a < b) never holds for the values
     // that are not NaN, NaN flags or not; one that keeps b needs neither to be NaN. Proved here
-    // on random ranges (ties and NaN flags common) at every pair of their samples and NaN.
-    std::mt19937 rng(2323);
-    std::uniform_int_distribution<int> small(-4, 4);
+    // on every pair of ranges with ends in -4..4 (ties common), with and without the NaN flag
+    // (8,100 pairs: all of them, not a sample), at every pair of their samples and NaN.
     const float nan = std::nanf("");
-    long decided_with_nan = 0;
+    long decided_with_nan = 0, wrong = 0;
     auto same = [](float x, float y) { return std::memcmp(&x, &y, sizeof x) == 0; };
-    for (int k = 0; k < 200000; ++k) {
-        int a0 = small(rng), a1 = small(rng), b0 = small(rng), b1 = small(rng);
-        const Interval a{float(std::min(a0, a1)), float(std::max(a0, a1)), rng() % 2 == 0},
-            b{float(std::min(b0, b1)), float(std::max(b0, b1)), rng() % 2 == 0};
-        const Choice cmin = prune_min(a, b), cmax = prune_max(a, b);
-        decided_with_nan += (a.maybe_nan || b.maybe_nan) && cmin != Choice::both;
-        for (int i = 0; i <= 5; ++i)
-            for (int j = 0; j <= 5; ++j) {
-                const float x = i == 5 ? (a.maybe_nan ? nan : a.lo) : a.lo + (a.hi - a.lo) * i / 4;
-                const float y = j == 5 ? (b.maybe_nan ? nan : b.lo) : b.lo + (b.hi - b.lo) * j / 4;
-                CAPTURE(a.lo, a.hi, a.maybe_nan, b.lo, b.hi, b.maybe_nan, x, y);
-                if (cmin != Choice::both) CHECK(same(glm::min(x, y), cmin == Choice::a ? x : y));
-                if (cmax != Choice::both) CHECK(same(glm::max(x, y), cmax == Choice::a ? x : y));
-            }
-    }
-    CHECK(decided_with_nan > 10000);
+    std::vector<Interval> ranges;
+    for (int lo = -4; lo <= 4; ++lo)
+        for (int hi = lo; hi <= 4; ++hi)
+            for (bool maybe_nan : {false, true})
+                ranges.push_back({float(lo), float(hi), maybe_nan});
+    for (const Interval& a : ranges)
+        for (const Interval& b : ranges) {
+            const Choice cmin = prune_min(a, b), cmax = prune_max(a, b);
+            decided_with_nan += (a.maybe_nan || b.maybe_nan) && cmin != Choice::both;
+            for (int i = 0; i <= 5; ++i)
+                for (int j = 0; j <= 5; ++j) {
+                    const float x =
+                        i == 5 ? (a.maybe_nan ? nan : a.lo) : a.lo + (a.hi - a.lo) * i / 4;
+                    const float y =
+                        j == 5 ? (b.maybe_nan ? nan : b.lo) : b.lo + (b.hi - b.lo) * j / 4;
+                    const bool ok_min =
+                        cmin == Choice::both || same(glm::min(x, y), cmin == Choice::a ? x : y);
+                    const bool ok_max =
+                        cmax == Choice::both || same(glm::max(x, y), cmax == Choice::a ? x : y);
+                    if (ok_min && ok_max) continue;
+                    ++wrong;
+                    CAPTURE(a.lo, a.hi, a.maybe_nan, b.lo, b.hi, b.maybe_nan, x, y);
+                    CHECK(ok_min);
+                    CHECK(ok_max);
+                }
+        }
+    CHECK(wrong == 0);
+    CHECK(decided_with_nan > 1000);  // the rules do decide where NaN may be: not a vacuous pass
 }
 
 TEST_CASE("prune decides past a sqrt that may be NaN: sqrt(1 - x^2) over |x| <= 2",
