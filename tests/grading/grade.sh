@@ -524,7 +524,7 @@ run_one() {  # run_one INDEX SECONDS -> record
     local started=$SECONDS
     # (The braces keep bash's own "Segmentation fault" line out of the terminal.)
     { ( ulimit -f "$output_limit_kib"; ulimit -c 0; ulimit -v $((8 * 1024 * 1024))
-        cd "$scratch" && exec "${runner[@]}" timeout -k 2 "$limit" env LABKIT_VERDICT_KEY="$key" LABKIT_GUARD="$guard" \
+        cd "$scratch" && exec "${runner[@]}" timeout -k 2 "$limit" env -u RUN_RECORD LABKIT_VERDICT_KEY="$key" LABKIT_GUARD="$guard" \
             LABKIT_VERDICT_FD=3 SDL_VIDEODRIVER=dummy HOME="$scratch" TMPDIR="$scratch" \
             "$bin" "$(spec_of "$name")" -r verdict 3>> "$vfile" 7>&- 8>&- > "$log" 2>&1 ); } 2> /dev/null || rc=$?
     local took=$((SECONDS - started))
