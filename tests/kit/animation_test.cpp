@@ -6,6 +6,7 @@
 #include "kit/image.hpp"
 
 #include "grading/catch.hpp"
+#include "test_dir.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -19,12 +20,6 @@ using namespace kit;
 namespace fs = std::filesystem;
 
 namespace {
-
-fs::path test_dir() {
-    const fs::path d = fs::temp_directory_path() / "labkit-tests";
-    fs::create_directories(d);
-    return d;
-}
 
 struct Chunk {
     std::string type;

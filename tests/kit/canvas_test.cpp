@@ -4,6 +4,7 @@
 
 #include <cairo.h>
 #include "grading/catch.hpp"
+#include "test_dir.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -12,12 +13,6 @@ using namespace kit;
 namespace fs = std::filesystem;
 
 namespace {
-
-fs::path test_dir() {
-    const fs::path d = fs::temp_directory_path() / "labkit-tests";
-    fs::create_directories(d);
-    return d;
-}
 
 /// Colours compare to 1/255 + a hair: the surface stores 8 bits per channel.
 void check_colour(vec3 got, vec3 want, float tol = 1.5f / 255.0f) {

@@ -4,6 +4,7 @@
 
 #include <cairo.h>
 #include "grading/catch.hpp"
+#include "test_dir.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -12,12 +13,6 @@ using namespace kit;
 namespace fs = std::filesystem;
 
 namespace {
-
-fs::path test_dir() {
-    const fs::path d = fs::temp_directory_path() / "labkit-tests";
-    fs::create_directories(d);
-    return d;
-}
 
 bool starts_with_xml(const fs::path& p) {
     std::ifstream in(p);
