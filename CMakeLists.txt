@@ -2,6 +2,14 @@
 # Configure with a preset: cmake --preset solutions   (or student, sanitize); ./labkit does it for you.
 cmake_minimum_required(VERSION 3.22...3.25)
 project(implicit_lab VERSION 0.1 LANGUAGES CXX)
+# A sysroot's include folders are the compiler's own: never -isystem them ahead of the C++
+# headers (pkg-config's -I${sysroot}/usr/include would mix two glibc versions' headers). CMake
+# can miss them when a compiler launcher rewrites --sysroot into a relative path (ccache with
+# base_dir), so they are named here.
+if(CMAKE_SYSROOT)
+  list(APPEND CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES "${CMAKE_SYSROOT}/usr/include"
+       "${CMAKE_SYSROOT}/usr/include/${CMAKE_LIBRARY_ARCHITECTURE}")
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
