@@ -124,6 +124,7 @@ add_library(labkit_kit STATIC
   src/kit/serve.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/serve_page.cpp
   src/kit/background.cpp
+  src/kit/parallel.cpp
   src/kit/scene_file.cpp
   src/kit/vm_file.cpp
   src/kit/render2d.cpp
@@ -207,6 +208,7 @@ if(LABKIT_TESTS AND LABKIT_ENGINE_CHECKS)
     tests/kit/animation_test.cpp
     tests/kit/plot_test.cpp
     tests/kit/window_test.cpp
+    tests/kit/parallel_test.cpp
     tests/kit/background_test.cpp
     tests/kit/sdf_test.cpp
     tests/kit/scene_test.cpp

@@ -4,7 +4,7 @@
 #include "kit/render2d.hpp"
 
 #include "kit/slice.hpp"
-#include "kit/trace.hpp"  // parallel_tiles
+#include "kit/parallel.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -661,8 +661,7 @@ public:
         // every thread (8 each); then depth-first per tile on all threads. The breadth-first
         // levels' splits (their children's tapes) are this thread's, kept from frame to frame:
         // the tapes are read where they were written, and their memory is not faulted in anew.
-        const int hw =
-            threads > 0 ? threads : std::max(1, int(std::thread::hardware_concurrency()));
+        const int hw = thread_count(threads);
         struct Item {
             int x0, y0;
             Code tape;

@@ -12,7 +12,7 @@
 
 #include "kit/marching_cubes.hpp"  // grid_spacing
 #include "kit/prune.hpp"
-#include "kit/trace.hpp"  // parallel_tiles
+#include "kit/parallel.hpp"
 
 #include <algorithm>
 #include <atomic>

@@ -4,6 +4,7 @@
 
 #include "kit/image.hpp"
 #include "kit/trace.hpp"
+#include "kit/parallel.hpp"
 
 namespace kit {
 

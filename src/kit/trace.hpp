@@ -74,11 +74,6 @@ struct TraceImages {
     Image program_length;
 };
 
-/// Runs work(x0, y0, x1, y1) over square tiles of a w x h image on `threads` threads (0: all
-/// cores). The first exception thrown by any tile stops the others and is rethrown here.
-void parallel_tiles(int w, int h, int tile, int threads,
-                    const std::function<void(int, int, int, int)>& work);
-
 /// Renders `sdf` seen by `camera` (any callable: a student's function renders as the engine's).
 TraceImages render(SdfRef sdf, const Camera& camera, const TraceSettings& s);
 TraceImages render(const Program& sdf, const Camera& camera, const TraceSettings& s);

@@ -12,6 +12,7 @@
 #include "kit/measure.hpp"
 #include "kit/scenes.hpp"
 #include "kit/trace.hpp"
+#include "kit/parallel.hpp"
 
 #include <algorithm>
 #include <atomic>

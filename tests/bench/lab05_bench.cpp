@@ -11,6 +11,7 @@
 #include "kit/measure.hpp"
 #include "kit/scene_grid.hpp"
 #include "kit/scenes.hpp"
+#include "kit/parallel.hpp"
 
 #include "read_pass.hpp"
 
@@ -76,7 +77,7 @@ void bench_sample_scene(const std::vector<int>& sizes) {
     std::fprintf(stderr, "\n%-8s %-5s %7s %10s %10s %8s %12s %12s %8s %9s %6s\n", "scene", "size",
                  "threads", "off s", "on s", "x time", "off nodes", "on nodes", "x nodes",
                  "skipped", "mesh");
-    const int threads = int(std::thread::hardware_concurrency());
+    const int threads = kit::default_threads();
     for (const char* name : {"field", "classic"}) {
         const Program sdf(builtin_scene(name).root);
         const std::array<vec3, 2> bounds = lab05_scene_bounds(sdf);
@@ -164,7 +165,7 @@ static int run(int argc, char** argv) {
         return std::cerr << "lab05_bench: no data folder: set PEERS_DATA or pass --data DIR\n", 2;
     auto peers = peer_times(results);
     const auto balls = peers_balls3d();
-    const int cores = int(std::thread::hardware_concurrency());
+    const int cores = kit::default_threads();
     if (mc3d)
         std::fprintf(stderr, "%-6s %-8s %10s %10s %9s %9s %9s %8s %6s %10s %10s\n", "size",
                      "threads", "median s", "read s", "x read", "vtkFE3D s", "x FE3D", "tris",

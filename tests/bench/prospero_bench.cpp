@@ -14,6 +14,7 @@
 #include "kit/measure.hpp"
 #include "kit/render2d.hpp"
 #include "kit/vm_file.hpp"
+#include "kit/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -130,7 +131,7 @@ int main(int argc, char** argv) try {
         peers = source + "/../../shared/peers";
     std::string out = std::getenv("PEERS_OUT") ? std::getenv("PEERS_OUT") : "/tmp/peers-out";
     std::vector<int> sizes{512, 1024, 2048, 4096}, numpy_sizes{512, 1024};
-    int threads = int(std::max(1u, std::thread::hardware_concurrency()));
+    int threads = kit::default_threads();
     bool peer = true;
     if (std::getenv("QUICK") && std::string(std::getenv("QUICK")) == "1")
         sizes = numpy_sizes = {512};

@@ -3,6 +3,7 @@
 // ignores its cancel flag reported as such without blocking anything.
 #include "kit/background.hpp"
 #include "kit/trace.hpp"
+#include "kit/parallel.hpp"
 
 #include "grading/catch.hpp"
 

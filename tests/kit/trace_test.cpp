@@ -1,5 +1,5 @@
 // Tests of kit/trace (sphere_trace's stops: hit, miss, budget, bad value; render of the classic
-// scene: finite images, deterministic over threads; parallel_tiles' coverage and exceptions)
+// scene: finite images, deterministic over threads, a throwing SDF's exception surfaces)
 // and kit/figure (panel layout sizes, the not-implemented pattern of an unfinished panel).
 #include "kit/trace.hpp"
 
@@ -10,12 +10,9 @@
 
 #include "grading/catch.hpp"
 
-#include <atomic>
 #include <cmath>
 #include <limits>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 #include <vector>
 
 using namespace kit;
@@ -275,72 +272,13 @@ TEST_CASE("trace render of a NaN field marks bad values and keeps depth finite",
     CHECK(count_non_finite(img.shaded) == 0);
 }
 
-// --- parallel_tiles ----------------------------------------------------------------------------
-
-namespace {
-/// Pixels of a w x h image that parallel_tiles (tiles of 8) did not visit exactly once.
-int pixels_not_visited_once(int w, int h, int threads) {
-    std::vector<std::atomic<int>> seen(size_t(w) * size_t(h));
-    parallel_tiles(w, h, 8, threads, [&](int x0, int y0, int x1, int y1) {
-        for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) ++seen[size_t(y) * size_t(w) + size_t(x)];
-    });
-    int wrong = 0;
-    for (auto& s : seen) wrong += s != 1;
-    return wrong;
-}
-}  // namespace
-
-TEST_CASE("trace parallel_tiles covers every pixel exactly once", "[kit][trace]") {
-    for (int threads : {1, 2, 3}) {
-        const int wrong = pixels_not_visited_once(37, 21, threads);  // not multiples of the tile
-        CAPTURE(threads, wrong);
-        CHECK(wrong == 0);
-    }
-    // An empty image runs nothing.
-    bool ran = false;
-    parallel_tiles(0, 10, 8, 2, [&](int, int, int, int) { ran = true; });
-    CHECK_FALSE(ran);
-}
-
-TEST_CASE("trace parallel_tiles rethrows an exception from a tile", "[kit][trace]") {
-    for (int threads : {1, 2}) {
-        CAPTURE(threads);
-        std::atomic<int> tiles{0};
-        CHECK_THROWS_WITH(parallel_tiles(64, 64, 16, threads,
-                                         [&](int x0, int y0, int, int) {
-                                             ++tiles;
-                                             if (x0 == 32 && y0 == 16)
-                                                 throw std::runtime_error("tile (32, 16) failed");
-                                         }),
-                          "tile (32, 16) failed");
-        CHECK(tiles <= 16);
-    }
-    // From render too: a throwing SDF surfaces in the caller.
+TEST_CASE("trace render rethrows an exception of the SDF", "[kit][trace]") {
     Camera cam;
     cam.width = 32;
     cam.height = 16;
     CHECK_THROWS_AS(render([](vec3) -> float { throw std::domain_error("sdf failed"); }, cam,
                            settings_with_threads(2)),
                     std::domain_error);
-}
-
-TEST_CASE("trace parallel_tiles called from inside a tile and from two threads at once",
-          "[kit][trace]") {
-    // The pool runs one call at a time; a call from inside a tile or beside another call runs on
-    // threads of its own. Either way every pixel is visited exactly once.
-    std::atomic<int> inner_wrong{0};
-    parallel_tiles(4, 4, 2, 2,
-                   [&](int, int, int, int) { inner_wrong += pixels_not_visited_once(40, 24, 2); });
-    CHECK(inner_wrong == 0);
-    std::atomic<int> wrong{0};
-    std::vector<std::thread> callers;
-    for (int c = 0; c < 3; ++c)
-        callers.emplace_back([&] {
-            for (int r = 0; r < 20; ++r) wrong += pixels_not_visited_once(40, 24, 2);
-        });
-    for (std::thread& t : callers) t.join();
-    CHECK(wrong == 0);
 }
 
 // --- kit/figure --------------------------------------------------------------------------------

@@ -16,6 +16,7 @@
 #include "kit/background.hpp"
 #include "kit/colormap.hpp"
 #include "kit/slice.hpp"
+#include "kit/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -11,6 +11,7 @@
 #include "kit/task.hpp"
 #include "kit/trace_health.hpp"
 #include "kit/scenes.hpp"
+#include "kit/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -10,6 +10,7 @@
 #include "kit/scenes.hpp"
 #include "kit/slice.hpp"
 #include "kit/task.hpp"
+#include "kit/parallel.hpp"
 
 #include <cairo.h>
 

@@ -12,6 +12,7 @@
 #include "kit/task.hpp"
 #include "kit/trace.hpp"
 #include "kit/background.hpp"
+#include "kit/parallel.hpp"
 
 #include <cairo.h>
 

@@ -9,6 +9,7 @@
 #include "kit/colormap.hpp"
 #include "kit/task.hpp"
 #include "kit/trace.hpp"
+#include "kit/parallel.hpp"
 
 #include <algorithm>
 #include <atomic>

@@ -9,6 +9,7 @@
 #include "kit/contour.hpp"
 
 #include "kit/canvas.hpp"
+#include "kit/parallel.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -16,7 +17,6 @@
 #include <fstream>
 #include <functional>
 #include <stdexcept>
-#include <thread>
 #include <unordered_map>
 
 namespace kit {
@@ -271,19 +271,13 @@ Contour contour_grid(const Grid2& g, const ContourOptions& o) {
               o.spacing,
               o.method == ContourMethod::midpoint};
     int cell_rows = g.ny - 1;
-    int threads = o.threads > 0 ? o.threads : int(std::thread::hardware_concurrency());
-    threads = std::max(1, std::min(threads, cell_rows / 8));
+    // Contiguous blocks of rows, one a thread: the merge below keeps their order.
+    const int threads = std::max(1, std::min(thread_count(o.threads), cell_rows / 8));
     std::vector<Part> parts(threads);
-    auto run = [&](int t) {
+    parallel_for(threads, threads, [&](int t, int) {
         pass.rows(parts[t], int(long(cell_rows) * t / threads),
                   int(long(cell_rows) * (t + 1) / threads));
-    };
-    if (threads == 1) run(0);
-    else {
-        std::vector<std::thread> pool;
-        for (int t = 0; t < threads; ++t) pool.emplace_back(run, t);
-        for (auto& th : pool) th.join();
-    }
+    });
     // Merge in row order; a crossing on the row two threads share keeps one index.
     Contour c;
     c.cells = long(g.nx - 1) * long(g.ny - 1);

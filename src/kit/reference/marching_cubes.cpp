@@ -11,8 +11,9 @@
 // Index: per-cube steps · slabs · merge and weld · fields · error · the single-cube figure
 #include "kit/marching_cubes.hpp"
 
+#include "kit/parallel.hpp"
+
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <cairo.h>
 #ifdef __SSE2__
@@ -22,10 +23,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
-#include <mutex>
-#include <type_traits>
 #include <stdexcept>
-#include <thread>
 
 namespace kit {
 
@@ -346,52 +344,14 @@ struct Mesher {
 };
 
 // Scratch and slab buffers kept between calls: fresh memory costs a page fault per 4 KB, which
-// on a 256^3 grid is as long as the meshing itself. Taken and given back under a lock.
-struct Pool {
-    std::mutex lock;
-    std::vector<std::unique_ptr<Work>> work;
-    std::vector<std::unique_ptr<Slab>> slabs;
-};
-Pool& pool() {
-    static Pool p;
-    return p;
+// on a 256^3 grid is as long as the meshing itself.
+Recycler<Work>& kept_work() {
+    static Recycler<Work> r(64);
+    return r;
 }
-template <class T>
-std::vector<std::unique_ptr<T>> take(std::vector<std::unique_ptr<T>>& from, size_t n) {
-    std::vector<std::unique_ptr<T>> out;
-    std::lock_guard<std::mutex> g(pool().lock);
-    while (out.size() < n && !from.empty()) out.push_back(std::move(from.back())), from.pop_back();
-    while (out.size() < n) out.push_back(std::make_unique<T>());
-    return out;
-}
-template <class T> void give_back(std::vector<std::unique_ptr<T>>& to,
-                                  std::vector<std::unique_ptr<T>>& items, size_t keep) {
-    std::lock_guard<std::mutex> g(pool().lock);
-    for (auto& it : items)
-        if (to.size() < keep) to.push_back(std::move(it));
-    items.clear();
-}
-
-int thread_count(int asked) {
-    if (asked > 0) return asked;
-    unsigned h = std::thread::hardware_concurrency();
-    return h == 0 ? 1 : int(h);
-}
-
-// Runs job(j) for j in [0, jobs) on up to `threads` threads; job(j, worker) if it takes two.
-template <class F> void run_parallel(int threads, int jobs, const F& job) {
-    std::atomic<int> next{0}, workers{0};
-    auto worker = [&] {
-        const int me = workers++;
-        for (int j = next++; j < jobs; j = next++) {
-            if constexpr (std::is_invocable_v<F, int, int>) job(j, me);
-            else job(j);
-        }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < std::min(threads, jobs); ++t) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
+Recycler<Slab>& kept_slabs() {
+    static Recycler<Slab> r(256);
+    return r;
 }
 
 }  // namespace
@@ -668,7 +628,7 @@ Mesh marching_cubes(const float* values, ivec3 n, const McSettings& s, McStats* 
     const int layers = n.z - 1;
     const int count =
         std::max(1, std::min(layers, threads == 1 ? 1 : std::max(threads * 6, layers / 16)));
-    std::vector<std::unique_ptr<Slab>> slab_ptrs = take(pool().slabs, size_t(count));
+    std::vector<std::unique_ptr<Slab>> slab_ptrs = kept_slabs().take(size_t(count));
     std::vector<Slab*> slabs;
     for (int i = 0; i < count; ++i) {
         Slab& sl = *slab_ptrs[size_t(i)];
@@ -679,10 +639,10 @@ Mesh marching_cubes(const float* values, ivec3 n, const McSettings& s, McStats* 
         sl.bottom_end = sl.top_begin = 0, sl.nan_cubes = 0;
         slabs.push_back(&sl);
     }
-    std::vector<std::unique_ptr<Work>> work = take(pool().work, size_t(std::min(threads, count)));
-    run_parallel(threads, count,
+    std::vector<std::unique_ptr<Work>> work = kept_work().take(size_t(std::min(threads, count)));
+    parallel_for(count, threads,
                  [&](int i, int worker) { m.run((*slabs[size_t(i)]), *work[size_t(worker)]); });
-    give_back(pool().work, work, 64);
+    kept_work().give_back(work);
 
     std::vector<std::uint32_t> voff(static_cast<size_t>(count) + 1, 0);
     std::vector<size_t> toff(static_cast<size_t>(count) + 1, 0);
@@ -695,7 +655,7 @@ Mesh marching_cubes(const float* values, ivec3 n, const McSettings& s, McStats* 
     }
     // Remap each slab's triangles in place (its top layer's vertices are the next slab's
     // bottom ones), then append: no zero-filling of the output, one pass over it.
-    run_parallel(threads, count, [&](int i) {
+    parallel_for(count, threads, [&](int i, int) {
         Slab& sl = (*slabs[size_t(i)]);
         const std::uint32_t own = voff[size_t(i)], next = voff[size_t(i + 1)], top = sl.top_begin;
         for (auto& t : sl.tris)
@@ -719,7 +679,7 @@ Mesh marching_cubes(const float* values, ivec3 n, const McSettings& s, McStats* 
             if (local < sl.top_begin) corners.push_back({id, voff[size_t(i)] + local});
     }
     slabs.clear();
-    give_back(pool().slabs, slab_ptrs, 256);
+    kept_slabs().give_back(slab_ptrs);
     st.corner_vertices = long(corners.size());
     if (!corners.empty()) Welder(mesh, corners, n).run(m.origin, m.spacing, st);
     if (stats) *stats = st;
@@ -747,7 +707,7 @@ Grid3 sample_grid(const std::function<float(vec3)>& f, vec3 lo, vec3 hi, ivec3 n
     g.nx = n.x, g.ny = n.y, g.nz = n.z;
     g.values.resize(size_t(n.x) * n.y * n.z);
     const dvec3 h = dvec3(grid_spacing(lo, hi, n));
-    run_parallel(thread_count(0), n.z, [&](int z) {
+    parallel_for(n.z, thread_count(0), [&](int z, int) {
         for (int y = 0; y < n.y; ++y)
             for (int x = 0; x < n.x; ++x)
                 g.values[(size_t(z) * n.y + y) * n.x + x] = f(vec3(dvec3(lo) + h * dvec3(x, y, z)));
@@ -798,7 +758,7 @@ Grid3 sample_metaballs3d(const std::vector<Ball3>& balls, int n) {
     g.values.resize(size_t(n) * n * n);
     std::vector<double> c(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i) c[size_t(i)] = double(i) / double(n - 1);
-    run_parallel(thread_count(0), n, [&](int z) {
+    parallel_for(n, thread_count(0), [&](int z, int) {
         std::vector<double> acc(size_t(n) * n, 0.0);
         // As mc3d.py: per ball in order, f += r^2 / max((dz^2 + dy^2) + dx^2, 1e-12).
         for (const Ball3& b : balls) {
@@ -838,7 +798,7 @@ MeshError mesh_error(const Mesh& mesh, const std::function<double(dvec3)>& dista
     const size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
     std::vector<double> dv(nv), dc(nt);
     const int threads = thread_count(0), jobs = threads * 8;
-    run_parallel(threads, jobs, [&](int j) {
+    parallel_for(jobs, threads, [&](int j, int) {
         for (size_t i = nv * size_t(j) / size_t(jobs); i < nv * size_t(j + 1) / size_t(jobs); ++i)
             dv[i] = distance(dvec3(mesh.positions[i]));
         for (size_t t = nt * size_t(j) / size_t(jobs); t < nt * size_t(j + 1) / size_t(jobs); ++t) {

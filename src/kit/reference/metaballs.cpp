@@ -2,11 +2,12 @@
 // measures how far a contour point is from the true iso-line.
 #include "kit/metaballs.hpp"
 
+#include "kit/parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
-#include <thread>
 
 namespace kit {
 
@@ -14,13 +15,10 @@ namespace {
 
 // Rows [0, n) split over the cores, each thread a contiguous block.
 void parallel_rows(int n, const std::function<void(int, int)>& block) {
-    int threads = std::max(1, std::min(int(std::thread::hardware_concurrency()), n / 16));
-    if (threads <= 1) return block(0, n);
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t)
-        pool.emplace_back(
-            [&, t] { block(int(long(n) * t / threads), int(long(n) * (t + 1) / threads)); });
-    for (auto& th : pool) th.join();
+    const int threads = std::max(1, std::min(default_threads(), n / 16));
+    parallel_for(threads, threads, [&](int t, int) {
+        block(int(long(n) * t / threads), int(long(n) * (t + 1) / threads));
+    });
 }
 
 std::string ball_name(size_t i, const Ball& b) {

@@ -1,10 +1,12 @@
-// The tracer: tiles over threads, stop-reason names, the shading model, the scalar tracer of any
-// callable (sphere_trace, fixed_step_trace, normal_central, render: Lab 02's reference), and the
-// fast path for compiled scenes (render_packets: 48 rays at a time, structure of arrays).
-// Sections: names and shading, tiles, the scalar tracer, the packet tracer.
+// The tracer: stop-reason names, the shading model, the scalar tracer of any callable
+// (sphere_trace, fixed_step_trace, normal_central, render: Lab 02's reference), and the fast path
+// for compiled scenes (render_packets: 48 rays at a time, structure of arrays). Both run on the
+// engine's threads (kit/parallel.hpp), a tile at a time.
+// Sections: names and shading, the scalar tracer, the packet tracer.
 #include "kit/trace.hpp"
 
-#include "kit/background.hpp"
+#include "kit/background.hpp"  // cancel_point, in the packet march
+#include "kit/parallel.hpp"
 #include "kit/prune.hpp"
 
 // The AVX-512 kernels below (and every aarch64 build) have FMA: the kit's floating-point
@@ -13,15 +15,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
 #include <cstdlib>
-#include <exception>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #if defined(__x86_64__)
@@ -47,127 +45,6 @@ vec3 shade_phong(vec3 p, vec3 n, vec3 eye, vec3 light) {
     const float r2 = rdv * rdv, r4 = r2 * r2, r8 = r4 * r4;  // rdv^16 (4 products, not powf)
     if (rdv > 0) colour += vec3(0.6f) * (r8 * r8);
     return min(colour, vec3(1.0f));
-}
-
-namespace {
-
-/// Threads kept from call to call of parallel_tiles, so a frame does not start threads (a
-/// pruned frame of the classic scene is a few milliseconds; a new thread also starts with cold
-/// thread-local buffers and its own malloc arena). One job at a time: a call made while the pool
-/// is busy (from another thread, or from inside a tile) starts threads of its own instead.
-class TilePool {
-public:
-    static TilePool& get() {
-        static TilePool pool;
-        return pool;
-    }
-    /// Runs job() on `helpers` pool threads and on the calling thread; returns once all are
-    /// done, or false at once (nothing run) when the pool is busy. job must not throw.
-    bool run(int helpers, const std::function<void()>& job) {
-        if (in_job()) return false;
-        std::unique_lock<std::mutex> one_at_a_time(call_, std::try_to_lock);
-        if (!one_at_a_time.owns_lock()) return false;
-        {
-            std::lock_guard<std::mutex> lock(m_);
-            while (int(threads_.size()) < helpers) {
-                const int index = int(threads_.size());
-                threads_.emplace_back([this, index] { loop(index); });
-            }
-            job_ = &job, wanted_ = helpers, running_ = helpers, ++generation_;
-        }
-        wake_.notify_all();
-        in_job() = true;
-        job();
-        in_job() = false;
-        std::unique_lock<std::mutex> lock(m_);
-        done_.wait(lock, [&] { return running_ == 0; });
-        job_ = nullptr;
-        return true;
-    }
-    ~TilePool() {
-        {
-            std::lock_guard<std::mutex> lock(m_);
-            stop_ = true;
-        }
-        wake_.notify_all();
-        for (std::thread& t : threads_) t.join();
-    }
-
-private:
-    static bool& in_job() {
-        thread_local bool inside = false;
-        return inside;
-    }
-    void loop(int index) {
-        long seen = 0;
-        std::unique_lock<std::mutex> lock(m_);
-        for (;;) {
-            wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
-            if (stop_) return;
-            seen = generation_;
-            if (index >= wanted_) continue;
-            const std::function<void()>* job = job_;
-            lock.unlock();
-            in_job() = true;
-            (*job)();
-            in_job() = false;
-            lock.lock();
-            if (--running_ == 0) done_.notify_all();
-        }
-    }
-    std::mutex call_, m_;
-    std::condition_variable wake_, done_;
-    std::vector<std::thread> threads_;
-    const std::function<void()>* job_ = nullptr;
-    int wanted_ = 0, running_ = 0;
-    long generation_ = 0;
-    bool stop_ = false;
-};
-
-}  // namespace
-
-void parallel_tiles(int w, int h, int tile, int threads,
-                    const std::function<void(int, int, int, int)>& work) {
-    if (tile <= 0) throw std::invalid_argument("parallel_tiles: the tile size must be > 0");
-    if (w <= 0 || h <= 0) return;
-    const int tiles_x = (w + tile - 1) / tile, tiles_y = (h + tile - 1) / tile;
-    const int count = tiles_x * tiles_y;
-    int n = threads > 0 ? threads : int(std::thread::hardware_concurrency());
-    n = std::max(1, std::min(n, count));
-    std::atomic<int> next{0};
-    std::atomic<bool> failed{false};
-    std::exception_ptr error;
-    std::mutex error_mutex;
-    // A job's render (kit/background.hpp) stops at the next tile once cancelled, and counts
-    // its tiles for the HUD; the pool threads work for the caller's job meanwhile.
-    JobContext* const job = current_job();
-    if (job) job->tiles_total += count;
-    const std::function<void()> worker = [&] {
-        JobContext* const before = current_job();
-        set_current_job(job);
-        for (int i; !failed && (i = next++) < count;) {
-            int x0 = (i % tiles_x) * tile, y0 = (i / tiles_x) * tile;
-            try {
-                cancel_point();
-                work(x0, y0, std::min(x0 + tile, w), std::min(y0 + tile, h));
-                if (job) ++job->tiles_done;
-            } catch (...) {
-                std::lock_guard<std::mutex> lock(error_mutex);
-                if (!error) error = std::current_exception();
-                failed = true;
-            }
-        }
-        set_current_job(before);
-    };
-    if (n == 1) {
-        worker();
-    } else if (!TilePool::get().run(n - 1, worker)) {
-        std::vector<std::thread> pool;
-        for (int t = 1; t < n; ++t) pool.emplace_back(worker);
-        worker();
-        for (auto& t : pool) t.join();
-    }
-    if (error) std::rethrow_exception(error);
 }
 
 // ---- the scalar tracer: any callable, one ray at a time ----------------------------------------
@@ -629,28 +506,10 @@ struct Buffers {
     std::vector<Hit> hits;
     Compiled compiled;
 
-    /// A set of buffers from a shared pool, for one tile, returned when the lease ends.
-    struct Lease {
-        std::unique_ptr<Buffers> buffers;
-        Lease() {
-            std::lock_guard<std::mutex> lock(pool_mutex());
-            if (pool().empty()) buffers = std::make_unique<Buffers>();
-            else buffers = std::move(pool().back()), pool().pop_back();
-        }
-        ~Lease() {
-            std::lock_guard<std::mutex> lock(pool_mutex());
-            pool().push_back(std::move(buffers));
-        }
-        Lease(const Lease&) = delete;
-        Lease& operator=(const Lease&) = delete;
-    };
-    static std::vector<std::unique_ptr<Buffers>>& pool() {
-        static std::vector<std::unique_ptr<Buffers>> p;
-        return p;
-    }
-    static std::mutex& pool_mutex() {
-        static std::mutex m;
-        return m;
+    /// The buffers of every thread that marched, kept for the next tile and the next frame.
+    static Recycler<Buffers>& kept() {
+        static Recycler<Buffers> r(256);
+        return r;
     }
 };
 
@@ -756,15 +615,14 @@ void render_packets_into(const Program& scene, const Camera& camera, const Trace
     const bool pruned = s.prune && s.max_steps > 0;
     // Work units: 64 x 64 tiles (pruned, a cell tree each, split down to 16 x 16), or 32 x 32
     // when that leaves fewer than 8 units a thread.
-    const int threads =
-        s.threads > 0 ? s.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    const int threads = thread_count(s.threads);
     const int tile = ((W + 63) / 64) * ((H + 63) / 64) >= 8 * threads ? 64 : 32;
     const Compiled c(program);
     parallel_tiles(W, H, tile, s.threads, [&](int x0, int y0, int x1, int y1) {
         // Buffers live on from tile to tile and frame to frame (fresh pages for every frame's
         // buffers cost more than a pruned frame's march on this kind of VM).
-        Buffers::Lease lease;
-        Buffers& buf = *lease.buffers;
+        Recycler<Buffers>::Lease lease(Buffers::kept());
+        Buffers& buf = *lease;
         buf.unit.start(x0, y0, x1 - x0, y1 - y0, s.shade);
         UnitMarch m{gen, camera, s, k, buf.unit, buf};
         if (s.max_steps <= 0) buf.unit.out_of_budget();
