@@ -207,6 +207,10 @@ static int run(int argc, char** argv) {
                                                        : cores;  // as marching_cubes picks
             auto it = peers.find({"vtk.vtkFlyingEdges3D", n});
             const double fe = it == peers.end() ? NAN : it->second;
+            // JSON has no NaN: without FE3D's time in this run, the ratio is null.
+            char fe_ratio[32] = "null";
+            if (std::isfinite(fe))
+                std::snprintf(fe_ratio, sizeof fe_ratio, "%.4g", t.median_s / fe);
             std::printf("{\"tool\": \"implicit-lab.kit::marching_cubes\", \"task\": \"mc3d\", "
                         "\"size\": %d, \"seconds_median\": %.9g, "
                         "\"seconds_min\": %.9g, \"repeats\": %d, \"dtype\": \"float32\", "
@@ -218,12 +222,12 @@ static int run(int argc, char** argv) {
                         "\"euler\": %ld, \"boundary_or_nonmanifold_edges\": %ld, "
                         "\"corner_vertices_welded\": %ld, "
                         "\"read_seconds_median\": %.9g, \"read_grid3_seconds_median\": %.9g, "
-                        "\"ratio_to_read\": %.4g, \"ratio_to_vtkFlyingEdges3D\": %.4g}\n",
+                        "\"ratio_to_read\": %.4g, \"ratio_to_vtkFlyingEdges3D\": %s}\n",
                         n, t.median_s, t.min_s, t.repeats, used, m.positions.size(),
                         m.triangles.size(), e.vertex_max, e.vertex_max / h, rms, e.centroid_max,
                         c.area * h * h, c.degenerate_triangles, c.unreferenced_vertices, c.euler,
                         c.boundary_edges + c.nonmanifold_edges, st.corner_vertices, raw.median_s,
-                        read.median_s, t.median_s / raw.median_s, t.median_s / fe);
+                        read.median_s, t.median_s / raw.median_s, fe_ratio);
             std::fflush(stdout);
             std::fprintf(
                 stderr, "%-6d %-8d %10.5f %10.5f %9.3f %9.5f %9.3f %8zu %6ld %10.3g %10.3g\n", n,

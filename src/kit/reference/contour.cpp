@@ -275,8 +275,10 @@ Contour contour_grid(const Grid2& g, const ContourOptions& o) {
     const int threads = std::max(1, std::min(thread_count(o.threads), cell_rows / 8));
     std::vector<Part> parts(threads);
     parallel_for(threads, threads, [&](int t, int) {
-        pass.rows(parts[t], int(long(cell_rows) * t / threads),
-                  int(long(cell_rows) * (t + 1) / threads));
+        // A copy of its own: the compiler then knows the crossings written cannot change it.
+        Pass own = pass;
+        own.rows(parts[t], int(long(cell_rows) * t / threads),
+                 int(long(cell_rows) * (t + 1) / threads));
     });
     // Merge in row order; a crossing on the row two threads share keeps one index.
     Contour c;
