@@ -9,8 +9,9 @@
 # libraries; CMake repeats them on the link line).
 
 set(LABKIT_REFERENCE_DIR "${PROJECT_SOURCE_DIR}/src/kit/reference")
-set(LABKIT_REFERENCE_SOURCES sdf.cpp scene.cpp trace.cpp gradient.cpp contour.cpp metaballs.cpp
-                             marching_cubes.cpp interval.cpp prune.cpp glsl.cpp intersect.cpp)
+set(LABKIT_REFERENCE_SOURCES sdf.cpp scene.cpp trace.cpp trace_packets.cpp gradient.cpp contour.cpp
+                             metaballs.cpp marching_cubes.cpp interval.cpp prune.cpp glsl.cpp
+                             intersect.cpp)
 list(TRANSFORM LABKIT_REFERENCE_SOURCES PREPEND "${LABKIT_REFERENCE_DIR}/")
 
 # The platform a prebuilt library is for: the processor, on Linux (x86_64-linux, aarch64-linux).
@@ -41,8 +42,9 @@ if(NOT _missing)
   target_include_directories(labkit_reference PUBLIC "${PROJECT_SOURCE_DIR}/src")
   target_compile_definitions(labkit_reference PUBLIC GLM_FORCE_CTOR_INIT)
   target_compile_options(labkit_reference PRIVATE -Wall -Wextra)
-  # the packet tracer and the mesher: see trace.cpp and marching_cubes.cpp
-  set_source_files_properties("${LABKIT_REFERENCE_DIR}/trace.cpp" PROPERTIES
+  # the tracers and the mesher: see trace_packets.cpp and marching_cubes.cpp
+  set_source_files_properties("${LABKIT_REFERENCE_DIR}/trace.cpp"
+                              "${LABKIT_REFERENCE_DIR}/trace_packets.cpp" PROPERTIES
                               COMPILE_OPTIONS "-O3")
   set_source_files_properties("${LABKIT_REFERENCE_DIR}/marching_cubes.cpp" PROPERTIES
                               COMPILE_OPTIONS "-O3")
