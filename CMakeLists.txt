@@ -136,6 +136,8 @@ add_library(labkit_kit STATIC
   src/kit/measure.cpp
   src/kit/mc_tables.cpp
   src/kit/mesh.cpp
+  src/kit/fields3d.cpp
+  src/kit/cube_figure.cpp
   src/kit/scene_grid.cpp
   src/kit/scene_bounds.cpp
   src/kit/cli.cpp)
