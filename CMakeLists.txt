@@ -245,6 +245,15 @@ if(LABKIT_TESTS AND LABKIT_ENGINE_CHECKS)
   endif()
   catch_discover_tests(kit_tests TEST_PREFIX "kit:" PROPERTIES TIMEOUT 120
                        ENVIRONMENT "SDL_VIDEODRIVER=dummy")
+  # Catch2 2.13's discovery cuts a test name at ';' into two ctest tests that match nothing and
+  # pass without running: no test name may hold one.
+  if(LABKIT_CATCH2_MAJOR EQUAL 2)
+    set(_list_names --list-test-names-only)
+  else()
+    set(_list_names --list-tests --verbosity quiet)
+  endif()
+  add_test(NAME "kit: every test name reaches ctest whole (no ';')"
+           COMMAND sh -c "! \"$0\" \"$@\" | grep -n ';'" $<TARGET_FILE:kit_tests> ${_list_names})
   # The packet tracer's kernels exist once per instruction set and the CPU picks one; these run
   # the tracer's tests on the other copies too (on a CPU without the wider sets they repeat).
   foreach(isa generic avx2)

@@ -43,7 +43,7 @@ TEST_CASE("scene_bounds an off-centre repeat is guarded, and says why", "[kit][s
     CHECK_THAT(b.markdown(), ContainsSubstring("| `repeat 2 100 100` | guarded |"));
 }
 
-TEST_CASE("scene_bounds a centred, symmetric child keeps repeat exact; overlapping copies are "
+TEST_CASE("scene_bounds a centred, symmetric child keeps repeat exact, and overlapping copies are "
           "unsafe",
           "[kit][scene_bounds]") {
     struct Case {

@@ -168,7 +168,8 @@ TEST_CASE("serve: a server leaves no thread and no open port behind", "[serve]")
     CHECK(http_status(port, "/") == -1);  // nothing listens there any more
 }
 
-TEST_CASE("serve: frames go out when they change; the first tab's input comes back", "[serve]") {
+TEST_CASE("serve: frames go out when they change, and the first tab's input comes back",
+          "[serve]") {
     Server server({"127.0.0.1", 0}, "a \"title\"");
     Client first(server.port(), server.token());
     REQUIRE(first.conn);

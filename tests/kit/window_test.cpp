@@ -394,7 +394,7 @@ TEST_CASE("window timeline: a click on the bar scrubs, a drag follows", "[kit][w
     CHECK(right.at == 10);
 }
 
-TEST_CASE("window Y and D set the compare mode the lab draws; move inspects", "[kit][window]") {
+TEST_CASE("window Y and D set the compare mode the lab draws, and move inspects", "[kit][window]") {
     DummyDriver dummy;
     StepperLab rec;
     const fs::path dir = scratch("stepperframes");
@@ -449,7 +449,7 @@ TEST_CASE("window prepared state: view, step and method words, in --start and sc
                           ContainsSubstring("view N, step N, method NAME"));
 }
 
-TEST_CASE("window --start opens at a step, view and method; bad ones name the lab's",
+TEST_CASE("window --start opens at a step, view and method, and a bad one names the lab's",
           "[kit][window]") {
     using Catch::Matchers::ContainsSubstring;
     DummyDriver dummy;
