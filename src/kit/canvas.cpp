@@ -496,11 +496,22 @@ void Canvas::write_png(const std::string& path) const {
         throw std::runtime_error("Canvas::write_png: '" + path + "': not an image canvas");
     cairo_surface_flush(surface_);
     make_parent_directory(path);
-    const cairo_status_t st = cairo_surface_write_to_png(surface_, path.c_str());
-    if (st != CAIRO_STATUS_SUCCESS)
+    // Written beside it, then renamed into place: whoever watches the folder (a script waiting
+    // for a screenshot, the slides' build) never sees a half-written file under the name.
+    const std::string part = path + ".part";
+    const cairo_status_t st = cairo_surface_write_to_png(surface_, part.c_str());
+    if (st != CAIRO_STATUS_SUCCESS) {
+        std::remove(part.c_str());
         throw std::runtime_error("Canvas::write_png: cannot write '" + path +
                                  "': " + cairo_status_to_string(st));
-    png_add_text(path, min_text_key, min_text_label(smallest_text_));
+    }
+    png_add_text(part, min_text_key, min_text_label(smallest_text_));
+    std::error_code ec;
+    std::filesystem::rename(part, path, ec);
+    if (ec) {
+        std::remove(part.c_str());
+        throw std::runtime_error("Canvas::write_png: cannot write '" + path + "': " + ec.message());
+    }
 }
 
 void Canvas::finish() {

@@ -1310,10 +1310,15 @@ public:
         if (record) ++frames_;
         if (screenshot_due_ && record) {
             screenshot_due_ = false;
-            const std::string path = write_screenshot();
-            std::cout << "wrote " << path << std::endl;
-            say("saved " + path);
-            screenshot_path_ = path;
+            try {  // a full disk or a folder that cannot be written: said, and the window goes on
+                const std::string path = write_screenshot();
+                std::cout << "wrote " << path << std::endl;
+                say("saved " + path);
+                screenshot_path_ = path;
+            } catch (const std::exception& e) {
+                std::cerr << "screenshot not saved: " << e.what() << std::endl;
+                say(std::string("screenshot not saved: ") + e.what());
+            }
         }
     }
 
