@@ -8,7 +8,6 @@
 #include "grading/catch.hpp"
 
 #include <atomic>
-#include <chrono>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -106,20 +105,26 @@ TEST_CASE("parallel calls nest and come from several threads at once", "[kit][pa
 
 TEST_CASE("parallel_for carries the caller's job and stops once it is cancelled",
           "[kit][parallel]") {
-    JobContext job;
-    set_current_job(&job);
-    std::atomic<int> ran{0}, wrong_job{0};
-    CHECK_THROWS_AS(parallel_for(1000, 2,
-                                 [&](int i, int) {
-                                     if (current_job() != &job) ++wrong_job;
-                                     ++ran;
-                                     if (i == 10) job.cancelled = true;
-                                     std::this_thread::sleep_for(std::chrono::microseconds(50));
-                                 }),
-                    Cancelled);
-    set_current_job(nullptr);
-    CHECK(wrong_job == 0);
-    CHECK(ran < 100);  // items already started finish; no new one starts
+    // Item 10 cancels the job; items after it wait until it has, so no thread can run past it
+    // first. Then every thread finishes the item it holds and starts no other.
+    for (int threads : {1, 2}) {
+        CAPTURE(threads);
+        JobContext job;
+        set_current_job(&job);
+        std::atomic<int> ran{0}, wrong_job{0};
+        CHECK_THROWS_AS(parallel_for(1000, threads,
+                                     [&](int i, int) {
+                                         if (current_job() != &job) ++wrong_job;
+                                         if (i == 10) job.cancelled = true;
+                                         while (i > 10 && !job.cancelled) std::this_thread::yield();
+                                         ++ran;
+                                     }),
+                        Cancelled);
+        set_current_job(nullptr);
+        CHECK(wrong_job == 0);
+        if (threads == 1) CHECK(ran == 11);  // items 0 to 10, then the cancel
+        else CHECK(ran <= 11 + threads);
+    }
     // parallel_tiles counts its tiles on the job (the HUD's percentage).
     JobContext counted;
     set_current_job(&counted);
