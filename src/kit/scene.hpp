@@ -121,6 +121,10 @@ public:
     /// program of marching_tree(root) (kit/scene_bounds.hpp): the same surface, and values that
     /// never exceed the distance to a neighbouring copy, so a step cannot cross one.
     const Program& marching() const { return march_ ? *march_ : *this; }
+    /// True when a node of the tree is unsafe to step by (kit/scene_bounds.hpp: an expression,
+    /// a repeat whose copies overlap): its value can exceed the distance and no guard is known,
+    /// so the tracers check every step against the program's interval over the step's segment.
+    bool steps_checked() const { return checked_; }
 
     enum class Op : unsigned char {
         sphere,
@@ -190,6 +194,7 @@ private:
     int compile(const Node& node, int point);
     std::vector<Instr> code_;
     int values_ = 0, points_ = 1, result_ = 0;
+    bool checked_ = false;
     std::shared_ptr<const Program> march_;
 };
 

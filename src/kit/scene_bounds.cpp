@@ -316,7 +316,8 @@ Bound SceneBounds::worst() const {
 
 std::string SceneBounds::hint() const {
     for (const NodeBound& n : nodes)
-        if (n.bound == Bound::unsafe) return "unsafe to step by: " + n.path + ": " + n.why;
+        if (n.bound == Bound::unsafe)
+            return "unsafe to step by (the tracers check each step): " + n.path + ": " + n.why;
     for (const NodeBound& n : nodes)
         if (n.bound == Bound::guarded) return "guarded: " + n.path + ": " + n.why;
     return "";

@@ -16,7 +16,8 @@ enum class Bound {
     bound,    ///< at most the distance: sphere tracing steps by it safely
     guarded,  ///< can exceed the distance (a repeat's off-centre child): the tracers step by it
               ///< only limited by the guard, the distance to the neighbouring copies' boxes
-    unsafe    ///< can exceed the distance and no guard is derived: a step may cross the surface
+    unsafe    ///< can exceed the distance and no guard is derived: a step by it may cross the
+              ///< surface, so the tracers prove each step clear (Program::steps_checked)
 };
 const char* bound_name(Bound b);  ///< "exact", "bound", "guarded", "unsafe"
 

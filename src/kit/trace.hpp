@@ -36,6 +36,10 @@ struct TraceSettings {
     /// resumes past an empty range where it would have stepped), fewer steps; so a ray that spent
     /// the budget unpruned (grazing a floor) may now end in a hit or a miss.
     bool prune = false;
+    /// A compiled scene with a node unsafe to step by (Program::steps_checked) has each step
+    /// proved clear of the surface (see sphere_trace). Off, it is stepped by its value as it is:
+    /// to show what goes wrong, and to test the packet evaluator on expressions.
+    bool check_steps = true;
 };
 
 struct RayResult {
@@ -47,6 +51,11 @@ struct RayResult {
 /// Sphere tracing of one ray, with the loop of the classic GLSL tracer: evaluate d at t; hit if
 /// d < epsilon; else t += d; miss once t >= t_max; the budget is spent after max_steps.
 /// (The engine's reference for Lab 02's lab02.t2; a compiled scene takes the direct overload.)
+/// A compiled scene is stepped by its marching program (Program::marching); one with a node
+/// unsafe to step by (Program::steps_checked) has every step checked against the program's
+/// interval over the step's segment, and halved until it is proved clear of the surface, so
+/// it hits the first surface however much the node overstates the distance (slower: each check
+/// is an evaluation, and counts as a step).
 RayResult sphere_trace(SdfRef sdf, const Ray& ray, const TraceSettings& s);
 RayResult sphere_trace(const Program& sdf, const Ray& ray, const TraceSettings& s);
 
@@ -81,7 +90,8 @@ TraceImages render(const Program& sdf, const Camera& camera, const TraceSettings
 /// The fast path for a compiled scene: the same images as render(program, camera, s), bit for
 /// bit, but rays are marched 48 at a time in structure-of-arrays form (packets of neighbouring
 /// pixels), the program is evaluated on arrays the compiler vectorises, and the shading's
-/// normals and colours are computed in packets too. Tiles on all cores, as render().
+/// normals and colours are computed in packets too. Tiles on all cores, as render(). A scene
+/// whose steps are checked (Program::steps_checked) is rendered by render(), a ray at a time.
 TraceImages render_packets(const Program& program, const Camera& camera, const TraceSettings& s);
 /// render_packets into `out`, reusing its images when they already have the right size: a frame
 /// loop (the window, a benchmark) then allocates nothing per frame. Every pixel is written.

@@ -321,6 +321,7 @@ TEST_CASE(
         const Program sdf(scene.root);
         TraceSettings s;
         s.threads = 1;
+        s.check_steps = false;  // stepped by the expressions' values: the packet evaluator's
         const TraceImages a = render(sdf, scene.camera, s);
         const TraceImages b = render_packets(sdf, scene.camera, s);
         CAPTURE(i);

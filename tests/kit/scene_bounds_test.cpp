@@ -141,3 +141,70 @@ TEST_CASE("scene_bounds the exported shader steps by the guarded tree too", "[ki
     CHECK_THAT(export_glsl(parse_scene("repeat 2 2 2 { sphere 0.5 }")),
                !ContainsSubstring("expression of"));
 }
+
+TEST_CASE("scene_bounds an unsafe scene is traced with checked steps: it stops at its first zero",
+          "[kit][scene_bounds][trace]") {
+    // Stepping by their values crosses the surface: an expression four times the distance to the
+    // unit sphere jumps through it, and overlapping copies (cut at the cell's walls) are entered
+    // through a wall. Checked, each step is proved clear by the program's interval over it, so
+    // the scalar and the packet tracers stop where a fine scan of the field first finds it <= 0.
+    const char* const four_times =
+        "expression {\n x var-x\n y var-y\n z var-z\n xx square x\n yy square y\n zz square z\n"
+        " s add xx yy\n s2 add s zz\n r sqrt s2\n one const 1\n d sub r one\n four const 4\n"
+        " e mul d four\n}\n";
+    struct Case {
+        const char* text;
+        vec3 eye, dir;
+    };
+    const Case cases[] = {
+        {four_times, vec3(5.0f, 0.0f, 0.0f), vec3(-1.0f, 0.0f, 0.0f)},
+        {"repeat 1 100 100 { translate 0.3 0 0 { sphere 0.35 } }", vec3(5.0f, 0.2f, 0.0f),
+         vec3(-1.0f, 0.0f, 0.0f)},
+        {"union { repeat 1 1 100 { translate 0 0.7 0 { box 0.3 0.3 0.3 } } sphere 0.2 }",
+         vec3(0.1f, 3.25f, 0.0f), vec3(0.0f, -1.0f, 0.0f)},
+    };
+    TraceSettings s;
+    s.shade = false;
+    for (const Case& c : cases) {
+        CAPTURE(c.text);
+        const Program program(parse_scene(c.text).root);
+        REQUIRE(program.marching().steps_checked());
+        const Ray ray{c.eye, c.dir};
+        // the first sample of the field at or below 0, 1e-4 apart
+        float t_zero = NAN;
+        for (int i = 0; i < 200000 && std::isnan(t_zero); ++i)
+            if (program.eval(ray.at(float(i) * 1e-4f)) <= 0.0f) t_zero = float(i) * 1e-4f;
+        REQUIRE(std::isfinite(t_zero));
+        const RayResult plain = [&] {  // stepping by the value: the tracer without the checks
+            float t = 0.0f;
+            for (int i = 0; i < s.max_steps; ++i) {
+                const float d = program.marching().eval(ray.at(t));
+                if (d < s.epsilon) return RayResult{t, i + 1, StopReason::hit};
+                if ((t += d) >= s.t_max) return RayResult{t, i + 1, StopReason::miss};
+            }
+            return RayResult{t, s.max_steps, StopReason::budget};
+        }();
+        CAPTURE(t_zero, plain.t, plain.reason);
+        CHECK((plain.reason != StopReason::hit || plain.t > t_zero + 1e-3f));  // it crosses
+
+        const RayResult r = sphere_trace(program, ray, s);
+        CAPTURE(r.t, r.steps);
+        CHECK(r.reason == StopReason::hit);
+        CHECK(r.t <= t_zero + 1e-4f);  // never past the zero
+        CHECK(r.t >= t_zero - 1e-3f);  // and at it
+
+        Camera cam;  // the same ray through the centre pixel of a 3 x 3 image
+        cam.eye = ray.origin, cam.target = ray.origin + ray.dir, cam.up = vec3(0.0f, 0.0f, 1.0f);
+        cam.width = cam.height = 3;
+        const TraceImages one = render(program, cam, s);
+        CHECK(one.reason.at(1, 1) == float(StopReason::hit));
+        CHECK_THAT(one.depth.at(1, 1), WithinAbs(r.t, 1e-3));
+        for (int prune = 0; prune < 2; ++prune) {
+            s.prune = prune == 1;
+            const TraceImages img = render_packets(program, cam, s);
+            CHECK(img.depth.pixels == one.depth.pixels);
+            CHECK(img.steps.pixels == one.steps.pixels);
+        }
+        s.prune = false;
+    }
+}

@@ -352,8 +352,8 @@ std::string matrix_section(double worst_far, int stiff_ok, int stiff_rows) {
     return md.str();
 }
 
-/// The scene's nodes, each exact, a bound, guarded or unsafe to step by, and why; and the
-/// off-centre repeat a tracer steps over when it believes the child.
+/// The scene's nodes, each exact, a bound, guarded or unsafe to step by, and why; and two repeats
+/// a tracer steps through when it believes the child: one guarded, one with its steps checked.
 std::string bounds_section(const kit::LabOptions& o) {
     std::ostringstream md;
     const kit::Scene scene = lab_scene(o.scene);
@@ -363,21 +363,43 @@ std::string bounds_section(const kit::LabOptions& o) {
           "decided from what each node holds (`kit::scene_bounds`):\n\n"
        << kit::scene_bounds(scene.root).markdown() << "\n";
     // A repeat whose child sits off the centre of its cell: the copy in the next cell can be
-    // nearer than the child says, and a tracer that believes the child steps over it.
-    const char* text = "repeat 2 100 100 { translate 0.8 0 0 { sphere 0.1 } }";
-    const kit::Program p(kit::parse_scene(text).root);
-    const kit::Ray ray{vec3(5.0f, 0.0f, 0.0f), vec3(-1.0f, 0.0f, 0.0f)};
+    // nearer than the child says, and a tracer that believes the child steps over it. Copies
+    // that overlap are cut at the cell's walls: believed, a step enters one through a wall.
+    struct Example {
+        const char* text;
+        kit::Ray ray;
+        int axis;              // the ray's: where it stops is said on it
+        const char* ray_text;  // and where the surface is
+        const char* engine;    // how the engine's tracers step
+    };
+    const Example examples[] = {
+        {"repeat 2 100 100 { translate 0.8 0 0 { sphere 0.1 } }",
+         {vec3(5.0f, 0.0f, 0.0f), vec3(-1.0f, 0.0f, 0.0f)},
+         0,
+         "one ray from x = 5 towards -x (the first copy's surface is at x = 4.9)",
+         "the engine's tracers (the repeat guarded)"},
+        {"repeat 1 1 100 { translate 0 0.7 0 { box 0.3 0.3 0.3 } }",
+         {vec3(0.1f, 3.25f, 0.0f), vec3(0.0f, -1.0f, 0.0f)},
+         1,
+         "one ray from (0.1, 3.25, 0) towards -y (the copies overlap, and the field cuts them at "
+         "the cell's walls: the first surface is the wall at y = 2.5)",
+         "the engine's tracers (each step checked)"},
+    };
     kit::TraceSettings ts;
-    const kit::RayResult plain = kit::sphere_trace([&](vec3 q) { return p.eval(q); }, ray, ts),
-                         guarded = kit::sphere_trace(p, ray, ts);
-    md << "`" << text
-       << "`, one ray from x = 5 towards -x (the first copy's surface is at x = "
-          "4.9):\n\n| stepping by | stop | x at the stop | steps |\n|---|---|---|---|\n"
-       << "| the child's distance, believed | " << kit::stop_reason_name(plain.reason) << " | "
-       << fmt(ray.at(plain.t).x, "%.4f") << " | " << plain.steps << " |\n"
-       << "| the engine's tracers (the repeat guarded) | " << kit::stop_reason_name(guarded.reason)
-       << " | " << fmt(ray.at(guarded.t).x, "%.4f") << " | " << guarded.steps << " |\n\n"
-       << kit::scene_bounds(kit::parse_scene(text).root).markdown() << "\n";
+    for (const Example& e : examples) {
+        const kit::Program p(kit::parse_scene(e.text).root);
+        const kit::RayResult plain =
+                                 kit::sphere_trace([&](vec3 q) { return p.eval(q); }, e.ray, ts),
+                             engine = kit::sphere_trace(p, e.ray, ts);
+        const std::string at = std::string(1, "xyz"[e.axis]) + " at the stop";
+        md << "`" << e.text << "`, " << e.ray_text << ":\n\n| stepping by | stop | " << at
+           << " | steps |\n|---|---|---|---|\n"
+           << "| the child's distance, believed | " << kit::stop_reason_name(plain.reason) << " | "
+           << fmt(e.ray.at(plain.t)[e.axis], "%.4f") << " | " << plain.steps << " |\n"
+           << "| " << e.engine << " | " << kit::stop_reason_name(engine.reason) << " | "
+           << fmt(e.ray.at(engine.t)[e.axis], "%.4f") << " | " << engine.steps << " |\n\n"
+           << kit::scene_bounds(kit::parse_scene(e.text).root).markdown() << "\n";
+    }
     return md.str();
 }
 

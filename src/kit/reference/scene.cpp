@@ -236,10 +236,14 @@ bool has_repeat(const Node& n) {
 }  // namespace
 
 Program::Program(const Node& root) : Program(root, Plain{}) {
+    checked_ = scene_bounds(root).worst() == Bound::unsafe;
     if (!has_repeat(root)) return;  // only a repeat is ever guarded
     bool guarded = false;
     const Node m = marching_tree(root, &guarded);
-    if (guarded) march_ = std::shared_ptr<const Program>(new Program(m, Plain{}));
+    if (!guarded) return;
+    auto* march = new Program(m, Plain{});
+    march->checked_ = checked_;  // a guard makes its own repeat safe, not another node
+    march_ = std::shared_ptr<const Program>(march);
 }
 
 int Program::compile(const Node& node, int point) {

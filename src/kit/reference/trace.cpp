@@ -4,6 +4,7 @@
 // render_packets, is trace_packets.cpp.
 #include "kit/trace.hpp"
 
+#include "kit/interval.hpp"
 #include "kit/parallel.hpp"
 
 #include <algorithm>
@@ -54,6 +55,43 @@ RayResult sphere_trace_any(const Sdf& sdf, const Ray& ray, const TraceSettings& 
     return {t, r.steps, StopReason::budget};
 }
 
+/// Sphere tracing of a program that may overstate the distance (Program::steps_checked): a step
+/// from t to t + d is taken only when the program's interval over the box of that segment is
+/// above 0, so the surface cannot lie on it; else the step is halved. Where even a step under
+/// epsilon cannot be proved clear, the surface may be within epsilon: a hit. No step crosses a
+/// zero of the field, however much it overstates, and every interval evaluation counts as a step.
+RayResult checked_trace(const Program& f, const Ray& ray, const TraceSettings& s) {
+    thread_local std::vector<Interval> values;
+    thread_local std::vector<IntervalBox> points;
+    auto clear = [&](float t0, float t1) {
+        const vec3 a = ray.at(t0), b = ray.at(t1);
+        // the box of the segment, widened by the rounding of the points the march evaluates
+        const vec3 pad = 1e-6f * max(abs(a), abs(b)) + vec3(1e-30f);
+        eval_intervals(f.code(), IntervalBox::of(min(a, b) - pad, max(a, b) + pad), values, points);
+        const Interval& v = values[size_t(f.result())];
+        return !v.maybe_nan && v.lo > 0.0f;
+    };
+    float t = 0.0f;
+    int steps = 0;
+    while (steps < s.max_steps) {
+        const float d = f(ray.at(t));
+        ++steps;
+        if (std::isnan(d)) return {t, steps, StopReason::bad_value};
+        if (d < s.epsilon) return {t, steps, StopReason::hit};
+        float step = std::min(d, s.t_max - t);  // past t_max is a miss: no need to prove it
+        for (;;) {
+            if (steps >= s.max_steps) return {t, steps, StopReason::budget};
+            ++steps;
+            if (clear(t, t + step)) break;
+            step *= 0.5f;
+            if (step < s.epsilon) return {t, steps, StopReason::hit};
+        }
+        t += step;
+        if (t >= s.t_max) return {t, steps, StopReason::miss};
+    }
+    return {t, steps, StopReason::budget};
+}
+
 template <class Sdf> vec3 normal_central_any(const Sdf& sdf, vec3 p, float h) {
     vec3 g(sdf(p + vec3(h, 0, 0)) - sdf(p - vec3(h, 0, 0)),
            sdf(p + vec3(0, h, 0)) - sdf(p - vec3(0, h, 0)),
@@ -62,8 +100,9 @@ template <class Sdf> vec3 normal_central_any(const Sdf& sdf, vec3 p, float h) {
     return (len > 0 && std::isfinite(len)) ? g / len : vec3(0.0f);
 }
 
-template <class Sdf>
-TraceImages render_any(const Sdf& sdf, const Camera& camera, const TraceSettings& s) {
+/// Renders with `trace(ray)` for each pixel and `sdf` for the normals.
+template <class Sdf, class Trace> TraceImages
+render_any(const Sdf& sdf, const Trace& trace, const Camera& camera, const TraceSettings& s) {
     const int W = camera.width, H = camera.height;
     TraceImages out;
     out.depth = Image(W, H, 1);
@@ -75,7 +114,7 @@ TraceImages render_any(const Sdf& sdf, const Camera& camera, const TraceSettings
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
                 Ray ray = camera.ray(float(x) + 0.5f, float(y) + 0.5f);
-                RayResult r = sphere_trace_any(sdf, ray, s);
+                RayResult r = trace(ray);
                 evals += r.steps;
                 bool hit = r.reason == StopReason::hit;
                 out.depth.at(x, y) = hit ? r.t : s.t_max;
@@ -103,8 +142,11 @@ RayResult sphere_trace(SdfRef sdf, const Ray& ray, const TraceSettings& s) {
 }
 // A compiled scene is stepped by its marching program (Program::marching): the same surface,
 // with the steps of an off-centre repeat limited so that none crosses a neighbouring copy.
+// A scene with a node unsafe to step by has each step checked (checked_trace).
 RayResult sphere_trace(const Program& sdf, const Ray& ray, const TraceSettings& s) {
-    return sphere_trace_any(sdf.marching(), ray, s);
+    const Program& m = sdf.marching();
+    return m.steps_checked() && s.check_steps ? checked_trace(m, ray, s)
+                                              : sphere_trace_any(m, ray, s);
 }
 
 RayResult fixed_step_trace(SdfRef sdf, const Ray& ray, float dt, const TraceSettings& s) {
@@ -123,10 +165,13 @@ vec3 normal_central(SdfRef sdf, vec3 p, float h) { return normal_central_any(sdf
 vec3 normal_central(const Program& sdf, vec3 p, float h) { return normal_central_any(sdf, p, h); }
 
 TraceImages render(SdfRef sdf, const Camera& camera, const TraceSettings& s) {
-    return render_any(sdf, camera, s);
+    return render_any(
+        sdf, [&](const Ray& r) { return sphere_trace_any(sdf, r, s); }, camera, s);
 }
 TraceImages render(const Program& sdf, const Camera& camera, const TraceSettings& s) {
-    return render_any(sdf.marching(), camera, s);
+    const Program& m = sdf.marching();
+    return render_any(
+        m, [&](const Ray& r) { return sphere_trace(m, r, s); }, camera, s);
 }
 
 }  // namespace kit

@@ -484,6 +484,17 @@ struct UnitMarch {
 void render_packets_into(const Program& scene, const Camera& camera, const TraceSettings& s,
                          TraceImages& out) {
     const Program& program = scene.marching();  // as sphere_trace: steps that cross no copy
+    if (program.steps_checked() &&
+        s.check_steps) {  // each step proved clear: the scalar tracer's way
+        out = render(program, camera, s);
+        if (s.diagnostics) {
+            out.program_length = Image(camera.width, camera.height, 1);
+            for (size_t i = 0; i < out.steps.pixels.size(); ++i)
+                out.program_length.pixels[i] = out.steps.pixels[i] > 0 ? float(program.size()) : 0;
+        }
+        out.node_evaluations = out.evaluations * program.size();
+        return;
+    }
     const int W = camera.width, H = camera.height;
     auto fit = [&](Image& img, int channels) {
         if (img.width != W || img.height != H || img.channels != channels)
