@@ -119,7 +119,10 @@ add_library(labkit_kit STATIC
   src/kit/canvas.cpp
   src/kit/animation.cpp
   src/kit/plot.cpp
-  src/kit/window.cpp
+  src/kit/window/script.cpp
+  src/kit/window/chrome.cpp
+  src/kit/window/video.cpp
+  src/kit/window/session.cpp
   src/kit/follow.cpp
   src/kit/serve.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/serve_page.cpp
