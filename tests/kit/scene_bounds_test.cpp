@@ -139,7 +139,11 @@ TEST_CASE("scene_bounds the exported shader steps by the guarded tree too", "[ki
     CHECK_THAT(export_glsl(parse_scene(kOffCentre)),
                ContainsSubstring("expression of 6 instructions"));
     CHECK_THAT(export_glsl(parse_scene("repeat 2 2 2 { sphere 0.5 }")),
-               !ContainsSubstring("expression of"));
+               !ContainsSubstring("expression of") && !ContainsSubstring("Unsafe"));
+    // An unsafe scene: the shader, without intervals, says its rays can cross the surface.
+    CHECK_THAT(export_glsl(parse_scene("repeat 1 1 1 { sphere 0.8 }")),
+               ContainsSubstring("// Unsafe to step by: repeat 1 1 1: a step may cross") &&
+                   ContainsSubstring("kit::render (which checks each step)"));
 }
 
 TEST_CASE("scene_bounds an unsafe scene is traced with checked steps: it stops at its first zero",

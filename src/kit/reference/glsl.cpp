@@ -366,6 +366,13 @@ std::string export_glsl(const Scene& scene, const GlslOptions& options) {
                     "// shadertoy.com (or a shader editor that calls mainImage with iResolution).")
       << "\n// The kit's sphere tracer, camera and Phong shading, so the GPU image matches "
          "kit::render.\n";
+    // The kit's tracers prove each step of an unsafe scene clear by intervals; the shader has no
+    // intervals, so it says where its picture can differ.
+    const SceneBounds bounds = scene_bounds(scene.root);
+    if (bounds.worst() == Bound::unsafe)
+        o << "// Unsafe to step by: " << bounds.hint().substr(bounds.hint().find(": ") + 2)
+          << "\n// This shader steps by the value as it is, so its rays can cross the surface "
+             "where\n// kit::render (which checks each step) stops at it.\n";
     if (desktop)
         o << "uniform vec2 resolution;  // viewport size in pixels\n"
              "uniform int mode;         // 0: shaded colour; 1: (steps, depth, stop reason, 1)\n"
