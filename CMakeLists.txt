@@ -130,7 +130,9 @@ add_library(labkit_kit STATIC
   src/kit/parallel.cpp
   src/kit/scene_file.cpp
   src/kit/vm_file.cpp
-  src/kit/render2d.cpp
+  src/kit/render2d/tape.cpp
+  src/kit/render2d/shorten.cpp
+  src/kit/render2d/renderer.cpp
   src/kit/scenes.cpp
   src/kit/trace_health.cpp
   src/kit/slice.cpp
@@ -152,7 +154,9 @@ file(READ src/kit/serve_page.html LABKIT_SERVE_PAGE)
 configure_file(src/kit/serve_page.cpp.in generated/serve_page.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS src/kit/serve_page.html)
 target_compile_definitions(labkit_kit PUBLIC GLM_FORCE_CTOR_INIT)
-set_source_files_properties(src/kit/render2d.cpp PROPERTIES COMPILE_OPTIONS "-O3")  # the 2D renderer's SIMD leaves
+# the 2D renderer: its SIMD leaves, and the tape passes of every tile
+set_source_files_properties(src/kit/render2d/tape.cpp src/kit/render2d/shorten.cpp
+                            src/kit/render2d/renderer.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 target_link_libraries(labkit_kit PUBLIC glm::glm PkgConfig::CAIRO PkgConfig::OIIO SDL2::SDL2
                                         Threads::Threads labkit::float_contract labkit_reference
                                         ${CIVETWEB_LIBRARY})
