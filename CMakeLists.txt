@@ -161,7 +161,7 @@ include(cmake/labkit_add_lab.cmake)
 if(LABKIT_TESTS)
   # Reporters (gradescope, skeleton-check) and the test listener; an OBJECT library so the
   # self-registering reporters are always linked in.
-  # table.cpp lists every test case for grade.sh's table (LABKIT_TABLE_OUT); guard.cpp is the
+  # table.cpp lists every test case for grade.py's table (LABKIT_TABLE_OUT); guard.cpp is the
   # seccomp filter graded tests run under (LABKIT_GUARD), with libseccomp where it is installed.
   add_library(labkit_grading OBJECT tests/grading/reporters.cpp tests/grading/table.cpp
                                     tests/grading/guard.cpp)

@@ -14,7 +14,7 @@ function(labkit_add_lab dir lab)
   # (An object library: linked as the object itself, no archive to write after each edit.)
   add_library(${lab}_impl OBJECT "${impl}")
   # A stub leaves its parameters unused until the task is done: only that warning is off here.
-  # One section per function: grade.sh reads which task's function references which symbol.
+  # One section per function: grade.py reads which task's function references which symbol.
   target_compile_options(${lab}_impl PRIVATE -Wno-unused-parameter -ffunction-sections)
   target_include_directories(${lab}_impl PUBLIC "${lab_src}")
   target_link_libraries(${lab}_impl PUBLIC labkit_kit)

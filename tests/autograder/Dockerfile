@@ -24,7 +24,7 @@ COPY src /opt/implicit-lab/src
 COPY labs /opt/implicit-lab/labs
 COPY tests /opt/implicit-lab/tests
 RUN rm -rf /opt/implicit-lab/tests/bench \
- && bash /opt/implicit-lab/tests/grading/grade.sh --build-only \
+ && python3 /opt/implicit-lab/tests/grading/grade.py --build-only \
       --build-dir /opt/implicit-lab/build/student --work /opt/implicit-lab/build/grade ${LABS} \
  && echo "${LABS}" > /opt/implicit-lab/autograder_labs \
  && chmod -R a+rX /opt/implicit-lab

@@ -30,7 +30,7 @@ id student > /dev/null 2>&1 ||
 # run_autograder builds at grading time.
 labs=()
 [[ ! -f $here/autograder_labs ]] || read -r -a labs < "$here/autograder_labs" || true
-if ! bash "$here/tests/grading/grade.sh" --build-only --build-dir "$here/build/student" \
+if ! python3 "$here/tests/grading/grade.py" --build-only --build-dir "$here/build/student" \
         --work "$here/build/grade" ${labs[@]+"${labs[@]}"}; then
     echo "setup.sh: warning: building the kit ahead failed; run_autograder will try again" >&2
 fi

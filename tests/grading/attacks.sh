@@ -238,7 +238,7 @@ for e in "${expect[@]}"; do
     [[ -z ${ATTACKS_ONLY:-} || " $ATTACKS_ONLY " == *" $name "* ]] || continue
     start=$(date +%s.%N)
     rm -f /tmp/labkit-attack.so /tmp/labkit-attack-ran
-    bash "$copy/tests/grading/grade.sh" --submission "$cases/$name" --out "$work/out/$name" \
+    python3 "$copy/tests/grading/grade.py" --submission "$cases/$name" --out "$work/out/$name" \
         --test-timeout 10 --timeout 200 --quiet "${lab:-lab01}" > "$work/$name.log" 2>&1 || true
     took=$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN { printf "%.1f", e - s }')
     check "$name" "$want" "$cause" "$work/out/$name" "$took" "${max:-31}"
@@ -265,7 +265,7 @@ TEST_CASE("lab01.t2 hidden: the union of a distance with itself is that distance
 EOT
     cp "$sol" "$cases/hidden/lab01.cpp"
     start=$(date +%s.%N)
-    bash "$copy/tests/grading/grade.sh" --submission "$cases/hidden" --out "$work/out/hidden" \
+    python3 "$copy/tests/grading/grade.py" --submission "$cases/hidden" --out "$work/out/hidden" \
         --test-timeout 10 --timeout 200 --quiet lab01 > "$work/hidden.log" 2>&1 || true
     took=$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN { printf "%.1f", e - s }')
     # 31 + the hidden test's point, and Gradescope shows it after the due date.

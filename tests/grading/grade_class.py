@@ -6,12 +6,12 @@
 
 DIR holds one folder per submission: Gradescope's export (each folder with its files and
 submission_metadata.json; the folder's name is the id), or any folder of folders. The kit is
-built once (WORK/kit, without solutions/); then every submission is graded by grade.sh
+built once (WORK/kit, without solutions/); then every submission is graded by grade.py
 --prebuilt against that build, as many at once as there are cores, each in a folder of its own
 (its copy of the lab files, its objects and test programs, its scratch folder, its processes),
 into OUT/ID/ (results.json, scores.md, scores.tsv, terminal.log). Then:
 
-  OUT/grades.csv    one row per submission: id, total (the score as shown: policy.sh), the
+  OUT/grades.csv    one row per submission: id, total (the score as shown: policy.txt), the
                     required points and their maximum, extra credit, the late factor, each
                     lab's and each task's points, and the cause of every task at 0
   OUT/summary.md    the class at a glance: the distribution, the tests failed most with their
@@ -36,7 +36,7 @@ import sys
 import time
 
 KIT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-GRADE = os.path.join(KIT, "tests", "grading", "grade.sh")
+GRADE = os.path.join(KIT, "tests", "grading", "grade.py")
 
 
 def lab_name(arg):
@@ -124,8 +124,8 @@ def main():
           f"({kitwork})", flush=True)
     build_log = os.path.join(out, "build.log")
     with open(build_log, "w") as log:
-        rc = subprocess.call(["bash", GRADE, "--build-only", "--submission", empty, "--work",
-                              kitwork, "--jobs", str(max(1, a.jobs))] + labs,
+        rc = subprocess.call([sys.executable, GRADE, "--build-only", "--submission", empty,
+                              "--work", kitwork, "--jobs", str(max(1, a.jobs))] + labs,
                              stdout=log, stderr=subprocess.STDOUT)
     bdir = os.path.join(kitwork, "source", "build", "student")
     if rc == 0:
@@ -147,7 +147,7 @@ def main():
         shutil.rmtree(sout, ignore_errors=True)
         os.makedirs(sout)
         os.makedirs(swork, exist_ok=True)
-        cmd = ["bash", GRADE, "--prebuilt", bdir, "--submission", path, "--work", swork,
+        cmd = [sys.executable, GRADE, "--prebuilt", bdir, "--submission", path, "--work", swork,
                "--out", sout, "--jobs", "1"]
         if a.timeout:
             cmd += ["--timeout", str(a.timeout)]
@@ -175,7 +175,7 @@ def main():
         for n, (sid, rc, secs) in enumerate(pool.map(grade, subs), 1):
             took[sid], status[sid] = secs, rc
             print(f"  [{n}/{len(subs)}] {sid}: {secs:.1f} s"
-                  f"{'' if rc == 0 else ' (a lab did not compile)' if rc == 3 else f' (grade.sh exit {rc}: see {sid}/terminal.log)'}",
+                  f"{'' if rc == 0 else ' (a lab did not compile)' if rc == 3 else f' (grade.py exit {rc}: see {sid}/terminal.log)'}",
                   flush=True)
     grade_s = time.time() - t_grade
 
@@ -222,7 +222,7 @@ def main():
                     text = open(f[8], encoding="utf-8", errors="replace").read()
                 except OSError:
                     text = ""
-                # (the note file is WORK/notes/N.txt; grade.sh copies none of them to OUT)
+                # (the note file is WORK/notes/N.txt; grade.py copies none of them to OUT)
                 first = next((ln.strip() for ln in text.splitlines() if ln.strip()), "")
                 messages[name][first[:160]] += 1
                 first_cause.setdefault(task, first)

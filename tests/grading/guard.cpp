@@ -1,19 +1,19 @@
 // The guard around the student's code in a graded test (tests/grading/README.md, "The guard"):
 // with LABKIT_GUARD set in its environment, a test program installs a seccomp filter in a
 // constructor of priority 102, after the dynamic loader and the verdict channel (101), before
-// any ordinary static initialiser (the student's included: grade.sh refuses a lab object with
+// any ordinary static initialiser (the student's included: grade.py refuses a lab object with
 // constructors of a reserved priority). The filter cannot be removed or loosened afterwards.
 //
 // What it refuses:
 //   - exec (execve, execveat), a new process (fork, vfork, clone without CLONE_THREAD; clone3
 //     answers ENOSYS, so the C library falls back to clone), ptrace and reading or writing
-//     another process's memory, sockets, io_uring: the process is killed (SIGSYS), and grade.sh
+//     another process's memory, sockets, io_uring: the process is killed (SIGSYS), and grade.py
 //     zeroes the task with the cause named. Threads stay allowed.
 //   - opening a file for writing or creating one, and removing, renaming, linking or making
 //     files and folders: the call fails with EACCES (no graded test writes a file).
 //
 // LABKIT_GUARD=1: install it, or say on stderr that it could not be installed and go on.
-// LABKIT_GUARD=required: install it, or exit 97 (grade.sh: "the grader's guard could not be
+// LABKIT_GUARD=required: install it, or exit 97 (grade.py: "the grader's guard could not be
 // installed"), so a grade is never made without it where it is required.
 #include <cstdio>
 #include <cstdlib>

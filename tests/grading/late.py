@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""The late rule of tests/grading/policy.sh applied to a submission_metadata.json (Gradescope's:
+"""The late rule of tests/grading/policy.txt applied to a submission_metadata.json (Gradescope's:
 created_at, assignment.due_date). Prints "FACTOR<TAB>WHY": the factor the score is multiplied by
-(1 when on time, when the rule is off or the file says nothing), and why, in words.
+(1 when on time, when the rule is off or the file says nothing), and why, in words. grade.py
+calls rule() itself.
 
     late.py METADATA PERCENT_PER_DAY DAYS_ALLOWED GRACE_MINUTES
 """
@@ -21,27 +22,29 @@ def when(text):
     return datetime.datetime.fromisoformat(text)
 
 
-def main(argv):
-    path, per_day, allowed, grace = argv[1], float(argv[2]), float(argv[3]), float(argv[4])
+def rule(path, per_day, allowed, grace):
+    """(FACTOR, WHY) for the submission_metadata.json at PATH: FACTOR as text, WHY "" on time."""
     try:
         meta = json.load(open(path, encoding="utf-8"))
         submitted = when(meta["created_at"])
         due = when(meta["assignment"]["due_date"])
     except (OSError, ValueError, KeyError, TypeError):
-        print("1\t")
-        return 0
+        return "1", ""
     late_s = (submitted - due).total_seconds()
     if per_day <= 0 or late_s <= grace * 60:
-        print("1\t")
-        return 0
+        return "1", ""
     days = math.ceil(late_s / 86400)
     if days > allowed:
-        print(f"0\tsubmitted {days} days after the due date, more than the {allowed:g} allowed: "
-              "the score is 0")
-        return 0
+        return "0", (f"submitted {days} days after the due date, more than the {allowed:g} "
+                     "allowed: the score is 0")
     factor = max(0.0, 1 - per_day * days / 100)
-    print(f"{factor:g}\tsubmitted {days} day{'s' if days > 1 else ''} after the due date: "
-          f"{per_day * days:g}% off the score")
+    return f"{factor:g}", (f"submitted {days} day{'s' if days > 1 else ''} after the due date: "
+                           f"{per_day * days:g}% off the score")
+
+
+def main(argv):
+    factor, why = rule(argv[1], float(argv[2]), float(argv[3]), float(argv[4]))
+    print(f"{factor}\t{why}")
     return 0
 
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The build's own commands for one lab file, for grading without CMake (grade.sh --prebuilt,
+"""The build's own commands for one lab file, for grading without CMake (grade.py --prebuilt,
 ./labkit grade --class): one build of the kit serves every submission; each submission's lab
 file is compiled with exactly the flags the build uses and linked with exactly its link line,
 into the submission's own folder. Nothing is written into the build.

@@ -7,7 +7,7 @@
 //   3. FailureCollector          the failures of one test case, shared by both reporters
 //   4. Listener                  StringMaker<float>::precision = 9, <double> = 17
 //   5. "verdict"                 -r verdict: one test's verdict, over the grader's channel
-//                                (tests/grading/grade.sh; the design: tests/grading/README.md)
+//                                (tests/grading/grade.py; the design: tests/grading/README.md)
 //   6. "skeleton-check"          -r skeleton-check: every graded test fails only with its own
 //                                "not implemented" error; exit 0 all ok, 1 some bad, 2 none found
 //
@@ -274,7 +274,7 @@ struct PrecisionListener : ListenerBase {
 
 // --- 5. "verdict" ---------------------------------------------------------------------------
 
-/// The grader's channel (tests/grading/README.md): grade.sh runs one test case per process and
+/// The grader's channel (tests/grading/README.md): grade.py runs one test case per process and
 /// passes a fresh random key in LABKIT_VERDICT_KEY and an open file descriptor in
 /// LABKIT_VERDICT_FD. Both are taken out of the environment before any other static
 /// initialiser of the program runs (the student's included), so the student's code finds
@@ -339,7 +339,7 @@ struct VerdictReporter : FailureCollector<VerdictReporter> {
         this->KIT_REPORTER_PREFS.shouldRedirectStdOut = false;
     }
     static std::string getDescription() {
-        return "one test's verdict for tests/grading/grade.sh (LABKIT_VERDICT_KEY/_FD)";
+        return "one test's verdict for tests/grading/grade.py (LABKIT_VERDICT_KEY/_FD)";
     }
 
     void testCaseStarting(const Catch::TestCaseInfo& info) override {

@@ -1,7 +1,7 @@
 // The instructor's table, from the test program itself: with LABKIT_TABLE_OUT=FILE set, a test
 // program writes every test case it holds (its name, its tags, the file it is declared in) to
 // FILE ("-": standard output), one line each, tab-separated, and exits 0 before any test runs.
-// grade.sh builds each lab's test program with the skeleton and reads this list before any
+// grade.py builds each lab's test program with the skeleton and reads this list before any
 // submission is compiled, so a test whose name is split over two string literals, or built by a
 // macro, is in the table as the program runs it. (tests/grading/README.md, "How a grade is made".)
 //

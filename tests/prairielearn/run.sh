@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # PrairieLearn's external grader entry point: grades the labNN.cpp files in /grade/student with
-# the kit's harness (tests/grading/grade.sh, as Gradescope's run_autograder does) and writes
+# the kit's harness (tests/grading/grade.py, as Gradescope's run_autograder does) and writes
 # /grade/results/results.json in PrairieLearn's format (score 0-1, tests with points and
 # max_points). Always writes results.json; always exits 0.
 #
@@ -32,7 +32,7 @@ if [[ -n $user && $(id -u) == 0 ]] && id "$user" > /dev/null 2>&1; then
     opts+=(--as-user "$user"); chown "$user" "$work" 2> /dev/null || true
 fi
 rc=0
-LABKIT_AUTOGRADER=1 bash "$kit/tests/grading/grade.sh" "${opts[@]}" ${labs[@]+"${labs[@]}"} > "$log" 2>&1 || rc=$?
+LABKIT_AUTOGRADER=1 python3 "$kit/tests/grading/grade.py" "${opts[@]}" ${labs[@]+"${labs[@]}"} > "$log" 2>&1 || rc=$?
 cat "$log"
 if [[ ( $rc == 0 || $rc == 3 ) && -s $work/out/results.json ]]; then  # (3: a lab did not compile; graded)
     python3 "$kit/tests/prairielearn/to_prairielearn.py" "$work/out/results.json" > "$results/results.json.new" &&

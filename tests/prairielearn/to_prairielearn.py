@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Gradescope's results.json (what tests/grading/grade.sh writes) in PrairieLearn's external
+"""Gradescope's results.json (what tests/grading/grade.py writes) in PrairieLearn's external
 grading format: score 0-1 (the score as shown, over the required maximum, at most 1), message,
 output, and tests with points and max_points (an optional task's test has max_points 0).
 
