@@ -186,6 +186,12 @@ if(LABKIT_TESTS)
   add_executable(class_plot tests/grading/class_plot.cpp)
   target_link_libraries(class_plot PRIVATE labkit_kit)
   set_target_properties(class_plot PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+  # The late rule on Gradescope's dates (offsets, fractions Python 3.10 cannot read as they are).
+  find_program(LABKIT_PYTHON3 python3)
+  if(LABKIT_PYTHON3)
+    add_test(NAME "grading: the late rule reads Gradescope's dates"
+             COMMAND "${LABKIT_PYTHON3}" "${PROJECT_SOURCE_DIR}/tests/grading/late_check.py")
+  endif()
   # The grader against hostile submissions (tests/grading/README.md), where solutions/ exists.
   if(EXISTS "${PROJECT_SOURCE_DIR}/solutions" AND NOT LABKIT_SANITIZE)
     add_test(NAME "grading:attacks" COMMAND bash "${PROJECT_SOURCE_DIR}/tests/grading/attacks.sh"

@@ -9,29 +9,37 @@ calls rule() itself.
 import datetime
 import json
 import math
+import re
 import sys
 
 
 def when(text):
     text = text.strip().replace("Z", "+00:00")
-    # Python before 3.11 takes 0, 3 or 6 digits of fraction only.
-    if "." in text:
-        head, rest = text.split(".", 1)
-        digits = "".join(c for c in rest if c.isdigit())
-        text = head + "." + (digits + "000000")[:6] + rest[len(digits):]
+    # Python before 3.11 (Gradescope's 3.10) takes 0, 3 or 6 digits of fraction only: the
+    # fraction, the digits straight after the point (not the offset's), padded or cut to 6.
+    m = re.match(r"(.*?\.)(\d+)(.*)$", text)
+    if m:
+        text = m.group(1) + (m.group(2) + "000000")[:6] + m.group(3)
     return datetime.datetime.fromisoformat(text)
 
 
 def rule(path, per_day, allowed, grace):
-    """(FACTOR, WHY) for the submission_metadata.json at PATH: FACTOR as text, WHY "" on time."""
+    """(FACTOR, WHY) for the submission_metadata.json at PATH: FACTOR as text, WHY "" on time.
+    Dates that cannot be read are said on stderr and graded as on time."""
+    if per_day <= 0:
+        return "1", ""  # the rule is off
     try:
         meta = json.load(open(path, encoding="utf-8"))
         submitted = when(meta["created_at"])
         due = when(meta["assignment"]["due_date"])
-    except (OSError, ValueError, KeyError, TypeError):
+        late_s = (submitted - due).total_seconds()
+    except OSError:
+        return "1", ""  # no metadata (a local run): on time
+    except (ValueError, KeyError, TypeError) as e:
+        print(f"late: {path}: the dates created_at and assignment.due_date could not be read "
+              f"({type(e).__name__}: {e}); graded as on time", file=sys.stderr)
         return "1", ""
-    late_s = (submitted - due).total_seconds()
-    if per_day <= 0 or late_s <= grace * 60:
+    if late_s <= grace * 60:
         return "1", ""
     days = math.ceil(late_s / 86400)
     if days > allowed:
