@@ -68,7 +68,8 @@ struct ExprInstr {
 /// How many boxes prune_boxes takes at once: the tiles of a 4 x 4 split.
 constexpr int kPruneBoxes = 16;
 /// What a min or max decided over each of the boxes: bit i of `a` where it returns its operand a
-/// in box i, of `b` where it returns b (neither: both can win there).
+/// in box i, of `b` where it returns b (neither: both can win there; both: only its sign is
+/// asked, and that is known there: -1 for a min, +1 for a max, in place of the instruction).
 struct BoxChoice {
     std::uint16_t a, b;
 };
@@ -79,13 +80,22 @@ struct BoxChoice {
 /// there. `choice[k]` receives instruction k's decisions (none for other instructions),
 /// `result[i]` the range of the tape's value (its last instruction) over box i. The same
 /// ranges, bit for bit, as the operations of kit/interval.hpp one box at a time.
+/// `sign` (when given, with the engine's rules): 1 for each instruction only the sign of whose
+/// value is asked (whether it is < 0; see kit/render2d.hpp). A min or max so marked is decided
+/// by the sign too: min(a, b) < 0 exactly when a < 0 or b < 0, so where a range is below 0 the
+/// min is known (the constant -1), and where a is never below 0 it is b as far as the sign goes;
+/// max(a, b) < 0 when both are, so where one is never below 0 the max is +1, and where a is
+/// always below 0 it is b. Neither operand may be NaN there. The ranges are then of values with
+/// the same sign as the tape's, not the same floats.
 void prune_boxes(const ExprInstr* code, size_t n, const Interval (&x)[kPruneBoxes],
                  const Interval (&y)[kPruneBoxes], Interval z, const PruneRules* rules,
-                 BoxChoice* choice, Interval (&result)[kPruneBoxes]);
+                 BoxChoice* choice, Interval (&result)[kPruneBoxes],
+                 const std::uint8_t* sign = nullptr);
 /// For tests: prune_boxes with its kernel compiled for `target` ("avx512f", "avx2" or
 /// "baseline"); false, doing nothing, when this machine cannot run it.
 bool prune_boxes_on(const std::string& target, const ExprInstr* code, size_t n,
                     const Interval (&x)[kPruneBoxes], const Interval (&y)[kPruneBoxes], Interval z,
-                    const PruneRules* rules, BoxChoice* choice, Interval (&result)[kPruneBoxes]);
+                    const PruneRules* rules, BoxChoice* choice, Interval (&result)[kPruneBoxes],
+                    const std::uint8_t* sign = nullptr);
 
 }  // namespace kit

@@ -66,6 +66,11 @@ struct Render2DSettings {
     /// The pruning rules for min and max (Lab 06 plugs in the student's); empty: the engine's.
     /// Only rules.min and rules.max are used (an expression has no primitives).
     const PruneRules* rules = nullptr;
+    /// Only the sign of f is drawn (f < 0), so the engine's pruning also decides a min or max by
+    /// the signs its operands can have (kit/prune.hpp's prune_boxes): a tile's tape then gives a
+    /// value of f's sign at each of its pixels, not f's float. Off (and with `field` or `rules`):
+    /// the shortened tapes give f's float, bit for bit.
+    bool signs = true;
 };
 
 struct Render2D {

@@ -374,13 +374,19 @@ TEST_CASE("the Prospero expression: pruned equals unpruned equals the reference"
                       (program.eval({axis[size_t(x)], -axis[size_t(y)], 0.0f}) < 0.0f);
     CHECK(differ == 0);
     CHECK(pruned.pixel_instructions < full.pixel_instructions / 5);  // 8x fewer at 96 x 96
+    // Pruned by the values alone (the min/max choices, no sign rules): the same pixels, and
+    // more than twice the instructions (2.6 times at 96 x 96).
+    s.prune = true, s.signs = false;
+    const Render2D by_value = render2d(tape, s);
+    CHECK(by_value.inside == full.inside);
+    CHECK(pruned.pixel_instructions < by_value.pixel_instructions / 2);
     // Rules given as functions (Lab 06 plugs in the student's) take the per-box path of the
-    // interval pass: the engine's rules that way decide the same tiles.
+    // interval pass: the engine's rules that way decide the same tiles as by the values.
     PruneRules rules;
     rules.min = prune_min, rules.max = prune_max;
-    s.prune = true, s.rules = &rules;
+    s.signs = true, s.rules = &rules;
     const Render2D ruled = render2d(tape, s);
     CHECK(ruled.inside == pruned.inside);
-    CHECK(ruled.pixel_instructions == pruned.pixel_instructions);
-    CHECK(ruled.tiles == pruned.tiles);
+    CHECK(ruled.pixel_instructions == by_value.pixel_instructions);
+    CHECK(ruled.tiles == by_value.tiles);
 }

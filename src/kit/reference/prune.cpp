@@ -254,16 +254,17 @@ BoxesFn best_boxes() {
 
 void prune_boxes(const ExprInstr* code, size_t n, const Interval (&x)[kPruneBoxes],
                  const Interval (&y)[kPruneBoxes], Interval z, const PruneRules* rules,
-                 BoxChoice* choice, Interval (&result)[kPruneBoxes]) {
+                 BoxChoice* choice, Interval (&result)[kPruneBoxes], const std::uint8_t* sign) {
     static const BoxesFn run = best_boxes();
-    run(code, n, x, y, z, rules, choice, result);
+    run(code, n, x, y, z, rules, choice, result, sign);
 }
 
 bool prune_boxes_on(const std::string& target, const ExprInstr* code, size_t n,
                     const Interval (&x)[kPruneBoxes], const Interval (&y)[kPruneBoxes], Interval z,
-                    const PruneRules* rules, BoxChoice* choice, Interval (&result)[kPruneBoxes]) {
+                    const PruneRules* rules, BoxChoice* choice, Interval (&result)[kPruneBoxes],
+                    const std::uint8_t* sign) {
     const BoxesFn run = boxes_for(target);
-    if (run) run(code, n, x, y, z, rules, choice, result);
+    if (run) run(code, n, x, y, z, rules, choice, result, sign);
     return run != nullptr;
 }
 

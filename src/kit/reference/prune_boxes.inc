@@ -108,7 +108,7 @@ inline Interval lane(const R16& r, int i) { return {r.lo[i], r.hi[i], r.nan[i] !
 
 void run(const ExprInstr* code, size_t n, const Interval (&x)[kPruneBoxes],
          const Interval (&y)[kPruneBoxes], Interval z, const PruneRules* rules, BoxChoice* choice,
-         Interval (&result)[kPruneBoxes]) {
+         Interval (&result)[kPruneBoxes], const std::uint8_t* sign) {
     thread_local std::vector<R16> ranges;
     if (ranges.size() < n) ranges.resize(n);
     R16* R = ranges.data();
@@ -138,13 +138,24 @@ void run(const ExprInstr* code, size_t n, const Interval (&x)[kPruneBoxes],
                 // not: glm returns a then), b when b.hi < a.lo and neither may be NaN; max: a when
                 // a.lo >= b.hi, b when a.hi < b.lo and neither may be NaN.
                 const I16 formed = ~(malformed16(A) | malformed16(B)), ok = ~(A.nan | B.nan);
-                const I16 pick_a = formed & (in.op == Op::min ? B.lo >= A.hi : A.lo >= B.hi);
-                const I16 pick_b =
-                    formed & ok & ~pick_a & (in.op == Op::min ? B.hi < A.lo : A.hi < B.lo);
-                r.lo = pick_a ? A.lo : pick_b ? B.lo : r.lo;
-                r.hi = pick_a ? A.hi : pick_b ? B.hi : r.hi;
-                r.nan = pick_a ? A.nan : pick_b ? B.nan : r.nan;
-                c = {std::uint16_t(lane_bits(pick_a)), std::uint16_t(lane_bits(pick_b))};
+                I16 pick_a = formed & (in.op == Op::min ? B.lo >= A.hi : A.lo >= B.hi);
+                I16 pick_b = formed & ok & ~pick_a & (in.op == Op::min ? B.hi < A.lo : A.hi < B.lo);
+                I16 known = I16{};  // the sign rules (prune.hpp): where the sign is all we ask
+                if (sign && sign[k]) {
+                    const I16 sure = formed & ok;
+                    const bool mn = in.op == Op::min;
+                    known = sure &
+                            (mn ? (A.hi < 0.0f) | (B.hi < 0.0f) : (A.lo >= 0.0f) | (B.lo >= 0.0f));
+                    pick_a = (pick_a | (sure & (mn ? B.lo >= 0.0f : B.hi < 0.0f))) & ~known;
+                    pick_b =
+                        (pick_b | (sure & (mn ? A.lo >= 0.0f : A.hi < 0.0f))) & ~known & ~pick_a;
+                }
+                const F16 konst = splat(in.op == Op::min ? -1.0f : 1.0f);
+                r.lo = known ? konst : pick_a ? A.lo : pick_b ? B.lo : r.lo;
+                r.hi = known ? konst : pick_a ? A.hi : pick_b ? B.hi : r.hi;
+                r.nan = known ? I16{} : pick_a ? A.nan : pick_b ? B.nan : r.nan;
+                c = {std::uint16_t(lane_bits(pick_a | known)),
+                     std::uint16_t(lane_bits(pick_b | known))};
                 R[k] = r;
                 break;
             }

@@ -160,6 +160,7 @@ struct Code {
 /// One depth's buffers of the tile walk: the choices of a split and the children's tapes.
 struct Split {
     std::vector<BoxChoice> choice;
+    std::vector<std::uint8_t> sign;  ///< per instruction: 1 where only its sign is read
     std::vector<std::uint16_t> live;
     std::vector<int> index;
     ExprTape child[kPruneBoxes];
@@ -252,7 +253,10 @@ public:
         }
         const size_t n = tape.n;
         sp.choice.resize(n);
-        prune_boxes(tape.at, n, qx, qy, Interval::point(s_.z), s_.rules, sp.choice.data(), range);
+        const bool signs = s_.signs && !s_.field && !s_.rules;
+        if (signs) sign_demand(tape, sp.sign);
+        prune_boxes(tape.at, n, qx, qy, Interval::point(s_.z), s_.rules, sp.choice.data(), range,
+                    signs ? sp.sign.data() : nullptr);
         unsigned open = 0;
         for (int q = 0; q < children; ++q) {
             if (!(exists >> q & 1)) continue;
@@ -270,6 +274,20 @@ public:
         if (open && h <= leaf_) shorten<true>(tape, sp, open);
         else if (open) shorten<false>(tape, sp, open);
         return open;
+    }
+
+    /// Which values of a tape only their sign is read of: f's (a pixel is inside where f < 0),
+    /// and the operands of such a min or max that nothing else reads (kit/prune.hpp's sign
+    /// rules). A backward pass: every reader of a value comes after it.
+    static void sign_demand(Code tape, std::vector<std::uint8_t>& sign) {
+        sign.assign(tape.n, 1);
+        for (size_t k = tape.n; k-- > 0;) {
+            const ExprInstr& in = tape.at[k];
+            if ((in.op == Op::min || in.op == Op::max) && sign[k]) continue;
+            const int ni = inputs(in.op);
+            if (ni >= 1) sign[size_t(in.a)] = 0;
+            if (ni == 2) sign[size_t(in.b)] = 0;
+        }
     }
 
     /// The children's tapes from a split's choices: what f still reads in each (a backward
@@ -310,9 +328,11 @@ public:
             int* at = index + kPruneBoxes * k;
             const int* ia = index + kPruneBoxes * size_t(in.a);
             const int* ib = index + kPruneBoxes * size_t(in.b);
-            // Where a min or max is decided it is the operand it returns; elsewhere it is
-            // written into the tape (no branch per tape on the decision).
-            const unsigned pa = m & choice[k].a, pb = m & choice[k].b;
+            // Where a min or max is decided it is the operand it returns, or where only its
+            // sign is asked and known, a constant of that sign; elsewhere it is written into
+            // the tape (no branch per tape on the decision).
+            const unsigned known = m & choice[k].a & choice[k].b;
+            const unsigned pa = m & choice[k].a & ~known, pb = m & choice[k].b & ~known;
             for (unsigned r = pa; r; r &= r - 1) at[__builtin_ctz(r)] = ia[__builtin_ctz(r)];
             for (unsigned r = pb; r; r &= r - 1) at[__builtin_ctz(r)] = ib[__builtin_ctz(r)];
             for (m &= ~(pa | pb); m; m &= m - 1) {
@@ -322,6 +342,11 @@ public:
                 // Fields written in place (an instruction built aside and copied in stalls on
                 // the store).
                 ExprInstr& e = out[q]->emplace_back();
+                if (known >> q & 1) {
+                    e.op = Op::constant, e.c = in.op == Op::min ? -1.0f : 1.0f, e.a = e.b = 0;
+                    if constexpr (leaves) last[q]->push_back(-1);
+                    continue;
+                }
                 e.op = in.op, e.c = in.c;
                 e.a = ni >= 1 ? ia[q] : 0;
                 e.b = ni == 2 ? ib[q] : 0;
