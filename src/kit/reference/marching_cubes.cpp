@@ -1,13 +1,16 @@
 // The engine's marching cubes. How the fast mesher works:
 //   the grid is cut into z-slabs, meshed on all cores; each slab walks its cell layers with two
-//   point layers (A below, B above) holding each point's class (below iso, NaN) and the vertex
-//   index of every crossing on the x and y edges of that layer, plus one array for the z edges
-//   between them, so each crossing is computed once and shared by the (up to) four cubes around
-//   its edge. Rows whose points are all on one side are skipped without looking at cubes.
+//   point layers (A below, B above) holding each point's class as bits (below iso, NaN; 64
+//   points to a word) and the vertex index of every crossing on the x and y edges of that layer,
+//   plus one array for the z edges between them, so each crossing is computed once and shared by
+//   the (up to) four cubes around its edge. The grid's values are read once, to make the bits
+//   (and again only at the crossings); an edge crosses where its ends' bits differ and a cube
+//   has triangles where its corners' do, both found 64 at a time, so only crossings and cubes
+//   with triangles are visited. Rows whose points are all on one side are skipped whole.
 //   A slab also computes the crossings of the layer on its top, in the same order as the next
 //   slab does for its bottom layer; the merge drops the copy and points at the next slab's, so
 //   the mesh is the same for any number of threads. Crossings that landed on grid corners are
-//   welded at the end (the policy in marching_cubes.hpp).
+//   welded at the end (the policy in marching_cubes.hpp), by arrays of those vertices only.
 // Index: per-cube steps · slabs · merge and weld. The 3D fields and mesh_error are
 // kit/fields3d.cpp; the single-cube figure kit/cube_figure.cpp.
 #include "kit/marching_cubes.hpp"
@@ -69,26 +72,10 @@ std::vector<std::array<int, 3>> cube_triangle_edges(int c, Outside outside) {
 
 namespace {
 
-constexpr std::uint8_t kBelow = 1, kNan = 2;
 constexpr std::uint32_t kNoVertex = 0xffffffffu;
-constexpr std::uint8_t kRowAbove = 0, kRowBelow = 1, kRowMixed = 2;
-
-// Case index from the column codes of a cube's two x positions (see Slab::cells).
-struct CaseLut {
-    std::uint8_t v[256];
-    CaseLut() {
-        for (int l = 0; l < 16; ++l)
-            for (int r = 0; r < 16; ++r) {
-                int c = (l & 1) | (l >> 1 & 1) << 3 | (l >> 2 & 1) << 4 | (l >> 3 & 1) << 7;
-                c |= (r & 1) << 1 | (r >> 1 & 1) << 2 | (r >> 2 & 1) << 5 | (r >> 3 & 1) << 6;
-                v[l | r << 4] = std::uint8_t(c);
-            }
-    }
-};
-const CaseLut kLut;
 
 // Scratch arrays, allocated once per worker and never zero-filled: an entry is only read
-// where the classes say it was written.
+// where the bits say it was written.
 template <class T> struct Scratch {
     std::unique_ptr<T[]> p;
     size_t n = 0;
@@ -101,11 +88,14 @@ template <class T> struct Scratch {
     const T& operator[](size_t i) const { return p[i]; }
 };
 
-// Per row of a layer: its class, and (Flying Edges' trim) the first and last x where a point's
-// class differs from the row's first / last point; outside [xl, xr] the row is constant.
+// One layer of grid points as bits: per row, `words` 64-bit words, bit x of the row for point
+// x; `below` set where the value is below iso, `nan` where it is NaN (bits past nx are 0).
+// Per row its class: all above, all below, or mixed (NaN counts as mixed). With them, the
+// vertex of every crossing on the layer's x and y edges.
+constexpr std::uint8_t kRowAbove = 0, kRowBelow = 1, kRowMixed = 2;
 struct Layer {
-    Scratch<std::uint8_t> cls, row;
-    Scratch<int> xl, xr;
+    Scratch<std::uint64_t> below, nan;
+    Scratch<std::uint8_t> row;
     Scratch<std::int32_t> xe, ye;
     bool has_nan = false;
 };
@@ -113,7 +103,6 @@ struct Layer {
 struct Work {  // one worker's scratch
     Layer a, b;
     Scratch<std::int32_t> ze;
-    Scratch<std::uint8_t> col, nanc;
 };
 
 struct Slab {
@@ -128,62 +117,96 @@ struct Slab {
     long nan_cubes = 0;
 };
 
+// The case index (bit i: corner i of mc::corner_offset below) from the cube's corner pairs
+// (x, x + 1) of its rows (y, z), (y + 1, z), (y, z + 1), (y + 1, z + 1), two bits each.
+struct CaseLut {
+    std::uint8_t v[256];
+    CaseLut() {
+        for (int l = 0; l < 256; ++l)  // corners 2 and 3, 6 and 7 run against x
+            v[l] = std::uint8_t((l & 0x33) | (l >> 3 & 1) << 2 | (l >> 2 & 1) << 3 |
+                                (l >> 7 & 1) << 6 | (l >> 6 & 1) << 7);
+    }
+};
+const CaseLut kCase;
+
+// Word w of a row of bits shifted down by one point: bit x holds point x + 1.
+inline std::uint64_t next_point(const std::uint64_t* row, int w, int words) {
+    return row[w] >> 1 | (w + 1 < words ? row[w + 1] << 63 : 0);
+}
+// Points x and x + 1 of a row of bits, as bits 0 and 1.
+inline unsigned two_points(const std::uint64_t* row, int x) {
+    const int w = x >> 6, b = x & 63;
+    return unsigned((b < 63 ? row[w] >> b : row[w] >> 63 | row[w + 1] << 1) & 3);
+}
+// Calls f(x) for each set bit of word w, lowest first.
+template <class F> inline void each_bit(std::uint64_t bits, int w, F&& f) {
+    for (; bits; bits &= bits - 1) f(64 * w + std::countr_zero(bits));
+}
+
 struct Mesher {
     const float* v;
     int nx, ny, nz;
     McSettings s;
     dvec3 origin, spacing;
+    int words = (nx + 63) / 64;  ///< per row of bits
+    /// Word w's points x that start an edge or a cube along x (x + 1 < nx), and all its points.
+    std::uint64_t starts(int w) const {
+        const int left = nx - 1 - 64 * w;
+        return left >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << left) - 1;
+    }
+    std::uint64_t points(int w) const {
+        const int left = nx - 64 * w;
+        return left >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << left) - 1;
+    }
 
+    // The bits of a layer: 16 points at a time, compared, packed to bytes, their signs gathered.
     void classify(Layer& L, int z) const {
         L.has_nan = false;
+        const float iso = s.iso;
         for (int iy = 0; iy < ny; ++iy) {
             const float* src = v + (size_t(z) * ny + iy) * nx;
-            std::uint8_t* c = L.cls.data() + size_t(iy) * nx;
-            std::uint8_t orv = 0, andv = 1;
-            const float iso = s.iso;
-            int ix = 0;
+            std::uint64_t* below = L.below.data() + size_t(iy) * words;
+            std::uint64_t* nan = L.nan.data() + size_t(iy) * words;
+            bool row_nan = false;
+            std::uint64_t any = 0, all = ~std::uint64_t(0);
 #ifdef __SSE2__
-            // 16 points at a time: compare, pack the lane masks to bytes, keep bits 1 and 2.
             const __m128 viso = _mm_set1_ps(iso);
-            const __m128i one = _mm_set1_epi8(1), two = _mm_set1_epi8(2);
-            __m128i vor = _mm_setzero_si128(), vand = _mm_set1_epi8(-1);
-            for (; ix + 16 <= nx; ix += 16) {
-                __m128 x0 = _mm_loadu_ps(src + ix), x1 = _mm_loadu_ps(src + ix + 4);
-                __m128 x2 = _mm_loadu_ps(src + ix + 8), x3 = _mm_loadu_ps(src + ix + 12);
-                __m128i b =
-                    _mm_packs_epi16(_mm_packs_epi32(_mm_castps_si128(_mm_cmplt_ps(x0, viso)),
-                                                    _mm_castps_si128(_mm_cmplt_ps(x1, viso))),
-                                    _mm_packs_epi32(_mm_castps_si128(_mm_cmplt_ps(x2, viso)),
-                                                    _mm_castps_si128(_mm_cmplt_ps(x3, viso))));
-                __m128i n =
-                    _mm_packs_epi16(_mm_packs_epi32(_mm_castps_si128(_mm_cmpunord_ps(x0, x0)),
-                                                    _mm_castps_si128(_mm_cmpunord_ps(x1, x1))),
-                                    _mm_packs_epi32(_mm_castps_si128(_mm_cmpunord_ps(x2, x2)),
-                                                    _mm_castps_si128(_mm_cmpunord_ps(x3, x3))));
-                __m128i k = _mm_or_si128(_mm_and_si128(b, one), _mm_and_si128(n, two));
-                _mm_storeu_si128(reinterpret_cast<__m128i*>(c + ix), k);
-                vor = _mm_or_si128(vor, k), vand = _mm_and_si128(vand, k);
-            }
-            alignas(16) std::uint8_t lo[16], la[16];
-            _mm_store_si128(reinterpret_cast<__m128i*>(lo), vor);
-            _mm_store_si128(reinterpret_cast<__m128i*>(la), vand);
-            if (ix > 0)
-                for (int i = 0; i < 16; ++i) orv |= lo[i], andv &= la[i];
+            __m128 vnan = _mm_setzero_ps();  // lanes where a NaN was seen (unordered pairs)
 #endif
-            for (; ix < nx; ++ix) {
-                float x = src[ix];
-                std::uint8_t k = std::uint8_t(x < iso) | std::uint8_t(std::uint8_t(x != x) << 1);
-                c[ix] = k;
-                orv |= k, andv &= k;
+            for (int w = 0; w < words; ++w) {
+                const int x0 = 64 * w, x1 = std::min(x0 + 64, nx);
+                std::uint64_t bits = 0;
+                int x = x0;
+#ifdef __SSE2__
+                for (; x + 16 <= x1; x += 16) {
+                    const __m128 a = _mm_loadu_ps(src + x), b = _mm_loadu_ps(src + x + 4);
+                    const __m128 c = _mm_loadu_ps(src + x + 8), d = _mm_loadu_ps(src + x + 12);
+                    const __m128i lt =
+                        _mm_packs_epi16(_mm_packs_epi32(_mm_castps_si128(_mm_cmplt_ps(a, viso)),
+                                                        _mm_castps_si128(_mm_cmplt_ps(b, viso))),
+                                        _mm_packs_epi32(_mm_castps_si128(_mm_cmplt_ps(c, viso)),
+                                                        _mm_castps_si128(_mm_cmplt_ps(d, viso))));
+                    bits |= std::uint64_t(unsigned(_mm_movemask_epi8(lt))) << (x - x0);
+                    vnan = _mm_or_ps(vnan, _mm_or_ps(_mm_cmpunord_ps(a, b), _mm_cmpunord_ps(c, d)));
+                }
+#endif
+                for (; x < x1; ++x) {
+                    bits |= std::uint64_t(src[x] < iso) << (x - x0);
+                    row_nan |= src[x] != src[x];
+                }
+                below[w] = bits;
+                any |= bits, all &= bits | ~points(w);
             }
-            if (orv & kNan) L.has_nan = true;
-            L.row[size_t(iy)] = (orv & kNan) || orv != andv ? kRowMixed
-                                : orv & kBelow              ? kRowBelow
-                                                            : kRowAbove;
-            int xl = 0, xr = nx - 1;
-            while (xl < nx && c[xl] == c[0]) ++xl;
-            while (xr >= 0 && c[xr] == c[nx - 1]) --xr;
-            L.xl[size_t(iy)] = xl, L.xr[size_t(iy)] = xr;
+#ifdef __SSE2__
+            row_nan |= _mm_movemask_ps(vnan) != 0;
+#endif
+            L.row[size_t(iy)] = row_nan || (any != 0 && all != ~std::uint64_t(0)) ? kRowMixed
+                                : any != 0                                        ? kRowBelow
+                                                                                  : kRowAbove;
+            for (int w = 0; w < words; ++w) nan[w] = 0;
+            if (!row_nan) continue;
+            L.has_nan = true;
+            for (int x = 0; x < nx; ++x) nan[x >> 6] |= std::uint64_t(src[x] != src[x]) << (x & 63);
         }
     }
 
@@ -210,51 +233,33 @@ struct Mesher {
         return id;
     }
 
-    // The points [lo, hi] of a set of rows outside which every row is constant and all agree.
-    struct Span {
-        int lo, hi;
-    };
-    template <size_t K>
-    Span span(const std::array<const Layer*, K>& layers, const std::array<int, K>& rows) const {
-        int lo = nx, hi = -1;
-        bool same_first = true, same_last = true;
-        const std::uint8_t f0 = layers[0]->cls[size_t(rows[0]) * nx],
-                           l0 = layers[0]->cls[size_t(rows[0]) * nx + nx - 1];
-        for (size_t k = 0; k < K; ++k) {
-            const Layer& L = *layers[k];
-            lo = std::min(lo, L.xl[size_t(rows[k])]), hi = std::max(hi, L.xr[size_t(rows[k])]);
-            same_first = same_first && L.cls[size_t(rows[k]) * nx] == f0;
-            same_last = same_last && L.cls[size_t(rows[k]) * nx + nx - 1] == l0;
-        }
-        return {same_first ? lo : 0, same_last ? hi : nx - 1};
-    }
-
-    static bool crosses(std::uint8_t a, std::uint8_t b) {
-        return ((a ^ b) & kBelow) && !((a | b) & kNan);
-    }
-
+    // An edge crosses where its ends differ in `below` and neither is NaN: whole words at once.
     void edges_xy(Slab& sl, Layer& L, int z) const {
         const float* layer = v + size_t(z) * ny * nx;
         for (int iy = 0; iy < ny; ++iy) {
-            if (L.row[size_t(iy)] != kRowMixed) continue;
-            const std::uint8_t* c = L.cls.data() + size_t(iy) * nx;
+            if (L.row[size_t(iy)] != kRowMixed) continue;  // a row of one side crosses nowhere
+            const std::uint64_t* b = L.below.data() + size_t(iy) * words;
+            const std::uint64_t* n = L.nan.data() + size_t(iy) * words;
             const float* f = layer + size_t(iy) * nx;
-            const int end = std::min(L.xr[size_t(iy)], nx - 2);
-            for (int ix = std::max(L.xl[size_t(iy)] - 1, 0); ix <= end; ++ix)
-                if (crosses(c[ix], c[ix + 1]))
-                    L.xe[size_t(iy) * nx + ix] =
-                        std::int32_t(vertex(sl, ix, iy, z, 0, f[ix], f[ix + 1]));
+            std::int32_t* xe = L.xe.data() + size_t(iy) * nx;
+            for (int w = 0; w < words; ++w)
+                each_bit((b[w] ^ next_point(b, w, words)) & ~(n[w] | next_point(n, w, words)) &
+                             starts(w),
+                         w, [&](int ix) {
+                             xe[ix] = std::int32_t(vertex(sl, ix, iy, z, 0, f[ix], f[ix + 1]));
+                         });
         }
         for (int iy = 0; iy + 1 < ny; ++iy) {
             if (L.row[size_t(iy)] != kRowMixed && L.row[size_t(iy)] == L.row[size_t(iy + 1)])
                 continue;
-            const std::uint8_t* c = L.cls.data() + size_t(iy) * nx;
+            const std::uint64_t* b = L.below.data() + size_t(iy) * words;
+            const std::uint64_t* n = L.nan.data() + size_t(iy) * words;
             const float* f = layer + size_t(iy) * nx;
-            const Span sp = span<2>({&L, &L}, {iy, iy + 1});
-            for (int ix = sp.lo; ix <= sp.hi; ++ix)
-                if (crosses(c[ix], c[ix + nx]))
-                    L.ye[size_t(iy) * nx + ix] =
-                        std::int32_t(vertex(sl, ix, iy, z, 1, f[ix], f[ix + nx]));
+            std::int32_t* ye = L.ye.data() + size_t(iy) * nx;
+            for (int w = 0; w < words; ++w)
+                each_bit((b[w] ^ b[w + words]) & ~(n[w] | n[w + words]), w, [&](int ix) {
+                    ye[ix] = std::int32_t(vertex(sl, ix, iy, z, 1, f[ix], f[ix + nx]));
+                });
         }
     }
 
@@ -263,17 +268,19 @@ struct Mesher {
         const float* fb = fa + size_t(ny) * nx;
         for (int iy = 0; iy < ny; ++iy) {
             if (A.row[size_t(iy)] != kRowMixed && A.row[size_t(iy)] == B.row[size_t(iy)]) continue;
-            const Span sp = span<2>({&A, &B}, {iy, iy});
-            for (int ix = sp.lo; ix <= sp.hi; ++ix) {
-                size_t i = size_t(iy) * nx + ix;
-                if (crosses(A.cls[i], B.cls[i]))
-                    ze[i] = std::int32_t(vertex(sl, ix, iy, z, 2, fa[i], fb[i]));
-            }
+            const size_t r = size_t(iy) * words, row = size_t(iy) * nx;
+            for (int w = 0; w < words; ++w)
+                each_bit((A.below[r + w] ^ B.below[r + w]) & ~(A.nan[r + w] | B.nan[r + w]), w,
+                         [&](int ix) {
+                             const size_t i = row + size_t(ix);
+                             ze[i] = std::int32_t(vertex(sl, ix, iy, z, 2, fa[i], fb[i]));
+                         });
         }
     }
 
-    void cells(Slab& sl, const Layer& A, const Layer& B, const Scratch<std::int32_t>& ze,
-               Scratch<std::uint8_t>& col, Scratch<std::uint8_t>& nanc) const {
+    // The cubes between layers A and B: a cube has triangles when its eight corners are not all
+    // on one side, found for 64 cubes at a time from the four rows of points around them.
+    void cells(Slab& sl, const Layer& A, const Layer& B, const Scratch<std::int32_t>& ze) const {
         const bool nan = A.has_nan || B.has_nan;
         const bool flip = s.outside == Outside::above;  // the table's normals point below
         const std::int32_t* base[12] = {A.xe.data(), A.ye.data(), A.xe.data(), A.ye.data(),
@@ -282,49 +289,59 @@ struct Mesher {
         const size_t off[12] = {0, 1, size_t(nx),     0,         0, 1, size_t(nx), 0,
                                 0, 1, size_t(nx) + 1, size_t(nx)};
         for (int iy = 0; iy + 1 < ny; ++iy) {
-            std::uint8_t r = A.row[size_t(iy)];
-            if (r != kRowMixed && A.row[size_t(iy + 1)] == r && B.row[size_t(iy)] == r &&
-                B.row[size_t(iy + 1)] == r)
-                continue;
-            const size_t row0 = size_t(iy) * nx, row1 = row0 + nx;
-            const Span sp = span<4>({&A, &A, &B, &B}, {iy, iy + 1, iy, iy + 1});
-            const int c0 = std::max(sp.lo - 1, 0), c1 = std::min(sp.hi, nx - 2);  // cubes [c0, c1]
-            for (int ix = c0; ix <= c1 + 1; ++ix) {
-                std::uint8_t a0 = A.cls[row0 + ix], a1 = A.cls[row1 + ix], b0 = B.cls[row0 + ix],
-                             b1 = B.cls[row1 + ix];
-                col[size_t(ix)] =
-                    std::uint8_t((a0 & 1) | (a1 & 1) << 1 | (b0 & 1) << 2 | (b1 & 1) << 3);
-                if (nan) nanc[size_t(ix)] = std::uint8_t((a0 | a1 | b0 | b1) & kNan);
-            }
-            for (int ix = c0; ix <= c1; ++ix) {
-                if (nan && (nanc[size_t(ix)] | nanc[size_t(ix + 1)])) {
-                    ++sl.nan_cubes;
-                    continue;
+            const std::uint8_t c = A.row[size_t(iy)];
+            if (c != kRowMixed && A.row[size_t(iy + 1)] == c && B.row[size_t(iy)] == c &&
+                B.row[size_t(iy + 1)] == c)
+                continue;  // the four rows all on one side: no cube of theirs crosses
+            // the corners' rows: (y, z) = (iy, A), (iy + 1, A), (iy, B), (iy + 1, B)
+            const size_t r = size_t(iy) * words;
+            const std::uint64_t *a0 = A.below.data() + r, *a1 = a0 + words,
+                                *b0 = B.below.data() + r, *b1 = b0 + words;
+            const size_t row0 = size_t(iy) * nx;
+            for (int w = 0; w < words; ++w) {
+                // cube x: its corners x and x + 1 of the four rows, against corner 0
+                const std::uint64_t p = a0[w];
+                std::uint64_t mixed =
+                    ((a1[w] ^ p) | (b0[w] ^ p) | (b1[w] ^ p) | (next_point(a0, w, words) ^ p) |
+                     (next_point(a1, w, words) ^ p) | (next_point(b0, w, words) ^ p) |
+                     (next_point(b1, w, words) ^ p)) &
+                    starts(w);
+                if (nan) {
+                    const std::uint64_t* n[4] = {A.nan.data() + r, A.nan.data() + r + words,
+                                                 B.nan.data() + r, B.nan.data() + r + words};
+                    std::uint64_t any = 0;
+                    for (const std::uint64_t* q : n) any |= q[w] | next_point(q, w, words);
+                    any &= starts(w);
+                    sl.nan_cubes += std::popcount(any);
+                    mixed &= ~any;
                 }
-                const int c = kLut.v[col[size_t(ix)] | col[size_t(ix + 1)] << 4];
-                if (c == 0 || c == 255) continue;
-                const mc::TriRow& row = mc::tri_table[size_t(c)];
-                const size_t at = row0 + ix;
-                for (int k = 0; row[size_t(k)] >= 0; k += 3) {
-                    std::uint32_t i0 =
-                        std::uint32_t(base[row[size_t(k)]][at + off[row[size_t(k)]]]);
-                    std::uint32_t i1 =
-                        std::uint32_t(base[row[size_t(k + 1)]][at + off[row[size_t(k + 1)]]]);
-                    std::uint32_t i2 =
-                        std::uint32_t(base[row[size_t(k + 2)]][at + off[row[size_t(k + 2)]]]);
-                    sl.tris.push_back(flip ? std::array<std::uint32_t, 3>{i0, i2, i1}
-                                           : std::array<std::uint32_t, 3>{i0, i1, i2});
-                }
+                each_bit(mixed, w, [&](int ix) {
+                    const unsigned l = two_points(a0, ix) | two_points(a1, ix) << 2 |
+                                       two_points(b0, ix) << 4 | two_points(b1, ix) << 6;
+                    const int c = kCase.v[l];
+                    const mc::TriRow& row = mc::tri_table[size_t(c)];
+                    const size_t at = row0 + size_t(ix);
+                    for (int k = 0; row[size_t(k)] >= 0; k += 3) {
+                        std::uint32_t i0 =
+                            std::uint32_t(base[row[size_t(k)]][at + off[row[size_t(k)]]]);
+                        std::uint32_t i1 =
+                            std::uint32_t(base[row[size_t(k + 1)]][at + off[row[size_t(k + 1)]]]);
+                        std::uint32_t i2 =
+                            std::uint32_t(base[row[size_t(k + 2)]][at + off[row[size_t(k + 2)]]]);
+                        sl.tris.push_back(flip ? std::array<std::uint32_t, 3>{i0, i2, i1}
+                                               : std::array<std::uint32_t, 3>{i0, i1, i2});
+                    }
+                });
             }
         }
     }
 
     void run(Slab& sl, Work& w) const {
-        const size_t n = size_t(nx) * ny;
+        const size_t n = size_t(nx) * ny, bits = size_t(words) * ny;
         for (Layer* L : {&w.a, &w.b})
-            L->cls.ensure(n), L->row.ensure(size_t(ny)), L->xl.ensure(size_t(ny)),
-                L->xr.ensure(size_t(ny)), L->xe.ensure(n), L->ye.ensure(n);
-        w.ze.ensure(n), w.col.ensure(size_t(nx)), w.nanc.ensure(size_t(nx));
+            L->below.ensure(bits), L->nan.ensure(bits), L->row.ensure(size_t(ny)), L->xe.ensure(n),
+                L->ye.ensure(n);
+        w.ze.ensure(n);
         Layer* pa = &w.a;
         Layer* pb = &w.b;
         classify(*pa, sl.z0);
@@ -335,7 +352,7 @@ struct Mesher {
             edges_z(sl, *pa, *pb, k, w.ze);
             if (k + 1 == sl.z1) sl.top_begin = std::uint32_t(sl.pos.size());
             edges_xy(sl, *pb, k + 1);
-            cells(sl, *pa, *pb, w.ze, w.col, w.nanc);
+            cells(sl, *pa, *pb, w.ze);
             std::swap(pa, pb);
         }
         if (sl.last) sl.top_begin = std::uint32_t(sl.pos.size());
@@ -392,16 +409,21 @@ struct Sets {
 class Welder {
 public:
     Welder(Mesh& mesh, const std::vector<std::pair<std::uint64_t, std::uint32_t>>& corners, ivec3 n)
-        : mesh_(mesh), corners_(corners), n_(n), corner_of_(mesh.positions.size(), kNone),
-          way_(mesh.positions.size(), 0), sets_(mesh.positions.size()),
-          drop_(mesh.triangles.size(), 0) {
-        for (const auto& [id, v] : corners)
-            corner_of_[v] = id & kId, way_[v] = std::uint8_t(id >> 56);
+        : mesh_(mesh), corners_(corners), n_(n), is_corner_(mesh.positions.size() / 64 + 1, 0),
+          rank_(is_corner_.size(), 0), cv_(corners.size()), corner_of_(corners.size()),
+          way_(corners.size()), sets_(corners.size()), drop_(mesh.triangles.size(), 0) {
+        for (const auto& c : corners)
+            is_corner_[c.second >> 6] |= std::uint64_t(1) << (c.second & 63);
+        for (size_t w = 1; w < is_corner_.size(); ++w)
+            rank_[w] = rank_[w - 1] + std::uint32_t(std::popcount(is_corner_[w - 1]));
+        for (const auto& [id, v] : corners) {
+            const int l = local(v);
+            cv_[size_t(l)] = v, corner_of_[size_t(l)] = id & kId,
+            way_[size_t(l)] = std::uint8_t(id >> 56);
+        }
         for (std::uint32_t t = 0; t < std::uint32_t(mesh.triangles.size()); ++t) {
             const auto& tri = mesh.triangles[t];
-            if (corner_of_[tri[0]] != kNone || corner_of_[tri[1]] != kNone ||
-                corner_of_[tri[2]] != kNone)
-                touch_.push_back(t);
+            if (local(tri[0]) >= 0 || local(tri[1]) >= 0 || local(tri[2]) >= 0) touch_.push_back(t);
         }
     }
 
@@ -409,10 +431,11 @@ public:
         join_zero_edges();
         // Sets that pinch on their own: their crossings stay apart, off the corner.
         const std::vector<char> pinched = pinches();
-        apart_.assign(mesh_.positions.size(), 0);
-        for (const auto& c : corners_) apart_[c.second] = pinched[sets_.find(c.second)];
-        for (std::uint32_t v = 0; v < std::uint32_t(apart_.size()); ++v)
-            if (apart_[v]) sets_.up[v] = v, corner_of_[v] = kNone;
+        apart_.assign(cv_.size(), 0);
+        for (std::uint32_t l = 0; l < std::uint32_t(cv_.size()); ++l)
+            apart_[l] = pinched[sets_.find(l)];
+        for (std::uint32_t l = 0; l < std::uint32_t(cv_.size()); ++l)
+            if (apart_[l]) sets_.up[l] = l, corner_of_[l] = kNone;
         // The sheets; a sheet whose join pinches is kept, and the others tried again.
         find_sheets();
         const std::vector<std::uint32_t> base = sets_.up;
@@ -427,7 +450,7 @@ public:
             for (size_t k = 0; k < sheets_.size(); ++k)
                 if (on[k])
                     for (const auto& [a, b] : sheets_[k].joins)
-                        if (p[sets_.find(a)]) on[k] = 0, any = true;
+                        if (p[size_t(local(find(a)))]) on[k] = 0, any = true;
             if (!any) break;
             if (round == 8) std::fill(on.begin(), on.end(), 0);  // not reached in the tests
         }
@@ -446,48 +469,77 @@ private:
     Mesh& mesh_;
     const std::vector<std::pair<std::uint64_t, std::uint32_t>>& corners_;
     ivec3 n_;
+    // The corner vertices (those in corners_) have a local index, their rank by vertex: the
+    // welder's arrays are theirs, not the whole mesh's (most vertices are on no corner).
+    std::vector<std::uint64_t> is_corner_;  ///< a bit per vertex
+    std::vector<std::uint32_t> rank_;       ///< corner vertices before each word of is_corner_
+    std::vector<std::uint32_t> cv_;         ///< per local index, the vertex
     std::vector<std::uint64_t> corner_of_;
     std::vector<std::uint8_t> way_;
-    Sets sets_;
+    Sets sets_;  ///< of local indices, so each set is named by its smallest vertex
     std::vector<char> drop_, apart_;
     std::vector<Sheet> sheets_;
     std::vector<std::uint32_t> touch_;  ///< the triangles with a vertex on a corner
+
+    /// The local index of vertex v, or -1 when it is not on a corner.
+    int local(std::uint32_t v) const {
+        const std::uint64_t bits = is_corner_[v >> 6], below = (std::uint64_t(1) << (v & 63)) - 1;
+        return bits >> (v & 63) & 1
+                   ? int(rank_[v >> 6] + std::uint32_t(std::popcount(bits & below)))
+                   : -1;
+    }
+    std::uint64_t corner_of(std::uint32_t v) const {
+        const int l = local(v);
+        return l < 0 ? kNone : corner_of_[size_t(l)];
+    }
+    /// The vertex naming v's set.
+    std::uint32_t find(std::uint32_t v) {
+        const int l = local(v);
+        return l < 0 ? v : cv_[sets_.find(std::uint32_t(l))];
+    }
+    void unite(std::uint32_t a, std::uint32_t b) {  // both on corners
+        sets_.unite(std::uint32_t(local(a)), std::uint32_t(local(b)));
+    }
 
     void join_zero_edges() {
         for (std::uint32_t t : touch_)
             for (int k = 0; k < 3; ++k)
                 for (int j = k + 1; j < 3; ++j)
                     if (const auto& tri = mesh_.triangles[t];
-                        corner_of_[tri[k]] != kNone && corner_of_[tri[k]] == corner_of_[tri[j]])
-                        sets_.unite(tri[k], tri[j]);
+                        corner_of(tri[k]) != kNone && corner_of(tri[k]) == corner_of(tri[j]))
+                        unite(tri[k], tri[j]);
     }
 
-    /// Per set (by its name): whether its one vertex would have an edge of three or more of the
-    /// triangles kept.
+    /// Per set (by the local index of its name): whether its one vertex would have an edge of
+    /// three or more of the triangles kept.
     std::vector<char> pinches() {
-        const size_t nv = mesh_.positions.size();
-        std::vector<std::uint32_t> members(nv, 0);
-        for (const auto& c : corners_) ++members[sets_.find(c.second)];
+        const size_t nl = cv_.size();
+        std::vector<std::uint32_t> members(nl, 0);
+        for (std::uint32_t l = 0; l < std::uint32_t(nl); ++l) ++members[sets_.find(l)];
+        const auto members_of = [&](std::uint32_t r) {  // r names a set
+            const int l = local(r);
+            return l < 0 ? 0u : members[size_t(l)];
+        };
         std::vector<std::pair<std::uint32_t, std::uint32_t>> ends;  // (set, the edge's far end)
         for (std::uint32_t t : touch_) {
             if (drop_[t]) continue;
             std::array<std::uint32_t, 3> m = mesh_.triangles[t];
             bool welded = false;
             for (auto& v : m) {
-                const std::uint32_t r = sets_.find(v);
-                welded |= r != v || members[r] >= 2;
+                const std::uint32_t r = find(v);
+                welded |= r != v || members_of(r) >= 2;
                 v = r;
             }
             if (!welded || m[0] == m[1] || m[1] == m[2] || m[0] == m[2]) continue;  // collapses
             for (int k = 0; k < 3; ++k)
-                if (members[m[k]] >= 2)
+                if (members_of(m[k]) >= 2)
                     for (int j = 0; j < 3; ++j)
                         if (j != k) ends.push_back({m[k], m[j]});
         }
         std::sort(ends.begin(), ends.end());
-        std::vector<char> p(nv, 0);
+        std::vector<char> p(nl, 0);
         for (size_t k = 0; k + 2 < ends.size(); ++k)
-            if (ends[k] == ends[k + 2]) p[ends[k].first] = 1;
+            if (ends[k] == ends[k + 2]) p[size_t(local(ends[k].first))] = 1;
         return p;
     }
 
@@ -510,8 +562,7 @@ private:
         std::vector<Key> keys;
         for (std::uint32_t t : touch_) {
             const auto& tri = mesh_.triangles[t];
-            std::array<std::uint64_t, 3> c{corner_of_[tri[0]], corner_of_[tri[1]],
-                                           corner_of_[tri[2]]};
+            std::array<std::uint64_t, 3> c{corner_of(tri[0]), corner_of(tri[1]), corner_of(tri[2])};
             if (c[0] == kNone || c[1] == kNone || c[2] == kNone) continue;
             if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2]) continue;  // collapses anyway
             const ivec3 g0 = grid_of(c[0]), g1 = grid_of(c[1]), g2 = grid_of(c[2]);
@@ -557,11 +608,11 @@ private:
     void join(Sheet& sh, std::uint32_t a, std::uint32_t b) const {  // b's corners onto a's
         for (std::uint32_t v : mesh_.triangles[b])
             for (std::uint32_t u : mesh_.triangles[a])
-                if (u != v && corner_of_[u] == corner_of_[v]) sh.joins.push_back({u, v});
+                if (u != v && corner_of(u) == corner_of(v)) sh.joins.push_back({u, v});
     }
     void apply(const Sheet& sh) {
         for (std::uint32_t t : sh.tris) drop_[t] = 1;
-        for (const auto& [a, b] : sh.joins) sets_.unite(a, b);
+        for (const auto& [a, b] : sh.joins) unite(a, b);
     }
 
     /// Each set becomes its smallest vertex, at its corner exactly; vertices no triangle keeps
@@ -572,8 +623,7 @@ private:
         for (size_t t = 0; t < mesh_.triangles.size(); ++t) {
             if (drop_[t]) continue;
             const auto& tri = mesh_.triangles[t];
-            std::array<std::uint32_t, 3> r{sets_.find(tri[0]), sets_.find(tri[1]),
-                                           sets_.find(tri[2])};
+            std::array<std::uint32_t, 3> r{find(tri[0]), find(tri[1]), find(tri[2])};
             if (r[0] == r[1] || r[1] == r[2] || r[0] == r[2]) {
                 ++st.dropped_triangles;
                 continue;
@@ -586,11 +636,12 @@ private:
         for (std::uint32_t v = 0; v < std::uint32_t(compact.size()); ++v) {
             if (compact[v] == kNoVertex) continue;
             vec3 p = mesh_.positions[v];
-            if (apart_[v]) {  // off its corner, along its edge
-                const int axis = (way_[v] - 1) / 2;
-                p[axis] += float(spacing[axis] * 0x1p-10 * (way_[v] % 2 == 0 ? 1.0 : -1.0));
-            } else if (corner_of_[v] != kNone) {
-                p = vec3(origin + spacing * dvec3(grid_of(corner_of_[v])));
+            const int l = local(v);
+            if (l >= 0 && apart_[size_t(l)]) {  // off its corner, along its edge
+                const int way = way_[size_t(l)], axis = (way - 1) / 2;
+                p[axis] += float(spacing[axis] * 0x1p-10 * (way % 2 == 0 ? 1.0 : -1.0));
+            } else if (l >= 0 && corner_of_[size_t(l)] != kNone) {
+                p = vec3(origin + spacing * dvec3(grid_of(corner_of_[size_t(l)])));
             }
             compact[v] = kept, mesh_.positions[kept++] = p;
         }
