@@ -423,7 +423,7 @@ public:
         }
         for (std::uint32_t t = 0; t < std::uint32_t(mesh.triangles.size()); ++t) {
             const auto& tri = mesh.triangles[t];
-            if (local(tri[0]) >= 0 || local(tri[1]) >= 0 || local(tri[2]) >= 0) touch_.push_back(t);
+            if (on_corner(tri[0]) || on_corner(tri[1]) || on_corner(tri[2])) touch_.push_back(t);
         }
     }
 
@@ -481,12 +481,13 @@ private:
     std::vector<Sheet> sheets_;
     std::vector<std::uint32_t> touch_;  ///< the triangles with a vertex on a corner
 
+    /// Whether vertex v is on a corner (the test comes first: most vertices are not).
+    bool on_corner(std::uint32_t v) const { return is_corner_[v >> 6] >> (v & 63) & 1; }
     /// The local index of vertex v, or -1 when it is not on a corner.
     int local(std::uint32_t v) const {
-        const std::uint64_t bits = is_corner_[v >> 6], below = (std::uint64_t(1) << (v & 63)) - 1;
-        return bits >> (v & 63) & 1
-                   ? int(rank_[v >> 6] + std::uint32_t(std::popcount(bits & below)))
-                   : -1;
+        if (!on_corner(v)) return -1;
+        const std::uint64_t below = (std::uint64_t(1) << (v & 63)) - 1;
+        return int(rank_[v >> 6] + std::uint32_t(std::popcount(is_corner_[v >> 6] & below)));
     }
     std::uint64_t corner_of(std::uint32_t v) const {
         const int l = local(v);
@@ -646,8 +647,12 @@ private:
             compact[v] = kept, mesh_.positions[kept++] = p;
         }
         mesh_.positions.resize(kept);
+        // vertices before the first that went keep their index
+        std::uint32_t same = 0;
+        while (same < compact.size() && compact[same] == same) ++same;
         for (auto& t : mesh_.triangles)
-            for (auto& v : t) v = compact[v];
+            for (auto& v : t)
+                if (v >= same) v = compact[v];
     }
 };
 }  // namespace
