@@ -21,6 +21,7 @@
 #include <bit>
 #ifdef __SSE2__
 #include <emmintrin.h>
+#include <xmmintrin.h>
 #endif
 #include <cmath>
 #include <limits>
@@ -179,6 +180,11 @@ struct Mesher {
                 int x = x0;
 #ifdef __SSE2__
                 for (; x + 16 <= x1; x += 16) {
+                    // 16 KB ahead: the stream pauses at each layer's edges and cubes, and the
+                    // hardware's prefetch alone restarts late (about 10% of classifying)
+                    _mm_prefetch(reinterpret_cast<const char*>(
+                                     reinterpret_cast<std::uintptr_t>(src + x) + 16384),
+                                 _MM_HINT_T0);
                     const __m128 a = _mm_loadu_ps(src + x), b = _mm_loadu_ps(src + x + 4);
                     const __m128 c = _mm_loadu_ps(src + x + 8), d = _mm_loadu_ps(src + x + 12);
                     const __m128i lt =
@@ -298,6 +304,8 @@ struct Mesher {
             const std::uint64_t *a0 = A.below.data() + r, *a1 = a0 + words,
                                 *b0 = B.below.data() + r, *b1 = b0 + words;
             const size_t row0 = size_t(iy) * nx;
+            const std::int32_t* edge[12];  // per cube edge, its vertices along this cube row
+            for (int e = 0; e < 12; ++e) edge[e] = base[e] + row0 + off[e];
             for (int w = 0; w < words; ++w) {
                 // cube x: its corners x and x + 1 of the four rows, against corner 0
                 const std::uint64_t p = a0[w];
@@ -320,14 +328,10 @@ struct Mesher {
                                        two_points(b0, ix) << 4 | two_points(b1, ix) << 6;
                     const int c = kCase.v[l];
                     const mc::TriRow& row = mc::tri_table[size_t(c)];
-                    const size_t at = row0 + size_t(ix);
                     for (int k = 0; row[size_t(k)] >= 0; k += 3) {
-                        std::uint32_t i0 =
-                            std::uint32_t(base[row[size_t(k)]][at + off[row[size_t(k)]]]);
-                        std::uint32_t i1 =
-                            std::uint32_t(base[row[size_t(k + 1)]][at + off[row[size_t(k + 1)]]]);
-                        std::uint32_t i2 =
-                            std::uint32_t(base[row[size_t(k + 2)]][at + off[row[size_t(k + 2)]]]);
+                        const std::uint32_t i0 = std::uint32_t(edge[row[size_t(k)]][ix]),
+                                            i1 = std::uint32_t(edge[row[size_t(k + 1)]][ix]),
+                                            i2 = std::uint32_t(edge[row[size_t(k + 2)]][ix]);
                         sl.tris.push_back(flip ? std::array<std::uint32_t, 3>{i0, i2, i1}
                                                : std::array<std::uint32_t, 3>{i0, i1, i2});
                     }
@@ -620,14 +624,19 @@ private:
     /// (a sheet's inner corners) go.
     void finish(dvec3 origin, dvec3 spacing, McStats& st) {
         std::vector<std::uint32_t> compact(mesh_.positions.size(), kNoVertex);
-        size_t w = 0;
+        size_t w = 0, next = 0;  // next: the first triangle of touch_ not yet passed
         for (size_t t = 0; t < mesh_.triangles.size(); ++t) {
-            if (drop_[t]) continue;
-            const auto& tri = mesh_.triangles[t];
-            std::array<std::uint32_t, 3> r{find(tri[0]), find(tri[1]), find(tri[2])};
-            if (r[0] == r[1] || r[1] == r[2] || r[0] == r[2]) {
-                ++st.dropped_triangles;
-                continue;
+            std::array<std::uint32_t, 3> r = mesh_.triangles[t];
+            // A triangle on no corner stays as it is: it is in no sheet and its three vertices
+            // (of three edges of its cube) are apart.
+            if (next < touch_.size() && touch_[next] == t) {
+                ++next;
+                if (drop_[t]) continue;
+                r = {find(r[0]), find(r[1]), find(r[2])};
+                if (r[0] == r[1] || r[1] == r[2] || r[0] == r[2]) {
+                    ++st.dropped_triangles;
+                    continue;
+                }
             }
             for (std::uint32_t v : r) compact[v] = 0;  // kept
             mesh_.triangles[w++] = r;
