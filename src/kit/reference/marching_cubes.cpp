@@ -3,10 +3,11 @@
 //   point layers (A below, B above) holding each point's class as bits (below iso, NaN; 64
 //   points to a word) and the vertex index of every crossing on the x and y edges of that layer,
 //   plus one array for the z edges between them, so each crossing is computed once and shared by
-//   the (up to) four cubes around its edge. The grid's values are read once, to make the bits
-//   (and again only at the crossings); an edge crosses where its ends' bits differ and a cube
-//   has triangles where its corners' do, both found 64 at a time, so only crossings and cubes
-//   with triangles are visited. Rows whose points are all on one side are skipped whole.
+//   the (up to) four cubes around its edge. The grid's values are read once to make the bits
+//   (a slab's bottom layer also by the slab below), then only at the crossings; an edge
+//   crosses where its ends' bits differ and a cube has triangles where its corners' do, both
+//   found 64 at a time, so only crossings and cubes with triangles are visited. Rows whose
+//   points are all on one side are skipped whole.
 //   A slab also computes the crossings of the layer on its top, in the same order as the next
 //   slab does for its bottom layer; the merge drops the copy and points at the next slab's, so
 //   the mesh is the same for any number of threads. Crossings that landed on grid corners are
@@ -413,7 +414,7 @@ struct Sets {
 class Welder {
 public:
     Welder(Mesh& mesh, const std::vector<std::pair<std::uint64_t, std::uint32_t>>& corners, ivec3 n)
-        : mesh_(mesh), corners_(corners), n_(n), is_corner_(mesh.positions.size() / 64 + 1, 0),
+        : mesh_(mesh), n_(n), is_corner_(mesh.positions.size() / 64 + 1, 0),
           rank_(is_corner_.size(), 0), cv_(corners.size()), corner_of_(corners.size()),
           way_(corners.size()), sets_(corners.size()), drop_(mesh.triangles.size(), 0) {
         for (const auto& c : corners)
@@ -471,9 +472,8 @@ private:
         std::vector<std::pair<std::uint32_t, std::uint32_t>> joins;  // vertices made one
     };
     Mesh& mesh_;
-    const std::vector<std::pair<std::uint64_t, std::uint32_t>>& corners_;
     ivec3 n_;
-    // The corner vertices (those in corners_) have a local index, their rank by vertex: the
+    // The corner vertices (those of `corners`) have a local index, their rank by vertex: the
     // welder's arrays are theirs, not the whole mesh's (most vertices are on no corner).
     std::vector<std::uint64_t> is_corner_;  ///< a bit per vertex
     std::vector<std::uint32_t> rank_;       ///< corner vertices before each word of is_corner_
