@@ -212,3 +212,20 @@ TEST_CASE("scene_bounds an unsafe scene is traced with checked steps: it stops a
         s.prune = false;
     }
 }
+
+TEST_CASE("scene_bounds a checked step blocked only by NaN is a bad value, not a hit",
+          "[kit][scene_bounds][trace]") {
+    // sqrt(x) + 1: at least 1 wherever it is a number, NaN for x < 0. No surface: a ray from
+    // x = 5 towards -x cannot prove the steps past x = 0 clear (the interval there may be NaN),
+    // and says so when it gives up, instead of reporting a surface that is not there.
+    const Program program(parse_scene("expression {\n x var-x\n r sqrt x\n one const 1\n"
+                                      " f add r one\n}\n")
+                              .root);
+    REQUIRE(program.steps_checked());
+    const Ray ray{vec3(5.0f, 0.0f, 0.0f), vec3(-1.0f, 0.0f, 0.0f)};
+    const RayResult r = sphere_trace(program, ray, TraceSettings{});
+    CAPTURE(r.t, r.steps);
+    CHECK(r.reason == StopReason::bad_value);
+    CHECK(ray.at(r.t).x >= 0.0f);  // it stopped before the NaN, at x = 0
+    CHECK(ray.at(r.t).x < 1e-3f);
+}

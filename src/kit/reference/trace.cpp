@@ -58,9 +58,11 @@ RayResult sphere_trace_any(const Sdf& sdf, const Ray& ray, const TraceSettings& 
 /// Sphere tracing of a program that may overstate the distance (Program::steps_checked): a step
 /// from t to t + d is taken only when the program's interval over the box of that segment is
 /// above 0, so the surface cannot lie on it; else the step is halved. Where even a step under
-/// epsilon cannot be proved clear, the surface may be within epsilon: a hit. No step crosses a
-/// zero of the field, however much it overstates, and every interval evaluation counts as a step.
+/// epsilon cannot be proved clear, the surface may be within epsilon: a hit (or a bad value, when
+/// only a NaN the field may take there stood in the way). No step crosses a zero of the field,
+/// however much it overstates, and every interval evaluation counts as a step.
 RayResult checked_trace(const Program& f, const Ray& ray, const TraceSettings& s) {
+    enum class Clear { yes, no, nan };  // no: the surface may be on the segment; nan: only NaN
     thread_local std::vector<Interval> values;
     thread_local std::vector<IntervalBox> points;
     auto clear = [&](float t0, float t1) {
@@ -69,7 +71,7 @@ RayResult checked_trace(const Program& f, const Ray& ray, const TraceSettings& s
         const vec3 pad = 1e-6f * max(abs(a), abs(b)) + vec3(1e-30f);
         eval_intervals(f.code(), IntervalBox::of(min(a, b) - pad, max(a, b) + pad), values, points);
         const Interval& v = values[size_t(f.result())];
-        return !v.maybe_nan && v.lo > 0.0f;
+        return v.lo > 0.0f ? (v.maybe_nan ? Clear::nan : Clear::yes) : Clear::no;
     };
     float t = 0.0f;
     int steps = 0;
@@ -82,9 +84,11 @@ RayResult checked_trace(const Program& f, const Ray& ray, const TraceSettings& s
         for (;;) {
             if (steps >= s.max_steps) return {t, steps, StopReason::budget};
             ++steps;
-            if (clear(t, t + step)) break;
+            const Clear c = clear(t, t + step);
+            if (c == Clear::yes) break;
             step *= 0.5f;
-            if (step < s.epsilon) return {t, steps, StopReason::hit};
+            if (step < s.epsilon)
+                return {t, steps, c == Clear::nan ? StopReason::bad_value : StopReason::hit};
         }
         t += step;
         if (t >= s.t_max) return {t, steps, StopReason::miss};
