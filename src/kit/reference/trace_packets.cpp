@@ -484,8 +484,8 @@ struct UnitMarch {
 void render_packets_into(const Program& scene, const Camera& camera, const TraceSettings& s,
                          TraceImages& out) {
     const Program& program = scene.marching();  // as sphere_trace: steps that cross no copy
-    if (program.steps_checked() &&
-        s.check_steps) {  // each step proved clear: the scalar tracer's way
+    // A scene unsafe to step by has each step proved clear: the scalar tracer's way.
+    if (program.steps_checked() && s.check_steps) {
         out = render(program, camera, s);
         if (s.diagnostics) {
             out.program_length = Image(camera.width, camera.height, 1);
